@@ -1,0 +1,27 @@
+"""Build the generated kernels: one extension per variant, from generated/<variant>_binding.pyx + <variant>.c.
+
+Compiler flags: -O3 always; ANCFGEN_MARCH (e.g. "native") adds -march=... for a machine-specific build.
+"""
+
+import os
+from pathlib import Path
+
+from Cython.Build import cythonize
+from setuptools import Extension, setup
+
+HERE = Path(__file__).parent
+flags = ["-O3", "-std=c99", "-fno-math-errno"]
+if os.environ.get("ANCFGEN_MARCH"):
+    flags.append(f"-march={os.environ['ANCFGEN_MARCH']}")
+
+extensions = [
+    Extension(
+        f"ancfgen.generated.{pyx.stem}",
+        sources=[f"generated/{pyx.name}", f"generated/{pyx.stem.removesuffix('_binding')}.c"],
+        include_dirs=["generated"],
+        extra_compile_args=flags,
+    )
+    for pyx in sorted((HERE / "generated").glob("*_binding.pyx"))
+]
+
+setup(ext_modules=cythonize(extensions, language_level=3, quiet=True))

@@ -1,0 +1,242 @@
+"""Derivation: element spec -> kernel IR, all by SymPy.
+
+Stages (each a function of the previous output only):
+
+1. ``shape_functions(spec)``: impose the nodal interpolation conditions on the polynomial basis in physical
+   local coordinates and solve; return S_a(x) and the size-free parametric N_a(xi) = S_a / prod(size^k_a).
+2. ``mass_and_gravity(spec)``: M_s = rho * int S_a S_b dV and f_a = rho * int S_a dV in closed form
+   (M = M_s (x) I_dim, f_g = f (x) g).
+3. ``derive_term(spec, term, options)``: the energy density at a quadrature point as a function of the
+   interpolated quantities q, with its exact gradient and Hessian, CSE'd; plus the reference point parameters.
+4. ``derive_element(spec)``: all of the above for every prebuilt option set -> ``ElementIR``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from .ir import CseBlock, ElementIR, FlavorIR, TermIR
+from .spec import ElementSpec, EnergyTerm, flavor_id
+
+
+def _sym(name: str) -> sp.Symbol:
+    return sp.Symbol(name, real=True)
+
+
+def param_symbols(spec: ElementSpec) -> dict[str, sp.Symbol]:
+    """Element parameters as kernel inputs c[k] (positive reals)."""
+    return {name: sp.Symbol(f"c[{k}]", positive=True) for k, (name, _) in enumerate(spec.params)}
+
+
+def physical_coordinates(spec: ElementSpec) -> tuple[sp.Symbol, ...]:
+    return tuple(_sym(d) for d in spec.directions)
+
+
+def parametric_coordinates(spec: ElementSpec) -> tuple[sp.Symbol, ...]:
+    return tuple(_sym(f"xi_{d}") for d in spec.directions)
+
+
+def _monomial(coords, exps) -> sp.Expr:
+    return sp.Mul(*[c**k for c, k in zip(coords, exps)])
+
+
+def _deriv(expr: sp.Expr, coords, multi: tuple[int, ...]) -> sp.Expr:
+    for c, k in zip(coords, multi):
+        if k:
+            expr = sp.diff(expr, c, k)
+    return expr
+
+
+@dataclass(frozen=True)
+class ShapeFunctions:
+    """S[a](x): physical shape functions (depend on the sizes); N[a](xi): parametric, size-free;
+    scale[a] = prod(size_d ** k_ad), so S_a(size * xi) = scale_a * N_a(xi)."""
+
+    physical: tuple[sp.Expr, ...]
+    parametric: tuple[sp.Expr, ...]
+    scale: tuple[sp.Expr, ...]
+    labels: tuple[str, ...]  # e.g. "r^(1)", "r_x^(2)"
+    coefficients: tuple[tuple[sp.Rational, ...], ...] = field(default=())
+
+
+def shape_functions(spec: ElementSpec, sizes: dict[str, sp.Symbol] | None = None) -> ShapeFunctions:
+    """Solve A c = e for the basis coefficients, where the rows of A are the nodal conditions
+    d^k r / dx^k (x_node) = (nodal vector k): S_a(x) = sum_j m_j(x) (A^-1)_{j a}."""
+    sizes = sizes or {s: sp.Symbol(s, positive=True) for s in spec.sizes}
+    x = physical_coordinates(spec)
+    xi = parametric_coordinates(spec)
+    size = [sizes[s] for s in spec.sizes]
+    monomials = [_monomial(x, exps) for exps in spec.basis]
+    rows, scale, labels = [], [], []
+    for i, node in enumerate(spec.nodes):
+        at_node = {xd: sd * nd for xd, sd, nd in zip(x, size, node)}
+        for vname, k in spec.node_vectors:
+            rows.append([_deriv(m, x, k).subs(at_node) for m in monomials])
+            scale.append(sp.Mul(*[sd**kd for sd, kd in zip(size, k)]))
+            labels.append(f"{vname}^({i + 1})")
+    A = sp.Matrix(rows)
+    if A.shape[0] != A.shape[1]:
+        raise ValueError(f"{spec.name}: {A.shape[0]} nodal conditions for {A.shape[1]} basis functions")
+    if A.det() == 0:
+        raise ValueError(f"{spec.name}: the nodal conditions do not determine the basis coefficients")
+    coeff = A.inv()
+    S = [sp.expand(sum(monomials[j] * coeff[j, a] for j in range(len(monomials)))) for a in range(A.shape[0])]
+    to_xi = {xd: sd * xd_ for xd, sd, xd_ in zip(x, size, xi)}
+    N = [sp.expand(sp.simplify(s.subs(to_xi) / sc)) for s, sc in zip(S, scale)]
+    for a, n in enumerate(N):
+        if n.free_symbols - set(xi):
+            raise ValueError(f"{spec.name}: N_{a} depends on {n.free_symbols - set(xi)}; basis is not affine")
+    xi_monomials = [_monomial(xi, exps) for exps in spec.basis]
+    coefficients = []
+    for n in N:
+        poly = sp.Poly(n, *xi)
+        coefficients.append(tuple(sp.Rational(poly.coeff_monomial(m)) for m in xi_monomials))
+        if sp.expand(n - sum(cf * m for cf, m in zip(coefficients[-1], xi_monomials))) != 0:
+            raise ValueError(f"{spec.name}: N_{len(coefficients) - 1} leaves the span of the basis")
+    return ShapeFunctions(tuple(S), tuple(N), tuple(scale), tuple(labels), tuple(coefficients))
+
+
+def _integrate_domain(spec: ElementSpec, expr: sp.Expr) -> sp.Expr:
+    xi = parametric_coordinates(spec)
+    for c, (lo, hi) in zip(xi, spec.domain):
+        expr = sp.integrate(expr, (c, lo, hi))
+    return expr
+
+
+def mass_and_gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
+    """M_s[a][b] = rho * measure * int N_a N_b s_a s_b dxi,  f[a] = rho * measure * int N_a s_a dxi."""
+    subs = {sp.Symbol(s, positive=True): params[s] for s in spec.sizes}
+    density = params[spec.density_param] * sp.sympify(spec.measure, locals=params)
+    scale = [s.subs(subs) for s in shapes.scale]
+    N = shapes.parametric
+    n = len(N)
+    mass = [[None] * n for _ in range(n)]
+    for a in range(n):
+        for b in range(a, n):
+            val = sp.factor(density * scale[a] * scale[b] * _integrate_domain(spec, N[a] * N[b]))
+            mass[a][b] = mass[b][a] = val
+    gravity = [sp.factor(density * scale[a] * _integrate_domain(spec, N[a])) for a in range(n)]
+    return mass, gravity
+
+
+def cse_block(exprs: list[sp.Expr], prefix: str = "t") -> CseBlock:
+    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(prefix, real=True), optimizations="basic")
+    return CseBlock(tuple(temps), tuple(reduced))
+
+
+class TermContext:
+    """What a term's density function sees.
+
+    ``r(k)``: the physical derivative d^|k| r / dx^k at the point as a dim-vector of SymPy expressions
+    (only the term's declared quantities); ``rbar(k)``: the same in the reference configuration, to be used
+    only inside ``ref``; ``ref(expr)``: register a reference point parameter, returns the symbol to use;
+    ``c[name]``: element parameters; ``options``: the option set.
+    """
+
+    def __init__(self, spec: ElementSpec, term: EnergyTerm, options: dict[str, str]):
+        self.spec, self.term, self.options = spec, term, options
+        self.dim = spec.dim
+        self.c = param_symbols(spec)
+        size = [self.c[s] for s in spec.sizes]
+        self.q_symbols = [_sym(f"q[{k}]") for k in range(len(term.quantities) * spec.dim)]
+        self.qb_symbols = [_sym(f"qb[{k}]") for k in range(len(term.quantities) * spec.dim)]
+        self._r, self._rbar = {}, {}
+        for m, multi in enumerate(term.quantities):
+            factor = sp.Mul(*[s**-k for s, k in zip(size, multi)])
+            sl = slice(m * spec.dim, (m + 1) * spec.dim)
+            self._r[multi] = sp.Matrix(self.q_symbols[sl]) * factor
+            self._rbar[multi] = sp.Matrix(self.qb_symbols[sl]) * factor
+        self.ref_exprs: list[sp.Expr] = []
+        self.measure = sp.Mul(*size)  # dx dy... = prod(size) dxi dyi
+
+    def _key(self, name: str) -> tuple[int, ...]:
+        for vname, k in self.spec.node_vectors:
+            if vname == name:
+                return k
+        ndir = len(self.spec.directions)
+        k = [0] * ndir
+        for letter in name.removeprefix("r_"):
+            k[self.spec.directions.index(letter)] += 1
+        return tuple(k)
+
+    def r(self, name: str) -> sp.Matrix:
+        """Physical gradient by name: 'r_x', 'r_xx', 'r_y' (must be one of the term's quantities)."""
+        return self._r[self._key(name)]
+
+    def rbar(self, name: str) -> sp.Matrix:
+        return self._rbar[self._key(name)]
+
+    def ref(self, expr: sp.Expr) -> sp.Symbol:
+        self.ref_exprs.append(sp.sympify(expr))
+        return _sym(f"p[{len(self.ref_exprs) - 1}]")
+
+
+def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str]) -> TermIR:
+    """psi = density(ctx) * prod(size); gradient and Hessian w.r.t. the parametric quantities q."""
+    ctx = TermContext(spec, term, options)
+    density = term.density(ctx)
+    psi = density * ctx.measure
+    q = ctx.q_symbols
+    grad = [sp.diff(psi, v) for v in q]
+    hess = [sp.diff(grad[i], q[j]) for i in range(len(q)) for j in range(i, len(q))]
+    free = set().union(*(e.free_symbols for e in ctx.ref_exprs)) if ctx.ref_exprs else set()
+    stray = {s for s in free if s.name.startswith("q[")}
+    if stray:
+        raise ValueError(f"{spec.name}.{term.name}: reference parameter uses current quantities {stray}")
+    return TermIR(
+        name=term.name,
+        description=term.description,
+        quantities=term.quantities,
+        default_quadrature=term.quadrature,
+        n_q=len(q),
+        n_p=len(ctx.ref_exprs),
+        ref=cse_block(list(ctx.ref_exprs)),
+        psi=cse_block([psi]),
+        grad=cse_block([psi, *grad]),
+        hess=cse_block([psi, *grad, *hess]),
+        psi_expr=psi,
+        ref_exprs=tuple(ctx.ref_exprs),
+    )
+
+
+def option_sets(spec: ElementSpec) -> list[dict[str, str]]:
+    """The prebuilt option sets, or every combination when the spec lists none."""
+    if spec.prebuilt:
+        return [spec.check_options(o) for o in spec.prebuilt]
+    keys = sorted(spec.options)
+    return [dict(zip(keys, combo)) for combo in itertools.product(*(spec.options[k] for k in keys))]
+
+
+def derive_element(spec: ElementSpec) -> ElementIR:
+    params = param_symbols(spec)
+    sizes = {s: params[s] for s in spec.sizes}
+    shapes = shape_functions(spec)
+    mass, gravity = mass_and_gravity(spec, shapes, params)
+    scale = tuple(s.subs({sp.Symbol(k, positive=True): v for k, v in sizes.items()}) for s in shapes.scale)
+    flavors = []
+    for opts in option_sets(spec):
+        terms = tuple(derive_term(spec, t, opts) for t in spec.terms)
+        flavors.append(FlavorIR(flavor_id(opts), tuple(sorted(opts.items())), terms))
+    n = spec.n_vectors
+    return ElementIR(
+        name=spec.name,
+        title=spec.title,
+        spec_hash=spec.content_hash(),
+        dim=spec.dim,
+        n_nodes=spec.n_nodes,
+        n_vectors=n,
+        n_dof=spec.n_dof,
+        directions=spec.directions,
+        domain=tuple((float(lo), float(hi)) for lo, hi in spec.domain),
+        node_vectors=spec.node_vectors,
+        params=spec.params,
+        vector_scale=scale,
+        shape_coefficients=shapes.coefficients,
+        basis=spec.basis,
+        mass=cse_block([mass[a][b] for a in range(n) for b in range(n)]),
+        gravity=cse_block(gravity),
+        flavors=tuple(flavors),
+    )

@@ -1,0 +1,15 @@
+"""Element variants, one per module; each defines ``SPEC`` (an ElementSpec)."""
+
+from __future__ import annotations
+
+import importlib
+
+from ..spec import ElementSpec
+
+VARIANTS = ("cable2d", "beam2d_full")
+
+
+def get_spec(name: str) -> ElementSpec:
+    if name not in VARIANTS:
+        raise KeyError(f"unknown element variant {name!r}; known: {', '.join(VARIANTS)}")
+    return importlib.import_module(f"{__name__}.{name}").SPEC

@@ -1,0 +1,46 @@
+"""Continuum and elastic-line mechanics used by the element variants (SymPy, dimension-generic).
+
+Sources: Green strain E = (F^T F - I)/2 and the St. Venant-Kirchhoff energy (thesis eqs. 2.9, 2.19);
+Lame constants lambda = E nu / ((1 + nu)(1 - 2 nu)), mu = E / (2 (1 + nu)); under plane stress the
+in-plane law keeps mu and replaces lambda by 2 lambda mu / (lambda + 2 mu) = E nu / (1 - nu^2).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+
+def cross2(a: sp.Matrix, b: sp.Matrix) -> sp.Expr:
+    """Planar cross product a x b = a_1 b_2 - a_2 b_1."""
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def norm(a: sp.Matrix) -> sp.Expr:
+    return sp.sqrt(a.dot(a))
+
+
+def green_strain(F: sp.Matrix) -> sp.Matrix:
+    """E = (F^T F - I) / 2."""
+    return (F.T * F - sp.eye(F.shape[0])) / 2
+
+
+def lame(E: sp.Expr, nu: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """(lambda, mu) of an isotropic material."""
+    return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+
+
+def svk_energy(Egreen: sp.Matrix, lam: sp.Expr, mu: sp.Expr) -> sp.Expr:
+    """Psi = lambda/2 (tr E)^2 + mu E:E (thesis eq. 2.19)."""
+    tr = Egreen.trace()
+    return lam / 2 * tr**2 + mu * sum(Egreen[i, j] ** 2 for i in range(Egreen.shape[0])
+                                      for j in range(Egreen.shape[1]))
+
+
+def planar_lame(E: sp.Expr, nu: sp.Expr, hypothesis: str) -> tuple[sp.Expr, sp.Expr]:
+    """In-plane (lambda, mu) for 'plane_stress' or 'plane_strain'."""
+    lam, mu = lame(E, nu)
+    if hypothesis == "plane_stress":
+        return sp.simplify(2 * lam * mu / (lam + 2 * mu)), mu
+    if hypothesis == "plane_strain":
+        return lam, mu
+    raise ValueError(f"unknown planar hypothesis {hypothesis!r}")

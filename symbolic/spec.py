@@ -1,0 +1,108 @@
+"""Element specifications: plain data that says what an element variant *is*.
+
+A spec names the parametric directions, the nodes and their parametric positions, the nodal coordinate
+vectors (position and gradients, as derivative multi-indices), the polynomial basis, the element parameters
+(sizes, section and material constants), and the energy terms with their default quadrature. The physics of
+each term -- its strain measures and energy density -- is a function in the variant's module that builds
+SymPy expressions from the symbols that `derive` hands it.
+
+Parametric domain: direction d runs over the unit interval given by ``domain[d]`` (e.g. x/L in [0, 1], y/H in
+[-1/2, 1/2]); the physical local coordinate is ``size_d * xi_d``. A nodal vector with derivative multi-index k
+is the physical derivative d^|k| r / dx^k, so its shape function scales as prod(size_d ** k_d).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+
+@dataclass(frozen=True)
+class EnergyTerm:
+    """One term of the strain energy, integrated with its own quadrature.
+
+    ``quantities``: derivative multi-indices (w.r.t. the parametric coordinates) of r that the energy density
+    needs at a quadrature point, e.g. ((1,), (2,)) for r_x and r_xx.  ``quadrature``: default Gauss points per
+    direction.  ``density``: ``density(ctx) -> TermPhysics`` builds the energy density (see derive.TermContext).
+    """
+
+    name: str
+    quantities: tuple[tuple[int, ...], ...]
+    quadrature: tuple[int, ...]
+    density: Callable
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class ElementSpec:
+    """What an element variant is; see the module docstring for the conventions."""
+
+    name: str
+    title: str
+    reference: str
+    dm_code: str | None  # Dmitrochenko-Mikkola code (dimension, nodes, vectors per node, components)
+    dim: int  # components of r (2 = planar)
+    directions: tuple[str, ...]  # parametric directions, e.g. ("x",) or ("x", "y")
+    domain: tuple[tuple[sp.Rational, sp.Rational], ...]  # unit parametric interval per direction
+    sizes: tuple[str, ...]  # element parameter that scales each direction (physical = size * xi)
+    nodes: tuple[tuple[sp.Rational, ...], ...]  # parametric node positions
+    node_vectors: tuple[tuple[str, tuple[int, ...]], ...]  # e.g. (("r", (0,)), ("r_x", (1,)))
+    basis: tuple[tuple[int, ...], ...]  # monomial exponents in the parametric coordinates
+    params: tuple[tuple[str, str], ...]  # element parameters (name, meaning), in kernel order
+    density_param: str  # mass density parameter: M = density * integral(S^T S) * measure
+    measure: str  # what density multiplies, e.g. "L" (per length) or "L*H*T" (per volume)
+    terms: tuple[EnergyTerm, ...]
+    options: dict[str, tuple[str, ...]] = field(default_factory=dict)  # option -> allowed values (1st = default)
+    prebuilt: tuple[dict[str, str], ...] = ()  # option sets compiled into generated/
+    notes: str = ""
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.nodes)
+
+    @property
+    def n_node_vectors(self) -> int:
+        return len(self.node_vectors)
+
+    @property
+    def n_vectors(self) -> int:
+        """Nodal vectors per element (scalar shape functions)."""
+        return self.n_nodes * self.n_node_vectors
+
+    @property
+    def n_dof(self) -> int:
+        return self.n_vectors * self.dim
+
+    def default_options(self) -> dict[str, str]:
+        return {k: v[0] for k, v in self.options.items()}
+
+    def check_options(self, options: dict[str, str]) -> dict[str, str]:
+        """Complete ``options`` with defaults; raise ValueError naming a bad key or value."""
+        out = self.default_options()
+        for key, value in options.items():
+            if key not in self.options:
+                raise ValueError(f"{self.name}: unknown option {key!r}; known: {sorted(self.options)}")
+            if value not in self.options[key]:
+                raise ValueError(f"{self.name}: option {key} = {value!r} not in {list(self.options[key])}")
+            out[key] = value
+        return out
+
+    def content_hash(self) -> str:
+        """Hash of everything that defines the variant: the data and the source of its energy functions."""
+        h = hashlib.sha256()
+        h.update(repr((self.name, self.dim, self.directions, self.domain, self.sizes, self.nodes,
+                       self.node_vectors, self.basis, self.params, self.density_param, self.measure,
+                       sorted(self.options.items()), self.prebuilt)).encode())
+        for term in self.terms:
+            h.update(repr((term.name, term.quantities, term.quadrature)).encode())
+            h.update(inspect.getsource(inspect.getmodule(term.density)).encode())
+        return h.hexdigest()[:16]
+
+
+def flavor_id(options: dict[str, str]) -> str:
+    """A C identifier for an option set, e.g. axial_strain=biot, curvature=material -> 'biot_material'."""
+    return "_".join(options[k] for k in sorted(options)) or "default"
