@@ -239,4 +239,5 @@ def derive_element(spec: ElementSpec) -> ElementIR:
         mass=cse_block([mass[a][b] for a in range(n) for b in range(n)]),
         gravity=cse_block(gravity),
         flavors=tuple(flavors),
+        options=tuple((k, tuple(v)) for k, v in sorted(spec.options.items())),
     )

@@ -79,3 +79,4 @@ class ElementIR:
     mass: CseBlock  # outputs: scalar mass matrix M_s (n_vectors x n_vectors, row-major)
     gravity: CseBlock  # outputs: per nodal vector, multiply by g
     flavors: tuple[FlavorIR, ...]
+    options: tuple[tuple[str, tuple[str, ...]], ...]  # option -> allowed values, first is the default

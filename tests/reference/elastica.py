@@ -79,10 +79,10 @@ def _make_problem(fx: float, fy: float, k: float):
     return fun, fun_jac, bc, bc_jac
 
 
-def _solve(fx, fy, k, s, Y, tol):
+def _solve(fx, fy, k, s, Y, tol, max_nodes=_MAX_NODES):
     fun, fun_jac, bc, bc_jac = _make_problem(fx, fy, k)
     return solve_bvp(fun, bc, s, Y, fun_jac=fun_jac, bc_jac=bc_jac,
-                     tol=tol, max_nodes=_MAX_NODES)
+                     tol=tol, max_nodes=max_nodes)
 
 
 def _refine(s):
@@ -111,7 +111,10 @@ def _dimensionless_solution(fx, fy, k, tol):
         sol = _solve(lam_try * fx, lam_try * fy, k, s, Y, ctol)
         if sol.status == 0:
             lam_done = lam_try
-            s, Y = sol.x, sol.y
+            # resample on a uniform mesh: solve_bvp never removes nodes, and
+            # rough intermediate iterates can inflate the mesh needlessly
+            s = np.linspace(0.0, 1.0, min(sol.x.size, 401))
+            Y = sol.sol(s)
             step = min(2.0 * step, 1.0)
         else:
             step *= 0.5
@@ -149,7 +152,7 @@ def _solve_checked(L, EI, EA, Fx, Fy, tol):
 
     sol, s, Y = _dimensionless_solution(fx, fy, k, tol)
     if sol is None:
-        return None, (L, 0.0)
+        return None, (float(L), 0.0)
     tip = Y[:2, -1].copy()
 
     # accuracy check: re-solve on a refined mesh (midpoints inserted) with a
@@ -160,7 +163,10 @@ def _solve_checked(L, EI, EA, Fx, Fy, tol):
     for _ in range(3):
         tight = max(tight * 0.1, _MIN_TOL)
         s2 = _refine(s)
-        sol2 = _solve(fx, fy, k, s2, sol.sol(s2), tight)
+        # node cap: a tolerance below the round-off floor makes solve_bvp add
+        # nodes without bound, so fail early in that case
+        cap = min(_MAX_NODES, max(20_000, 3 * s2.size))
+        sol2 = _solve(fx, fy, k, s2, sol.sol(s2), tight, cap)
         if sol2.status != 0:
             # tight tolerance below the round-off floor: finer mesh, same tol
             tight = tight * 10.0

@@ -1,0 +1,72 @@
+"""Sparse assembly on the free DOFs: the CSR pattern and the element scatter maps are built once.
+
+The kernels gather from the full coordinate vector (fixed coordinates included) and scatter forces and
+tangent entries straight into the reduced (free-DOF) vector and CSR values; fixed entries map to -1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sps
+
+from .mesh import Mesh
+
+
+class Assembly:
+    def __init__(self, mesh: Mesh, fixed: np.ndarray):
+        """fixed: boolean mask over the global DOFs."""
+        self.mesh = mesh
+        self.element = mesh.element
+        self.fixed = np.asarray(fixed, bool)
+        self.free = np.flatnonzero(~self.fixed)
+        self.n_free = len(self.free)
+        reduced = -np.ones(mesh.n_dof, dtype=np.int64)
+        reduced[self.free] = np.arange(self.n_free)
+        self.dofs = mesh.dofs
+        self.rdofs = np.ascontiguousarray(reduced[self.dofs], dtype=np.int32)
+        nd = self.dofs.shape[1]
+        rows = np.repeat(self.rdofs, nd, axis=1)
+        cols = np.tile(self.rdofs, (1, nd))
+        keep = (rows >= 0) & (cols >= 0)
+        key = rows.astype(np.int64) * max(self.n_free, 1) + cols
+        pattern = np.unique(key[keep])
+        self.indices = (pattern % max(self.n_free, 1)).astype(np.int32)
+        row_of = pattern // max(self.n_free, 1)
+        self.indptr = np.searchsorted(row_of, np.arange(self.n_free + 1)).astype(np.int32)
+        kmap = np.searchsorted(pattern, key)
+        kmap[~keep] = -1
+        self.kmap = np.ascontiguousarray(kmap, dtype=np.int32)
+        self.nnz = len(pattern)
+        self.pp = self.element.setup(self.dofs, mesh.e_ref, mesh.params)
+
+    def internal(self, e: np.ndarray, tangent: bool = True, energy: bool = False):
+        """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""
+        Q = np.zeros(self.n_free)
+        Kv = np.zeros(self.nnz) if tangent else None
+        W = np.zeros(self.mesh.n_elements) if energy else None
+        self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, self.rdofs, Q, self.kmap, Kv, W)
+        K = sps.csr_matrix((Kv, self.indices, self.indptr), shape=(self.n_free, self.n_free)) if tangent else None
+        return Q, K, (W.sum() if energy else None)
+
+    def internal_full(self, e: np.ndarray) -> np.ndarray:
+        """Q_int on all DOFs (at fixed DOFs: the reactions' negatives in equilibrium)."""
+        Q = np.zeros(self.mesh.n_dof)
+        self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, self.dofs, Q)
+        return Q
+
+    def strain_energy(self, e: np.ndarray) -> float:
+        W = np.zeros(self.mesh.n_elements)
+        self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, energy=W)
+        return float(W.sum())
+
+    def mass_matrix(self) -> sps.csr_matrix:
+        """Global M = sum_el M_s (x) I_dim on all DOFs (constant)."""
+        Ms = self.element.mass(self.mesh.params)
+        dim = self.element.dim
+        block = np.einsum("eab,ij->eaibj", Ms, np.eye(dim))
+        nd = self.dofs.shape[1]
+        block = block.reshape(len(Ms), nd, nd)
+        rows = np.repeat(self.dofs, nd, axis=1).ravel()
+        cols = np.tile(self.dofs, (1, nd)).ravel()
+        n = self.mesh.n_dof
+        return sps.csr_matrix((block.ravel(), (rows, cols)), shape=(n, n))

@@ -1,0 +1,146 @@
+"""A compiled element variant with a chosen option set and quadrature.
+
+Reads ``generated/<variant>.json`` (what the derivation produced) and binds ``<variant>_binding``. The
+quadrature is a runtime choice: tables of parametric shape-function derivatives at Gauss points are built
+here from the exact polynomial coefficients the derivation exported, so changing the number of points needs
+no regeneration.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import cache
+from importlib import resources
+from math import prod
+
+import numpy as np
+
+def available_variants() -> list[str]:
+    """Variants with kernels in generated/."""
+    return sorted(p.name.removesuffix(".json") for p in resources.files("ancfgen.generated").iterdir()
+                  if p.name.endswith(".json"))
+
+
+@cache
+def variant_metadata(variant: str) -> dict:
+    if variant not in available_variants():
+        raise KeyError(f"unknown element variant {variant!r}; known: {', '.join(available_variants())}")
+    return json.loads(resources.files("ancfgen.generated").joinpath(f"{variant}.json").read_text())
+
+
+def gauss_rule(n: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """n-point Gauss-Legendre points and weights on [lo, hi]."""
+    if n < 1:
+        raise ValueError(f"quadrature needs at least one point, got {n}")
+    x, w = np.polynomial.legendre.leggauss(n)
+    return lo + (x + 1) * (hi - lo) / 2, w * (hi - lo) / 2
+
+
+@dataclass(frozen=True)
+class Term:
+    name: str
+    quantities: tuple[tuple[int, ...], ...]
+    points: np.ndarray  # (n_points, n_directions)
+    weights: np.ndarray  # (n_points,)
+    table: np.ndarray  # (n_points, n_quantities, n_vectors): d^m N_a / dxi^m at the points
+
+
+class ElementType:
+    """One variant, one option set, one quadrature: the kernels and the tables they need."""
+
+    def __init__(self, variant: str, options: dict[str, str] | None = None,
+                 quadrature: dict[str, int | list[int]] | None = None):
+        self.meta = meta = variant_metadata(variant)
+        self.variant = variant
+        allowed = meta["options"]
+        self.options = {k: v[0] for k, v in allowed.items()}
+        for key, value in (options or {}).items():
+            if key not in allowed:
+                raise ValueError(f"element {variant}: unknown option {key!r}; known: {sorted(allowed)}")
+            if value not in allowed[key]:
+                raise ValueError(f"element {variant}: option {key} = {value!r} not one of {allowed[key]}")
+            self.options[key] = value
+        flavors = [f for f in meta["flavors"] if f["options"] == self.options]
+        if not flavors:
+            raise ValueError(f"element {variant}: options {self.options} are not prebuilt in generated/")
+        self.flavor = flavors[0]
+        self.dim: int = meta["dim"]
+        self.n_nodes: int = meta["n_nodes"]
+        self.n_vectors: int = meta["n_vectors"]
+        self.n_dof: int = meta["n_dof"]
+        self.node_vectors: list[str] = [v for v, _ in meta["node_vectors"]]
+        self.params: list[str] = meta["params"]
+        self.module = importlib.import_module(f"ancfgen.generated.{variant}_binding")
+        self._setup = getattr(self.module, f"setup_{self.flavor['id']}")
+        self._eval = getattr(self.module, f"eval_{self.flavor['id']}")
+        quadrature = dict(quadrature or {})
+        unknown = set(quadrature) - {t["name"] for t in self.flavor["terms"]}
+        if unknown:
+            raise ValueError(f"element {variant}: quadrature for unknown terms {sorted(unknown)}; "
+                             f"terms: {[t['name'] for t in self.flavor['terms']]}")
+        self.terms = tuple(self._term(t, quadrature.get(t["name"])) for t in self.flavor["terms"])
+
+    def _term(self, t: dict, order) -> Term:
+        ndir = len(self.meta["directions"])
+        order = t["default_quadrature"] if order is None else order
+        order = [order] * ndir if isinstance(order, int) else list(order)
+        if len(order) != ndir or not all(isinstance(n, int) and n >= 1 for n in order):
+            raise ValueError(f"element {self.variant}: quadrature of term {t['name']} must be "
+                             f"{ndir} positive integer(s), got {order}")
+        rules = [gauss_rule(n, *self.meta["domain"][d]) for d, n in enumerate(order)]
+        grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")
+        points = np.stack([g.ravel() for g in grids], axis=1)
+        weights = prod(np.meshgrid(*[r[1] for r in rules], indexing="ij")).ravel()
+        quantities = tuple(tuple(q) for q in t["quantities"])
+        table = np.stack([self.basis_derivatives(points, q) for q in quantities], axis=1)
+        return Term(t["name"], quantities, points, np.ascontiguousarray(weights), np.ascontiguousarray(table))
+
+    def basis_derivatives(self, points: np.ndarray, multi: tuple[int, ...]) -> np.ndarray:
+        """(n_points, n_vectors): d^multi N_a / dxi^multi, from the exact coefficients of the derivation."""
+        coeff = np.array([[float(Fraction(c)) for c in row] for row in self.meta["shape_coefficients"]])
+        out = np.zeros((len(points), self.n_vectors))
+        for j, exps in enumerate(self.meta["basis"]):
+            factor, powers = 1.0, []
+            for k, m in zip(exps, multi):
+                if m > k:
+                    factor = 0.0
+                    break
+                factor *= prod(range(k - m + 1, k + 1))
+                powers.append(k - m)
+            if factor == 0.0:
+                continue
+            mono = factor * np.prod(points ** np.array(powers, dtype=float), axis=1)
+            out += np.outer(mono, coeff[:, j])
+        return out
+
+    def vector_index(self, name: str) -> int:
+        if name not in self.node_vectors:
+            raise KeyError(f"element {self.variant} has nodal vectors {self.node_vectors}, not {name!r}")
+        return self.node_vectors.index(name)
+
+    # ---- kernels ----------------------------------------------------------------------------------------
+    def setup(self, dofs: np.ndarray, e_ref: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Point parameters per term, from the reference configuration."""
+        return self._setup(dofs, e_ref, c, *[t.table for t in self.terms])
+
+    def evaluate(self, dofs, e, c, pp, rdofs=None, Q=None, kmap=None, Kv=None, energy=None) -> None:
+        """Add internal forces into Q[rdofs], tangent into Kv[kmap]; write energy per element."""
+        args = []
+        for term, p in zip(self.terms, pp):
+            args += [term.table, term.weights, p]
+        self._eval(dofs, e, c, *args, rdofs, Q, kmap, Kv, energy)
+
+    def mass(self, c: np.ndarray) -> np.ndarray:
+        """(n_el, n_vectors, n_vectors) scalar mass matrices; M_el = M_s (x) I_dim."""
+        out = np.zeros((len(c), self.n_vectors * self.n_vectors))
+        self.module.mass(c, out)
+        return out.reshape(len(c), self.n_vectors, self.n_vectors)
+
+    def gravity(self, c: np.ndarray) -> np.ndarray:
+        """(n_el, n_vectors): rho int S_a dV; the load on vector a is this times g."""
+        out = np.zeros((len(c), self.n_vectors))
+        self.module.gravity(c, out)
+        return out

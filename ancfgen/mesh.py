@@ -1,0 +1,154 @@
+"""Meshes: nodes with their reference nodal vectors, connectivity, element parameters and DOF numbering.
+
+Global DOF of (node k, nodal vector v, component i) = (k * n_node_vectors + v) * dim + i.
+Builders place nodes along a beam line; the reference nodal vectors come from the geometry:
+r = position, r_x = unit tangent, r_y = unit normal (the tangent turned +90 degrees), so that x is the
+arc length along the line and y the distance across it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .element import ElementType
+
+
+@dataclass(frozen=True)
+class Material:
+    """Isotropic linear elastic material: Young's modulus E, Poisson's ratio nu, density rho."""
+
+    E: float
+    nu: float = 0.0
+    rho: float = 0.0
+
+
+@dataclass(frozen=True)
+class Section:
+    """Planar cross-section. rectangle: height (in the plane of bending) x width (out of plane);
+    circle: diameter."""
+
+    shape: str
+    height: float = 0.0
+    width: float = 0.0
+    diameter: float = 0.0
+
+    @property
+    def area(self) -> float:
+        return self.height * self.width if self.shape == "rectangle" else np.pi * self.diameter**2 / 4
+
+    @property
+    def inertia(self) -> float:
+        """Second moment of area about the out-of-plane axis."""
+        if self.shape == "rectangle":
+            return self.width * self.height**3 / 12
+        return np.pi * self.diameter**4 / 64
+
+
+def element_parameter(name: str, length: float, material: Material, section: Section, variant: str) -> float:
+    """The value of a kernel parameter, by its name in the spec."""
+    values = {
+        "L": lambda: length,
+        "EA": lambda: material.E * section.area,
+        "EI": lambda: material.E * section.inertia,
+        "rhoA": lambda: material.rho * section.area,
+        "E": lambda: material.E,
+        "nu": lambda: material.nu,
+        "rho": lambda: material.rho,
+    }
+    if name in ("H", "T"):
+        if section.shape != "rectangle":
+            raise ValueError(f"element {variant} needs a rectangular section (height and width), "
+                             f"got {section.shape!r}")
+        return section.height if name == "H" else section.width
+    if name not in values:
+        raise KeyError(f"element {variant}: no rule for the parameter {name!r}")
+    return values[name]()
+
+
+@dataclass
+class Mesh:
+    element: ElementType
+    nodes: np.ndarray  # (n_nodes, n_node_vectors, dim): reference nodal vectors
+    connectivity: np.ndarray  # (n_el, nodes per element)
+    params: np.ndarray  # (n_el, n_params)
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.nodes)
+
+    @property
+    def n_elements(self) -> int:
+        return len(self.connectivity)
+
+    @property
+    def n_dof(self) -> int:
+        return self.nodes.size
+
+    @property
+    def e_ref(self) -> np.ndarray:
+        return self.nodes.reshape(-1).copy()
+
+    def dof(self, node: int, vector: str, component: int) -> int:
+        nv, dim = self.nodes.shape[1:]
+        return (node * nv + self.element.vector_index(vector)) * dim + component
+
+    @property
+    def dofs(self) -> np.ndarray:
+        """(n_el, n_dof per element) global DOFs, node-major as in the element's coordinate vector."""
+        per_node = self.nodes.shape[1] * self.nodes.shape[2]
+        local = np.arange(per_node)
+        return np.ascontiguousarray(
+            (self.connectivity[:, :, None] * per_node + local[None, None, :]).reshape(self.n_elements, -1),
+            dtype=np.int32)
+
+    def node_values(self, e: np.ndarray) -> np.ndarray:
+        """(n_nodes, n_node_vectors, dim) view of a global coordinate vector."""
+        return e.reshape(self.nodes.shape)
+
+
+def _frame_vectors(element: ElementType, position, tangent) -> np.ndarray:
+    normal = np.array([-tangent[1], tangent[0]])
+    known = {"r": position, "r_x": tangent, "r_y": normal}
+    missing = [v for v in element.node_vectors if v not in known]
+    if missing:
+        raise ValueError(f"element {element.variant}: no reference rule for nodal vectors {missing}")
+    return np.array([known[v] for v in element.node_vectors])
+
+
+def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, material, section) -> Mesh:
+    if element.n_nodes != 2:
+        raise ValueError(f"element {element.variant}: line builders handle 2-node elements")
+    nodes = np.array([_frame_vectors(element, p, t) for p, t in zip(positions, tangents)])
+    conn = np.stack([np.arange(n_el), np.arange(1, n_el + 1)], axis=1)
+    params = np.array([[element_parameter(n, L, material, section, element.variant) for n in element.params]
+                       for L in lengths])
+    return Mesh(element, nodes, conn, np.ascontiguousarray(params, dtype=float))
+
+
+def straight_line(element: ElementType, start, end, n_el: int, material: Material, section: Section) -> Mesh:
+    """n_el equal elements from start to end."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    length = float(np.linalg.norm(end - start))
+    if n_el < 1 or length <= 0:
+        raise ValueError(f"straight line needs n_el >= 1 and distinct end points (got {n_el}, L = {length})")
+    t = (end - start) / length
+    s = np.linspace(0.0, 1.0, n_el + 1)
+    return _beam_line(element, n_el, start + s[:, None] * (end - start), [t] * (n_el + 1),
+                      [length / n_el] * n_el, material, section)
+
+
+def circular_arc(element: ElementType, center, radius: float, start_angle: float, end_angle: float, n_el: int,
+                 material: Material, section: Section) -> Mesh:
+    """n_el equal elements along the arc r(phi) = center + radius (cos phi, sin phi), phi from start_angle
+    to end_angle (radians; counter-clockwise if end > start). x runs along the arc length."""
+    if n_el < 1 or radius <= 0 or end_angle == start_angle:
+        raise ValueError("circular arc needs n_el >= 1, radius > 0 and distinct angles")
+    center = np.asarray(center, float)
+    phi = np.linspace(start_angle, end_angle, n_el + 1)
+    sign = 1.0 if end_angle > start_angle else -1.0
+    pos = center + radius * np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    tan = sign * np.stack([-np.sin(phi), np.cos(phi)], axis=1)
+    length = radius * abs(end_angle - start_angle)
+    return _beam_line(element, n_el, pos, tan, [length / n_el] * n_el, material, section)

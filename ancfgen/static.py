@@ -1,0 +1,144 @@
+"""Static equilibrium Q_int(e) = lambda F_ext(e) by Newton-Raphson with load stepping.
+
+The load factor lambda goes from 0 to 1. Each step starts from the last converged state and iterates
+K delta = -R with the exact tangent K = dQ_int/de - lambda dF_ext/de on the free DOFs. A step converges
+when both the residual and the increment are small:
+
+    |R| <= rtol_residual * max(|lambda F_ext|, |Q_int|) + atol_residual + 100 eps | |K| |e| |   and
+    |delta|_inf <= rtol_increment * length_scale
+
+The term 100 eps | |K| |e| | is the roundoff floor of the residual (eps: machine epsilon): it grows like
+EI / L_e^3 on fine meshes, and no Newton iteration can go below it.
+
+A step that diverges (non-finite values, a singular tangent, or no convergence in max_iterations) is
+retried with half the load increment; a step that converges in few iterations lets the next one grow.
+When the increment falls below min_step the solver stops with a message and returns the last converged
+state -- never a NaN.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from .assembly import Assembly
+from .loads import LoadSet
+
+
+@dataclass(frozen=True)
+class StaticSettings:
+    initial_step: float = 0.1
+    min_step: float = 1e-6
+    max_step: float = 0.5
+    growth: float = 1.5
+    easy_iterations: int = 5  # grow the step after a step that converged in at most this many
+    max_iterations: int = 30
+    rtol_residual: float = 1e-10
+    atol_residual: float = 1e-12
+    rtol_increment: float = 1e-10
+
+    def validate(self) -> None:
+        if not 0 < self.min_step <= self.initial_step <= 1 or self.max_step < self.initial_step:
+            raise ValueError("solver: need 0 < min_step <= initial_step <= max_step and initial_step <= 1")
+        if self.growth < 1 or self.max_iterations < 1:
+            raise ValueError("solver: need growth >= 1 and max_iterations >= 1")
+        if min(self.rtol_residual, self.rtol_increment) <= 0 or self.atol_residual < 0:
+            raise ValueError("solver: tolerances must be positive")
+
+
+@dataclass
+class StepRecord:
+    load_factor: float
+    iterations: int
+    residual: float
+    increment: float
+
+
+@dataclass
+class StaticResult:
+    e: np.ndarray  # last converged coordinates (all DOFs)
+    load_factor: float  # reached load factor (1.0 when converged)
+    converged: bool
+    message: str
+    steps: list[StepRecord] = field(default_factory=list)
+    rejected_steps: int = 0
+    newton_iterations: int = 0
+    seconds: float = 0.0
+
+    def statistics(self) -> dict:
+        return {"converged": self.converged, "message": self.message, "load_factor": self.load_factor,
+                "accepted_steps": len(self.steps), "rejected_steps": self.rejected_steps,
+                "newton_iterations": self.newton_iterations, "seconds": self.seconds,
+                "steps": [vars(s) for s in self.steps]}
+
+
+class _Diverged(Exception):
+    pass
+
+
+def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: StaticSettings, length: float):
+    e = e0.copy()
+    free = asm.free
+    for it in range(1, s.max_iterations + 1):
+        Qi, K, _ = asm.internal(e)
+        F = loads.force(e)[free] * lam
+        R = Qi - F
+        J = loads.jacobian(e)
+        if J is not None:
+            K = K - lam * J[free][:, free]
+        if not (np.all(np.isfinite(R)) and np.all(np.isfinite(K.data))):
+            raise _Diverged("non-finite residual or tangent")
+        res = float(np.linalg.norm(R))
+        try:
+            delta = spla.spsolve(K.tocsc(), -R)
+        except RuntimeError as err:  # singular factor
+            raise _Diverged(f"linear solve failed: {err}") from None
+        if not np.all(np.isfinite(delta)):
+            raise _Diverged("singular tangent")
+        e[free] += delta
+        inc = float(np.max(np.abs(delta))) if len(delta) else 0.0
+        scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Qi)))
+        floor = 100 * np.finfo(float).eps * float(np.linalg.norm(abs(K) @ np.abs(e[free])))
+        if res <= s.rtol_residual * scale + s.atol_residual + floor and inc <= s.rtol_increment * length:
+            return e, it, res, inc
+    raise _Diverged(f"no convergence in {s.max_iterations} iterations (|R| = {res:.3e}, |de| = {inc:.3e})")
+
+
+def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None = None,
+                 e0: np.ndarray | None = None, length_scale: float = 1.0, progress=None) -> StaticResult:
+    """Load-stepped Newton from e0 (default: the reference configuration) to load factor 1."""
+    s = settings or StaticSettings()
+    s.validate()
+    t0 = time.perf_counter()
+    e = (asm.mesh.e_ref if e0 is None else np.asarray(e0, float)).copy()
+    result = StaticResult(e.copy(), 0.0, False, "")
+    lam, step = 0.0, s.initial_step
+    while lam < 1.0:
+        target = min(1.0, lam + step)
+        try:
+            e_new, iters, res, inc = _newton(asm, loads, e, target, s, length_scale)
+        except _Diverged as why:
+            result.rejected_steps += 1
+            step /= 2
+            if step < s.min_step:
+                result.message = (f"stopped at load factor {lam:.6g}: step to {target:.6g} failed ({why}) and "
+                                  f"the load increment fell below min_step = {s.min_step:g}; "
+                                  f"the result is the last converged state")
+                break
+            continue
+        result.newton_iterations += iters
+        lam, e = target, e_new
+        result.steps.append(StepRecord(lam, iters, res, inc))
+        result.e, result.load_factor = e.copy(), lam
+        if progress:
+            progress(lam)
+        if iters <= s.easy_iterations:
+            step = min(s.max_step, step * s.growth)
+    else:
+        result.converged = True
+        result.message = f"converged in {len(result.steps)} load steps, {result.newton_iterations} iterations"
+    result.seconds = time.perf_counter() - t0
+    return result
