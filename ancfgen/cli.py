@@ -1,0 +1,77 @@
+"""Command line: ``ancfgen run | generate | docs``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def repository_root() -> Path:
+    """The source tree that generated/ and docs/ belong to (editable install or current directory)."""
+    here = Path(__file__).resolve().parent.parent
+    for root in (here, Path.cwd()):
+        if (root / "symbolic").is_dir() and (root / "generated").is_dir():
+            return root
+    raise SystemExit("ancfgen: run this from the ancfgen source tree (no symbolic/ and generated/ found)")
+
+
+def _run(args) -> int:
+    from .scene import Scene, SceneError
+
+    try:
+        scene = Scene.from_toml(args.scene)
+        from .run import run_scene
+
+        _, result, _ = run_scene(scene, args.out, log=lambda *a, **k: print(*a, **k, flush=True))
+    except SceneError as err:
+        print(f"ancfgen: {err}", file=sys.stderr)
+        return 2
+    return 0 if result.converged else 1
+
+
+def _generate(args) -> int:
+    from .symbolic.emit import generate
+
+    root = repository_root()
+    stale = generate(args.variants or None, root / "generated", check=args.check)
+    if args.check and stale:
+        print(f"ancfgen: {stale} generated file(s) are stale; run `ancfgen generate` and rebuild", file=sys.stderr)
+        return 1
+    if not args.check and stale:
+        print("generated/ changed: rebuild the kernels with `pip install -e .`")
+    return 0
+
+
+def _docs(args) -> int:
+    from .symbolic.docs import write_docs
+
+    root = repository_root()
+    stale = write_docs(args.variants or None, root / "docs" / "elements", check=args.check)
+    if args.check and stale:
+        print(f"ancfgen: {stale} docs page(s) are stale; run `ancfgen docs`", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="ancfgen", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("run", help="solve a scene file and write its results folder")
+    p.add_argument("scene", help="scene file (TOML)")
+    p.add_argument("--out", help="results folder (default: [output] folder, or results/<name>)")
+    p.set_defaults(func=_run)
+    p = sub.add_parser("generate", help="derive and emit the kernels into generated/")
+    p.add_argument("variants", nargs="*", help="variants (default: all)")
+    p.add_argument("--check", action="store_true", help="exit 1 and show the diff if generated/ is stale")
+    p.set_defaults(func=_generate)
+    p = sub.add_parser("docs", help="write docs/elements/<variant>.md from the derivations")
+    p.add_argument("variants", nargs="*", help="variants (default: all)")
+    p.add_argument("--check", action="store_true", help="exit 1 if the committed pages are stale")
+    p.set_defaults(func=_docs)
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
