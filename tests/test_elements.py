@@ -1,0 +1,201 @@
+"""Property suite of every element variant and option set.
+
+Shape functions (interpolation conditions, partition of unity), mass matrix (symmetric positive definite,
+total mass, equal to an independent sympy.integrate of rho S^T S), gravity, rigid-body invariance, Taylor
+tests of the tangent and of the forces, and the compiled kernels against a plain NumPy evaluation of the
+same density (lambdified from SymPy, without CSE or the C printer).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from ancfgen.assembly import Assembly
+from ancfgen.element import ElementType, variant_metadata
+from ancfgen.mesh import Material, Section, circular_arc, straight_line
+from ancfgen.symbolic.derive import TermContext, derive_term, physical_coordinates, shape_functions
+from ancfgen.symbolic.elements import VARIANTS, get_spec
+
+MATERIAL = Material(E=2.0e11, nu=0.3, rho=7800.0)
+SECTION = Section("rectangle", height=0.1, width=0.06)
+FLAVORS = [(v, f["options"]) for v in VARIANTS for f in variant_metadata(v)["flavors"]]
+
+
+def _ids(case):
+    v, opts = case
+    return f"{v}-{'-'.join(opts.values())}"
+
+
+def _mesh(variant, options=None, n_el=3, arc=False):
+    el = ElementType(variant, options)
+    if arc:
+        return circular_arc(el, [0.2, -0.1], 1.3, 0.3, 1.9, n_el, MATERIAL, SECTION)
+    return straight_line(el, [0.1, 0.2], [1.9, 0.8], n_el, MATERIAL, SECTION)
+
+
+def _rotation(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_shape_functions_interpolate_the_nodal_vectors(variant):
+    spec = get_spec(variant)
+    sf = shape_functions(spec)
+    x = physical_coordinates(spec)
+    sizes = {s: sp.Rational(7, 5) + k for k, s in enumerate(spec.sizes)}
+    S = [s.subs({sp.Symbol(k, positive=True): v for k, v in sizes.items()}) for s in sf.physical]
+    a = 0
+    for node in spec.nodes:
+        at = {xd: sizes[sd] * nd for xd, sd, nd in zip(x, spec.sizes, node)}
+        for _, multi in spec.node_vectors:
+            for b, Sb in enumerate(S):
+                d = Sb
+                for xd, k in zip(x, multi):
+                    d = sp.diff(d, xd, k)
+                assert d.subs(at) == (1 if a == b else 0), (a, b)
+            a += 1
+    position = [i for i, (_, (_, k)) in enumerate(
+        [(n, v) for n in spec.nodes for v in spec.node_vectors]) if sum(k) == 0]
+    assert sp.simplify(sum(S[i] for i in position) - 1) == 0  # partition of unity
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_runtime_tables_equal_sympy_derivatives(variant):
+    spec = get_spec(variant)
+    el = ElementType(variant)
+    sf = shape_functions(spec)
+    from ancfgen.symbolic.derive import parametric_coordinates
+
+    xi = parametric_coordinates(spec)
+    rng = np.random.default_rng(1)
+    pts = rng.uniform(-0.5, 1.0, size=(4, len(xi)))
+    for multi in [(0,) * len(xi), *[t.quantities[0] for t in el.terms], *[q for t in el.terms for q in t.quantities]]:
+        got = el.basis_derivatives(pts, multi)
+        for a, N in enumerate(sf.parametric):
+            d = N
+            for c, k in zip(xi, multi):
+                d = sp.diff(d, c, k)
+            f = sp.lambdify(xi, d)
+            np.testing.assert_allclose(got[:, a], [f(*p) for p in pts], rtol=1e-13, atol=1e-13)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_mass_matrix_equals_independent_integration(variant):
+    spec = get_spec(variant)
+    m = _mesh(variant, n_el=1)
+    el = m.element
+    Ms = el.mass(m.params)[0]
+    params = dict(zip(el.params, m.params[0]))
+    sf = shape_functions(spec)
+    x = physical_coordinates(spec)
+    sizes = {sp.Symbol(s, positive=True): sp.nsimplify(params[s]) for s in spec.sizes}
+    S = [s.subs(sizes) for s in sf.physical]
+    # rho int S_a S_b dV over the physical element: x in [0, L], y in [-H/2, H/2], thickness T
+    limits = [(x[0], 0, sizes[sp.Symbol("L", positive=True)])]
+    if variant == "beam2d_full":
+        H = sizes[sp.Symbol("H", positive=True)]
+        limits.append((x[1], -H / 2, H / 2))
+        density = params["rho"] * params["T"]
+    else:
+        density = params["rhoA"]
+    ref = np.array([[float(density * sp.integrate(S[a] * S[b], *limits)) for b in range(len(S))]
+                    for a in range(len(S))])
+    np.testing.assert_allclose(Ms, ref, rtol=1e-13, atol=1e-16 * abs(ref).max())
+    assert np.allclose(Ms, Ms.T, rtol=0, atol=0)
+    assert np.linalg.eigvalsh(Ms).min() > 0
+    # total mass: a unit translation has kinetic energy (1/2) m
+    fg = el.gravity(m.params)[0]
+    position = [i for i in range(el.n_vectors) if el.node_vectors[i % len(el.node_vectors)] == "r"]
+    u = np.zeros(el.n_vectors)
+    u[position] = 1.0
+    L = params["L"]
+    total = params["rhoA"] * L if variant == "cable2d" else params["rho"] * params["T"] * params["H"] * L
+    assert u @ Ms @ u == pytest.approx(total, rel=1e-14)
+    assert fg[position].sum() == pytest.approx(total, rel=1e-14)
+    ref_f = [float(density * sp.integrate(S[a], *limits)) for a in range(len(S))]
+    np.testing.assert_allclose(fg, ref_f, rtol=1e-13, atol=1e-16 * total)
+
+
+@pytest.mark.parametrize("case", FLAVORS, ids=_ids)
+@pytest.mark.parametrize("arc", [False, True], ids=["straight", "arc"])
+def test_rigid_motion_gives_zero_energy_and_force(case, arc):
+    variant, options = case
+    m = _mesh(variant, options, arc=arc)
+    asm = Assembly(m, np.zeros(m.n_dof, bool))
+    nodes = m.nodes @ _rotation(2.5).T
+    nodes[:, 0, :] += [3.0, -1.5]
+    e = nodes.reshape(-1)
+    Q, K, W = asm.internal(e, energy=True)
+    Q0, K0, _ = asm.internal(m.e_ref, energy=True)
+    scale = abs(K0).max()
+    assert abs(W) < 1e-12 * scale
+    assert np.abs(Q).max() < 1e-12 * scale
+
+
+def _random_state(m, amplitude, seed):
+    rng = np.random.default_rng(seed)
+    nodes = m.nodes @ _rotation(0.7).T
+    return nodes.reshape(-1) + amplitude * rng.standard_normal(m.n_dof)
+
+
+@pytest.mark.parametrize("case", FLAVORS, ids=_ids)
+def test_taylor_remainder_of_tangent_and_forces(case):
+    """|Q(e + h d) - Q(e) - h K d| = O(h^2) and |W(e + h d) - W(e) - h Q.d| = O(h^2)."""
+    variant, options = case
+    m = _mesh(variant, options, arc=True)
+    asm = Assembly(m, np.zeros(m.n_dof, bool))
+    e = _random_state(m, 0.05, 3)
+    d = np.random.default_rng(4).standard_normal(m.n_dof)
+    Q, K, W = asm.internal(e, energy=True)
+    hs = [1e-3 / 2**k for k in range(5)]
+    rq, rw = [], []
+    for h in hs:
+        Qh, _, Wh = asm.internal(e + h * d, tangent=False, energy=True)
+        rq.append(np.linalg.norm(Qh - Q - h * (K @ d)))
+        rw.append(abs(Wh - W - h * Q @ d))
+    slope_q = np.polyfit(np.log(hs), np.log(rq), 1)[0]
+    slope_w = np.polyfit(np.log(hs), np.log(rw), 1)[0]
+    assert 1.9 < slope_q < 2.1, rq
+    assert 1.9 < slope_w < 2.1, rw
+    assert np.allclose((K - K.T).toarray(), 0, atol=1e-12 * abs(K).max())
+
+
+@pytest.mark.parametrize("case", FLAVORS, ids=_ids)
+def test_compiled_kernel_equals_numpy_evaluation(case):
+    """Q_int and W from the C kernel equal a NumPy evaluation of the SymPy density (no CSE, no C printer)."""
+    variant, options = case
+    spec = get_spec(variant)
+    m = _mesh(variant, options, n_el=2, arc=True)
+    el = m.element
+    asm = Assembly(m, np.zeros(m.n_dof, bool))
+    e = _random_state(m, 0.05, 7)
+    Q_kernel, _, W_kernel = asm.internal(e, tangent=False, energy=True)
+    Q_ref, W_ref = np.zeros(m.n_dof), 0.0
+    nvec = len(el.node_vectors)
+    for term, tspec in zip(el.terms, spec.terms):
+        ir = derive_term(spec, tspec, options)
+        ctx = TermContext(spec, tspec, options)
+        q, qb = ctx.q_symbols, ctx.qb_symbols
+        c = list(ctx.c.values())
+        p = [sp.Symbol(f"p[{k}]", real=True) for k in range(ir.n_p)]
+        ref_fn = sp.lambdify([qb, c], list(ir.ref_exprs))
+        psi_fn = sp.lambdify([q, p, c], ir.psi_expr)
+        grad_fn = sp.lambdify([q, p, c], [sp.diff(ir.psi_expr, v) for v in q])
+        for k, dofs in enumerate(m.dofs):
+            cv = m.params[k]
+            size = dict(zip(el.params, cv))
+            multi = [el.meta["node_vectors"][a % nvec][1] for a in range(el.n_vectors)]
+            s = np.array([np.prod([size[n] ** mm for n, mm in zip(spec.sizes, mv)]) for mv in multi])
+            et = s[:, None] * e[dofs].reshape(el.n_vectors, el.dim)
+            etb = s[:, None] * m.e_ref[dofs].reshape(el.n_vectors, el.dim)
+            for T, w in zip(term.table, term.weights):
+                qv = (T @ et).reshape(-1)
+                pv = ref_fn((T @ etb).reshape(-1), cv)
+                W_ref += w * psi_fn(qv, pv, cv)
+                g = np.array(grad_fn(qv, pv, cv)).reshape(len(T), el.dim)
+                Q_ref[dofs] += (w * s[:, None] * (T.T @ g)).reshape(-1)
+    assert W_kernel == pytest.approx(W_ref, rel=1e-12)
+    np.testing.assert_allclose(Q_kernel, Q_ref, rtol=1e-10, atol=1e-12 * np.abs(Q_ref).max())
