@@ -1,0 +1,49 @@
+"""Generation is deterministic, generated/ is current, and the --check path catches a stale file."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from ancfgen.cli import main
+from ancfgen.symbolic.elements import VARIANTS
+from ancfgen.symbolic.emit import generate, render_loads, render_variant
+
+ROOT = Path(__file__).resolve().parent.parent
+GENERATED = ROOT / "generated"
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_rendering_is_deterministic_and_committed(variant):
+    first, seconds = render_variant(variant)
+    second, _ = render_variant(variant)
+    assert first == second
+    assert seconds < 15.0  # both variants must generate in under 30 s on 2 cores
+    for name, text in first.items():
+        assert (GENERATED / name).read_text() == text, f"generated/{name} is stale: run `ancfgen generate`"
+        if not name.endswith(".json"):
+            assert "do not edit" in text.splitlines()[1] + text.splitlines()[2]
+
+
+def test_loads_module_is_current():
+    for name, text in render_loads().items():
+        assert (GENERATED / name).read_text() == text
+
+
+def test_check_fails_on_a_stale_file_and_generate_repairs_it(tmp_path, capsys):
+    out = tmp_path / "generated"
+    shutil.copytree(GENERATED, out, ignore=shutil.ignore_patterns("*.so", "__pycache__", "*_binding.c"))
+    assert generate(None, out, check=True, log=lambda *a: None) == 0
+    stale = out / "cable2d.c"
+    stale.write_text(stale.read_text().replace("#define NV 4", "#define NV 5"))
+    messages = []
+    assert generate(["cable2d"], out, check=True, log=messages.append) == 1
+    assert any("-#define NV 5" in m and "+#define NV 4" in m for m in messages)
+    assert generate(["cable2d"], out, log=lambda *a: None) == 1
+    assert generate(["cable2d"], out, check=True, log=lambda *a: None) == 0
+
+
+def test_cli_generate_check_passes_on_the_committed_tree():
+    assert main(["generate", "--check"]) == 0
