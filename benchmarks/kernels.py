@@ -1,0 +1,91 @@
+"""Kernel timings: microseconds per element per call, for internal forces and for forces + tangent.
+
+Prints medians over repeated calls (these machines are shared: look at ratios taken in one run), the
+floating-point operations per element call (point-function op counts from the generated code plus the
+generic interpolation and contraction multiply-adds), the achieved GFLOP/s, and the wall time of the
+default scene. Run: python benchmarks/kernels.py [--repeats N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ancfgen.assembly import Assembly
+from ancfgen.element import ElementType, available_variants, variant_metadata
+from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.run import run_scene
+from ancfgen.scene import Scene
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def flops_per_element(el: ElementType, tangent: bool) -> int:
+    total = 0
+    for term, meta in zip(el.terms, el.flavor["terms"]):
+        per_point = meta["flops_interp"] + meta["flops_force"]
+        per_point += meta["ops_hess"] + meta["flops_tangent"] if tangent else meta["ops_grad"]
+        total += per_point * len(term.weights)
+    return total
+
+
+def median_call(fn, repeats: int) -> float:
+    fn()
+    samples = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - t0)
+    return statistics.median(samples)
+
+
+def bench_kernels(repeats: int) -> None:
+    print(f"{'variant':<12} {'flavor':<16} {'n_el':>6} {'force µs/el':>12} {'f+K µs/el':>10} "
+          f"{'flop/el f+K':>11} {'GFLOP/s f+K':>11}")
+    for variant in available_variants():
+        for flavor in variant_metadata(variant)["flavors"]:
+            el = ElementType(variant, flavor["options"])
+            for n_el in (16, 256, 4096):
+                m = straight_line(el, [0, 0], [2.0, 0], n_el, Material(2.1e11, 0.3, 7850),
+                                  Section("rectangle", 0.1, 0.1))
+                asm = Assembly(m, np.zeros(m.n_dof, bool))
+                rng = np.random.default_rng(0)
+                e = m.e_ref + 1e-3 * rng.standard_normal(m.n_dof)
+                Q = np.zeros(asm.n_free)
+                Kv = np.zeros(asm.nnz)
+
+                def force():
+                    el.evaluate(asm.dofs, e, m.params, asm.pp, asm.rdofs, Q)
+
+                def force_tangent():
+                    el.evaluate(asm.dofs, e, m.params, asm.pp, asm.rdofs, Q, asm.kmap, Kv)
+
+                reps = max(5, repeats * 256 // n_el)
+                tf = median_call(force, reps) / n_el * 1e6
+                tk = median_call(force_tangent, reps) / n_el * 1e6
+                fl = flops_per_element(el, tangent=True)
+                print(f"{variant:<12} {flavor['id']:<16} {n_el:>6} {tf:>12.3f} {tk:>10.3f} {fl:>11d} "
+                      f"{fl / tk / 1e3:>11.2f}")
+
+
+def bench_scene(repeats: int) -> None:
+    scene = Scene.from_toml(ROOT / "scenes" / "cantilever.toml")
+    times = []
+    for _ in range(max(3, repeats // 20)):
+        t0 = time.perf_counter()
+        run_scene(scene, Path("/tmp/ancfgen-bench-results"), log=lambda *a, **k: None)
+        times.append(time.perf_counter() - t0)
+    print(f"\ndefault scene (scenes/cantilever.toml, incl. results and plot): median {statistics.median(times):.3f} s"
+          f" over {len(times)} runs")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--repeats", type=int, default=50)
+    args = parser.parse_args()
+    bench_kernels(args.repeats)
+    bench_scene(args.repeats)
