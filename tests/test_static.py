@@ -126,3 +126,35 @@ def test_green_strain_and_cubed_curvature_agree_at_small_strain():
     spread = np.ptp(np.array(tips), axis=0)
     assert np.abs(spread).max() < 1e-3 * L  # axial strain P / EA ~ 1e-4 separates them
     assert np.abs(spread).max() > 0  # but they are different formulations
+
+
+@pytest.mark.parametrize("curvature", ["material", "cubed"])
+def test_quarter_circle_cantilever_matches_castigliano(curvature):
+    """Curved reference (arc mesh builder, reference strain and curvature subtracted): a quarter circle of
+    radius R clamped at phi = 0, small tip force Fx. With the decoupled energy N^2/2EA + M^2/2EI,
+    M = -Fx R (1 - sin phi), N = -Fx sin phi, Castigliano gives
+    u_x = Fx R^3 / EI (3 pi / 4 - 2) + Fx R pi / (4 EA),   u_y = Fx R^3 / (2 EI) - Fx R / (2 EA).
+    This is exact for the material curvature. The cubed curvature (r_x x r_xx)/|r_x|^3 = K(rbar) / stretch
+    couples stretch and bending on a curved reference (kappa ~ -K(rbar) eps), which shifts the answer by
+    O(I / (A R^2)) = O(h^2 / 12 R^2); it is checked against that bound."""
+    from ancfgen.mesh import circular_arc
+
+    R, n_el = 1.0, 32
+    el = ElementType("cable2d", {"axial_strain": "biot", "curvature": curvature})
+    section = Section("rectangle", height=0.05, width=0.05)
+    m = circular_arc(el, [0.0, 0.0], R, 0.0, np.pi / 2, n_el, MATERIAL, section)
+    ei, ea = MATERIAL.E * section.inertia, MATERIAL.E * section.area
+    Fx = -1e-6 * ei / R**2
+    fixed = np.zeros(m.n_dof, bool)
+    fixed[[m.dof(0, v, i) for v in ("r", "r_x") for i in (0, 1)]] = True
+    loads = LoadSet(m)
+    loads.add_force(n_el, [Fx, 0.0])
+    result = solve_static(Assembly(m, fixed), loads, StaticSettings(initial_step=1.0, max_step=1.0), length_scale=R)
+    assert result.converged
+    u = m.node_values(result.e)[n_el, 0] - m.nodes[n_el, 0]
+    expected = np.array([Fx * R**3 / ei * (3 * np.pi / 4 - 2) + Fx * R * np.pi / (4 * ea),
+                         Fx * R**3 / (2 * ei) - Fx * R / (2 * ea)])
+    coupling = section.inertia / (section.area * R**2)  # 2.1e-4 here
+    np.testing.assert_allclose(u, expected, rtol=1e-4 if curvature == "material" else 5 * coupling)
+    if curvature == "cubed":
+        assert np.abs(u / expected - 1).max() > 0.1 * coupling  # the coupling is real
