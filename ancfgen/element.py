@@ -18,6 +18,7 @@ from math import prod
 
 import numpy as np
 
+
 def available_variants() -> list[str]:
     """Variants with kernels in generated/."""
     return sorted(p.name.removesuffix(".json") for p in resources.files("ancfgen.generated").iterdir()

@@ -119,8 +119,8 @@ class Scene:
     fixes: tuple[Fix, ...] = ()
     loads: tuple[Force | Moment | Gravity, ...] = ()
     sensors: tuple[Sensor, ...] = ()
-    solver: StaticSettings = StaticSettings()
-    output: Output = Output()
+    solver: StaticSettings = field(default_factory=StaticSettings)
+    output: Output = field(default_factory=Output)
     description: str = ""
     source: str = "<python>"
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -58,11 +59,9 @@ def bench_kernels(repeats: int) -> None:
                 Q = np.zeros(asm.n_free)
                 Kv = np.zeros(asm.nnz)
 
-                def force():
-                    el.evaluate(asm.dofs, e, m.params, asm.pp, asm.rdofs, Q)
-
-                def force_tangent():
-                    el.evaluate(asm.dofs, e, m.params, asm.pp, asm.rdofs, Q, asm.kmap, Kv)
+                args = (asm.dofs, e, m.params, asm.pp, asm.rdofs, Q)
+                force = partial(el.evaluate, *args)
+                force_tangent = partial(el.evaluate, *args, asm.kmap, Kv)
 
                 reps = max(5, repeats * 256 // n_el)
                 tf = median_call(force, reps) / n_el * 1e6

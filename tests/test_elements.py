@@ -11,12 +11,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
+from ancfgen.symbolic.derive import TermContext, derive_term, physical_coordinates, shape_functions
+from ancfgen.symbolic.elements import VARIANTS, get_spec
 
 from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType, variant_metadata
 from ancfgen.mesh import Material, Section, circular_arc, straight_line
-from ancfgen.symbolic.derive import TermContext, derive_term, physical_coordinates, shape_functions
-from ancfgen.symbolic.elements import VARIANTS, get_spec
 
 MATERIAL = Material(E=2.0e11, nu=0.3, rho=7800.0)
 SECTION = Section("rectangle", height=0.1, width=0.06)
@@ -128,8 +128,8 @@ def test_rigid_motion_gives_zero_energy_and_force(case, arc):
     nodes = m.nodes @ _rotation(2.5).T
     nodes[:, 0, :] += [3.0, -1.5]
     e = nodes.reshape(-1)
-    Q, K, W = asm.internal(e, energy=True)
-    Q0, K0, _ = asm.internal(m.e_ref, energy=True)
+    Q, _, W = asm.internal(e, energy=True)
+    _, K0, _ = asm.internal(m.e_ref, energy=True)
     scale = abs(K0).max()
     assert abs(W) < 1e-12 * scale
     assert np.abs(Q).max() < 1e-12 * scale

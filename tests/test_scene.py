@@ -114,7 +114,7 @@ def test_python_api_equals_toml_scene(tmp_path):
 
 def test_run_writes_results_folder(tmp_path):
     scene = Scene.from_toml(SCENES / "cantilever.toml")
-    model, result, out = run_scene(scene, tmp_path / "res", log=lambda *a, **k: None)
+    _, _, out = run_scene(scene, tmp_path / "res", log=lambda *a, **k: None)
     data = json.loads((out / "results.json").read_text())
     assert data["solver"]["converged"] is True
     tip = data["sensors"]["tip"]

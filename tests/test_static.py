@@ -95,7 +95,7 @@ def test_solver_that_cannot_go_on_keeps_the_last_converged_state():
     """Too few iterations for big load steps: it converges part of the way, then stops with a message,
     keeping an equilibrium state at the load factor it reports -- no NaN."""
     settings = StaticSettings(initial_step=0.2, max_step=0.5, min_step=0.1, max_iterations=6, growth=2.0)
-    m, asm, loads, result = cantilever(16, tip_force=[0.0, -10 * EI / L**2], settings=settings)
+    _, asm, loads, result = cantilever(16, tip_force=[0.0, -10 * EI / L**2], settings=settings)
     assert not result.converged
     assert "last converged state" in result.message and "min_step" in result.message
     assert result.steps and 0 < result.load_factor < 1

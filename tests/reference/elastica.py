@@ -31,7 +31,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_bvp
 
-__all__ = ["cantilever_tip", "cantilever_solution"]
+__all__ = ["cantilever_solution", "cantilever_tip"]
 
 #: target accuracy of the tip position, relative to L
 _ACCURACY = 1e-10
