@@ -11,7 +11,8 @@ The term 100 eps | |K| |e| | is the roundoff floor of the residual (eps: machine
 EI / L_e^3 on fine meshes, and no Newton iteration can go below it.
 
 A step that diverges (non-finite values, a singular tangent, or no convergence in max_iterations) is
-retried with half the load increment; a step that converges in few iterations lets the next one grow.
+retried with half the load increment (a tangent whose smallest LU pivot is below singular_pivot times
+the largest counts as singular: a mechanism or a zero-energy mode of an under-integrated element); a step that converges in few iterations lets the next one grow.
 When the increment falls below min_step the solver stops with a message and returns the last converged
 state -- never a NaN.
 """
@@ -39,6 +40,7 @@ class StaticSettings:
     rtol_residual: float = 1e-10
     atol_residual: float = 1e-12
     rtol_increment: float = 1e-10
+    singular_pivot: float = 1e-13  # smallest / largest LU pivot below which the tangent counts as singular
 
     def validate(self) -> None:
         if not 0 < self.min_step <= self.initial_step <= 1 or self.max_step < self.initial_step:
@@ -93,11 +95,16 @@ def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: Static
             raise _Diverged("non-finite residual or tangent")
         res = float(np.linalg.norm(R))
         try:
-            delta = spla.spsolve(K.tocsc(), -R)
-        except RuntimeError as err:  # singular factor
-            raise _Diverged(f"linear solve failed: {err}") from None
+            lu = spla.splu(K.tocsc())
+        except RuntimeError as err:  # exactly singular factor
+            raise _Diverged(f"singular tangent ({err})") from None
+        pivots = np.abs(lu.U.diagonal())
+        if len(pivots) and pivots.min() <= s.singular_pivot * pivots.max():
+            raise _Diverged(f"singular tangent (pivot ratio {pivots.min() / pivots.max():.1e}): a mechanism "
+                            f"or zero-energy mode -- check the boundary conditions and the quadrature")
+        delta = lu.solve(-R)
         if not np.all(np.isfinite(delta)):
-            raise _Diverged("singular tangent")
+            raise _Diverged("non-finite increment")
         e[free] += delta
         inc = float(np.max(np.abs(delta))) if len(delta) else 0.0
         scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Qi)))

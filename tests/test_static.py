@@ -22,8 +22,8 @@ BIOT = {"axial_strain": "biot", "curvature": "material"}
 
 
 def cantilever(n_el, tip_force=None, tip_moment=None, root=("r", "r_x"), options=BIOT, settings=None,
-               variant="cable2d"):
-    el = ElementType(variant, options)
+               variant="cable2d", quadrature=None):
+    el = ElementType(variant, options, quadrature)
     m = straight_line(el, [0, 0], [L, 0], n_el, MATERIAL, SECTION)
     fixed = np.zeros(m.n_dof, bool)
     for spec in root:
@@ -158,3 +158,15 @@ def test_quarter_circle_cantilever_matches_castigliano(curvature):
     np.testing.assert_allclose(u, expected, rtol=1e-4 if curvature == "material" else 5 * coupling)
     if curvature == "cubed":
         assert np.abs(u / expected - 1).max() > 0.1 * coupling  # the coupling is real
+
+
+def test_zero_energy_mode_is_reported_not_solved():
+    """beam2d_full with one Gauss point across the height has a zero-energy mode: the tangent is singular
+    to roundoff, and the solver must say so instead of returning a meaningless 'converged' state."""
+    m, _, _, result = cantilever(4, tip_force=[0.0, -1e-6 * 3 * EI / L**2], root=("r", "r_x", "r_y"),
+                                 options={"hypothesis": "plane_stress"}, variant="beam2d_full",
+                                 quadrature={"continuum": [5, 1]},
+                                 settings=StaticSettings(initial_step=1.0, max_step=1.0, min_step=0.5))
+    assert not result.converged
+    assert "singular tangent" in result.message
+    np.testing.assert_array_equal(result.e, m.e_ref)
