@@ -9,7 +9,6 @@ stops locking (a remedy must update it, and the study) as well as if it gets wor
 from __future__ import annotations
 
 import itertools
-
 from functools import cache
 
 import numpy as np
