@@ -1,0 +1,94 @@
+"""Constraints, derived like the elements: residual g(q; c), Jacobian G = dg/dq and the tangent term
+d(G^T lambda)/dq = sum_k lambda_k d2 g_k / dq2, for each constraint type of the library.
+
+A constraint type acts on a few "slots" -- vectors of coordinates gathered from the global vector (a node's
+position, one of its gradients, a rigid body's coordinates, or a single coordinate) -- and has per-instance
+parameters c (prescribed positions, angles); a rheonomic constraint is one whose parameters the runtime
+updates with time, so no time symbol reaches the kernels.
+
+Library:
+  coordinate     g = a - c                      fix or prescribe one coordinate (1 slot of size 1)
+  pin_ground     g = a - c                      a vector (position, or gradient for a clamp) held at c
+  pin_nodes      g = a - b                      two vectors joined (pin between nodes, clamp between gradients)
+  slope_angle2d  g = a x (cos c, sin c)         a planar gradient kept at angle c (rheonomic clamp)
+  unit_length    g = |a| - 1                    the transverse fibre constraint |r_y| - 1 = 0 (thesis eq. 3.13)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import sympy as sp
+
+from .derive import cse_block
+from .ir import CseBlock
+from .mechanics import cross2
+
+
+@dataclass(frozen=True)
+class ConstraintSpec:
+    name: str
+    description: str
+    slots: tuple[tuple[str, int], ...]  # (name, number of coordinates)
+    params: tuple[str, ...]
+    equations: Callable[[dict[str, sp.Matrix], dict[str, sp.Symbol]], list[sp.Expr]]
+
+
+@dataclass(frozen=True)
+class ConstraintIR:
+    name: str
+    description: str
+    slots: tuple[tuple[str, int], ...]
+    params: tuple[str, ...]
+    n_q: int
+    n_g: int
+    residual: CseBlock  # g[0..n_g-1]
+    jacobian: CseBlock  # g, then G row-major (n_g x n_q)
+    hessian: CseBlock  # H = sum_k lambda_k d2 g_k / dq2, upper triangle row-major
+    g_exprs: tuple[sp.Expr, ...]
+
+
+def _cross_angle(s, c):
+    return [cross2(s["a"], sp.Matrix([sp.cos(c["angle"]), sp.sin(c["angle"])]))]
+
+
+def library() -> list[ConstraintSpec]:
+    specs = [ConstraintSpec("coordinate", "fix or prescribe one coordinate: a - c", (("a", 1),), ("c0",),
+                            lambda s, c: [s["a"][0] - c["c0"]])]
+    for dim in (2, 3):
+        held = tuple(f"c{i}" for i in range(dim))
+        specs += [
+            ConstraintSpec(f"pin_ground{dim}d", "vector held at a prescribed value: a - c", (("a", dim),), held,
+                           lambda s, c, held=held: [s["a"][i] - c[h] for i, h in enumerate(held)]),
+            ConstraintSpec(f"pin_nodes{dim}d", "two vectors joined: a - b", (("a", dim), ("b", dim)), (),
+                           lambda s, c: list(s["a"] - s["b"])),
+            ConstraintSpec(f"unit_length{dim}d", "transverse fibre: |a| - 1 (Matikainen 2009, eq. 3.13)",
+                           (("a", dim),), (), lambda s, c: [sp.sqrt(s["a"].dot(s["a"])) - 1]),
+        ]
+    specs.append(ConstraintSpec("slope_angle2d", "gradient kept at angle c: a x (cos c, sin c)", (("a", 2),),
+                                ("angle",), _cross_angle))
+    return specs
+
+
+def derive_constraint(spec: ConstraintSpec) -> ConstraintIR:
+    n_q = sum(n for _, n in spec.slots)
+    q = [sp.Symbol(f"q[{k}]", real=True) for k in range(n_q)]
+    slots, k = {}, 0
+    for name, n in spec.slots:
+        slots[name] = sp.Matrix(q[k:k + n])
+        k += n
+    c = {name: sp.Symbol(f"c[{i}]", real=True) for i, name in enumerate(spec.params)}
+    g = [sp.sympify(e) for e in spec.equations(slots, c)]
+    lam = [sp.Symbol(f"lam[{i}]", real=True) for i in range(len(g))]
+    G = [sp.diff(gi, qj) for gi in g for qj in q]
+    H = [sp.simplify(sum(lk * sp.diff(gk, q[i], q[j]) for lk, gk in zip(lam, g)))
+         for i in range(n_q) for j in range(i, n_q)]
+    return ConstraintIR(spec.name, spec.description, spec.slots, spec.params, n_q, len(g),
+                        cse_block(g), cse_block([*g, *G]), cse_block(H), tuple(g))
+
+
+def library_hash() -> str:
+    return hashlib.sha256(inspect.getsource(inspect.getmodule(library)).encode()).hexdigest()[:16]
