@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 import sympy as sp
+
 from ancfgen.symbolic.docs import render_docs, write_docs
 from ancfgen.symbolic.elements import VARIANTS
 

@@ -11,12 +11,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from ancfgen.symbolic.derive import TermContext, derive_term, physical_coordinates, shape_functions
-from ancfgen.symbolic.elements import VARIANTS, get_spec
 
 from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType, variant_metadata
 from ancfgen.mesh import Material, Section, circular_arc, straight_line
+from ancfgen.symbolic.derive import TermContext, derive_term, physical_coordinates, shape_functions
+from ancfgen.symbolic.elements import VARIANTS, get_spec
 
 MATERIAL = Material(E=2.0e11, nu=0.3, rho=7800.0)
 SECTION = Section("rectangle", height=0.1, width=0.06)

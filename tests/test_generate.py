@@ -6,10 +6,10 @@ import shutil
 from pathlib import Path
 
 import pytest
-from ancfgen.symbolic.elements import VARIANTS
-from ancfgen.symbolic.emit import generate, render_loads, render_variant
 
 from ancfgen.cli import main
+from ancfgen.symbolic.elements import VARIANTS
+from ancfgen.symbolic.emit import generate, render_loads, render_variant
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
