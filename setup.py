@@ -24,4 +24,7 @@ extensions = [
     for pyx in sorted((HERE / "generated").glob("*_binding.pyx"))
 ]
 
+# the compiled time step of ancfgen.dynamics (hand-written runtime code, not generated)
+extensions.append(Extension("ancfgen._stepper", sources=["ancfgen/_stepper.pyx"], extra_compile_args=flags))
+
 setup(ext_modules=cythonize(extensions, language_level=3, quiet=True))

@@ -36,6 +36,8 @@ import scipy.sparse.linalg as spla
 
 from .assembly import Assembly
 from .constraints import Constraints
+from .generated.constraints_binding import SIZES as CONSTRAINT_SIZES
+from .generated.constraints_binding import address as cs_address
 from .loads import LoadSet
 
 
@@ -51,6 +53,7 @@ class DynamicSettings:
     tol_constraint: float = 1e-11  # |g|_inf <= tol_constraint * length_scale
     modified_contraction: float = 0.3  # refactor when |dq_k| > this * |dq_{k-1}| under modified Newton
     h_min: float | None = None  # default h / 1024
+    compiled: bool = True  # the Newton loop of a step in C (ancfgen._stepper); False: the Python reference
     growth: float = 2.0
     easy_iterations: int = 4
 
@@ -102,6 +105,108 @@ class DynamicResult:
 
 class _Failed(Exception):
     pass
+
+
+def _band_index(i: np.ndarray, j: np.ndarray, perm: np.ndarray, kl: int, ldab: int) -> np.ndarray:
+    """Position of A[i, j] (unpermuted unknowns) in LAPACK band storage of the permuted matrix."""
+    pi, pj = perm[i], perm[j]
+    return (2 * kl + pi - pj + pj * ldab).astype(np.int32)
+
+
+class CompiledStepper:
+    """The arrays of ancfgen._stepper.Stepper: element batches, constraint groups, band maps.
+
+    Unknowns: the free DOFs, then the multipliers; permuted by reverse Cuthill-McKee of the iteration
+    matrix's pattern so that LAPACK's banded LU (dgbtrf) serves, with bandwidth printed in ``bandwidth``."""
+
+    def __init__(self, integ: Integrator):
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+        from ._stepper import Stepper
+
+        asm, cs, s = integ.asm, integ.cs, integ.s
+        if integ.loads is not None and integ.loads.moments:
+            raise ValueError("the compiled step handles constant loads only (nodal moments: compiled=False)")
+        n, m = asm.n_free, cs.m
+        reduced = -np.ones(asm.mesh.n_dof, dtype=np.int64)
+        reduced[asm.free] = np.arange(n)
+        rows_k = np.repeat(np.arange(n), np.diff(asm.indptr))
+        cols_k = asm.indices.astype(np.int64)
+        # constraint pattern (G, G^T, H) on the free DOFs
+        pat_r, pat_c = [rows_k], [cols_k]
+        groups = []
+        for kind, grp in cs.groups.items():
+            dofs, rows, *_ = cs._prepare()[kind]
+            n_q, n_g, _ = CONSTRAINT_SIZES[kind]
+            qf = reduced[dofs]
+            gi = np.repeat(rows, n_q, axis=1).reshape(-1, n_g, n_q) + n
+            gj = np.broadcast_to(qf[:, None, :], gi.shape)
+            ok = gj >= 0
+            pat_r += [gi[ok], gj[ok]]
+            pat_c += [gj[ok], gi[ok]]
+            hi = np.repeat(qf, n_q, axis=1).reshape(-1, n_q, n_q)
+            hj = np.broadcast_to(qf[:, None, :], hi.shape)
+            hok = (hi >= 0) & (hj >= 0)
+            pat_r.append(hi[hok])
+            pat_c.append(hj[hok])
+            groups.append((kind, grp, dofs, rows, qf, gi, gj, ok, hi, hj, hok))
+        N = n + m
+        pr, pc = np.concatenate(pat_r), np.concatenate(pat_c)
+        pattern = sps.csr_matrix((np.ones(len(pr)), (pr, pc)), shape=(N, N))
+        order = reverse_cuthill_mckee(pattern, symmetric_mode=True)
+        perm = np.empty(N, dtype=np.int64)
+        perm[order] = np.arange(N)
+        kl = int(np.abs(perm[pr] - perm[pc]).max()) if len(pr) else 0
+        ldab = 3 * kl + 1
+        self.bandwidth = kl
+        M = integ.M.tocoo()
+        key_k = rows_k * N + cols_k
+        key_m = M.row.astype(np.int64) * N + M.col
+        where = np.searchsorted(key_k, key_m)
+        if np.any(key_k[np.minimum(where, len(key_k) - 1)] != key_m):
+            raise ValueError("compiled step: the mass matrix pattern leaves the stiffness pattern")
+        Mv = np.zeros(len(key_k))
+        np.add.at(Mv, where, M.data)
+        F = integ.loads.force(asm.mesh.e_ref)[asm.free] if integ.loads is not None else np.zeros(n)
+        el = asm.element
+        p = {
+            "n": n, "m": m, "free": asm.free.astype(np.int32), "indptr": asm.indptr, "indices": asm.indices,
+            "Mv": Mv, "kband": _band_index(rows_k, cols_k, perm, kl, ldab), "perm": perm.astype(np.int32),
+            "bandwidth": kl, "F": np.ascontiguousarray(F),
+            "alpha_m": integ.am, "alpha_f": integ.af, "beta": integ.beta, "gamma": integ.gamma,
+            "tol_increment": s.tol_increment, "tol_constraint": s.tol_constraint, "length": integ.length,
+            "max_iterations": s.max_iterations, "modified": int(s.newton == "modified"),
+            "contraction": s.modified_contraction, "singular_pivot": 1e-13,
+            "elements": [{"address": el.module.batch_address(el.flavor["id"]),
+                          "tables": [t.table for t in el.terms], "weights": [t.weights for t in el.terms],
+                          "pp": list(asm.pp), "dofs": asm.dofs, "params": asm.mesh.params,
+                          "rdofs": asm.rdofs, "kmap": asm.kmap}],
+            "constraints": [],
+        }
+        self.params = []
+        for kind, grp, dofs, rows, qf, gi, gj, ok, hi, hj, hok in groups:
+            n_q, n_g, _ = CONSTRAINT_SIZES[kind]
+            gband = -np.ones(gi.shape, dtype=np.int32)
+            gtband = -np.ones(gi.shape, dtype=np.int32)
+            gband[ok] = _band_index(gi[ok], gj[ok], perm, kl, ldab)
+            gtband[ok] = _band_index(gj[ok], gi[ok], perm, kl, ldab)
+            hband = -np.ones(hi.shape, dtype=np.int32)
+            hband[hok] = _band_index(hi[hok], hj[hok], perm, kl, ldab)
+            c = cs._params(grp, 0.0)
+            self.params.append((grp, c))
+            p["constraints"].append({
+                "address": cs_address(kind), "dofs": dofs, "c": c, "rows": rows.astype(np.int32),
+                "qfree": qf.astype(np.int32), "gband": gband.reshape(len(dofs), -1),
+                "gtband": gtband.reshape(len(dofs), -1), "hband": hband.reshape(len(dofs), -1),
+                "g": np.zeros((len(dofs), n_g)), "G": np.zeros((len(dofs), n_g * n_q)),
+                "H": np.zeros((len(dofs), n_q * n_q)), "lam": np.zeros((len(dofs), n_g))})
+        self.cs = cs
+        self.stepper = Stepper(p)
+
+    def set_time(self, t: float) -> None:
+        """Refresh the parameters of rheonomic constraints (in place: the stepper holds the arrays)."""
+        for grp, c in self.params:
+            c[...] = self.cs._params(grp, t)
 
 
 class Integrator:
@@ -230,6 +335,21 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     q0 = asm.mesh.e_ref.copy() if q0 is None else np.asarray(q0, float).copy()
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
+    compiled = CompiledStepper(integ) if s.compiled and not (loads is not None and loads.moments) else None
+
+    def advance(st: State, h: float) -> tuple[State, int]:
+        if compiled is None:
+            return integ.step(st, h)
+        compiled.set_time(st.t + h)
+        new = State(st.t + h, np.empty_like(st.q), np.empty_like(st.q), np.empty_like(st.q),
+                    np.empty_like(st.q), st.lam.copy())
+        iters = compiled.stepper.step(h, new.q, new.v, new.qdd, new.a, new.lam, st.q, st.v, st.qdd, st.a)
+        if iters < 0:
+            compiled.stepper.invalidate()
+            raise _Failed({-1: "no convergence", -2: "singular iteration matrix",
+                           -3: "non-finite residual"}[iters])
+        return new, iters
+
     st = integ.initial_state(q0, v0)
     result = DynamicResult(False, "", st)
     h, h_min = s.h, s.h_min or s.h / 1024
@@ -238,7 +358,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     while st.t < s.t_end * (1 - 1e-12):
         h_step = min(h, s.t_end - st.t)
         try:
-            new, iters = integ.step(st, h_step)
+            new, iters = advance(st, h_step)
         except _Failed as why:
             result.rejected_steps += 1
             integ._lu = None
@@ -261,6 +381,6 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         result.converged = True
         result.message = f"reached t = {st.t:.6g} in {result.steps} steps, {result.newton_iterations} iterations"
     result.state = st
-    result.factorizations = integ.factorizations
+    result.factorizations = compiled.stepper.factorizations if compiled else integ.factorizations
     result.seconds = time.perf_counter() - t0
     return result

@@ -389,6 +389,13 @@ void beam2d_full_plane_stress_eval(int n_el, const int* restrict dofs, const dou
     }
 }
 
+void beam2d_full_plane_stress_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    beam2d_full_plane_stress_eval(b->n_el, b->dofs, e, b->c,
+                                b->np[0], b->tab[0], b->w[0], b->pp[0],
+                                b->rdofs, Q, b->kmap, Kv, energy);
+}
+
 /* ---------------------------------------------------------------- flavor plane_strain: {'hypothesis': 'plane_strain'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -640,5 +647,12 @@ void beam2d_full_plane_strain_eval(int n_el, const int* restrict dofs, const dou
                         }
         }
     }
+}
+
+void beam2d_full_plane_strain_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    beam2d_full_plane_strain_eval(b->n_el, b->dofs, e, b->c,
+                                b->np[0], b->tab[0], b->w[0], b->pp[0],
+                                b->rdofs, Q, b->kmap, Kv, energy);
 }
 

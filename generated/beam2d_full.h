@@ -9,6 +9,24 @@
 #ifndef ANCFGEN_BEAM2D_FULL_H
 #define ANCFGEN_BEAM2D_FULL_H
 
+#ifndef ANCFGEN_BATCH_DEFINED
+#define ANCFGEN_BATCH_DEFINED
+/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
+   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
+typedef struct {
+    int n_el;
+    const int* dofs;
+    const double* c;
+    const int* np;
+    const double* const* tab;
+    const double* const* w;
+    const double* const* pp;
+    const int* rdofs;
+    const int* kmap;
+} ancfgen_batch;
+typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+#endif
+
 void beam2d_full_mass(int n_el, const double* c_all, double* out);
 void beam2d_full_gravity(int n_el, const double* c_all, double* out);
 void beam2d_full_plane_stress_setup(int n_el, const int* dofs, const double* e, const double* c_all,
@@ -17,11 +35,13 @@ void beam2d_full_plane_stress_eval(int n_el, const int* dofs, const double* e, c
                                  int np_continuum, const double* tab_continuum, const double* w_continuum,
                                  const double* pp_continuum,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void beam2d_full_plane_stress_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void beam2d_full_plane_strain_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_continuum, const double* tab_continuum, double* pp_continuum);
 void beam2d_full_plane_strain_eval(int n_el, const int* dofs, const double* e, const double* c_all,
                                  int np_continuum, const double* tab_continuum, const double* w_continuum,
                                  const double* pp_continuum,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void beam2d_full_plane_strain_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 
 #endif

@@ -19,8 +19,21 @@ cdef extern from "beam2d_full.h" nogil:
     void beam2d_full_plane_stress_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_full_plane_strain_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, double* pp_continuum)
     void beam2d_full_plane_strain_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
+    ctypedef struct ancfgen_batch:
+        pass
+    void beam2d_full_plane_stress_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_full_plane_strain_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 
 TERMS = {'plane_stress': ('continuum',), 'plane_strain': ('continuum',)}
+
+
+def batch_address(str flavor):
+    """Address of the flavor's batch entry point (ancfgen_batch_eval), for compiled solvers."""
+    if flavor == "plane_stress":
+        return <size_t>&beam2d_full_plane_stress_eval_batch
+    if flavor == "plane_strain":
+        return <size_t>&beam2d_full_plane_strain_eval_batch
+    raise KeyError(f"unknown flavor {flavor!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

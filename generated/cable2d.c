@@ -369,6 +369,14 @@ void cable2d_biot_material_eval(int n_el, const int* restrict dofs, const double
     }
 }
 
+void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    cable2d_biot_material_eval(b->n_el, b->dofs, e, b->c,
+                                b->np[0], b->tab[0], b->w[0], b->pp[0],
+                                b->np[1], b->tab[1], b->w[1], b->pp[1],
+                                b->rdofs, Q, b->kmap, Kv, energy);
+}
+
 /* ---------------------------------------------------------------- flavor biot_cubed: {'axial_strain': 'biot', 'curvature': 'cubed'} */
 
 /* term axial: EA eps^2 / 2; quantities [[1]]; 2 q, 1 p */
@@ -646,6 +654,14 @@ void cable2d_biot_cubed_eval(int n_el, const int* restrict dofs, const double* r
     }
 }
 
+void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    cable2d_biot_cubed_eval(b->n_el, b->dofs, e, b->c,
+                                b->np[0], b->tab[0], b->w[0], b->pp[0],
+                                b->np[1], b->tab[1], b->w[1], b->pp[1],
+                                b->rdofs, Q, b->kmap, Kv, energy);
+}
+
 /* ---------------------------------------------------------------- flavor green_material: {'axial_strain': 'green', 'curvature': 'material'} */
 
 /* term axial: EA eps^2 / 2; quantities [[1]]; 2 q, 1 p */
@@ -915,6 +931,14 @@ void cable2d_green_material_eval(int n_el, const int* restrict dofs, const doubl
                         }
         }
     }
+}
+
+void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    cable2d_green_material_eval(b->n_el, b->dofs, e, b->c,
+                                b->np[0], b->tab[0], b->w[0], b->pp[0],
+                                b->np[1], b->tab[1], b->w[1], b->pp[1],
+                                b->rdofs, Q, b->kmap, Kv, energy);
 }
 
 /* ---------------------------------------------------------------- flavor green_cubed: {'axial_strain': 'green', 'curvature': 'cubed'} */
@@ -1188,5 +1212,13 @@ void cable2d_green_cubed_eval(int n_el, const int* restrict dofs, const double* 
                         }
         }
     }
+}
+
+void cable2d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    cable2d_green_cubed_eval(b->n_el, b->dofs, e, b->c,
+                                b->np[0], b->tab[0], b->w[0], b->pp[0],
+                                b->np[1], b->tab[1], b->w[1], b->pp[1],
+                                b->rdofs, Q, b->kmap, Kv, energy);
 }
 

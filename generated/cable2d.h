@@ -9,6 +9,24 @@
 #ifndef ANCFGEN_CABLE2D_H
 #define ANCFGEN_CABLE2D_H
 
+#ifndef ANCFGEN_BATCH_DEFINED
+#define ANCFGEN_BATCH_DEFINED
+/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
+   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
+typedef struct {
+    int n_el;
+    const int* dofs;
+    const double* c;
+    const int* np;
+    const double* const* tab;
+    const double* const* w;
+    const double* const* pp;
+    const int* rdofs;
+    const int* kmap;
+} ancfgen_batch;
+typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+#endif
+
 void cable2d_mass(int n_el, const double* c_all, double* out);
 void cable2d_gravity(int n_el, const double* c_all, double* out);
 void cable2d_biot_material_setup(int n_el, const int* dofs, const double* e, const double* c_all,
@@ -20,6 +38,7 @@ void cable2d_biot_material_eval(int n_el, const int* dofs, const double* e, cons
                                  int np_bending, const double* tab_bending, const double* w_bending,
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void cable2d_biot_cubed_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, double* pp_axial,
                                   int np_bending, const double* tab_bending, double* pp_bending);
@@ -29,6 +48,7 @@ void cable2d_biot_cubed_eval(int n_el, const int* dofs, const double* e, const d
                                  int np_bending, const double* tab_bending, const double* w_bending,
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void cable2d_green_material_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, double* pp_axial,
                                   int np_bending, const double* tab_bending, double* pp_bending);
@@ -38,6 +58,7 @@ void cable2d_green_material_eval(int n_el, const int* dofs, const double* e, con
                                  int np_bending, const double* tab_bending, const double* w_bending,
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void cable2d_green_cubed_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, double* pp_axial,
                                   int np_bending, const double* tab_bending, double* pp_bending);
@@ -47,5 +68,6 @@ void cable2d_green_cubed_eval(int n_el, const int* dofs, const double* e, const 
                                  int np_bending, const double* tab_bending, const double* w_bending,
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void cable2d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 
 #endif

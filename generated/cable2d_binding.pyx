@@ -23,8 +23,27 @@ cdef extern from "cable2d.h" nogil:
     void cable2d_green_material_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void cable2d_green_cubed_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, double* pp_axial, int np_bending, const double* tab_bending, double* pp_bending)
     void cable2d_green_cubed_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
+    ctypedef struct ancfgen_batch:
+        pass
+    void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void cable2d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 
 TERMS = {'biot_material': ('axial', 'bending'), 'biot_cubed': ('axial', 'bending'), 'green_material': ('axial', 'bending'), 'green_cubed': ('axial', 'bending')}
+
+
+def batch_address(str flavor):
+    """Address of the flavor's batch entry point (ancfgen_batch_eval), for compiled solvers."""
+    if flavor == "biot_material":
+        return <size_t>&cable2d_biot_material_eval_batch
+    if flavor == "biot_cubed":
+        return <size_t>&cable2d_biot_cubed_eval_batch
+    if flavor == "green_material":
+        return <size_t>&cable2d_green_material_eval_batch
+    if flavor == "green_cubed":
+        return <size_t>&cable2d_green_cubed_eval_batch
+    raise KeyError(f"unknown flavor {flavor!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

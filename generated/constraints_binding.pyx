@@ -46,6 +46,11 @@ cdef kernel_t _kernel(str name):
     raise KeyError(f"unknown constraint type {name!r}")
 
 
+def address(str name):
+    """Address of the constraint kernel (uniform signature), for compiled solvers."""
+    return <size_t>_kernel(name)
+
+
 def evaluate(str name, const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
              const double[:, ::1] lam, double[:, ::1] g, double[:, ::1] G, double[:, ::1] H):
     cdef kernel_t f = _kernel(name)

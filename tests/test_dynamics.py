@@ -201,3 +201,23 @@ def test_bad_constraint_definitions_are_clear_errors():
     pin(fixed_only, m, 0)
     with pytest.raises(ConstraintError, match="only on fixed coordinates"):
         fixed_only.check(m.e_ref, np.arange(4, m.n_dof))
+
+
+@pytest.mark.parametrize("newton", ["full", "modified"])
+def test_compiled_step_equals_python_reference(newton):
+    """The C Newton loop (banded LU, RCM ordering) and the Python/SciPy reference step agree."""
+    runs = {}
+    for compiled in (True, False):
+        m = _mesh(8)
+        asm = Assembly(m, np.zeros(m.n_dof, bool))
+        loads = LoadSet(m)
+        loads.add_gravity(G)
+        cs = Constraints(m.n_dof)
+        rheonomic_clamp(cs, m, 0, lambda t: 2.0 * t**2)
+        r = integrate(asm, loads, cs, DynamicSettings(t_end=0.2, h=2e-3, newton=newton, compiled=compiled))
+        assert r.converged
+        runs[compiled] = r
+    np.testing.assert_allclose(runs[True].state.q, runs[False].state.q, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(runs[True].state.lam, runs[False].state.lam, rtol=1e-6,
+                               atol=1e-6 * np.abs(runs[False].state.lam).max())
+    assert runs[True].newton_iterations == runs[False].newton_iterations

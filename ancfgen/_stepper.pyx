@@ -1,0 +1,358 @@
+# cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False, cdivision=True
+"""Compiled generalized-alpha step: the whole Newton iteration of one time step in C.
+
+Calls the generated element kernels through their batch entry points and the constraint kernels through
+their addresses, assembles the scaled iteration matrix straight into LAPACK band storage (unknowns permuted
+by reverse Cuthill-McKee so that multipliers sit next to their coordinates), and factors it with dgbtrf
+(partial pivoting copes with the saddle point's zero diagonal). The formulas are those of
+ancfgen.dynamics (module docstring); ancfgen.dynamics.Integrator.step is the reference implementation.
+"""
+
+from libc.math cimport fabs, isfinite
+from libc.stdlib cimport free, malloc
+from libc.string cimport memcpy, memset
+from scipy.linalg.cython_lapack cimport dgbtrf, dgbtrs
+
+import numpy as np
+
+cdef extern from *:
+    """
+    #ifndef ANCFGEN_BATCH_DEFINED
+    #define ANCFGEN_BATCH_DEFINED
+    typedef struct {
+        int n_el;
+        const int* dofs;
+        const double* c;
+        const int* np;
+        const double* const* tab;
+        const double* const* w;
+        const double* const* pp;
+        const int* rdofs;
+        const int* kmap;
+    } ancfgen_batch;
+    typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+    #endif
+    typedef void (*ancfgen_constraint)(int n, const int* dofs, const double* e, const double* c, const double* lam,
+                                       double* g, double* G, double* H);
+    """
+    ctypedef struct ancfgen_batch:
+        int n_el
+        const int* dofs
+        const double* c
+        const int* np
+        const double* const* tab
+        const double* const* w
+        const double* const* pp
+        const int* rdofs
+        const int* kmap
+    ctypedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv,
+                                        double* energy) noexcept nogil
+    ctypedef void (*ancfgen_constraint)(int n, const int* dofs, const double* e, const double* c,
+                                        const double* lam, double* g, double* G, double* H) noexcept nogil
+
+
+cdef struct ElementGroup:
+    ancfgen_batch batch
+    ancfgen_batch_eval fn
+    int n_terms
+    int* np
+    const double** tab
+    const double** w
+    const double** pp
+
+
+cdef struct ConstraintGroup:
+    ancfgen_constraint fn
+    int n, n_q, n_g
+    const int* dofs      # (n, n_q) full DOFs
+    const double* c      # (n, n_c) parameters, updated by Python between steps
+    const int* rows      # (n, n_g) global constraint rows
+    const int* qfree     # (n, n_q) reduced index of each DOF or -1
+    const int* gband     # (n, n_g, n_q) band index of G[row, col] or -1
+    const int* gtband    # (n, n_g, n_q) band index of G^T[col, row] or -1
+    const int* hband     # (n, n_q, n_q) band index of H or -1
+    double* g
+    double* G
+    double* H
+    double* lam
+
+
+cdef class Stepper:
+    cdef int n, m, N, nnz, kl, ku, ldab, n_groups, n_cgroups, max_iterations, modified, factored
+    cdef double am, af, beta, gamma, tol_inc, tol_con, length, contraction, singular_pivot, h_factored
+    cdef ElementGroup* groups
+    cdef ConstraintGroup* cgroups
+    cdef const int* free_dofs
+    cdef const int* indptr
+    cdef const int* indices
+    cdef const double* Mv
+    cdef const int* kband
+    cdef const int* perm
+    cdef const double* F
+    cdef double* Q
+    cdef double* Kv
+    cdef double* AB
+    cdef double* rhs
+    cdef double* x
+    cdef int* ipiv
+    cdef object keep
+    cdef public long factorizations
+
+    def __cinit__(self):
+        self.groups = NULL
+        self.cgroups = NULL
+        self.Q = self.Kv = self.AB = self.rhs = self.x = NULL
+        self.ipiv = NULL
+
+    def __init__(self, dict p):
+        """p: see ancfgen.dynamics.CompiledStepper, which builds every array (and keeps them alive)."""
+        self.keep = p
+        cdef int[::1] free_dofs = p["free"]
+        cdef int[::1] indptr = p["indptr"]
+        cdef int[::1] indices = p["indices"]
+        cdef double[::1] Mv = p["Mv"]
+        cdef int[::1] kband = p["kband"]
+        cdef int[::1] perm = p["perm"]
+        cdef double[::1] F = p["F"]
+        self.n, self.m = p["n"], p["m"]
+        self.N = self.n + self.m
+        self.nnz = len(p["indices"])
+        self.kl = self.ku = p["bandwidth"]
+        self.ldab = 2 * self.kl + self.ku + 1
+        self.free_dofs = &free_dofs[0] if self.n else NULL
+        self.indptr = &indptr[0]
+        self.indices = &indices[0] if self.nnz else NULL
+        self.Mv = &Mv[0] if self.nnz else NULL
+        self.kband = &kband[0] if self.nnz else NULL
+        self.perm = &perm[0]
+        self.F = &F[0] if self.n else NULL
+        self.am, self.af, self.beta, self.gamma = p["alpha_m"], p["alpha_f"], p["beta"], p["gamma"]
+        self.tol_inc, self.tol_con, self.length = p["tol_increment"], p["tol_constraint"], p["length"]
+        self.max_iterations, self.modified = p["max_iterations"], p["modified"]
+        self.contraction, self.singular_pivot = p["contraction"], p["singular_pivot"]
+        self.factored = 0
+        self.factorizations = 0
+        self.Q = <double*>malloc(max(self.n, 1) * sizeof(double))
+        self.Kv = <double*>malloc(max(self.nnz, 1) * sizeof(double))
+        self.AB = <double*>malloc(self.ldab * max(self.N, 1) * sizeof(double))
+        self.rhs = <double*>malloc(max(self.N, 1) * sizeof(double))
+        self.x = <double*>malloc(max(self.N, 1) * sizeof(double))
+        self.ipiv = <int*>malloc(max(self.N, 1) * sizeof(int))
+        cdef int k, t
+        cdef ElementGroup* eg
+        groups = p["elements"]
+        self.n_groups = len(groups)
+        self.groups = <ElementGroup*>malloc(max(self.n_groups, 1) * sizeof(ElementGroup))
+        cdef int[:, ::1] i2
+        cdef double[:, ::1] d2
+        cdef double[:, :, ::1] d3
+        cdef double[::1] d1
+        for k, gp in enumerate(groups):
+            eg = &self.groups[k]
+            eg.fn = <ancfgen_batch_eval><size_t>gp["address"]
+            eg.n_terms = len(gp["tables"])
+            eg.np = <int*>malloc(max(eg.n_terms, 1) * sizeof(int))
+            eg.tab = <const double**>malloc(max(eg.n_terms, 1) * sizeof(double*))
+            eg.w = <const double**>malloc(max(eg.n_terms, 1) * sizeof(double*))
+            eg.pp = <const double**>malloc(max(eg.n_terms, 1) * sizeof(double*))
+            for t in range(eg.n_terms):
+                d3 = gp["tables"][t]
+                eg.np[t] = d3.shape[0]
+                eg.tab[t] = &d3[0, 0, 0]
+                d1 = gp["weights"][t]
+                eg.w[t] = &d1[0]
+                d3 = gp["pp"][t]
+                eg.pp[t] = &d3[0, 0, 0]
+            i2 = gp["dofs"]
+            eg.batch.n_el = i2.shape[0]
+            eg.batch.dofs = &i2[0, 0]
+            d2 = gp["params"]
+            eg.batch.c = &d2[0, 0]
+            i2 = gp["rdofs"]
+            eg.batch.rdofs = &i2[0, 0]
+            i2 = gp["kmap"]
+            eg.batch.kmap = &i2[0, 0]
+            eg.batch.np = eg.np
+            eg.batch.tab = eg.tab
+            eg.batch.w = eg.w
+            eg.batch.pp = eg.pp
+        cgroups = p["constraints"]
+        self.n_cgroups = len(cgroups)
+        self.cgroups = <ConstraintGroup*>malloc(max(self.n_cgroups, 1) * sizeof(ConstraintGroup))
+        cdef ConstraintGroup* cg
+        cdef int[:, ::1] ci
+        cdef double[:, ::1] cd
+        for k, gp in enumerate(cgroups):
+            cg = &self.cgroups[k]
+            cg.fn = <ancfgen_constraint><size_t>gp["address"]
+            ci = gp["dofs"]
+            cg.n, cg.n_q = ci.shape[0], ci.shape[1]
+            cg.dofs = &ci[0, 0]
+            cd = gp["c"]
+            cg.c = &cd[0, 0]
+            ci = gp["rows"]
+            cg.n_g = ci.shape[1]
+            cg.rows = &ci[0, 0]
+            ci = gp["qfree"]
+            cg.qfree = &ci[0, 0]
+            ci = gp["gband"]
+            cg.gband = &ci[0, 0]
+            ci = gp["gtband"]
+            cg.gtband = &ci[0, 0]
+            ci = gp["hband"]
+            cg.hband = &ci[0, 0]
+            cd = gp["g"]
+            cg.g = &cd[0, 0]
+            cd = gp["G"]
+            cg.G = &cd[0, 0]
+            cd = gp["H"]
+            cg.H = &cd[0, 0]
+            cd = gp["lam"]
+            cg.lam = &cd[0, 0]
+
+    def __dealloc__(self):
+        cdef int k
+        if self.groups != NULL:
+            for k in range(self.n_groups):
+                free(self.groups[k].np)
+                free(self.groups[k].tab)
+                free(self.groups[k].w)
+                free(self.groups[k].pp)
+            free(self.groups)
+        free(self.cgroups)
+        free(self.Q)
+        free(self.Kv)
+        free(self.AB)
+        free(self.rhs)
+        free(self.x)
+        free(self.ipiv)
+
+    def invalidate(self):
+        """Forget the factorization (after a rejected step or a change of h)."""
+        self.factored = 0
+
+    def step(self, double h, double[::1] q, double[::1] v, double[::1] qdd, double[::1] a, double[::1] lam,
+             double[::1] q_n, double[::1] v_n, double[::1] qdd_n, double[::1] a_n):
+        """One step from (q_n, v_n, qdd_n, a_n) into (q, v, qdd, a, lam; lam holds the previous multipliers on
+        entry). Returns the Newton iterations (> 0), or -1 (no convergence), -2 (singular), -3 (non-finite)."""
+        cdef int status
+        with nogil:
+            status = self._step(h, &q[0], &v[0], &qdd[0], &a[0], &lam[0] if self.m else NULL,
+                                &q_n[0], &v_n[0], &qdd_n[0], &a_n[0], q.shape[0])
+        return status
+
+    cdef int _constraints(self, const double* q, const double* lam, int with_jacobian) noexcept nogil:
+        cdef int k, i, j
+        cdef ConstraintGroup* cg
+        for k in range(self.n_cgroups):
+            cg = &self.cgroups[k]
+            if lam != NULL:
+                for i in range(cg.n * cg.n_g):
+                    cg.lam[i] = lam[cg.rows[i]]
+            cg.fn(cg.n, cg.dofs, q, cg.c, cg.lam if lam != NULL else NULL, cg.g,
+                  cg.G if with_jacobian else NULL, cg.H if lam != NULL else NULL)
+        return 0
+
+    cdef int _step(self, double h, double* q, double* v, double* qdd, double* a, double* lam,
+                   const double* q_n, const double* v_n, const double* qdd_n, const double* a_n,
+                   int n_all) noexcept nogil:
+        cdef int n = self.n, m = self.m, N = self.N, it, i, j, k, r, info, nrhs = 1, refactor
+        cdef double am = self.am, af = self.af, beta = self.beta, gamma = self.gamma
+        cdef double bp = (1 - am) / (beta * h * h * (1 - af)), size, previous = 1e300, viol, acc, dmin, dmax
+        cdef char trans = b'N'
+        cdef ConstraintGroup* cg
+        # predictor (qdd_{n+1} = 0) on all DOFs; fixed DOFs have zero velocity and acceleration
+        for i in range(n_all):
+            a[i] = (af * qdd_n[i] - am * a_n[i]) / (1 - am)
+            q[i] = q_n[i] + h * v_n[i] + h * h * ((0.5 - beta) * a_n[i] + beta * a[i])
+            v[i] = v_n[i] + h * ((1 - gamma) * a_n[i] + gamma * a[i])
+            qdd[i] = 0.0
+        for it in range(1, self.max_iterations + 1):
+            refactor = (not self.modified) or (not self.factored) or self.h_factored != h
+            memset(self.Q, 0, n * sizeof(double))
+            if refactor:
+                memset(self.Kv, 0, self.nnz * sizeof(double))
+            for k in range(self.n_groups):
+                self.groups[k].fn(&self.groups[k].batch, q, self.Q, self.Kv if refactor else NULL, NULL)
+            self._constraints(q, lam, 1)
+            # r1 = (M qdd + Q - F + G^T lam) / bp ; r2 = g   (rhs = -r, permuted)
+            for i in range(n):
+                acc = 0.0
+                for k in range(self.indptr[i], self.indptr[i + 1]):
+                    acc += self.Mv[k] * qdd[self.free_dofs[self.indices[k]]]
+                self.x[i] = acc + self.Q[i] - self.F[i]
+            for k in range(self.n_cgroups):
+                cg = &self.cgroups[k]
+                for i in range(cg.n):
+                    for r in range(cg.n_g):
+                        self.x[n + cg.rows[i * cg.n_g + r]] = cg.g[i * cg.n_g + r]
+                        for j in range(cg.n_q):
+                            if cg.qfree[i * cg.n_q + j] >= 0:
+                                self.x[cg.qfree[i * cg.n_q + j]] += (
+                                    cg.G[(i * cg.n_g + r) * cg.n_q + j] * lam[cg.rows[i * cg.n_g + r]])
+            for i in range(N):
+                acc = -self.x[i] / bp if i < n else -self.x[i]
+                if not isfinite(acc):
+                    return -3
+                self.rhs[self.perm[i]] = acc
+            if refactor:
+                memset(self.AB, 0, self.ldab * N * sizeof(double))
+                for k in range(self.nnz):
+                    self.AB[self.kband[k]] += self.Mv[k] + self.Kv[k] / bp
+                for k in range(self.n_cgroups):
+                    cg = &self.cgroups[k]
+                    for i in range(cg.n * cg.n_g * cg.n_q):
+                        if cg.gband[i] >= 0:
+                            self.AB[cg.gband[i]] += cg.G[i]
+                            self.AB[cg.gtband[i]] += cg.G[i]
+                    for i in range(cg.n * cg.n_q * cg.n_q):
+                        if cg.hband[i] >= 0:
+                            self.AB[cg.hband[i]] += cg.H[i] / bp
+                dgbtrf(&N, &N, &self.kl, &self.ku, self.AB, &self.ldab, self.ipiv, &info)
+                self.factorizations += 1
+                if info != 0:
+                    self.factored = 0
+                    return -2
+                dmin, dmax = 1e300, 0.0
+                for j in range(N):
+                    acc = fabs(self.AB[self.kl + self.ku + j * self.ldab])
+                    dmin = acc if acc < dmin else dmin
+                    dmax = acc if acc > dmax else dmax
+                if dmin <= self.singular_pivot * dmax:
+                    self.factored = 0
+                    return -2
+                self.factored = 1
+                self.h_factored = h
+            dgbtrs(&trans, &N, &self.kl, &self.ku, &nrhs, self.AB, &self.ldab, self.ipiv, self.rhs, &N, &info)
+            size = 0.0
+            for i in range(n):
+                acc = self.rhs[self.perm[i]]
+                if not isfinite(acc):
+                    return -3
+                j = self.free_dofs[i]
+                q[j] += acc
+                v[j] += gamma / (beta * h) * acc
+                qdd[j] += bp * acc
+                size = fabs(acc) if fabs(acc) > size else size
+            for i in range(m):
+                lam[i] += bp * self.rhs[self.perm[n + i]]
+            if size <= self.tol_inc * self.length:
+                viol = 0.0
+                if m:
+                    self._constraints(q, NULL, 0)
+                    for k in range(self.n_cgroups):
+                        cg = &self.cgroups[k]
+                        for i in range(cg.n * cg.n_g):
+                            viol = fabs(cg.g[i]) if fabs(cg.g[i]) > viol else viol
+                if viol <= self.tol_con * self.length:
+                    for i in range(n_all):
+                        a[i] += (1 - af) / (1 - am) * qdd[i]
+                    return it
+            if self.modified and size > self.contraction * previous:
+                self.factored = 0
+            elif size > 1e3 * previous and it > 2:
+                self.factored = 0
+                return -1
+            previous = size
+        self.factored = 0
+        return -1
