@@ -10,17 +10,22 @@ import numpy as np
 import scipy.sparse as sps
 
 from .mesh import Mesh
+from .rigid import RigidBody2D
 
 
 class Assembly:
-    def __init__(self, mesh: Mesh, fixed: np.ndarray):
-        """fixed: boolean mask over the global DOFs."""
+    def __init__(self, mesh: Mesh, fixed: np.ndarray, bodies: tuple[RigidBody2D, ...] = ()):
+        """fixed: boolean mask over the global DOFs: the mesh's, then (x, y, theta) of each rigid body."""
         self.mesh = mesh
         self.element = mesh.element
+        self.bodies = tuple(bodies)
+        self.n_dof = mesh.n_dof + 3 * len(self.bodies)
         self.fixed = np.asarray(fixed, bool)
+        if self.fixed.shape != (self.n_dof,):
+            raise ValueError(f"fixed mask: expected {self.n_dof} entries, got {self.fixed.shape}")
         self.free = np.flatnonzero(~self.fixed)
         self.n_free = len(self.free)
-        reduced = -np.ones(mesh.n_dof, dtype=np.int64)
+        reduced = -np.ones(self.n_dof, dtype=np.int64)
         reduced[self.free] = np.arange(self.n_free)
         self.dofs = mesh.dofs
         self.rdofs = np.ascontiguousarray(reduced[self.dofs], dtype=np.int32)
@@ -29,7 +34,8 @@ class Assembly:
         cols = np.tile(self.rdofs, (1, nd))
         keep = (rows >= 0) & (cols >= 0)
         key = rows.astype(np.int64) * max(self.n_free, 1) + cols
-        pattern = np.unique(key[keep])
+        diagonal = np.arange(self.n_free, dtype=np.int64) * (max(self.n_free, 1) + 1)  # rigid bodies' mass
+        pattern = np.unique(np.concatenate([key[keep], diagonal]))
         self.indices = (pattern % max(self.n_free, 1)).astype(np.int32)
         row_of = pattern // max(self.n_free, 1)
         self.indptr = np.searchsorted(row_of, np.arange(self.n_free + 1)).astype(np.int32)
@@ -37,7 +43,19 @@ class Assembly:
         kmap[~keep] = -1
         self.kmap = np.ascontiguousarray(kmap, dtype=np.int32)
         self.nnz = len(pattern)
-        self.pp = self.element.setup(self.dofs, mesh.e_ref, mesh.params)
+        self.pp = self.element.setup(self.dofs, self.e_ref, mesh.params)
+
+    @property
+    def e_ref(self) -> np.ndarray:
+        """Reference coordinates: the mesh's, then each rigid body's initial (x, y, theta)."""
+        return np.concatenate([self.mesh.e_ref, [c for b in self.bodies for c in b.coordinates]])
+
+    def body_dofs(self, k: int) -> list[int]:
+        """Global DOFs (x, y, theta) of rigid body k."""
+        if not 0 <= k < len(self.bodies):
+            raise IndexError(f"rigid body {k} out of range ({len(self.bodies)} bodies)")
+        start = self.mesh.n_dof + 3 * k
+        return [start, start + 1, start + 2]
 
     def internal(self, e: np.ndarray, tangent: bool = True, energy: bool = False):
         """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""
@@ -50,7 +68,7 @@ class Assembly:
 
     def internal_full(self, e: np.ndarray) -> np.ndarray:
         """Q_int on all DOFs (at fixed DOFs: the reactions' negatives in equilibrium)."""
-        Q = np.zeros(self.mesh.n_dof)
+        Q = np.zeros(self.n_dof)
         self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, self.dofs, Q)
         return Q
 
@@ -60,7 +78,7 @@ class Assembly:
         return float(W.sum())
 
     def mass_matrix(self) -> sps.csr_matrix:
-        """Global M = sum_el M_s (x) I_dim on all DOFs (constant)."""
+        """Global M = sum_el M_s (x) I_dim on all DOFs, then diag(m, m, J) per rigid body (constant)."""
         Ms = self.element.mass(self.mesh.params)
         dim = self.element.dim
         block = np.einsum("eab,ij->eaibj", Ms, np.eye(dim))
@@ -68,5 +86,8 @@ class Assembly:
         block = block.reshape(len(Ms), nd, nd)
         rows = np.repeat(self.dofs, nd, axis=1).ravel()
         cols = np.tile(self.dofs, (1, nd)).ravel()
-        n = self.mesh.n_dof
-        return sps.csr_matrix((block.ravel(), (rows, cols)), shape=(n, n))
+        rigid = [v for b in self.bodies for v in (b.mass, b.mass, b.inertia)]
+        rows = np.concatenate([rows, np.arange(self.mesh.n_dof, self.n_dof)])
+        cols = np.concatenate([cols, np.arange(self.mesh.n_dof, self.n_dof)])
+        data = np.concatenate([block.ravel(), rigid])
+        return sps.csr_matrix((data, (rows, cols)), shape=(self.n_dof, self.n_dof))

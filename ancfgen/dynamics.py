@@ -128,7 +128,7 @@ class CompiledStepper:
         if integ.loads is not None and integ.loads.moments:
             raise ValueError("the compiled step handles constant loads only (nodal moments: compiled=False)")
         n, m = asm.n_free, cs.m
-        reduced = -np.ones(asm.mesh.n_dof, dtype=np.int64)
+        reduced = -np.ones(asm.n_dof, dtype=np.int64)
         reduced[asm.free] = np.arange(n)
         rows_k = np.repeat(np.arange(n), np.diff(asm.indptr))
         cols_k = asm.indices.astype(np.int64)
@@ -167,7 +167,7 @@ class CompiledStepper:
             raise ValueError("compiled step: the mass matrix pattern leaves the stiffness pattern")
         Mv = np.zeros(len(key_k))
         np.add.at(Mv, where, M.data)
-        F = integ.loads.force(asm.mesh.e_ref)[asm.free] if integ.loads is not None else np.zeros(n)
+        F = integ.loads.force(asm.e_ref)[asm.free] if integ.loads is not None else np.zeros(n)
         el = asm.element
         p = {
             "n": n, "m": m, "free": asm.free.astype(np.int32), "indptr": asm.indptr, "indices": asm.indices,
@@ -215,7 +215,7 @@ class Integrator:
     def __init__(self, asm: Assembly, loads: LoadSet | None, constraints: Constraints | None,
                  settings: DynamicSettings, length_scale: float = 1.0):
         self.asm, self.loads, self.s = asm, loads, settings
-        self.cs = constraints or Constraints(asm.mesh.n_dof)
+        self.cs = constraints or Constraints(asm.n_dof)
         self.free = asm.free
         self.length = length_scale
         M = asm.mass_matrix()
@@ -332,7 +332,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     if s.h <= 0 or s.t_end <= 0:
         raise ValueError("dynamics: need h > 0 and t_end > 0")
     integ = Integrator(asm, loads, constraints, s, length_scale)
-    q0 = asm.mesh.e_ref.copy() if q0 is None else np.asarray(q0, float).copy()
+    q0 = asm.e_ref if q0 is None else np.asarray(q0, float).copy()
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
     compiled = CompiledStepper(integ) if s.compiled and not (loads is not None and loads.moments) else None

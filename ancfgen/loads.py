@@ -23,11 +23,17 @@ class LoadSet:
     """Loads scaled together by one load factor: F_ext(e) = constant + sum of moment loads."""
 
     mesh: Mesh
+    n_dof: int | None = None  # all DOFs (default: the mesh's; more with rigid bodies, Assembly.n_dof)
     constant: np.ndarray = field(init=False)
     moments: list[tuple[np.ndarray, float]] = field(default_factory=list)
 
     def __post_init__(self):
-        self.constant = np.zeros(self.mesh.n_dof)
+        self.n_dof = self.n_dof or self.mesh.n_dof
+        self.constant = np.zeros(self.n_dof)
+
+    def add_dof_force(self, dof: int, value: float) -> None:
+        """A generalized force on one global coordinate (e.g. m g on a rigid body's y)."""
+        self.constant[dof] += value
 
     def add_force(self, node: int, value, vector: str = "r") -> None:
         value = np.asarray(value, float)
@@ -66,5 +72,4 @@ class LoadSet:
             rows += [dofs[0], dofs[0], dofs[1], dofs[1]]
             cols += [dofs[0], dofs[1], dofs[0], dofs[1]]
             vals += list(J)
-        n = self.mesh.n_dof
-        return sps.csr_matrix((vals, (rows, cols)), shape=(n, n))
+        return sps.csr_matrix((vals, (rows, cols)), shape=(self.n_dof, self.n_dof))

@@ -120,7 +120,7 @@ def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None 
     s = settings or StaticSettings()
     s.validate()
     t0 = time.perf_counter()
-    e = (asm.mesh.e_ref if e0 is None else np.asarray(e0, float)).copy()
+    e = (asm.e_ref if e0 is None else np.asarray(e0, float)).copy()
     result = StaticResult(e.copy(), 0.0, False, "")
     lam, step = 0.0, s.initial_step
     while lam < 1.0:

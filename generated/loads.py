@@ -28,3 +28,11 @@ def planar_moment_jacobian(v1, v2, M):
     J21 = t4
     J22 = -t3
     return (J11, J12, J21, J22,)
+
+
+def rectangle_mass_properties(a, b, t, rho):
+    """mass and polar inertia about the centre of a rectangle; returns (m, J)."""
+    t0 = a*b*rho*t
+    m = t0
+    J = (1/12)*t0*(a**2 + b**2)
+    return (m, J,)

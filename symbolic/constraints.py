@@ -12,6 +12,9 @@ Library:
   pin_nodes      g = a - b                      two vectors joined (pin between nodes, clamp between gradients)
   slope_angle2d  g = a x (cos c, sin c)         a planar gradient kept at angle c (rheonomic clamp)
   unit_length    g = |a| - 1                    the transverse fibre constraint |r_y| - 1 = 0 (thesis eq. 3.13)
+  rigid_point_ground2d   g = x + R(theta) s - c   a point s of a planar rigid body (x, y, theta) pinned to ground
+  rigid_point_node2d     g = x + R(theta) s - r   ... pinned to an ANCF node's position (revolute joint)
+  rigid_slope2d          g = v x R(theta) u(c)    an ANCF gradient v kept at angle c in the body frame (clamp)
 """
 
 from __future__ import annotations
@@ -70,7 +73,28 @@ def library() -> list[ConstraintSpec]:
         ]
     specs.append(ConstraintSpec("slope_angle2d", "gradient kept at angle c: a x (cos c, sin c)", (("a", 2),),
                                 ("angle",), _cross_angle))
+    specs += [
+        ConstraintSpec("rigid_point_ground2d", "body point to ground: x + R(theta) s - c", (("body", 3),),
+                       ("s0", "s1", "c0", "c1"),
+                       lambda s, c: list(_body_point(s["body"], c) - sp.Matrix([c["c0"], c["c1"]]))),
+        ConstraintSpec("rigid_point_node2d", "body point to an ANCF node: x + R(theta) s - r",
+                       (("body", 3), ("r", 2)), ("s0", "s1"),
+                       lambda s, c: list(_body_point(s["body"], c) - s["r"])),
+        ConstraintSpec("rigid_slope2d", "ANCF gradient at angle c in the body frame: v x R(theta)(cos c, sin c)",
+                       (("body", 3), ("v", 2)), ("angle",),
+                       lambda s, c: [cross2(s["v"], sp.Matrix([sp.cos(s["body"][2] + c["angle"]),
+                                                               sp.sin(s["body"][2] + c["angle"])]))]),
+    ]
     return specs
+
+
+def _rotation(theta: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([[sp.cos(theta), -sp.sin(theta)], [sp.sin(theta), sp.cos(theta)]])
+
+
+def _body_point(body: sp.Matrix, c: dict) -> sp.Matrix:
+    """x + R(theta) s for a planar rigid body (x, y, theta) and a body-fixed point s = (s0, s1)."""
+    return sp.Matrix(body[:2]) + _rotation(body[2]) * sp.Matrix([c["s0"], c["s1"]])
 
 
 def derive_constraint(spec: ConstraintSpec) -> ConstraintIR:

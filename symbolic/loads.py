@@ -40,4 +40,6 @@ def planar_moment() -> list[LoadFunction]:
 
 
 def load_functions() -> list[LoadFunction]:
-    return planar_moment()
+    from .rigid import rectangle_mass_properties
+
+    return [*planar_moment(), rectangle_mass_properties()]
