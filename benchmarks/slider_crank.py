@@ -1,0 +1,89 @@
+"""Flexible slider-crank study: slider position and rod midpoint deflection for soft and stiff rods.
+
+Rigid crank l1 = 0.15 m driven from rest to 150 rad/s (spin-up profile, T_s = 0.02 s) from 90 degrees, ANCF
+cable2d rod l2 = 0.30 m (circular, d = 1 cm, rho = 2770 kg/m^3), massless slider on the x axis; generalized-
+alpha rho_inf = 0.8, h = 1e-4 s, 8 elements. Writes docs/studies/slider_crank.md and slider_crank.png.
+Run: python benchmarks/slider_crank.py
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ancfgen.dynamics import DynamicSettings, integrate
+from ancfgen.mechanisms import rigid_slider_position, slider_crank
+from ancfgen.mesh import Material
+from ancfgen.profiles import SpinUp
+
+ROOT = Path(__file__).resolve().parent.parent
+L1, L2, THETA0, N_EL = 0.15, 0.30, np.pi / 2, 8
+DRIVE = SpinUp(150.0, 0.02)
+
+
+def angle(t: float) -> float:
+    return THETA0 + DRIVE(t)
+
+
+def run(E: float, t_end: float = 0.12):
+    mech = slider_crank(N_EL, angle, L1, L2, rod_material=Material(E, 0.3, 2770.0))
+    rows = []
+    dof = mech.mesh.dof
+
+    def record(st, info):
+        a = st.q[[dof(0, "r", 0), dof(0, "r", 1)]]
+        b = np.array([st.q[dof(N_EL, "r", 0)], 0.0])
+        mid = st.q[[dof(N_EL // 2, "r", 0), dof(N_EL // 2, "r", 1)]]
+        chord = (b - a) / np.linalg.norm(b - a)
+        rows.append((st.t, b[0], rigid_slider_position(angle(st.t), L1, L2),
+                     (mid - a)[0] * chord[1] - (mid - a)[1] * chord[0]))
+
+    t0 = time.perf_counter()
+    r = integrate(mech.assembly, mech.loads, mech.constraints,
+                  DynamicSettings(t_end=t_end, h=1e-4, rho_inf=0.8, newton="modified"), q0=mech.q0,
+                  record=record, every=2)
+    return np.array(rows), r, time.perf_counter() - t0
+
+
+def main() -> None:
+    cases = {"soft, E = 2e9 Pa": 2e9, "medium, E = 2e10 Pa": 2e10, "steel, E = 2e11 Pa": 2e11}
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    lines = ["# Flexible slider-crank", "",
+             "Produced by `benchmarks/slider_crank.py` (rerun it to refresh). " + __doc__.split("\n\n")[1]
+             .replace("\n", " "), "",
+             "| rod | steps | Newton iterations | wall time [s] | max abs(x_s - x_rigid) [m] | max midpoint deflection [m] |",
+             "|---|---|---|---|---|---|"]
+    for i, (label, E) in enumerate(cases.items()):
+        rows, r, seconds = run(E)
+        if i == 0:
+            ax1.plot(rows[:, 0], rows[:, 2], "k--", lw=1, label="rigid rod")
+        ax1.plot(rows[:, 0], rows[:, 1], color=f"C{i}", label=label)
+        ax2.plot(rows[:, 0], rows[:, 3] * 1e3, color=f"C{i}", label=label)
+        lines.append(f"| {label} | {r.steps} | {r.newton_iterations} | {seconds:.2f} | "
+                     f"{np.abs(rows[:, 1] - rows[:, 2]).max():.3e} | {np.abs(rows[:, 3]).max():.3e} |")
+    ax1.set_ylabel("slider position x_s [m]")
+    ax2.set_ylabel("rod midpoint deflection [mm]")
+    ax2.set_xlabel("time [s]")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(ROOT / "docs" / "studies" / "slider_crank.png", dpi=110)
+    lines += ["", "![slider position and rod deflection](slider_crank.png)", "",
+              ("The stiff rod follows the rigid-rod kinematics x_s = l1 cos(theta) + sqrt(l2^2 - l1^2 sin^2(theta)) "
+              "to micrometres; the deviation grows faster than the compliance (about 1/E^2 between 2e11 and 2e10) "
+              "because the foreshortening of the inertial bending deflection dominates the axial compression. "
+              "The soft rod bends visibly and its vibration shows in the slider's motion. Checked by "
+              "tests/test_slider_crank.py."), ""]
+    (ROOT / "docs" / "studies" / "slider_crank.md").write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
