@@ -86,6 +86,7 @@ cdef class Stepper:
     cdef const int* indptr
     cdef const int* indices
     cdef const double* Mv
+    cdef const double* Dv
     cdef const int* kband
     cdef const int* perm
     cdef const double* F
@@ -111,6 +112,7 @@ cdef class Stepper:
         cdef int[::1] indptr = p["indptr"]
         cdef int[::1] indices = p["indices"]
         cdef double[::1] Mv = p["Mv"]
+        cdef double[::1] Dv = p["Dv"]
         cdef int[::1] kband = p["kband"]
         cdef int[::1] perm = p["perm"]
         cdef double[::1] F = p["F"]
@@ -123,6 +125,7 @@ cdef class Stepper:
         self.indptr = &indptr[0]
         self.indices = &indices[0] if self.nnz else NULL
         self.Mv = &Mv[0] if self.nnz else NULL
+        self.Dv = &Dv[0] if self.nnz else NULL
         self.kband = &kband[0] if self.nnz else NULL
         self.perm = &perm[0]
         self.F = &F[0] if self.n else NULL
@@ -258,7 +261,7 @@ cdef class Stepper:
                    int n_all) noexcept nogil:
         cdef int n = self.n, m = self.m, N = self.N, it, i, j, k, r, info, nrhs = 1, refactor
         cdef double am = self.am, af = self.af, beta = self.beta, gamma = self.gamma
-        cdef double bp = (1 - am) / (beta * h * h * (1 - af)), size, previous = 1e300, viol, acc, dmin, dmax
+        cdef double bp = (1 - am) / (beta * h * h * (1 - af)), gp = gamma / (beta * h), size, previous = 1e300, viol, acc, dmin, dmax
         cdef char trans = b'N'
         cdef ConstraintGroup* cg
         # predictor (qdd_{n+1} = 0) on all DOFs; fixed DOFs have zero velocity and acceleration
@@ -279,7 +282,8 @@ cdef class Stepper:
             for i in range(n):
                 acc = 0.0
                 for k in range(self.indptr[i], self.indptr[i + 1]):
-                    acc += self.Mv[k] * qdd[self.free_dofs[self.indices[k]]]
+                    j = self.free_dofs[self.indices[k]]
+                    acc += self.Mv[k] * qdd[j] + self.Dv[k] * v[j]
                 self.x[i] = acc + self.Q[i] - self.F[i]
             for k in range(self.n_cgroups):
                 cg = &self.cgroups[k]
@@ -298,7 +302,7 @@ cdef class Stepper:
             if refactor:
                 memset(self.AB, 0, self.ldab * N * sizeof(double))
                 for k in range(self.nnz):
-                    self.AB[self.kband[k]] += self.Mv[k] + self.Kv[k] / bp
+                    self.AB[self.kband[k]] += self.Mv[k] + (self.Kv[k] + gp * self.Dv[k]) / bp
                 for k in range(self.n_cgroups):
                     cg = &self.cgroups[k]
                     for i in range(cg.n * cg.n_g * cg.n_q):

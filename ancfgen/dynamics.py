@@ -22,6 +22,10 @@ has entries of order one as h -> 0. ``newton = "modified"`` keeps the factorizat
 steps while Newton contracts fast enough, and refactors otherwise. A step whose Newton iteration fails is
 retried with half the step; steps regrow after easy steps; below h_min the run stops with a message and
 keeps every step already computed.
+
+Optional Rayleigh damping adds D v to the equations of motion, D = alpha M + beta K_0 with K_0 the tangent
+stiffness at the initial configuration: linear viscous damping, documented as such (it is not objective
+under large rotations when beta > 0: a rigid rotation of a stiffness-damped body dissipates energy).
 """
 
 from __future__ import annotations
@@ -54,6 +58,8 @@ class DynamicSettings:
     modified_contraction: float = 0.3  # refactor when |dq_k| > this * |dq_{k-1}| under modified Newton
     h_min: float | None = None  # default h / 1024
     compiled: bool = True  # the Newton loop of a step in C (ancfgen._stepper); False: the Python reference
+    rayleigh_mass: float = 0.0  # alpha of the Rayleigh damping D = alpha M + beta K_0
+    rayleigh_stiffness: float = 0.0  # beta; K_0 = tangent stiffness at the initial configuration (constant)
     growth: float = 2.0
     easy_iterations: int = 4
 
@@ -167,12 +173,19 @@ class CompiledStepper:
             raise ValueError("compiled step: the mass matrix pattern leaves the stiffness pattern")
         Mv = np.zeros(len(key_k))
         np.add.at(Mv, where, M.data)
-        F = integ.loads.force(asm.e_ref)[asm.free] if integ.loads is not None else np.zeros(n)
+        Dv = np.zeros(len(key_k))
+        if integ.D is not None:
+            Dc = integ.D.tocoo()
+            at = np.searchsorted(key_k, Dc.row.astype(np.int64) * N + Dc.col)
+            np.add.at(Dv, at, Dc.data)
+        self.loads = integ.loads
+        self.free = asm.free
+        F = np.zeros(n)  # refreshed by set_time
         el = asm.element
         p = {
             "n": n, "m": m, "free": asm.free.astype(np.int32), "indptr": asm.indptr, "indices": asm.indices,
-            "Mv": Mv, "kband": _band_index(rows_k, cols_k, perm, kl, ldab), "perm": perm.astype(np.int32),
-            "bandwidth": kl, "F": np.ascontiguousarray(F),
+            "Mv": Mv, "Dv": Dv, "kband": _band_index(rows_k, cols_k, perm, kl, ldab), "perm": perm.astype(np.int32),
+            "bandwidth": kl, "F": F,
             "alpha_m": integ.am, "alpha_f": integ.af, "beta": integ.beta, "gamma": integ.gamma,
             "tol_increment": s.tol_increment, "tol_constraint": s.tol_constraint, "length": integ.length,
             "max_iterations": s.max_iterations, "modified": int(s.newton == "modified"),
@@ -201,10 +214,14 @@ class CompiledStepper:
                 "g": np.zeros((len(dofs), n_g)), "G": np.zeros((len(dofs), n_g * n_q)),
                 "H": np.zeros((len(dofs), n_q * n_q)), "lam": np.zeros((len(dofs), n_g))})
         self.cs = cs
+        self.F = F
         self.stepper = Stepper(p)
 
     def set_time(self, t: float) -> None:
-        """Refresh the parameters of rheonomic constraints (in place: the stepper holds the arrays)."""
+        """Refresh the external forces and the parameters of rheonomic constraints at t (in place: the
+        stepper holds the arrays)."""
+        if self.loads is not None:
+            self.F[...] = self.loads.configuration_independent(t)[self.free]
         for grp, c in self.params:
             c[...] = self.cs._params(grp, t)
 
@@ -222,6 +239,10 @@ class Integrator:
         self.M_full = M
         self.M = M[self.free][:, self.free].tocsr()
         self.am, self.af, self.beta, self.gamma = settings.parameters()
+        self.D = None
+        if settings.rayleigh_mass or settings.rayleigh_stiffness:
+            _, K0, _ = asm.internal(asm.e_ref)
+            self.D = (settings.rayleigh_mass * self.M + settings.rayleigh_stiffness * K0).tocsr()
         self._lu = None
         self._lu_h = None
         self.factorizations = 0
@@ -231,9 +252,9 @@ class Integrator:
         """Q_int - F_ext on the free DOFs, and its tangent (or None)."""
         Q, K, _ = self.asm.internal(q, tangent=tangent)
         if self.loads is not None:
-            Q = Q - self.loads.force(q)[self.free]
+            Q = Q - self.loads.force(q, t)[self.free]
             if tangent:
-                J = self.loads.jacobian(q)
+                J = self.loads.jacobian(q, t)
                 if J is not None:
                     K = K - J[self.free][:, self.free]
         return Q, K
@@ -287,7 +308,10 @@ class Integrator:
             R, K = self.forces(q, t, tangent=need_tangent)
             g, G, Hl = self.cs.evaluate(q, t, lam if self.cs.m else None)
             Gf = G[:, free] if self.cs.m else None
-            r1 = (self.M @ qdd[free] + R + (Gf.T @ lam if self.cs.m else 0)) / bp
+            r1 = self.M @ qdd[free] + R + (Gf.T @ lam if self.cs.m else 0)
+            if self.D is not None:
+                r1 = r1 + self.D @ v[free]
+            r1 = r1 / bp
             rhs = -np.concatenate([r1, g]) if self.cs.m else -r1
             if not np.all(np.isfinite(rhs)):
                 raise _Failed("non-finite residual")
@@ -295,6 +319,8 @@ class Integrator:
                 if self.cs.m:
                     K = K + Hl[free][:, free]
                 A = self.M + K / bp
+                if self.D is not None:
+                    A = A + self.D * (gamma / (beta * h) / bp)
                 if self.cs.m:
                     A = sps.bmat([[A, Gf.T], [Gf, None]])
                 self._lu, self._lu_h = self._factor(A), h

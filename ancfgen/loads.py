@@ -5,10 +5,14 @@ is a point force; on a gradient it is a generalized force). Gravity: f = sum_el 
 nodal vector a, from the element's closed-form gravity kernel. A moment M on a node does virtual work
 M delta theta, with theta the angle of the node's gradient vector (generated/loads.py, derived in
 ancfgen.symbolic.loads): it depends on the configuration and contributes to the tangent.
+
+Any force or moment may carry a time factor f(t) (default 1): F_ext(e, t) = sum_k f_k(t) F_k(e). In a
+static analysis t is unused and the solver's load factor scales everything.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,58 +21,73 @@ import scipy.sparse as sps
 from .generated import loads as generated_loads
 from .mesh import Mesh
 
+TimeFactor = Callable[[float], float] | None
+
 
 @dataclass
 class LoadSet:
-    """Loads scaled together by one load factor: F_ext(e) = constant + sum of moment loads."""
-
     mesh: Mesh
     n_dof: int | None = None  # all DOFs (default: the mesh's; more with rigid bodies, Assembly.n_dof)
-    constant: np.ndarray = field(init=False)
-    moments: list[tuple[np.ndarray, float]] = field(default_factory=list)
+    constant: np.ndarray = field(init=False)  # loads without a time factor
+    timed: list[tuple[np.ndarray, Callable[[float], float]]] = field(default_factory=list)
+    moments: list[tuple[np.ndarray, float, TimeFactor]] = field(default_factory=list)
 
     def __post_init__(self):
         self.n_dof = self.n_dof or self.mesh.n_dof
         self.constant = np.zeros(self.n_dof)
 
-    def add_dof_force(self, dof: int, value: float) -> None:
-        """A generalized force on one global coordinate (e.g. m g on a rigid body's y)."""
-        self.constant[dof] += value
+    def _add(self, dofs, values, factor: TimeFactor) -> None:
+        if factor is None:
+            np.add.at(self.constant, dofs, values)
+        else:
+            F = np.zeros(self.n_dof)
+            np.add.at(F, dofs, values)
+            self.timed.append((F, factor))
 
-    def add_force(self, node: int, value, vector: str = "r") -> None:
+    def add_dof_force(self, dof: int, value: float, factor: TimeFactor = None) -> None:
+        """A generalized force on one global coordinate (e.g. m g on a rigid body's y)."""
+        self._add([dof], [value], factor)
+
+    def add_force(self, node: int, value, vector: str = "r", factor: TimeFactor = None) -> None:
         value = np.asarray(value, float)
         if value.shape != (self.mesh.element.dim,):
             raise ValueError(f"force on node {node}: expected {self.mesh.element.dim} components, got {value}")
-        for i, f in enumerate(value):
-            self.constant[self.mesh.dof(node, vector, i)] += f
+        self._add([self.mesh.dof(node, vector, i) for i in range(len(value))], value, factor)
 
     def add_gravity(self, g) -> None:
         g = np.asarray(g, float)
         fa = self.mesh.element.gravity(self.mesh.params)  # (n_el, n_vectors)
-        dim = self.mesh.element.dim
-        np.add.at(self.constant, self.mesh.dofs.ravel(), (fa[:, :, None] * g[None, None, :]).reshape(-1))
-        del dim
+        self._add(self.mesh.dofs.ravel(), (fa[:, :, None] * g[None, None, :]).reshape(-1), None)
 
-    def add_moment(self, node: int, value: float, vector: str = "r_x") -> None:
+    def add_moment(self, node: int, value: float, vector: str = "r_x", factor: TimeFactor = None) -> None:
         if self.mesh.element.dim != 2:
             raise ValueError("nodal moments are implemented for planar elements")
         dofs = np.array([self.mesh.dof(node, vector, i) for i in range(2)])
-        self.moments.append((dofs, float(value)))
+        self.moments.append((dofs, float(value), factor))
 
-    def force(self, e: np.ndarray) -> np.ndarray:
-        """F_ext(e) on all DOFs at load factor 1."""
+    def configuration_independent(self, t: float = 0.0) -> np.ndarray:
+        """The forces that do not depend on e, at time t."""
         F = self.constant.copy()
-        for dofs, M in self.moments:
-            F[dofs] += generated_loads.planar_moment_force(e[dofs[0]], e[dofs[1]], M)
+        for Fk, f in self.timed:
+            F += f(t) * Fk
         return F
 
-    def jacobian(self, e: np.ndarray) -> sps.csr_matrix | None:
+    def force(self, e: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """F_ext(e, t) on all DOFs (at load factor 1)."""
+        F = self.configuration_independent(t)
+        for dofs, M, f in self.moments:
+            scale = 1.0 if f is None else f(t)
+            F[dofs] += generated_loads.planar_moment_force(e[dofs[0]], e[dofs[1]], scale * M)
+        return F
+
+    def jacobian(self, e: np.ndarray, t: float = 0.0) -> sps.csr_matrix | None:
         """dF_ext/de on all DOFs (None when the loads do not depend on the configuration)."""
         if not self.moments:
             return None
         rows, cols, vals = [], [], []
-        for dofs, M in self.moments:
-            J = generated_loads.planar_moment_jacobian(e[dofs[0]], e[dofs[1]], M)
+        for dofs, M, f in self.moments:
+            scale = 1.0 if f is None else f(t)
+            J = generated_loads.planar_moment_jacobian(e[dofs[0]], e[dofs[1]], scale * M)
             rows += [dofs[0], dofs[0], dofs[1], dofs[1]]
             cols += [dofs[0], dofs[1], dofs[0], dofs[1]]
             vals += list(J)

@@ -221,3 +221,42 @@ def test_compiled_step_equals_python_reference(newton):
     np.testing.assert_allclose(runs[True].state.lam, runs[False].state.lam, rtol=1e-6,
                                atol=1e-6 * np.abs(runs[False].state.lam).max())
     assert runs[True].newton_iterations == runs[False].newton_iterations
+
+
+def test_rayleigh_damping_dissipates_and_compiled_equals_reference():
+    """D = alpha M + beta K_0 on the pendulum: energy decays faster than undamped; both step paths agree."""
+    finals = {}
+    for compiled in (True, False):
+        for beta in (0.0, 1e-3):
+            m = _mesh(6)
+            asm = Assembly(m, np.zeros(m.n_dof, bool))
+            loads = LoadSet(m)
+            loads.add_gravity(G)
+            cs = Constraints(m.n_dof)
+            pin(cs, m, 0)
+            settings = DynamicSettings(t_end=0.3, h=1e-3, rho_inf=1.0, rayleigh_mass=0.5, rayleigh_stiffness=beta,
+                                       compiled=compiled)
+            r = integrate(asm, loads, cs, settings)
+            assert r.converged
+            M, F = asm.mass_matrix(), loads.force(m.e_ref)
+            st = r.state
+            finals[compiled, beta] = (st.q, 0.5 * st.v @ (M @ st.v) + asm.strain_energy(st.q) - F @ (st.q - m.e_ref))
+    for beta in (0.0, 1e-3):
+        np.testing.assert_allclose(finals[True, beta][0], finals[False, beta][0], atol=1e-9)
+        assert finals[True, beta][1] < -1e-3  # dissipated (the undamped run keeps E to 1e-5 J)
+    assert finals[True, 1e-3][1] < finals[True, 0.0][1]
+
+
+def test_time_dependent_force_moves_the_compiled_and_reference_alike():
+    runs = {}
+    for compiled in (True, False):
+        m = _mesh(4)
+        fixed = np.zeros(m.n_dof, bool)
+        fixed[:4] = True  # clamp node 0
+        asm = Assembly(m, fixed)
+        loads = LoadSet(m)
+        loads.add_force(4, [0.0, -0.5], factor=lambda t: np.sin(20 * t))
+        r = integrate(asm, loads, None, DynamicSettings(t_end=0.2, h=1e-3, compiled=compiled))
+        runs[compiled] = r.state.q
+    np.testing.assert_allclose(runs[True], runs[False], atol=1e-10)
+    assert np.abs(runs[True] - _mesh(4).e_ref).max() > 1e-3
