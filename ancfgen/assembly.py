@@ -10,16 +10,17 @@ import numpy as np
 import scipy.sparse as sps
 
 from .mesh import Mesh
-from .rigid import RigidBody2D
+from .rigid import RigidBody2D, RigidBody3D
 
 
 class Assembly:
-    def __init__(self, mesh: Mesh, fixed: np.ndarray, bodies: tuple[RigidBody2D, ...] = ()):
-        """fixed: boolean mask over the global DOFs: the mesh's, then (x, y, theta) of each rigid body."""
+    def __init__(self, mesh: Mesh, fixed: np.ndarray, bodies: tuple[RigidBody2D | RigidBody3D, ...] = ()):
+        """fixed: boolean mask over the global DOFs: the mesh's, then each rigid body's coordinates."""
         self.mesh = mesh
         self.element = mesh.element
         self.bodies = tuple(bodies)
-        self.n_dof = mesh.n_dof + 3 * len(self.bodies)
+        self.body_start = mesh.n_dof + np.concatenate([[0], np.cumsum([b.n_coordinates for b in bodies])])
+        self.n_dof = int(self.body_start[-1])
         self.fixed = np.asarray(fixed, bool)
         if self.fixed.shape != (self.n_dof,):
             raise ValueError(f"fixed mask: expected {self.n_dof} entries, got {self.fixed.shape}")
@@ -34,8 +35,12 @@ class Assembly:
         cols = np.tile(self.rdofs, (1, nd))
         keep = (rows >= 0) & (cols >= 0)
         key = rows.astype(np.int64) * max(self.n_free, 1) + cols
-        diagonal = np.arange(self.n_free, dtype=np.int64) * (max(self.n_free, 1) + 1)  # rigid bodies' mass
-        pattern = np.unique(np.concatenate([key[keep], diagonal]))
+        blocks = [key[keep]]
+        for k in range(len(self.bodies)):  # rigid bodies' mass blocks
+            r = reduced[self.body_dofs(k)]
+            r = r[r >= 0]
+            blocks.append((r[:, None] * max(self.n_free, 1) + r[None, :]).ravel())
+        pattern = np.unique(np.concatenate(blocks))
         self.indices = (pattern % max(self.n_free, 1)).astype(np.int32)
         row_of = pattern // max(self.n_free, 1)
         self.indptr = np.searchsorted(row_of, np.arange(self.n_free + 1)).astype(np.int32)
@@ -47,15 +52,14 @@ class Assembly:
 
     @property
     def e_ref(self) -> np.ndarray:
-        """Reference coordinates: the mesh's, then each rigid body's initial (x, y, theta)."""
+        """Reference coordinates: the mesh's, then each rigid body's initial coordinates."""
         return np.concatenate([self.mesh.e_ref, [c for b in self.bodies for c in b.coordinates]])
 
     def body_dofs(self, k: int) -> list[int]:
-        """Global DOFs (x, y, theta) of rigid body k."""
+        """Global DOFs of rigid body k: (x, y, theta) in 2D, (r, u_1, u_2, u_3) in 3D."""
         if not 0 <= k < len(self.bodies):
             raise IndexError(f"rigid body {k} out of range ({len(self.bodies)} bodies)")
-        start = self.mesh.n_dof + 3 * k
-        return [start, start + 1, start + 2]
+        return list(range(int(self.body_start[k]), int(self.body_start[k + 1])))
 
     def internal(self, e: np.ndarray, tangent: bool = True, energy: bool = False):
         """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""
@@ -78,7 +82,7 @@ class Assembly:
         return float(W.sum())
 
     def mass_matrix(self) -> sps.csr_matrix:
-        """Global M = sum_el M_s (x) I_dim on all DOFs, then diag(m, m, J) per rigid body (constant)."""
+        """Global M = sum_el M_s (x) I_dim on all DOFs, then each rigid body's constant mass block."""
         Ms = self.element.mass(self.mesh.params)
         dim = self.element.dim
         block = np.einsum("eab,ij->eaibj", Ms, np.eye(dim))
@@ -86,8 +90,11 @@ class Assembly:
         block = block.reshape(len(Ms), nd, nd)
         rows = np.repeat(self.dofs, nd, axis=1).ravel()
         cols = np.tile(self.dofs, (1, nd)).ravel()
-        rigid = [v for b in self.bodies for v in (b.mass, b.mass, b.inertia)]
-        rows = np.concatenate([rows, np.arange(self.mesh.n_dof, self.n_dof)])
-        cols = np.concatenate([cols, np.arange(self.mesh.n_dof, self.n_dof)])
-        data = np.concatenate([block.ravel(), rigid])
+        rows, cols, data = [rows], [cols], [block.ravel()]
+        for k, body in enumerate(self.bodies):
+            d = np.array(self.body_dofs(k))
+            rows.append(np.repeat(d, len(d)))
+            cols.append(np.tile(d, len(d)))
+            data.append(body.mass_block().ravel())
+        rows, cols, data = np.concatenate(rows), np.concatenate(cols), np.concatenate(data)
         return sps.csr_matrix((data, (rows, cols)), shape=(self.n_dof, self.n_dof))

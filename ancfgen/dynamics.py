@@ -10,7 +10,9 @@ on the free DOFs, M constant. With the algorithmic acceleration a (Chung & Hulbe
 
 alpha_m = (2 rho_inf - 1)/(rho_inf + 1), alpha_f = rho_inf/(rho_inf + 1), gamma = 1/2 + alpha_f - alpha_m,
 beta = (gamma + 1/2)^2 / 4. rho_inf = 1 is the trapezoidal rule (no dissipation); Newmark's average
-acceleration and HHT-alpha are special cases (``newmark`` and ``hht`` give their parameters).
+acceleration and HHT-alpha are special cases (``newmark`` and ``hht`` give their parameters). With nonlinear
+constraints (unit-length, orthogonality) use rho_inf < 1: at rho_inf = 1 the index-3 iteration lets the
+velocity-constraint violation grow (tests/test_rigid3d.py measures it), as Arnold & Bruls (2007) note.
 
 Newton on (q, lambda) with dqdd/dq = beta' = (1 - alpha_m)/(beta h^2 (1 - alpha_f)). Scaling (Bottasso et al.
 2008): the dynamic rows are divided by beta' and the multipliers solved as mu = lambda / beta', so
@@ -193,7 +195,7 @@ class CompiledStepper:
             "elements": [{"address": el.module.batch_address(el.flavor["id"]),
                           "tables": [t.table for t in el.terms], "weights": [t.weights for t in el.terms],
                           "pp": list(asm.pp), "dofs": asm.dofs, "params": asm.mesh.params,
-                          "rdofs": asm.rdofs, "kmap": asm.kmap}],
+                          "rdofs": asm.rdofs, "kmap": asm.kmap}] if asm.mesh.n_elements else [],
             "constraints": [],
         }
         self.params = []

@@ -74,6 +74,13 @@ class Mesh:
     connectivity: np.ndarray  # (n_el, nodes per element)
     params: np.ndarray  # (n_el, n_params)
 
+    @classmethod
+    def empty(cls, element: ElementType) -> Mesh:
+        """No nodes and no elements: a model of rigid bodies only."""
+        nv = len(element.node_vectors)
+        return cls(element, np.zeros((0, nv, element.dim)), np.zeros((0, element.n_nodes), dtype=np.int64),
+                   np.zeros((0, len(element.params))))
+
     @property
     def n_nodes(self) -> int:
         return len(self.nodes)
@@ -100,7 +107,8 @@ class Mesh:
         per_node = self.nodes.shape[1] * self.nodes.shape[2]
         local = np.arange(per_node)
         return np.ascontiguousarray(
-            (self.connectivity[:, :, None] * per_node + local[None, None, :]).reshape(self.n_elements, -1),
+            (self.connectivity[:, :, None] * per_node + local[None, None, :]).reshape(
+                self.n_elements, self.connectivity.shape[1] * per_node),
             dtype=np.int32)
 
     def node_values(self, e: np.ndarray) -> np.ndarray:

@@ -36,3 +36,14 @@ def rectangle_mass_properties(a, b, t, rho):
     m = t0
     J = (1/12)*t0*(a**2 + b**2)
     return (m, J,)
+
+
+def box_mass_properties(a, b, c, rho):
+    """mass and second moments about the centre of a box; returns (m, E11, E22, E33)."""
+    t0 = b*c*rho
+    t1 = (1/12)*a*rho
+    m = a*t0
+    E11 = (1/12)*a**3*t0
+    E22 = b**3*c*t1
+    E33 = b*c**3*t1
+    return (m, E11, E22, E33,)

@@ -15,6 +15,9 @@ Library:
   rigid_point_ground2d   g = x + R(theta) s - c   a point s of a planar rigid body (x, y, theta) pinned to ground
   rigid_point_node2d     g = x + R(theta) s - r   ... pinned to an ANCF node's position (revolute joint)
   rigid_slope2d          g = v x R(theta) u(c)    an ANCF gradient v kept at angle c in the body frame (clamp)
+  orthogonal3d           g = a . b                two vectors kept orthogonal (rigidity of natural coordinates)
+  natural_point_ground3d g = r + s_i u_i - c      a point s of a spatial rigid body in natural coordinates
+  natural_point_node3d   g = r + s_i u_i - r_n    (r, u_1, u_2, u_3) pinned to ground or to an ANCF node
 """
 
 from __future__ import annotations
@@ -85,7 +88,23 @@ def library() -> list[ConstraintSpec]:
                        lambda s, c: [cross2(s["v"], sp.Matrix([sp.cos(s["body"][2] + c["angle"]),
                                                                sp.sin(s["body"][2] + c["angle"])]))]),
     ]
+    specs += [
+        ConstraintSpec("orthogonal3d", "two vectors orthogonal: a . b", (("a", 3), ("b", 3)), (),
+                       lambda s, c: [s["a"].dot(s["b"])]),
+        ConstraintSpec("natural_point_ground3d", "body point to ground: r + s_i u_i - c", (("body", 12),),
+                       ("s0", "s1", "s2", "c0", "c1", "c2"),
+                       lambda s, c: list(_natural_point(s["body"], c) - sp.Matrix([c["c0"], c["c1"], c["c2"]]))),
+        ConstraintSpec("natural_point_node3d", "body point to an ANCF node: r + s_i u_i - r_n",
+                       (("body", 12), ("r", 3)), ("s0", "s1", "s2"),
+                       lambda s, c: list(_natural_point(s["body"], c) - s["r"])),
+    ]
     return specs
+
+
+def _natural_point(body: sp.Matrix, c: dict) -> sp.Matrix:
+    """r + s_1 u_1 + s_2 u_2 + s_3 u_3 for natural coordinates (r, u_1, u_2, u_3) and a body point s."""
+    return sp.Matrix(body[0:3]) + sum((c[f"s{i}"] * sp.Matrix(body[3 + 3 * i:6 + 3 * i]) for i in range(3)),
+                                      sp.zeros(3, 1))
 
 
 def _rotation(theta: sp.Expr) -> sp.Matrix:

@@ -40,6 +40,6 @@ def planar_moment() -> list[LoadFunction]:
 
 
 def load_functions() -> list[LoadFunction]:
-    from .rigid import rectangle_mass_properties
+    from .rigid import box_mass_properties, rectangle_mass_properties
 
-    return [*planar_moment(), rectangle_mass_properties()]
+    return [*planar_moment(), rectangle_mass_properties(), box_mass_properties()]
