@@ -10,11 +10,12 @@ import numpy as np
 import scipy.sparse as sps
 
 from .mesh import Mesh
-from .rigid import RigidBody2D, RigidBody3D
+from .rigid import RigidBody2D, RigidBody3D, SlidingCoordinate
 
 
 class Assembly:
-    def __init__(self, mesh: Mesh, fixed: np.ndarray, bodies: tuple[RigidBody2D | RigidBody3D, ...] = ()):
+    def __init__(self, mesh: Mesh, fixed: np.ndarray,
+                 bodies: tuple[RigidBody2D | RigidBody3D | SlidingCoordinate, ...] = ()):
         """fixed: boolean mask over the global DOFs: the mesh's, then each rigid body's coordinates."""
         self.mesh = mesh
         self.element = mesh.element

@@ -43,6 +43,24 @@ class Constraints:
         self.groups: dict[str, _Group] = {}
         self.m = 0
         self._arrays: dict[str, tuple] | None = None
+        self.sliders: list[tuple[str, int, Mesh, int, list[int]]] = []  # kind, instance, mesh, sigma, point
+
+    def after_step(self, e: np.ndarray) -> bool:
+        """Re-seat sliding joints on the element that now holds their parameter; True if any moved (the
+        sparsity pattern changed). Raises ConstraintError when a slider leaves its cable."""
+        moved = False
+        for kind, i, mesh, sigma, point in self.sliders:
+            s = e[sigma]
+            if not 0.0 <= s <= mesh.n_elements:
+                raise ConstraintError(f"{self.groups[kind].labels[i]}: the sliding point left the cable "
+                                      f"(sigma = {s:.6g} outside [0, {mesh.n_elements}])")
+            k = min(int(s), mesh.n_elements - 1)
+            if k != self.groups[kind].params[i][1]:
+                self.groups[kind].dofs[i] = [*mesh.dofs[k], sigma, *point]
+                self.groups[kind].params[i] = [mesh.params[k, mesh.element.params.index("L")], k]
+                self._arrays = None
+                moved = True
+        return moved
 
     def add(self, kind: str, dofs, params: list[Param] = (), label: str = "") -> range:
         """One instance of a constraint type on global DOFs; returns its rows."""
@@ -210,6 +228,22 @@ def transverse_fibres(cs: Constraints, mesh: Mesh, nodes=None) -> list[range]:
     nodes = range(mesh.n_nodes) if nodes is None else nodes
     return [cs.add(f"unit_length{d}d", _vector_dofs(mesh, k, "r_y", f"transverse fibre at node {k}"),
                    label=f"fibre node {k}") for k in nodes]
+
+
+def slide(cs: Constraints, mesh: Mesh, sigma_dof: int, point_dofs: list[int], sigma0: float) -> range:
+    """A point (two global DOFs, e.g. a rigid body's x and y) sliding without friction along the cable
+    ``mesh``; ``sigma_dof`` is its massless sliding coordinate (rigid.SlidingCoordinate), sigma = element
+    index + local xi, starting at sigma0. The joint moves from element to element as sigma does."""
+    kind = f"slide_{mesh.element.variant}"
+    if kind not in kernels.SIZES:
+        raise ConstraintError(f"slide: no sliding joint for {mesh.element.variant}")
+    if not 0 <= sigma0 <= mesh.n_elements:
+        raise ConstraintError(f"slide: sigma0 = {sigma0} outside [0, {mesh.n_elements}]")
+    k = min(int(sigma0), mesh.n_elements - 1)
+    rows = cs.add(kind, [*mesh.dofs[k], sigma_dof, *point_dofs],
+                  [mesh.params[k, mesh.element.params.index("L")], k], label=f"slide on element {k}")
+    cs.sliders.append((kind, len(cs.groups[kind].dofs) - 1, mesh, sigma_dof, list(point_dofs)))
+    return rows
 
 
 def prescribe(cs: Constraints, mesh: Mesh, node: int, vector: str, component: int, value: Param) -> range:

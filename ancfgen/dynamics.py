@@ -41,7 +41,7 @@ import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
 from .assembly import Assembly
-from .constraints import Constraints
+from .constraints import ConstraintError, Constraints
 from .generated.constraints_binding import SIZES as CONSTRAINT_SIZES
 from .generated.constraints_binding import address as cs_address
 from .loads import LoadSet
@@ -363,7 +363,8 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     q0 = asm.e_ref if q0 is None else np.asarray(q0, float).copy()
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
-    compiled = CompiledStepper(integ) if s.compiled and not (loads is not None and loads.moments) else None
+    use_compiled = s.compiled and not (loads is not None and loads.moments)
+    compiled = CompiledStepper(integ) if use_compiled else None
 
     def advance(st: State, h: float) -> tuple[State, int]:
         if compiled is None:
@@ -396,6 +397,14 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
                                   f"the step size fell below h_min = {h_min:.3g}; every step until then is kept")
                 break
             continue
+        try:
+            if integ.cs.after_step(new.q):  # a sliding joint moved to the next element: new pattern
+                integ._lu = None
+                if use_compiled:
+                    compiled = CompiledStepper(integ)
+        except ConstraintError as err:
+            result.message = f"stopped at t = {st.t:.6g}: {err}; every step until then is kept"
+            break
         st = new
         result.steps += 1
         result.newton_iterations += iters

@@ -46,6 +46,21 @@ class RigidBody2D:
 
 
 @dataclass(frozen=True)
+class SlidingCoordinate:
+    """A massless coordinate: the parameter sigma of a point sliding along a cable (constraints.slide)."""
+
+    value: float
+    n_coordinates = 1
+
+    @property
+    def coordinates(self) -> tuple[float, ...]:
+        return (self.value,)
+
+    def mass_block(self) -> np.ndarray:
+        return np.zeros((1, 1))
+
+
+@dataclass(frozen=True)
 class RigidBody3D:
     mass: float
     second_moments: tuple[float, float, float]  # E_ii = int x_i^2 dm about the centre, principal axes

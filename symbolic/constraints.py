@@ -18,6 +18,8 @@ Library:
   orthogonal3d           g = a . b                two vectors kept orthogonal (rigidity of natural coordinates)
   natural_point_ground3d g = r + s_i u_i - c      a point s of a spatial rigid body in natural coordinates
   natural_point_node3d   g = r + s_i u_i - r_n    (r, u_1, u_2, u_3) pinned to ground or to an ANCF node
+  slide_cable2d          g = S(sigma - k) e - p   a point p sliding along a cable2d element (sigma: a sliding
+                                                  coordinate, element k = floor(sigma), frictionless)
 """
 
 from __future__ import annotations
@@ -98,7 +100,32 @@ def library() -> list[ConstraintSpec]:
                        (("body", 12), ("r", 3)), ("s0", "s1", "s2"),
                        lambda s, c: list(_natural_point(s["body"], c) - s["r"])),
     ]
+    specs.append(_slide("cable2d"))
     return specs
+
+
+def _slide(variant: str) -> ConstraintSpec:
+    """r(xi) = sum_a N_a(xi) s_a e_a of the element (its own shape functions, scales s_a = L^k_a) at
+    xi = sigma - k, minus the sliding point p."""
+    from .derive import parametric_coordinates, shape_functions
+    from .elements import get_spec
+
+    spec = get_spec(variant)
+    if len(spec.directions) != 1:
+        raise ValueError(f"slide: {variant} is not a line element")
+    shapes = shape_functions(spec)
+    (xi,) = parametric_coordinates(spec)
+    dim, n = spec.dim, spec.n_vectors
+
+    def equations(s, c):
+        x = s["sigma"][0] - c["k"]
+        scale = [sc.subs(sp.Symbol("L", positive=True), c["L"]) for sc in shapes.scale]
+        r = sum((N.subs(xi, x) * sc * sp.Matrix(s["e"][a * dim:(a + 1) * dim])
+                 for a, (N, sc) in enumerate(zip(shapes.parametric, scale))), sp.zeros(dim, 1))
+        return list(r - s["p"])
+
+    return ConstraintSpec(f"slide_{variant}", f"point sliding along a {variant} element: S(sigma - k) e - p",
+                          (("e", n * dim), ("sigma", 1), ("p", dim)), ("L", "k"), equations)
 
 
 def _natural_point(body: sp.Matrix, c: dict) -> sp.Matrix:
