@@ -27,6 +27,9 @@ def _run(args) -> int:
     except SceneError as err:
         print(f"ancfgen: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # a dynamic run has written what it computed
+        print("ancfgen: interrupted", file=sys.stderr)
+        return 130
     return 0 if result.converged else 1
 
 
@@ -57,7 +60,7 @@ def _docs(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="ancfgen", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("run", help="solve a scene file and write its results folder")
+    p = sub.add_parser("run", help="run a scene file (static, dynamic or eigen) and write its results folder")
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--out", help="results folder (default: [output] folder, or results/<name>)")
     p.set_defaults(func=_run)

@@ -386,6 +386,8 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         record(st, {"iterations": 0, "h": 0.0})
     while st.t < s.t_end * (1 - 1e-12):
         h_step = min(h, s.t_end - st.t)
+        if s.t_end - st.t - h_step < 1e-9 * h_step:  # land on t_end exactly, without a sliver of a step
+            h_step = s.t_end - st.t
         try:
             new, iters = advance(st, h_step)
         except _Failed as why:
@@ -405,6 +407,8 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         except ConstraintError as err:
             result.message = f"stopped at t = {st.t:.6g}: {err}; every step until then is kept"
             break
+        if abs(new.t - s.t_end) < 1e-9 * h_step:
+            new.t = s.t_end
         st = new
         result.steps += 1
         result.newton_iterations += iters

@@ -1,7 +1,9 @@
-"""Scene -> model (element, mesh, constraints, loads) -> static solution -> results folder.
+"""Scene -> model (element, mesh, fixed coordinates, joints, loads, initial velocity) -> analysis -> results.
 
-Results folder: ``results.json`` (scene echo, sensors, final nodal coordinates, solver statistics; schema in
-docs/scenes.md) and ``shape.png`` (reference and deformed centre lines).
+Static: ``results.json`` (scene echo, sensors, final nodal coordinates, solver statistics) and ``shape.png``.
+Dynamic: ``timeseries.csv``, ``timeseries.pvd`` + ``vtu/`` written as the run goes (ancfgen.results), then
+``results.json``, ``shape.png``, ``trajectory.png`` and ``energy.png``. Eigen: ``results.json`` (frequencies,
+omega_max, spread, mode shapes) and ``modes.png``. Formats in docs/scenes.md.
 """
 
 from __future__ import annotations
@@ -10,17 +12,44 @@ import json
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from . import constraints as joints
 from .assembly import Assembly
+from .constraints import ConstraintError, Constraints
+from .dynamics import DynamicResult, integrate
 from .element import ElementType
+from .initial import rigid_velocity
 from .loads import LoadSet
 from .mesh import Mesh, circular_arc, straight_line
-from .scene import Arc, Force, Gravity, Moment, Scene
+from .scene import (
+    Arc,
+    Clamp,
+    Force,
+    Gravity,
+    Moment,
+    Pin,
+    Prescribe,
+    RheonomicClamp,
+    Scene,
+    SceneError,
+    TransverseFibres,
+)
 from .static import StaticResult, solve_static
+
+
+@dataclass(frozen=True)
+class _Offset:
+    """value + motion(t): the parameter of a prescribed coordinate."""
+
+    value: float
+    motion: object = None
+
+    def __call__(self, t: float) -> float:
+        return self.value + (self.motion(t) if self.motion is not None else 0.0)
 
 
 @dataclass
@@ -30,6 +59,10 @@ class Model:
     mesh: Mesh
     assembly: Assembly
     loads: LoadSet
+    constraints: Constraints | None = None  # the joints (None: no [[joint]])
+    joint_rows: list[list[int]] = field(default_factory=list)  # constraint rows of each joint
+    gravity: np.ndarray | None = None  # the gravity part of loads.constant (all DOFs)
+    v0: np.ndarray | None = None  # initial velocity (all DOFs)
 
     @classmethod
     def from_scene(cls, scene: Scene) -> Model:
@@ -49,7 +82,7 @@ class Model:
                 comps = range(element.dim) if not comp else ["xyz".index(comp)]
                 for i in comps:
                     fixed[mesh.dof(node, name, i)] = True
-        loads = LoadSet(mesh)
+        loads, gravity = LoadSet(mesh), LoadSet(mesh)
         for ld in scene.loads:
             if isinstance(ld, Force):
                 loads.add_force(scene.node_index(ld.node), ld.value, ld.vector)
@@ -57,7 +90,82 @@ class Model:
                 loads.add_moment(scene.node_index(ld.node), ld.value, ld.vector)
             elif isinstance(ld, Gravity):
                 loads.add_gravity(ld.g)
-        return cls(scene, element, mesh, Assembly(mesh, fixed), loads)
+                gravity.add_gravity(ld.g)
+        model = cls(scene, element, mesh, Assembly(mesh, fixed), loads, gravity=gravity.constant)
+        model._add_joints()
+        if scene.kind == "dynamic":
+            model._initial_velocity()
+        return model
+
+    def _add_joints(self) -> None:
+        """Build each [[joint]]; an impossible one (unknown vector, redundant with the joints before it or
+        with [[fix]], violated in the reference configuration) is a SceneError naming it."""
+        scene, mesh = self.scene, self.mesh
+        if not scene.joints:
+            return
+        cs = Constraints(mesh.n_dof)
+        for i, jt in enumerate(scene.joints):
+            key = f"joint[{i}]"
+            first = cs.m
+            try:
+                if isinstance(jt, Pin):
+                    joints.pin(cs, mesh, scene.node_index(jt.node),
+                               None if jt.to_node is None else scene.node_index(jt.to_node), jt.at)
+                elif isinstance(jt, Clamp):
+                    joints.clamp(cs, mesh, scene.node_index(jt.node))
+                elif isinstance(jt, RheonomicClamp):
+                    joints.rheonomic_clamp(cs, mesh, scene.node_index(jt.node), jt.angle)
+                elif isinstance(jt, TransverseFibres):
+                    nodes = None if jt.nodes is None else [scene.node_index(n) for n in jt.nodes]
+                    joints.transverse_fibres(cs, mesh, nodes)
+                elif isinstance(jt, Prescribe):
+                    k, comp = scene.node_index(jt.node), "xyz".index(jt.component)
+                    value = mesh.nodes[k, self.element.vector_index(jt.vector), comp] if jt.value is None \
+                        else jt.value
+                    joints.prescribe(cs, mesh, k, jt.vector, comp, _Offset(float(value), jt.motion))
+                cs.check(mesh.e_ref, self.assembly.free)
+            except ConstraintError as err:
+                raise SceneError(f"{scene.source}: [{key}] {err}") from None
+            rows = list(range(first, cs.m))
+            g = cs.evaluate(mesh.e_ref, 0.0, jacobian=False)[0][rows]
+            if np.max(np.abs(g)) > 1e-10 * scene.geometry.length:
+                raise SceneError(f"{scene.source}: [{key}] the reference configuration violates this joint "
+                                 f"at t = 0 (|g| = {np.max(np.abs(g)):.3g}); the scene starts from the "
+                                 f"reference")
+            self.joint_rows.append(rows)
+        self.constraints = cs
+
+    def _initial_velocity(self) -> None:
+        """v0 from [initial] (rigid motion; default at rest); it must leave [[fix]] coordinates at rest and
+        satisfy the joints at velocity level, G v0 + dg/dt = 0 at t = 0."""
+        scene, mesh = self.scene, self.mesh
+        ini = scene.initial
+        v0 = np.zeros(mesh.n_dof) if ini is None else rigid_velocity(mesh, ini.angular_velocity, ini.center,
+                                                                      ini.velocity)
+        scale = max(float(np.max(np.abs(v0))), 1e-300)
+        moving = np.abs(v0[self.assembly.fixed]) > 1e-12 * scale
+        if np.any(moving):
+            dof = int(np.flatnonzero(self.assembly.fixed)[np.argmax(moving)])
+            nv, dim = mesh.nodes.shape[1:]
+            raise SceneError(f"{scene.source}: [initial] the rigid motion moves coordinates held by [[fix]] "
+                             f"(node {dof // (nv * dim)}, {self.element.node_vectors[dof // dim % nv]}."
+                             f"{'xyz'[dof % dim]}); fix fewer coordinates or move the center")
+        cs = self.constraints
+        if cs is not None:
+            dt = 1e-5 * max(self.scene.solver.t_end, 1e-300)
+            _, G, _ = cs.evaluate(mesh.e_ref, 0.0)
+            g_t = (cs.evaluate(mesh.e_ref, dt, jacobian=False)[0]
+                   - cs.evaluate(mesh.e_ref, -dt, jacobian=False)[0]) / (2 * dt)
+            rate = G @ v0 + g_t
+            size = max(float(np.max(np.abs(G @ v0))), float(np.max(np.abs(g_t))))
+            if np.max(np.abs(rate)) > 1e-6 * size + 1e-12:
+                row = int(np.argmax(np.abs(rate)))
+                joint = next(i for i, rows in enumerate(self.joint_rows) if row in rows)
+                raise SceneError(f"{scene.source}: [initial] the initial velocity does not fit "
+                                 f"joint[{joint}] ({cs.labels()[row]}: G v0 + dg/dt = {rate[row]:.3g} at "
+                                 f"t = 0); give the [initial] motion that the joint prescribes (e.g. "
+                                 f"angular_velocity = the hub's rate, center = the hub)")
+        self.v0 = v0
 
     def sensors(self, e: np.ndarray) -> dict[str, dict]:
         out = {}
@@ -113,11 +221,46 @@ def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def run_scene(scene: Scene, out_dir: Path | None = None, log=print) -> tuple[Model, StaticResult, Path]:
-    """Solve a scene and write its results folder; returns the model, the result and the folder."""
+def _common(model: Model) -> dict:
+    scene = model.scene
+    return {
+        "scene": scene.name,
+        "source": scene.source,
+        "analysis": scene.kind,
+        "element": {"variant": model.element.variant, "options": model.element.options,
+                    "quadrature": {t.name: len(t.weights) for t in model.element.terms}},
+        "elements": model.mesh.n_elements,
+        "dofs": {"total": model.mesh.n_dof, "free": model.assembly.n_free,
+                 "constraints": model.constraints.m if model.constraints is not None else 0},
+    }
+
+
+def _coordinates(model: Model, e: np.ndarray) -> dict:
+    return {"layout": "(node, nodal vector, component)", "node_vectors": model.element.node_vectors,
+            "values": model.mesh.node_values(e).tolist()}
+
+
+def _log_sensors(log, sensors: dict) -> None:
+    for name, s in sensors.items():
+        log(f"  {name}: {s['vector']}(node {s['node']}) = {np.array2string(np.array(s['value']), precision=9)}"
+            f"  displacement {np.array2string(np.array(s['displacement']), precision=9)}")
+
+
+def run_scene(scene: Scene, out_dir: Path | None = None, log=print):
+    """Run a scene's analysis and write its results folder; returns the model, the result (StaticResult,
+    DynamicResult or EigenResult; each has ``converged`` and ``message``) and the folder."""
     t0 = time.perf_counter()
     model = Model.from_scene(scene)
     setup = time.perf_counter() - t0
+    out_dir = Path(out_dir or scene.output.folder or Path("results") / scene.name)
+    run = {"static": _run_static, "dynamic": _run_dynamic, "eigen": _run_eigen}[scene.kind]
+    result = run(model, out_dir, setup, log)
+    log(f"  results in {out_dir}/")
+    return model, result, out_dir
+
+
+def _run_static(model: Model, out_dir: Path, setup: float, log) -> StaticResult:
+    scene = model.scene
 
     def progress(lam: float) -> None:
         log(f"\r  load factor {lam:6.3f} [{'#' * int(30 * lam):<30}]", end="")
@@ -125,21 +268,13 @@ def run_scene(scene: Scene, out_dir: Path | None = None, log=print) -> tuple[Mod
     result = model.solve(progress=progress if sys.stdout.isatty() else None)
     if sys.stdout.isatty():
         log("")
-    out_dir = Path(out_dir or scene.output.folder or Path("results") / scene.name)
     out_dir.mkdir(parents=True, exist_ok=True)
     sensors = model.sensors(result.e)
-    data = {
-        "scene": scene.name,
-        "source": scene.source,
-        "element": {"variant": model.element.variant, "options": model.element.options,
-                    "quadrature": {t.name: len(t.weights) for t in model.element.terms}},
-        "elements": model.mesh.n_elements,
-        "dofs": {"total": model.mesh.n_dof, "free": model.assembly.n_free},
+    data = _common(model) | {
         "solver": result.statistics() | {"setup_seconds": setup},
         "strain_energy": model.assembly.strain_energy(result.e),
         "sensors": sensors,
-        "coordinates": {"layout": "(node, nodal vector, component)", "node_vectors": model.element.node_vectors,
-                        "values": model.mesh.node_values(result.e).tolist()},
+        "coordinates": _coordinates(model, result.e),
     }
     (out_dir / "results.json").write_text(json.dumps(data, indent=1) + "\n")
     if scene.output.plot:
@@ -148,8 +283,142 @@ def run_scene(scene: Scene, out_dir: Path | None = None, log=print) -> tuple[Mod
                     f"load factor {result.load_factor:.3g}")
     log(f"{scene.name}: {model.element.variant} x {model.mesh.n_elements}, {model.assembly.n_free} free DOFs: "
         f"{result.message} in {result.seconds:.3f} s")
-    for name, s in sensors.items():
-        log(f"  {name}: {s['vector']}(node {s['node']}) = {np.array2string(np.array(s['value']), precision=9)}"
-            f"  displacement {np.array2string(np.array(s['displacement']), precision=9)}")
-    log(f"  results in {out_dir}/")
-    return model, result, out_dir
+    _log_sensors(log, sensors)
+    return result
+
+
+class _ProgressBar:
+    """One line, redrawn when the percentage changes: simulated time, bar, wall time."""
+
+    def __init__(self, log, t_end: float):
+        self.log, self.t_end, self.last, self.t0 = log, t_end, -1, time.perf_counter()
+
+    def __call__(self, fraction: float) -> None:
+        pct = int(100 * fraction)
+        if pct != self.last:
+            self.last = pct
+            self.log(f"\r  t = {fraction * self.t_end:9.4g} s [{'#' * (30 * pct // 100):<30}] {pct:3d} %  "
+                     f"{time.perf_counter() - self.t0:7.1f} s", end="")
+
+
+def _run_dynamic(model: Model, out_dir: Path, setup: float, log) -> DynamicResult:
+    from .results import TimeSeries, default_vtu_every
+
+    scene, s = model.scene, model.scene.solver
+    vtu_every = scene.output.vtu_every
+    if vtu_every is None:
+        vtu_every = default_vtu_every(s.t_end, s.h, s.output_every)
+    series = TimeSeries(model, out_dir, s.output_every, vtu_every,
+                        (getattr(s, "rayleigh_mass", 0.0), getattr(s, "rayleigh_stiffness", 0.0)))
+    tty = sys.stdout.isatty()
+    try:
+        result = integrate(model.assembly, model.loads, model.constraints, s, v0=model.v0,
+                           length_scale=scene.geometry.length, record=series.record, every=1,
+                           progress=_ProgressBar(log, s.t_end) if tty else None)
+    except KeyboardInterrupt:
+        series.finish()
+        log(f"\n{scene.name}: interrupted at t = {series.last.t if series.last else 0.0:.6g} s; "
+            f"{len(series.rows)} rows kept in {out_dir / 'timeseries.csv'}")
+        raise
+    finally:
+        if tty:
+            log("")
+    series.finish(result)
+    last = series.last
+    e, v = last.q, last.v
+    sensors = model.sensors(e)
+    for name, dofs in series.sensor_dofs:
+        sensors[name]["velocity"] = v[dofs].tolist()
+    data = _common(model) | {
+        "solver": result.statistics() | {"setup_seconds": setup, "h": s.h, "rho_inf": s.rho_inf,
+                                         "scheme": s.scheme, "newton": s.newton},
+        "t": last.t,
+        "energies": series.energies(),
+        "max_violation": float(np.max(series.column("violation"))) if series.rows else 0.0,
+        "sensors": sensors,
+        "joints": [{"joint": i, "rows": [model.constraints.labels()[r] for r in rows],
+                    "multipliers": last.lam[rows].tolist()} for i, rows in enumerate(model.joint_rows)],
+        "coordinates": _coordinates(model, e),
+        "velocities": _coordinates(model, v),
+        "files": {"timeseries": "timeseries.csv", "rows": len(series.rows),
+                  "paraview": "timeseries.pvd" if series.frames else None, "frames": len(series.frames)},
+    }
+    (out_dir / "results.json").write_text(json.dumps(data, indent=1) + "\n")
+    if scene.output.plot:
+        title = f"{scene.name}: {model.element.variant}, {model.mesh.n_elements} elements, t = {last.t:.4g} s"
+        plot_shapes(model, e, out_dir / "shape.png", title)
+        series.plot(title)
+    energies = series.energies()
+    log(f"{scene.name}: {model.element.variant} x {model.mesh.n_elements}, {model.assembly.n_free} free "
+        f"DOFs, {model.constraints.m if model.constraints else 0} constraints: {result.message} in "
+        f"{result.seconds:.3f} s")
+    if energies:
+        drift = energies["E_total"] - series.rows[0][series.columns.index("E_total")]
+        log(f"  energies at t = {last.t:.6g} s: kinetic {energies['E_kin']:.6g} J, strain "
+            f"{energies['E_strain']:.6g} J; total changed by {drift:.3g} J")
+    _log_sensors(log, sensors)
+    return result
+
+
+@dataclass
+class EigenResult:
+    converged: bool
+    message: str
+    e: np.ndarray  # the configuration linearized about
+    modes: object = None  # ancfgen.eigen.Modes, or None when the analysis failed
+    static: StaticResult | None = None  # the static solve of about = "static"
+    seconds: float = 0.0
+
+    def statistics(self) -> dict:
+        return {"converged": self.converged, "message": self.message, "seconds": self.seconds}
+
+
+def _run_eigen(model: Model, out_dir: Path, setup: float, log) -> EigenResult:
+    from .eigen import natural_modes
+    from .results import plot_modes
+
+    scene, s = model.scene, model.scene.solver
+    t0 = time.perf_counter()
+    e, static = model.mesh.e_ref.copy(), None
+    if s.about == "static":
+        static = solve_static(model.assembly, model.loads, s.static, length_scale=scene.geometry.length)
+        e = static.e
+    result = EigenResult(False, "", e, static=static)
+    if static is not None and not static.converged:
+        result.message = f"the static solve failed: {static.message}"
+    else:
+        G = None
+        if model.constraints is not None:
+            G = model.constraints.evaluate(e, 0.0)[1][:, model.assembly.free]
+        try:
+            result.modes = natural_modes(model.assembly, s.modes, e=e, G=G)
+            result.converged = True
+            result.message = f"{len(result.modes.frequencies)} modes about the {s.about} configuration"
+        except (RuntimeError, ValueError) as err:
+            result.message = str(err)
+    result.seconds = time.perf_counter() - t0
+    out_dir.mkdir(parents=True, exist_ok=True)
+    data = _common(model) | {"solver": result.statistics() | {"setup_seconds": setup, "about": s.about,
+                                                              "modes": s.modes}}
+    if static is not None:
+        data["static"] = static.statistics()
+    m = result.modes
+    if m is not None:
+        data |= {
+            "frequencies": m.frequencies.tolist(), "omegas": m.omegas.tolist(), "omega_max": m.omega_max,
+            "frequency_max": m.omega_max / (2 * math.pi), "spread": m.spread,
+            "shapes": {"layout": "(mode, node, nodal vector, component), mass-normalized",
+                       "node_vectors": model.element.node_vectors,
+                       "values": m.shapes.reshape(len(m.shapes), *model.mesh.nodes.shape).tolist()},
+        }
+    data["coordinates"] = _coordinates(model, e)
+    (out_dir / "results.json").write_text(json.dumps(data, indent=1) + "\n")
+    if m is not None and scene.output.plot:
+        plot_modes(model, m, e, out_dir / "modes.png", f"{scene.name}: {model.element.variant}, "
+                   f"{model.mesh.n_elements} elements, about the {s.about}")
+    log(f"{scene.name}: {model.element.variant} x {model.mesh.n_elements}, {model.assembly.n_free} free DOFs: "
+        f"{result.message} in {result.seconds:.3f} s")
+    if m is not None:
+        log("  frequencies [Hz]: " + ", ".join(f"{f:.6g}" for f in m.frequencies))
+        log(f"  omega_max = {m.omega_max:.6g} rad/s, spread omega_max / omega_1 = {m.spread:.6g}")
+    return result

@@ -17,23 +17,37 @@ Schema (every key; see docs/scenes.md for a worked example):
                 kind = "moment",  node = -1, value = M, vector = "r_x"
                 kind = "gravity", g = [gx, gy]
     [[sensor]]  name = "tip", node = -1, vector = "r"          # reports value and displacement
+    [[joint]]   kind = "pin", node = 0, to_node = 5 | at = [x, y]   # (dynamic and eigen analyses)
+                kind = "clamp", node = 0
+                kind = "rheonomic_clamp", node = 0, angle = { kind = "spin_up", omega_s = 6.0, T_s = 15.0 }
+                kind = "transverse_fibres", nodes = "all" | [0, 3]
+                kind = "prescribe", node = -1, vector = "r", component = "y", value = 0.0,
+                                    motion = { kind = "harmonic", amplitude = 0.01, frequency = 2.0 }
+    [initial]   angular_velocity = w, center = [x, y], velocity = [vx, vy]   # rigid motion (dynamic)
     [solver]    kind = "static", initial_step, min_step, max_step, growth, max_iterations,
                 rtol_residual, atol_residual, rtol_increment
-    [output]    folder = "results/<name>", plot = true
+                kind = "dynamic", t_end, h, rho_inf, scheme, newton, ... (ancfgen.dynamics.DynamicSettings),
+                                  output_every = 1
+                kind = "eigen", modes = 6, about = "reference" | "static" (+ the static keys)
+    [output]    folder = "results/<name>", plot = true, vtu_every = <frames <= 200>
 
 Node indices count from 0; negative ones count from the end (-1 = last node). Every value is checked,
-and an error names the file and the key.
+and an error names the file and the key. Profiles (joint angles and motions) are those of
+ancfgen.profiles: spin_up (omega_s, T_s), constant_rate (omega), harmonic (amplitude, frequency).
 """
 
 from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
 
+from .dynamics import DynamicSettings
 from .element import available_variants, variant_metadata
 from .mesh import Material, Section
+from .profiles import KINDS as PROFILE_KINDS
+from .profiles import Profile
 from .static import StaticSettings
 
 
@@ -103,9 +117,83 @@ class Sensor:
 
 
 @dataclass(frozen=True)
+class Pin:
+    """Node position held at its reference position (or ``at``), or joined to ``to_node``."""
+
+    node: int
+    to_node: int | None = None
+    at: tuple[float, ...] | None = None
+
+
+@dataclass(frozen=True)
+class Clamp:
+    """Position and every gradient of the node held at their reference values."""
+
+    node: int
+
+
+@dataclass(frozen=True)
+class RheonomicClamp:
+    """Clamp to a hub at the node's reference position that turns by angle(t)."""
+
+    node: int
+    angle: Profile
+
+
+@dataclass(frozen=True)
+class TransverseFibres:
+    """|r_y| = 1 at the nodes (None: every node)."""
+
+    nodes: tuple[int, ...] | None = None
+
+
+@dataclass(frozen=True)
+class Prescribe:
+    """One coordinate: value (default its reference value) + motion(t)."""
+
+    node: int
+    vector: str = "r"
+    component: str = "x"
+    value: float | None = None
+    motion: Profile | None = None
+
+
+Joint = Pin | Clamp | RheonomicClamp | TransverseFibres | Prescribe
+
+
+@dataclass(frozen=True)
+class Initial:
+    """Rigid initial motion: velocity + angular_velocity x (r - center)."""
+
+    angular_velocity: float = 0.0
+    center: tuple[float, ...] = (0.0, 0.0)
+    velocity: tuple[float, ...] = (0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class DynamicAnalysis(DynamicSettings):
+    """[solver] kind = "dynamic": the integrator's settings, and how often a step is written."""
+
+    output_every: int = 1  # steps between the rows of timeseries.csv
+
+
+@dataclass(frozen=True)
+class EigenAnalysis:
+    """[solver] kind = "eigen": the lowest ``modes`` natural modes about the reference or the static state."""
+
+    modes: int = 6
+    about: str = "reference"  # or "static": linearize about the static equilibrium under the scene's loads
+    static: StaticSettings = field(default_factory=StaticSettings)
+
+
+Analysis = StaticSettings | DynamicAnalysis | EigenAnalysis
+
+
+@dataclass(frozen=True)
 class Output:
     folder: str | None = None
     plot: bool = True
+    vtu_every: int | None = None  # records between VTU frames; None: at most ~200 frames; 0: none
 
 
 @dataclass(frozen=True)
@@ -119,7 +207,9 @@ class Scene:
     fixes: tuple[Fix, ...] = ()
     loads: tuple[Force | Moment | Gravity, ...] = ()
     sensors: tuple[Sensor, ...] = ()
-    solver: StaticSettings = field(default_factory=StaticSettings)
+    joints: tuple[Joint, ...] = ()
+    initial: Initial | None = None
+    solver: Analysis = field(default_factory=StaticSettings)
     output: Output = field(default_factory=Output)
     description: str = ""
     source: str = "<python>"
@@ -127,6 +217,13 @@ class Scene:
     @property
     def n_nodes(self) -> int:
         return self.elements + 1
+
+    @property
+    def kind(self) -> str:
+        """The analysis: "static", "dynamic" or "eigen"."""
+        if isinstance(self.solver, DynamicAnalysis):
+            return "dynamic"
+        return "eigen" if isinstance(self.solver, EigenAnalysis) else "static"
 
     def node_index(self, node: int) -> int:
         return node % self.n_nodes
@@ -210,6 +307,55 @@ class Scene:
             if sn.name in names:
                 err(f"sensor[{i}].name", f"duplicate sensor name {sn.name!r}")
             names.add(sn.name)
+        self._validate_analysis(err, node, vector, comps, meta)
+
+    def _validate_analysis(self, err, node, vector, comps, meta) -> None:
+        kind = self.kind
+        if kind == "dynamic":
+            _check_dynamic(self.solver, err)
+        if kind == "eigen":
+            if self.solver.modes < 1:
+                err("solver.modes", f"must be >= 1, got {self.solver.modes}")
+            if self.solver.about not in ("reference", "static"):
+                err("solver.about", f"must be 'reference' or 'static', got {self.solver.about!r}")
+        if kind != "static" and self.material.rho <= 0:
+            err("material.rho", f"a {kind} analysis needs a mass: rho must be > 0, got {self.material.rho}")
+        if self.joints and kind == "static":
+            err("joint", "joints are for dynamic and eigen analyses; hold coordinates of a static scene "
+                "with [[fix]]")
+        if self.joints and kind == "eigen" and self.solver.about == "static":
+            err("joint", "the static solve of about = 'static' handles [[fix]] only, not joints")
+        if self.initial is not None and kind != "dynamic":
+            err("initial", f"an initial velocity needs a dynamic analysis, this one is {kind!r}")
+        if self.output.vtu_every is not None and kind != "dynamic":
+            err("output.vtu_every", "only a dynamic analysis writes VTU frames")
+        for i, jt in enumerate(self.joints):
+            key = f"joint[{i}]"
+            if isinstance(jt, TransverseFibres):
+                if "r_y" not in [v for v, _ in meta["node_vectors"]]:
+                    err(f"{key}.kind", f"transverse_fibres needs the gradient r_y, which "
+                        f"{self.element.variant} has not")
+                for n in jt.nodes or ():
+                    node(f"{key}.nodes", n)
+                continue
+            node(f"{key}.node", jt.node)
+            if isinstance(jt, Pin):
+                if jt.to_node is not None:
+                    node(f"{key}.to_node", jt.to_node)
+                    if self.node_index(jt.to_node) == self.node_index(jt.node):
+                        err(f"{key}.to_node", "a node cannot be pinned to itself")
+                if jt.at is not None and len(jt.at) != meta["dim"]:
+                    err(f"{key}.at", f"expected {meta['dim']} components, got {len(jt.at)}")
+            elif isinstance(jt, RheonomicClamp) and meta["dim"] != 2:
+                err(f"{key}.kind", "the rheonomic clamp is planar")
+            elif isinstance(jt, Prescribe):
+                vector(f"{key}.vector", jt.vector)
+                if jt.component not in comps:
+                    err(f"{key}.component", f"must be one of {list(comps)}, got {jt.component!r}")
+        if self.initial is not None:
+            for name in ("center", "velocity"):
+                if len(getattr(self.initial, name)) != meta["dim"]:
+                    err(f"initial.{name}", f"expected {meta['dim']} components")
 
 
 class _Reader:
@@ -281,7 +427,7 @@ class _Reader:
 
     def scene(self, d: dict) -> Scene:
         self.only(d, "scene", {"name", "description", "geometry", "mesh", "element", "material", "section",
-                               "fix", "load", "sensor", "solver", "output"})
+                               "fix", "load", "sensor", "joint", "initial", "solver", "output"})
         return Scene(
             name=self.string(d, "name"),
             description=self.string(d, "description", ""),
@@ -293,6 +439,8 @@ class _Reader:
             fixes=tuple(self.fix(t, f"fix[{i}]") for i, t in enumerate(self.array(d, "fix"))),
             loads=tuple(self.load(t, f"load[{i}]") for i, t in enumerate(self.array(d, "load"))),
             sensors=tuple(self.sensor(t, f"sensor[{i}]") for i, t in enumerate(self.array(d, "sensor"))),
+            joints=tuple(self.joint(t, f"joint[{i}]") for i, t in enumerate(self.array(d, "joint"))),
+            initial=self.initial(d),
             solver=self.solver(self.table(d, "solver", required=False)),
             output=self.output(self.table(d, "output", required=False)),
             source=self.source,
@@ -387,12 +535,19 @@ class _Reader:
         return Sensor(self.string(t, f"{key}.name"), self.integer(t, f"{key}.node"),
                       self.string(t, f"{key}.vector", "r"))
 
-    def solver(self, s: dict) -> StaticSettings:
-        names = {f.name for f in fields(StaticSettings)}
-        self.only(s, "solver", names | {"kind"})
+    def solver(self, s: dict) -> Analysis:
         kind = s.get("kind", "static")
+        if kind == "dynamic":
+            return self.dynamic(s)
+        if kind == "eigen":
+            return self.eigen(s)
         if kind != "static":
-            self.fail("solver.kind", f"only 'static' analyses exist so far, got {kind!r}")
+            self.fail("solver.kind", f"must be 'static', 'dynamic' or 'eigen', got {kind!r}")
+        return self.static(s, {"kind"})
+
+    def static(self, s: dict, extra: set[str]) -> StaticSettings:
+        names = {f.name for f in fields(StaticSettings)}
+        self.only(s, "solver", names | extra)
         values = {}
         for f in fields(StaticSettings):
             if f.name in s:
@@ -405,12 +560,132 @@ class _Reader:
             self.fail("solver", str(err).removeprefix("solver: "))
         return settings
 
+    def eigen(self, s: dict) -> EigenAnalysis:
+        modes = self.integer(s, "solver.modes", 6)
+        about = self.string(s, "solver.about", "reference")
+        static = self.static({k: v for k, v in s.items() if k not in ("kind", "modes", "about")}, set())
+        return EigenAnalysis(modes, about, static)
+
+    def dynamic(self, s: dict) -> DynamicAnalysis:
+        """Every field of DynamicAnalysis (so of ancfgen.dynamics.DynamicSettings), read by its type."""
+        specs = fields(DynamicAnalysis)
+        self.only(s, "solver", {f.name for f in specs} | {"kind"})
+        values = {}
+        for f in specs:
+            key, kind = f"solver.{f.name}", str(f.type)
+            required = f.default is MISSING and f.default_factory is MISSING
+            if f.name not in s:
+                if required:
+                    self.fail(key, "missing value")
+                continue
+            if kind == "bool":
+                if not isinstance(s[f.name], bool):
+                    self.fail(key, f"must be true or false, got {s[f.name]!r}")
+                values[f.name] = s[f.name]
+            elif kind == "int":
+                values[f.name] = self.integer(s, key)
+            elif kind == "str":
+                values[f.name] = self.string(s, key)
+            else:  # float, float | None
+                values[f.name] = self.number(s, key)
+        return DynamicAnalysis(**values)
+
+    def profile(self, d: dict, key: str) -> Profile:
+        p = self.table(d, key)
+        kind = self.string(p, f"{key}.kind")
+        if kind not in PROFILE_KINDS:
+            self.fail(f"{key}.kind", f"unknown profile {kind!r}; known: {sorted(PROFILE_KINDS)}")
+        cls, params = PROFILE_KINDS[kind]
+        self.only(p, key, {"kind", *params})
+        return cls(**{name: self.number(p, f"{key}.{name}", positive=positive)
+                      for name, positive in params.items()})
+
+    def joint(self, t: dict, key: str) -> Joint:
+        kind = self.string(t, f"{key}.kind")
+        if kind == "pin":
+            self.only(t, key, {"kind", "node", "to_node", "at"})
+            if "to_node" in t and "at" in t:
+                self.fail(key, "give either to_node or at, not both")
+            return Pin(self.integer(t, f"{key}.node"),
+                       self.integer(t, f"{key}.to_node") if "to_node" in t else None,
+                       self.vector(t, f"{key}.at") if "at" in t else None)
+        if kind == "clamp":
+            self.only(t, key, {"kind", "node"})
+            return Clamp(self.integer(t, f"{key}.node"))
+        if kind == "rheonomic_clamp":
+            self.only(t, key, {"kind", "node", "angle"})
+            return RheonomicClamp(self.integer(t, f"{key}.node"), self.profile(t, f"{key}.angle"))
+        if kind == "transverse_fibres":
+            self.only(t, key, {"kind", "nodes"})
+            nodes = t.get("nodes", "all")
+            if nodes == "all":
+                return TransverseFibres(None)
+            if not (isinstance(nodes, list) and nodes
+                    and all(isinstance(n, int) and not isinstance(n, bool) for n in nodes)):
+                self.fail(f"{key}.nodes", f"must be 'all' or a non-empty list of node indices, got {nodes!r}")
+            return TransverseFibres(tuple(nodes))
+        if kind == "prescribe":
+            self.only(t, key, {"kind", "node", "vector", "component", "value", "motion"})
+            return Prescribe(self.integer(t, f"{key}.node"), self.string(t, f"{key}.vector", "r"),
+                             self.string(t, f"{key}.component"),
+                             self.number(t, f"{key}.value") if "value" in t else None,
+                             self.profile(t, f"{key}.motion") if "motion" in t else None)
+        self.fail(f"{key}.kind", f"must be 'pin', 'clamp', 'rheonomic_clamp', 'transverse_fibres' or "
+                  f"'prescribe', got {kind!r}")
+
+    def initial(self, d: dict) -> Initial | None:
+        if "initial" not in d:
+            return None
+        t = self.table(d, "initial")
+        self.only(t, "initial", {"angular_velocity", "center", "velocity"})
+        return Initial(self.number(t, "initial.angular_velocity", default=0.0),
+                       self.vector(t, "initial.center") if "center" in t else (0.0, 0.0),
+                       self.vector(t, "initial.velocity") if "velocity" in t else (0.0, 0.0))
+
     def output(self, o: dict) -> Output:
-        self.only(o, "output", {"folder", "plot"})
+        self.only(o, "output", {"folder", "plot", "vtu_every"})
         plot = o.get("plot", True)
         if not isinstance(plot, bool):
             self.fail("output.plot", f"must be true or false, got {plot!r}")
         folder = o.get("folder")
         if folder is not None and not isinstance(folder, str):
             self.fail("output.folder", f"must be a string, got {folder!r}")
-        return Output(folder, plot)
+        vtu_every = self.integer(o, "output.vtu_every") if "vtu_every" in o else None
+        if vtu_every is not None and vtu_every < 0:
+            self.fail("output.vtu_every", f"must be >= 0 (0: no VTU frames), got {vtu_every}")
+        return Output(folder, plot, vtu_every)
+
+
+# the admissible strings of the dynamic settings
+DYNAMIC_CHOICES = {"scheme": ("generalized_alpha", "newmark", "hht"), "newton": ("full", "modified")}
+
+
+def _check_dynamic(sv: DynamicAnalysis, err) -> None:
+    """The values of a dynamic analysis (types are the reader's business)."""
+    for name in ("t_end", "h", "tol_increment", "tol_constraint", "h_min"):
+        value = getattr(sv, name, None)
+        if value is not None and not value > 0:
+            err(f"solver.{name}", f"must be > 0, got {value}")
+    if sv.h > sv.t_end:
+        err("solver.h", f"must be <= t_end = {sv.t_end}, got {sv.h}")
+    if sv.h_min is not None and sv.h_min > sv.h:
+        err("solver.h_min", f"must be <= h = {sv.h}, got {sv.h_min}")
+    if not 0 <= sv.rho_inf <= 1:
+        err("solver.rho_inf", f"must lie in [0, 1], got {sv.rho_inf}")
+    for name, low in (("max_iterations", 1), ("output_every", 1), ("easy_iterations", 0)):
+        if getattr(sv, name) < low:
+            err(f"solver.{name}", f"must be >= {low}, got {getattr(sv, name)}")
+    if sv.growth < 1:
+        err("solver.growth", f"must be >= 1, got {sv.growth}")
+    for name in ("rayleigh_mass", "rayleigh_stiffness"):
+        if getattr(sv, name, 0.0) < 0:
+            err(f"solver.{name}", f"must be >= 0, got {getattr(sv, name)}")
+    if not 0 < sv.modified_contraction <= 1:
+        err("solver.modified_contraction", f"must lie in (0, 1], got {sv.modified_contraction}")
+    for name, choices in DYNAMIC_CHOICES.items():
+        if getattr(sv, name) not in choices:
+            err(f"solver.{name}", f"must be one of {list(choices)}, got {getattr(sv, name)!r}")
+    try:
+        sv.parameters()
+    except ValueError as why:
+        err("solver", str(why).removeprefix("dynamics: "))

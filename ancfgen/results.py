@@ -1,0 +1,363 @@
+"""Results of dynamic and eigen runs: the time series as it is computed, ParaView frames, plots.
+
+Dynamic runs (formats in docs/scenes.md):
+
+- ``timeseries.csv``: one header line, then one row every ``output_every`` steps (and the first and last
+  state), flushed as it is written, so an interrupted or failed run keeps every row it computed;
+- ``timeseries.pvd`` + ``vtu/frame_NNNNNN.vtu``: the centre line as a VTK polyline with point data
+  displacement and velocity, one frame every ``vtu_every`` rows; the .pvd collection is rewritten after
+  every frame, so ParaView opens a partial run too;
+- at the end, ``trajectory.png`` (sensor paths and components over time) and ``energy.png``.
+
+Energies: E_kin = v^T M v / 2, E_strain, V_gravity = -f_g . (q - q_0) (the potential of the closed-form
+gravity load), W_loads = the work of the other applied loads, W_joints = the work of the joints' reaction
+forces -G^T lambda (the power a rheonomic joint puts in; zero for a fixed joint), W_damping = the work of the
+Rayleigh damping forces -D v (<= 0), and E_total = E_kin + E_strain + V_gravity - W_loads - W_joints -
+W_damping: the kinetic plus strain energy minus the work of every force other than the elastic ones since
+t = 0, constant for the exact solution. The work of configuration- or time-dependent loads (nodal moments,
+time factors), of the joints and of the damping is accumulated every step by the trapezoidal rule in the
+displacement, dW = (f_n + f_{n+1}) . (q_{n+1} - q_n) / 2 -- exact for constant forces, second order
+otherwise; the work of constant forces is f . (q - q_0) exactly.
+
+VTU is written here as plain XML (ASCII) rather than through meshio: one polyline per frame needs a dozen
+lines of XML, and the runtime keeps no dependency for it.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .dynamics import DynamicResult, State
+    from .eigen import Modes
+    from .run import Model
+
+MAX_FRAMES = 200  # default number of VTU frames of a run
+
+
+def default_vtu_every(t_end: float, h: float, output_every: int, frames: int = MAX_FRAMES) -> int:
+    """Rows between VTU frames so that a run at constant h writes at most about ``frames`` frames."""
+    rows = math.ceil(t_end / h / output_every)
+    return max(1, math.ceil(rows / frames))
+
+
+# ---- VTK XML -------------------------------------------------------------------------------------------
+def _floats(a: np.ndarray) -> str:
+    return " ".join(f"{x:.10g}" for x in np.asarray(a, float).ravel())
+
+
+def _as3d(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a, float)
+    return np.hstack([a, np.zeros((len(a), 3 - a.shape[1]))]) if a.shape[1] < 3 else a
+
+
+def write_vtu(path: Path, points: np.ndarray, point_data: dict[str, np.ndarray]) -> None:
+    """One polyline through ``points`` (n x 2 or n x 3) with vector point data (n x 2 or n x 3 each)."""
+    pts = _as3d(points)
+    n = len(pts)
+    arrays = "\n".join(
+        f'        <DataArray type="Float64" Name={quoteattr(name)} NumberOfComponents="3" format="ascii">\n'
+        f"          {_floats(_as3d(values))}\n        </DataArray>" for name, values in point_data.items())
+    path.write_text(f"""<?xml version="1.0"?>
+<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">
+  <UnstructuredGrid>
+    <Piece NumberOfPoints="{n}" NumberOfCells="1">
+      <Points>
+        <DataArray type="Float64" NumberOfComponents="3" format="ascii">
+          {_floats(pts)}
+        </DataArray>
+      </Points>
+      <Cells>
+        <DataArray type="Int64" Name="connectivity" format="ascii">
+          {" ".join(map(str, range(n)))}
+        </DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">
+          {n}
+        </DataArray>
+        <DataArray type="UInt8" Name="types" format="ascii">
+          4
+        </DataArray>
+      </Cells>
+      <PointData Vectors="displacement">
+{arrays}
+      </PointData>
+    </Piece>
+  </UnstructuredGrid>
+</VTKFile>
+""")
+
+
+def write_pvd(path: Path, frames: list[tuple[float, str]]) -> None:
+    """The collection ParaView opens as a time series: (time, file relative to the .pvd) per frame."""
+    items = "\n".join(f'    <DataSet timestep="{t:.12g}" part="0" file={quoteattr(f)}/>' for t, f in frames)
+    tmp = path.with_suffix(".pvd.tmp")
+    tmp.write_text(f"""<?xml version="1.0"?>
+<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">
+  <Collection>
+{items}
+  </Collection>
+</VTKFile>
+""")
+    tmp.replace(path)  # never a half-written collection
+
+
+# ---- the dynamic time series ---------------------------------------------------------------------------
+@dataclass
+class _Last:
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    lam: np.ndarray
+    h: float
+    iterations: int
+
+
+class TimeSeries:
+    """The ``record`` hook of ancfgen.dynamics.integrate (call it every step): accumulates the work of
+    configuration-dependent forces, writes a CSV row every ``output_every`` steps and a VTU frame every
+    ``vtu_every`` rows. ``finish(result)`` writes the last state (if not written yet) and closes the files."""
+
+    def __init__(self, model: Model, out_dir: Path, output_every: int = 1, vtu_every: int | None = None,
+                 rayleigh: tuple[float, float] = (0.0, 0.0)):
+        """rayleigh: (alpha, beta) of the integrator's damping D = alpha M + beta K_0 (K_0 the tangent at the
+        reference), whose work is accounted for in W_damping."""
+        from .run import centre_line
+
+        self.model, self.out_dir = model, Path(out_dir)
+        self.every, self.vtu_every = output_every, vtu_every
+        mesh, asm = model.mesh, model.assembly
+        self.M = asm.mass_matrix()
+        self.cs = model.constraints
+        self.f_gravity = model.gravity
+        self.f_constant = model.loads.constant - model.gravity  # constant forces other than gravity
+        self.variable = bool(model.loads.moments or getattr(model.loads, "timed", None))
+        self.free = asm.free
+        self.D = None
+        if any(rayleigh):
+            M = self.M[asm.free][:, asm.free]
+            _, K0, _ = asm.internal(mesh.e_ref)
+            self.D = (rayleigh[0] * M + rayleigh[1] * K0).tocsr()
+        self.q0: np.ndarray | None = None
+        self.ref_line = centre_line(model, mesh.e_ref)
+        self.sensor_dofs = []
+        for sn in model.scene.sensors:
+            k, name = model.scene.node_index(sn.node), sn.vector
+            self.sensor_dofs.append((sn.name, [mesh.dof(k, name, i) for i in range(mesh.element.dim)]))
+        comps = "xyz"[: mesh.element.dim]
+        self.columns = ["step", "t", "h", "iterations"]
+        for name, _ in self.sensor_dofs:
+            self.columns += [f"{name}.{c}" for c in comps] + [f"{name}.v{c}" for c in comps]
+        self.columns += ["E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total",
+                         "violation"]
+        self.rows: list[list[float]] = []
+        self.steps = 0
+        self.w_variable = 0.0
+        self.w_joints = 0.0
+        self.w_damping = 0.0
+        self._prev: tuple[np.ndarray, np.ndarray | None, np.ndarray | None] | None = None
+        self.last: _Last | None = None
+        self.written_step = -1
+        self.frames: list[tuple[float, str]] = []
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        if self.vtu_every:
+            (self.out_dir / "vtu").mkdir(exist_ok=True)
+        self._file = open(self.out_dir / "timeseries.csv", "w", newline="")  # noqa: SIM115 (closed in finish)
+        self._csv = csv.writer(self._file)
+        self._csv.writerow(self.columns)
+        self._file.flush()
+
+    # -- forces whose work is accumulated ------------------------------------------------------------------
+    def _variable_force(self, q: np.ndarray, t: float) -> np.ndarray | None:
+        if not self.variable:
+            return None
+        return self.model.loads.force(q, t) - self.model.loads.constant
+
+    def _damping_force(self, v: np.ndarray) -> np.ndarray | None:
+        if self.D is None:
+            return None
+        f = np.zeros_like(v)
+        f[self.free] = -(self.D @ v[self.free])
+        return f
+
+    def _joint_force(self, q: np.ndarray, t: float, lam: np.ndarray) -> np.ndarray | None:
+        if self.cs is None or self.cs.m == 0:
+            return None
+        _, G, _ = self.cs.evaluate(q, t)
+        return -(G.T @ lam)
+
+    def record(self, st: State, info: dict) -> None:
+        q, v = np.array(st.q, float), np.array(st.v, float)
+        forces = (self._variable_force(q, st.t), self._joint_force(q, st.t, st.lam), self._damping_force(v))
+        if self._prev is None:
+            self.q0 = q.copy()
+        else:
+            q_prev, previous = self._prev
+            dq = q - q_prev
+            work = [0.0 if f is None else 0.5 * float((f0 + f) @ dq) for f0, f in zip(previous, forces)]
+            self.w_variable += work[0]
+            self.w_joints += work[1]
+            self.w_damping += work[2]
+            self.steps += 1
+        self._prev = (q, forces)
+        self.last = _Last(st.t, q, v, np.array(st.lam, float), float(info.get("h", 0.0)),
+                          int(info.get("iterations", 0)))
+        if self.steps % self.every == 0:
+            self._write(self.last)
+
+    def _write(self, s: _Last) -> None:
+        asm = self.model.assembly
+        row = [self.steps, s.t, s.h, s.iterations]
+        for _, dofs in self.sensor_dofs:
+            row += list(s.q[dofs]) + list(s.v[dofs])
+        kinetic = 0.5 * float(s.v @ (self.M @ s.v))
+        strain = asm.strain_energy(s.q)
+        dq = s.q - self.q0
+        gravity = 0.0 - float(self.f_gravity @ dq)  # (0.0 -: no -0.0 in the file)
+        w_loads = float(self.f_constant @ dq) + self.w_variable
+        violation = 0.0
+        if self.cs is not None and self.cs.m:
+            violation = float(np.max(np.abs(self.cs.evaluate(s.q, s.t, jacobian=False)[0])))
+        row += [kinetic, strain, gravity, w_loads, self.w_joints, self.w_damping,
+                kinetic + strain + gravity - w_loads - self.w_joints - self.w_damping, violation]
+        self.rows.append(row)
+        self._csv.writerow([repr(float(x)) if not isinstance(x, int) else x for x in row])
+        self._file.flush()
+        self.written_step = self.steps
+        if self.vtu_every and (len(self.rows) - 1) % self.vtu_every == 0:
+            self._frame(s)
+
+    def _frame(self, s: _Last) -> None:
+        from .run import centre_line
+
+        name = f"vtu/frame_{len(self.frames):06d}.vtu"
+        line = centre_line(self.model, s.q)
+        write_vtu(self.out_dir / name, line, {"displacement": line - self.ref_line,
+                                              "velocity": centre_line(self.model, s.v)})
+        self.frames.append((s.t, name))
+        write_pvd(self.out_dir / "timeseries.pvd", self.frames)
+
+    def finish(self, result: DynamicResult | None = None) -> None:
+        """Write the last computed state if its row is not written yet (and its VTU frame), close the CSV."""
+        if self.last is not None:
+            if self.written_step != self.steps:
+                self._write(self.last)
+            if self.vtu_every and (not self.frames or self.frames[-1][0] != self.last.t):
+                self._frame(self.last)
+        self._file.close()
+
+    # -- summaries -----------------------------------------------------------------------------------------
+    def column(self, name: str) -> np.ndarray:
+        return np.array([r[self.columns.index(name)] for r in self.rows])
+
+    def energies(self) -> dict[str, float]:
+        """The energy columns of the last row."""
+        names = ["E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total"]
+        return {n: float(self.rows[-1][self.columns.index(n)]) for n in names} if self.rows else {}
+
+    def plot(self, title: str) -> list[str]:
+        """trajectory.png and energy.png; returns the file names."""
+        if len(self.rows) < 2:
+            return []
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from .run import centre_line
+
+        t = self.column("t")
+        comps = "xyz"[: self.model.mesh.element.dim]
+        written = []
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 5))
+        final = centre_line(self.model, self.last.q)
+        ax.plot(self.ref_line[:, 0], self.ref_line[:, 1], "--", color="0.6", label="reference")
+        ax.plot(final[:, 0], final[:, 1], "-", color="0.3", label=f"t = {self.last.t:.4g} s")
+        for i, (name, _) in enumerate(self.sensor_dofs):
+            x, y = self.column(f"{name}.x"), self.column(f"{name}.y")
+            sensor = next(s for s in self.model.scene.sensors if s.name == name)
+            if sensor.vector == "r":
+                ax.plot(x, y, "-", color=f"C{i}", lw=1, label=f"{name} path")
+            for c, style in zip(comps, ("-", "--", ":")):
+                bx.plot(t, self.column(f"{name}.{c}"), style, color=f"C{i}", label=f"{name}.{c}")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title("sensor paths")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+        bx.set_xlabel("t [s]")
+        bx.set_ylabel("sensor value")
+        bx.set_title("sensor components")
+        bx.legend(fontsize=8)
+        bx.grid(alpha=0.3)
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(self.out_dir / "trajectory.png", dpi=110)
+        plt.close(fig)
+        written.append("trajectory.png")
+
+        fig, (ax, bx) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, height_ratios=[3, 1])
+        for name in ("E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total"):
+            values = self.column(name)
+            if np.any(values != 0) or name == "E_total":
+                ax.plot(t, values, "-" if name != "E_total" else "k-", lw=1.5 if name == "E_total" else 1,
+                        label=name)
+        ax.set_ylabel("energy [J]")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+        total = self.column("E_total")
+        scale = max(np.max(np.abs([self.column(n) for n in ("E_kin", "E_strain", "V_gravity")])), 1e-300)
+        bx.plot(t, (total - total[0]) / scale, "k-", lw=1)
+        bx.set_ylabel("(E_total - E_total(0)) / max|E|")
+        bx.set_xlabel("t [s]")
+        bx.grid(alpha=0.3)
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(self.out_dir / "energy.png", dpi=110)
+        plt.close(fig)
+        written.append("energy.png")
+        return written
+
+
+# ---- eigen ---------------------------------------------------------------------------------------------
+def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str, count: int = 6) -> None:
+    """The first ``count`` mode shapes, each drawn as e + s phi with s scaled so that the largest nodal
+    displacement is 10 % of the beam's length (the sign of a mode is arbitrary)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .run import centre_line
+
+    count = min(count, len(modes.frequencies))
+    cols = min(count, 3)
+    rows = math.ceil(count / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    base = centre_line(model, e)
+    length = model.scene.geometry.length
+    mesh = model.mesh
+    position = [mesh.dof(k, "r", i) for k in range(mesh.n_nodes) for i in range(mesh.element.dim)]
+    for j, ax in enumerate(axes.ravel()):
+        if j >= count:
+            ax.axis("off")
+            continue
+        phi = modes.shapes[j]
+        size = np.max(np.abs(phi[position]))
+        shape = centre_line(model, e + (0.1 * length / size) * phi) if size > 0 else base
+        ax.plot(base[:, 0], base[:, 1], "--", color="0.6", lw=1)
+        ax.plot(shape[:, 0], shape[:, 1], "-", color="C0")
+        ax.set_title(f"mode {j + 1}: {modes.frequencies[j]:.6g} Hz", fontsize=10)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
