@@ -91,7 +91,8 @@ class Constraints:
                     out[row + k] = f"{label}[{k}]" if n_g > 1 else label
         return out
 
-    def _prepare(self):
+    def arrays(self) -> dict[str, tuple]:
+        """Per constraint type: (dofs, rows, G rows, G cols, H rows, H cols), built once per pattern."""
         if self._arrays is None:
             self._arrays = {}
             for kind, grp in self.groups.items():
@@ -105,7 +106,8 @@ class Constraints:
                 self._arrays[kind] = (dofs, rows, G_rows.ravel(), G_cols.ravel(), H_rows.ravel(), H_cols.ravel())
         return self._arrays
 
-    def _params(self, grp: _Group, t: float) -> np.ndarray:
+    def parameters(self, grp: _Group, t: float) -> np.ndarray:
+        """The parameters of every instance of a group at time t, (n, max(n_c, 1))."""
         n_c = max(kernels.SIZES[grp.kind][2], 1)
         c = np.zeros((len(grp.params), n_c))
         for i, ps in enumerate(grp.params):
@@ -118,14 +120,14 @@ class Constraints:
         g = np.zeros(self.m)
         Gd, Gr, Gc, Hd, Hr, Hc = [], [], [], [], [], []
         for kind, grp in self.groups.items():
-            dofs, rows, G_rows, G_cols, H_rows, H_cols = self._prepare()[kind]
+            dofs, rows, G_rows, G_cols, H_rows, H_cols = self.arrays()[kind]
             n_q, n_g, _ = kernels.SIZES[kind]
             n = len(dofs)
             gk = np.zeros((n, n_g))
             Gk = np.zeros((n, n_g * n_q)) if jacobian else None
             lk = np.ascontiguousarray(lam[rows]) if lam is not None else None
             Hk = np.zeros((n, n_q * n_q)) if lam is not None else None
-            kernels.evaluate(kind, dofs, e, self._params(grp, t), lk, gk, Gk, Hk)
+            kernels.evaluate(kind, dofs, e, self.parameters(grp, t), lk, gk, Gk, Hk)
             g[rows.ravel()] = gk.ravel()
             if jacobian:
                 Gd.append(Gk.ravel())

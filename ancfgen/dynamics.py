@@ -144,7 +144,7 @@ class CompiledStepper:
         pat_r, pat_c = [rows_k], [cols_k]
         groups = []
         for kind, grp in cs.groups.items():
-            dofs, rows, *_ = cs._prepare()[kind]
+            dofs, rows, *_ = cs.arrays()[kind]
             n_q, n_g, _ = CONSTRAINT_SIZES[kind]
             qf = reduced[dofs]
             gi = np.repeat(rows, n_q, axis=1).reshape(-1, n_g, n_q) + n
@@ -207,7 +207,7 @@ class CompiledStepper:
             gtband[ok] = _band_index(gj[ok], gi[ok], perm, kl, ldab)
             hband = -np.ones(hi.shape, dtype=np.int32)
             hband[hok] = _band_index(hi[hok], hj[hok], perm, kl, ldab)
-            c = cs._params(grp, 0.0)
+            c = cs.parameters(grp, 0.0)
             self.params.append((grp, c))
             p["constraints"].append({
                 "address": cs_address(kind), "dofs": dofs, "c": c, "rows": rows.astype(np.int32),
@@ -225,7 +225,7 @@ class CompiledStepper:
         if self.loads is not None:
             self.F[...] = self.loads.configuration_independent(t)[self.free]
         for grp, c in self.params:
-            c[...] = self.cs._params(grp, t)
+            c[...] = self.cs.parameters(grp, t)
 
 
 class Integrator:
