@@ -116,27 +116,40 @@ class Mesh:
         return e.reshape(self.nodes.shape)
 
 
-def _frame_vectors(element: ElementType, position, tangent) -> np.ndarray:
-    normal = np.array([-tangent[1], tangent[0]])
-    known = {"r": position, "r_x": tangent, "r_y": normal}
+def _frame_vectors(element: ElementType, position, tangent, up) -> np.ndarray:
+    """r, r_x = t; planar: r_y = t turned +90 degrees; spatial: r_z along ``up`` made normal to t, r_y = r_z x t."""
+    if element.dim == 2:
+        normal = np.array([-tangent[1], tangent[0]])
+        known = {"r": position, "r_x": tangent, "r_y": normal}
+    else:
+        z = np.asarray(up, float) - np.dot(up, tangent) * tangent
+        if np.linalg.norm(z) < 1e-12:
+            raise ValueError("mesh: the 'up' direction is parallel to the beam axis; give another one")
+        z /= np.linalg.norm(z)
+        known = {"r": position, "r_x": tangent, "r_y": np.cross(z, tangent), "r_z": z}
     missing = [v for v in element.node_vectors if v not in known]
     if missing:
         raise ValueError(f"element {element.variant}: no reference rule for nodal vectors {missing}")
     return np.array([known[v] for v in element.node_vectors])
 
 
-def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, material, section) -> Mesh:
+def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, material, section, up) -> Mesh:
     if element.n_nodes != 2:
         raise ValueError(f"element {element.variant}: line builders handle 2-node elements")
-    nodes = np.array([_frame_vectors(element, p, t) for p, t in zip(positions, tangents)])
+    if positions.shape[1] != element.dim:
+        raise ValueError(f"element {element.variant} is {element.dim}D; the geometry has {positions.shape[1]} "
+                         f"coordinates")
+    nodes = np.array([_frame_vectors(element, p, t, up) for p, t in zip(positions, tangents)])
     conn = np.stack([np.arange(n_el), np.arange(1, n_el + 1)], axis=1)
     params = np.array([[element_parameter(n, L, material, section, element.variant) for n in element.params]
                        for L in lengths])
     return Mesh(element, nodes, conn, np.ascontiguousarray(params, dtype=float))
 
 
-def straight_line(element: ElementType, start, end, n_el: int, material: Material, section: Section) -> Mesh:
-    """n_el equal elements from start to end."""
+def straight_line(element: ElementType, start, end, n_el: int, material: Material, section: Section,
+                  up=(0.0, 0.0, 1.0)) -> Mesh:
+    """n_el equal elements from start to end (2 or 3 coordinates, as the element); ``up``: spatial elements'
+    r_z direction (made normal to the axis)."""
     start, end = np.asarray(start, float), np.asarray(end, float)
     length = float(np.linalg.norm(end - start))
     if n_el < 1 or length <= 0:
@@ -144,13 +157,14 @@ def straight_line(element: ElementType, start, end, n_el: int, material: Materia
     t = (end - start) / length
     s = np.linspace(0.0, 1.0, n_el + 1)
     return _beam_line(element, n_el, start + s[:, None] * (end - start), [t] * (n_el + 1),
-                      [length / n_el] * n_el, material, section)
+                      [length / n_el] * n_el, material, section, up)
 
 
 def circular_arc(element: ElementType, center, radius: float, start_angle: float, end_angle: float, n_el: int,
                  material: Material, section: Section) -> Mesh:
     """n_el equal elements along the arc r(phi) = center + radius (cos phi, sin phi), phi from start_angle
-    to end_angle (radians; counter-clockwise if end > start). x runs along the arc length."""
+    to end_angle (radians; counter-clockwise if end > start). x runs along the arc length. Spatial elements
+    get the arc in the plane z = 0, with r_z = (0, 0, 1)."""
     if n_el < 1 or radius <= 0 or end_angle == start_angle:
         raise ValueError("circular arc needs n_el >= 1, radius > 0 and distinct angles")
     center = np.asarray(center, float)
@@ -159,4 +173,7 @@ def circular_arc(element: ElementType, center, radius: float, start_angle: float
     pos = center + radius * np.stack([np.cos(phi), np.sin(phi)], axis=1)
     tan = sign * np.stack([-np.sin(phi), np.cos(phi)], axis=1)
     length = radius * abs(end_angle - start_angle)
-    return _beam_line(element, n_el, pos, tan, [length / n_el] * n_el, material, section)
+    if element.dim == 3:
+        pos, tan = np.pad(pos, ((0, 0), (0, 1))), np.pad(tan, ((0, 0), (0, 1)))
+        center = np.pad(center, (0, 1))
+    return _beam_line(element, n_el, pos, tan, [length / n_el] * n_el, material, section, (0.0, 0.0, 1.0))

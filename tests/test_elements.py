@@ -32,10 +32,17 @@ def _mesh(variant, options=None, n_el=3, arc=False):
     el = ElementType(variant, options)
     if arc:
         return circular_arc(el, [0.2, -0.1], 1.3, 0.3, 1.9, n_el, MATERIAL, SECTION)
+    if el.dim == 3:
+        return straight_line(el, [0.1, 0.2, -0.3], [1.9, 0.8, 0.4], n_el, MATERIAL, SECTION)
     return straight_line(el, [0.1, 0.2], [1.9, 0.8], n_el, MATERIAL, SECTION)
 
 
-def _rotation(angle):
+def _rotation(angle, dim=2):
+    """A large rotation: in the plane, or about the axis (0.3, -0.5, 0.8) in space."""
+    if dim == 3:
+        axis = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+        K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s], [s, c]])
 
@@ -95,7 +102,7 @@ def test_mass_matrix_equals_independent_integration(variant):
     S = [s.subs(sizes) for s in sf.physical]
     # rho int S_a S_b dV over the physical element: x in [0, L], y in [-H/2, H/2], thickness T
     limits = [(x[0], 0, sizes[sp.Symbol("L", positive=True)])]
-    if variant == "beam2d_full":
+    if "H" in params:  # a continuum element over the section height
         H = sizes[sp.Symbol("H", positive=True)]
         limits.append((x[1], -H / 2, H / 2))
         density = params["rho"] * params["T"]
@@ -112,7 +119,7 @@ def test_mass_matrix_equals_independent_integration(variant):
     u = np.zeros(el.n_vectors)
     u[position] = 1.0
     L = params["L"]
-    total = params["rhoA"] * L if variant == "cable2d" else params["rho"] * params["T"] * params["H"] * L
+    total = params["rhoA"] * L if "rhoA" in params else params["rho"] * params["T"] * params["H"] * L
     assert u @ Ms @ u == pytest.approx(total, rel=1e-14)
     assert fg[position].sum() == pytest.approx(total, rel=1e-14)
     ref_f = [float(density * sp.integrate(S[a], *limits)) for a in range(len(S))]
@@ -125,8 +132,8 @@ def test_rigid_motion_gives_zero_energy_and_force(case, arc):
     variant, options = case
     m = _mesh(variant, options, arc=arc)
     asm = Assembly(m, np.zeros(m.n_dof, bool))
-    nodes = m.nodes @ _rotation(2.5).T
-    nodes[:, 0, :] += [3.0, -1.5]
+    nodes = m.nodes @ _rotation(2.5, m.element.dim).T
+    nodes[:, 0, :] += [3.0, -1.5, 0.7][: m.element.dim]
     e = nodes.reshape(-1)
     Q, _, W = asm.internal(e, energy=True)
     _, K0, _ = asm.internal(m.e_ref, energy=True)
@@ -137,7 +144,7 @@ def test_rigid_motion_gives_zero_energy_and_force(case, arc):
 
 def _random_state(m, amplitude, seed):
     rng = np.random.default_rng(seed)
-    nodes = m.nodes @ _rotation(0.7).T
+    nodes = m.nodes @ _rotation(0.7, m.element.dim).T
     return nodes.reshape(-1) + amplitude * rng.standard_normal(m.n_dof)
 
 

@@ -6,7 +6,7 @@ import importlib
 
 from ..spec import ElementSpec
 
-VARIANTS = ("cable2d", "beam2d_full")
+VARIANTS = ("cable2d", "beam2d_full", "cable3d")
 
 
 def get_spec(name: str) -> ElementSpec:
