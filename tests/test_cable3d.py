@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
 from ancfgen.eigen import natural_modes
+from ancfgen.element import ElementType
 from ancfgen.loads import LoadSet
 from ancfgen.mesh import Material, Section, straight_line
 from ancfgen.static import StaticSettings, solve_static
