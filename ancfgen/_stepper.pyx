@@ -230,6 +230,10 @@ cdef class Stepper:
         free(self.x)
         free(self.ipiv)
 
+    def set_modified(self, int modified):
+        """Modified Newton (reuse the factorization) or full Newton (a fresh tangent every iteration)."""
+        self.modified = modified
+
     def invalidate(self):
         """Forget the factorization (after a rejected step or a change of h)."""
         self.factored = 0

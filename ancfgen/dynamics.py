@@ -21,8 +21,9 @@ Newton on (q, lambda) with dqdd/dq = beta' = (1 - alpha_m)/(beta h^2 (1 - alpha_
     [ G                                  0   ] [dmu]  =  [ -g                                  ]
 
 has entries of order one as h -> 0. ``newton = "modified"`` keeps the factorization across iterations and
-steps while Newton contracts fast enough, and refactors otherwise. A step whose Newton iteration fails is
-retried with half the step; steps regrow after easy steps; below h_min the run stops with a message and
+steps while Newton contracts fast enough, and refactors otherwise; a modified-Newton step that fails is
+retried once with full Newton (a fresh tangent every iteration) before the step is cut. A step whose Newton
+iteration still fails is retried with half the step; steps regrow after easy steps; below h_min the run stops with a message and
 keeps every step already computed.
 
 Optional Rayleigh damping adds D v to the equations of motion, D = alpha M + beta K_0 with K_0 the tangent
@@ -217,14 +218,18 @@ class CompiledStepper:
                 "H": np.zeros((len(dofs), n_q * n_q)), "lam": np.zeros((len(dofs), n_g))})
         self.cs = cs
         self.F = F
+        if integ.loads is not None:
+            F[...] = integ.loads.configuration_independent(0.0)[asm.free]
+        self.timed_loads = integ.loads is not None and bool(integ.loads.timed)
+        self.rheonomic = [(g, c) for g, c in self.params if any(callable(v) for ps in g.params for v in ps)]
         self.stepper = Stepper(p)
 
     def set_time(self, t: float) -> None:
         """Refresh the external forces and the parameters of rheonomic constraints at t (in place: the
         stepper holds the arrays)."""
-        if self.loads is not None:
+        if self.timed_loads:
             self.F[...] = self.loads.configuration_independent(t)[self.free]
-        for grp, c in self.params:
+        for grp, c in self.rheonomic:
             c[...] = self.cs.parameters(grp, t)
 
 
@@ -248,6 +253,7 @@ class Integrator:
         self._lu = None
         self._lu_h = None
         self.factorizations = 0
+        self.full_newton = False  # set for one retry when a modified-Newton step fails
 
     # ---- the pieces of the residual -------------------------------------------------------------------------
     def forces(self, q: np.ndarray, t: float, tangent: bool):
@@ -304,7 +310,7 @@ class Integrator:
         qdd = np.zeros_like(st.q)
         lam = st.lam.copy()
         previous = np.inf
-        modified = s.newton == "modified"
+        modified = s.newton == "modified" and not self.full_newton
         for it in range(1, s.max_iterations + 1):
             need_tangent = not modified or self._lu is None or self._lu_h != h
             R, K = self.forces(q, t, tangent=need_tangent)
@@ -369,6 +375,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     def advance(st: State, h: float) -> tuple[State, int]:
         if compiled is None:
             return integ.step(st, h)
+        compiled.stepper.set_modified(s.newton == "modified" and not integ.full_newton)
         compiled.set_time(st.t + h)
         new = State(st.t + h, np.empty_like(st.q), np.empty_like(st.q), np.empty_like(st.q),
                     np.empty_like(st.q), st.lam.copy())
@@ -391,8 +398,14 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         try:
             new, iters = advance(st, h_step)
         except _Failed as why:
-            result.rejected_steps += 1
             integ._lu = None
+            if compiled is not None:
+                compiled.stepper.invalidate()
+            if s.newton == "modified" and not integ.full_newton:
+                integ.full_newton = True  # first retry the same step with a fresh tangent every iteration
+                continue
+            integ.full_newton = False
+            result.rejected_steps += 1
             h /= 2
             if h < h_min:
                 result.message = (f"stopped at t = {st.t:.6g}: the step to {st.t + 2 * h:.6g} failed ({why}) and "
@@ -407,6 +420,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         except ConstraintError as err:
             result.message = f"stopped at t = {st.t:.6g}: {err}; every step until then is kept"
             break
+        integ.full_newton = False
         if abs(new.t - s.t_end) < 1e-9 * h_step:
             new.t = s.t_end
         st = new
