@@ -100,14 +100,15 @@ def test_mass_matrix_equals_independent_integration(variant):
     x = physical_coordinates(spec)
     sizes = {sp.Symbol(s, positive=True): sp.nsimplify(params[s]) for s in spec.sizes}
     S = [s.subs(sizes) for s in sf.physical]
-    # rho int S_a S_b dV over the physical element: x in [0, L], y in [-H/2, H/2], thickness T
-    limits = [(x[0], 0, sizes[sp.Symbol("L", positive=True)])]
-    if "H" in params:  # a continuum element over the section height
-        H = sizes[sp.Symbol("H", positive=True)]
-        limits.append((x[1], -H / 2, H / 2))
-        density = params["rho"] * params["T"]
-    else:
-        density = params["rhoA"]
+    # rho int S_a S_b dV over the physical element: x in [0, L], y in [-H/2, H/2], z in [-T/2, T/2]; the
+    # directions the element does not span enter through the density: rhoA (cables), rho T (planar beams)
+    size_of = {"L": (0, 1), "H": (-0.5, 0.5), "T": (-0.5, 0.5)}
+    limits = [(xd, sp.nsimplify(size_of[s][0]) * sizes[sp.Symbol(s, positive=True)],
+               sp.nsimplify(size_of[s][1]) * sizes[sp.Symbol(s, positive=True)]) for xd, s in zip(x, spec.sizes)]
+    density = params["rhoA"] if "rhoA" in params else params["rho"]
+    for s in ("H", "T"):
+        if s in params and s not in spec.sizes:
+            density *= params[s]
     ref = np.array([[float(density * sp.integrate(S[a] * S[b], *limits)) for b in range(len(S))]
                     for a in range(len(S))])
     np.testing.assert_allclose(Ms, ref, rtol=1e-13, atol=1e-16 * abs(ref).max())

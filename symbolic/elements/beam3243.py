@@ -1,0 +1,59 @@
+"""beam3243: spatial fully-parameterized ANCF beam (Shabana & Yakoub 2001), 2 nodes x (r, r_x, r_y, r_z).
+
+24 coordinates; basis {1, x, x^2, x^3, y, z, x y, x z}: cubic along x in [0, L], linear across the section
+y in [-H/2, H/2] (height), z in [-T/2, T/2] (width). Continuum mechanics: F = (dr/dx)(drbar/dx)^-1 (thesis
+eq. 2.10), Green strain E = (F^T F - I)/2 (2.9), and the energy density
+
+    svk:      Psi = lambda/2 (tr E)^2 + mu E:E  (2.19)
+    diagonal: Psi = E/2 (E_11^2 + E_22^2 + E_33^2) + 2 mu (E_12^2 + E_23^2 + E_13^2), the Poisson-neglected
+              D = diag(E, E, E, mu, mu, mu) in Voigt form (thesis sec. 2.3.4) -- not generally recommended:
+              it removes Poisson locking by removing Poisson's effect altogether.
+
+W = int Psi det(drbar/dx) dx dy dz over the rectangular section.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..mechanics import green_strain, lame, svk_energy
+from ..spec import ElementSpec, EnergyTerm
+
+
+def continuum(ctx) -> sp.Expr:
+    J0 = sp.Matrix.hstack(ctx.rbar("r_x"), ctx.rbar("r_y"), ctx.rbar("r_z"))
+    det0 = J0.det()
+    inv = J0.adjugate() / det0
+    p_inv = sp.Matrix(3, 3, [ctx.ref(inv[i, j]) for i in range(3) for j in range(3)])
+    p_det = ctx.ref(det0)
+    F = sp.Matrix.hstack(ctx.r("r_x"), ctx.r("r_y"), ctx.r("r_z")) * p_inv
+    Eg = green_strain(F)
+    E, nu = ctx.c["E"], ctx.c["nu"]
+    lam, mu = lame(E, nu)
+    if ctx.options["material"] == "svk":
+        psi = svk_energy(Eg, lam, mu)
+    else:
+        psi = E / 2 * sum(Eg[i, i] ** 2 for i in range(3)) + 2 * mu * (Eg[0, 1] ** 2 + Eg[1, 2] ** 2 + Eg[0, 2] ** 2)
+    return psi * p_det
+
+
+SPEC = ElementSpec(
+    name="beam3243",
+    title="Spatial fully-parameterized ANCF beam (continuum mechanics)",
+    reference="Shabana & Yakoub, J. Mech. Des. 123 (2001) 606-621; Matikainen (2009) thesis sec. 2",
+    dm_code="3243",
+    dim=3,
+    directions=("x", "y", "z"),
+    domain=((sp.Integer(0), sp.Integer(1)), (sp.Rational(-1, 2), sp.Rational(1, 2)),
+            (sp.Rational(-1, 2), sp.Rational(1, 2))),
+    sizes=("L", "H", "T"),
+    nodes=((sp.Integer(0), sp.Integer(0), sp.Integer(0)), (sp.Integer(1), sp.Integer(0), sp.Integer(0))),
+    node_vectors=(("r", (0, 0, 0)), ("r_x", (1, 0, 0)), ("r_y", (0, 1, 0)), ("r_z", (0, 0, 1))),
+    basis=((0, 0, 0), (1, 0, 0), (2, 0, 0), (3, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (1, 0, 1)),
+    params=(("L", "element length"), ("H", "section height (y)"), ("T", "section width (z)"),
+            ("E", "Young's modulus"), ("nu", "Poisson's ratio"), ("rho", "mass density")),
+    density_param="rho",
+    measure="L*H*T",
+    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (5, 3, 3), continuum, "Psi(E) det J0"),),
+    options={"material": ("svk", "diagonal")},
+)
