@@ -218,7 +218,8 @@ def derive_element(spec: ElementSpec) -> ElementIR:
     scale = tuple(s.subs({sp.Symbol(k, positive=True): v for k, v in sizes.items()}) for s in shapes.scale)
     flavors = []
     for opts in option_sets(spec):
-        terms = tuple(derive_term(spec, t, opts) for t in spec.terms)
+        # a term whose density vanishes for this option set is not emitted
+        terms = tuple(t for t in (derive_term(spec, t, opts) for t in spec.terms) if t.psi_expr != 0)
         flavors.append(FlavorIR(flavor_id(opts), tuple(sorted(opts.items())), terms))
     n = spec.n_vectors
     return ElementIR(

@@ -195,17 +195,23 @@ def _beam_kinematics(spec: ElementSpec) -> list[str]:
 
 
 def _beam_measures(spec: ElementSpec, opts: dict[str, str]) -> list[str]:
-    """Lame constants and psi = Psi(E) T det J0, checked against the continuum density at rational points."""
+    """Lame constants and psi = Psi(E) T det J0 per term (from the variant's ``densities``), each checked
+    against the term's density at rational points."""
+    from .elements.beam2d_full import densities
+
     ctx, J0, F = _beam_context(spec, opts)
-    term = ctx.term
     _, Es = _strain_symbols(F.shape[0])
     lam, mu = planar_lame(ctx.c["E"], ctx.c["nu"], opts["hypothesis"])
     det = sp.Symbol(r"\det \bar{J}")
-    compact = svk_energy(Es, lam, mu) * ctx.c["T"] * det
-    full = compact.subs({det: J0.det(), **dict(zip(Es, green_strain(F)))}, simultaneous=True)
-    _check_equal(term.density(ctx), full)
-    return _math(rf"\lambda &= {_tex(lam)}, \qquad \mu = {_tex(mu)}",
-                 rf"{_tex(_density_symbol(term))} &= {_tex(compact)}")
+    lines = [rf"\lambda &= {_tex(lam)}, \qquad \mu = {_tex(mu)}"]
+    for name, psi in densities(Es, ctx.c["E"], ctx.c["nu"], opts).items():
+        term = _term(spec, name)
+        tctx = _DocContext(spec, term, opts)
+        compact = sp.factor(psi) * ctx.c["T"] * det
+        full = compact.subs({det: J0.det(), **dict(zip(Es, green_strain(F)))}, simultaneous=True)
+        _check_equal(term.density(tctx), full)
+        lines.append(rf"{_tex(_density_symbol(term))} &= {_tex(compact)}")
+    return _math(*lines)
 
 
 def _check_equal(a: sp.Expr, b: sp.Expr) -> None:
@@ -221,7 +227,7 @@ def _check_equal(a: sp.Expr, b: sp.Expr) -> None:
 _MEASURES: dict[str, Callable[[ElementSpec, dict[str, str]], list[str]]] = {
     "cable2d": _cable_measures, "beam2d_full": _beam_measures}
 _KINEMATICS: dict[str, Callable[[ElementSpec], list[str]]] = {"beam2d_full": _beam_kinematics}
-_COMPACT = {"beam2d_full": {"continuum"}}  # terms whose density the measures above already show compactly
+_COMPACT = {"beam2d_full": {"continuum", "poisson"}}  # terms the measures above already show compactly
 
 
 # --- page ---------------------------------------------------------------------------------------------------

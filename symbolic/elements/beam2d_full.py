@@ -2,9 +2,19 @@
 
 12 coordinates; basis {1, x, x^2, x^3, y, x y}: cubic along x in [0, L], linear across y in [-H/2, H/2].
 Continuum mechanics: F = (dr/dx)(drbar/dx)^-1 (thesis eq. 2.10), Green strain E = (F^T F - I)/2 (2.9),
-St. Venant-Kirchhoff energy (2.19) under plane stress or plane strain, thickness T out of plane:
+thickness T out of plane, W = int Psi(E) T det(drbar/dx) dx dy, with
 
-    W = int Psi(E) T det(drbar/dx) dx dy
+  material svk:      St. Venant-Kirchhoff (2.19) under plane stress or plane strain (option hypothesis)
+           diagonal: the Poisson-neglected D = diag(E, E, mu) in Voigt form (thesis sec. 2.3.4),
+                     Psi = E/2 (E_11^2 + E_22^2) + 2 mu E_12^2 -- not generally recommended: it removes
+                     Poisson locking by removing Poisson's effect.
+  poisson  full:       Psi integrated over the section.
+           centerline: the Poisson-locking remedy of Publication III: Psi is split into its nu = 0 part
+                       E/2 E:E, integrated over the section (term continuum), and the rest Psi - E/2 E:E,
+                       integrated on the centre line y = 0 only (term poisson, one Gauss point across):
+                       the bending strains, linear in y, vanish there, so the linear transverse field can
+                       no longer lock bending through Poisson's coupling. Bending then has the
+                       stiffness E I: it is a plane-stress remedy (prebuilt with plane stress only).
 """
 
 from __future__ import annotations
@@ -15,21 +25,42 @@ from ..mechanics import green_strain, planar_lame, svk_energy
 from ..spec import ElementSpec, EnergyTerm
 
 
-def continuum(ctx) -> sp.Expr:
+def densities(Eg: sp.Matrix, E: sp.Expr, nu: sp.Expr, options: dict[str, str]) -> dict[str, sp.Expr]:
+    """Psi per energy term as a function of the Green strain (terms missing here carry no energy)."""
+    lam, mu = planar_lame(E, nu, options["hypothesis"])
+    if options["material"] == "diagonal":
+        full = E / 2 * (Eg[0, 0] ** 2 + Eg[1, 1] ** 2) + 2 * mu * Eg[0, 1] ** 2
+    else:
+        full = svk_energy(Eg, lam, mu)
+    if options["poisson"] == "full":
+        return {"continuum": full}
+    poisson_free = svk_energy(Eg, 0, E / 2)
+    return {"continuum": poisson_free, "poisson": full - poisson_free}
+
+
+def _density(ctx, term: str) -> sp.Expr:
     J0 = sp.Matrix.hstack(ctx.rbar("r_x"), ctx.rbar("r_y"))
     det0 = J0.det()
     inv = J0.adjugate() / det0
     p_inv = sp.Matrix(2, 2, [ctx.ref(inv[i, j]) for i in range(2) for j in range(2)])
     p_det = ctx.ref(det0)
     F = sp.Matrix.hstack(ctx.r("r_x"), ctx.r("r_y")) * p_inv
-    lam, mu = planar_lame(ctx.c["E"], ctx.c["nu"], ctx.options["hypothesis"])
-    return svk_energy(green_strain(F), lam, mu) * ctx.c["T"] * p_det
+    psi = densities(green_strain(F), ctx.c["E"], ctx.c["nu"], ctx.options).get(term, sp.Integer(0))
+    return psi * ctx.c["T"] * p_det
+
+
+def continuum(ctx) -> sp.Expr:
+    return _density(ctx, "continuum")
+
+
+def poisson(ctx) -> sp.Expr:
+    return _density(ctx, "poisson")
 
 
 SPEC = ElementSpec(
     name="beam2d_full",
     title="Planar fully-parameterized ANCF beam (continuum mechanics)",
-    reference="Omar & Shabana, J. Sound Vib. 243 (2001); Matikainen (2009) thesis sec. 2",
+    reference="Omar & Shabana, J. Sound Vib. 243 (2001); Matikainen (2009) thesis sec. 2 and Publication III",
     dm_code="2232",
     dim=2,
     directions=("x", "y"),
@@ -42,6 +73,14 @@ SPEC = ElementSpec(
             ("E", "Young's modulus"), ("nu", "Poisson's ratio"), ("rho", "mass density")),
     density_param="rho",
     measure="L*H*T",
-    terms=(EnergyTerm("continuum", ((1, 0), (0, 1)), (5, 3), continuum, "Psi(E) T det J0"),),
-    options={"hypothesis": ("plane_stress", "plane_strain")},
+    terms=(EnergyTerm("continuum", ((1, 0), (0, 1)), (5, 3), continuum, "Psi(E) T det J0"),
+           EnergyTerm("poisson", ((1, 0), (0, 1)), (5, 1), poisson, "(Psi - Psi_nu=0) T det J0 at y = 0")),
+    options={"hypothesis": ("plane_stress", "plane_strain"), "material": ("svk", "diagonal"),
+             "poisson": ("full", "centerline")},
+    prebuilt=(
+        {"hypothesis": "plane_stress", "material": "svk", "poisson": "full"},
+        {"hypothesis": "plane_strain", "material": "svk", "poisson": "full"},
+        {"hypothesis": "plane_stress", "material": "svk", "poisson": "centerline"},
+        {"hypothesis": "plane_stress", "material": "diagonal", "poisson": "full"},
+    ),
 )
