@@ -43,7 +43,7 @@ def tip_load(height: float) -> float:
 
 
 def tip_deflection(height: float, nu: float, hypothesis: str, n_el: int, quadrature=None,
-                   clamp: tuple[str, ...] = FULL_CLAMP, top_fibre: bool = False) -> float:
+                   clamp: tuple[str, ...] = FULL_CLAMP, top_fibre: bool = False, options=None) -> float:
     """Downward tip deflection of the centreline node under the tip load P.
 
     clamp: the nodal vectors fixed (both components) at the root node. top_fibre: apply P at the top fibre
@@ -51,7 +51,7 @@ def tip_deflection(height: float, nu: float, hypothesis: str, n_el: int, quadrat
     and H/2 P on "r_y").
     """
     quad = None if quadrature is None else {"continuum": list(quadrature)}
-    element = ElementType("beam2d_full", {"hypothesis": hypothesis}, quadrature=quad)
+    element = ElementType("beam2d_full", {"hypothesis": hypothesis, **(options or {})}, quadrature=quad)
     mesh = straight_line(element, [0.0, 0.0], [LENGTH, 0.0], n_el, Material(YOUNG, nu, 0.0),
                          Section("rectangle", height=height, width=WIDTH))
     fixed = np.zeros(mesh.n_dof, bool)
@@ -285,6 +285,27 @@ not the clamp or the load point, and these two choices would need revisiting wit
     return "\n\n".join(textwrap.fill(p, width=110, break_on_hyphens=False) for p in paragraphs) + "\n"
 
 
+REMEDIES = [("locked: svk, poisson = full", {}), ("remedy: poisson = centerline", {"poisson": "centerline"}),
+            ("diagonal D (not generally recommended)", {"material": "diagonal"})]
+
+
+def remedy_table() -> str:
+    """nu = 0.3, plane stress: the element as locked, with Publication III's centre-line integration of the
+    Poisson part, and with the Poisson-neglected diagonal D; slender against EB, thick against Timoshenko
+    with kappa = 1 (the element's plane sections)."""
+    nu = 0.3
+    body = []
+    for name, height in (("slender", 0.02), ("thick", 0.5)):
+        inertia = WIDTH * height**3 / 12
+        shear = 0.0 if name == "slender" else tip_load(height) * LENGTH / (YOUNG / (2 * (1 + nu)) * WIDTH * height)
+        ref = tip_load(height) * LENGTH**3 / (3 * YOUNG * inertia) + shear
+        for label, options in REMEDIES:
+            ratios = [tip_deflection(height, nu, "plane_stress", n, options=options) / ref for n in MESHES]
+            body.append([f"{name} (L/H = {LENGTH / height:g})", label,
+                         "EB" if name == "slender" else "Timoshenko k=1"] + [f"{x:.4f}" for x in ratios])
+    return markdown_table(["section", "element", "reference"] + [f"{n} el" for n in MESHES], body)
+
+
 def document(rows: list[dict], sens: list[dict]) -> str:
     return f"""\
 # beam2d_full: convergence on small-deflection cantilevers (Poisson and shear locking)
@@ -309,7 +330,17 @@ Entries: tip deflection of the centreline, delta_FE / delta_ref.
 
 ## Reading the tables
 
-{reading(rows, sens)}"""
+{reading(rows, sens)}
+
+## Remedies (nu = 0.3, plane stress)
+
+{remedy_table()}
+
+The centre-line integration (option `poisson = "centerline"`, Publication III) integrates the nu-free part
+E/2 E:E over the section and the rest of the energy on the centre line only, where the bending strains
+vanish: Poisson locking disappears and the slender beam converges to Euler-Bernoulli like the nu = 0
+element; the thick one to Timoshenko with plane sections. The diagonal D gives the same bending by dropping
+Poisson's coupling altogether (tests/test_poisson_remedy.py)."""
 
 
 def main() -> None:
