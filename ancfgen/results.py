@@ -3,11 +3,13 @@
 Dynamic runs (formats in docs/scenes.md):
 
 - ``timeseries.csv``: one header line, then one row every ``output_every`` steps (and the first and last
-  state), flushed as it is written, so an interrupted or failed run keeps every row it computed;
+  state), flushed as it is written, so an interrupted or failed run keeps every row it computed; a sensor
+  gives its nodal vector and its velocity, a body sensor the body's (x, y, theta) and their rates;
 - ``timeseries.pvd`` + ``vtu/frame_NNNNNN.vtu``: the centre line as a VTK polyline with point data
   displacement and velocity, one frame every ``vtu_every`` rows; the .pvd collection is rewritten after
   every frame, so ParaView opens a partial run too;
-- at the end, ``trajectory.png`` (sensor paths and components over time) and ``energy.png``.
+- at the end, ``trajectory.png`` (sensor paths and components over time; rigid bodies drawn as segments)
+  and ``energy.png``.
 
 Energies: E_kin = v^T M v / 2, E_strain, V_gravity = -f_g . (q - q_0) (the potential of the closed-form
 gravity load), W_loads = the work of the other applied loads, W_joints = the work of the joints' reaction
@@ -142,18 +144,20 @@ class TimeSeries:
         self.D = None
         if any(rayleigh):
             M = self.M[asm.free][:, asm.free]
-            _, K0, _ = asm.internal(mesh.e_ref)
+            _, K0, _ = asm.internal(asm.e_ref)
             self.D = (rayleigh[0] * M + rayleigh[1] * K0).tocsr()
         self.q0: np.ndarray | None = None
         self.ref_line = centre_line(model, mesh.e_ref)
-        self.sensor_dofs = []
-        for sn in model.scene.sensors:
-            k, name = model.scene.node_index(sn.node), sn.vector
-            self.sensor_dofs.append((sn.name, [mesh.dof(k, name, i) for i in range(mesh.element.dim)]))
-        comps = "xyz"[: mesh.element.dim]
+        self.sensor_dofs = []  # (name, global DOFs) per sensor: a nodal vector's, or a body's (x, y, theta)
         self.columns = ["step", "t", "h", "iterations"]
-        for name, _ in self.sensor_dofs:
-            self.columns += [f"{name}.{c}" for c in comps] + [f"{name}.v{c}" for c in comps]
+        for sn in model.scene.sensors:
+            if sn.body is not None:
+                dofs, comps = model.body_dofs(sn.body), ("x", "y", "theta")
+            else:
+                k = model.scene.node_index(sn.node)
+                dofs, comps = [mesh.dof(k, sn.vector, i) for i in range(mesh.element.dim)], "xyz"[: mesh.element.dim]
+            self.sensor_dofs.append((sn.name, dofs))
+            self.columns += [f"{sn.name}.{c}" for c in comps] + [f"{sn.name}.v{c}" for c in comps]
         self.columns += ["E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total",
                          "violation"]
         self.rows: list[list[float]] = []
@@ -270,7 +274,7 @@ class TimeSeries:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from .run import centre_line
+        from .run import centre_line, draw_bodies
 
         t = self.column("t")
         comps = "xyz"[: self.model.mesh.element.dim]
@@ -279,6 +283,7 @@ class TimeSeries:
         final = centre_line(self.model, self.last.q)
         ax.plot(self.ref_line[:, 0], self.ref_line[:, 1], "--", color="0.6", label="reference")
         ax.plot(final[:, 0], final[:, 1], "-", color="0.3", label=f"t = {self.last.t:.4g} s")
+        draw_bodies(ax, self.model, self.last.q)
         for i, (name, _) in enumerate(self.sensor_dofs):
             x, y = self.column(f"{name}.x"), self.column(f"{name}.y")
             sensor = next(s for s in self.model.scene.sensors if s.name == name)

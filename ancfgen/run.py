@@ -1,4 +1,7 @@
-"""Scene -> model (element, mesh, fixed coordinates, joints, loads, initial velocity) -> analysis -> results.
+"""Scene -> model (element, mesh, rigid bodies, fixed coordinates, joints, loads, initial velocity) -> analysis
+-> results. Rigid bodies ([[body]], ancfgen.rigid.RigidBody2D) follow the mesh's coordinates in the global
+vector, (x, y, theta) each (Model.body_dofs); their joints are rigid_point_ground2d / rigid_point_node2d /
+rigid_slope2d / coordinate constraints.
 
 Static: ``results.json`` (scene echo, sensors, final nodal coordinates, solver statistics) and ``shape.png``.
 Dynamic: ``timeseries.csv``, ``timeseries.pvd`` + ``vtu/`` written as the run goes (ancfgen.results), then
@@ -26,7 +29,11 @@ from .initial import rigid_velocity
 from .loads import LoadSet
 from .mesh import Mesh, circular_arc, straight_line
 from .scene import (
+    BODY_COORDINATES,
     Arc,
+    BodyClamp,
+    BodyDrive,
+    BodyPin,
     Clamp,
     Force,
     Gravity,
@@ -64,6 +71,19 @@ class Model:
     gravity: np.ndarray | None = None  # the gravity part of loads.constant (all DOFs)
     v0: np.ndarray | None = None  # initial velocity (all DOFs)
 
+    @property
+    def e_ref(self) -> np.ndarray:
+        """The initial coordinates: the mesh's reference, then each rigid body's (x, y, theta)."""
+        return self.assembly.e_ref
+
+    def body_dofs(self, name: str) -> list[int]:
+        """Global DOFs (x, y, theta) of the [[body]] called name."""
+        return self.assembly.body_dofs(self.scene.body_index(name))
+
+    def mesh_part(self, e: np.ndarray) -> np.ndarray:
+        """The ANCF coordinates of a global vector (without the bodies')."""
+        return np.asarray(e)[: self.mesh.n_dof]
+
     @classmethod
     def from_scene(cls, scene: Scene) -> Model:
         ch = scene.element
@@ -74,7 +94,8 @@ class Model:
                                 math.radians(g.end_angle), scene.elements, scene.material, scene.section)
         else:
             mesh = straight_line(element, g.start, g.end, scene.elements, scene.material, scene.section)
-        fixed = np.zeros(mesh.n_dof, bool)
+        bodies = tuple(b.rigid_body() for b in scene.bodies)
+        fixed = np.zeros(mesh.n_dof + sum(b.n_coordinates for b in bodies), bool)
         for fx in scene.fixes:
             node = scene.node_index(fx.node)
             for c in fx.coordinates:
@@ -82,16 +103,21 @@ class Model:
                 comps = range(element.dim) if not comp else ["xyz".index(comp)]
                 for i in comps:
                     fixed[mesh.dof(node, name, i)] = True
-        loads, gravity = LoadSet(mesh), LoadSet(mesh)
+        asm = Assembly(mesh, fixed, bodies)
+        loads, gravity = LoadSet(mesh, asm.n_dof), LoadSet(mesh, asm.n_dof)
         for ld in scene.loads:
             if isinstance(ld, Force):
                 loads.add_force(scene.node_index(ld.node), ld.value, ld.vector)
             elif isinstance(ld, Moment):
                 loads.add_moment(scene.node_index(ld.node), ld.value, ld.vector)
             elif isinstance(ld, Gravity):
-                loads.add_gravity(ld.g)
-                gravity.add_gravity(ld.g)
-        model = cls(scene, element, mesh, Assembly(mesh, fixed), loads, gravity=gravity.constant)
+                for ls in (loads, gravity):
+                    ls.add_gravity(ld.g)
+                    for k, body in enumerate(bodies):  # m g on the body's x and y
+                        for dof, g in zip(asm.body_dofs(k), ld.g):
+                            if g:
+                                ls.add_dof_force(dof, body.mass * g)
+        model = cls(scene, element, mesh, asm, loads, gravity=gravity.constant)
         model._add_joints()
         if scene.kind == "dynamic":
             model._initial_velocity()
@@ -103,12 +129,15 @@ class Model:
         scene, mesh = self.scene, self.mesh
         if not scene.joints:
             return
-        cs = Constraints(mesh.n_dof)
+        cs = Constraints(self.assembly.n_dof)
+        e_ref = self.e_ref
         for i, jt in enumerate(scene.joints):
             key = f"joint[{i}]"
             first = cs.m
             try:
-                if isinstance(jt, Pin):
+                if isinstance(jt, BodyPin | BodyClamp | BodyDrive) or isinstance(jt, Prescribe) and jt.body:
+                    self._add_body_joint(cs, jt)
+                elif isinstance(jt, Pin):
                     joints.pin(cs, mesh, scene.node_index(jt.node),
                                None if jt.to_node is None else scene.node_index(jt.to_node), jt.at)
                 elif isinstance(jt, Clamp):
@@ -123,11 +152,11 @@ class Model:
                     value = mesh.nodes[k, self.element.vector_index(jt.vector), comp] if jt.value is None \
                         else jt.value
                     joints.prescribe(cs, mesh, k, jt.vector, comp, _Offset(float(value), jt.motion))
-                cs.check(mesh.e_ref, self.assembly.free)
+                cs.check(e_ref, self.assembly.free)
             except ConstraintError as err:
                 raise SceneError(f"{scene.source}: [{key}] {err}") from None
             rows = list(range(first, cs.m))
-            g = cs.evaluate(mesh.e_ref, 0.0, jacobian=False)[0][rows]
+            g = cs.evaluate(e_ref, 0.0, jacobian=False)[0][rows]
             if np.max(np.abs(g)) > 1e-10 * scene.geometry.length:
                 raise SceneError(f"{scene.source}: [{key}] the reference configuration violates this joint "
                                  f"at t = 0 (|g| = {np.max(np.abs(g)):.3g}); the scene starts from the "
@@ -135,13 +164,51 @@ class Model:
             self.joint_rows.append(rows)
         self.constraints = cs
 
+    def _add_body_joint(self, cs: Constraints, jt) -> None:
+        """body_pin, body_clamp, body_drive, and prescribe on a body coordinate."""
+        scene, mesh = self.scene, self.mesh
+        k = scene.body_index(jt.body)
+        body, dofs = self.assembly.bodies[k], self.assembly.body_dofs(k)
+        name = f"body {jt.body}"
+        if isinstance(jt, Prescribe):
+            c = BODY_COORDINATES.index(jt.coordinate)
+            value = body.coordinates[c] if jt.value is None else jt.value
+            cs.add("coordinate", [dofs[c]], [_Offset(float(value), jt.motion)],
+                   label=f"prescribe {name} {jt.coordinate}")
+        elif isinstance(jt, BodyDrive):
+            cs.add("coordinate", [dofs[2]], [_Offset(float(body.angle), jt.angle)], label=f"drive {name}")
+        elif isinstance(jt, BodyPin) and jt.node is None:
+            at = self._body_point(k, jt.point) if jt.at is None else jt.at
+            cs.add("rigid_point_ground2d", dofs, [*jt.point, *at], label=f"pin {name} to ground")
+        else:  # a pin or a clamp to an ANCF node
+            node = scene.node_index(jt.node)
+            r = [mesh.dof(node, "r", i) for i in range(2)]
+            cs.add("rigid_point_node2d", dofs + r, list(jt.point), label=f"pin {name} to node {node}")
+            if isinstance(jt, BodyClamp):
+                for v, vector in enumerate(self.element.node_vectors[1:], start=1):
+                    ref = mesh.nodes[node, v]
+                    angle = float(np.arctan2(ref[1], ref[0])) - body.angle  # in the body frame
+                    cs.add("rigid_slope2d", dofs + [mesh.dof(node, vector, i) for i in range(2)], [angle],
+                           label=f"clamp {name} to node {node} {vector}")
+
+    def _body_point(self, k: int, point) -> np.ndarray:
+        """Where the body point (body frame) is in the initial configuration."""
+        body = self.assembly.bodies[k]
+        c, s = math.cos(body.angle), math.sin(body.angle)
+        return np.array(body.position) + np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
+
     def _initial_velocity(self) -> None:
         """v0 from [initial] (rigid motion; default at rest); it must leave [[fix]] coordinates at rest and
         satisfy the joints at velocity level, G v0 + dg/dt = 0 at t = 0."""
         scene, mesh = self.scene, self.mesh
         ini = scene.initial
-        v0 = np.zeros(mesh.n_dof) if ini is None else rigid_velocity(mesh, ini.angular_velocity, ini.center,
-                                                                      ini.velocity)
+        v0 = np.zeros(self.assembly.n_dof)
+        if ini is not None:
+            v0[: mesh.n_dof] = rigid_velocity(mesh, ini.angular_velocity, ini.center, ini.velocity)
+            w = ini.angular_velocity
+            for k, body in enumerate(self.assembly.bodies):  # v = v0 + w x (x - c), theta' = w
+                rel = np.array(body.position) - ini.center
+                v0[self.assembly.body_dofs(k)] = [ini.velocity[0] - w * rel[1], ini.velocity[1] + w * rel[0], w]
         scale = max(float(np.max(np.abs(v0))), 1e-300)
         moving = np.abs(v0[self.assembly.fixed]) > 1e-12 * scale
         if np.any(moving):
@@ -153,9 +220,9 @@ class Model:
         cs = self.constraints
         if cs is not None:
             dt = 1e-5 * max(self.scene.solver.t_end, 1e-300)
-            _, G, _ = cs.evaluate(mesh.e_ref, 0.0)
-            g_t = (cs.evaluate(mesh.e_ref, dt, jacobian=False)[0]
-                   - cs.evaluate(mesh.e_ref, -dt, jacobian=False)[0]) / (2 * dt)
+            e_ref = self.e_ref
+            _, G, _ = cs.evaluate(e_ref, 0.0)
+            g_t = (cs.evaluate(e_ref, dt, jacobian=False)[0] - cs.evaluate(e_ref, -dt, jacobian=False)[0]) / (2 * dt)
             rate = G @ v0 + g_t
             size = max(float(np.max(np.abs(G @ v0))), float(np.max(np.abs(g_t))))
             if np.max(np.abs(rate)) > 1e-6 * size + 1e-12:
@@ -169,11 +236,27 @@ class Model:
 
     def sensors(self, e: np.ndarray) -> dict[str, dict]:
         out = {}
-        nodes, ref = self.mesh.node_values(e), self.mesh.nodes
+        nodes, ref = self.mesh.node_values(self.mesh_part(e)), self.mesh.nodes
+        e_ref = self.e_ref
         for sn in self.scene.sensors:
+            if sn.body is not None:
+                dofs = self.body_dofs(sn.body)
+                out[sn.name] = {"body": sn.body, "coordinates": ["x", "y", "theta"], "value": e[dofs].tolist(),
+                                "displacement": (e[dofs] - e_ref[dofs]).tolist()}
+                continue
             k, v = self.scene.node_index(sn.node), self.element.vector_index(sn.vector)
             out[sn.name] = {"node": k, "vector": sn.vector, "value": nodes[k, v].tolist(),
                             "displacement": (nodes[k, v] - ref[k, v]).tolist()}
+        return out
+
+    def body_lines(self, e: np.ndarray) -> list[tuple[str, np.ndarray]]:
+        """Each body as drawn: the segment of its length along its x axis through the centre of mass (2 x 2),
+        or its centre of mass alone (1 x 2) when it has no length."""
+        out = []
+        for b in self.scene.bodies:
+            x, y, theta = e[self.body_dofs(b.name)]
+            half = 0.5 * (b.length or 0.0) * np.array([math.cos(theta), math.sin(theta)])
+            out.append((b.name, np.array([[x, y] - half, [x, y] + half]) if b.length else np.array([[x, y]])))
         return out
 
     def solve(self, progress=None) -> StaticResult:
@@ -208,8 +291,9 @@ def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
     fig, ax = plt.subplots(figsize=(7, 5))
     ax.plot(ref[:, 0], ref[:, 1], "--", color="0.6", label="reference")
     ax.plot(cur[:, 0], cur[:, 1], "-", color="C0", label="deformed")
-    nodes = model.mesh.node_values(e)[:, 0]
+    nodes = model.mesh.node_values(model.mesh_part(e))[:, 0]
     ax.plot(nodes[:, 0], nodes[:, 1], ".", color="C0", ms=4)
+    draw_bodies(ax, model, e)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
@@ -221,6 +305,17 @@ def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
     plt.close(fig)
 
 
+def draw_bodies(ax, model: Model, e: np.ndarray, initial: bool = True) -> None:
+    """The rigid bodies as thick segments (or dots) at e, named, and (dashed, grey) where they start."""
+    if initial:
+        for _, pts in model.body_lines(model.e_ref):
+            ax.plot(pts[:, 0], pts[:, 1], "--", marker="o" if len(pts) == 1 else None, color="0.6", lw=2)
+    for name, pts in model.body_lines(e):
+        ax.plot(pts[:, 0], pts[:, 1], "-", marker="o" if len(pts) == 1 else None, color="C3", lw=4,
+                solid_capstyle="round")
+        ax.annotate(name, pts.mean(axis=0), textcoords="offset points", xytext=(4, 4), fontsize=8, color="C3")
+
+
 def _common(model: Model) -> dict:
     scene = model.scene
     return {
@@ -230,19 +325,30 @@ def _common(model: Model) -> dict:
         "element": {"variant": model.element.variant, "options": model.element.options,
                     "quadrature": {t.name: len(t.weights) for t in model.element.terms}},
         "elements": model.mesh.n_elements,
-        "dofs": {"total": model.mesh.n_dof, "free": model.assembly.n_free,
+        "dofs": {"total": model.assembly.n_dof, "free": model.assembly.n_free,
                  "constraints": model.constraints.m if model.constraints is not None else 0},
     }
 
 
 def _coordinates(model: Model, e: np.ndarray) -> dict:
     return {"layout": "(node, nodal vector, component)", "node_vectors": model.element.node_vectors,
-            "values": model.mesh.node_values(e).tolist()}
+            "values": model.mesh.node_values(model.mesh_part(e)).tolist()}
+
+
+def _bodies(model: Model, e: np.ndarray, v: np.ndarray) -> dict:
+    """Per [[body]]: mass properties, and its coordinates and velocities at the last time."""
+    out = {}
+    for b, body in zip(model.scene.bodies, model.assembly.bodies):
+        dofs = model.body_dofs(b.name)
+        out[b.name] = {"mass": body.mass, "inertia": body.inertia, "coordinates": ["x", "y", "theta"],
+                       "value": e[dofs].tolist(), "velocity": v[dofs].tolist()}
+    return out
 
 
 def _log_sensors(log, sensors: dict) -> None:
     for name, s in sensors.items():
-        log(f"  {name}: {s['vector']}(node {s['node']}) = {np.array2string(np.array(s['value']), precision=9)}"
+        what = f"body {s['body']} (x, y, theta)" if "body" in s else f"{s['vector']}(node {s['node']})"
+        log(f"  {name}: {what} = {np.array2string(np.array(s['value']), precision=9)}"
             f"  displacement {np.array2string(np.array(s['displacement']), precision=9)}")
 
 
@@ -340,6 +446,7 @@ def _run_dynamic(model: Model, out_dir: Path, setup: float, log) -> DynamicResul
                     "multipliers": last.lam[rows].tolist()} for i, rows in enumerate(model.joint_rows)],
         "coordinates": _coordinates(model, e),
         "velocities": _coordinates(model, v),
+        "bodies": _bodies(model, e, v),
         "files": {"timeseries": "timeseries.csv", "rows": len(series.rows),
                   "paraview": "timeseries.pvd" if series.frames else None, "frames": len(series.frames)},
     }

@@ -16,13 +16,20 @@ Schema (every key; see docs/scenes.md for a worked example):
     [[load]]    kind = "force",   node = -1, value = [Fx, Fy], vector = "r"
                 kind = "moment",  node = -1, value = M, vector = "r_x"
                 kind = "gravity", g = [gx, gy]
+    [[body]]    name = "crank", shape = "rectangle", length = l, height = h, thickness = t, density = rho
+                | mass = m, inertia = J;  position = [x, y], angle = a (degrees)   # planar rigid bodies
     [[sensor]]  name = "tip", node = -1, vector = "r"          # reports value and displacement
+                name = "c", body = "crank"                     # a body's (x, y, theta)
     [[joint]]   kind = "pin", node = 0, to_node = 5 | at = [x, y]   # (dynamic and eigen analyses)
                 kind = "clamp", node = 0
                 kind = "rheonomic_clamp", node = 0, angle = { kind = "spin_up", omega_s = 6.0, T_s = 15.0 }
                 kind = "transverse_fibres", nodes = "all" | [0, 3]
                 kind = "prescribe", node = -1, vector = "r", component = "y", value = 0.0,
                                     motion = { kind = "harmonic", amplitude = 0.01, frequency = 2.0 }
+                kind = "prescribe", body = "slider", coordinate = "x" | "y" | "theta", value, motion
+                kind = "body_pin", body = "crank", point = [sx, sy], node = 0 | at = [x, y]
+                kind = "body_clamp", body = "crank", point = [sx, sy], node = 0
+                kind = "body_drive", body = "crank", angle = { kind = "spin_up", ... }
     [initial]   angular_velocity = w, center = [x, y], velocity = [vx, vy]   # rigid motion (dynamic)
     [solver]    kind = "static", initial_step, min_step, max_step, growth, max_iterations,
                 rtol_residual, atol_residual, rtol_increment
@@ -32,7 +39,7 @@ Schema (every key; see docs/scenes.md for a worked example):
     [output]    folder = "results/<name>", plot = true, vtu_every = <frames <= 200>
 
 Node indices count from 0; negative ones count from the end (-1 = last node). Every value is checked,
-and an error names the file and the key. Profiles (joint angles and motions) are those of
+and an error names the file and the key. Rigid bodies need a dynamic analysis. Profiles (joint angles and motions) are those of
 ancfgen.profiles: spin_up (omega_s, T_s), constant_rate (omega), harmonic (amplitude, frequency).
 """
 
@@ -48,6 +55,7 @@ from .element import available_variants, variant_metadata
 from .mesh import Material, Section
 from .profiles import KINDS as PROFILE_KINDS
 from .profiles import Profile
+from .rigid import RigidBody2D
 from .static import StaticSettings
 
 
@@ -110,10 +118,38 @@ class Gravity:
 
 
 @dataclass(frozen=True)
-class Sensor:
+class Body:
+    """A planar rigid body (x, y, theta): a uniform rectangular plate (``shape = "rectangle"``: length along
+    the body x axis, height, thickness, density) or explicit ``mass`` and ``inertia`` (polar, about the
+    centre of mass). ``position`` is the centre of mass, ``angle`` the initial orientation in degrees."""
+
     name: str
-    node: int
+    position: tuple[float, ...]
+    angle: float = 0.0  # degrees
+    shape: str | None = None  # "rectangle", or None: explicit mass and inertia
+    length: float | None = None
+    height: float | None = None
+    thickness: float | None = None
+    density: float | None = None
+    mass: float | None = None
+    inertia: float | None = None
+
+    def rigid_body(self) -> RigidBody2D:
+        theta = math.radians(self.angle)
+        if self.shape == "rectangle":
+            return RigidBody2D.rectangle(self.length, self.height, self.thickness, self.density,
+                                         tuple(self.position), theta)
+        return RigidBody2D(self.mass, self.inertia, tuple(self.position), theta)
+
+
+@dataclass(frozen=True)
+class Sensor:
+    """A nodal vector (``node``, ``vector``) or a rigid body's coordinates (``body``)."""
+
+    name: str
+    node: int | None = None
     vector: str = "r"
+    body: str | None = None
 
 
 @dataclass(frozen=True)
@@ -149,16 +185,51 @@ class TransverseFibres:
 
 @dataclass(frozen=True)
 class Prescribe:
-    """One coordinate: value (default its reference value) + motion(t)."""
+    """One coordinate: value (default its reference value) + motion(t). The coordinate is a nodal one
+    (``node``, ``vector``, ``component``) or one of a rigid body's (``body``, ``coordinate`` = x, y or
+    theta; theta's value in radians)."""
 
-    node: int
+    node: int | None
     vector: str = "r"
     component: str = "x"
     value: float | None = None
     motion: Profile | None = None
+    body: str | None = None
+    coordinate: str | None = None
 
 
-Joint = Pin | Clamp | RheonomicClamp | TransverseFibres | Prescribe
+@dataclass(frozen=True)
+class BodyPin:
+    """The body point ``point`` (body frame, from the centre of mass) pinned to node ``node``, or to the
+    ground at ``at`` (default: where the point starts)."""
+
+    body: str
+    point: tuple[float, ...]
+    node: int | None = None
+    at: tuple[float, ...] | None = None
+
+
+@dataclass(frozen=True)
+class BodyClamp:
+    """The body point pinned to ``node``, and the node's gradients held at the angles they have in the body
+    frame at the start (r_x; r_y too for a fully parameterized element)."""
+
+    body: str
+    point: tuple[float, ...]
+    node: int
+
+
+@dataclass(frozen=True)
+class BodyDrive:
+    """The body's angle: its initial angle + angle(t)."""
+
+    body: str
+    angle: Profile
+
+
+_BODY_SIZES = ("length", "height", "thickness", "density")
+Joint = Pin | Clamp | RheonomicClamp | TransverseFibres | Prescribe | BodyPin | BodyClamp | BodyDrive
+BODY_COORDINATES = ("x", "y", "theta")
 
 
 @dataclass(frozen=True)
@@ -205,6 +276,7 @@ class Scene:
     material: Material
     section: Section
     fixes: tuple[Fix, ...] = ()
+    bodies: tuple[Body, ...] = ()
     loads: tuple[Force | Moment | Gravity, ...] = ()
     sensors: tuple[Sensor, ...] = ()
     joints: tuple[Joint, ...] = ()
@@ -227,6 +299,10 @@ class Scene:
 
     def node_index(self, node: int) -> int:
         return node % self.n_nodes
+
+    def body_index(self, name: str) -> int:
+        """The position of the body called ``name`` in ``bodies`` (and in Assembly.bodies)."""
+        return [b.name for b in self.bodies].index(name)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Scene:
@@ -259,7 +335,12 @@ class Scene:
                     f"known: {sorted(meta['options'])}")
             if value not in meta["options"][key]:
                 err(f"element.options.{key}", f"{value!r} is not one of {meta['options'][key]}")
-        terms = {t["name"]: len(meta["directions"]) for t in meta["flavors"][0]["terms"]}
+        chosen = {k: v[0] for k, v in meta["options"].items()} | dict(self.element.options)
+        flavor = next((f for f in meta["flavors"] if f["options"] == chosen), None)
+        if flavor is None:
+            err("element.options", f"{chosen} is not prebuilt for {self.element.variant}; prebuilt: "
+                f"{[f['options'] for f in meta['flavors']]}")
+        terms = {t["name"]: len(meta["directions"]) for t in flavor["terms"]}
         for key, value in self.element.quadrature.items():
             if key not in terms:
                 err(f"element.quadrature.{key}", f"unknown term; terms of {self.element.variant}: {list(terms)}")
@@ -274,7 +355,9 @@ class Scene:
         if self.element.variant == "beam2d_full" and self.section.shape != "rectangle":
             err("section.shape", "beam2d_full needs a rectangular section")
 
-        def node(key: str, n: int) -> None:
+        def node(key: str, n: int | None) -> None:
+            if n is None:
+                err(key, "missing value")
             if not -self.n_nodes <= n < self.n_nodes:
                 err(key, f"node {n} out of range: the mesh has {self.n_nodes} nodes (0..{self.n_nodes - 1})")
 
@@ -300,16 +383,77 @@ class Scene:
                 err(f"load[{i}].value", f"expected {meta['dim']} components, got {len(ld.value)}")
             if isinstance(ld, Moment) and ld.vector == "r":
                 err(f"load[{i}].vector", "a moment acts through a gradient vector (r_x or r_y), not r")
+        body = self._validate_bodies(err, meta)
         names = set()
         for i, sn in enumerate(self.sensors):
-            node(f"sensor[{i}].node", sn.node)
-            vector(f"sensor[{i}].vector", sn.vector)
+            if (sn.node is None) == (sn.body is None):
+                err(f"sensor[{i}]", "give either node (with vector) or body, not both" if sn.node is not None
+                    else "missing value: give node (with vector) or body")
+            if sn.body is not None:
+                body(f"sensor[{i}].body", sn.body)
+                if sn.vector != "r":
+                    err(f"sensor[{i}].vector", "a body sensor reports the body's (x, y, theta); no vector")
+            else:
+                node(f"sensor[{i}].node", sn.node)
+                vector(f"sensor[{i}].vector", sn.vector)
             if sn.name in names:
                 err(f"sensor[{i}].name", f"duplicate sensor name {sn.name!r}")
             names.add(sn.name)
-        self._validate_analysis(err, node, vector, comps, meta)
+        self._validate_analysis(err, node, vector, comps, meta, body)
 
-    def _validate_analysis(self, err, node, vector, comps, meta) -> None:
+    def _validate_bodies(self, err, meta):
+        """Check the [[body]] tables; returns the check of a body name used by a joint or sensor."""
+        names = []
+        for i, b in enumerate(self.bodies):
+            key = f"body[{i}]"
+            if not b.name:
+                err(f"{key}.name", "must not be empty")
+            if b.name in names:
+                err(f"{key}.name", f"duplicate body name {b.name!r}")
+            names.append(b.name)
+            if meta["dim"] != 2:
+                err(key, f"rigid bodies are planar (x, y, theta); {self.element.variant} is not")
+            if len(b.position) != 2:
+                err(f"{key}.position", f"expected 2 components, got {len(b.position)}")
+            for name in ("angle", *_BODY_SIZES, "mass", "inertia"):
+                value = getattr(b, name)
+                if value is not None and not (isinstance(value, int | float) and math.isfinite(value)):
+                    err(f"{key}.{name}", f"must be a finite number, got {value!r}")
+            if b.shape == "rectangle":
+                for name in _BODY_SIZES:
+                    if getattr(b, name) is None:
+                        err(f"{key}.{name}", "missing value (a rectangle needs length, height, thickness "
+                            "and density)")
+                    if not getattr(b, name) > 0:
+                        err(f"{key}.{name}", f"must be > 0, got {getattr(b, name)}")
+                for name in ("mass", "inertia"):
+                    if getattr(b, name) is not None:
+                        err(f"{key}.{name}", "a rectangle's mass properties follow from its dimensions and "
+                            "density; give either shape = 'rectangle' or mass and inertia")
+            elif b.shape is None:
+                for name in ("mass", "inertia"):
+                    if getattr(b, name) is None:
+                        err(f"{key}.{name}", "missing value: give shape = 'rectangle' (length, height, "
+                            "thickness, density) or mass and inertia")
+                    if not getattr(b, name) > 0:
+                        err(f"{key}.{name}", f"must be > 0, got {getattr(b, name)}")
+                for name in _BODY_SIZES:
+                    if getattr(b, name) is not None:
+                        err(f"{key}.{name}", "only a shape = 'rectangle' body has dimensions")
+            else:
+                err(f"{key}.shape", f"must be 'rectangle' (or no shape, with mass and inertia), got {b.shape!r}")
+        if self.bodies and self.kind != "dynamic":
+            err("body", f"rigid bodies need a dynamic analysis, this one is {self.kind!r} (a static scene "
+                "holds coordinates with [[fix]] only, which cannot hold a body; the eigen analysis takes the "
+                "ANCF mesh only)")
+
+        def body(key: str, name) -> None:
+            if name not in names:
+                err(key, f"unknown body {name!r}; bodies: {names}")
+
+        return body
+
+    def _validate_analysis(self, err, node, vector, comps, meta, body) -> None:
         kind = self.kind
         if kind == "dynamic":
             _check_dynamic(self.solver, err)
@@ -331,6 +475,30 @@ class Scene:
             err("output.vtu_every", "only a dynamic analysis writes VTU frames")
         for i, jt in enumerate(self.joints):
             key = f"joint[{i}]"
+            if isinstance(jt, BodyPin | BodyClamp | BodyDrive):
+                body(f"{key}.body", jt.body)
+                if not isinstance(jt, BodyDrive):
+                    if len(jt.point) != 2:
+                        err(f"{key}.point", f"expected 2 components, got {len(jt.point)}")
+                    if jt.node is not None:
+                        node(f"{key}.node", jt.node)
+                if isinstance(jt, BodyPin):
+                    if jt.node is not None and jt.at is not None:
+                        err(key, "give either node or at, not both")
+                    if jt.at is not None and len(jt.at) != 2:
+                        err(f"{key}.at", f"expected 2 components, got {len(jt.at)}")
+                continue
+            if isinstance(jt, Prescribe) and jt.body is not None:
+                body(f"{key}.body", jt.body)
+                if jt.node is not None:
+                    err(key, "give either node (with vector and component) or body (with coordinate), "
+                        "not both")
+                if jt.coordinate not in BODY_COORDINATES:
+                    err(f"{key}.coordinate", f"must be one of {list(BODY_COORDINATES)}, got {jt.coordinate!r}")
+                continue
+            if isinstance(jt, Prescribe) and jt.coordinate is not None:
+                err(f"{key}.coordinate", "a body coordinate needs body = <name>; a nodal one is given by node, "
+                    "vector and component")
             if isinstance(jt, TransverseFibres):
                 if "r_y" not in [v for v, _ in meta["node_vectors"]]:
                     err(f"{key}.kind", f"transverse_fibres needs the gradient r_y, which "
@@ -427,7 +595,7 @@ class _Reader:
 
     def scene(self, d: dict) -> Scene:
         self.only(d, "scene", {"name", "description", "geometry", "mesh", "element", "material", "section",
-                               "fix", "load", "sensor", "joint", "initial", "solver", "output"})
+                               "fix", "body", "load", "sensor", "joint", "initial", "solver", "output"})
         return Scene(
             name=self.string(d, "name"),
             description=self.string(d, "description", ""),
@@ -437,6 +605,7 @@ class _Reader:
             material=self.material(self.table(d, "material")),
             section=self.section(self.table(d, "section")),
             fixes=tuple(self.fix(t, f"fix[{i}]") for i, t in enumerate(self.array(d, "fix"))),
+            bodies=tuple(self.body(t, f"body[{i}]") for i, t in enumerate(self.array(d, "body"))),
             loads=tuple(self.load(t, f"load[{i}]") for i, t in enumerate(self.array(d, "load"))),
             sensors=tuple(self.sensor(t, f"sensor[{i}]") for i, t in enumerate(self.array(d, "sensor"))),
             joints=tuple(self.joint(t, f"joint[{i}]") for i, t in enumerate(self.array(d, "joint"))),
@@ -530,8 +699,30 @@ class _Reader:
             return Gravity(self.vector(t, f"{key}.g"))
         self.fail(f"{key}.kind", f"must be 'force', 'moment' or 'gravity', got {kind!r}")
 
+    def body(self, t: dict, key: str) -> Body:
+        shape = t.get("shape")
+        if "shape" in t:
+            shape = self.string(t, f"{key}.shape")
+            if shape != "rectangle":
+                self.fail(f"{key}.shape", f"must be 'rectangle' (or no shape, with mass and inertia), "
+                          f"got {shape!r}")
+            self.only(t, key, {"name", "shape", *_BODY_SIZES, "position", "angle"})
+            sizes = {n: self.number(t, f"{key}.{n}", positive=True) for n in _BODY_SIZES}
+            masses = {}
+        else:
+            self.only(t, key, {"name", "mass", "inertia", "position", "angle"})
+            sizes = {}
+            masses = {n: self.number(t, f"{key}.{n}", positive=True) for n in ("mass", "inertia")}
+        return Body(self.string(t, f"{key}.name"), self.vector(t, f"{key}.position", 2),
+                    self.number(t, f"{key}.angle", default=0.0), shape, **sizes, **masses)
+
     def sensor(self, t: dict, key: str) -> Sensor:
+        if "body" in t:
+            self.only(t, key, {"name", "body"})
+            return Sensor(self.string(t, f"{key}.name"), body=self.string(t, f"{key}.body"))
         self.only(t, key, {"name", "node", "vector"})
+        if "node" not in t:
+            self.fail(f"{key}.node", "missing value: give node (with vector) or body")
         return Sensor(self.string(t, f"{key}.name"), self.integer(t, f"{key}.node"),
                       self.string(t, f"{key}.vector", "r"))
 
@@ -625,13 +816,34 @@ class _Reader:
                 self.fail(f"{key}.nodes", f"must be 'all' or a non-empty list of node indices, got {nodes!r}")
             return TransverseFibres(tuple(nodes))
         if kind == "prescribe":
+            value = self.number(t, f"{key}.value") if "value" in t else None
+            motion = self.profile(t, f"{key}.motion") if "motion" in t else None
+            if "body" in t:
+                if "node" in t:
+                    self.fail(key, "give either node (with vector and component) or body (with coordinate), "
+                              "not both")
+                self.only(t, key, {"kind", "body", "coordinate", "value", "motion"})
+                return Prescribe(None, value=value, motion=motion, body=self.string(t, f"{key}.body"),
+                                 coordinate=self.string(t, f"{key}.coordinate"))
             self.only(t, key, {"kind", "node", "vector", "component", "value", "motion"})
             return Prescribe(self.integer(t, f"{key}.node"), self.string(t, f"{key}.vector", "r"),
-                             self.string(t, f"{key}.component"),
-                             self.number(t, f"{key}.value") if "value" in t else None,
-                             self.profile(t, f"{key}.motion") if "motion" in t else None)
-        self.fail(f"{key}.kind", f"must be 'pin', 'clamp', 'rheonomic_clamp', 'transverse_fibres' or "
-                  f"'prescribe', got {kind!r}")
+                             self.string(t, f"{key}.component"), value, motion)
+        if kind == "body_pin":
+            self.only(t, key, {"kind", "body", "point", "node", "at"})
+            if "node" in t and "at" in t:
+                self.fail(key, "give either node or at, not both")
+            return BodyPin(self.string(t, f"{key}.body"), self.vector(t, f"{key}.point", 2),
+                           self.integer(t, f"{key}.node") if "node" in t else None,
+                           self.vector(t, f"{key}.at", 2) if "at" in t else None)
+        if kind == "body_clamp":
+            self.only(t, key, {"kind", "body", "point", "node"})
+            return BodyClamp(self.string(t, f"{key}.body"), self.vector(t, f"{key}.point", 2),
+                             self.integer(t, f"{key}.node"))
+        if kind == "body_drive":
+            self.only(t, key, {"kind", "body", "angle"})
+            return BodyDrive(self.string(t, f"{key}.body"), self.profile(t, f"{key}.angle"))
+        self.fail(f"{key}.kind", f"must be 'pin', 'clamp', 'rheonomic_clamp', 'transverse_fibres', "
+                  f"'prescribe', 'body_pin', 'body_clamp' or 'body_drive', got {kind!r}")
 
     def initial(self, d: dict) -> Initial | None:
         if "initial" not in d:
