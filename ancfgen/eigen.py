@@ -114,7 +114,7 @@ def natural_modes(asm: Assembly, k: int = 6, e: np.ndarray | None = None,
     """The lowest k natural modes and the highest natural frequency, linearized about e.
 
     K phi = omega^2 M phi on the free DOFs asm.free, with K = dQ_int/de at e (default: the reference
-    configuration asm.mesh.e_ref; pass a solved static state for a prestressed structure) and M =
+    configuration asm.e_ref, rigid bodies included; pass a solved static state for a prestressed structure) and M =
     asm.mass_matrix() restricted to the free DOFs. With G (m x n_free), the constraints G dq = 0 are
     eliminated: q = T z, (T^T K T) z = omega^2 (T^T M T) z, T an orthonormal basis of null(G); a G without
     full row rank raises ValueError ("redundant constraints", with its rank). Mode shapes are returned on
@@ -122,10 +122,9 @@ def natural_modes(asm: Assembly, k: int = 6, e: np.ndarray | None = None,
     Raises RuntimeError when a solver fails; never returns NaN."""
     if k < 1:
         raise ValueError(f"natural_modes: need k >= 1, got {k}")
-    mesh = asm.mesh
-    e = mesh.e_ref if e is None else np.asarray(e, float)
-    if e.shape != (mesh.n_dof,) or not np.all(np.isfinite(e)):
-        raise ValueError(f"natural_modes: e must be a finite vector of all {mesh.n_dof} DOFs, got {e.shape}")
+    e = asm.e_ref if e is None else np.asarray(e, float)
+    if e.shape != (asm.n_dof,) or not np.all(np.isfinite(e)):
+        raise ValueError(f"natural_modes: e must be a finite vector of all {asm.n_dof} DOFs, got {e.shape}")
     if asm.n_free == 0:
         raise ValueError("natural_modes: every DOF is fixed, nothing can vibrate")
     _, K, _ = asm.internal(e)
@@ -153,7 +152,7 @@ def natural_modes(asm: Assembly, k: int = 6, e: np.ndarray | None = None,
     residual = np.linalg.norm(K @ vec - Mv * lam, axis=0) / (lam_max * np.linalg.norm(Mv, axis=0))
     if not np.all(residual <= RESIDUAL):
         raise RuntimeError(f"natural_modes: eigenpairs not converged (scaled residuals {residual})")
-    full = np.zeros((k, mesh.n_dof))
+    full = np.zeros((k, asm.n_dof))
     full[:, asm.free] = (vec if T is None else T @ vec).T
     full *= np.sign(full[np.arange(k), np.argmax(np.abs(full), axis=1)])[:, None]
     omegas = np.sign(lam) * np.sqrt(np.abs(lam))
