@@ -352,8 +352,8 @@ class Scene:
             err("mesh.elements", f"must be >= 1, got {self.elements}")
         if self.geometry.length <= 0:
             err("geometry", "the beam line has zero length")
-        if self.element.variant == "beam2d_full" and self.section.shape != "rectangle":
-            err("section.shape", "beam2d_full needs a rectangular section")
+        if "H" in meta["params"] and self.section.shape != "rectangle":  # continuum beams: height, thickness
+            err("section.shape", f"{self.element.variant} needs a rectangular section")
 
         def node(key: str, n: int | None) -> None:
             if n is None:

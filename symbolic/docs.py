@@ -214,6 +214,57 @@ def _beam_measures(spec: ElementSpec, opts: dict[str, str]) -> list[str]:
     return _math(*lines)
 
 
+def _linear_beam_context(spec: ElementSpec, opts: dict[str, str]):
+    """Doc context, J0, the beam frame R and F = [r_x r_y] J0^-1 R (as in beam2d_linear's densities)."""
+    from .elements.beam2d_linear import beam_frame
+
+    ctx = _DocContext(spec, _term(spec, "axial"), opts)
+    J0 = sp.Matrix.hstack(ctx.rbar("r_x"), ctx.rbar("r_y"))
+    R = beam_frame(J0)
+    return ctx, J0, R, sp.Matrix.hstack(ctx.r("r_x"), ctx.r("r_y")) * J0.inv() * R
+
+
+_LINEAR_MODULI = {"E*": sp.Symbol("E^{*}"), "C22": sp.Symbol("C_{22}"), "nu*": sp.Symbol(r"\nu^{*}"),
+                  "mu": sp.Symbol("mu")}
+
+
+def _linear_beam_kinematics(spec: ElementSpec) -> list[str]:
+    """J0, the beam frame, F and E in it, and psi per term in the moduli E*, C22, nu*, mu (option-free)."""
+    from .elements.beam2d_linear import split
+
+    ctx, J0, R, _ = _linear_beam_context(spec, spec.default_options())
+    Fs, Es = _strain_symbols(2)
+    det = sp.Symbol(r"\det \bar{J}")
+    t = _tex(sp.Symbol(r"\mathbf{t}"))
+    frame = (rf"$R = [{t}\ \mathbf{{n}}]$ is the reference beam frame: ${t}$ along $\bar{{\mathbf{{r}}}}_x$, "
+             r"$\mathbf{n}$ turned $+90°$, so $\varepsilon_{11}$, $\varepsilon_{22}$, $\varepsilon_{12}$ "
+             r"are the axial, transverse and shear strains. For a straight, unstretched reference "
+             r"configuration ($\bar{J} = R = I$):")
+    return [
+        *_math(rf"\bar{{J}} &= {_tex(J0)}, \qquad \det \bar{{J}} = {_tex(J0.det())}",
+               rf"R &= {_tex(R)}",
+               rf"F &= {_tex(sp.Matrix.hstack(ctx.r('r_x'), ctx.r('r_y')))} \bar{{J}}^{{-1}} R, \qquad "
+               rf"\mathbf{{E}} = {_tex(Es)} = {_tex(green_strain(Fs))}",
+               *[rf"{_tex(_density_symbol(_term(spec, name)))} &= {_tex(psi * ctx.c['T'] * det)}"
+                 for name, psi in split(Es, _LINEAR_MODULI).items()]),
+        frame,
+        "",
+        *_math(rf"\mathbf{{E}} = {_tex(green_strain(sp.Matrix.hstack(ctx.r('r_x'), ctx.r('r_y'))))}"),
+    ]
+
+
+def _linear_beam_measures(spec: ElementSpec, opts: dict[str, str]) -> list[str]:
+    """The moduli of the hypothesis; each term's density checked against the derivation's."""
+    from .elements.beam2d_linear import densities, moduli
+
+    ctx, J0, _, F = _linear_beam_context(spec, opts)
+    m = moduli(ctx.c["E"], ctx.c["nu"], opts["hypothesis"])
+    for name, psi in densities(green_strain(F), ctx.c["E"], ctx.c["nu"], opts["hypothesis"]).items():
+        term = _term(spec, name)
+        _check_equal(term.density(_DocContext(spec, term, opts)), psi * ctx.c["T"] * J0.det())
+    return _math(", \\qquad ".join(f"{_tex(_LINEAR_MODULI[k])} = {_tex(v)}" for k, v in m.items()))
+
+
 def _check_equal(a: sp.Expr, b: sp.Expr) -> None:
     """Exact equality at two deterministic rational points (cheaper than simplifying the difference)."""
     symbols = sorted(a.free_symbols | b.free_symbols, key=lambda s: s.name)
@@ -225,9 +276,11 @@ def _check_equal(a: sp.Expr, b: sp.Expr) -> None:
 
 
 _MEASURES: dict[str, Callable[[ElementSpec, dict[str, str]], list[str]]] = {
-    "cable2d": _cable_measures, "beam2d_full": _beam_measures}
-_KINEMATICS: dict[str, Callable[[ElementSpec], list[str]]] = {"beam2d_full": _beam_kinematics}
-_COMPACT = {"beam2d_full": {"continuum", "poisson"}}  # terms the measures above already show compactly
+    "cable2d": _cable_measures, "beam2d_full": _beam_measures, "beam2d_linear": _linear_beam_measures}
+_KINEMATICS: dict[str, Callable[[ElementSpec], list[str]]] = {
+    "beam2d_full": _beam_kinematics, "beam2d_linear": _linear_beam_kinematics}
+# terms the measures above already show compactly
+_COMPACT = {"beam2d_full": {"continuum", "poisson"}, "beam2d_linear": {"axial", "transverse", "shear"}}
 
 
 # --- page ---------------------------------------------------------------------------------------------------

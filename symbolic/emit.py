@@ -73,6 +73,8 @@ def _hess_targets(n: int) -> list[str]:
 
 
 def _term_context(t: TermIR, n_vectors: int, dim: int) -> dict:
+    if "*/" in t.description:  # it is printed inside a C comment
+        raise ValueError(f"term {t.name}: the description {t.description!r} contains '*/'")
     n_m = len(t.quantities)
     g = [f"g[{k}]" for k in range(t.n_q)]
     hess = c_lines(t.hess, ["const double psi"] + g + _hess_targets(t.n_q))
