@@ -12,7 +12,7 @@ Output is deterministic and stamped with the spec hash.
 from __future__ import annotations
 
 import difflib
-import inspect
+import importlib
 import time
 from collections.abc import Callable
 from functools import reduce
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from . import derive
+from . import derive, elements
 from .elements import VARIANTS, get_spec
 from .mechanics import green_strain, norm, planar_lame, svk_energy
 from .spec import ElementSpec, EnergyTerm
@@ -386,7 +386,7 @@ def _energy_section(spec: ElementSpec) -> list[str]:
     limits = [(c, lo * params[s], hi * params[s])
               for c, (lo, hi), s in zip(derive.physical_coordinates(spec), spec.domain, spec.sizes)]
     total = sp.Add(*[sp.Integral(_density_symbol(t), *limits) for t in spec.terms])
-    doc = inspect.getmodule(spec.terms[0].density).__doc__.strip()
+    doc = importlib.import_module(f"{elements.__name__}.{spec.name}").__doc__.strip()
     lines = [
         "## Strain energy",
         "",

@@ -15,18 +15,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import cross2, norm
+from ..mechanics import cross2, elastic_line_axial, norm
 from ..spec import ElementSpec, EnergyTerm
-
-
-def axial(ctx) -> sp.Expr:
-    r_x = ctx.r("r_x")
-    g0 = ctx.ref(norm(ctx.rbar("r_x")))  # |rbar_x| = ds/dx
-    if ctx.options["axial_strain"] == "biot":
-        eps = norm(r_x) / g0 - 1
-    else:
-        eps = (r_x.dot(r_x) / g0**2 - 1) / 2
-    return ctx.c["EA"] * eps**2 / 2 * g0
 
 
 def _curvature(kind: str, r_x, r_xx, g0):
@@ -61,7 +51,7 @@ SPEC = ElementSpec(
     density_param="rhoA",
     measure="L",
     terms=(
-        EnergyTerm("axial", ((1,),), (5,), axial, "EA eps^2 / 2"),
+        EnergyTerm("axial", ((1,),), (5,), elastic_line_axial, "EA eps^2 / 2"),
         EnergyTerm("bending", ((1,), (2,)), (4,), bending, "EI kappa^2 / 2"),
     ),
     options={"axial_strain": ("biot", "green"), "curvature": ("material", "cubed")},
