@@ -56,3 +56,17 @@ def elastic_line_axial(ctx) -> sp.Expr:
     else:
         eps = (r_x.dot(r_x) / g0**2 - 1) / 2
     return ctx.c["EA"] * eps**2 / 2 * g0
+
+
+def deformation_gradient(ctx, gradients: tuple[str, ...], frame=None) -> tuple[sp.Matrix, sp.Expr]:
+    """F = [r_a r_b ...] J0^-1 (thesis eq. 2.10), J0 = [rbar_a rbar_b ...]; with ``frame(J0)`` the strain is
+    taken in that frame, F R. The entries of J0^-1 (R) and det J0 become point parameters; returns (F, det J0)."""
+    J0 = sp.Matrix.hstack(*[ctx.rbar(g) for g in gradients])
+    det0 = J0.det()
+    G = J0.adjugate() / det0
+    if frame is not None:
+        G = G * frame(J0)
+    n = len(gradients)
+    p_G = sp.Matrix(n, n, [ctx.ref(G[i, j]) for i in range(n) for j in range(n)])
+    p_det = ctx.ref(det0)
+    return sp.Matrix.hstack(*[ctx.r(g) for g in gradients]) * p_G, p_det

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import green_strain, planar_lame, svk_energy
+from ..mechanics import deformation_gradient, green_strain, planar_lame, svk_energy
 from ..spec import ElementSpec, EnergyTerm
 
 
@@ -39,12 +39,7 @@ def densities(Eg: sp.Matrix, E: sp.Expr, nu: sp.Expr, options: dict[str, str]) -
 
 
 def _density(ctx, term: str) -> sp.Expr:
-    J0 = sp.Matrix.hstack(ctx.rbar("r_x"), ctx.rbar("r_y"))
-    det0 = J0.det()
-    inv = J0.adjugate() / det0
-    p_inv = sp.Matrix(2, 2, [ctx.ref(inv[i, j]) for i in range(2) for j in range(2)])
-    p_det = ctx.ref(det0)
-    F = sp.Matrix.hstack(ctx.r("r_x"), ctx.r("r_y")) * p_inv
+    F, p_det = deformation_gradient(ctx, ("r_x", "r_y"))
     psi = densities(green_strain(F), ctx.c["E"], ctx.c["nu"], ctx.options).get(term, sp.Integer(0))
     return psi * ctx.c["T"] * p_det
 

@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import green_strain, norm, planar_lame
+from ..mechanics import deformation_gradient, green_strain, norm, planar_lame
 from ..spec import ElementSpec, EnergyTerm
 
 
@@ -70,12 +70,7 @@ def beam_frame(J0: sp.Matrix) -> sp.Matrix:
 
 
 def _density(ctx, term: str) -> sp.Expr:
-    J0 = sp.Matrix.hstack(ctx.rbar("r_x"), ctx.rbar("r_y"))
-    det0 = J0.det()
-    G = J0.adjugate() / det0 * beam_frame(J0)
-    p_G = sp.Matrix(2, 2, [ctx.ref(G[i, j]) for i in range(2) for j in range(2)])
-    p_det = ctx.ref(det0)
-    F = sp.Matrix.hstack(ctx.r("r_x"), ctx.r("r_y")) * p_G
+    F, p_det = deformation_gradient(ctx, ("r_x", "r_y"), beam_frame)
     psi = densities(green_strain(F), ctx.c["E"], ctx.c["nu"], ctx.options["hypothesis"])[term]
     return psi * ctx.c["T"] * p_det
 

@@ -16,17 +16,12 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import green_strain, lame, svk_energy
+from ..mechanics import deformation_gradient, green_strain, lame, svk_energy
 from ..spec import ElementSpec, EnergyTerm
 
 
 def continuum(ctx) -> sp.Expr:
-    J0 = sp.Matrix.hstack(ctx.rbar("r_x"), ctx.rbar("r_y"), ctx.rbar("r_z"))
-    det0 = J0.det()
-    inv = J0.adjugate() / det0
-    p_inv = sp.Matrix(3, 3, [ctx.ref(inv[i, j]) for i in range(3) for j in range(3)])
-    p_det = ctx.ref(det0)
-    F = sp.Matrix.hstack(ctx.r("r_x"), ctx.r("r_y"), ctx.r("r_z")) * p_inv
+    F, p_det = deformation_gradient(ctx, ("r_x", "r_y", "r_z"))
     Eg = green_strain(F)
     E, nu = ctx.c["E"], ctx.c["nu"]
     lam, mu = lame(E, nu)
