@@ -79,7 +79,9 @@ cdef struct ConstraintGroup:
 
 cdef class Stepper:
     cdef int n, m, N, nnz, kl, ku, ldab, n_groups, n_cgroups, max_iterations, modified, factored
-    cdef double am, af, beta, gamma, tol_inc, tol_con, length, contraction, singular_pivot, h_factored
+    cdef double am, af, beta, gamma, tol_inc, tol_con, contraction, singular_pivot, h_factored
+    cdef const double* dof_scale  # size of each free coordinate (convergence test |dq_i| / size_i)
+    cdef const double* row_scale  # size of each constraint residual
     cdef ElementGroup* groups
     cdef ConstraintGroup* cgroups
     cdef const int* free_dofs
@@ -130,7 +132,11 @@ cdef class Stepper:
         self.perm = &perm[0]
         self.F = &F[0] if self.n else NULL
         self.am, self.af, self.beta, self.gamma = p["alpha_m"], p["alpha_f"], p["beta"], p["gamma"]
-        self.tol_inc, self.tol_con, self.length = p["tol_increment"], p["tol_constraint"], p["length"]
+        self.tol_inc, self.tol_con = p["tol_increment"], p["tol_constraint"]
+        cdef double[::1] dof_scale = p["dof_scale"]
+        cdef double[::1] row_scale = p["row_scale"]
+        self.dof_scale = &dof_scale[0] if self.n else NULL
+        self.row_scale = &row_scale[0] if self.m else NULL
         self.max_iterations, self.modified = p["max_iterations"], p["modified"]
         self.contraction, self.singular_pivot = p["contraction"], p["singular_pivot"]
         self.factored = 0
@@ -341,18 +347,20 @@ cdef class Stepper:
                 q[j] += acc
                 v[j] += gamma / (beta * h) * acc
                 qdd[j] += bp * acc
-                size = fabs(acc) if fabs(acc) > size else size
+                acc = fabs(acc) / self.dof_scale[i]
+                size = acc if acc > size else size
             for i in range(m):
                 lam[i] += bp * self.rhs[self.perm[n + i]]
-            if size <= self.tol_inc * self.length:
+            if size <= self.tol_inc:
                 viol = 0.0
                 if m:
                     self._constraints(q, NULL, 0)
                     for k in range(self.n_cgroups):
                         cg = &self.cgroups[k]
                         for i in range(cg.n * cg.n_g):
-                            viol = fabs(cg.g[i]) if fabs(cg.g[i]) > viol else viol
-                if viol <= self.tol_con * self.length:
+                            acc = fabs(cg.g[i]) / self.row_scale[cg.rows[i]]
+                            viol = acc if acc > viol else viol
+                if viol <= self.tol_con:
                     for i in range(n_all):
                         a[i] += (1 - af) / (1 - am) * qdd[i]
                     return it

@@ -56,6 +56,15 @@ class Assembly:
         """Reference coordinates: the mesh's, then each rigid body's initial coordinates."""
         return np.concatenate([self.mesh.e_ref, [c for b in self.bodies for c in b.coordinates]])
 
+    def coordinate_scales(self, length: float) -> np.ndarray:
+        """The size of each coordinate for convergence tests: length^(1 - order) for an ANCF nodal vector
+        (positions ~ length, slopes ~ 1), length or 1 for rigid-body coordinates."""
+        dim = self.mesh.nodes.shape[2]
+        orders = [sum(k) for _, k in self.element.meta["node_vectors"]]
+        mesh = np.tile(np.repeat([length ** (1 - o) for o in orders], dim), self.mesh.n_nodes)
+        bodies = [length**e for b in self.bodies for e in b.length_exponents]
+        return np.concatenate([mesh, bodies])
+
     def body_dofs(self, k: int) -> list[int]:
         """Global DOFs of rigid body k: (x, y, theta) in 2D, (r, u_1, u_2, u_3) in 3D."""
         if not 0 <= k < len(self.bodies):

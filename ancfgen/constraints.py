@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 import scipy.sparse as sps
@@ -81,6 +82,24 @@ class Constraints:
         self.m += n_g
         self._arrays = None
         return range(self.m - n_g, self.m)
+
+    # the size of a constraint residual: a length, dimensionless, or that of the coordinate it fixes
+    _RESIDUAL_SIZE: ClassVar[dict[str, str]] = {"coordinate": "dof", "pin_ground2d": "dof", "pin_ground3d": "dof", "pin_nodes2d": "dof",
+                      "pin_nodes3d": "dof", "unit_length2d": "one", "unit_length3d": "one",
+                      "slope_angle2d": "one", "rigid_slope2d": "one", "orthogonal3d": "one"}
+
+    def row_scales(self, coordinate_scales: np.ndarray) -> np.ndarray:
+        """The size of each residual row for convergence tests (``coordinate_scales`` over all DOFs):
+        pins and coordinates take their coordinates' size, direction and unit-length constraints 1, point
+        joints and sliding joints a length (the largest coordinate size they touch)."""
+        out = np.ones(self.m)
+        for kind, grp in self.groups.items():
+            n_g = kernels.SIZES[kind][1]
+            size = self._RESIDUAL_SIZE.get(kind, "length")
+            for dofs, row in zip(grp.dofs, grp.rows):
+                scales = coordinate_scales[dofs]
+                out[row:row + n_g] = 1.0 if size == "one" else (scales.min() if size == "dof" else scales.max())
+        return out
 
     def labels(self) -> list[str]:
         out = [""] * self.m

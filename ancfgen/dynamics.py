@@ -56,8 +56,8 @@ class DynamicSettings:
     scheme: str = "generalized_alpha"  # or "newmark" (average acceleration), "hht" (alpha from rho_inf)
     newton: str = "full"  # or "modified"
     max_iterations: int = 12
-    tol_increment: float = 1e-10  # |dq|_inf <= tol_increment * length_scale
-    tol_constraint: float = 1e-11  # |g|_inf <= tol_constraint * length_scale
+    tol_increment: float = 1e-10  # |dq_i| <= tol_increment * size_i (length_scale for positions, 1 for slopes)
+    tol_constraint: float = 1e-11  # |g_r| <= tol_constraint * size_r (the residual's size, Constraints.row_scales)
     modified_contraction: float = 0.3  # refactor when |dq_k| > this * |dq_{k-1}| under modified Newton
     h_min: float | None = None  # default h / 1024
     compiled: bool = True  # the Newton loop of a step in C (ancfgen._stepper); False: the Python reference
@@ -190,7 +190,8 @@ class CompiledStepper:
             "Mv": Mv, "Dv": Dv, "kband": _band_index(rows_k, cols_k, perm, kl, ldab), "perm": perm.astype(np.int32),
             "bandwidth": kl, "F": F,
             "alpha_m": integ.am, "alpha_f": integ.af, "beta": integ.beta, "gamma": integ.gamma,
-            "tol_increment": s.tol_increment, "tol_constraint": s.tol_constraint, "length": integ.length,
+            "tol_increment": s.tol_increment, "tol_constraint": s.tol_constraint,
+            "dof_scale": np.ascontiguousarray(integ.dof_scale), "row_scale": np.ascontiguousarray(integ.row_scale),
             "max_iterations": s.max_iterations, "modified": int(s.newton == "modified"),
             "contraction": s.modified_contraction, "singular_pivot": 1e-13,
             "elements": [{"address": el.module.batch_address(el.flavor["id"]),
@@ -242,6 +243,9 @@ class Integrator:
         self.cs = constraints or Constraints(asm.n_dof)
         self.free = asm.free
         self.length = length_scale
+        scales = asm.coordinate_scales(length_scale)
+        self.dof_scale = scales[self.free]
+        self.row_scale = self.cs.row_scales(scales)
         M = asm.mass_matrix()
         self.M_full = M
         self.M = M[self.free][:, self.free].tocsr()
@@ -341,10 +345,11 @@ class Integrator:
             qdd[free] += bp * dq
             if self.cs.m:
                 lam += bp * sol[nf:]
-            size = float(np.max(np.abs(dq))) if nf else 0.0
-            if size <= s.tol_increment * self.length:
-                violation = np.max(np.abs(self.cs.evaluate(q, t, jacobian=False)[0])) if self.cs.m else 0.0
-                if violation <= s.tol_constraint * self.length:
+            size = float(np.max(np.abs(dq) / self.dof_scale)) if nf else 0.0
+            if size <= s.tol_increment:
+                g_new = self.cs.evaluate(q, t, jacobian=False)[0] if self.cs.m else np.zeros(0)
+                violation = float(np.max(np.abs(g_new) / self.row_scale)) if self.cs.m else 0.0
+                if violation <= s.tol_constraint:
                     a = a + (1 - af) / (1 - am) * qdd
                     return State(t, q, v, qdd, a, lam), it
             if modified and size > s.modified_contraction * previous:

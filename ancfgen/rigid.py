@@ -27,6 +27,7 @@ class RigidBody2D:
     position: tuple[float, float]
     angle: float = 0.0
     n_coordinates = 3
+    length_exponents = (1, 1, 0)  # x, y are lengths, theta is dimensionless
 
     @classmethod
     def rectangle(cls, length: float, height: float, thickness: float, density: float,
@@ -51,6 +52,7 @@ class SlidingCoordinate:
 
     value: float
     n_coordinates = 1
+    length_exponents = (0,)
 
     @property
     def coordinates(self) -> tuple[float, ...]:
@@ -67,6 +69,7 @@ class RigidBody3D:
     position: tuple[float, float, float]
     axes: tuple[tuple[float, ...], ...] = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
     n_coordinates = 12
+    length_exponents = (1, 1, 1) + (0,) * 9  # r is a length, the unit axes are not
 
     @classmethod
     def box(cls, a: float, b: float, c: float, density: float, position, axes=None) -> RigidBody3D:

@@ -5,7 +5,7 @@ K delta = -R with the exact tangent K = dQ_int/de - lambda dF_ext/de on the free
 when both the residual and the increment are small:
 
     |R| <= rtol_residual * max(|lambda F_ext|, |Q_int|) + atol_residual + 100 eps | |K| |e| |   and
-    |delta|_inf <= rtol_increment * length_scale
+    |delta_i| <= rtol_increment * size_i   (size_i: length_scale for positions, 1 for slopes)
 
 The term 100 eps | |K| |e| | is the roundoff floor of the residual (eps: machine epsilon): it grows like
 EI / L_e^3 on fine meshes, and no Newton iteration can go below it.
@@ -84,6 +84,7 @@ class _Diverged(Exception):
 def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: StaticSettings, length: float):
     e = e0.copy()
     free = asm.free
+    sizes = asm.coordinate_scales(length)[free]
     for it in range(1, s.max_iterations + 1):
         Qi, K, _ = asm.internal(e)
         F = loads.force(e)[free] * lam
@@ -106,10 +107,10 @@ def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: Static
         if not np.all(np.isfinite(delta)):
             raise _Diverged("non-finite increment")
         e[free] += delta
-        inc = float(np.max(np.abs(delta))) if len(delta) else 0.0
+        inc = float(np.max(np.abs(delta) / sizes)) if len(delta) else 0.0
         scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Qi)))
         floor = 100 * np.finfo(float).eps * float(np.linalg.norm(abs(K) @ np.abs(e[free])))
-        if res <= s.rtol_residual * scale + s.atol_residual + floor and inc <= s.rtol_increment * length:
+        if res <= s.rtol_residual * scale + s.atol_residual + floor and inc <= s.rtol_increment:
             return e, it, res, inc
     raise _Diverged(f"no convergence in {s.max_iterations} iterations (|R| = {res:.3e}, |de| = {inc:.3e})")
 

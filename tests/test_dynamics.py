@@ -260,3 +260,23 @@ def test_time_dependent_force_moves_the_compiled_and_reference_alike():
         runs[compiled] = r.state.q
     np.testing.assert_allclose(runs[True], runs[False], atol=1e-10)
     assert np.abs(runs[True] - _mesh(4).e_ref).max() > 1e-3
+
+
+def test_convergence_sizes_of_coordinates_and_residuals():
+    """Newton tests |dq_i| / size_i and |g_r| / size_r: positions and position residuals by the length
+    scale, slopes, angles and unit-length residuals by 1 (so a model in millimetres keeps its slopes'
+    tolerance)."""
+    from ancfgen.constraints import transverse_fibres
+    from ancfgen.rigid import RigidBody2D
+
+    m = _mesh(2, "beam2d_full")
+    body = RigidBody2D(1.0, 0.1, (0.0, 0.0))
+    asm = Assembly(m, np.zeros(m.n_dof + 3, bool), (body,))
+    sizes = asm.coordinate_scales(1000.0)
+    np.testing.assert_array_equal(sizes[:6], [1000.0, 1000.0, 1.0, 1.0, 1.0, 1.0])  # r, r_x, r_y of node 0
+    np.testing.assert_array_equal(sizes[-3:], [1000.0, 1000.0, 1.0])  # x, y, theta
+    cs = Constraints(asm.n_dof)
+    pin(cs, m, 0)
+    transverse_fibres(cs, m, [1])
+    cs.add("coordinate", [asm.body_dofs(0)[2]], [0.0])
+    np.testing.assert_array_equal(cs.row_scales(sizes), [1000.0, 1000.0, 1.0, 1.0])
