@@ -93,7 +93,7 @@ class Model:
             mesh = circular_arc(element, g.center, g.radius, math.radians(g.start_angle),
                                 math.radians(g.end_angle), scene.elements, scene.material, scene.section)
         else:
-            mesh = straight_line(element, g.start, g.end, scene.elements, scene.material, scene.section)
+            mesh = straight_line(element, g.start, g.end, scene.elements, scene.material, scene.section, g.up)
         bodies = tuple(b.rigid_body() for b in scene.bodies)
         fixed = np.zeros(mesh.n_dof + sum(b.n_coordinates for b in bodies), bool)
         for fx in scene.fixes:

@@ -65,8 +65,9 @@ class SceneError(ValueError):
 
 @dataclass(frozen=True)
 class Line:
-    start: tuple[float, float]
-    end: tuple[float, float]
+    start: tuple[float, ...]  # 2 coordinates, or 3 for spatial elements
+    end: tuple[float, ...]
+    up: tuple[float, float, float] = (0.0, 0.0, 1.0)  # spatial elements: the direction of r_z
 
     @property
     def length(self) -> float:
@@ -352,6 +353,9 @@ class Scene:
             err("mesh.elements", f"must be >= 1, got {self.elements}")
         if self.geometry.length <= 0:
             err("geometry", "the beam line has zero length")
+        if isinstance(self.geometry, Line) and len(self.geometry.start) != meta["dim"]:
+            err("geometry.start", f"{self.element.variant} is {meta['dim']}D: start and end need {meta['dim']} "
+                f"coordinates, got {len(self.geometry.start)}")
         if "H" in meta["params"] and self.section.shape != "rectangle":  # continuum beams: height, thickness
             err("section.shape", f"{self.element.variant} needs a rectangular section")
 
@@ -381,6 +385,8 @@ class Scene:
             vector(f"load[{i}].vector", ld.vector)
             if isinstance(ld, Force) and len(ld.value) != meta["dim"]:
                 err(f"load[{i}].value", f"expected {meta['dim']} components, got {len(ld.value)}")
+            if isinstance(ld, Moment) and meta["dim"] != 2:
+                err(f"load[{i}].kind", "nodal moments are planar; spatial elements take forces on gradients")
             if isinstance(ld, Moment) and ld.vector == "r":
                 err(f"load[{i}].vector", "a moment acts through a gradient vector (r_x or r_y), not r")
         body = self._validate_bodies(err, meta)
@@ -624,8 +630,12 @@ class _Reader:
     def geometry(self, g: dict) -> Line | Arc:
         kind = self.string(g, "geometry.kind")
         if kind == "line":
-            self.only(g, "geometry", {"kind", "start", "end"})
-            return Line(self.vector(g, "geometry.start", 2), self.vector(g, "geometry.end", 2))
+            self.only(g, "geometry", {"kind", "start", "end", "up"})
+            start = self.vector(g, "geometry.start")
+            if len(start) not in (2, 3):
+                self.fail("geometry.start", f"expected 2 or 3 components, got {len(start)}")
+            up = self.vector(g, "geometry.up", 3) if "up" in g else (0.0, 0.0, 1.0)
+            return Line(start, self.vector(g, "geometry.end", len(start)), up)
         if kind == "arc":
             self.only(g, "geometry", {"kind", "center", "radius", "start_angle", "end_angle"})
             arc = Arc(self.vector(g, "geometry.center", 2), self.number(g, "geometry.radius", positive=True),

@@ -48,7 +48,7 @@ _DELETE = object()
 
 @pytest.mark.parametrize("path, value, key, words", [
     ("geometry.end", [0.0, 0.0], "[geometry]", "zero length"),
-    ("geometry.start", [0.0], "[geometry.start]", "2 components"),
+    ("geometry.start", [0.0], "[geometry.start]", "expected 2 or 3 components, got 1"),
     ("material.E", 0.0, "[material.E]", "> 0"),
     ("material.E", -2e11, "[material.E]", "> 0"),
     ("material.nu", 0.5, "[material.nu]", "(-1.0, 0.5)"),
@@ -437,3 +437,15 @@ def test_transverse_fibres_and_pin_to_node_in_a_scene(tmp_path):
     values = np.array(json.loads((out / "results.json").read_text())["coordinates"]["values"])
     np.testing.assert_allclose(values[-1, 0], values[0, 0], atol=1e-10)  # the ring stays closed
     assert values[8, 0, 1] < -0.4 - 1e-4  # and sags under gravity
+
+
+def test_spatial_line_geometry_is_checked_against_the_element():
+    with pytest.raises(SceneError, match=r"\[geometry.start\] cable2d is 2D"):
+        Scene.from_dict(_with("geometry.start", [0.0, 0.0, 0.0]) | {"geometry": {
+            "kind": "line", "start": [0.0, 0.0, 0.0], "end": [2.0, 0.0, 0.0]}})
+    with pytest.raises(SceneError, match=r"\[geometry.start\] expected 2 or 3 components"):
+        Scene.from_dict(_with("geometry.start", [0.0, 0.0, 0.0, 0.0]))
+    data = tomllib.loads((SCENES / "cantilever_3d.toml").read_text())
+    data["load"] = [{"kind": "moment", "node": -1, "value": 1.0}]
+    with pytest.raises(SceneError, match=r"\[load\[0\].kind\] nodal moments are planar"):
+        Scene.from_dict(data)
