@@ -41,6 +41,13 @@ if TYPE_CHECKING:
     from .eigen import Modes
     from .run import Model
 
+
+def read_timeseries(path: str | Path) -> dict[str, np.ndarray]:
+    """The columns of a timeseries.csv by name (the format documented above)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
+
 MAX_FRAMES = 200  # default number of VTU frames of a run
 
 

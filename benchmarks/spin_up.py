@@ -13,7 +13,6 @@ in tests/test_spin_up.py).
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import tempfile
 import textwrap
@@ -23,6 +22,7 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import simpson
 
+from ancfgen.results import read_timeseries
 from ancfgen.run import run_scene
 from ancfgen.scene import Scene, Sensor
 
@@ -46,9 +46,7 @@ def run(variant: str, elements: int, h: float, rho_inf: float = 0.8) -> dict:
         t0 = time.perf_counter()
         _, result, out = run_scene(scene, folder, log=lambda *a, **k: None)
         wall = time.perf_counter() - t0
-        with open(out / "timeseries.csv", newline="") as f:
-            rows = list(csv.reader(f))
-    col = {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
+        col = read_timeseries(out / "timeseries.csv")
     angle = scene.joints[0].angle
     t = col["t"]
     theta = np.array([angle(s) for s in t])

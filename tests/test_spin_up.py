@@ -25,7 +25,6 @@ docs/studies/spin_up.md, refines to 16 elements and h = 2.5e-3 s).
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import math
 from pathlib import Path
@@ -35,6 +34,7 @@ import pytest
 from scipy.integrate import simpson
 
 from ancfgen.profiles import ConstantRate, Harmonic, SpinUp
+from ancfgen.results import read_timeseries
 from ancfgen.run import run_scene
 from ancfgen.scene import Scene, Sensor
 
@@ -44,9 +44,7 @@ VARIANTS = ("cable2d", "beam2d_full")
 
 def hub_frame(scene: Scene, out: Path) -> dict[str, np.ndarray]:
     """t, theta, the tip's lag angle and its axial and transverse displacement in the hub frame."""
-    with open(out / "timeseries.csv", newline="") as f:
-        rows = list(csv.reader(f))
-    col = {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
+    col = read_timeseries(out / "timeseries.csv")
     angle = scene.joints[0].angle
     t = col["t"]
     theta = np.array([angle(s) for s in t])
