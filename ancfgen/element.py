@@ -46,7 +46,7 @@ class Term:
     quantities: tuple[tuple[int, ...], ...]
     points: np.ndarray  # (n_points, n_directions)
     weights: np.ndarray  # (n_points,)
-    table: np.ndarray  # (n_points, n_quantities, n_vectors): d^m N_a / dxi^m at the points
+    table: np.ndarray  # (n_points, n_rows, n_vectors): d^m N_a / dxi^m at the points, then the fixed rows
 
 
 class ElementType:
@@ -96,8 +96,12 @@ class ElementType:
         points = np.stack([g.ravel() for g in grids], axis=1)
         weights = prod(np.meshgrid(*[r[1] for r in rules], indexing="ij")).ravel()
         quantities = tuple(tuple(q) for q in t["quantities"])
-        table = np.stack([self.basis_derivatives(points, q) for q in quantities], axis=1)
-        return Term(t["name"], quantities, points, np.ascontiguousarray(weights), np.ascontiguousarray(table))
+        rows = [self.basis_derivatives(points, q) for q in quantities]
+        for multi, at in t.get("fixed", []):  # the same row at every point
+            rows.append(np.repeat(self.basis_derivatives(np.array([at], float), tuple(multi)), len(points), 0))
+        table = np.stack(rows, axis=1)
+        return Term(t["name"], quantities, np.ascontiguousarray(points), np.ascontiguousarray(weights),
+                    np.ascontiguousarray(table))
 
     def basis_derivatives(self, points: np.ndarray, multi: tuple[int, ...]) -> np.ndarray:
         """(n_points, n_vectors): d^multi N_a / dxi^multi, from the exact coefficients of the derivation."""
@@ -125,7 +129,10 @@ class ElementType:
     # ---- kernels ----------------------------------------------------------------------------------------
     def setup(self, dofs: np.ndarray, e_ref: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
         """Point parameters per term, from the reference configuration."""
-        return self._setup(dofs, e_ref, c, *[t.table for t in self.terms])
+        args = []
+        for term in self.terms:
+            args += [term.table, term.points]
+        return self._setup(dofs, e_ref, c, *args)
 
     def evaluate(self, dofs, e, c, pp, rdofs=None, Q=None, kmap=None, Kv=None, energy=None) -> None:
         """Add internal forces into Q[rdofs], tangent into Kv[kmap]; write energy per element."""

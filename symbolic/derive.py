@@ -130,9 +130,11 @@ def cse_block(exprs: list[sp.Expr], prefix: str = "t") -> CseBlock:
 class TermContext:
     """What a term's density function sees.
 
-    ``r(k)``: the physical derivative d^|k| r / dx^k at the point as a dim-vector of SymPy expressions
-    (only the term's declared quantities); ``rbar(k)``: the same in the reference configuration, to be used
-    only inside ``ref``; ``ref(expr)``: register a reference point parameter, returns the symbol to use;
+    ``r(name, at=None)``: the physical derivative of r named e.g. 'r_x' as a dim-vector of SymPy expressions,
+    at the quadrature point (one of the term's ``quantities``) or, with ``at``, at a fixed parametric point
+    (one of the term's ``fixed``); ``rbar(...)``: the same in the reference configuration, to be used only
+    inside ``ref``; ``point(direction)``: the parametric coordinate of the quadrature point (a point
+    parameter); ``ref(expr)``: register a reference point parameter, returns the symbol to use;
     ``c[name]``: element parameters; ``options``: the option set.
     """
 
@@ -141,33 +143,43 @@ class TermContext:
         self.dim = spec.dim
         self.c = param_symbols(spec)
         size = [self.c[s] for s in spec.sizes]
-        self.q_symbols = [_sym(f"q[{k}]") for k in range(len(term.quantities) * spec.dim)]
-        self.qb_symbols = [_sym(f"qb[{k}]") for k in range(len(term.quantities) * spec.dim)]
+        slots = [(multi, None) for multi in term.quantities] + [(m, tuple(pt)) for m, pt in term.fixed]
+        self.q_symbols = [_sym(f"q[{k}]") for k in range(len(slots) * spec.dim)]
+        self.qb_symbols = [_sym(f"qb[{k}]") for k in range(len(slots) * spec.dim)]
+        self.xi_symbols = [_sym(f"xi[{d}]") for d in range(len(spec.directions))]
         self._r, self._rbar = {}, {}
-        for m, multi in enumerate(term.quantities):
+        for m, (multi, at) in enumerate(slots):
             factor = sp.Mul(*[s**-k for s, k in zip(size, multi)])
             sl = slice(m * spec.dim, (m + 1) * spec.dim)
-            self._r[multi] = sp.Matrix(self.q_symbols[sl]) * factor
-            self._rbar[multi] = sp.Matrix(self.qb_symbols[sl]) * factor
+            self._r[multi, at] = sp.Matrix(self.q_symbols[sl]) * factor
+            self._rbar[multi, at] = sp.Matrix(self.qb_symbols[sl]) * factor
         self.ref_exprs: list[sp.Expr] = []
+        self._points: dict[str, sp.Symbol] = {}
         self.measure = sp.Mul(*size)  # dx dy... = prod(size) dxi dyi
 
-    def _key(self, name: str) -> tuple[int, ...]:
+    def _key(self, name: str, at) -> tuple[tuple[int, ...], tuple | None]:
+        at = None if at is None else tuple(sp.sympify(a) for a in at)
         for vname, k in self.spec.node_vectors:
             if vname == name:
-                return k
+                return k, at
         ndir = len(self.spec.directions)
         k = [0] * ndir
         for letter in name.removeprefix("r_"):
             k[self.spec.directions.index(letter)] += 1
-        return tuple(k)
+        return tuple(k), at
 
-    def r(self, name: str) -> sp.Matrix:
-        """Physical gradient by name: 'r_x', 'r_xx', 'r_y' (must be one of the term's quantities)."""
-        return self._r[self._key(name)]
+    def r(self, name: str, at=None) -> sp.Matrix:
+        """Physical gradient by name: 'r_x', 'r_xx', 'r_y' (a declared quantity, or fixed quantity with ``at``)."""
+        return self._r[self._key(name, at)]
 
-    def rbar(self, name: str) -> sp.Matrix:
-        return self._rbar[self._key(name)]
+    def rbar(self, name: str, at=None) -> sp.Matrix:
+        return self._rbar[self._key(name, at)]
+
+    def point(self, direction: str) -> sp.Symbol:
+        """Parametric coordinate of the quadrature point in ``direction`` (e.g. x/L in [0, 1])."""
+        if direction not in self._points:
+            self._points[direction] = self.ref(self.xi_symbols[self.spec.directions.index(direction)])
+        return self._points[direction]
 
     def ref(self, expr: sp.Expr) -> sp.Symbol:
         self.ref_exprs.append(sp.sympify(expr))
@@ -186,10 +198,15 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str]) ->
     stray = {s for s in free if s.name.startswith("q[")}
     if stray:
         raise ValueError(f"{spec.name}.{term.name}: reference parameter uses current quantities {stray}")
+    leaked = {s for s in psi.free_symbols if s.name.startswith(("qb[", "xi["))}
+    if leaked:
+        raise ValueError(f"{spec.name}.{term.name}: the density uses {leaked} directly; wrap reference "
+                         f"quantities in ctx.ref() and use ctx.point() for the point coordinates")
     return TermIR(
         name=term.name,
         description=term.description,
         quantities=term.quantities,
+        fixed=tuple((m, tuple(float(x) for x in pt)) for m, pt in term.fixed),
         default_quadrature=term.quadrature,
         n_q=len(q),
         n_p=len(ctx.ref_exprs),

@@ -81,23 +81,39 @@ class _DocContext:
         self.c = readable_params(spec)
         self.ref_exprs: list[sp.Expr] = []
 
-    def _key(self, name: str) -> tuple[int, ...]:
+    def _key(self, name: str, at=None) -> tuple[int, ...]:
         for vname, k in self.spec.node_vectors:
             if vname == name:
-                return k
-        k = [0] * len(self.spec.directions)
-        for letter in name.removeprefix("r_"):
-            k[self.spec.directions.index(letter)] += 1
-        key = tuple(k)
-        if key not in self.term.quantities:
-            raise KeyError(f"{self.spec.name}.{self.term.name}: {name} is not a declared quantity")
+                key = k
+                break
+        else:
+            k = [0] * len(self.spec.directions)
+            for letter in name.removeprefix("r_"):
+                k[self.spec.directions.index(letter)] += 1
+            key = tuple(k)
+        declared = self.term.quantities if at is None else [m for m, pt in self.term.fixed
+                                                           if tuple(pt) == tuple(sp.sympify(a) for a in at)]
+        if key not in declared:
+            raise KeyError(f"{self.spec.name}.{self.term.name}: {name} (at {at}) is not a declared quantity")
         return key
 
-    def r(self, name: str) -> sp.Matrix:
-        return _components(self.spec, self._key(name))
+    def _at(self, at) -> str:
+        return ",".join(f"{_tex(sp.sympify(a))}" for a in at)
 
-    def rbar(self, name: str) -> sp.Matrix:
-        return _components(self.spec, self._key(name), bar=True)
+    def r(self, name: str, at=None) -> sp.Matrix:
+        comps = _components(self.spec, self._key(name, at))
+        if at is None:
+            return comps
+        return comps.applyfunc(lambda v: sp.Symbol(f"{v.name}({self._at(at)})", real=True))
+
+    def rbar(self, name: str, at=None) -> sp.Matrix:
+        comps = _components(self.spec, self._key(name, at), bar=True)
+        if at is None:
+            return comps
+        return comps.applyfunc(lambda v: sp.Symbol(f"{v.name}({self._at(at)})", real=True))
+
+    def point(self, direction: str) -> sp.Symbol:
+        return sp.Symbol(rf"\xi_{{{direction}}}", real=True)
 
     def ref(self, expr: sp.Expr) -> sp.Expr:
         self.ref_exprs.append(sp.sympify(expr))

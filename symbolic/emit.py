@@ -75,7 +75,7 @@ def _hess_targets(n: int) -> list[str]:
 def _term_context(t: TermIR, n_vectors: int, dim: int) -> dict:
     if "*/" in t.description:  # it is printed inside a C comment
         raise ValueError(f"term {t.name}: the description {t.description!r} contains '*/'")
-    n_m = len(t.quantities)
+    n_m = len(t.quantities) + len(t.fixed)
     g = [f"g[{k}]" for k in range(t.n_q)]
     hess = c_lines(t.hess, ["const double psi"] + g + _hess_targets(t.n_q))
     grad = c_lines(t.grad, ["const double psi"] + g)
@@ -83,10 +83,11 @@ def _term_context(t: TermIR, n_vectors: int, dim: int) -> dict:
         "name": t.name,
         "description": t.description,
         "quantities": [list(q) for q in t.quantities],
+        "fixed": [[list(m), list(pt)] for m, pt in t.fixed],
         "n_m": n_m,
         "n_q": t.n_q,
         "n_p": t.n_p,
-        "ref_code": c_lines(t.ref, [f"p[{k}]" for k in range(t.n_p)]) or ["(void)qb; (void)c; (void)p;"],
+        "ref_code": c_lines(t.ref, [f"p[{k}]" for k in range(t.n_p)]) or ["(void)qb; (void)xi; (void)c; (void)p;"],
         "psi_code": c_lines(t.psi, ["return"]),
         "grad_code": grad + ["return psi;"],
         "hess_code": hess + ["return psi;"],
@@ -133,6 +134,7 @@ def render_element(ir: ElementIR) -> dict[str, str]:
         "name": ir.name,
         "n_vectors": n,
         "dim": ir.dim,
+        "n_directions": len(ir.directions),
         "n_dof": ir.n_dof,
         "n_params": len(ir.params),
         "scale_code": [f"s[{a}] = {c_expr(s)};" for a, s in enumerate(ir.vector_scale)],
@@ -167,7 +169,7 @@ def render_element(ir: ElementIR) -> dict[str, str]:
         "shape_coefficients": [[str(c) for c in row] for row in ir.shape_coefficients],
         "flavors": [
             {"id": f["id"], "options": f["options"],
-             "terms": [{k: t[k] for k in ("name", "quantities", "n_m", "n_q", "n_p", "ops_psi", "ops_grad",
+             "terms": [{k: t[k] for k in ("name", "quantities", "fixed", "n_m", "n_q", "n_p", "ops_psi", "ops_grad",
                                           "ops_hess", "flops_interp", "flops_force", "flops_tangent")}
                        | {"default_quadrature": list(ft.default_quadrature)}
                        for t, ft in zip(f["terms"], fir.terms)]}

@@ -3,7 +3,8 @@
 The IR is generic: nodal vectors, parametric quantities, point functions and closed-form matrices. It knows
 nothing of slopes, strains or materials -- those stay in the variant modules under ``symbolic/elements``.
 Expressions are SymPy objects over the kernel's named inputs (symbols spelled as C array accesses:
-``q[k]`` interpolated quantities, ``qb[k]`` their reference values, ``p[k]`` point parameters,
+``q[k]`` interpolated quantities, ``qb[k]`` their reference values, ``xi[d]`` the point's parametric
+coordinates (reference stage only), ``p[k]`` point parameters,
 ``c[k]`` element parameters).
 """
 
@@ -30,7 +31,8 @@ class CseBlock:
 class TermIR:
     """One integrated term: interpolate quantities, evaluate a point function, accumulate with weights.
 
-    Per point: q[m*dim + i] = sum_a T[m][a] * et[a][i] (et: scaled nodal vectors); the point function gives
+    Per point: q[m*dim + i] = sum_a T[m][a] * et[a][i] (et: scaled nodal vectors; rows m: the quantities at
+    the point, then the fixed quantities at their fixed points); the point function gives
     the density psi(q; p, c), its gradient g = dpsi/dq and Hessian h = d2psi/dq2 (upper triangle, row-major).
     ``ref`` computes the point parameters p from the reference quantities qb once per mesh.
     """
@@ -38,6 +40,7 @@ class TermIR:
     name: str
     description: str
     quantities: tuple[tuple[int, ...], ...]
+    fixed: tuple[tuple[tuple[int, ...], tuple[float, ...]], ...]  # (multi-index, parametric point)
     default_quadrature: tuple[int, ...]
     n_q: int
     n_p: int

@@ -26,8 +26,11 @@ class EnergyTerm:
     """One term of the strain energy, integrated with its own quadrature.
 
     ``quantities``: derivative multi-indices (w.r.t. the parametric coordinates) of r that the energy density
-    needs at a quadrature point, e.g. ((1,), (2,)) for r_x and r_xx.  ``quadrature``: default Gauss points per
-    direction.  ``density``: ``density(ctx) -> TermPhysics`` builds the energy density (see derive.TermContext).
+    needs at a quadrature point, e.g. ((1,), (2,)) for r_x and r_xx.  ``fixed``: quantities evaluated at fixed
+    parametric points instead, as (multi-index, point) pairs, e.g. (((1,), (0,)), ((1,), (1,))) for r_x at both
+    ends -- for assumed-strain interpolations (a strain sampled at tying points and interpolated).
+    ``quadrature``: default Gauss points per direction.  ``density``: ``density(ctx) -> sympy.Expr`` builds the
+    energy density (see derive.TermContext).
     """
 
     name: str
@@ -35,6 +38,7 @@ class EnergyTerm:
     quadrature: tuple[int, ...]
     density: Callable
     description: str = ""
+    fixed: tuple[tuple[tuple[int, ...], tuple[sp.Rational, ...]], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -98,7 +102,7 @@ class ElementSpec:
                        self.node_vectors, self.basis, self.params, self.density_param, self.measure,
                        sorted(self.options.items()), self.prebuilt)).encode())
         for term in self.terms:
-            h.update(repr((term.name, term.quantities, term.quadrature)).encode())
+            h.update(repr((term.name, term.quantities, term.fixed, term.quadrature)).encode())
             h.update(inspect.getsource(inspect.getmodule(term.density)).encode())
         return h.hexdigest()[:16]
 

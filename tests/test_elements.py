@@ -189,7 +189,7 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
         q, qb = ctx.q_symbols, ctx.qb_symbols
         c = list(ctx.c.values())
         p = [sp.Symbol(f"p[{k}]", real=True) for k in range(ir.n_p)]
-        ref_fn = sp.lambdify([qb, c], list(ir.ref_exprs))
+        ref_fn = sp.lambdify([qb, ctx.xi_symbols, c], list(ir.ref_exprs))
         psi_fn = sp.lambdify([q, p, c], ir.psi_expr)
         grad_fn = sp.lambdify([q, p, c], [sp.diff(ir.psi_expr, v) for v in q])
         for k, dofs in enumerate(m.dofs):
@@ -199,9 +199,9 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
             s = np.array([np.prod([size[n] ** mm for n, mm in zip(spec.sizes, mv)]) for mv in multi])
             et = s[:, None] * e[dofs].reshape(el.n_vectors, el.dim)
             etb = s[:, None] * m.e_ref[dofs].reshape(el.n_vectors, el.dim)
-            for T, w in zip(term.table, term.weights):
+            for T, w, xi in zip(term.table, term.weights, term.points):
                 qv = (T @ et).reshape(-1)
-                pv = ref_fn((T @ etb).reshape(-1), cv)
+                pv = ref_fn((T @ etb).reshape(-1), xi, cv)
                 W_ref += w * psi_fn(qv, pv, cv)
                 g = np.array(grad_fn(qv, pv, cv)).reshape(len(T), el.dim)
                 Q_ref[dofs] += (w * s[:, None] * (T.T @ g)).reshape(-1)
