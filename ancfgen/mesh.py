@@ -3,7 +3,9 @@
 Global DOF of (node k, nodal vector v, component i) = (k * n_node_vectors + v) * dim + i.
 Builders place nodes along a beam line; the reference nodal vectors come from the geometry:
 r = position, r_x = unit tangent, r_y = unit normal (the tangent turned +90 degrees), so that x is the
-arc length along the line and y the distance across it.
+arc length along the line and y the distance across it. Nodes are numbered along the line; 3-node elements
+(parametric nodes at x/L = 0, 1/2, 1) get a mid node at each element's midpoint on the geometry: element k
+has nodes [2k, 2k + 1, 2k + 2]. ``Mesh.end_node`` is the last node (the tip of a cantilever).
 """
 
 from __future__ import annotations
@@ -90,6 +92,11 @@ class Mesh:
         return len(self.connectivity)
 
     @property
+    def end_node(self) -> int:
+        """The last node of the last element (the tip of a line mesh; n_el for 2-node, 2 n_el for 3-node)."""
+        return int(self.connectivity[-1, -1]) if self.n_elements else self.n_nodes - 1
+
+    @property
     def n_dof(self) -> int:
         return self.nodes.size
 
@@ -134,16 +141,26 @@ def _frame_vectors(element: ElementType, position, tangent, up) -> np.ndarray:
 
 
 def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, material, section, up) -> Mesh:
-    if element.n_nodes != 2:
-        raise ValueError(f"element {element.variant}: line builders handle 2-node elements")
+    """Nodes numbered along the line: ``positions``/``tangents`` hold every node in order (n_el + 1 of them for
+    2-node elements; 2 n_el + 1 for 3-node ones, node 2k + 1 the mid node of element k)."""
+    per = element.n_nodes - 1  # nodes added per element
+    if per not in (1, 2):
+        raise ValueError(f"element {element.variant}: line builders handle 2- and 3-node elements")
     if positions.shape[1] != element.dim:
         raise ValueError(f"element {element.variant} is {element.dim}D; the geometry has {positions.shape[1]} "
                          f"coordinates")
+    if len(positions) != per * n_el + 1:
+        raise ValueError(f"line mesh: {len(positions)} node positions for {n_el} {element.n_nodes}-node elements")
     nodes = np.array([_frame_vectors(element, p, t, up) for p, t in zip(positions, tangents)])
-    conn = np.stack([np.arange(n_el), np.arange(1, n_el + 1)], axis=1)
+    conn = per * np.arange(n_el)[:, None] + np.arange(per + 1)[None, :]
     params = np.array([[element_parameter(n, L, material, section, element.variant) for n in element.params]
                        for L in lengths])
     return Mesh(element, nodes, conn, np.ascontiguousarray(params, dtype=float))
+
+
+def _line_stations(element: ElementType, n_el: int) -> np.ndarray:
+    """Parameters s in [0, 1] of the nodes along a line of n_el equal elements (mid nodes at element midpoints)."""
+    return np.linspace(0.0, 1.0, (element.n_nodes - 1) * n_el + 1)
 
 
 def straight_line(element: ElementType, start, end, n_el: int, material: Material, section: Section,
@@ -155,8 +172,8 @@ def straight_line(element: ElementType, start, end, n_el: int, material: Materia
     if n_el < 1 or length <= 0:
         raise ValueError(f"straight line needs n_el >= 1 and distinct end points (got {n_el}, L = {length})")
     t = (end - start) / length
-    s = np.linspace(0.0, 1.0, n_el + 1)
-    return _beam_line(element, n_el, start + s[:, None] * (end - start), [t] * (n_el + 1),
+    s = _line_stations(element, n_el)
+    return _beam_line(element, n_el, start + s[:, None] * (end - start), [t] * len(s),
                       [length / n_el] * n_el, material, section, up)
 
 
@@ -168,7 +185,7 @@ def circular_arc(element: ElementType, center, radius: float, start_angle: float
     if n_el < 1 or radius <= 0 or end_angle == start_angle:
         raise ValueError("circular arc needs n_el >= 1, radius > 0 and distinct angles")
     center = np.asarray(center, float)
-    phi = np.linspace(start_angle, end_angle, n_el + 1)
+    phi = start_angle + (end_angle - start_angle) * _line_stations(element, n_el)
     sign = 1.0 if end_angle > start_angle else -1.0
     pos = center + radius * np.stack([np.cos(phi), np.sin(phi)], axis=1)
     tan = sign * np.stack([-np.sin(phi), np.cos(phi)], axis=1)

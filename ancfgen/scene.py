@@ -289,7 +289,12 @@ class Scene:
 
     @property
     def n_nodes(self) -> int:
-        return self.elements + 1
+        """Nodes of the line mesh: elements (nodes per element - 1) + 1."""
+        try:
+            per = variant_metadata(self.element.variant)["n_nodes"] - 1
+        except KeyError:  # an unknown variant is reported by validate()
+            per = 1
+        return self.elements * per + 1
 
     @property
     def kind(self) -> str:
