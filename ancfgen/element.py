@@ -4,6 +4,11 @@ Reads ``generated/<variant>.json`` (what the derivation produced) and binds ``<v
 quadrature is a runtime choice: tables of parametric shape-function derivatives at Gauss points are built
 here from the exact polynomial coefficients the derivation exported, so changing the number of points needs
 no regeneration.
+
+The section rule is a runtime choice too: ``section="circle"`` (spatial elements spanning x, y, z) replaces the
+Gauss grid across the section by a rule over the disk inscribed in the parametric square (diameter H = T),
+and the mass matrix and gravity load -- closed-form over the square in the kernels -- by the same integrals
+over the disk, evaluated here with rules exact for their polynomial degree.
 """
 
 from __future__ import annotations
@@ -40,6 +45,24 @@ def gauss_rule(n: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
     return lo + (x + 1) * (hi - lo) / 2, w * (hi - lo) / 2
 
 
+def disk_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Points (m, 2) and weights of a polar product rule on the disk of radius 1/2 about the origin (the
+    circle inscribed in the parametric section [-1/2, 1/2]^2): n Gauss-Legendre radii on [0, 1/2] with the
+    Jacobian rho in the weights, times 2n equally spaced angles (offset by half a step). Exact for
+    polynomials in (y, z) of total degree <= 2n - 1, like the n x n Gauss rule on the square: an even degree
+    k <= 2n - 2 has a radial integrand of degree k + 1 <= 2n - 1 and angular frequencies |m| <= k < 2n (the
+    equally spaced rule is exact unless m is a non-zero multiple of 2n); odd degrees vanish by the rule's
+    symmetry (with an even number of angles, every point has its antipode). Weights sum to pi/4."""
+    rho, w_rho = gauss_rule(n, 0.0, 0.5)
+    theta = 2 * np.pi * (np.arange(2 * n) + 0.5) / (2 * n)
+    R, TH = np.meshgrid(rho, theta, indexing="ij")
+    W = np.meshgrid(w_rho * rho, np.full(2 * n, np.pi / n), indexing="ij")
+    return np.stack([(R * np.cos(TH)).ravel(), (R * np.sin(TH)).ravel()], axis=1), (W[0] * W[1]).ravel()
+
+
+SECTIONS = ("rectangle", "circle")
+
+
 @dataclass(frozen=True)
 class Term:
     name: str
@@ -53,9 +76,17 @@ class ElementType:
     """One variant, one option set, one quadrature: the kernels and the tables they need."""
 
     def __init__(self, variant: str, options: dict[str, str] | None = None,
-                 quadrature: dict[str, int | list[int]] | None = None):
+                 quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle"):
         self.meta = meta = variant_metadata(variant)
         self.variant = variant
+        if section not in SECTIONS:
+            raise ValueError(f"element {variant}: section rule {section!r} not one of {list(SECTIONS)}")
+        if section == "circle" and (meta["directions"] != ["x", "y", "z"] or
+                                    not {"H", "T", "rho"} <= set(meta["params"])):
+            raise ValueError(f"element {variant}: a circular section needs a spatial continuum element "
+                             f"(directions x, y, z; parameters H, T, rho)")
+        self.section = section
+        self._quadrature_arg = quadrature
         allowed = meta["options"]
         self.options = {k: v[0] for k, v in allowed.items()}
         for key, value in (options or {}).items():
@@ -91,10 +122,13 @@ class ElementType:
         if len(order) != ndir or not all(isinstance(n, int) and n >= 1 for n in order):
             raise ValueError(f"element {self.variant}: quadrature of term {t['name']} must be "
                              f"{ndir} positive integer(s), got {order}")
-        rules = [gauss_rule(n, *self.meta["domain"][d]) for d, n in enumerate(order)]
-        grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")
-        points = np.stack([g.ravel() for g in grids], axis=1)
-        weights = prod(np.meshgrid(*[r[1] for r in rules], indexing="ij")).ravel()
+        if self.section == "circle":  # Gauss along x times the disk rule of the same degree as the square's
+            points, weights = self._disk_grid(order[0], max(order[1:]))
+        else:
+            rules = [gauss_rule(n, *self.meta["domain"][d]) for d, n in enumerate(order)]
+            grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")
+            points = np.stack([g.ravel() for g in grids], axis=1)
+            weights = prod(np.meshgrid(*[r[1] for r in rules], indexing="ij")).ravel()
         quantities = tuple(tuple(q) for q in t["quantities"])
         rows = [self.basis_derivatives(points, q) for q in quantities]
         for multi, at in t.get("fixed", []):  # the same row at every point
@@ -102,6 +136,32 @@ class ElementType:
         table = np.stack(rows, axis=1)
         return Term(t["name"], quantities, np.ascontiguousarray(points), np.ascontiguousarray(weights),
                     np.ascontiguousarray(table))
+
+    def _disk_grid(self, n_x: int, n_section: int) -> tuple[np.ndarray, np.ndarray]:
+        x, wx = gauss_rule(n_x, *self.meta["domain"][0])
+        yz, wyz = disk_rule(n_section)
+        points = np.concatenate([np.repeat(x, len(yz))[:, None], np.tile(yz, (n_x, 1))], axis=1)
+        return points, np.outer(wx, wyz).ravel()
+
+    def with_section(self, section: str) -> ElementType:
+        """The same variant, options and quadrature with another section rule."""
+        if section == self.section:
+            return self
+        return ElementType(self.variant, self.options, self._quadrature_arg, section)
+
+    def _section_integrals(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(rho L H T s_a s_b int_disk N_a N_b, rho L H T s_a int_disk N_a) per element, by rules exact for the
+        products of the basis (Gauss along x, the disk rule across)."""
+        basis = np.array(self.meta["basis"])
+        points, weights = self._disk_grid(int(basis[:, 0].max()) + 1, int(basis[:, 1:].sum(axis=1).max()) + 1)
+        N = self.basis_derivatives(points, (0, 0, 0))  # (n_points, n_vectors)
+        Mq, fq = (N * weights[:, None]).T @ N, weights @ N
+        size = {k: c[:, self.params.index(k)] for k in ("L", "H", "T")}
+        nv = len(self.node_vectors)
+        multi = [self.meta["node_vectors"][a % nv][1] for a in range(self.n_vectors)]
+        s = np.stack([size["L"] ** m[0] * size["H"] ** m[1] * size["T"] ** m[2] for m in multi], axis=1)
+        density = c[:, self.params.index("rho")] * size["L"] * size["H"] * size["T"]
+        return (density[:, None, None] * s[:, :, None] * s[:, None, :] * Mq[None]), density[:, None] * s * fq[None]
 
     def basis_derivatives(self, points: np.ndarray, multi: tuple[int, ...]) -> np.ndarray:
         """(n_points, n_vectors): d^multi N_a / dxi^multi, from the exact coefficients of the derivation."""
@@ -143,12 +203,16 @@ class ElementType:
 
     def mass(self, c: np.ndarray) -> np.ndarray:
         """(n_el, n_vectors, n_vectors) scalar mass matrices; M_el = M_s (x) I_dim."""
+        if self.section == "circle":
+            return self._section_integrals(c)[0]
         out = np.zeros((len(c), self.n_vectors * self.n_vectors))
         self.module.mass(c, out)
         return out.reshape(len(c), self.n_vectors, self.n_vectors)
 
     def gravity(self, c: np.ndarray) -> np.ndarray:
         """(n_el, n_vectors): rho int S_a dV; the load on vector a is this times g."""
+        if self.section == "circle":
+            return self._section_integrals(c)[1]
         out = np.zeros((len(c), self.n_vectors))
         self.module.gravity(c, out)
         return out

@@ -48,8 +48,10 @@ class Section:
         return np.pi * self.diameter**4 / 64
 
 
-def element_parameter(name: str, length: float, material: Material, section: Section, variant: str) -> float:
-    """The value of a kernel parameter, by its name in the spec."""
+def element_parameter(name: str, length: float, material: Material, section: Section, variant: str,
+                      section_rule: str = "rectangle") -> float:
+    """The value of a kernel parameter, by its name in the spec. H and T: the rectangle's height and width,
+    or the diameter of a circle for an element that integrates over the disk (``section_rule`` "circle")."""
     values = {
         "L": lambda: length,
         "EA": lambda: material.E * section.area,
@@ -60,6 +62,8 @@ def element_parameter(name: str, length: float, material: Material, section: Sec
         "rho": lambda: material.rho,
     }
     if name in ("H", "T"):
+        if section.shape == "circle" and section_rule == "circle":
+            return section.diameter
         if section.shape != "rectangle":
             raise ValueError(f"element {variant} needs a rectangular section (height and width), "
                              f"got {section.shape!r}")
@@ -151,10 +155,15 @@ def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, ma
                          f"coordinates")
     if len(positions) != per * n_el + 1:
         raise ValueError(f"line mesh: {len(positions)} node positions for {n_el} {element.n_nodes}-node elements")
+    if {"H", "T"} <= set(element.params) and section.shape == "circle" and element.dim == 3:
+        element = element.with_section("circle")  # the disk rule across the section, mass and gravity on it
+    elif getattr(element, "section", "rectangle") != "rectangle" and section.shape == "rectangle":
+        element = element.with_section("rectangle")
+    rule = getattr(element, "section", "rectangle")
     nodes = np.array([_frame_vectors(element, p, t, up) for p, t in zip(positions, tangents)])
     conn = per * np.arange(n_el)[:, None] + np.arange(per + 1)[None, :]
-    params = np.array([[element_parameter(n, L, material, section, element.variant) for n in element.params]
-                       for L in lengths])
+    params = np.array([[element_parameter(n, L, material, section, element.variant, rule)
+                        for n in element.params] for L in lengths])
     return Mesh(element, nodes, conn, np.ascontiguousarray(params, dtype=float))
 
 
