@@ -281,6 +281,73 @@ def _linear_beam_measures(spec: ElementSpec, opts: dict[str, str]) -> list[str]:
     return _math(", \\qquad ".join(f"{_tex(_LINEAR_MODULI[k])} = {_tex(v)}" for k, v in m.items()))
 
 
+_SVQ = {"G1": sp.Symbol(r"\Gamma_1"), "G2": sp.Symbol(r"\Gamma_2"), "K": sp.Symbol("K")}
+
+
+def _svq_kinematics(spec: ElementSpec) -> list[str]:
+    """The moving frame from r_y and the three strain measures (option-free)."""
+    from .elements.beam2d_svq import axial_strain, frame, section_curvature, shear_strain
+
+    ctx = _DocContext(spec, _term(spec, "bending"), spec.default_options())
+    actx = _DocContext(spec, _term(spec, "axial"), spec.default_options())
+    r_x, r_y, r_xy = actx.r("r_x"), ctx.r("r_y"), ctx.r("r_xy")
+    t1, t2 = frame(r_y)
+    return _math(
+        rf"\mathbf{{t}}_2 &= \frac{{\mathbf{{r}}_y}}{{\lVert \mathbf{{r}}_y \rVert}} = {_tex(t2.T)}^T, "
+        rf"\qquad \mathbf{{t}}_1 = {_tex(t1.T)}^T",
+        rf"{_tex(_SVQ['G1'])} &= \mathbf{{t}}_1 \cdot \mathbf{{r}}_x - 1 = {_tex(axial_strain(r_x, r_y))}",
+        rf"{_tex(_SVQ['G2'])} &= \mathbf{{t}}_2 \cdot \mathbf{{r}}_x = {_tex(shear_strain(r_x, r_y))}",
+        rf"K &= \theta_{{,x}} = {_tex(section_curvature(r_y, r_xy))}")
+
+
+def _svq_measures(spec: ElementSpec, opts: dict[str, str]) -> list[str]:
+    """Each term's density in Gamma1, Gamma2, K (bars: reference values; Gamma2 at the tying points
+    xi_a, xi_b), checked against the derivation's at rational points."""
+    from .elements.beam2d_svq import _TYING, axial_strain, section_curvature, shear_strain
+
+    c = readable_params(spec)
+    G = c["E"] / (2 * (1 + c["nu"]))
+    EA, EI, GA = c["E"] * c["H"] * c["T"], c["E"] * c["T"] * c["H"] ** 3 / 12, c["ks"] * G * c["H"] * c["T"]
+    bar = {k: sp.Symbol(rf"\bar{{{v.name}}}") for k, v in _SVQ.items()}
+    xi = sp.Symbol(r"\xi_{x}", real=True)
+    (a, _), (b, _) = _TYING
+    tied = [sp.Symbol(rf"\Gamma_2({n})") for n in ("a", "b")]
+    tied_bar = [sp.Symbol(rf"\bar{{\Gamma}}_2({n})") for n in ("a", "b")]
+    lines = [rf"\xi_a, \xi_b &= {_tex(a)}, {_tex(b)}"]
+    for term in spec.terms:
+        ctx = _DocContext(spec, term, opts)
+        psi = term.density(ctx)
+        if psi == 0:
+            continue
+        r = ctx.r
+        if term.name == "axial":
+            compact = EA / 2 * (_SVQ["G1"] - bar["G1"]) ** 2
+            subs = {_SVQ["G1"]: axial_strain(r("r_x"), r("r_y")), bar["G1"]: axial_strain(ctx.rbar("r_x"),
+                                                                                        ctx.rbar("r_y"))}
+        elif term.name == "bending":
+            compact = EI / 2 * (_SVQ["K"] - bar["K"]) ** 2
+            subs = {_SVQ["K"]: section_curvature(r("r_y"), r("r_xy")),
+                    bar["K"]: section_curvature(ctx.rbar("r_y"), ctx.rbar("r_xy"))}
+        elif term.name == "shear":
+            g = [t - tb for t, tb in zip(tied, tied_bar)]
+            compact = GA / 2 * ((g[0] * (b - xi) + g[1] * (xi - a)) / (b - a)) ** 2
+            subs = {}
+            for sym, sym_bar, (_, at) in zip(tied, tied_bar, [f for f in term.fixed[::2]]):
+                subs[sym] = shear_strain(r("r_x", at), r("r_y", at))
+                subs[sym_bar] = shear_strain(ctx.rbar("r_x", at), ctx.rbar("r_y", at))
+        elif term.name == "shear_direct":
+            compact = GA / 2 * (_SVQ["G2"] - bar["G2"]) ** 2
+            subs = {_SVQ["G2"]: shear_strain(r("r_x"), r("r_y")), bar["G2"]: shear_strain(ctx.rbar("r_x"),
+                                                                                        ctx.rbar("r_y"))}
+        else:
+            lines.append(rf"{_tex(_density_symbol(term))} H &= {_tex(sp.factor(psi * c['H']))}")
+            continue
+        _check_equal(psi * c["H"], compact.subs(subs, simultaneous=True))
+        lines.append(rf"{_tex(_density_symbol(term))} H &= {_tex(compact)}")
+    return [r"Per unit length ($\psi$ times the height $H$: the terms integrate on the centre line):", "",
+            *_math(*lines)]
+
+
 def _check_equal(a: sp.Expr, b: sp.Expr) -> None:
     """Exact equality at two deterministic rational points (cheaper than simplifying the difference)."""
     symbols = sorted(a.free_symbols | b.free_symbols, key=lambda s: s.name)
@@ -292,11 +359,13 @@ def _check_equal(a: sp.Expr, b: sp.Expr) -> None:
 
 
 _MEASURES: dict[str, Callable[[ElementSpec, dict[str, str]], list[str]]] = {
-    "cable2d": _cable_measures, "beam2d_full": _beam_measures, "beam2d_linear": _linear_beam_measures}
+    "cable2d": _cable_measures, "beam2d_full": _beam_measures, "beam2d_linear": _linear_beam_measures,
+    "beam2d_svq": _svq_measures}
 _KINEMATICS: dict[str, Callable[[ElementSpec], list[str]]] = {
-    "beam2d_full": _beam_kinematics, "beam2d_linear": _linear_beam_kinematics}
+    "beam2d_full": _beam_kinematics, "beam2d_linear": _linear_beam_kinematics, "beam2d_svq": _svq_kinematics}
 # terms the measures above already show compactly
-_COMPACT = {"beam2d_full": {"continuum", "poisson"}, "beam2d_linear": {"axial", "transverse", "shear"}}
+_COMPACT = {"beam2d_full": {"continuum", "poisson"}, "beam2d_linear": {"axial", "transverse", "shear"},
+            "beam2d_svq": {"axial", "bending", "shear", "shear_direct", "transverse"}}
 
 
 # --- page ---------------------------------------------------------------------------------------------------

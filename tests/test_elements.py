@@ -37,6 +37,18 @@ def _mesh(variant, options=None, n_el=3, arc=False):
     return straight_line(el, [0.1, 0.2], [1.9, 0.8], n_el, MATERIAL, SECTION)
 
 
+def _rigid(m, angle, shift=(0.0, 0.0, 0.0)):
+    """Nodal vectors of the mesh m after a rigid rotation by ``angle`` (then ``shift`` of the positions): the
+    spatial components of every nodal vector turn, a rotation angle component (theta) gains the angle."""
+    el = m.element
+    nodes = m.nodes.copy()
+    nodes[:, :, : el.dim] = m.nodes[:, :, : el.dim] @ _rotation(angle, el.dim).T
+    if el.rotation_component is not None:
+        nodes[:, :, el.rotation_component] += angle
+    nodes[:, el.node_vectors.index("r"), : el.dim] += np.asarray(shift)[: el.dim]
+    return nodes
+
+
 def _rotation(angle, dim=2):
     """A large rotation: in the plane, or about the axis (0.3, -0.5, 0.8) in space."""
     if dim == 3:
@@ -79,14 +91,22 @@ def test_runtime_tables_equal_sympy_derivatives(variant):
     xi = parametric_coordinates(spec)
     rng = np.random.default_rng(1)
     pts = rng.uniform(-0.5, 1.0, size=(4, len(xi)))
-    for multi in [(0,) * len(xi), *[t.quantities[0] for t in el.terms], *[q for t in el.terms for q in t.quantities]]:
-        got = el.basis_derivatives(pts, multi)
+    def expected(multi, points):
+        out = np.zeros((len(points), len(sf.parametric)))
         for a, N in enumerate(sf.parametric):
             d = N
             for c, k in zip(xi, multi):
                 d = sp.diff(d, c, k)
-            f = sp.lambdify(xi, d)
-            np.testing.assert_allclose(got[:, a], [f(*p) for p in pts], rtol=1e-13, atol=1e-13)
+            out[:, a] = [sp.lambdify(xi, d)(*p) for p in points]
+        return out
+
+    for multi in [(0,) * len(xi), *sorted({q for t in el.terms for q in t.quantities})]:
+        np.testing.assert_allclose(el.basis_derivatives(pts, multi), expected(multi, pts), rtol=1e-13, atol=1e-13)
+    for term in el.terms:
+        tspec = next(t for t in spec.terms if t.name == term.name)
+        for row, (multi, at) in enumerate(tspec.fixed, start=len(tspec.quantities)):  # same at every point
+            want = expected(multi, np.array([[float(a) for a in at]]))[0]
+            np.testing.assert_allclose(term.table[:, row, :], np.tile(want, (len(term.points), 1)), atol=1e-13)
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
@@ -109,9 +129,13 @@ def test_mass_matrix_equals_independent_integration(variant):
     for s in ("H", "T"):
         if s in params and s not in spec.sizes:
             density *= params[s]
-    ref = np.array([[float(density * sp.integrate(S[a] * S[b], *limits)) for b in range(len(S))]
-                    for a in range(len(S))])
+    unit = np.array([[float(sp.integrate(S[a] * S[b], *limits)) for b in range(len(S))] for a in range(len(S))])
+    ref = density * unit
     np.testing.assert_allclose(Ms, ref, rtol=1e-13, atol=1e-16 * abs(ref).max())
+    # the element matrix: each component with its own density (rhoA on x, y and rhoI on theta for the GEB)
+    component_density = np.array([density * params[d] / params[spec.density_param] for d in spec.densities])
+    np.testing.assert_allclose(el.element_mass(m.params)[0], np.kron(unit, np.diag(component_density)),
+                               rtol=1e-13, atol=1e-16 * abs(ref).max())
     assert np.allclose(Ms, Ms.T, rtol=0, atol=0)
     assert np.linalg.eigvalsh(Ms).min() > 0
     # total mass: a unit translation has kinetic energy (1/2) m
@@ -133,9 +157,7 @@ def test_rigid_motion_gives_zero_energy_and_force(case, arc):
     variant, options = case
     m = _mesh(variant, options, arc=arc)
     asm = Assembly(m, np.zeros(m.n_dof, bool))
-    nodes = m.nodes @ _rotation(2.5, m.element.dim).T
-    nodes[:, 0, :] += [3.0, -1.5, 0.7][: m.element.dim]
-    e = nodes.reshape(-1)
+    e = _rigid(m, 2.5, [3.0, -1.5, 0.7]).reshape(-1)
     Q, _, W = asm.internal(e, energy=True)
     _, K0, _ = asm.internal(m.e_ref, energy=True)
     scale = abs(K0).max()
@@ -145,8 +167,7 @@ def test_rigid_motion_gives_zero_energy_and_force(case, arc):
 
 def _random_state(m, amplitude, seed):
     rng = np.random.default_rng(seed)
-    nodes = m.nodes @ _rotation(0.7, m.element.dim).T
-    return nodes.reshape(-1) + amplitude * rng.standard_normal(m.n_dof)
+    return _rigid(m, 0.7).reshape(-1) + amplitude * rng.standard_normal(m.n_dof)
 
 
 @pytest.mark.parametrize("case", FLAVORS, ids=_ids)
@@ -183,7 +204,8 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
     Q_kernel, _, W_kernel = asm.internal(e, tangent=False, energy=True)
     Q_ref, W_ref = np.zeros(m.n_dof), 0.0
     nvec = len(el.node_vectors)
-    for term, tspec in zip(el.terms, spec.terms):
+    for term in el.terms:
+        tspec = next(t for t in spec.terms if t.name == term.name)
         ir = derive_term(spec, tspec, options)
         ctx = TermContext(spec, tspec, options)
         q, qb = ctx.q_symbols, ctx.qb_symbols
@@ -197,13 +219,13 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
             size = dict(zip(el.params, cv))
             multi = [el.meta["node_vectors"][a % nvec][1] for a in range(el.n_vectors)]
             s = np.array([np.prod([size[n] ** mm for n, mm in zip(spec.sizes, mv)]) for mv in multi])
-            et = s[:, None] * e[dofs].reshape(el.n_vectors, el.dim)
-            etb = s[:, None] * m.e_ref[dofs].reshape(el.n_vectors, el.dim)
+            et = s[:, None] * e[dofs].reshape(el.n_vectors, el.n_components)
+            etb = s[:, None] * m.e_ref[dofs].reshape(el.n_vectors, el.n_components)
             for T, w, xi in zip(term.table, term.weights, term.points):
                 qv = (T @ et).reshape(-1)
                 pv = ref_fn((T @ etb).reshape(-1), xi, cv)
                 W_ref += w * psi_fn(qv, pv, cv)
-                g = np.array(grad_fn(qv, pv, cv)).reshape(len(T), el.dim)
+                g = np.array(grad_fn(qv, pv, cv)).reshape(len(T), el.n_components)
                 Q_ref[dofs] += (w * s[:, None] * (T.T @ g)).reshape(-1)
     assert W_kernel == pytest.approx(W_ref, rel=1e-12)
     np.testing.assert_allclose(Q_kernel, Q_ref, rtol=1e-10, atol=1e-12 * np.abs(Q_ref).max())

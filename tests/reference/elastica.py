@@ -1,15 +1,16 @@
 """Reference solution: planar cantilever (extensible elastica) under a dead tip load.
 
-Model (Reissner beam without shear deformation), reference arc length s in [0, L]:
+Model (Reissner beam; shear deformation optional), reference arc length s in [0, L]:
 
-    x'     = (1 + eps) cos(theta)
-    y'     = (1 + eps) sin(theta)
+    x'     = (1 + eps) cos(theta) - gamma sin(theta)
+    y'     = (1 + eps) sin(theta) + gamma cos(theta)
     theta' = m / EI
     m'     = -(r' x n) = -(1 + eps) (cos(theta) Fy - sin(theta) Fx)
 
 with constant internal force n = F = (Fx, Fy) (dead tip load, no distributed
 load), axial force N = n . t = Fx cos(theta) + Fy sin(theta), t = (cos, sin),
-axial strain eps = N / EA (eps = 0 for EA = inf, the inextensible elastica) and
+axial strain eps = N / EA (eps = 0 for EA = inf, the inextensible elastica), shear strain
+gamma = V / GAs with the shear force V = n . (-sin, cos) (gamma = 0 for GAs = inf, the default), and
 planar cross product a x b = a_x b_y - a_y b_x.
 
 Boundary conditions: x(0) = y(0) = theta(0) = 0 (clamped, tangent along +x),
@@ -40,18 +41,21 @@ _MIN_TOL = 100.0 * np.finfo(float).eps
 _MAX_NODES = 200_000
 
 
-def _make_problem(fx: float, fy: float, k: float):
+def _make_problem(fx: float, fy: float, kk: tuple[float, float]):
     """ODE right-hand side, its Jacobian and the BCs in dimensionless form.
 
     State Y = (x, y, theta, m) with x, y in units of L, m in units of EI/L;
-    fx, fy = F L^2/EI; k = EI / (EA L^2) (k = 0: inextensible).
+    fx, fy = F L^2/EI; kk = (EI / (EA L^2), EI / (GAs L^2)) (0: inextensible, shear-rigid).
     """
+    k, j = kk
 
     def fun(s, Y):
         th, m = Y[2], Y[3]
         c, sn = np.cos(th), np.sin(th)
         lam = 1.0 + k * (fx * c + fy * sn)          # stretch 1 + eps
-        return np.vstack((lam * c, lam * sn, m, -lam * (c * fy - sn * fx)))
+        g = j * (fy * c - fx * sn)                  # shear strain gamma
+        xp, yp = lam * c - g * sn, lam * sn + g * c
+        return np.vstack((xp, yp, m, -(xp * fy - yp * fx)))
 
     def fun_jac(s, Y):
         th = Y[2]
@@ -59,11 +63,12 @@ def _make_problem(fx: float, fy: float, k: float):
         N = fx * c + fy * sn                        # axial force
         Nt = fy * c - fx * sn                       # dN/dtheta (= transverse force)
         lam = 1.0 + k * N
+        g = j * Nt
         J = np.zeros((4, 4, th.size))
-        J[0, 2] = k * Nt * c - lam * sn
-        J[1, 2] = k * Nt * sn + lam * c
+        J[0, 2] = k * Nt * c - lam * sn + j * N * sn - g * c
+        J[1, 2] = k * Nt * sn + lam * c - j * N * c - g * sn
         J[2, 3] = 1.0
-        J[3, 2] = -(k * Nt * Nt - lam * N)
+        J[3, 2] = -(k * Nt * Nt - lam * N) - j * N * N + j * Nt * Nt
         return J
 
     def bc(Ya, Yb):
@@ -131,7 +136,7 @@ def _dimensionless_solution(fx, fy, k, tol):
 
 
 def cantilever_solution(L: float, EI: float, EA: float, Fx: float, Fy: float,
-                        *, tol: float = 1e-10):
+                        *, tol: float = 1e-10, GAs: float = math.inf):
     """Solve the cantilever elastica and return the solve_bvp result.
 
     The returned object's ``sol(s_over_L)`` gives the dimensionless state
@@ -139,13 +144,13 @@ def cantilever_solution(L: float, EI: float, EA: float, Fx: float, Fy: float,
     zero load (straight beam).  See :func:`cantilever_tip` for the model and
     the accuracy check.
     """
-    return _solve_checked(L, EI, EA, Fx, Fy, tol)[0]
+    return _solve_checked(L, EI, EA, Fx, Fy, tol, GAs)[0]
 
 
-def _solve_checked(L, EI, EA, Fx, Fy, tol):
-    if not (L > 0 and EI > 0 and EA > 0):
-        raise ValueError("L, EI and EA must be positive (EA may be math.inf)")
-    k = 0.0 if math.isinf(EA) else EI / (EA * L * L)
+def _solve_checked(L, EI, EA, Fx, Fy, tol, GAs=math.inf):
+    if not (L > 0 and EI > 0 and EA > 0 and GAs > 0):
+        raise ValueError("L, EI, EA and GAs must be positive (EA and GAs may be math.inf)")
+    k = tuple(0.0 if math.isinf(X) else EI / (X * L * L) for X in (EA, GAs))
     fx = Fx * L * L / EI
     fy = Fy * L * L / EI
     tol = max(float(tol), _MIN_TOL)
@@ -188,13 +193,15 @@ def _solve_checked(L, EI, EA, Fx, Fy, tol):
 
 
 def cantilever_tip(L: float, EI: float, EA: float, Fx: float, Fy: float,
-                   *, tol: float = 1e-10) -> tuple[float, float]:
+                   *, tol: float = 1e-10, GAs: float = math.inf) -> tuple[float, float]:
     """Tip position (x(L), y(L)) of a clamped-free planar beam under a dead tip load.
 
     Equations (s in [0, L], constant internal force n = (Fx, Fy)):
         x' = (1+eps) cos(theta),  y' = (1+eps) sin(theta),  theta' = m/EI,
         m' = -(r' x n) = -(1+eps) (Fy cos(theta) - Fx sin(theta)),
-        eps = N/EA,  N = Fx cos(theta) + Fy sin(theta)   (eps = 0 if EA = inf).
+        eps = N/EA,  N = Fx cos(theta) + Fy sin(theta)   (eps = 0 if EA = inf);
+    with a finite shear stiffness GAs (Reissner's beam) r' gains gamma (-sin, cos), gamma = V/GAs,
+    V = Fy cos(theta) - Fx sin(theta), and m' = -(r' x n).
     Boundary conditions: x(0) = y(0) = theta(0) = 0,  m(L) = 0.
 
     Solved in dimensionless form with scipy.integrate.solve_bvp (residual
@@ -209,7 +216,7 @@ def cantilever_tip(L: float, EI: float, EA: float, Fx: float, Fy: float,
     estimate and fails.  Raises RuntimeError if solve_bvp fails or the check
     does not converge; ValueError for non-positive L, EI or EA.
     """
-    return _solve_checked(L, EI, EA, Fx, Fy, tol)[1]
+    return _solve_checked(L, EI, EA, Fx, Fy, tol, GAs)[1]
 
 
 # --------------------------------------------------------------------------
