@@ -57,11 +57,13 @@ class Assembly:
         return np.concatenate([self.mesh.e_ref, [c for b in self.bodies for c in b.coordinates]])
 
     def coordinate_scales(self, length: float) -> np.ndarray:
-        """The size of each coordinate for convergence tests: length^(1 - order) for an ANCF nodal vector
-        (positions ~ length, slopes ~ 1), length or 1 for rigid-body coordinates."""
-        dim = self.mesh.nodes.shape[2]
-        orders = [sum(k) for _, k in self.element.meta["node_vectors"]]
-        mesh = np.tile(np.repeat([length ** (1 - o) for o in orders], dim), self.mesh.n_nodes)
+        """The size of each coordinate for convergence tests: length^(1 - order) for the spatial components of
+        an ANCF nodal vector (positions ~ length, slopes ~ 1), length^(-order) for its other components (a
+        rotation angle ~ 1), length or 1 for rigid-body coordinates."""
+        el = self.element
+        orders = [sum(k) for _, k in el.meta["node_vectors"]]
+        per_node = [length ** (1 - o if i < el.dim else -o) for o in orders for i in range(el.n_components)]
+        mesh = np.tile(per_node, self.mesh.n_nodes)
         bodies = [length**e for b in self.bodies for e in b.length_exponents]
         return np.concatenate([mesh, bodies])
 
@@ -92,12 +94,10 @@ class Assembly:
         return float(W.sum())
 
     def mass_matrix(self) -> sps.csr_matrix:
-        """Global M = sum_el M_s (x) I_dim on all DOFs, then each rigid body's constant mass block."""
-        Ms = self.element.mass(self.mesh.params)
-        dim = self.element.dim
-        block = np.einsum("eab,ij->eaibj", Ms, np.eye(dim))
+        """Global M = sum_el M_el on all DOFs (M_el = M_s (x) I_D, or one M_s per component density), then each
+        rigid body's constant mass block."""
+        block = self.element.element_mass(self.mesh.params)
         nd = self.dofs.shape[1]
-        block = block.reshape(len(Ms), nd, nd)
         rows = np.repeat(self.dofs, nd, axis=1).ravel()
         cols = np.tile(self.dofs, (1, nd)).ravel()
         rows, cols, data = [rows], [cols], [block.ravel()]

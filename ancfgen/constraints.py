@@ -199,11 +199,14 @@ class Constraints:
 
 
 # ---- builders on ANCF meshes ---------------------------------------------------------------------------------
-def _vector_dofs(mesh: Mesh, node: int, vector: str, where: str) -> list[int]:
+def _vector_dofs(mesh: Mesh, node: int, vector: str, where: str, spatial: bool = True) -> list[int]:
+    """The global DOFs of a nodal vector: its spatial components, or with spatial=False all of them (with a
+    geometrically exact beam's rotation angle)."""
     if not -mesh.n_nodes <= node < mesh.n_nodes:
         raise ConstraintError(f"{where}: node {node} out of range (mesh has {mesh.n_nodes} nodes)")
+    n = mesh.element.dim if spatial else mesh.element.n_components
     try:
-        return [mesh.dof(node % mesh.n_nodes, vector, i) for i in range(mesh.element.dim)]
+        return [mesh.dof(node % mesh.n_nodes, vector, i) for i in range(n)]
     except KeyError as err:
         raise ConstraintError(f"{where}: {err.args[0]}") from None
 
@@ -215,17 +218,21 @@ def pin(cs: Constraints, mesh: Mesh, node: int, other: int | None = None, at=Non
     if other is not None:
         return cs.add(f"pin_nodes{d}d", a + _vector_dofs(mesh, other, "r", f"pin node {node}-{other}"),
                       label=f"pin node {node}-{other}")
-    where = mesh.nodes[node % mesh.n_nodes, 0] if at is None else at
+    where = mesh.nodes[node % mesh.n_nodes, 0, :d] if at is None else at
     return cs.add(f"pin_ground{d}d", a, list(where), label=f"pin node {node}")
 
 
 def clamp(cs: Constraints, mesh: Mesh, node: int) -> list[range]:
-    """Position and every gradient held at their reference values."""
+    """Position and every gradient held at their reference values (and a rotation angle component)."""
     d = mesh.element.dim
     rows = []
     for v, name in enumerate(mesh.element.node_vectors):
         rows.append(cs.add(f"pin_ground{d}d", _vector_dofs(mesh, node, name, f"clamp at node {node}"),
-                           list(mesh.nodes[node % mesh.n_nodes, v]), label=f"clamp node {node} {name}"))
+                           list(mesh.nodes[node % mesh.n_nodes, v, :d]), label=f"clamp node {node} {name}"))
+        extra = _vector_dofs(mesh, node, name, f"clamp at node {node}", spatial=False)[d:]
+        for i, dof in enumerate(extra, start=d):
+            rows.append(cs.add("coordinate", [dof], [float(mesh.nodes[node % mesh.n_nodes, v, i])],
+                               label=f"clamp node {node} {name}.{mesh.element.components[i]}"))
     return rows
 
 
@@ -235,6 +242,12 @@ def rheonomic_clamp(cs: Constraints, mesh: Mesh, node: int, angle: Callable[[flo
     if mesh.element.dim != 2:
         raise ConstraintError("rheonomic_clamp is planar")
     rows = [pin(cs, mesh, node)]
+    rot = mesh.element.rotation_component
+    if rot is not None:  # the node's angle is a coordinate: theta = theta_ref + angle(t)
+        theta0 = float(mesh.nodes[node % mesh.n_nodes, 0, rot])
+        dof = _vector_dofs(mesh, node, mesh.element.node_vectors[0], "rheonomic clamp", spatial=False)[rot]
+        rows.append(cs.add("coordinate", [dof], [lambda t, theta0=theta0: theta0 + angle(t)],
+                           label=f"rheonomic clamp node {node} theta"))
     for v, name in enumerate(mesh.element.node_vectors[1:], start=1):
         ref = mesh.nodes[node % mesh.n_nodes, v]
         phi0 = float(np.arctan2(ref[1], ref[0]))
@@ -269,5 +282,5 @@ def slide(cs: Constraints, mesh: Mesh, sigma_dof: int, point_dofs: list[int], si
 
 def prescribe(cs: Constraints, mesh: Mesh, node: int, vector: str, component: int, value: Param) -> range:
     """One coordinate fixed or following value(t)."""
-    dof = _vector_dofs(mesh, node, vector, f"prescribe node {node}")[component]
+    dof = _vector_dofs(mesh, node, vector, f"prescribe node {node}", spatial=False)[component]
     return cs.add("coordinate", [dof], [value], label=f"prescribe node {node} {vector}[{component}]")

@@ -99,7 +99,12 @@ class ElementType:
         if not flavors:
             raise ValueError(f"element {variant}: options {self.options} are not prebuilt in generated/")
         self.flavor = flavors[0]
-        self.dim: int = meta["dim"]
+        self.dim: int = meta["dim"]  # spatial: the first dim components of each nodal vector
+        # components of every nodal vector (x, y[, z], then e.g. a rotation angle theta) and their densities
+        self.components: list[str] = meta.get("components", ["x", "y", "z"][: self.dim])
+        self.n_components: int = len(self.components)
+        self.mass_densities: list[str | None] = meta.get("mass_densities", [None])  # None: the one density
+        self.component_mass: list[int] = meta.get("component_mass", [0] * self.n_components)
         self.n_nodes: int = meta["n_nodes"]
         self.n_vectors: int = meta["n_vectors"]
         self.n_dof: int = meta["n_dof"]
@@ -201,8 +206,33 @@ class ElementType:
             args += [term.table, term.weights, p]
         self._eval(dofs, e, c, *args, rdofs, Q, kmap, Kv, energy)
 
+    @property
+    def rotation_component(self) -> int | None:
+        """Index of the nodal rotation angle 'theta' among the components (a geometrically exact beam), or None."""
+        return self.components.index("theta") if "theta" in self.components else None
+
+    def element_mass(self, c: np.ndarray) -> np.ndarray:
+        """(n_el, n_dof, n_dof) element mass matrices, node-major like the element's coordinates:
+        M_el = sum_k M_s^k (x) diag(components of density k), i.e. M_s (x) I_D with one density."""
+        nv, D, nm = self.n_vectors, self.n_components, len(self.mass_densities)
+        if nm == 1:
+            blocks = self.mass(c)[:, None]
+        else:
+            out = np.zeros((len(c), nm * nv * nv))
+            self.module.mass(c, out)
+            blocks = out.reshape(len(c), nm, nv, nv)
+        select = np.zeros((nm, D, D))
+        for i, k in enumerate(self.component_mass):
+            select[k, i, i] = 1.0
+        return np.einsum("ekab,kij->eaibj", blocks, select).reshape(len(c), nv * D, nv * D)
+
     def mass(self, c: np.ndarray) -> np.ndarray:
-        """(n_el, n_vectors, n_vectors) scalar mass matrices; M_el = M_s (x) I_dim."""
+        """(n_el, n_vectors, n_vectors) scalar mass matrices of the spatial components' density; M_el = M_s (x)
+        I_D when all components have that density (otherwise see element_mass)."""
+        if len(self.mass_densities) > 1:
+            out = np.zeros((len(c), len(self.mass_densities) * self.n_vectors * self.n_vectors))
+            self.module.mass(c, out)
+            return out[:, : self.n_vectors * self.n_vectors].reshape(len(c), self.n_vectors, self.n_vectors)
         if self.section == "circle":
             return self._section_integrals(c)[0]
         out = np.zeros((len(c), self.n_vectors * self.n_vectors))

@@ -33,7 +33,9 @@ def rigid_velocity(mesh: Mesh, angular_velocity=0.0, center=None, velocity=None,
     v = np.zeros_like(nodes)
     for a, name in enumerate(mesh.element.node_vectors):
         if name == "r":
-            v[:, a, :] = velocity + cross(nodes[:, a, :] - center)
+            v[:, a, :dim] = velocity + cross(nodes[:, a, :dim] - center)
         else:
-            v[:, a, :] = cross(nodes[:, a, :])
+            v[:, a, :dim] = cross(nodes[:, a, :dim])
+    if mesh.element.rotation_component is not None:  # a node's rotation angle turns with omega
+        v[:, :, mesh.element.rotation_component] = float(angular_velocity)
     return v.reshape(-1)

@@ -4,7 +4,10 @@ Nodal force F on nodal vector v of node k: virtual work F . delta v, so F adds t
 is a point force; on a gradient it is a generalized force). Gravity: f = sum_el (rho int S_a dV) g (x) on each
 nodal vector a, from the element's closed-form gravity kernel. A moment M on a node does virtual work
 M delta theta, with theta the angle of the node's gradient vector (generated/loads.py, derived in
-ancfgen.symbolic.loads): it depends on the configuration and contributes to the tangent.
+ancfgen.symbolic.loads): it depends on the configuration and contributes to the tangent. On an element whose
+nodes carry their rotation angle as a coordinate (component 'theta' of the geometrically exact beam) theta is
+that coordinate: the moment is the constant generalized force M on it. Forces and gravity act on the spatial
+components (the first dim) of a nodal vector.
 
 Any force or moment may carry a time factor f(t) (default 1): F_ext(e, t) = sum_k f_k(t) F_k(e). In a
 static analysis t is unused and the solver's load factor scales everything.
@@ -56,12 +59,24 @@ class LoadSet:
 
     def add_gravity(self, g) -> None:
         g = np.asarray(g, float)
-        fa = self.mesh.element.gravity(self.mesh.params)  # (n_el, n_vectors)
+        el = self.mesh.element
+        if g.shape != (el.dim,):
+            raise ValueError(f"gravity: expected {el.dim} components, got {g}")
+        fa = el.gravity(self.mesh.params)  # (n_el, n_vectors)
+        g = np.concatenate([g, np.zeros(el.n_components - el.dim)])  # none on non-spatial components
         self._add(self.mesh.dofs.ravel(), (fa[:, :, None] * g[None, None, :]).reshape(-1), None)
 
     def add_moment(self, node: int, value: float, vector: str = "r_x", factor: TimeFactor = None) -> None:
         if self.mesh.element.dim != 2:
             raise ValueError("nodal moments are implemented for planar elements")
+        rot = self.mesh.element.rotation_component
+        if rot is not None:  # the node's angle is a coordinate: M delta theta, a constant generalized force
+            holder = self.mesh.element.node_vectors[0]
+            if vector not in ("r_x", holder):  # r_x: the default, "the node's orientation"
+                raise ValueError(f"moment on node {node}: element {self.mesh.element.variant} has the rotation "
+                                 f"angle in {holder!r}, not {vector!r}")
+            self._add([self.mesh.dof(node, holder, rot)], [float(value)], factor)
+            return
         dofs = np.array([self.mesh.dof(node, vector, i) for i in range(2)])
         self.moments.append((dofs, float(value), factor))
 

@@ -35,6 +35,7 @@ class Section:
     height: float = 0.0
     width: float = 0.0
     diameter: float = 0.0
+    shear_factor: float | None = None  # k_s; None: Cowper's (J. Appl. Mech. 33, 1966) for the material's nu
 
     @property
     def area(self) -> float:
@@ -46,6 +47,15 @@ class Section:
         if self.shape == "rectangle":
             return self.width * self.height**3 / 12
         return np.pi * self.diameter**4 / 64
+
+    def shear_correction(self, nu: float) -> float:
+        """k_s: the given shear_factor, else Cowper's 10 (1 + nu) / (12 + 11 nu) (rectangle),
+        6 (1 + nu) / (7 + 6 nu) (circle)."""
+        if self.shear_factor is not None:
+            return self.shear_factor
+        if self.shape == "rectangle":
+            return 10 * (1 + nu) / (12 + 11 * nu)
+        return 6 * (1 + nu) / (7 + 6 * nu)
 
 
 def element_parameter(name: str, length: float, material: Material, section: Section, variant: str,
@@ -60,6 +70,10 @@ def element_parameter(name: str, length: float, material: Material, section: Sec
         "E": lambda: material.E,
         "nu": lambda: material.nu,
         "rho": lambda: material.rho,
+        # geometrically exact beam: shear stiffness k_s G A (k_s: Section.shear_correction, Cowper's by
+        # default) and rotary inertia per length rho I
+        "GAs": lambda: section.shear_correction(material.nu) * material.E / (2 * (1 + material.nu)) * section.area,
+        "rhoI": lambda: material.rho * section.inertia,
     }
     if name in ("H", "T"):
         if section.shape == "circle" and section_rule == "circle":
@@ -76,7 +90,7 @@ def element_parameter(name: str, length: float, material: Material, section: Sec
 @dataclass
 class Mesh:
     element: ElementType
-    nodes: np.ndarray  # (n_nodes, n_node_vectors, dim): reference nodal vectors
+    nodes: np.ndarray  # (n_nodes, n_node_vectors, n_components): reference nodal vectors
     connectivity: np.ndarray  # (n_el, nodes per element)
     params: np.ndarray  # (n_el, n_params)
 
@@ -84,7 +98,7 @@ class Mesh:
     def empty(cls, element: ElementType) -> Mesh:
         """No nodes and no elements: a model of rigid bodies only."""
         nv = len(element.node_vectors)
-        return cls(element, np.zeros((0, nv, element.dim)), np.zeros((0, element.n_nodes), dtype=np.int64),
+        return cls(element, np.zeros((0, nv, element.n_components)), np.zeros((0, element.n_nodes), dtype=np.int64),
                    np.zeros((0, len(element.params))))
 
     @property
@@ -141,7 +155,12 @@ def _frame_vectors(element: ElementType, position, tangent, up) -> np.ndarray:
     missing = [v for v in element.node_vectors if v not in known]
     if missing:
         raise ValueError(f"element {element.variant}: no reference rule for nodal vectors {missing}")
-    return np.array([known[v] for v in element.node_vectors])
+    extra = element.components[element.dim:]  # non-spatial components, e.g. a node's rotation angle
+    if not extra:
+        return np.array([known[v] for v in element.node_vectors])
+    if extra != ["theta"] or element.dim != 2 or element.node_vectors != ["r"]:
+        raise ValueError(f"element {element.variant}: no reference rule for components {extra}")
+    return np.array([[*position, np.arctan2(tangent[1], tangent[0])]])  # theta: the tangent's angle
 
 
 def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, material, section, up) -> Mesh:
@@ -161,6 +180,8 @@ def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, ma
         element = element.with_section("rectangle")
     rule = getattr(element, "section", "rectangle")
     nodes = np.array([_frame_vectors(element, p, t, up) for p, t in zip(positions, tangents)])
+    for i in range(element.dim, element.n_components):  # angles continuous along the line (arcs past +-pi)
+        nodes[:, :, i] = np.unwrap(nodes[:, :, i], axis=0)
     conn = per * np.arange(n_el)[:, None] + np.arange(per + 1)[None, :]
     params = np.array([[element_parameter(n, L, material, section, element.variant, rule)
                         for n in element.params] for L in lengths])

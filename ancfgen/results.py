@@ -162,7 +162,8 @@ class TimeSeries:
                 dofs, comps = model.body_dofs(sn.body), ("x", "y", "theta")
             else:
                 k = model.scene.node_index(sn.node)
-                dofs, comps = [mesh.dof(k, sn.vector, i) for i in range(mesh.element.dim)], "xyz"[: mesh.element.dim]
+                el = mesh.element
+                dofs, comps = [mesh.dof(k, sn.vector, i) for i in range(el.n_components)], el.components
             self.sensor_dofs.append((sn.name, dofs))
             self.columns += [f"{sn.name}.{c}" for c in comps] + [f"{sn.name}.v{c}" for c in comps]
         self.columns += ["E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total",

@@ -100,7 +100,7 @@ class Model:
             node = scene.node_index(fx.node)
             for c in fx.coordinates:
                 name, _, comp = c.partition(".")
-                comps = range(element.dim) if not comp else ["xyz".index(comp)]
+                comps = range(element.n_components) if not comp else [element.components.index(comp)]
                 for i in comps:
                     fixed[mesh.dof(node, name, i)] = True
         asm = Assembly(mesh, fixed, bodies)
@@ -148,7 +148,7 @@ class Model:
                     nodes = None if jt.nodes is None else [scene.node_index(n) for n in jt.nodes]
                     joints.transverse_fibres(cs, mesh, nodes)
                 elif isinstance(jt, Prescribe):
-                    k, comp = scene.node_index(jt.node), "xyz".index(jt.component)
+                    k, comp = scene.node_index(jt.node), self.element.components.index(jt.component)
                     value = mesh.nodes[k, self.element.vector_index(jt.vector), comp] if jt.value is None \
                         else jt.value
                     joints.prescribe(cs, mesh, k, jt.vector, comp, _Offset(float(value), jt.motion))
@@ -185,6 +185,9 @@ class Model:
             r = [mesh.dof(node, "r", i) for i in range(2)]
             cs.add("rigid_point_node2d", dofs + r, list(jt.point), label=f"pin {name} to node {node}")
             if isinstance(jt, BodyClamp):
+                if self.element.rotation_component is not None:
+                    raise ConstraintError(f"body_clamp to a node of {self.element.variant} (a rotation angle "
+                                          f"coordinate) is not implemented")
                 for v, vector in enumerate(self.element.node_vectors[1:], start=1):
                     ref = mesh.nodes[node, v]
                     angle = float(np.arctan2(ref[1], ref[0])) - body.angle  # in the body frame
@@ -274,7 +277,7 @@ def centre_line(model: Model, e: np.ndarray, per_element: int = 12) -> np.ndarra
     sizes = [el.params.index(s) for s in ("L", "H")[:ndir]]
     pts = []
     for k, dofs in enumerate(mesh.dofs):
-        vec = e[dofs].reshape(el.n_vectors, el.dim)
+        vec = e[dofs].reshape(el.n_vectors, el.n_components)[:, : el.dim]  # spatial components
         node_vectors = [el.meta["node_vectors"][a % len(el.node_vectors)][1] for a in range(el.n_vectors)]
         scale = np.array([np.prod([mesh.params[k, s] ** m for s, m in zip(sizes, mv)]) for mv in node_vectors])
         pts.append(N @ (scale[:, None] * vec))

@@ -334,7 +334,8 @@ class Scene:
             err("element.variant", f"unknown variant {self.element.variant!r}; known: {available_variants()}")
         meta = variant_metadata(self.element.variant)
         vectors = [v for v, _ in meta["node_vectors"]]
-        comps = "xyz"[: meta["dim"]]
+        comps = meta.get("components", list("xyz"[: meta["dim"]]))  # e.g. x, y, theta for a GEB node
+        rotation = "theta" in comps  # the node's angle is a coordinate: moments act on it
         for key, value in self.element.options.items():
             if key not in meta["options"]:
                 err(f"element.options.{key}", f"unknown option for {self.element.variant}; "
@@ -379,7 +380,7 @@ class Scene:
             for c in fx.coordinates:
                 name, _, comp = c.partition(".")
                 vector(f"fix[{i}].coordinates", name)
-                if comp and (len(comp) != 1 or comp not in comps):
+                if comp and comp not in comps:
                     err(f"fix[{i}].coordinates", f"{c!r}: component must be one of {list(comps)}")
         for i, ld in enumerate(self.loads):
             if isinstance(ld, Gravity):
@@ -387,6 +388,11 @@ class Scene:
                     err(f"load[{i}].g", f"expected {meta['dim']} components")
                 continue
             node(f"load[{i}].node", ld.node)
+            if isinstance(ld, Moment) and rotation:
+                if ld.vector not in ("r_x", vectors[0]):  # r_x: the default
+                    err(f"load[{i}].vector", f"a moment on {self.element.variant} acts on the rotation angle "
+                        f"theta of {vectors[0]!r}; give vector = {vectors[0]!r} or none")
+                continue
             vector(f"load[{i}].vector", ld.vector)
             if isinstance(ld, Force) and len(ld.value) != meta["dim"]:
                 err(f"load[{i}].value", f"expected {meta['dim']} components, got {len(ld.value)}")

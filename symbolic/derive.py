@@ -4,8 +4,9 @@ Stages (each a function of the previous output only):
 
 1. ``shape_functions(spec)``: impose the nodal interpolation conditions on the polynomial basis in physical
    local coordinates and solve; return S_a(x) and the size-free parametric N_a(xi) = S_a / prod(size^k_a).
-2. ``mass_and_gravity(spec)``: M_s = rho * int S_a S_b dV and f_a = rho * int S_a dV in closed form
-   (M = M_s (x) I_dim, f_g = f (x) g).
+2. ``mass_blocks(spec)``, ``mass_and_gravity(spec)``: M_s^k = rho_k * int S_a S_b dV per distinct component
+   density rho_k and f_a = rho * int S_a dV in closed form (M = sum_k M_s^k (x) diag(components of density k),
+   which is M_s (x) I_D for one density; f_g = f (x) g on the spatial components).
 3. ``derive_term(spec, term, options)``: the energy density at a quadrature point as a function of the
    interpolated quantities q, with its exact gradient and Hessian, CSE'd; plus the reference point parameters.
 4. ``derive_element(spec)``: all of the above for every prebuilt option set -> ``ElementIR``.
@@ -106,10 +107,9 @@ def _integrate_domain(spec: ElementSpec, expr: sp.Expr) -> sp.Expr:
     return expr
 
 
-def mass_and_gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
-    """M_s[a][b] = rho * measure * int N_a N_b s_a s_b dxi,  f[a] = rho * measure * int N_a s_a dxi."""
+def _scalar_mass(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol], density_param: str):
     subs = {sp.Symbol(s, positive=True): params[s] for s in spec.sizes}
-    density = params[spec.density_param] * sp.sympify(spec.measure, locals=params)
+    density = params[density_param] * sp.sympify(spec.measure, locals=params)
     scale = [s.subs(subs) for s in shapes.scale]
     N = shapes.parametric
     n = len(N)
@@ -122,6 +122,18 @@ def mass_and_gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str
     return mass, gravity
 
 
+def mass_blocks(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
+    """[(density parameter, M_s)] for each distinct component density (spec.mass_densities), M_s[a][b] =
+    rho_k * measure * int N_a N_b s_a s_b dxi; the first is the spatial components' density."""
+    return [(d, _scalar_mass(spec, shapes, params, d)[0]) for d in spec.mass_densities]
+
+
+def mass_and_gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
+    """M_s[a][b] = rho * measure * int N_a N_b s_a s_b dxi,  f[a] = rho * measure * int N_a s_a dxi, with rho
+    the density of the spatial components (``density_param``); other densities: ``mass_blocks``."""
+    return _scalar_mass(spec, shapes, params, spec.density_param)
+
+
 def cse_block(exprs: list[sp.Expr], prefix: str = "t") -> CseBlock:
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(prefix, real=True), optimizations="basic")
     return CseBlock(tuple(temps), tuple(reduced))
@@ -130,7 +142,8 @@ def cse_block(exprs: list[sp.Expr], prefix: str = "t") -> CseBlock:
 class TermContext:
     """What a term's density function sees.
 
-    ``r(name, at=None)``: the physical derivative of r named e.g. 'r_x' as a dim-vector of SymPy expressions,
+    ``r(name, at=None)``: the physical derivative of r named e.g. 'r_x' as a vector of SymPy expressions (one
+    per component: spec.components, the first dim of them spatial),
     at the quadrature point (one of the term's ``quantities``) or, with ``at``, at a fixed parametric point
     (one of the term's ``fixed``); ``rbar(...)``: the same in the reference configuration, to be used only
     inside ``ref``; ``point(direction)``: the parametric coordinate of the quadrature point (a point
@@ -144,13 +157,14 @@ class TermContext:
         self.c = param_symbols(spec)
         size = [self.c[s] for s in spec.sizes]
         slots = [(multi, None) for multi in term.quantities] + [(m, tuple(pt)) for m, pt in term.fixed]
-        self.q_symbols = [_sym(f"q[{k}]") for k in range(len(slots) * spec.dim)]
-        self.qb_symbols = [_sym(f"qb[{k}]") for k in range(len(slots) * spec.dim)]
+        D = spec.n_components  # components per nodal vector (== dim unless the spec adds e.g. an angle)
+        self.q_symbols = [_sym(f"q[{k}]") for k in range(len(slots) * D)]
+        self.qb_symbols = [_sym(f"qb[{k}]") for k in range(len(slots) * D)]
         self.xi_symbols = [_sym(f"xi[{d}]") for d in range(len(spec.directions))]
         self._r, self._rbar = {}, {}
         for m, (multi, at) in enumerate(slots):
             factor = sp.Mul(*[s**-k for s, k in zip(size, multi)])
-            sl = slice(m * spec.dim, (m + 1) * spec.dim)
+            sl = slice(m * D, (m + 1) * D)
             self._r[multi, at] = sp.Matrix(self.q_symbols[sl]) * factor
             self._rbar[multi, at] = sp.Matrix(self.qb_symbols[sl]) * factor
         self.ref_exprs: list[sp.Expr] = []
@@ -231,7 +245,8 @@ def derive_element(spec: ElementSpec) -> ElementIR:
     params = param_symbols(spec)
     sizes = {s: params[s] for s in spec.sizes}
     shapes = shape_functions(spec)
-    mass, gravity = mass_and_gravity(spec, shapes, params)
+    _, gravity = mass_and_gravity(spec, shapes, params)
+    blocks = mass_blocks(spec, shapes, params)
     scale = tuple(s.subs({sp.Symbol(k, positive=True): v for k, v in sizes.items()}) for s in shapes.scale)
     flavors = []
     for opts in option_sets(spec):
@@ -244,6 +259,9 @@ def derive_element(spec: ElementSpec) -> ElementIR:
         title=spec.title,
         spec_hash=spec.content_hash(),
         dim=spec.dim,
+        components=spec.components,
+        component_mass=tuple(spec.mass_densities.index(d) for d in spec.densities),
+        mass_densities=spec.mass_densities,
         n_nodes=spec.n_nodes,
         n_vectors=n,
         n_dof=spec.n_dof,
@@ -254,7 +272,7 @@ def derive_element(spec: ElementSpec) -> ElementIR:
         vector_scale=scale,
         shape_coefficients=shapes.coefficients,
         basis=spec.basis,
-        mass=cse_block([mass[a][b] for a in range(n) for b in range(n)]),
+        mass=cse_block([m[a][b] for _, m in blocks for a in range(n) for b in range(n)]),
         gravity=cse_block(gravity),
         flavors=tuple(flavors),
         options=tuple((k, tuple(v)) for k, v in sorted(spec.options.items())),

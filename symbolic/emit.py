@@ -126,19 +126,25 @@ def _header(ir: ElementIR, template: str, comment: str, ops: dict) -> str:
 
 def render_element(ir: ElementIR) -> dict[str, str]:
     flavors = [{"id": f.id, "options": dict(f.options),
-                "terms": [_term_context(t, ir.n_vectors, ir.dim) for t in f.terms]} for f in ir.flavors]
+                "terms": [_term_context(t, ir.n_vectors, ir.n_components) for t in f.terms]} for f in ir.flavors]
     ops = {f"{f['id']}.{t['name']}": f"{t['ops_psi']}/{t['ops_grad']}/{t['ops_hess']}"
            for f in flavors for t in f["terms"]}
     n = ir.n_vectors
+    n_mass = len(ir.mass_densities)
     context = {
         "name": ir.name,
         "n_vectors": n,
-        "dim": ir.dim,
+        "n_components": ir.n_components,  # D: components per nodal vector
         "n_directions": len(ir.directions),
         "n_dof": ir.n_dof,
         "n_params": len(ir.params),
         "scale_code": [f"s[{a}] = {c_expr(s)};" for a, s in enumerate(ir.vector_scale)],
-        "mass_code": c_lines(ir.mass, [f"m[{k}]" for k in range(n * n)]),
+        "mass_code": c_lines(ir.mass, [f"m[{k}]" for k in range(n_mass * n * n)]),
+        "mass_size": n_mass * n * n,
+        "mass_stride": "NV * NV" if n_mass == 1 else f"{n_mass} * NV * NV",
+        "mass_doc": "out[el, a*NV + b] = scalar mass matrix M_s of element el." if n_mass == 1 else
+                    f"out[el, k*NV*NV + a*NV + b] = scalar mass matrix M_s^k of element el, k = 0..{n_mass - 1}: "
+                    f"density {', '.join(ir.mass_densities)}.",
         "gravity_code": c_lines(ir.gravity, [f"f[{k}]" for k in range(n)]),
         "flavors": flavors,
         "term_names": repr({f["id"]: tuple(t["name"] for t in f["terms"]) for f in flavors}),
@@ -157,6 +163,11 @@ def render_element(ir: ElementIR) -> dict[str, str]:
         "spec_hash": ir.spec_hash,
         "sympy": sp.__version__,
         "dim": ir.dim,
+        # only where they differ from the defaults (components x, y[, z]; one density), so that the metadata
+        # of the other variants does not change
+        **({"components": list(ir.components)} if ir.components != ("x", "y", "z")[: ir.dim] else {}),
+        **({"component_mass": list(ir.component_mass), "mass_densities": list(ir.mass_densities)}
+           if n_mass > 1 else {}),
         "n_nodes": ir.n_nodes,
         "n_vectors": n,
         "n_dof": ir.n_dof,

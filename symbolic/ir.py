@@ -68,7 +68,10 @@ class ElementIR:
     name: str
     title: str
     spec_hash: str
-    dim: int
+    dim: int  # spatial dimension: the first dim components are spatial
+    components: tuple[str, ...]  # of every nodal vector (D = len(components) in the kernels)
+    component_mass: tuple[int, ...]  # per component: which scalar mass matrix (index into mass_densities)
+    mass_densities: tuple[str, ...]  # distinct density parameters, one scalar mass matrix each
     n_nodes: int
     n_vectors: int
     n_dof: int
@@ -79,7 +82,11 @@ class ElementIR:
     vector_scale: tuple[sp.Expr, ...]  # per nodal vector, in c[k]
     shape_coefficients: tuple[tuple[sp.Rational, ...], ...]  # N_a = sum_j C[a][j] * basis_j(xi)
     basis: tuple[tuple[int, ...], ...]
-    mass: CseBlock  # outputs: scalar mass matrix M_s (n_vectors x n_vectors, row-major)
+    mass: CseBlock  # outputs: scalar mass matrices M_s^k (n_vectors x n_vectors, row-major), k = mass_densities
     gravity: CseBlock  # outputs: per nodal vector, multiply by g
     flavors: tuple[FlavorIR, ...]
     options: tuple[tuple[str, tuple[str, ...]], ...]  # option -> allowed values, first is the default
+
+    @property
+    def n_components(self) -> int:
+        return len(self.components)

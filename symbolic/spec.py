@@ -9,6 +9,14 @@ SymPy expressions from the symbols that `derive` hands it.
 Parametric domain: direction d runs over the unit interval given by ``domain[d]`` (e.g. x/L in [0, 1], y/H in
 [-1/2, 1/2]); the physical local coordinate is ``size_d * xi_d``. A nodal vector with derivative multi-index k
 is the physical derivative d^|k| r / dx^k, so its shape function scales as prod(size_d ** k_d).
+
+Components: every nodal vector has the same ``components`` (default the first ``dim`` of x, y, z; the kernels'
+Kronecker structure is S_a (x) I_D with D = len(components)). The first ``dim`` components are spatial -- a
+position or a physical gradient: forces, gravity, pins, meshes and plots use them -- and any further ones are
+generalized coordinates such as the rotation angle theta of a geometrically exact beam's node
+(components x, y, theta). ``component_density`` names the mass-density parameter of each component (default
+``density_param`` for all): M = sum_k M_s^k (x) diag(components of density k), one scalar M_s^k per distinct
+density (e.g. rhoA on x, y and rhoI on theta); the spatial components share one density, the one of gravity.
 """
 
 from __future__ import annotations
@@ -63,6 +71,37 @@ class ElementSpec:
     options: dict[str, tuple[str, ...]] = field(default_factory=dict)  # option -> allowed values (1st = default)
     prebuilt: tuple[dict[str, str], ...] = ()  # option sets compiled into generated/
     notes: str = ""
+    components: tuple[str, ...] = ()  # names of each nodal vector's components; () = ("x", "y", "z")[:dim]
+    component_density: tuple[str, ...] = ()  # mass-density parameter per component; () = density_param for all
+
+    def __post_init__(self):
+        if not self.components:
+            object.__setattr__(self, "components", ("x", "y", "z")[: self.dim])
+        if len(self.components) < self.dim:
+            raise ValueError(f"{self.name}: {len(self.components)} components for a {self.dim}D element")
+        names = {p for p, _ in self.params}
+        if self.component_density:
+            if len(self.component_density) != len(self.components):
+                raise ValueError(f"{self.name}: component_density needs one parameter per component")
+            if set(self.component_density) - names:
+                raise ValueError(f"{self.name}: unknown density parameters {set(self.component_density) - names}")
+            if set(self.component_density[: self.dim]) != {self.density_param}:
+                raise ValueError(f"{self.name}: the spatial components must have the density {self.density_param}")
+
+    @property
+    def n_components(self) -> int:
+        """Components of each nodal vector (D of the kernels); the first ``dim`` are spatial."""
+        return len(self.components)
+
+    @property
+    def densities(self) -> tuple[str, ...]:
+        """The mass-density parameter of each component."""
+        return self.component_density or (self.density_param,) * self.n_components
+
+    @property
+    def mass_densities(self) -> tuple[str, ...]:
+        """The distinct densities, in order of first appearance: one scalar mass matrix each."""
+        return tuple(dict.fromkeys(self.densities))
 
     @property
     def n_nodes(self) -> int:
@@ -79,7 +118,7 @@ class ElementSpec:
 
     @property
     def n_dof(self) -> int:
-        return self.n_vectors * self.dim
+        return self.n_vectors * self.n_components
 
     def default_options(self) -> dict[str, str]:
         return {k: v[0] for k, v in self.options.items()}
@@ -101,6 +140,8 @@ class ElementSpec:
         h.update(repr((self.name, self.dim, self.directions, self.domain, self.sizes, self.nodes,
                        self.node_vectors, self.basis, self.params, self.density_param, self.measure,
                        sorted(self.options.items()), self.prebuilt)).encode())
+        if self.components != ("x", "y", "z")[: self.dim] or self.component_density:  # only when not default
+            h.update(repr((self.components, self.component_density)).encode())
         for term in self.terms:
             h.update(repr((term.name, term.quantities, term.fixed, term.quadrature)).encode())
             h.update(inspect.getsource(inspect.getmodule(term.density)).encode())
