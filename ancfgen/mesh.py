@@ -74,6 +74,7 @@ def element_parameter(name: str, length: float, material: Material, section: Sec
         # default) and rotary inertia per length rho I
         "GAs": lambda: section.shear_correction(material.nu) * material.E / (2 * (1 + material.nu)) * section.area,
         "rhoI": lambda: material.rho * section.inertia,
+        "ks": lambda: section.shear_correction(material.nu),
     }
     if name in ("H", "T"):
         if section.shape == "circle" and section_rule == "circle":

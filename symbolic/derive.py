@@ -196,7 +196,10 @@ class TermContext:
         return self._points[direction]
 
     def ref(self, expr: sp.Expr) -> sp.Symbol:
-        self.ref_exprs.append(sp.sympify(expr))
+        """A point parameter computed once from the reference configuration; point parameters inside
+        ``expr`` (e.g. ctx.point) are replaced by their own definitions."""
+        earlier = {_sym(f"p[{k}]"): e for k, e in enumerate(self.ref_exprs)}
+        self.ref_exprs.append(sp.sympify(expr).xreplace(earlier))
         return _sym(f"p[{len(self.ref_exprs) - 1}]")
 
 

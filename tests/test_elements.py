@@ -15,7 +15,7 @@ import sympy as sp
 from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType, variant_metadata
 from ancfgen.mesh import Material, Section, circular_arc, straight_line
-from ancfgen.symbolic.derive import TermContext, derive_term, physical_coordinates, shape_functions
+from ancfgen.symbolic.derive import TermContext, physical_coordinates, shape_functions
 from ancfgen.symbolic.elements import VARIANTS, get_spec
 
 MATERIAL = Material(E=2.0e11, nu=0.3, rho=7800.0)
@@ -206,14 +206,14 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
     nvec = len(el.node_vectors)
     for term in el.terms:
         tspec = next(t for t in spec.terms if t.name == term.name)
-        ir = derive_term(spec, tspec, options)
-        ctx = TermContext(spec, tspec, options)
+        ctx = TermContext(spec, tspec, options)  # the density itself, without derive_term's CSE and Hessian
+        psi_expr = tspec.density(ctx) * ctx.measure
         q, qb = ctx.q_symbols, ctx.qb_symbols
         c = list(ctx.c.values())
-        p = [sp.Symbol(f"p[{k}]", real=True) for k in range(ir.n_p)]
-        ref_fn = sp.lambdify([qb, ctx.xi_symbols, c], list(ir.ref_exprs))
-        psi_fn = sp.lambdify([q, p, c], ir.psi_expr)
-        grad_fn = sp.lambdify([q, p, c], [sp.diff(ir.psi_expr, v) for v in q])
+        p = [sp.Symbol(f"p[{k}]", real=True) for k in range(len(ctx.ref_exprs))]
+        ref_fn = sp.lambdify([qb, ctx.xi_symbols, c], list(ctx.ref_exprs))
+        psi_fn = sp.lambdify([q, p, c], psi_expr)
+        grad_fn = sp.lambdify([q, p, c], [sp.diff(psi_expr, v) for v in q])
         for k, dofs in enumerate(m.dofs):
             cv = m.params[k]
             size = dict(zip(el.params, cv))

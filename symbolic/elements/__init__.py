@@ -6,7 +6,7 @@ import importlib
 
 from ..spec import ElementSpec
 
-VARIANTS = ("cable2d", "beam2d_full", "beam2d_linear", "beam2d_svq", "cable3d", "beam3243", "geb2d", "geb2d_quadratic", "beam3333")
+VARIANTS = ("cable2d", "cable2d_shear", "beam2d_full", "beam2d_linear", "beam2d_svq", "cable3d", "beam3243", "geb2d", "geb2d_quadratic", "beam3333")
 
 
 def get_spec(name: str) -> ElementSpec:
