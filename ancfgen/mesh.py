@@ -156,7 +156,7 @@ def _frame_vectors(element: ElementType, position, tangent, up) -> np.ndarray:
     missing = [v for v in element.node_vectors if v not in known]
     if missing:
         raise ValueError(f"element {element.variant}: no reference rule for nodal vectors {missing}")
-    extra = element.components[element.dim:]  # non-spatial components, e.g. a node's rotation angle
+    extra = list(getattr(element, "components", ()))[element.dim:]  # non-spatial ones, e.g. a rotation angle
     if not extra:
         return np.array([known[v] for v in element.node_vectors])
     if extra != ["theta"] or element.dim != 2 or element.node_vectors != ["r"]:
@@ -181,7 +181,7 @@ def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, ma
         element = element.with_section("rectangle")
     rule = getattr(element, "section", "rectangle")
     nodes = np.array([_frame_vectors(element, p, t, up) for p, t in zip(positions, tangents)])
-    for i in range(element.dim, element.n_components):  # angles continuous along the line (arcs past +-pi)
+    for i in range(element.dim, nodes.shape[2]):  # angles continuous along the line (arcs past +-pi)
         nodes[:, :, i] = np.unwrap(nodes[:, :, i], axis=0)
     conn = per * np.arange(n_el)[:, None] + np.arange(per + 1)[None, :]
     params = np.array([[element_parameter(n, L, material, section, element.variant, rule)

@@ -107,10 +107,13 @@ def _integrate_domain(spec: ElementSpec, expr: sp.Expr) -> sp.Expr:
     return expr
 
 
-def _scalar_mass(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol], density_param: str):
+def _density_and_scales(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol], density_param: str):
     subs = {sp.Symbol(s, positive=True): params[s] for s in spec.sizes}
-    density = params[density_param] * sp.sympify(spec.measure, locals=params)
-    scale = [s.subs(subs) for s in shapes.scale]
+    return params[density_param] * sp.sympify(spec.measure, locals=params), [s.subs(subs) for s in shapes.scale]
+
+
+def _scalar_mass(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol], density_param: str):
+    density, scale = _density_and_scales(spec, shapes, params, density_param)
     N = shapes.parametric
     n = len(N)
     mass = [[None] * n for _ in range(n)]
@@ -118,20 +121,24 @@ def _scalar_mass(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp
         for b in range(a, n):
             val = sp.factor(density * scale[a] * scale[b] * _integrate_domain(spec, N[a] * N[b]))
             mass[a][b] = mass[b][a] = val
-    gravity = [sp.factor(density * scale[a] * _integrate_domain(spec, N[a])) for a in range(n)]
-    return mass, gravity
+    return mass
+
+
+def _gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
+    density, scale = _density_and_scales(spec, shapes, params, spec.density_param)
+    return [sp.factor(density * scale[a] * _integrate_domain(spec, N)) for a, N in enumerate(shapes.parametric)]
 
 
 def mass_blocks(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
     """[(density parameter, M_s)] for each distinct component density (spec.mass_densities), M_s[a][b] =
     rho_k * measure * int N_a N_b s_a s_b dxi; the first is the spatial components' density."""
-    return [(d, _scalar_mass(spec, shapes, params, d)[0]) for d in spec.mass_densities]
+    return [(d, _scalar_mass(spec, shapes, params, d)) for d in spec.mass_densities]
 
 
 def mass_and_gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
     """M_s[a][b] = rho * measure * int N_a N_b s_a s_b dxi,  f[a] = rho * measure * int N_a s_a dxi, with rho
     the density of the spatial components (``density_param``); other densities: ``mass_blocks``."""
-    return _scalar_mass(spec, shapes, params, spec.density_param)
+    return _scalar_mass(spec, shapes, params, spec.density_param), _gravity(spec, shapes, params)
 
 
 def cse_block(exprs: list[sp.Expr], prefix: str = "t") -> CseBlock:
@@ -248,8 +255,8 @@ def derive_element(spec: ElementSpec) -> ElementIR:
     params = param_symbols(spec)
     sizes = {s: params[s] for s in spec.sizes}
     shapes = shape_functions(spec)
-    _, gravity = mass_and_gravity(spec, shapes, params)
     blocks = mass_blocks(spec, shapes, params)
+    gravity = _gravity(spec, shapes, params)
     scale = tuple(s.subs({sp.Symbol(k, positive=True): v for k, v in sizes.items()}) for s in shapes.scale)
     flavors = []
     for opts in option_sets(spec):
