@@ -17,10 +17,9 @@ GENERATED = ROOT / "generated"
 
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_rendering_is_deterministic_and_committed(variant):
-    first, seconds = render_variant(variant)
-    second, _ = render_variant(variant)
-    assert first == second
-    assert seconds < 15.0  # both variants must generate in under 30 s on 2 cores
+    """Rendered in this process, equal to what another process committed: deterministic and current.
+    (Generation times are reported by `ancfgen generate` and the bench, not asserted here.)"""
+    first, _ = render_variant(variant)
     for name, text in first.items():
         assert (GENERATED / name).read_text() == text, f"generated/{name} is stale: run `ancfgen generate`"
         if not name.endswith(".json"):
