@@ -1,0 +1,495 @@
+"""Strain and stress recovery at any material point of an element, and the improved beam stresses of
+Publication II.
+
+``recover(mesh, e, k, xi)`` evaluates element k at parametric points xi (n_points x n_directions, the
+spec's domain: x/L in [0, 1], y/H and z/T in [-1/2, 1/2]) and returns
+
+- continuum variants (beam2d_full, beam2d_linear, beam3243, beam3333): ``ContinuumPoints`` with the position
+  r, the deformation gradient F = (dr/dx)(drbar/dx)^-1 (thesis eq. 2.10), J = det F, the Green strain
+  E = (F^T F - I)/2 (2.9), the second Piola-Kirchhoff stress S and the Cauchy stress sigma = F S F^T / J;
+- elastic-line variants (cable2d, cable3d): ``LinePoints`` with the axial strain eps, the curvature kappa,
+  the stress resultants N = EA eps and M = EI kappa, and -- given Young's modulus -- the axial stress at a
+  section fibre, sigma_xx = E (eps - y kappa) (small-strain beam).
+
+Derived, not retyped. The stress is the one the kernels integrate: each energy term's density function
+(the variant module's, called with derive.TermContext exactly as the derivation calls it) is differentiated
+by SymPy with respect to the interpolated gradients q and lambdified, once per variant and option set
+(cached). With Psi = sum_terms density / (t det J0) the energy per reference volume (t = measure / prod(sizes),
+the out-of-plane thickness of planar elements), the first Piola-Kirchhoff stress is P = dPsi/dF =
+(dPsi/d[r_x r_y ...]) J0^T (J0 = [rbar_x rbar_y ...]), then S = F^-1 P and sigma = P F^T / J -- whatever
+material law, strain frame or split into terms the variant uses. The terms are summed at the point: an
+integration remedy (beam2d_full poisson = centerline, beam2d_linear's selective reduced integration) changes
+where a term is sampled, not the pointwise law, so S here is that law (St. Venant-Kirchhoff under the
+variant's hypothesis, or the diagonal D). The elastic-line strains are written here in SymPy from the same
+definitions (mechanics.norm, the variants' curvature functions) and checked against the kernels' energy
+densities when they are built: k eps^2 / 2 |rbar_x| must reproduce each term's density.
+
+Tensors E and S are material (reference) tensors in the global axes of the reference configuration, sigma
+a spatial tensor in the global axes; ``frame`` is the reference beam frame at the point (columns: the unit
+tangent t = rbar_x / |rbar_x|, the section direction rbar_y made normal to t, and t x n in 3D), and
+``local(X)`` = R^T X R gives E or S in it (E_11 axial, E_12 the shear of x and y, ...).
+
+``improved_stresses(mesh, e, k, xi)`` (spatial fully-parameterized beams, beam3243): Publication II
+(Gerstmayr & Matikainen 2006; thesis sec. 3.1, eqs. 3.1-3.2), in the section frame:
+
+    S_xx   = E E_xx                                  transverse normal stresses neglected (no Poisson locking)
+    S_xy^S = 6 Q_y / (W H^3) (H^2/4 - y^2),  Q_y = mu A gamma_xy      (3.1), S_xz^S alike with z, T
+    S_xy^T = -2 mu kappa_x dPhi/dz,  S_xz^T = 2 mu kappa_x dPhi/dy    (3.2)
+
+with gamma_xy = 2 E_12 and gamma_xz = 2 E_13 on the centre line (= r_x . r_y for a unit, orthogonal
+reference section), interpolated linearly along the element between its ends ("shear stresses are
+interpolated linearly along the longitudinal direction", thesis p. 34) or taken at the point; the twist
+kappa_x = (r_y,x . r_z - r_z,x . r_y) / (2 |r_y| |r_z| |rbar_x|) minus the same of the reference (the axial
+component of the section frame's curvature vector, d_2' . d_3 = -d_3' . d_2 for a frame turning about d_1;
+for a section turned by phi(x) about the axis it is phi'); and Phi the torsion function of the rectangle,
+Laplacian Phi = 1 in the section and Phi = 0 on its boundary (so Phi = -phi_Prandtl / 2 with the signs of
+3.2), approximated by a Ritz polynomial (``torsion_function``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from math import prod
+
+import numpy as np
+import sympy as sp
+
+from .mesh import Mesh
+
+CONTINUUM = "continuum"
+LINE = "line"
+
+
+# ---- results -------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ContinuumPoints:
+    """Strain and stress of a continuum element at n points; tensors (n, d, d), see the module docstring."""
+
+    element: int
+    xi: np.ndarray  # (n, n_directions) parametric points
+    x: np.ndarray  # (n, d) reference position rbar
+    r: np.ndarray  # (n, d) current position
+    F: np.ndarray  # deformation gradient dr / drbar
+    J: np.ndarray  # (n,) det F
+    E: np.ndarray  # Green strain (reference axes)
+    S: np.ndarray  # second Piola-Kirchhoff stress (reference axes)
+    sigma: np.ndarray  # Cauchy stress (current axes)
+    frame: np.ndarray  # (n, d, d) reference beam frame: columns t, n (, b)
+
+    def local(self, tensor: np.ndarray) -> np.ndarray:
+        """A material tensor (E or S) in the reference beam frame: R^T X R."""
+        return np.einsum("nji,njk,nkl->nil", self.frame, tensor, self.frame)
+
+
+@dataclass(frozen=True)
+class LinePoints:
+    """Elastic-line strains and stresses at n points of a cable element."""
+
+    element: int
+    xi: np.ndarray  # (n, 1)
+    x: np.ndarray  # (n, d) reference position of the centre line
+    r: np.ndarray  # (n, d) current position of the centre line
+    eps: np.ndarray  # (n,) axial strain, as the kernel's axial_strain option (Biot or Green)
+    kappa: np.ndarray  # (n,) curvature change, as the kernel's curvature option (2D signed; 3D |.| - |.|bar)
+    N: np.ndarray  # (n,) axial force EA eps
+    M: np.ndarray  # (n,) bending moment EI kappa
+    fibre: np.ndarray | None  # (n, 1 or 2) physical section coordinates (y[, z]) of the fibres
+    sigma_xx: np.ndarray | None  # (n,) E (eps - y kappa) at the fibre, when E was given
+
+
+@dataclass(frozen=True)
+class ImprovedStresses:
+    """Publication II stresses of a spatial beam at n points (section frame, see the module docstring)."""
+
+    element: int
+    xi: np.ndarray  # (n, 3)
+    y: np.ndarray  # (n,) physical section coordinates
+    z: np.ndarray
+    S_xx: np.ndarray  # E E_xx
+    S_xy_shear: np.ndarray  # (3.1) from Q_y
+    S_xz_shear: np.ndarray  # (3.1) from Q_z
+    S_xy_torsion: np.ndarray  # (3.2)
+    S_xz_torsion: np.ndarray  # (3.2)
+    gamma_xy: np.ndarray  # shear strains used (interpolated or at the point)
+    gamma_xz: np.ndarray
+    Q_y: np.ndarray  # mu A gamma
+    Q_z: np.ndarray
+    kappa_x: np.ndarray  # twist
+
+    @property
+    def S_xy(self) -> np.ndarray:
+        return self.S_xy_shear + self.S_xy_torsion
+
+    @property
+    def S_xz(self) -> np.ndarray:
+        return self.S_xz_shear + self.S_xz_torsion
+
+
+# ---- the variant's definitions, lambdified once -----------------------------------------------------------
+def _spec(variant: str):
+    from .symbolic.elements import get_spec
+
+    return get_spec(variant)
+
+
+def _kind(spec) -> str:
+    if len(spec.directions) == spec.dim and len(spec.components) == spec.dim:
+        return CONTINUUM
+    if spec.directions == ("x",) and len(spec.components) == spec.dim and spec.name.startswith("cable"):
+        return LINE
+    raise NotImplementedError(f"recovery: no strain definition for variant {spec.name} "
+                              f"(directions {spec.directions}, components {spec.components})")
+
+
+@dataclass(frozen=True)
+class _Term:
+    slots: tuple[tuple[tuple[int, ...], tuple[float, ...] | None], ...]  # (multi-index, fixed point)
+    ref: object  # (qb, c, xi) -> point parameters p
+    out: object  # (q, p, c) -> outputs
+    n_p: int
+
+
+def _term_functions(spec, term, options, outputs) -> _Term:
+    """Lambdify a term's point parameters and ``outputs(ctx, density)`` as derive builds them."""
+    from .symbolic.derive import TermContext
+
+    ctx = TermContext(spec, term, options)
+    density = term.density(ctx)
+    exprs = outputs(ctx, density)
+    p = [sp.Symbol(f"p[{k}]", real=True) for k in range(len(ctx.ref_exprs))]
+    c = [ctx.c[name] for name, _ in spec.params]
+    slots = tuple((tuple(m), None) for m in term.quantities) + tuple(
+        (tuple(m), tuple(float(a) for a in at)) for m, at in term.fixed)
+    ref = sp.lambdify([ctx.qb_symbols, c, ctx.xi_symbols], list(ctx.ref_exprs) or [sp.Integer(0)], cse=True)
+    out = sp.lambdify([ctx.q_symbols, p, c], exprs, cse=True)
+    return _Term(slots, ref, out, len(p))
+
+
+@cache
+def _continuum_law(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[_Term, ...]:
+    """Per term: d density / d q at the point's first-derivative slots (the rest must be absent)."""
+    spec = _spec(variant)
+    firsts = [tuple(int(i == d) for i in range(len(spec.directions))) for d in range(len(spec.directions))]
+
+    def gradient(ctx, density):
+        q = ctx.q_symbols
+        D = len(spec.components)
+        out = []
+        for f in firsts:
+            if f in ctx.term.quantities:
+                m = list(ctx.term.quantities).index(f)
+                out += [sp.diff(density, q[m * D + i]) for i in range(D)]
+            else:
+                out += [sp.Integer(0)] * D
+        used = {s for s in density.free_symbols if s.name.startswith("q[")}
+        allowed = {q[list(ctx.term.quantities).index(f) * D + i] for f in firsts if f in ctx.term.quantities
+                   for i in range(D)}
+        if used - allowed:
+            raise NotImplementedError(f"recovery: {variant}.{ctx.term.name} depends on more than the gradients "
+                                      f"at the point (assumed strains or higher derivatives)")
+        return out
+
+    return tuple(_term_functions(spec, t, dict(options), gradient) for t in spec.terms)
+
+
+def _line_strains(ctx, variant: str):
+    """(eps, kappa, g0) of an elastic line in SymPy, by the kernels' definitions (module docstring)."""
+    from .symbolic.mechanics import norm
+
+    r_x, r_xx = ctx.r("r_x"), ctx.r("r_xx")
+    rb_x, rb_xx = ctx.rbar("r_x"), ctx.rbar("r_xx")
+    g0 = ctx.ref(norm(rb_x))
+    if ctx.options["axial_strain"] == "biot":  # mechanics.elastic_line_axial
+        eps = norm(r_x) / g0 - 1
+    else:
+        eps = (r_x.dot(r_x) / g0**2 - 1) / 2
+    kind = ctx.options["curvature"]
+    if variant == "cable2d":
+        from .symbolic.elements.cable2d import _curvature
+
+        kappa = _curvature(kind, r_x, r_xx, g0) - ctx.ref(_curvature(kind, rb_x, rb_xx, norm(rb_x)))
+    else:
+        from .symbolic.elements.cable3d import _curvature_squared
+
+        kb = ctx.ref(sp.sqrt(_curvature_squared(kind, rb_x, rb_xx, norm(rb_x))))
+        k = sp.sqrt(_curvature_squared(kind, r_x, r_xx, g0))
+        kappa = sp.Piecewise((k, sp.StrictLessThan(kb * ctx.c["L"], sp.Float(1e-9))), (k - kb, True))
+    return eps, kappa, g0
+
+
+@cache
+def _line_law(variant: str, options: tuple[tuple[str, str], ...]) -> _Term:
+    """eps and kappa at a point (quantities r_x, r_xx), checked against the kernels' energy densities."""
+    from .symbolic.derive import TermContext
+    from .symbolic.spec import EnergyTerm
+
+    spec = _spec(variant)
+    opts = dict(options)
+    probe = EnergyTerm("recovery", ((1,), (2,)), (1,), lambda ctx: sp.Integer(0))
+    law = _term_functions(spec, probe, opts, lambda ctx, _: list(_line_strains(ctx, variant)[:2]))
+    # the check: for each kernel term, density == k eps^2 / 2 g0 (k = EA) or k kappa^2 / 2 g0 (k = EI)
+    rng = np.random.default_rng(1)
+    assert spec.params[0][0] == "L"  # c[0] below
+    c = np.array([{"L": 0.7, "EA": 3.0, "EI": 2.0}.get(n, 1.0) for n, _ in spec.params])
+    for term in spec.terms:
+        ctx = TermContext(spec, term, opts)
+        density = term.density(ctx)
+        dens = sp.lambdify([ctx.q_symbols, ctx.qb_symbols, [ctx.c[n] for n, _ in spec.params]],
+                           density.subs({sp.Symbol(f"p[{k}]", real=True): e for k, e in
+                                         enumerate(ctx.ref_exprs)}))
+        D = spec.dim
+        for trial in range(3):
+            vals = {m: rng.normal(size=D) + (np.eye(D)[0] if m == (1,) else 0) for m in ((1,), (2,))}
+            refs = {(1,): np.eye(D)[0] * 0.7, (2,): np.zeros(D) if trial < 2 else 0.05 * rng.normal(size=D)}
+            q = np.concatenate([vals[tuple(m)] for m in term.quantities])
+            qb = np.concatenate([refs[tuple(m)] for m in term.quantities])
+            p = law.ref(np.concatenate([refs[(1,)], refs[(2,)]]), c, [0.0])
+            eps, kappa = law.out(np.concatenate([vals[(1,)], vals[(2,)]]), p, c)
+            stiff, measure = ("EA", eps) if term.name == "axial" else ("EI", kappa)
+            g0 = np.linalg.norm(refs[(1,)]) / c[0]
+            expected = c[[n for n, _ in spec.params].index(stiff)] * measure**2 / 2 * g0
+            got = float(dens(q, qb, c))
+            if not np.isclose(got, expected, rtol=1e-10, atol=1e-14):
+                raise AssertionError(f"recovery: {variant}.{term.name} ({opts}): the strain written here does "
+                                     f"not reproduce the kernel's energy density ({expected} vs {got})")
+    return law
+
+
+# ---- interpolation --------------------------------------------------------------------------------------
+def _size_indices(mesh: Mesh, spec) -> list[int]:
+    return [mesh.element.params.index(s) for s in spec.sizes]
+
+
+def _slot_values(mesh: Mesh, coords: np.ndarray, k: int, multi, points: np.ndarray) -> np.ndarray:
+    """(n, D): the parametric derivative d^multi r / dxi^multi = sum_a d^multi N_a scale_a e_a."""
+    el = mesh.element
+    spec = _spec(el.variant)
+    sizes = mesh.params[k, _size_indices(mesh, spec)]
+    nv = len(el.node_vectors)
+    scale = np.array([prod(s**m for s, m in zip(sizes, el.meta["node_vectors"][a % nv][1]))
+                      for a in range(el.n_vectors)])
+    vec = coords[mesh.dofs[k]].reshape(el.n_vectors, -1)
+    return el.basis_derivatives(points, tuple(multi)) @ (scale[:, None] * vec)
+
+
+def _points(mesh: Mesh, xi) -> np.ndarray:
+    xi = np.atleast_2d(np.asarray(xi, float))
+    ndir = len(mesh.element.meta["directions"])
+    if xi.shape[1] != ndir:
+        raise ValueError(f"recovery: points need {ndir} parametric coordinates, got shape {xi.shape}")
+    for d, (lo, hi) in enumerate(mesh.element.meta["domain"]):
+        if np.any(xi[:, d] < lo - 1e-12) or np.any(xi[:, d] > hi + 1e-12):
+            raise ValueError(f"recovery: parametric coordinate {d} outside the domain [{lo}, {hi}]")
+    return xi
+
+
+def _frame(G0: np.ndarray) -> np.ndarray:
+    """Orthonormal frame (n, d, d) from the reference gradients' columns by Gram-Schmidt, 3D: b = t x n."""
+    t = G0[:, :, 0] / np.linalg.norm(G0[:, :, 0], axis=1)[:, None]
+    if G0.shape[1] == 2:
+        return np.stack([t, np.stack([-t[:, 1], t[:, 0]], axis=1)], axis=2)
+    n = G0[:, :, 1] - np.einsum("ni,ni->n", G0[:, :, 1], t)[:, None] * t
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    return np.stack([t, n, np.cross(t, n)], axis=2)
+
+
+def _eval_term(term: _Term, mesh: Mesh, e: np.ndarray, e_ref: np.ndarray, k: int, xi: np.ndarray):
+    q, qb = [], []
+    for multi, at in term.slots:
+        pts = xi if at is None else np.repeat(np.array([at], float), len(xi), 0)
+        q.append(_slot_values(mesh, e, k, multi, pts))
+        qb.append(_slot_values(mesh, e_ref, k, multi, pts))
+    q, qb = np.concatenate(q, axis=1).T, np.concatenate(qb, axis=1).T
+    c = mesh.params[k]
+    n = len(xi)
+    p = [np.broadcast_to(np.asarray(v, float), (n,)) for v in term.ref(qb, c, xi.T)][: term.n_p]
+    return [np.broadcast_to(np.asarray(v, float), (n,)) for v in term.out(q, p, c)]
+
+
+def _options(mesh: Mesh) -> tuple[tuple[str, str], ...]:
+    return tuple(sorted(mesh.element.options.items()))
+
+
+# ---- recovery -------------------------------------------------------------------------------------------
+def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
+            youngs_modulus: float | None = None) -> ContinuumPoints | LinePoints:
+    """Strains and stresses of ``element`` at parametric points ``xi`` (n x n_directions) for the coordinates
+    ``e`` (the mesh's part of a global vector is used). Cables: ``fibre`` (n x 1 or n x 2, physical y[, z]
+    across the section; y along the reference normal in 2D, along the principal normal -- towards the centre
+    of curvature -- in 3D) and ``youngs_modulus`` give sigma_xx = E (eps - y kappa)."""
+    el = mesh.element
+    spec = _spec(el.variant)
+    xi = _points(mesh, xi)
+    e = np.asarray(e, float)[: mesh.n_dof]
+    e_ref = mesh.e_ref
+    zero = (0,) * len(spec.directions)
+    r = _slot_values(mesh, e, element, zero, xi)
+    x = _slot_values(mesh, e_ref, element, zero, xi)
+    sizes = mesh.params[element, _size_indices(mesh, spec)]
+    if _kind(spec) == LINE:
+        law = _line_law(el.variant, _options(mesh))
+        eps, kappa = _eval_term(law, mesh, e, e_ref, element, xi)
+        names = list(el.params)
+        N, M = mesh.params[element, names.index("EA")] * eps, mesh.params[element, names.index("EI")] * kappa
+        sig = None
+        if fibre is not None:
+            fibre = np.atleast_2d(np.asarray(fibre, float))
+            if fibre.shape[0] != len(xi):
+                fibre = np.broadcast_to(fibre, (len(xi), fibre.shape[1]))
+            if youngs_modulus is not None:
+                sig = youngs_modulus * (eps - fibre[:, 0] * kappa)
+        return LinePoints(element, xi, x, r, np.array(eps), np.array(kappa), N, M, fibre, sig)
+
+    d = spec.dim
+    firsts = [tuple(int(i == j) for i in range(d)) for j in range(d)]
+    G = np.stack([_slot_values(mesh, e, element, f, xi) / s for f, s in zip(firsts, sizes)], axis=2)
+    G0 = np.stack([_slot_values(mesh, e_ref, element, f, xi) / s for f, s in zip(firsts, sizes)], axis=2)
+    G0inv = np.linalg.inv(G0)
+    F = G @ G0inv
+    J = np.linalg.det(F)
+    Eg = (np.einsum("nki,nkj->nij", F, F) - np.eye(d)) / 2
+    dW = np.zeros_like(G)  # d(sum of densities)/d[r_x r_y ...], columns per direction
+    for term in _continuum_law(el.variant, _options(mesh)):
+        g = np.stack(_eval_term(term, mesh, e, e_ref, element, xi), axis=1).reshape(len(xi), d, d)
+        dW += np.transpose(g, (0, 2, 1)) * sizes[None, None, :]  # d/d(r_col) = size * d/dq
+    c = dict(zip(el.params, mesh.params[element]))
+    measure = sp.sympify(spec.measure, locals={s: sp.Symbol(s) for s, _ in spec.params})
+    thickness = float(measure.subs(c)) / prod(sizes)  # out of plane: measure / prod(sizes)
+    P = dW @ np.transpose(G0, (0, 2, 1)) / (thickness * np.linalg.det(G0))[:, None, None]
+    S = np.linalg.solve(F, P)
+    S = (S + np.transpose(S, (0, 2, 1))) / 2  # symmetric to round-off
+    sigma = P @ np.transpose(F, (0, 2, 1)) / J[:, None, None]
+    return ContinuumPoints(element, xi, x, r, F, J, Eg, S, sigma, _frame(G0))
+
+
+# ---- Publication II -------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class TorsionFunction:
+    """Phi(y, z) on |y| <= H/2, |z| <= T/2 with Laplacian Phi = 1, Phi = 0 on the boundary (Ritz)."""
+
+    H: float
+    T: float
+    coefficients: np.ndarray  # of (y^2 - a^2)(z^2 - b^2) * TORSION_MONOMIALS on the unit problem a = 1, b = T/H
+    _field: object
+    torsion_constant: float  # J = -4 int Phi dA (= 2 int phi_Prandtl dA) of the fit
+
+    def __call__(self, y, z) -> np.ndarray:
+        y, z = np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float))
+        return np.broadcast_to(self._field(y, z)[0], y.shape)
+
+    def gradient(self, y, z) -> tuple[np.ndarray, np.ndarray]:
+        """(dPhi/dy, dPhi/dz)."""
+        y, z = np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float))
+        v = self._field(y, z)
+        return np.broadcast_to(v[1], y.shape), np.broadcast_to(v[2], y.shape)
+
+    @property
+    def n_terms(self) -> int:
+        return len(self.coefficients)
+
+
+TORSION_MONOMIALS = ((0, 0), (2, 0), (0, 2), (2, 2), (4, 0), (0, 4))  # exponents of y, z: even (symmetry)
+
+
+@cache
+def _ritz(n_terms: int):
+    """The Ritz system for the minimum of int (|grad Phi|^2 / 2 + Phi) dA over Phi = (y^2 - a^2)(z^2 - b^2)
+    sum_k c_k y^i_k z^j_k, derived in SymPy with the half sizes a, b symbolic: K(a, b) c = f(a, b) (lambdified;
+    solved numerically per section), the field Phi, dPhi/dy, dPhi/dz (y, z, a, b, c) and int Phi dA (a, b, c)."""
+    y, z = sp.symbols("y z", real=True)
+    a, b = sp.symbols("a b", positive=True)
+    cs = sp.symbols(f"c0:{n_terms}")
+    phi = (y**2 - a**2) * (z**2 - b**2) * sum(c * y**i * z**j for c, (i, j) in zip(cs, TORSION_MONOMIALS))
+    energy = sp.integrate(sp.expand((sp.diff(phi, y) ** 2 + sp.diff(phi, z) ** 2) / 2 + phi), (y, -a, a), (z, -b, b))
+    K, f = sp.linear_eq_to_matrix([sp.diff(energy, c) for c in cs], cs)
+    system = sp.lambdify([a, b], [K, f])
+    field = sp.lambdify([y, z, a, b, cs], [phi, sp.diff(phi, y), sp.diff(phi, z)])
+    area = sp.lambdify([a, b, cs], sp.integrate(sp.expand(phi), (y, -a, a), (z, -b, b)))
+    return system, field, area
+
+
+def torsion_function(H: float, T: float, n_terms: int = 4) -> TorsionFunction:
+    """Torsion function of the H x T rectangle (y across H, z across T) by Ritz with ``n_terms`` of
+    TORSION_MONOMIALS; four terms give the shear within about 1 % at the maximum, 2 % at the Gauss points
+    (thesis p. 34 says about 1 %; tests/test_recovery.py measures it against the series solution)."""
+    if not 1 <= n_terms <= len(TORSION_MONOMIALS):
+        raise ValueError(f"torsion_function: 1..{len(TORSION_MONOMIALS)} terms, got {n_terms}")
+    system, field, area = _ritz(n_terms)
+    a, beta = H / 2, T / H  # solved on the unit problem a = 1, b = T / H: Phi(y, z) = a^2 Phi_1(y / a, z / a)
+    K, f = (np.array(m, float) for m in system(1.0, beta))
+    c = np.linalg.solve(K, f).ravel()
+
+    def scaled(y, z):
+        v = field(y / a, z / a, 1.0, beta, c)
+        return [a**2 * v[0], a * v[1], a * v[2]]
+
+    return TorsionFunction(H, T, c, scaled, float(-4 * a**4 * area(1.0, beta, c)))
+
+
+def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = "ends",
+                      torsion: str = "twist", n_terms: int = 4) -> ImprovedStresses:
+    """Publication II stresses (module docstring) at parametric points xi (n x 3) of a spatial beam.
+
+    shear: 'ends' -- gamma interpolated linearly between the element's ends (the thesis); 'point' -- at the
+    point's x. torsion: 'twist' -- (3.2) with the element's twist; 'torque' -- the same distribution scaled
+    to carry the element's own torque mu I_p kappa_x (its section cannot warp, so its torsional stiffness
+    is G I_p, not G J: 'twist' then gives the St. Venant stress of the element's -- too small -- twist,
+    'torque' the stress in equilibrium with the torque the element transmits; factor I_p / J)."""
+    el = mesh.element
+    spec = _spec(el.variant)
+    if spec.dim != 3 or spec.directions != ("x", "y", "z") or _kind(spec) != CONTINUUM:
+        raise NotImplementedError(f"improved_stresses: spatial continuum beams only, not {el.variant}")
+    if shear not in ("ends", "point") or torsion not in ("twist", "torque"):
+        raise ValueError(f"improved_stresses: shear 'ends' or 'point', torsion 'twist' or 'torque'; "
+                         f"got {shear!r}, {torsion!r}")
+    xi = _points(mesh, xi)
+    e = np.asarray(e, float)[: mesh.n_dof]
+    par = dict(zip(el.params, mesh.params[element]))
+    L, H, T, Emod, nu = (par[n] for n in ("L", "H", "T", "E", "nu"))
+    from .symbolic.mechanics import lame
+
+    mu = float(lame(sp.Float(Emod), sp.Float(nu))[1])
+    area = H * T
+    y, z = xi[:, 1] * H, xi[:, 2] * T
+    at_point = recover(mesh, e, element, xi)
+    S_xx = Emod * at_point.local(at_point.E)[:, 0, 0]
+    line = np.zeros_like(xi)
+    line[:, 0] = xi[:, 0] if shear == "point" else 0.0
+    if shear == "ends":
+        ends = recover(mesh, e, element, [[0.0, 0, 0], [1.0, 0, 0]])
+        g = 2 * ends.local(ends.E)
+        s = xi[:, 0]
+        gamma_xy = (1 - s) * g[0, 0, 1] + s * g[1, 0, 1]
+        gamma_xz = (1 - s) * g[0, 0, 2] + s * g[1, 0, 2]
+    else:
+        c = recover(mesh, e, element, line)
+        g = 2 * c.local(c.E)
+        gamma_xy, gamma_xz = g[:, 0, 1], g[:, 0, 2]
+    Q_y, Q_z = mu * area * gamma_xy, mu * area * gamma_xz
+    S_xy_s = 6 * Q_y / (T * H**3) * (H**2 / 4 - y**2)
+    S_xz_s = 6 * Q_z / (H * T**3) * (T**2 / 4 - z**2)
+    centre = np.zeros_like(xi)
+    centre[:, 0] = xi[:, 0]
+    kappa_x = _twist(mesh, e, element, centre, (L, H, T)) - _twist(mesh, mesh.e_ref, element, centre, (L, H, T))
+    phi = torsion_function(H, T, n_terms)
+    dphi_y, dphi_z = phi.gradient(y, z)
+    factor = 1.0
+    if torsion == "torque":
+        factor = (H * T * (H**2 + T**2) / 12) / phi.torsion_constant  # I_p / J
+    S_xy_t = -2 * mu * kappa_x * dphi_z * factor
+    S_xz_t = 2 * mu * kappa_x * dphi_y * factor
+    return ImprovedStresses(element, xi, y, z, S_xx, S_xy_s, S_xz_s, S_xy_t, S_xz_t, gamma_xy, gamma_xz,
+                            Q_y, Q_z, kappa_x)
+
+
+def _twist(mesh: Mesh, e: np.ndarray, element: int, xi: np.ndarray, sizes) -> np.ndarray:
+    """(r_y,x . r_z - r_z,x . r_y) / (2 |r_y| |r_z| |r_x|_ref) at the points (module docstring)."""
+    L, H, T = sizes
+    r_y = _slot_values(mesh, e, element, (0, 1, 0), xi) / H
+    r_z = _slot_values(mesh, e, element, (0, 0, 1), xi) / T
+    r_yx = _slot_values(mesh, e, element, (1, 1, 0), xi) / (L * H)
+    r_zx = _slot_values(mesh, e, element, (1, 0, 1), xi) / (L * T)
+    rb_x = _slot_values(mesh, mesh.e_ref, element, (1, 0, 0), xi) / L
+    num = np.einsum("ni,ni->n", r_yx, r_z) - np.einsum("ni,ni->n", r_zx, r_y)
+    return num / (2 * np.linalg.norm(r_y, axis=1) * np.linalg.norm(r_z, axis=1) * np.linalg.norm(rb_x, axis=1))
