@@ -44,10 +44,14 @@ component of the section frame's curvature vector, d_2' . d_3 = -d_3' . d_2 for 
 for a section turned by phi(x) about the axis it is phi'); and Phi the torsion function of the rectangle,
 Laplacian Phi = 1 in the section and Phi = 0 on its boundary (so Phi = -phi_Prandtl / 2 with the signs of
 3.2), approximated by a Ritz polynomial (``torsion_function``).
+
+``stress_summary(mesh, e, ...)``: the largest axial and shear stress over a mesh and where; `ancfgen run`
+writes it to a static scene's results.json (``stresses``).
 """
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from functools import cache
 from math import prod
@@ -493,3 +497,64 @@ def _twist(mesh: Mesh, e: np.ndarray, element: int, xi: np.ndarray, sizes) -> np
     rb_x = _slot_values(mesh, mesh.e_ref, element, (1, 0, 0), xi) / L
     num = np.einsum("ni,ni->n", r_yx, r_z) - np.einsum("ni,ni->n", r_zx, r_y)
     return num / (2 * np.linalg.norm(r_y, axis=1) * np.linalg.norm(r_z, axis=1) * np.linalg.norm(rb_x, axis=1))
+
+
+# ---- results summary ------------------------------------------------------------------------------------
+SAMPLE_X = 3  # Gauss points along each element for the summary
+SAMPLE_ACROSS = (-0.5, 0.0, 0.5)  # section points (faces and centre) per direction across
+
+
+def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = None,
+                   half_depth: float | None = None) -> dict:
+    """The largest axial and shear stress over the elements, with where it is (element, parametric point,
+    deformed position): sampled at SAMPLE_X Gauss points along each element and, across the section, at the
+    faces and the centre. Axial: the section-frame S_11 of the continuum law (beam2d_*), Publication II's
+    E E_xx (spatial beams) or E (eps - y kappa) at y = +-half_depth (cables, given E); shear: |S_12| (planar),
+    |(S_xy, S_xz)| of Publication II (spatial); cables have none. Raises NotImplementedError for a variant
+    without a recovery."""
+    el = mesh.element
+    spec = _spec(el.variant)
+    g, _ = np.polynomial.legendre.leggauss(SAMPLE_X)
+    xs = (g + 1) / 2
+    ndir = len(spec.directions)
+    across = list(itertools.product(SAMPLE_ACROSS, repeat=ndir - 1))
+    pts = np.array([[x, *c] for x in xs for c in across])
+    best = {"axial": (-1.0, None), "shear": (-1.0, None)}
+    kind = _kind(spec)
+    if kind == LINE and (youngs_modulus is None or half_depth is None):
+        raise ValueError("stress_summary: cables need Young's modulus and the section's half depth")
+    for k in range(mesh.n_elements):
+        if kind == LINE:
+            rows = []
+            for y in (half_depth, -half_depth):
+                res = recover(mesh, e, k, pts, fibre=[[y]], youngs_modulus=youngs_modulus)
+                rows.append((res.sigma_xx, res.r))
+            axial = np.concatenate([s for s, _ in rows])
+            where = np.concatenate([pts, pts])
+            shear = None
+        elif spec.dim == 3:
+            imp = improved_stresses(mesh, e, k, pts)
+            axial, shear, where = imp.S_xx, np.hypot(imp.S_xy, imp.S_xz), pts
+        else:
+            res = recover(mesh, e, k, pts)
+            S = res.local(res.S)
+            axial, shear, where = S[:, 0, 0], np.abs(S[:, 0, 1]), pts
+        for name, values in (("axial", axial), ("shear", shear)):
+            if values is None:
+                continue
+            i = int(np.argmax(np.abs(values)))
+            if abs(values[i]) > best[name][0]:
+                best[name] = (abs(values[i]), (float(values[i]), k, where[i]))
+    out = {"sampling": f"{SAMPLE_X} Gauss points along each element; across: faces and centre",
+           "axial_measure": {LINE: "E (eps - y kappa) at y = +-half depth"}.get(
+               kind, "E E_xx (Publication II)" if spec.dim == 3 else "S_11, section frame"),
+           "shear_measure": None if kind == LINE else (
+               "|(S_xy, S_xz)| (Publication II)" if spec.dim == 3 else "|S_12|, section frame")}
+    for name, (_, hit) in best.items():
+        if hit is None:
+            out[name] = None
+            continue
+        value, k, xi = hit
+        r = _slot_values(mesh, np.asarray(e, float)[: mesh.n_dof], k, (0,) * ndir, xi[None, :])[0]
+        out[name] = {"value": value, "element": k, "xi": [float(v) for v in xi], "position": r.tolist()}
+    return out

@@ -3,7 +3,8 @@
 vector, (x, y, theta) each (Model.body_dofs); their joints are rigid_point_ground2d / rigid_point_node2d /
 rigid_slope2d / coordinate constraints.
 
-Static: ``results.json`` (scene echo, sensors, final nodal coordinates, solver statistics) and ``shape.png``.
+Static: ``results.json`` (scene echo, sensors, final nodal coordinates, solver statistics, largest stresses:
+ancfgen.recovery) and ``shape.png``.
 Dynamic: ``timeseries.csv``, ``timeseries.pvd`` + ``vtu/`` written as the run goes (ancfgen.results), then
 ``results.json``, ``shape.png``, ``trajectory.png`` and ``energy.png``. Eigen: ``results.json`` (frequencies,
 omega_max, spread, mode shapes) and ``modes.png``. Formats in docs/scenes.md.
@@ -368,6 +369,21 @@ def run_scene(scene: Scene, out_dir: Path | None = None, log=print):
     return model, result, out_dir
 
 
+def _stresses(model: Model, e: np.ndarray) -> dict | None:
+    """results.json ``stresses``: the largest axial and shear stress and where (recovery.stress_summary);
+    None for a variant without a recovery or a scene without elements."""
+    from .recovery import stress_summary
+
+    if model.mesh.n_elements == 0:
+        return None
+    section = model.scene.section
+    half_depth = (section.height if section.shape == "rectangle" else section.diameter) / 2
+    try:
+        return stress_summary(model.mesh, model.mesh_part(e), model.scene.material.E, half_depth)
+    except NotImplementedError:
+        return None
+
+
 def _run_static(model: Model, out_dir: Path, setup: float, log) -> StaticResult:
     scene = model.scene
 
@@ -385,6 +401,9 @@ def _run_static(model: Model, out_dir: Path, setup: float, log) -> StaticResult:
         "sensors": sensors,
         "coordinates": _coordinates(model, result.e),
     }
+    stresses = _stresses(model, result.e)
+    if stresses is not None:
+        data["stresses"] = stresses
     (out_dir / "results.json").write_text(json.dumps(data, indent=1) + "\n")
     if scene.output.plot:
         plot_shapes(model, result.e, out_dir / "shape.png",

@@ -323,3 +323,20 @@ def test_uniaxial_stress_is_exact(variant, options, law):
     assert res.S == pytest.approx(np.broadcast_to(S, res.S.shape), abs=1e-9 * E * Exx)
     assert res.sigma[:, 0, 0] == pytest.approx(stretch * E * Exx / lt ** (d - 1), rel=1e-10)
     assert res.E[:, 0, 0] == pytest.approx(Exx, rel=1e-12)
+
+
+# ---- results.json ---------------------------------------------------------------------------------------
+def test_stress_summary_finds_the_largest_stress():
+    """The summary that `ancfgen run` writes for static scenes: cable2d (E, half depth H/2) and beam3243 at
+    the first Gauss point of the root element; beam3243's shear is 3 P / (2 A) on the neutral axis."""
+    x1 = (1 - np.sqrt(0.6)) / 2 * L / 4  # first of 3 Gauss points of the root element
+    m, e = cantilever("cable2d", 4, [0.0, P])
+    s = rc.stress_summary(m, e, E, H / 2)
+    assert s["axial"]["element"] == 0 and s["axial"]["xi"] == pytest.approx([x1 / (L / 4)])
+    assert abs(s["axial"]["value"]) == pytest.approx(P * (L - x1) * (H / 2) / I_Y, rel=1e-3)
+    assert s["shear"] is None
+    m, e = cantilever("beam3243", 4, [0.0, P, 0.0])
+    s = rc.stress_summary(m, e)
+    assert s["axial"]["element"] == 0 and abs(s["axial"]["xi"][1]) == 0.5
+    assert abs(s["axial"]["value"]) == pytest.approx(P * (L - L / 8) * (H / 2) / I_Y, rel=1e-5)
+    assert s["shear"]["value"] == pytest.approx(1.5 * P / A, rel=1e-5) and s["shear"]["xi"][1] == 0.0
