@@ -3,16 +3,15 @@
 Compiler flags: -O3 always; ANCFGEN_MARCH (e.g. "native") adds -march=... for a machine-specific build.
 """
 
-import os
+import runpy
 from pathlib import Path
 
 from Cython.Build import cythonize
 from setuptools import Extension, setup
 
 HERE = Path(__file__).parent
-flags = ["-O3", "-std=c99", "-fno-math-errno"]
-if os.environ.get("ANCFGEN_MARCH"):
-    flags.append(f"-march={os.environ['ANCFGEN_MARCH']}")
+# one definition, shared with the on-demand kernels of ancfgen.jit (run by path: ancfgen is not importable yet)
+flags = runpy.run_path(str(HERE / "ancfgen" / "_buildflags.py"))["compile_flags"]()
 
 extensions = [
     Extension(

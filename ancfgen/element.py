@@ -76,7 +76,10 @@ class ElementType:
     """One variant, one option set, one quadrature: the kernels and the tables they need."""
 
     def __init__(self, variant: str, options: dict[str, str] | None = None,
-                 quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle"):
+                 quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle",
+                 jit: bool | None = None):
+        """``jit``: None (default) loads prebuilt kernels from ancfgen.generated and compiles the others on
+        demand (ancfgen.jit, cached); True compiles even a prebuilt option set; False never compiles."""
         self.meta = meta = variant_metadata(variant)
         self.variant = variant
         if section not in SECTIONS:
@@ -96,8 +99,19 @@ class ElementType:
                 raise ValueError(f"element {variant}: option {key} = {value!r} not one of {allowed[key]}")
             self.options[key] = value
         flavors = [f for f in meta["flavors"] if f["options"] == self.options]
-        if not flavors:
+        self.jit = jit
+        self.cache_path = None  # the cache entry of on-demand kernels
+        if jit or (not flavors and jit is None):
+            from . import jit as _jit
+
+            kernels = _jit.load(variant, self.options)
+            self.meta = meta = kernels.meta
+            self.module, self.cache_path = kernels.module, kernels.path
+            flavors = meta["flavors"]
+        elif not flavors:
             raise ValueError(f"element {variant}: options {self.options} are not prebuilt in generated/")
+        else:
+            self.module = importlib.import_module(f"ancfgen.generated.{variant}_binding")
         self.flavor = flavors[0]
         self.dim: int = meta["dim"]  # spatial: the first dim components of each nodal vector
         # components of every nodal vector (x, y[, z], then e.g. a rotation angle theta) and their densities
@@ -110,7 +124,6 @@ class ElementType:
         self.n_dof: int = meta["n_dof"]
         self.node_vectors: list[str] = [v for v, _ in meta["node_vectors"]]
         self.params: list[str] = meta["params"]
-        self.module = importlib.import_module(f"ancfgen.generated.{variant}_binding")
         self._setup = getattr(self.module, f"setup_{self.flavor['id']}")
         self._eval = getattr(self.module, f"eval_{self.flavor['id']}")
         quadrature = dict(quadrature or {})
@@ -152,7 +165,7 @@ class ElementType:
         """The same variant, options and quadrature with another section rule."""
         if section == self.section:
             return self
-        return ElementType(self.variant, self.options, self._quadrature_arg, section)
+        return ElementType(self.variant, self.options, self._quadrature_arg, section, self.jit)
 
     def _section_integrals(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(rho L H T s_a s_b int_disk N_a N_b, rho L H T s_a int_disk N_a) per element, by rules exact for the

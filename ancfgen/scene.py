@@ -344,10 +344,10 @@ class Scene:
                 err(f"element.options.{key}", f"{value!r} is not one of {meta['options'][key]}")
         chosen = {k: v[0] for k, v in meta["options"].items()} | dict(self.element.options)
         flavor = next((f for f in meta["flavors"] if f["options"] == chosen), None)
-        if flavor is None:
-            err("element.options", f"{chosen} is not prebuilt for {self.element.variant}; prebuilt: "
-                f"{[f['options'] for f in meta['flavors']]}")
-        terms = {t["name"]: len(meta["directions"]) for t in flavor["terms"]}
+        # an option set that is not prebuilt is compiled on demand (ancfgen.jit) when the element is made; its
+        # terms are among those of the prebuilt flavors (a term whose density vanishes is dropped)
+        flavors = [flavor] if flavor is not None else meta["flavors"]
+        terms = {t["name"]: len(meta["directions"]) for f in flavors for t in f["terms"]}
         for key, value in self.element.quadrature.items():
             if key not in terms:
                 err(f"element.quadrature.{key}", f"unknown term; terms of {self.element.variant}: {list(terms)}")

@@ -9,7 +9,8 @@ Stages (each a function of the previous output only):
    which is M_s (x) I_D for one density; f_g = f (x) g on the spatial components).
 3. ``derive_term(spec, term, options)``: the energy density at a quadrature point as a function of the
    interpolated quantities q, with its exact gradient and Hessian, CSE'd; plus the reference point parameters.
-4. ``derive_element(spec)``: all of the above for every prebuilt option set -> ``ElementIR``.
+4. ``derive_element(spec, option_sets=None)``: all of the above for every prebuilt option set (or for the
+   given ones: the on-demand kernels of ``ancfgen.jit``) -> ``ElementIR``.
 """
 
 from __future__ import annotations
@@ -251,7 +252,12 @@ def option_sets(spec: ElementSpec) -> list[dict[str, str]]:
     return [dict(zip(keys, combo)) for combo in itertools.product(*(spec.options[k] for k in keys))]
 
 
-def derive_element(spec: ElementSpec) -> ElementIR:
+_prebuilt_sets = option_sets  # derive_element's parameter of the same name shadows the function
+
+
+def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None = None) -> ElementIR:
+    """The kernel IR of ``spec`` for its prebuilt option sets, or for ``option_sets`` (each completed with the
+    defaults and checked) when given."""
     params = param_symbols(spec)
     sizes = {s: params[s] for s in spec.sizes}
     shapes = shape_functions(spec)
@@ -259,7 +265,8 @@ def derive_element(spec: ElementSpec) -> ElementIR:
     gravity = _gravity(spec, shapes, params)
     scale = tuple(s.subs({sp.Symbol(k, positive=True): v for k, v in sizes.items()}) for s in shapes.scale)
     flavors = []
-    for opts in option_sets(spec):
+    chosen = _prebuilt_sets(spec) if option_sets is None else [spec.check_options(o) for o in option_sets]
+    for opts in chosen:
         # a term whose density vanishes for this option set is not emitted
         terms = tuple(t for t in (derive_term(spec, t, opts) for t in spec.terms) if t.psi_expr != 0)
         flavors.append(FlavorIR(flavor_id(opts), tuple(sorted(opts.items())), terms))

@@ -191,9 +191,12 @@ def render_element(ir: ElementIR) -> dict[str, str]:
     return files
 
 
-def render_variant(name: str) -> tuple[dict[str, str], float]:
+def render_variant(name: str, option_sets: list[dict[str, str]] | None = None) -> tuple[dict[str, str], float]:
+    """The files of variant ``name`` ({filename: text}) and the seconds it took: for its prebuilt option sets
+    (what generated/ holds), or only for ``option_sets`` (the on-demand kernels of ``ancfgen.jit``; nothing is
+    written here)."""
     t0 = time.perf_counter()
-    files = render_element(derive_element(get_spec(name)))
+    files = render_element(derive_element(get_spec(name), option_sets))
     return files, time.perf_counter() - t0
 
 

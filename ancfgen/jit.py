@@ -1,0 +1,408 @@
+"""Kernels on demand: an option set that generated/ does not hold is derived, rendered and compiled into a
+cache keyed by a content hash, then loaded from there.
+
+    load(variant, options) -> JitKernels(meta, module, path, built)
+
+Key: sha256 of everything that decides the compiled module (``key_inputs``): the variant's spec hash, the
+option set, the sources of the templates and of the derivation (symbolic/*.py, symbolic/elements/*.py), the SymPy, Cython, NumPy,
+Python and compiler versions, the compiler and its flags (``ancfgen._buildflags``, the ones of setup.py) and the
+format of a cache entry.
+
+Cache: ``$ANCFGEN_CACHE`` or ``$XDG_CACHE_HOME/ancfgen/kernels`` (default ``~/.cache/ancfgen/kernels``)::
+
+    <key>/             a complete entry: <variant>.c/.h/.json, <module>.pyx/.c, <module><EXT_SUFFIX>,
+                       build.log, manifest.json (the key's inputs and the sha256 and size of every file)
+    <key>.lock/        the claim of a build (owner.json: pid, host, token; its mtime is the heartbeat)
+    <key>.failed/      the last failed build: its sources and build.log
+    <key>.tmp-*/       a build in progress
+
+Protocol: an entry is used only when its manifest matches its files (otherwise it is corrupted: rebuilt). A
+build claims ``<key>.lock`` by ``os.mkdir`` (atomic), re-checks the entry, builds in a temp dir inside the cache
+and renames it to ``<key>`` (atomic), then releases the claim. A second process waits for the claim to go and
+loads the first one's result; a claim whose heartbeat is older than ``ANCFGEN_CACHE_STALE`` seconds (default
+60; the builder refreshes it every 2 s) or whose owner on this host is dead is broken. The lock only saves
+duplicate work: two builds of one key are still safe, since the final rename fails for the second one, which
+then uses the first's entry. A module is loaded with importlib under a name unique to its key.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import logging
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import sysconfig
+import threading
+import time
+import traceback
+import uuid
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from types import ModuleType
+
+from ._buildflags import compile_flags
+
+log = logging.getLogger("ancfgen.jit")
+
+FORMAT = 1  # of a cache entry and of this module's build recipe: bump when either changes
+HEARTBEAT = 2.0  # seconds between refreshes of a claim's mtime by its builder
+
+
+class JitBuildError(RuntimeError):
+    """A kernel build failed; ``log_path`` is its compiler log."""
+
+    def __init__(self, message: str, log_path: Path):
+        super().__init__(message)
+        self.log_path = log_path
+
+
+@dataclass(frozen=True)
+class JitKernels:
+    """A loaded cache entry: the variant metadata (one flavor), the binding module and where it lives."""
+
+    key: str
+    meta: dict
+    module: ModuleType
+    path: Path
+    built: bool  # compiled by this call (False: loaded from the cache)
+
+
+# ---- the key ------------------------------------------------------------------------------------------------
+
+def cache_root() -> Path:
+    """The cache directory: $ANCFGEN_CACHE, else $XDG_CACHE_HOME/ancfgen/kernels, else ~/.cache/ancfgen/kernels."""
+    if os.environ.get("ANCFGEN_CACHE"):
+        return Path(os.environ["ANCFGEN_CACHE"]).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "ancfgen" / "kernels"
+
+
+def _compiler() -> list[str]:
+    return (os.environ.get("CC") or sysconfig.get_config_var("CC") or "cc").split()
+
+
+@cache
+def _compiler_version(cc: tuple[str, ...]) -> str:
+    try:
+        out = subprocess.run([*cc, "--version"], check=False, capture_output=True, text=True, timeout=30)
+        return out.stdout.strip() or out.stderr.strip()
+    except (OSError, subprocess.SubprocessError) as err:
+        return f"unavailable: {err}"
+
+
+def _sources(package: str, suffix: str) -> list[tuple[str, str]]:
+    files = resources.files(package)
+    return sorted((p.name, p.read_text()) for p in files.iterdir() if p.name.endswith(suffix))
+
+
+def key_inputs(variant: str, options: dict[str, str]) -> dict:
+    """Everything the compiled module depends on (the options completed with the spec's defaults)."""
+    import Cython
+    import numpy
+    import sympy
+
+    from .symbolic.elements import get_spec
+
+    spec = get_spec(variant)
+    cc = tuple(_compiler())
+    return {
+        "format": FORMAT,
+        "variant": variant,
+        "spec_hash": spec.content_hash(),
+        "options": dict(sorted(spec.check_options(options).items())),
+        "templates": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in _sources("ancfgen.templates", ".j2")},
+        # the derivation: symbolic/*.py and the element modules (one may import another's terms)
+        "derivation": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in _sources("ancfgen.symbolic", ".py")}
+        | {f"elements/{n}": hashlib.sha256(t.encode()).hexdigest()
+           for n, t in _sources("ancfgen.symbolic.elements", ".py")},
+        "sympy": sympy.__version__,
+        "cython": Cython.__version__,
+        "numpy": numpy.__version__,
+        "python": sys.version,
+        "ext_suffix": sysconfig.get_config_var("EXT_SUFFIX"),
+        "compiler": list(cc),
+        "compiler_version": _compiler_version(cc),
+        "flags": compile_flags(),
+    }
+
+
+def cache_key(inputs: dict) -> str:
+    """sha256 of ``key_inputs`` (canonical JSON)."""
+    return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
+
+
+def module_name(variant: str, key: str) -> str:
+    return f"ancfgen_jit_{variant}_{key[:16]}"
+
+
+# ---- entries ------------------------------------------------------------------------------------------------
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def entry_problem(entry: Path, key: str) -> str | None:
+    """Why ``entry`` cannot be used (missing, no or bad manifest, a file missing or not matching its checksum),
+    or None when it is complete."""
+    if not entry.is_dir():
+        return "missing"
+    try:
+        manifest = json.loads((entry / "manifest.json").read_text())
+    except (OSError, ValueError) as err:
+        return f"manifest unreadable: {err}"
+    if manifest.get("key") != key or manifest.get("format") != FORMAT:
+        return "manifest of another key or format"
+    for name, (size, digest) in manifest.get("files", {}).items():
+        path = entry / name
+        if not path.is_file():
+            return f"{name} missing"
+        if path.stat().st_size != size or _sha256(path) != digest:
+            return f"{name} does not match its checksum"
+    if manifest.get("module_file") not in manifest.get("files", {}):
+        return "manifest without the module"
+    return None
+
+
+_loaded: dict[str, tuple[dict, ModuleType]] = {}  # key -> (meta, module) imported in this process
+
+
+def _import(entry: Path, key: str) -> tuple[dict, ModuleType]:
+    if key in _loaded:  # a module cannot be imported twice under one name; a rebuilt entry has the same code
+        return _loaded[key]
+    manifest = json.loads((entry / "manifest.json").read_text())
+    name = manifest["module"]
+    spec = importlib.util.spec_from_file_location(name, entry / manifest["module_file"])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    meta = json.loads((entry / f"{manifest['inputs']['variant']}.json").read_text())
+    _loaded[key] = (meta, module)
+    return meta, module
+
+
+# ---- the claim ----------------------------------------------------------------------------------------------
+
+def _stale_after() -> float:
+    return float(os.environ.get("ANCFGEN_CACHE_STALE", "60"))
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _lock_stale(lock: Path, stale_after: float) -> str | None:
+    """The token of a stale claim (heartbeat too old, or its owner on this host is dead), else None."""
+    try:
+        owner = json.loads((lock / "owner.json").read_text())
+        age = time.time() - (lock / "owner.json").stat().st_mtime
+    except (OSError, ValueError):  # being created or removed: judge by the directory's age
+        try:
+            age = time.time() - lock.stat().st_mtime
+        except OSError:
+            return None
+        return "" if age > stale_after else None
+    if age > stale_after or (owner.get("host") == socket.gethostname() and not _pid_alive(owner.get("pid", 0))):
+        return owner.get("token", "")
+    return None
+
+
+def _break(lock: Path, token: str) -> None:
+    """Move a stale claim aside (atomic: one breaker wins); put it back if it turned out to be a new claim."""
+    aside = lock.with_name(f"{lock.name}.stale-{uuid.uuid4().hex[:8]}")
+    try:
+        os.rename(lock, aside)
+    except OSError:
+        return
+    try:
+        now = json.loads((aside / "owner.json").read_text()).get("token", "")
+    except (OSError, ValueError):
+        now = ""
+    if token and now != token:  # a live claim taken since we looked: give it back if we can
+        try:
+            os.rename(aside, lock)
+            return
+        except OSError:
+            pass
+    log.warning("broke the stale build claim %s", lock)
+    shutil.rmtree(aside, ignore_errors=True)
+
+
+class _Claim:
+    """Ownership of ``<key>.lock`` with a heartbeat thread refreshing its mtime."""
+
+    def __init__(self, lock: Path):
+        self.lock, self.token, self._stop = lock, uuid.uuid4().hex, threading.Event()
+        owner = {"pid": os.getpid(), "host": socket.gethostname(), "token": self.token, "since": time.time()}
+        (lock / "owner.json").write_text(json.dumps(owner))
+        self._thread = threading.Thread(target=self._beat, daemon=True)
+        self._thread.start()
+
+    def _beat(self) -> None:
+        while not self._stop.wait(HEARTBEAT):
+            try:
+                os.utime(self.lock / "owner.json")
+            except OSError:
+                return
+
+    def release(self) -> None:
+        self._stop.set()
+        self._thread.join()
+        shutil.rmtree(self.lock, ignore_errors=True)
+
+
+def _claim_or_wait(root: Path, key: str, entry: Path, timeout: float | None) -> _Claim | None:
+    """Our claim of the build, or None once another process completed the entry while we waited."""
+    lock = root / f"{key}.lock"
+    t0, said = time.monotonic(), False
+    while True:
+        try:
+            os.mkdir(lock)
+            return _Claim(lock)
+        except FileExistsError:
+            pass
+        if entry_problem(entry, key) is None:
+            return None
+        stale = _lock_stale(lock, _stale_after())
+        if stale is not None:
+            _break(lock, stale)
+            continue
+        if not said:
+            log.info("waiting for another process building %s", entry)
+            said = True
+        if timeout is not None and time.monotonic() - t0 > timeout:
+            raise TimeoutError(f"gave up waiting {timeout} s for the build claim {lock}")
+        time.sleep(0.1)
+
+
+# ---- the build ----------------------------------------------------------------------------------------------
+
+# run in a child process (its own interpreter: the compiler's output goes to the log, a crash stays there)
+_COMPILE = """
+import json, sys
+from Cython.Build import cythonize
+from setuptools import Distribution, Extension
+
+job = json.loads(sys.argv[1])
+ext = Extension(job["module"], sources=job["sources"], include_dirs=["."], extra_compile_args=job["flags"])
+dist = Distribution({"ext_modules": cythonize([ext], language_level=3, quiet=True), "script_args": []})
+cmd = dist.get_command_obj("build_ext")
+cmd.inplace, cmd.build_temp = True, "build"
+cmd.ensure_finalized()
+cmd.run()
+"""
+
+
+def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: Path, entry: Path) -> None:
+    """Render, compile and install ``entry``; on failure keep ``<key>.failed/build.log`` and raise."""
+    from .symbolic.emit import render_variant
+
+    tmp = root / f"{key}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+    tmp.mkdir()
+    name = module_name(variant, key)
+    logfile = tmp / "build.log"
+    t0 = time.perf_counter()
+    try:
+        try:
+            files, t_render = render_variant(variant, [options])
+            for filename, text in files.items():
+                target = f"{name}.pyx" if filename == f"{variant}_binding.pyx" else filename
+                (tmp / target).write_text(text)
+            job = {"module": name, "sources": [f"{name}.pyx", f"{variant}.c"], "flags": inputs["flags"]}
+            with open(logfile, "w") as out:
+                out.write(f"ancfgen.jit build of {variant} {options}\nkey {key}\n"
+                          f"rendered in {t_render:.2f} s\n{json.dumps(job)}\n\n")
+                out.flush()
+                env = dict(os.environ, CC=" ".join(inputs["compiler"]))
+                proc = subprocess.run([sys.executable, "-c", _COMPILE, json.dumps(job)], check=False, cwd=tmp, stdout=out, stderr=subprocess.STDOUT, env=env)
+            if proc.returncode != 0:
+                raise RuntimeError(f"the compiler exited with status {proc.returncode}")
+            module_file = f"{name}{inputs['ext_suffix']}"
+            if not (tmp / module_file).is_file():
+                raise RuntimeError(f"the build produced no {module_file}")
+        except Exception:
+            with open(logfile, "a") as out:
+                out.write("\n" + traceback.format_exc())
+            raise
+    except Exception as err:
+        failed = root / f"{key}.failed"
+        shutil.rmtree(failed, ignore_errors=True)
+        shutil.rmtree(tmp / "build", ignore_errors=True)
+        os.rename(tmp, failed)
+        raise JitBuildError(f"building kernels for {variant} with options {options} failed ({err}); "
+                            f"compiler log: {failed / 'build.log'}", failed / "build.log") from err
+    shutil.rmtree(tmp / "build", ignore_errors=True)
+    with open(logfile, "a") as out:
+        out.write(f"\nbuilt in {time.perf_counter() - t0:.2f} s\n")
+    listed = sorted(p.name for p in tmp.iterdir() if p.is_file())
+    manifest = {"format": FORMAT, "key": key, "module": name, "module_file": module_file, "inputs": inputs,
+                "files": {n: [(tmp / n).stat().st_size, _sha256(tmp / n)] for n in listed}}
+    (tmp / "manifest.json").write_text(json.dumps(manifest, indent=1) + "\n")
+    if entry.exists():  # corrupted (we hold the claim and checked): move it aside, then take its place
+        aside = root / f"{key}.corrupt-{uuid.uuid4().hex[:8]}"
+        os.rename(entry, aside)
+        shutil.rmtree(aside, ignore_errors=True)
+    try:
+        os.rename(tmp, entry)
+    except OSError:  # another build (without our claim) got there first: use its entry when it is complete
+        shutil.rmtree(tmp, ignore_errors=True)
+        if entry_problem(entry, key) is not None:
+            raise
+    shutil.rmtree(root / f"{key}.failed", ignore_errors=True)
+
+
+def load(variant: str, options: dict[str, str] | None = None, *, wait_timeout: float | None = None) -> JitKernels:
+    """The kernels of ``variant`` for exactly ``options`` (completed with the defaults), from the cache, built
+    first when missing or corrupted. Raises JitBuildError (naming variant, options and the compiler log) when
+    the build fails."""
+    inputs = key_inputs(variant, options or {})
+    options = inputs["options"]
+    key = cache_key(inputs)
+    root = cache_root()
+    entry = root / key
+    problem = entry_problem(entry, key)
+    if problem is None:
+        meta, module = _import(entry, key)
+        return JitKernels(key, meta, module, entry, built=False)
+    root.mkdir(parents=True, exist_ok=True)
+    claim = _claim_or_wait(root, key, entry, wait_timeout)
+    built = False
+    if claim is not None:
+        try:
+            problem = entry_problem(entry, key)
+            if problem is not None:
+                if problem != "missing":
+                    log.warning("cache entry %s is corrupted (%s): rebuilding", entry, problem)
+                log.info("compiling kernels for %s %s (cached at %s)", variant, options, entry)
+                t0 = time.perf_counter()
+                _build(variant, options, inputs, key, root, entry)
+                log.info("compiled kernels for %s %s in %.1f s", variant, options, time.perf_counter() - t0)
+                built = True
+        finally:
+            claim.release()
+    problem = entry_problem(entry, key)
+    if problem is not None:
+        raise RuntimeError(f"cache entry {entry} for {variant} {options} is unusable after its build: {problem}")
+    meta, module = _import(entry, key)
+    return JitKernels(key, meta, module, entry, built)
+
+
+def clear(root: Path | None = None) -> None:
+    """Remove the whole cache (the same as deleting its directory)."""
+    shutil.rmtree(root or cache_root(), ignore_errors=True)

@@ -1,0 +1,251 @@
+"""Kernels on demand (ancfgen.jit): the cache key, concurrent builds, corrupted entries, failed builds, the
+ElementType fallback, and JIT-built kernels equal to the prebuilt ones.
+
+One cable2d build (two processes racing for it) is shared by the module; compiles take 5-20 s each."""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ancfgen import jit
+from ancfgen.assembly import Assembly
+from ancfgen.element import ElementType
+from ancfgen.mesh import Material, Section, straight_line
+
+CABLE = {"axial_strain": "green", "curvature": "cubed"}  # prebuilt: built through the JIT for the comparison
+BEAM_NEW = {"hypothesis": "plane_strain", "material": "diagonal", "poisson": "full"}  # not prebuilt
+MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)
+SECTION = Section("rectangle", height=0.1, width=0.05)
+
+LOAD = """
+import json, sys, time
+from ancfgen import jit
+t0 = time.perf_counter()
+k = jit.load(sys.argv[1], json.loads(sys.argv[2]))
+print(json.dumps({"built": k.built, "path": str(k.path), "seconds": time.perf_counter() - t0}))
+"""
+
+
+def _load_in_process(variant: str, options: dict, cache: Path) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-c", LOAD, variant, json.dumps(options)],
+                            env=dict(os.environ, ANCFGEN_CACHE=str(cache)), stdout=subprocess.PIPE, text=True)
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("kernel-cache")
+
+
+@pytest.fixture(autouse=True)
+def _use_cache(cache, monkeypatch):
+    monkeypatch.setenv("ANCFGEN_CACHE", str(cache))
+    monkeypatch.delenv("ANCFGEN_MARCH", raising=False)
+
+
+@pytest.fixture(scope="module")
+def raced(cache) -> list[dict]:
+    """Two processes ask for the same missing entry at once: one builds, the other waits and loads it."""
+    procs = [_load_in_process("cable2d", CABLE, cache) for _ in range(2)]
+    outs = [json.loads(p.communicate(timeout=300)[0]) for p in procs]
+    assert all(p.returncode == 0 for p in procs)
+    print(f"\ncable2d flavor built in {max(o['seconds'] for o in outs if o['built']):.1f} s (with process start)")
+    return outs
+
+
+def _mesh(el: ElementType, n_el: int = 3):
+    return straight_line(el, [0.1, 0.2], [1.9, 0.8], n_el, MATERIAL, SECTION)
+
+
+def _forces(el: ElementType, seed: int = 1):
+    m = _mesh(el)
+    asm = Assembly(m, np.zeros(m.n_dof, bool))
+    e = m.e_ref + 0.05 * np.random.default_rng(seed).standard_normal(m.n_dof)
+    Q, K, W = asm.internal(e, energy=True)
+    return Q, K.toarray(), W
+
+
+# ---- the key ------------------------------------------------------------------------------------------------
+
+def test_key_changes_with_every_input(monkeypatch):
+    import Cython
+    import sympy
+
+    from ancfgen.symbolic.elements import get_spec
+
+    base = jit.cache_key(jit.key_inputs("cable2d", CABLE))
+    assert jit.cache_key(jit.key_inputs("cable2d", CABLE)) == base  # deterministic
+    assert jit.cache_key(jit.key_inputs("cable2d", {"axial_strain": "green"})) != base  # options
+    assert jit.cache_key(jit.key_inputs("beam2d_full", {})) != base  # variant
+    changed = {}
+
+    def mutate(name, apply):
+        with monkeypatch.context() as mp:
+            apply(mp)
+            changed[name] = jit.cache_key(jit.key_inputs("cable2d", CABLE))
+
+    spec = get_spec("cable2d")
+    mutate("spec", lambda mp: mp.setattr(type(spec), "content_hash", lambda self: "0" * 16))
+    real_sources = jit._sources
+
+    def edited(package, suffix, which):
+        out = real_sources(package, suffix)
+        return [(n, t + "\n") for n, t in out] if package == which else out
+
+    mutate("templates", lambda mp: mp.setattr(jit, "_sources", lambda p, s: edited(p, s, "ancfgen.templates")))
+    mutate("derivation", lambda mp: mp.setattr(jit, "_sources", lambda p, s: edited(p, s, "ancfgen.symbolic")))
+    mutate("sympy", lambda mp: mp.setattr(sympy, "__version__", "0.0"))
+    mutate("cython", lambda mp: mp.setattr(Cython, "__version__", "0.0"))
+    mutate("compiler", lambda mp: mp.setenv("CC", "clang"))
+    mutate("compiler version", lambda mp: mp.setattr(jit, "_compiler_version", lambda cc: "cc 0.0"))
+    mutate("flags", lambda mp: mp.setenv("ANCFGEN_MARCH", "native"))
+    mutate("format", lambda mp: mp.setattr(jit, "FORMAT", jit.FORMAT + 1))
+    assert len(set(changed.values()) | {base}) == len(changed) + 1, changed
+
+
+def test_flags_are_setup_pys():
+    """One definition of the compile flags: setup.py runs ancfgen/_buildflags.py."""
+    from ancfgen._buildflags import compile_flags
+
+    assert compile_flags({}) == ["-O3", "-std=c99", "-fno-math-errno"]
+    assert compile_flags({"ANCFGEN_MARCH": "native"})[-1] == "-march=native"
+    assert "_buildflags.py" in (Path(__file__).parents[1] / "setup.py").read_text()
+
+
+def test_cache_root(monkeypatch, tmp_path):
+    monkeypatch.setenv("ANCFGEN_CACHE", str(tmp_path / "c"))
+    assert jit.cache_root() == tmp_path / "c"
+    monkeypatch.delenv("ANCFGEN_CACHE")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert jit.cache_root() == tmp_path / "ancfgen" / "kernels"
+
+
+# ---- builds -------------------------------------------------------------------------------------------------
+
+def test_concurrent_builds_build_once(raced):
+    assert sorted(o["built"] for o in raced) == [False, True]  # one built, the other waited and loaded
+    assert raced[0]["path"] == raced[1]["path"]
+    entry = Path(raced[0]["path"])
+    assert jit.entry_problem(entry, entry.name) is None
+    assert not list(entry.parent.glob("*.lock")) and not list(entry.parent.glob("*.tmp-*"))
+    manifest = json.loads((entry / "manifest.json").read_text())
+    assert manifest["inputs"]["options"] == dict(sorted(CABLE.items()))
+    assert manifest["module_file"] in manifest["files"]
+
+
+def test_jit_kernels_equal_the_prebuilt_ones(raced):
+    """The same option set, prebuilt and built on demand: the same forces, tangent and energy, and the entry
+    is loaded from the cache (no compile) in this process."""
+    t0 = time.perf_counter()
+    jitted = ElementType("cable2d", CABLE, jit=True)
+    print(f"\nload from the cache: {time.perf_counter() - t0:.3f} s")
+    prebuilt = ElementType("cable2d", CABLE)
+    assert jitted.cache_path == Path(raced[0]["path"]) and prebuilt.cache_path is None
+    assert jitted.module is not prebuilt.module and jitted.flavor["id"] == prebuilt.flavor["id"]
+    for a, b in zip(_forces(jitted), _forces(prebuilt)):
+        np.testing.assert_array_equal(a, b)
+    c = np.ascontiguousarray(_mesh(jitted).params)
+    np.testing.assert_array_equal(jitted.mass(c), prebuilt.mass(c))
+    np.testing.assert_array_equal(jitted.gravity(c), prebuilt.gravity(c))
+
+
+def test_corrupted_entry_is_rebuilt(raced, caplog):
+    entry = Path(raced[0]["path"])
+    manifest = json.loads((entry / "manifest.json").read_text())
+    so = entry / manifest["module_file"]
+    with open(so, "r+b") as f:
+        f.truncate(so.stat().st_size // 2)
+    assert "checksum" in jit.entry_problem(entry, entry.name)
+    with caplog.at_level(logging.INFO, logger="ancfgen.jit"):
+        k = jit.load("cable2d", CABLE)
+    assert any("is corrupted" in r.message for r in caplog.records)
+    assert any(r.message.startswith("compiling kernels for cable2d") and f"(cached at {entry})" in r.message
+               for r in caplog.records)
+    assert k.built and k.path == entry and jit.entry_problem(entry, entry.name) is None
+    # a fresh process loads the rebuilt entry without compiling
+    proc = _load_in_process("cable2d", CABLE, entry.parent)
+    assert json.loads(proc.communicate(timeout=120)[0])["built"] is False
+    good = (entry / "manifest.json").read_text()
+    (entry / "manifest.json").write_text("{}")  # a manifest of nothing is corrupted too
+    assert jit.entry_problem(entry, entry.name) is not None
+    (entry / "manifest.json").write_text(good)
+
+
+def test_failed_build_keeps_its_log(monkeypatch, cache):
+    monkeypatch.setenv("ANCFGEN_MARCH", "no-such-cpu")  # the compiler rejects the flag
+    key = jit.cache_key(jit.key_inputs("cable2d", CABLE))
+    with pytest.raises(jit.JitBuildError) as info:
+        jit.load("cable2d", CABLE)
+    message = str(info.value)
+    assert "cable2d" in message and "'curvature': 'cubed'" in message and str(info.value.log_path) in message
+    assert info.value.log_path == cache / f"{key}.failed" / "build.log"
+    text = info.value.log_path.read_text()
+    assert "no-such-cpu" in text and "exited with status" in text
+    assert not (cache / key).exists() and not (cache / f"{key}.lock").exists()
+
+
+def test_stale_claims(tmp_path):
+    lock = tmp_path / "k.lock"
+    lock.mkdir()
+    owner = lock / "owner.json"
+    owner.write_text(json.dumps({"pid": os.getpid(), "host": jit.socket.gethostname(), "token": "t"}))
+    assert jit._lock_stale(lock, 60) is None  # alive and beating
+    os.utime(owner, (time.time() - 120, time.time() - 120))
+    assert jit._lock_stale(lock, 60) == "t"  # no heartbeat for 2 min
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    owner.write_text(json.dumps({"pid": dead.pid, "host": jit.socket.gethostname(), "token": "u"}))
+    assert jit._lock_stale(lock, 60) == "u"  # its owner is gone
+    jit._break(lock, "u")
+    assert not lock.exists()
+
+
+# ---- the fallback -------------------------------------------------------------------------------------------
+
+def test_options_not_prebuilt_fall_back_to_the_jit(raced, monkeypatch):
+    """ElementType takes an option set missing from generated/ from the JIT (here: the raced entry, with the
+    prebuilt flavor hidden from the metadata); jit=False refuses it as before."""
+    from ancfgen import element
+
+    meta = element.variant_metadata("cable2d")
+    hidden = meta | {"flavors": [f for f in meta["flavors"] if f["options"] != CABLE]}
+    monkeypatch.setattr(element, "variant_metadata", lambda variant: hidden)
+    with pytest.raises(ValueError, match="not prebuilt"):
+        ElementType("cable2d", CABLE, jit=False)
+    el = ElementType("cable2d", CABLE)
+    assert el.cache_path == Path(raced[0]["path"]) and el.flavor["options"] == CABLE
+    assert el.with_section("rectangle") is el
+
+
+@pytest.mark.skipif(not os.environ.get("ANCFGEN_TEST_SLOW_JIT"), reason="one more compile (~20 s): set "
+                    "ANCFGEN_TEST_SLOW_JIT=1")
+def test_beam2d_full_plane_strain_diagonal_is_compiled_on_demand(caplog, cache):
+    """A real option set that generated/ does not hold (beam2d_full plane strain with the diagonal material)."""
+    with pytest.raises(ValueError, match="not prebuilt"):
+        ElementType("beam2d_full", BEAM_NEW, jit=False)
+    with caplog.at_level(logging.INFO, logger="ancfgen.jit"):
+        el = ElementType("beam2d_full", BEAM_NEW)
+    assert any("compiling kernels for beam2d_full" in r.message and "cached at" in r.message for r in caplog.records)
+    assert el.cache_path.parent == cache and el.flavor["options"] == BEAM_NEW
+    # the diagonal material has no lambda: plane strain equals the prebuilt plane stress
+    prebuilt = ElementType("beam2d_full", BEAM_NEW | {"hypothesis": "plane_stress"})
+    for a, b in zip(_forces(el), _forces(prebuilt)):
+        np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13 * np.abs(b).max())
+
+
+def test_a_scene_with_options_not_prebuilt_validates():
+    from ancfgen.scene import Scene
+
+    data = tomllib.loads((Path(__file__).parents[1] / "scenes" / "spin_up_beam2d_full.toml").read_text())
+    data["element"]["options"] = BEAM_NEW
+    scene = Scene.from_dict(data)
+    assert scene.element.options == BEAM_NEW
