@@ -73,6 +73,14 @@ class Assembly:
             raise IndexError(f"rigid body {k} out of range ({len(self.bodies)} bodies)")
         return list(range(int(self.body_start[k]), int(self.body_start[k + 1])))
 
+    def band_pattern(self):
+        """The tangent's band storage map (ancfgen.banded), or None if the pattern is not a narrow band."""
+        if not hasattr(self, "_band"):
+            from .banded import BandedPattern
+
+            self._band = BandedPattern.of(self.n_free, self.indptr, self.indices)
+        return self._band
+
     def internal(self, e: np.ndarray, tangent: bool = True, energy: bool = False):
         """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""
         Q = np.zeros(self.n_free)

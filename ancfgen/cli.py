@@ -1,4 +1,4 @@
-"""Command line: ``ancfgen run | generate | docs``."""
+"""Command line: ``ancfgen run | generate | docs | bench``."""
 
 from __future__ import annotations
 
@@ -57,6 +57,18 @@ def _docs(args) -> int:
     return 0
 
 
+def _bench(args) -> int:
+    """The work-precision report (benchmarks/workprecision.py in the source tree)."""
+    import importlib
+
+    root = str(repository_root())
+    if root not in sys.path:
+        sys.path.insert(0, root)
+    module = importlib.import_module("benchmarks.workprecision")
+    argv = ["--repeats", str(args.repeats)] + (["--quick"] if args.quick else []) + (["--no-doc"] if args.no_doc else [])
+    return module.main(argv)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="ancfgen", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -72,6 +84,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("variants", nargs="*", help="variants (default: all)")
     p.add_argument("--check", action="store_true", help="exit 1 if the committed pages are stale")
     p.set_defaults(func=_docs)
+    p = sub.add_parser("bench", help="work-precision report against Exudyn -> docs/benchmarks/workprecision.md")
+    p.add_argument("--repeats", type=int, default=3, help="timed repeats per point (medians)")
+    p.add_argument("--quick", action="store_true", help="fewer meshes and a shorter pendulum (a smoke run)")
+    p.add_argument("--no-doc", action="store_true", help="print only; do not write docs/benchmarks/")
+    p.set_defaults(func=_bench)
     args = parser.parse_args(argv)
     return args.func(args)
 

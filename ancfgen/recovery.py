@@ -140,7 +140,7 @@ def _spec(variant: str):
 def _kind(spec) -> str:
     if len(spec.directions) == spec.dim and len(spec.components) == spec.dim:
         return CONTINUUM
-    if spec.directions == ("x",) and len(spec.components) == spec.dim and spec.name.startswith("cable"):
+    if spec.name in ("cable2d", "cable3d"):  # the elastic-line strains of _line_strains (not cable2d_shear's)
         return LINE
     raise NotImplementedError(f"recovery: no strain definition for variant {spec.name} "
                               f"(directions {spec.directions}, components {spec.components})")

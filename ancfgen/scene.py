@@ -12,6 +12,7 @@ Schema (every key; see docs/scenes.md for a worked example):
                 quadrature = { axial = 5, bending = 4 }          # points per term (per direction: [nx, ny])
     [material]  E = ..., nu = 0.0, rho = 0.0
     [section]   shape = "rectangle", height = h, width = w    |  shape = "circle", diameter = d
+                (optional shear_factor = k_s; default Cowper's)
     [[fix]]     node = 0, coordinates = ["r", "r_x.y"]         # a whole vector, or one component (.x/.y)
     [[load]]    kind = "force",   node = -1, value = [Fx, Fy], vector = "r"
                 kind = "moment",  node = -1, value = M, vector = "r_x"
@@ -688,14 +689,17 @@ class _Reader:
         return rho
 
     def section(self, s: dict) -> Section:
+        """Optional shear_factor: k_s of the shear-deformable variants (default: Cowper's for the material)."""
         shape = self.string(s, "section.shape")
+        k = self.number(s, "section.shear_factor", default=math.nan)
+        k = None if math.isnan(k) else self.number(s, "section.shear_factor", positive=True)
         if shape == "rectangle":
-            self.only(s, "section", {"shape", "height", "width"})
+            self.only(s, "section", {"shape", "height", "width", "shear_factor"})
             return Section("rectangle", height=self.number(s, "section.height", positive=True),
-                           width=self.number(s, "section.width", positive=True))
+                           width=self.number(s, "section.width", positive=True), shear_factor=k)
         if shape == "circle":
-            self.only(s, "section", {"shape", "diameter"})
-            return Section("circle", diameter=self.number(s, "section.diameter", positive=True))
+            self.only(s, "section", {"shape", "diameter", "shear_factor"})
+            return Section("circle", diameter=self.number(s, "section.diameter", positive=True), shear_factor=k)
         self.fail("section.shape", f"must be 'rectangle' or 'circle', got {shape!r}")
 
     def fix(self, t: dict, key: str) -> Fix:

@@ -81,6 +81,30 @@ class _Diverged(Exception):
     pass
 
 
+def _factor(asm: Assembly, K, extra, s: StaticSettings):
+    """(solve, |K| @ |x|) of the tangent K + extra: banded LU for band patterns (line meshes), else sparse LU.
+    Raises _Diverged for a singular tangent."""
+    band = asm.band_pattern()
+    if band is not None:
+        lu = band.factor(K.data, extra)
+        ratio = 0.0 if lu.singular else lu.pivot_ratio()
+        solve, absmul = lu.solve, (lambda x: band.abs_matvec(K.data, x) + (abs(extra) @ np.abs(x) if extra is not None
+                                                                          else 0.0))
+    else:
+        A = K if extra is None else K + extra
+        try:
+            splu = spla.splu(A.tocsc())
+        except RuntimeError as err:  # exactly singular factor
+            raise _Diverged(f"singular tangent ({err})") from None
+        pivots = np.abs(splu.U.diagonal())
+        ratio = float(pivots.min() / pivots.max()) if len(pivots) and pivots.max() > 0 else 0.0
+        solve, absmul = splu.solve, (lambda x: abs(A) @ np.abs(x))
+    if ratio <= s.singular_pivot:
+        raise _Diverged(f"singular tangent (pivot ratio {ratio:.1e}): a mechanism "
+                        f"or zero-energy mode -- check the boundary conditions and the quadrature")
+    return solve, absmul
+
+
 def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: StaticSettings, length: float):
     e = e0.copy()
     free = asm.free
@@ -90,26 +114,18 @@ def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: Static
         F = loads.force(e)[free] * lam
         R = Qi - F
         J = loads.jacobian(e)
-        if J is not None:
-            K = K - lam * J[free][:, free]
+        extra = None if J is None else -lam * J[free][:, free]
         if not (np.all(np.isfinite(R)) and np.all(np.isfinite(K.data))):
             raise _Diverged("non-finite residual or tangent")
         res = float(np.linalg.norm(R))
-        try:
-            lu = spla.splu(K.tocsc())
-        except RuntimeError as err:  # exactly singular factor
-            raise _Diverged(f"singular tangent ({err})") from None
-        pivots = np.abs(lu.U.diagonal())
-        if len(pivots) and pivots.min() <= s.singular_pivot * pivots.max():
-            raise _Diverged(f"singular tangent (pivot ratio {pivots.min() / pivots.max():.1e}): a mechanism "
-                            f"or zero-energy mode -- check the boundary conditions and the quadrature")
-        delta = lu.solve(-R)
+        solve, absmul = _factor(asm, K, extra, s)
+        delta = solve(-R)
         if not np.all(np.isfinite(delta)):
             raise _Diverged("non-finite increment")
         e[free] += delta
         inc = float(np.max(np.abs(delta) / sizes)) if len(delta) else 0.0
         scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Qi)))
-        floor = 100 * np.finfo(float).eps * float(np.linalg.norm(abs(K) @ np.abs(e[free])))
+        floor = 100 * np.finfo(float).eps * float(np.linalg.norm(absmul(e[free])))
         if res <= s.rtol_residual * scale + s.atol_residual + floor and inc <= s.rtol_increment:
             return e, it, res, inc
     raise _Diverged(f"no convergence in {s.max_iterations} iterations (|R| = {res:.3e}, |de| = {inc:.3e})")

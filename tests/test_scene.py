@@ -138,6 +138,20 @@ def test_run_writes_results_folder(tmp_path):
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
 
 
+def test_timoshenko_scene_matches_the_closed_form(tmp_path):
+    """scenes/cantilever_timoshenko.toml (cable2d_shear, Cowper's k_s from the section by default) against
+    P L^3/(3 E I) + P L/(k_s G A); an explicit shear_factor = 1 gives the k_s = 1 value."""
+    E, nu, H, T, P = 2.0e11, 0.3, 0.2, 0.05, 1000.0
+    I, A, G = T * H**3 / 12, H * T, E / (2 * (1 + nu))
+    for k, section in ((10 * (1 + nu) / (12 + 11 * nu), {}), (1.0, {"shear_factor": 1.0})):
+        scene = Scene.from_toml(SCENES / "cantilever_timoshenko.toml")
+        if section:
+            scene = dataclasses.replace(scene, section=dataclasses.replace(scene.section, **section))
+        _, _, out = run_scene(scene, tmp_path / f"k{k:.3f}", **QUIET)
+        tip = json.loads((out / "results.json").read_text())["sensors"]["tip"]["displacement"]
+        assert -tip[1] == pytest.approx(P / (3 * E * I) + P / (k * G * A), rel=1e-9)
+
+
 def quick(scene: Scene, steps: int = 40, **output) -> Scene:
     """A dynamic scene cut to its first ``steps`` steps (the example scenes run for seconds; the tests that
     they run need only a few steps): t_end replaced, everything else as in the file."""

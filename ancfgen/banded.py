@@ -1,0 +1,72 @@
+"""Banded LU of an assembled tangent: LAPACK dgbtrf/dgbtrs straight from the CSR values.
+
+Line meshes number their DOFs node by node, so the free-DOF tangent is banded with half-bandwidth about one
+element's DOFs. Factoring it in band storage avoids building a sparse matrix object per Newton iteration
+(which costs more than the factorization on small meshes). Patterns that are not narrow bands (rigid bodies
+coupled to far nodes) keep the sparse LU: ``BandedPattern.of`` returns None for them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sps
+from scipy.linalg import lapack
+
+#: the band is used when its half-bandwidth is at most this fraction of n (else sparse LU is cheaper)
+MAX_BAND_FRACTION = 0.25
+
+
+class BandedPattern:
+    """Band storage positions of a CSR pattern (indptr, indices) of an n x n matrix."""
+
+    def __init__(self, n: int, indptr: np.ndarray, indices: np.ndarray):
+        rows = np.repeat(np.arange(n), np.diff(indptr))
+        cols = np.asarray(indices, dtype=np.int64)
+        self.n = n
+        self.rows, self.cols = rows, cols
+        self.kl = int(max(0, (rows - cols).max())) if len(rows) else 0
+        self.ku = int(max(0, (cols - rows).max())) if len(rows) else 0
+        self.band_rows = self.kl + self.ku + rows - cols  # A[i, j] at ab[kl + ku + i - j, j] (dgbtrf layout)
+
+    @classmethod
+    def of(cls, n: int, indptr: np.ndarray, indices: np.ndarray) -> BandedPattern | None:
+        p = cls(n, indptr, indices)
+        return p if n and max(p.kl, p.ku) <= max(8, MAX_BAND_FRACTION * n) else None
+
+    def factor(self, values: np.ndarray, extra: sps.spmatrix | None = None) -> BandedLU:
+        """LU of the matrix with CSR values ``values`` (plus ``extra``, which must lie inside the band)."""
+        ab = np.zeros((2 * self.kl + self.ku + 1, self.n), order="F")
+        np.add.at(ab, (self.band_rows, self.cols), values)
+        if extra is not None:
+            c = extra.tocoo()
+            if c.nnz:
+                if (c.row - c.col).max() > self.kl or (c.col - c.row).max() > self.ku:
+                    raise ValueError("extra entries outside the band")
+                np.add.at(ab, (self.kl + self.ku + c.row - c.col, c.col), c.data)
+        lu, ipiv, info = lapack.dgbtrf(ab, self.kl, self.ku, overwrite_ab=True)
+        return BandedLU(self, lu, ipiv, info)
+
+    def abs_matvec(self, values: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """|K| @ |x| from the CSR values."""
+        return np.bincount(self.rows, weights=np.abs(values) * np.abs(x[self.cols]), minlength=self.n)
+
+
+class BandedLU:
+    def __init__(self, pattern: BandedPattern, lu: np.ndarray, ipiv: np.ndarray, info: int):
+        self.pattern, self.lu, self.ipiv, self.info = pattern, lu, ipiv, info
+
+    @property
+    def singular(self) -> bool:
+        """dgbtrf found an exactly zero pivot."""
+        return self.info > 0
+
+    def pivot_ratio(self) -> float:
+        """Smallest over largest |U_ii|."""
+        d = np.abs(self.lu[self.pattern.kl + self.pattern.ku])
+        return float(d.min() / d.max()) if d.max() > 0 else 0.0
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        x, info = lapack.dgbtrs(self.lu, self.pattern.kl, self.pattern.ku, b, self.ipiv)
+        if info != 0:
+            raise RuntimeError(f"dgbtrs failed (info = {info})")
+        return x
