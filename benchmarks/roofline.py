@@ -1,0 +1,143 @@
+"""Kernel roofline: ns per element per call, floating-point work per call, achieved GFLOP/s against this core's
+measured FMA peak.
+
+Run: ``python benchmarks/roofline.py [--repeats 30] [--generation] [--no-doc]``; writes
+``docs/benchmarks/roofline.md`` with the numbers of this run.
+
+- Peak: a small C micro-benchmark compiled here with the kernels' compiler (gcc, -O3) runs 32 independent
+  multiply-add chains (2 flops each): with the kernels' own flags (baseline x86-64: SSE2, no FMA instruction),
+  scalar FMA (-march=native -fno-tree-vectorize) and SIMD FMA (-march=native: the compiler packs the chains
+  into AVX-512 or AVX2 registers, whatever the CPU has). Measured, not derived from flags and clock.
+- Kernels: every variant's default flavor, the internal forces and forces + tangent of n_el elements per call
+  (the prebuilt kernels, compiled with setup.py's flags: -O3 without -march, i.e. baseline x86-64 SSE2);
+  flops per element from the generated code's operation counts (point functions) plus the generic
+  interpolation and contraction multiply-adds (generated/<variant>.json), as benchmarks/kernels.py counts them.
+- Compile time: gcc -O3 -c of each generated/<variant>.c alone; generation time (SymPy derivation and
+  rendering, ``--generation``) from ``render_variant``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from ancfgen.assembly import Assembly
+from ancfgen.element import ElementType, available_variants
+from ancfgen.mesh import Material, Section, straight_line
+from benchmarks.kernels import flops_per_element, median_call
+
+OUTPUT = ROOT / "docs" / "benchmarks" / "roofline.md"
+
+FMA_SOURCE = r"""
+#include <stdio.h>
+#include <time.h>
+#define CHAINS 32
+int main(void) {
+    double a[CHAINS], x = 1.0000001, y = 0.9999999;
+    for (int k = 0; k < CHAINS; ++k) a[k] = k * 1e-3;
+    long n = 200000000L / CHAINS;
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (long i = 0; i < n; ++i)
+        for (int k = 0; k < CHAINS; ++k) a[k] = a[k] * x + y;
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double s = 0; for (int k = 0; k < CHAINS; ++k) s += a[k];
+    double sec = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+    printf("%.6f %.17g\n", 2.0 * n * CHAINS / sec / 1e9, s);
+    return 0;
+}
+"""
+
+
+def fma_peak(flags: list[str], repeats: int = 5) -> float:
+    """GFLOP/s of independent FMA chains compiled with ``flags`` (median of ``repeats`` runs)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        src, exe = Path(tmp) / "fma.c", Path(tmp) / "fma"
+        src.write_text(FMA_SOURCE)
+        subprocess.run(["gcc", "-O3", "-ffp-contract=fast", *flags, str(src), "-o", str(exe)], check=True)
+        return statistics.median(float(subprocess.run([str(exe)], capture_output=True, text=True,
+                                                      check=True).stdout.split()[0]) for _ in range(repeats))
+
+
+def compile_seconds(variant: str) -> float:
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        subprocess.run(["gcc", "-O3", "-std=c99", "-fno-math-errno", "-c", str(ROOT / "generated" / f"{variant}.c"),
+                        "-I", str(ROOT / "generated"), "-o", str(Path(tmp) / "k.o")], check=True)
+        return time.perf_counter() - t0
+
+
+def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
+    rows = []
+    for variant in available_variants():
+        el = ElementType(variant)
+        mesh = straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el,
+                             Material(2.1e11, 0.3, 7850.0), Section("rectangle", 0.1, 0.1))
+        asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
+        e = mesh.e_ref + 1e-3 * np.random.default_rng(0).standard_normal(mesh.n_dof)
+        args = (asm.dofs, e, mesh.params, asm.pp, asm.rdofs, np.zeros(asm.n_free))
+        t_force = median_call(partial(el.evaluate, *args), repeats) / n_el
+        t_tangent = median_call(partial(el.evaluate, *args, asm.kmap, np.zeros(asm.nnz)), repeats) / n_el
+        rows.append({"variant": variant, "flavor": el.flavor["id"], "ndof": el.n_dof,
+                     "force_ns": t_force * 1e9, "tangent_ns": t_tangent * 1e9,
+                     "force_flop": flops_per_element(el, tangent=False),
+                     "tangent_flop": flops_per_element(el, tangent=True)})
+        print(f"  {variant}: {t_tangent * 1e9:.0f} ns/el force+tangent", flush=True)
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="kernel roofline")
+    parser.add_argument("--repeats", type=int, default=30)
+    parser.add_argument("--generation", action="store_true", help="also time the SymPy generation (minutes)")
+    parser.add_argument("--no-doc", action="store_true")
+    args = parser.parse_args(argv)
+    baseline = fma_peak([])
+    scalar = fma_peak(["-march=native", "-fno-tree-vectorize"])
+    vector = fma_peak(["-march=native"])
+    print(f"peak: baseline {baseline:.2f}, scalar FMA {scalar:.2f}, SIMD FMA {vector:.2f} GFLOP/s", flush=True)
+    rows = kernel_rows(args.repeats)
+    compiles = {r["variant"]: compile_seconds(r["variant"]) for r in rows}
+    generation = {}
+    if args.generation:
+        from ancfgen.symbolic.emit import render_variant
+
+        generation = {r["variant"]: render_variant(r["variant"])[1] for r in rows}
+    stamp = "> written by `python benchmarks/roofline.py` from the run's numbers — do not edit"
+    lines = ["# Kernel roofline", "", stamp, "", f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}",
+             (f"- measured peak of one core: baseline flags {baseline:.2f} GFLOP/s, scalar FMA {scalar:.2f} "
+              f"GFLOP/s, SIMD FMA (-march=native) {vector:.2f} GFLOP/s"), "", (__doc__ or "").split("\n\n", 1)[1], "",
+             "| variant | flavor | DOFs | force ns/el | force GFLOP/s | f+K ns/el | f+K flop/el | f+K GFLOP/s | "
+             "% baseline peak | % SIMD peak | compile s |" + (" generation s |" if generation else ""),
+             "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+             + (" ---: |" if generation else "")]
+    for r in rows:
+        gf = r["force_flop"] / r["force_ns"]
+        gk = r["tangent_flop"] / r["tangent_ns"]
+        lines.append(f"| {r['variant']} | {r['flavor']} | {r['ndof']} | {r['force_ns']:.0f} | {gf:.2f} | "
+                     f"{r['tangent_ns']:.0f} | {r['tangent_flop']} | {gk:.2f} | {100 * gk / baseline:.0f} | "
+                     f"{100 * gk / vector:.0f} | {compiles[r['variant']]:.1f} |"
+                     + (f" {generation[r['variant']]:.1f} |" if generation else ""))
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if not args.no_doc:
+        OUTPUT.write_text(text)
+        print(f"wrote {OUTPUT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
