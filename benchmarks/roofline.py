@@ -5,9 +5,10 @@ Run: ``python benchmarks/roofline.py [--repeats 30] [--generation] [--no-doc]``;
 ``docs/benchmarks/roofline.md`` with the numbers of this run.
 
 - Peak: a small C micro-benchmark compiled here with the kernels' compiler (gcc, -O3) runs 32 independent
-  multiply-add chains (2 flops each): with the kernels' own flags (baseline x86-64: SSE2, no FMA instruction),
-  scalar FMA (-march=native -fno-tree-vectorize) and SIMD FMA (-march=native: the compiler packs the chains
-  into AVX-512 or AVX2 registers, whatever the CPU has). Measured, not derived from flags and clock.
+  multiply-add chains (2 flops each): with the kernels' own flags (baseline x86-64: 2-wide SSE2 mul + add, no
+  FMA instruction) and with -march=native (the compiler packs the chains into AVX-512 or AVX2 FMAs, whatever
+  the CPU has). Measured, not derived from flags and clock. (A scalar variant with -fno-tree-vectorize keeps
+  the chains in memory and measures store forwarding, not the FPU, so it is not reported.)
 - Kernels: every variant's default flavor, the internal forces and forces + tangent of n_el elements per call
   (the prebuilt kernels, compiled with setup.py's flags: -O3 without -march, i.e. baseline x86-64 SSE2);
   flops per element from the generated code's operation counts (point functions) plus the generic
@@ -106,9 +107,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-doc", action="store_true")
     args = parser.parse_args(argv)
     baseline = fma_peak([])
-    scalar = fma_peak(["-march=native", "-fno-tree-vectorize"])
     vector = fma_peak(["-march=native"])
-    print(f"peak: baseline {baseline:.2f}, scalar FMA {scalar:.2f}, SIMD FMA {vector:.2f} GFLOP/s", flush=True)
+    print(f"peak: baseline flags {baseline:.2f}, SIMD FMA {vector:.2f} GFLOP/s", flush=True)
     rows = kernel_rows(args.repeats)
     compiles = {r["variant"]: compile_seconds(r["variant"]) for r in rows}
     generation = {}
@@ -118,8 +118,8 @@ def main(argv: list[str] | None = None) -> int:
         generation = {r["variant"]: render_variant(r["variant"])[1] for r in rows}
     stamp = "> written by `python benchmarks/roofline.py` from the run's numbers — do not edit"
     lines = ["# Kernel roofline", "", stamp, "", f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}",
-             (f"- measured peak of one core: baseline flags {baseline:.2f} GFLOP/s, scalar FMA {scalar:.2f} "
-              f"GFLOP/s, SIMD FMA (-march=native) {vector:.2f} GFLOP/s"), "", (__doc__ or "").split("\n\n", 1)[1], "",
+             (f"- measured peak of one core: baseline flags (SSE2) {baseline:.2f} GFLOP/s, SIMD FMA "
+              f"(-march=native) {vector:.2f} GFLOP/s"), "", (__doc__ or "").split("\n\n", 1)[1], "",
              "| variant | flavor | DOFs | force ns/el | force GFLOP/s | f+K ns/el | f+K flop/el | f+K GFLOP/s | "
              "% baseline peak | % SIMD peak | compile s |" + (" generation s |" if generation else ""),
              "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
