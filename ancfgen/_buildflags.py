@@ -1,7 +1,10 @@
 """The C compiler flags of every compiled kernel: the prebuilt ones (setup.py) and the on-demand ones
 (ancfgen.jit). Plain standard library, so that setup.py can run this file before ancfgen is importable.
 
--O3 always; ANCFGEN_MARCH (e.g. "native") adds -march=... for a machine-specific build.
+-O3 always, and -march=native by default: the kernels are built on the machine that runs them (editable or
+local installs), and the FMA/AVX instructions make them 1.3-2x faster (benchmarks/roofline.py: beam3243
+force + tangent 23 instead of 41 us/el). ANCFGEN_MARCH sets another target (e.g. "x86-64-v3"); "none" or ""
+leaves -march out (portable builds, e.g. wheels).
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ def compile_flags(environ: Mapping[str, str] | None = None) -> list[str]:
     """The extra compile arguments, from ``environ`` (default ``os.environ``)."""
     environ = os.environ if environ is None else environ
     flags = ["-O3", "-std=c99", "-fno-math-errno"]
-    if environ.get("ANCFGEN_MARCH"):
-        flags.append(f"-march={environ['ANCFGEN_MARCH']}")
+    march = environ.get("ANCFGEN_MARCH", "native")
+    if march and march != "none":
+        flags.append(f"-march={march}")
     return flags

@@ -107,7 +107,7 @@ def test_key_changes_with_every_input(monkeypatch):
     mutate("cython", lambda mp: mp.setattr(Cython, "__version__", "0.0"))
     mutate("compiler", lambda mp: mp.setenv("CC", "clang"))
     mutate("compiler version", lambda mp: mp.setattr(jit, "_compiler_version", lambda cc: "cc 0.0"))
-    mutate("flags", lambda mp: mp.setenv("ANCFGEN_MARCH", "native"))
+    mutate("flags", lambda mp: mp.setenv("ANCFGEN_MARCH", "x86-64-v2"))
     mutate("format", lambda mp: mp.setattr(jit, "FORMAT", jit.FORMAT + 1))
     assert len(set(changed.values()) | {base}) == len(changed) + 1, changed
 
