@@ -5,12 +5,13 @@ Run: ``python benchmarks/roofline.py [--repeats 30] [--generation] [--no-doc]``;
 ``docs/benchmarks/roofline.md`` with the numbers of this run.
 
 - Peak: a small C micro-benchmark compiled here with the kernels' compiler (gcc, -O3) runs 32 independent
-  multiply-add chains (2 flops each): with the kernels' own flags (baseline x86-64: 2-wide SSE2 mul + add, no
-  FMA instruction) and with -march=native (the compiler packs the chains into AVX-512 or AVX2 FMAs, whatever
+  multiply-add chains (2 flops each): with baseline x86-64 flags (2-wide SSE2 mul + add, no FMA instruction)
+  and with -march=native (the compiler packs the chains into AVX-512 or AVX2 FMAs, whatever
   the CPU has). Measured, not derived from flags and clock. (A scalar variant with -fno-tree-vectorize keeps
   the chains in memory and measures store forwarding, not the FPU, so it is not reported.)
 - Kernels: every variant's default flavor, the internal forces and forces + tangent of n_el elements per call
-  (the prebuilt kernels, compiled with setup.py's flags: -O3 without -march, i.e. baseline x86-64 SSE2);
+  (the installed kernels, compiled with setup.py's flags: -O3 -march=native unless ANCFGEN_MARCH says otherwise;
+  the flags of this run are in the header);
   flops per element from the generated code's operation counts (point functions) plus the generic
   interpolation and contraction multiply-adds (generated/<variant>.json), as benchmarks/kernels.py counts them.
 - Compile time: gcc -O3 -c of each generated/<variant>.c alone; generation time (SymPy derivation and
@@ -35,6 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from ancfgen._buildflags import compile_flags
 from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType, available_variants
 from ancfgen.mesh import Material, Section, straight_line
@@ -76,7 +78,7 @@ def fma_peak(flags: list[str], repeats: int = 5) -> float:
 def compile_seconds(variant: str) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        subprocess.run(["gcc", "-O3", "-std=c99", "-fno-math-errno", "-c", str(ROOT / "generated" / f"{variant}.c"),
+        subprocess.run(["gcc", *compile_flags(), "-c", str(ROOT / "generated" / f"{variant}.c"),
                         "-I", str(ROOT / "generated"), "-o", str(Path(tmp) / "k.o")], check=True)
         return time.perf_counter() - t0
 
@@ -119,9 +121,9 @@ def main(argv: list[str] | None = None) -> int:
     stamp = "> written by `python benchmarks/roofline.py` from the run's numbers — do not edit"
     lines = ["# Kernel roofline", "", stamp, "", f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}",
              (f"- measured peak of one core: baseline flags (SSE2) {baseline:.2f} GFLOP/s, SIMD FMA "
-              f"(-march=native) {vector:.2f} GFLOP/s"), "", (__doc__ or "").split("\n\n", 1)[1], "",
+              f"(-march=native) {vector:.2f} GFLOP/s"), f"- kernel build flags: {' '.join(compile_flags())}", "", (__doc__ or "").split("\n\n", 1)[1], "",
              "| variant | flavor | DOFs | force ns/el | force GFLOP/s | f+K ns/el | f+K flop/el | f+K GFLOP/s | "
-             "% baseline peak | % SIMD peak | compile s |" + (" generation s |" if generation else ""),
+             "% SSE2 peak | % SIMD peak | compile s |" + (" generation s |" if generation else ""),
              "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
              + (" ---: |" if generation else "")]
     for r in rows:
