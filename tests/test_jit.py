@@ -116,8 +116,10 @@ def test_flags_are_setup_pys():
     """One definition of the compile flags: setup.py runs ancfgen/_buildflags.py."""
     from ancfgen._buildflags import compile_flags
 
-    assert compile_flags({}) == ["-O3", "-std=c99", "-fno-math-errno"]
-    assert compile_flags({"ANCFGEN_MARCH": "native"})[-1] == "-march=native"
+    assert compile_flags({}) == ["-O3", "-std=c99", "-fno-math-errno", "-march=native"]  # the default
+    assert compile_flags({"ANCFGEN_MARCH": "x86-64-v3"})[-1] == "-march=x86-64-v3"
+    assert compile_flags({"ANCFGEN_MARCH": "none"}) == compile_flags({"ANCFGEN_MARCH": ""}) == [
+        "-O3", "-std=c99", "-fno-math-errno"]
     assert "_buildflags.py" in (Path(__file__).parents[1] / "setup.py").read_text()
 
 
