@@ -36,7 +36,7 @@ class BandedPattern:
     def factor(self, values: np.ndarray, extra: sps.spmatrix | None = None) -> BandedLU:
         """LU of the matrix with CSR values ``values`` (plus ``extra``, which must lie inside the band)."""
         ab = np.zeros((2 * self.kl + self.ku + 1, self.n), order="F")
-        np.add.at(ab, (self.band_rows, self.cols), values)
+        ab[self.band_rows, self.cols] = values  # CSR entries are unique
         if extra is not None:
             c = extra.tocoo()
             if c.nnz:

@@ -44,6 +44,7 @@ from ancfgen.element import ElementType
 from ancfgen.loads import LoadSet
 from ancfgen.mesh import Material, Section, straight_line
 from ancfgen.static import StaticSettings, solve_static
+from benchmarks.locking import clamped_dofs
 from tests.reference.elastica import cantilever_tip
 
 try:
@@ -95,11 +96,7 @@ def ancfgen_static(variant, options, quadrature, n_el, P):
     el = ElementType(variant, options, quadrature)
     mesh = straight_line(el, [0.0, 0.0], [L, 0.0], n_el, Material(E, NU, 7850.0), Section("rectangle", SIDE, SIDE))
     fixed = np.zeros(mesh.n_dof, bool)
-    for vector in ("r", "r_y"):
-        if vector in el.node_vectors:
-            fixed[[mesh.dof(0, vector, i) for i in range(el.n_components)]] = True
-    if "r_x" in el.node_vectors:
-        fixed[mesh.dof(0, "r_x", 1)] = True
+    fixed[clamped_dofs(mesh)] = True
     asm = Assembly(mesh, fixed)
     loads = LoadSet(mesh)
     loads.add_force(mesh.end_node, [0.0, -P])
