@@ -57,16 +57,27 @@ def _docs(args) -> int:
     return 0
 
 
+REPORTS = ("workprecision", "roofline", "hard_cases")  # benchmarks/<name>.py, each main(argv) -> int
+
+
 def _bench(args) -> int:
-    """The work-precision report (benchmarks/workprecision.py in the source tree)."""
+    """The reports of docs/benchmarks/ (benchmarks/<report>.py in the source tree), one after the other."""
     import importlib
 
     root = str(repository_root())
     if root not in sys.path:
         sys.path.insert(0, root)
-    module = importlib.import_module("benchmarks.workprecision")
-    argv = ["--repeats", str(args.repeats)] + (["--quick"] if args.quick else []) + (["--no-doc"] if args.no_doc else [])
-    return module.main(argv)
+    unknown = set(args.reports) - set(REPORTS)
+    if unknown:
+        print(f"ancfgen bench: unknown report(s) {sorted(unknown)}; known: {', '.join(REPORTS)}", file=sys.stderr)
+        return 2
+    argv = ((["--repeats", str(args.repeats)] if args.repeats is not None else []) + (["--quick"] if args.quick else [])
+            + (["--no-doc"] if args.no_doc else []) + ["--scheduler", args.scheduler])
+    status = 0
+    for name in args.reports or REPORTS:
+        print(f"== ancfgen bench: {name}", flush=True)
+        status = max(status, importlib.import_module(f"benchmarks.{name}").main(argv))
+    return status
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -84,10 +95,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("variants", nargs="*", help="variants (default: all)")
     p.add_argument("--check", action="store_true", help="exit 1 if the committed pages are stale")
     p.set_defaults(func=_docs)
-    p = sub.add_parser("bench", help="work-precision report against Exudyn -> docs/benchmarks/workprecision.md")
-    p.add_argument("--repeats", type=int, default=3, help="timed repeats per point (medians)")
-    p.add_argument("--quick", action="store_true", help="fewer meshes and a shorter pendulum (a smoke run)")
+    p = sub.add_parser("bench", help="the benchmark reports of docs/benchmarks/ (work-precision against Exudyn, ...)")
+    p.add_argument("reports", nargs="*", help=f"reports to run (default: all): {', '.join(REPORTS)}")
+    p.add_argument("--repeats", type=int, default=None, help="timed repeats per point (default: each report's)")
+    p.add_argument("--quick", action="store_true", help="fewer points (a smoke run, not for the report)")
     p.add_argument("--no-doc", action="store_true", help="print only; do not write docs/benchmarks/")
+    p.add_argument("--scheduler", default="serial",
+                   help="serial (default), local (Dask cluster here) or a Dask scheduler address")
     p.set_defaults(func=_bench)
     args = parser.parse_args(argv)
     return args.func(args)

@@ -20,7 +20,6 @@ Run: ``python benchmarks/roofline.py [--repeats 30] [--generation] [--no-doc]``;
 
 from __future__ import annotations
 
-import argparse
 import platform
 import statistics
 import subprocess
@@ -40,6 +39,7 @@ from ancfgen._buildflags import compile_flags
 from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType, available_variants
 from ancfgen.mesh import Material, Section, straight_line
+from benchmarks.common import report_parser
 from benchmarks.kernels import flops_per_element, median_call
 
 OUTPUT = ROOT / "docs" / "benchmarks" / "roofline.md"
@@ -103,10 +103,8 @@ def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="kernel roofline")
-    parser.add_argument("--repeats", type=int, default=30)
+    parser = report_parser("kernel roofline", repeats=30)
     parser.add_argument("--generation", action="store_true", help="also time the SymPy generation (minutes)")
-    parser.add_argument("--no-doc", action="store_true")
     args = parser.parse_args(argv)
     baseline = fma_peak([])
     vector = fma_peak(["-march=native"])

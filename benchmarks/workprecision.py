@@ -25,7 +25,6 @@ machine falls on both. Ratios are ancfgen / Exudyn of the medians measured in th
 
 from __future__ import annotations
 
-import argparse
 import math
 import statistics
 import sys
@@ -44,6 +43,7 @@ from ancfgen.element import ElementType
 from ancfgen.loads import LoadSet
 from ancfgen.mesh import Material, Section, straight_line
 from ancfgen.static import StaticSettings, solve_static
+from benchmarks.common import report_parser
 from benchmarks.locking import clamped_dofs
 from tests.reference.elastica import cantilever_tip
 
@@ -298,10 +298,7 @@ def report(static: dict, pendulum: list[Point], pendulum_ref: np.ndarray, repeat
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="work-precision report, ancfgen and Exudyn")
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--quick", action="store_true", help="fewer meshes and a shorter pendulum (a smoke run)")
-    parser.add_argument("--no-doc", action="store_true", help="print only; do not write docs/benchmarks/")
+    parser = report_parser("work-precision report, ancfgen and Exudyn", repeats=3)
     args = parser.parse_args(argv)
     meshes = (8, 16) if args.quick else (8, 16, 32, 64, 128)
     sizes = (16,) if args.quick else (16, 32, 64)
