@@ -394,6 +394,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     st = integ.initial_state(q0, v0)
     result = DynamicResult(False, "", st)
     h, h_min = s.h, s.h_min or s.h / 1024
+    h_smallest = h
     if record:
         record(st, {"iterations": 0, "h": 0.0})
     while st.t < s.t_end * (1 - 1e-12):
@@ -413,7 +414,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
             result.rejected_steps += 1
             h /= 2
             if h < h_min:
-                result.message = (f"stopped at t = {st.t:.6g}: the step to {st.t + 2 * h:.6g} failed ({why}) and "
+                result.message = (f"stopped at t = {st.t:.6g}: the step to {st.t + h_step:.6g} failed ({why}) and "
                                   f"the step size fell below h_min = {h_min:.3g}; every step until then is kept")
                 break
             continue
@@ -429,6 +430,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         if abs(new.t - s.t_end) < 1e-9 * h_step:
             new.t = s.t_end
         st = new
+        h_smallest = min(h_smallest, h_step)
         result.steps += 1
         result.newton_iterations += iters
         if iters <= s.easy_iterations and h < s.h:
@@ -440,6 +442,13 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     else:
         result.converged = True
         result.message = f"reached t = {st.t:.6g} in {result.steps} steps, {result.newton_iterations} iterations"
+        if result.rejected_steps:
+            result.message += (f"; {result.rejected_steps} failed steps were retried with half the step (smallest "
+                               f"step taken {h_smallest:.3g})")
+            if s.tol_increment < 10 * np.finfo(float).eps:
+                result.message += (f" -- tol_increment = {s.tol_increment:g} is below double-precision round-off: "
+                                   f"a step passes only once its Newton increment vanishes, so steps were cut until "
+                                   f"it did; loosen it (e.g. to 1e-12)")
     result.state = st
     result.factorizations = compiled.stepper.factorizations if compiled else integ.factorizations
     result.seconds = time.perf_counter() - t0

@@ -14,7 +14,9 @@ A step that diverges (non-finite values, a singular tangent, or no convergence i
 retried with half the load increment (a tangent whose smallest LU pivot is below singular_pivot times
 the largest counts as singular: a mechanism or a zero-energy mode of an under-integrated element); a step that converges in few iterations lets the next one grow.
 When the increment falls below min_step the solver stops with a message and returns the last converged
-state -- never a NaN.
+state -- never a NaN. An increment tolerance below the round-off of the coordinates (the residual at its floor,
+|delta| / size stagnating below 1e-12) stops the solver at once with a message that names the tolerance: a
+smaller load step would not help.
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ import scipy.sparse.linalg as spla
 
 from .assembly import Assembly
 from .loads import LoadSet
+
+ROUNDOFF_INCREMENT = 1e-12  # |de| / size below which a stagnating increment is round-off, not slow convergence
 
 
 @dataclass(frozen=True)
@@ -81,6 +85,11 @@ class _Diverged(Exception):
     pass
 
 
+class _Unreachable(Exception):
+    """The residual is at its round-off floor but the increment tolerance is below what round-off lets |de| reach:
+    a smaller load step cannot help."""
+
+
 def _factor(asm: Assembly, K, extra, s: StaticSettings):
     """(solve, |K| @ |x|) of the tangent K + extra: banded LU for band patterns (line meshes), else sparse LU.
     Raises _Diverged for a singular tangent."""
@@ -109,6 +118,7 @@ def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: Static
     e = e0.copy()
     free = asm.free
     sizes = asm.coordinate_scales(length)[free]
+    previous = np.inf
     for it in range(1, s.max_iterations + 1):
         Qi, K, _ = asm.internal(e)
         F = loads.force(e)[free] * lam
@@ -126,8 +136,14 @@ def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: Static
         inc = float(np.max(np.abs(delta) / sizes)) if len(delta) else 0.0
         scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Qi)))
         floor = 100 * np.finfo(float).eps * float(np.linalg.norm(absmul(e[free])))
-        if res <= s.rtol_residual * scale + s.atol_residual + floor and inc <= s.rtol_increment:
+        residual_ok = res <= s.rtol_residual * scale + s.atol_residual + floor
+        if residual_ok and inc <= s.rtol_increment:
             return e, it, res, inc
+        if residual_ok and it >= 3 and inc <= ROUNDOFF_INCREMENT and inc > previous / 2:
+            raise _Unreachable(f"the residual is at its round-off floor (|R| = {res:.3e}) and |de| = {inc:.3e} stopped "
+                               f"falling, above rtol_increment = {s.rtol_increment:g}: the increment tolerance is below "
+                               f"the round-off of the coordinates; loosen rtol_increment (e.g. to 1e-12)")
+        previous = inc
     raise _Diverged(f"no convergence in {s.max_iterations} iterations (|R| = {res:.3e}, |de| = {inc:.3e})")
 
 
@@ -144,6 +160,10 @@ def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None 
         target = min(1.0, lam + step)
         try:
             e_new, iters, res, inc = _newton(asm, loads, e, target, s, length_scale)
+        except _Unreachable as why:
+            result.message = (f"stopped at load factor {lam:.6g}: step to {target:.6g}: {why}; "
+                              f"the result is the last converged state")
+            break
         except _Diverged as why:
             result.rejected_steps += 1
             step /= 2

@@ -278,17 +278,16 @@ def test_static_tolerances_from_1e14_to_1e4():
 
 
 def test_static_increment_tolerance_below_roundoff_stops_with_a_message():
-    """rtol_increment = 1e-16 is below the round-off of the increment (|de| stagnates at ~2e-15 L): the solver does
-    not loop forever -- it halves the load step down to min_step (17 retries of 30 iterations, < 1 s) and stops
-    with the stagnant |de| in the message, keeping the last converged state (here the reference state or an
-    early load factor), never a NaN. (The message blames the load increment; the real cause is the tolerance,
-    which the numbers in it show.)"""
+    """rtol_increment = 1e-16 is below the round-off of the increment (|de| stagnates at ~1e-15 L while the residual
+    sits at its floor): the solver stops at once -- no load-step halving, which could not help -- with a message
+    that blames the tolerance and shows the stagnant |de|, keeping the last converged state, never a NaN."""
     result, _tip, _ref, (asm, loads) = tolerance_cantilever(1e-16)
     assert not result.converged
-    assert "no convergence in 30 iterations" in result.message and "min_step" in result.message
+    assert "rtol_increment = 1e-16" in result.message and "round-off" in result.message
+    assert "min_step" not in result.message and result.rejected_steps == 0
     assert "last converged state" in result.message
-    de = float(result.message.split("|de| = ")[1].split(")")[0])
-    assert de < 1e-13  # the increment is at round-off: the tolerance, not the load step, is the cause
+    de = float(result.message.split("|de| = ")[1].split(" ")[0])
+    assert 1e-16 < de < 1e-13  # the increment is at round-off
     assert np.all(np.isfinite(result.e)) and result.load_factor < 1
     Q, _, _ = asm.internal(result.e, tangent=False)
     R = Q - result.load_factor * loads.force(result.e)[asm.free]
@@ -298,7 +297,8 @@ def test_static_increment_tolerance_below_roundoff_stops_with_a_message():
 def test_dynamic_tolerances_from_1e14_to_1e4():
     """Pendulum, h = 1e-3 s, 50 steps, tol_increment = tol: all converge with no cut step; the distance of the
     final state to the tol = 1e-14 run grows with tol and stays below it; below round-off (1e-16) the run still
-    ends (steps are cut until the increments pass), converged, with no NaN."""
+    ends (steps are cut until the increments pass), converged, with no NaN, and its message says how many steps
+    were cut and that the tolerance is below round-off."""
     runs = {tol: pendulum(8, 0.01, 1e-3, 0.05, tol_increment=tol) for tol in (1e-14, 1e-10, 1e-6, 1e-4)}
     for r, energy, _ in runs.values():
         assert r.converged and r.rejected_steps == 0, r.message
@@ -311,3 +311,5 @@ def test_dynamic_tolerances_from_1e14_to_1e4():
     assert iterations == sorted(iterations, reverse=True), iterations
     r, energy, _ = pendulum(8, 0.01, 1e-3, 0.05, tol_increment=1e-16)
     assert r.converged and np.all(np.isfinite(r.state.q)) and np.isfinite(energy)
+    assert r.rejected_steps > 0 and f"{r.rejected_steps} failed steps were retried" in r.message
+    assert "tol_increment = 1e-16 is below double-precision round-off" in r.message
