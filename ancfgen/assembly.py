@@ -83,12 +83,21 @@ class Assembly:
 
     def internal(self, e: np.ndarray, tangent: bool = True, energy: bool = False):
         """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""
+        W = np.zeros(self.mesh.n_elements) if energy else None
+        Q, Kv = self.internal_values(e, tangent, W)
+        return Q, (self.tangent_matrix(Kv) if tangent else None), (W.sum() if energy else None)
+
+    def internal_values(self, e: np.ndarray, tangent: bool = True, energy: np.ndarray | None = None):
+        """Q_int on the free DOFs and the tangent's CSR values (pattern indptr, indices), without building a
+        matrix object (the static Newton loop factors the values directly); energy per element into ``energy``."""
         Q = np.zeros(self.n_free)
         Kv = np.zeros(self.nnz) if tangent else None
-        W = np.zeros(self.mesh.n_elements) if energy else None
-        self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, self.rdofs, Q, self.kmap, Kv, W)
-        K = sps.csr_matrix((Kv, self.indices, self.indptr), shape=(self.n_free, self.n_free)) if tangent else None
-        return Q, K, (W.sum() if energy else None)
+        self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, self.rdofs, Q, self.kmap, Kv, energy)
+        return Q, Kv
+
+    def tangent_matrix(self, values: np.ndarray) -> sps.csr_matrix:
+        """The CSR matrix of tangent values on the free DOFs."""
+        return sps.csr_matrix((values, self.indices, self.indptr), shape=(self.n_free, self.n_free))
 
     def internal_full(self, e: np.ndarray) -> np.ndarray:
         """Q_int on all DOFs (at fixed DOFs: the reactions' negatives in equilibrium)."""

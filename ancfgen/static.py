@@ -21,6 +21,7 @@ smaller load step would not help.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -30,6 +31,7 @@ import scipy.sparse.linalg as spla
 from .assembly import Assembly
 from .loads import LoadSet
 
+EPS = float(np.finfo(float).eps)
 ROUNDOFF_INCREMENT = 1e-12  # |de| / size below which a stagnating increment is round-off, not slow convergence
 
 
@@ -90,16 +92,17 @@ class _Unreachable(Exception):
     a smaller load step cannot help."""
 
 
-def _factor(asm: Assembly, K, extra, s: StaticSettings):
-    """(solve, |K| @ |x|) of the tangent K + extra: banded LU for band patterns (line meshes), else sparse LU.
-    Raises _Diverged for a singular tangent."""
+def _factor(asm: Assembly, Kv: np.ndarray, extra, s: StaticSettings):
+    """(solve, |K| @ |x|) of the tangent (CSR values Kv) + extra: banded LU for band patterns (line meshes), else
+    sparse LU. Raises _Diverged for a singular tangent."""
     band = asm.band_pattern()
     if band is not None:
-        lu = band.factor(K.data, extra)
+        lu = band.factor(Kv, extra)
         ratio = 0.0 if lu.singular else lu.pivot_ratio()
-        solve, absmul = lu.solve, (lambda x: band.abs_matvec(K.data, x) + (abs(extra) @ np.abs(x) if extra is not None
-                                                                          else 0.0))
+        solve, absmul = lu.solve, (lambda x: band.abs_matvec(Kv, x) + (abs(extra) @ np.abs(x) if extra is not None
+                                                                       else 0.0))
     else:
+        K = asm.tangent_matrix(Kv)
         A = K if extra is None else K + extra
         try:
             splu = spla.splu(A.tocsc())
@@ -114,28 +117,33 @@ def _factor(asm: Assembly, K, extra, s: StaticSettings):
     return solve, absmul
 
 
+def _finite(*arrays: np.ndarray) -> bool:
+    """All entries finite: their sums are (a sum overflowing to inf counts as divergence too)."""
+    return math.isfinite(sum(float(a.sum()) for a in arrays))
+
+
 def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: StaticSettings, length: float):
     e = e0.copy()
     free = asm.free
     sizes = asm.coordinate_scales(length)[free]
     previous = np.inf
     for it in range(1, s.max_iterations + 1):
-        Qi, K, _ = asm.internal(e)
+        Qi, Kv = asm.internal_values(e)
         F = loads.force(e)[free] * lam
         R = Qi - F
         J = loads.jacobian(e)
         extra = None if J is None else -lam * J[free][:, free]
-        if not (np.all(np.isfinite(R)) and np.all(np.isfinite(K.data))):
+        if not _finite(R, Kv):
             raise _Diverged("non-finite residual or tangent")
-        res = float(np.linalg.norm(R))
-        solve, absmul = _factor(asm, K, extra, s)
+        res = math.sqrt(R @ R)
+        solve, absmul = _factor(asm, Kv, extra, s)
         delta = solve(-R)
-        if not np.all(np.isfinite(delta)):
+        if not _finite(delta):
             raise _Diverged("non-finite increment")
         e[free] += delta
         inc = float(np.max(np.abs(delta) / sizes)) if len(delta) else 0.0
-        scale = max(float(np.linalg.norm(F)), float(np.linalg.norm(Qi)))
-        floor = 100 * np.finfo(float).eps * float(np.linalg.norm(absmul(e[free])))
+        scale = math.sqrt(max(F @ F, Qi @ Qi))
+        floor = 100 * EPS * math.sqrt(float((m := absmul(e[free])) @ m))
         residual_ok = res <= s.rtol_residual * scale + s.atol_residual + floor
         if residual_ok and inc <= s.rtol_increment:
             return e, it, res, inc
