@@ -1,7 +1,7 @@
 """Kernel roofline: ns per element per call, floating-point work per call, achieved GFLOP/s against this core's
 measured FMA peak.
 
-Run: ``python benchmarks/roofline.py [--repeats 30] [--generation] [--no-doc]``; writes
+Run: ``python benchmarks/roofline.py [--repeats 30] [--quick] [--no-doc]``; writes
 ``docs/benchmarks/roofline.md`` with the numbers of this run.
 
 - Peak: a small C micro-benchmark compiled here with the kernels' compiler (gcc, -O3) runs 32 independent
@@ -15,7 +15,7 @@ Run: ``python benchmarks/roofline.py [--repeats 30] [--generation] [--no-doc]``;
   flops per element from the generated code's operation counts (point functions) plus the generic
   interpolation and contraction multiply-adds (generated/<variant>.json), as benchmarks/kernels.py counts them.
 - Compile time: gcc -O3 -c of each generated/<variant>.c alone; generation time (SymPy derivation and
-  rendering, ``--generation``) from ``render_variant``.
+  rendering of every prebuilt option set; minutes in all, skipped by ``--quick``) from ``render_variant``.
 """
 
 from __future__ import annotations
@@ -104,7 +104,6 @@ def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = report_parser("kernel roofline", repeats=30)
-    parser.add_argument("--generation", action="store_true", help="also time the SymPy generation (minutes)")
     args = parser.parse_args(argv)
     baseline = fma_peak([])
     vector = fma_peak(["-march=native"])
@@ -112,11 +111,11 @@ def main(argv: list[str] | None = None) -> int:
     rows = kernel_rows(args.repeats)
     compiles = {r["variant"]: compile_seconds(r["variant"]) for r in rows}
     generation = {}
-    if args.generation:
+    if not args.quick:
         from ancfgen.symbolic.emit import render_variant
 
         generation = {r["variant"]: render_variant(r["variant"])[1] for r in rows}
-    stamp = "> written by `python benchmarks/roofline.py` from the run's numbers — do not edit"
+    stamp = "> written by `ancfgen bench roofline` (benchmarks/roofline.py) from the run's numbers — do not edit"
     lines = ["# Kernel roofline", "", stamp, "", f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}",
              (f"- measured peak of one core: baseline flags (SSE2) {baseline:.2f} GFLOP/s, SIMD FMA "
               f"(-march=native) {vector:.2f} GFLOP/s"), f"- kernel build flags: {' '.join(compile_flags())}", "", (__doc__ or "").split("\n\n", 1)[1], "",
