@@ -166,7 +166,8 @@ def _squared_measure(density: sp.Expr, modulus: sp.Expr, weight: sp.Expr) -> sp.
 
 
 def _density_symbol(term: EnergyTerm) -> sp.Symbol:
-    return sp.Symbol(rf"\psi_{{\mathrm{{{term.name}}}}}")
+    name = term.name.replace("_", r"\_")  # a term name is text: its underscores are not subscripts
+    return sp.Symbol(rf"\psi_{{\mathrm{{{name}}}}}")
 
 
 def _term(spec: ElementSpec, name: str) -> EnergyTerm:
