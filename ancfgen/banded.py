@@ -33,16 +33,22 @@ class BandedPattern:
         p = cls(n, indptr, indices)
         return p if n and max(p.kl, p.ku) <= max(8, MAX_BAND_FRACTION * n) else None
 
+    def holds(self, extra: sps.spmatrix | None) -> bool:
+        """Whether the entries of ``extra`` (e.g. a load Jacobian) lie inside the band."""
+        if extra is None or extra.nnz == 0:
+            return True
+        c = extra.tocoo()
+        return bool((c.row - c.col).max() <= self.kl and (c.col - c.row).max() <= self.ku)
+
     def factor(self, values: np.ndarray, extra: sps.spmatrix | None = None) -> BandedLU:
-        """LU of the matrix with CSR values ``values`` (plus ``extra``, which must lie inside the band)."""
+        """LU of the matrix with CSR values ``values`` (plus ``extra``, which must lie inside the band: see holds)."""
         ab = np.zeros((2 * self.kl + self.ku + 1, self.n), order="F")
         ab[self.band_rows, self.cols] = values  # CSR entries are unique
         if extra is not None:
+            if not self.holds(extra):
+                raise ValueError("extra entries outside the band")
             c = extra.tocoo()
-            if c.nnz:
-                if (c.row - c.col).max() > self.kl or (c.col - c.row).max() > self.ku:
-                    raise ValueError("extra entries outside the band")
-                np.add.at(ab, (self.kl + self.ku + c.row - c.col, c.col), c.data)
+            np.add.at(ab, (self.kl + self.ku + c.row - c.col, c.col), c.data)
         lu, ipiv, info = lapack.dgbtrf(ab, self.kl, self.ku, overwrite_ab=True)
         return BandedLU(self, lu, ipiv, info)
 

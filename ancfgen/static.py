@@ -94,9 +94,10 @@ class _Unreachable(Exception):
 
 def _factor(asm: Assembly, Kv: np.ndarray, extra, s: StaticSettings):
     """(solve, |K| @ |x|) of the tangent (CSR values Kv) + extra: banded LU for band patterns (line meshes), else
-    sparse LU. Raises _Diverged for a singular tangent."""
+    sparse LU (also when a load Jacobian ``extra`` reaches outside the band). Raises _Diverged for a singular
+    tangent."""
     band = asm.band_pattern()
-    if band is not None:
+    if band is not None and band.holds(extra):
         lu = band.factor(Kv, extra)
         ratio = 0.0 if lu.singular else lu.pivot_ratio()
         solve, absmul = lu.solve, (lambda x: band.abs_matvec(Kv, x) + (abs(extra) @ np.abs(x) if extra is not None
