@@ -9,7 +9,7 @@ import pytest
 
 from ancfgen.cli import main
 from ancfgen.symbolic.elements import VARIANTS
-from ancfgen.symbolic.emit import generate, render_loads, render_variant
+from ancfgen.symbolic.emit import generate, render_constraints, render_loads, render_variant
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
@@ -26,15 +26,15 @@ def test_rendering_is_deterministic_and_committed(variant):
             assert "do not edit" in text.splitlines()[1] + text.splitlines()[2]
 
 
-def test_loads_module_is_current():
-    for name, text in render_loads().items():
-        assert (GENERATED / name).read_text() == text
+def test_loads_and_constraint_modules_are_current():
+    for name, text in (render_loads() | render_constraints()).items():
+        assert (GENERATED / name).read_text() == text, f"generated/{name} is stale: run `ancfgen generate`"
 
 
 def test_check_fails_on_a_stale_file_and_generate_repairs_it(tmp_path, capsys):
     out = tmp_path / "generated"
     shutil.copytree(GENERATED, out, ignore=shutil.ignore_patterns("*.so", "__pycache__", "*_binding.c"))
-    assert generate(None, out, check=True, log=lambda *a: None) == 0
+    assert generate(["cable2d"], out, check=True, log=lambda *a: None) == 0
     stale = out / "cable2d.c"
     stale.write_text(stale.read_text().replace("#define NV 4", "#define NV 5"))
     messages = []
@@ -45,4 +45,6 @@ def test_check_fails_on_a_stale_file_and_generate_repairs_it(tmp_path, capsys):
 
 
 def test_cli_generate_check_passes_on_the_committed_tree():
-    assert main(["generate", "--check"]) == 0
+    """The CLI path, on one variant (every variant is compared above; CI's `ancfgen generate --check` compares
+    the whole tree once more)."""
+    assert main(["generate", "--check", "cable2d"]) == 0
