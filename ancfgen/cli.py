@@ -1,4 +1,4 @@
-"""Command line: ``ancfgen run | generate | docs | bench``."""
+"""Command line: ``ancfgen run | sweep | generate | docs | bench``."""
 
 from __future__ import annotations
 
@@ -31,6 +31,32 @@ def _run(args) -> int:
         print("ancfgen: interrupted", file=sys.stderr)
         return 130
     return 0 if result.converged else 1
+
+
+def _sweep(args) -> int:
+    """A parameter study (ancfgen.sweep.study); the default scheduler is a local Dask cluster when Dask is
+    installed, else serial (with a note)."""
+    import os
+
+    from .scene import SceneError
+    from .sweep import SCALE_EXTRA, Runner, SchedulerError, SweepError, available, cases, parse_vary, study
+
+    scheduler = args.scheduler
+    if scheduler is None:
+        scheduler = "local" if available() else "serial"
+        if scheduler == "serial":
+            print(f"ancfgen sweep: Dask is not installed, running the cases one by one here ({SCALE_EXTRA} "
+                  "for a local cluster)", file=sys.stderr)
+    try:
+        vary = [parse_vary(v) for v in args.vary]
+        out = Path(args.out or Path("results") / f"{Path(args.scene).stem}_sweep")
+        todo = cases(args.scene, vary, out)  # an unknown key stops here, before a cluster starts
+        with Runner(scheduler, workers=min(len(todo), os.cpu_count() or 1)) as runner:
+            rows = study(todo, out, runner, log=lambda line: print(line, flush=True))
+    except (SceneError, SweepError, SchedulerError) as err:
+        print(f"ancfgen sweep: {err}", file=sys.stderr)
+        return 2
+    return 0 if all(r["converged"] for r in rows) else 1
 
 
 def _generate(args) -> int:
@@ -87,6 +113,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--out", help="results folder (default: [output] folder, or results/<name>)")
     p.set_defaults(func=_run)
+    p = sub.add_parser("sweep", help="a parameter study: run a scene for every combination of --vary values")
+    p.add_argument("scene", help="scene file (TOML)")
+    p.add_argument("--vary", action="append", required=True, metavar="KEY=V1,V2,...",
+                   help="a dotted scene key and its values, e.g. mesh.elements=8,16,32 or load.0.value.1=-1e5,-2e5 "
+                        "(repeat for a cartesian product)")
+    p.add_argument("--scheduler", default=None,
+                   help="local (default: a Dask cluster here, one worker process per core), serial, or a Dask "
+                        "scheduler address")
+    p.add_argument("--out", help="folder of the cases and the summary (default: results/<scene>_sweep)")
+    p.set_defaults(func=_sweep)
     p = sub.add_parser("generate", help="derive and emit the kernels into generated/")
     p.add_argument("variants", nargs="*", help="variants (default: all)")
     p.add_argument("--check", action="store_true", help="exit 1 and show the diff if generated/ is stale")
