@@ -23,6 +23,8 @@ from math import prod
 
 import numpy as np
 
+from .specialize import Specialization
+
 
 def available_variants() -> list[str]:
     """Variants with kernels in generated/."""
@@ -77,9 +79,11 @@ class ElementType:
 
     def __init__(self, variant: str, options: dict[str, str] | None = None,
                  quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle",
-                 jit: bool | None = None):
+                 jit: bool | None = None, specialize: Specialization | None = None):
         """``jit``: None (default) loads prebuilt kernels from ancfgen.generated and compiles the others on
-        demand (ancfgen.jit, cached); True compiles even a prebuilt option set; False never compiles."""
+        demand (ancfgen.jit, cached); True compiles even a prebuilt option set; False never compiles.
+        ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
+        (ancfgen.specialize; built on demand, after the general ones, which give the terms)."""
         self.meta = meta = variant_metadata(variant)
         self.variant = variant
         if section not in SECTIONS:
@@ -124,14 +128,20 @@ class ElementType:
         self.n_dof: int = meta["n_dof"]
         self.node_vectors: list[str] = [v for v, _ in meta["node_vectors"]]
         self.params: list[str] = meta["params"]
-        self._setup = getattr(self.module, f"setup_{self.flavor['id']}")
-        self._eval = getattr(self.module, f"eval_{self.flavor['id']}")
         quadrature = dict(quadrature or {})
         unknown = set(quadrature) - {t["name"] for t in self.flavor["terms"]}
         if unknown:
             raise ValueError(f"element {variant}: quadrature for unknown terms {sorted(unknown)}; "
                              f"terms: {[t['name'] for t in self.flavor['terms']]}")
         self.terms = tuple(self._term(t, quadrature.get(t["name"])) for t in self.flavor["terms"])
+        self.specialization = specialize or None
+        if self.specialization:
+            from . import jit as _jit
+
+            kernels = _jit.load(variant, self.options, specialization=self.specialization.payload(self.terms))
+            self.module, self.cache_path = kernels.module, kernels.path
+        self._setup = getattr(self.module, f"setup_{self.flavor['id']}")
+        self._eval = getattr(self.module, f"eval_{self.flavor['id']}")
 
     def _term(self, t: dict, order) -> Term:
         ndir = len(self.meta["directions"])
@@ -165,7 +175,14 @@ class ElementType:
         """The same variant, options and quadrature with another section rule."""
         if section == self.section:
             return self
-        return ElementType(self.variant, self.options, self._quadrature_arg, section, self.jit)
+        return ElementType(self.variant, self.options, self._quadrature_arg, section, self.jit, self.specialization)
+
+    def specialized(self, c_row=None, *, quadrature: bool = True, fold: str | list[str] = "section") -> ElementType:
+        """The same element with kernels specialized (ancfgen.specialize.Specialization.of): the quadrature
+        compiled in, and the parameters of ``fold`` ("none", "section": all but L, "all", or names) folded
+        in with their values in ``c_row`` (one row of the mesh's params)."""
+        spec = Specialization.of(self.params, c_row, quadrature=quadrature, fold=fold)
+        return ElementType(self.variant, self.options, self._quadrature_arg, self.section, self.jit, spec)
 
     def _section_integrals(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(rho L H T s_a s_b int_disk N_a N_b, rho L H T s_a int_disk N_a) per element, by rules exact for the
@@ -206,7 +223,10 @@ class ElementType:
 
     # ---- kernels ----------------------------------------------------------------------------------------
     def setup(self, dofs: np.ndarray, e_ref: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Point parameters per term, from the reference configuration."""
+        """Point parameters per term, from the reference configuration (checks the rows ``c`` against the
+        folded values of a specialization)."""
+        if self.specialization:
+            self.specialization.check(self.variant, self.params, c)
         args = []
         for term in self.terms:
             args += [term.table, term.points]

@@ -1,10 +1,11 @@
 """Kernels on demand: an option set that generated/ does not hold is derived, rendered and compiled into a
 cache keyed by a content hash, then loaded from there.
 
-    load(variant, options) -> JitKernels(meta, module, path, built)
+    load(variant, options, specialization=None) -> JitKernels(meta, module, path, built)
 
 Key: sha256 of everything that decides the compiled module (``key_inputs``): the variant's spec hash, the
-option set, the sources of the templates and of the derivation (symbolic/*.py, symbolic/elements/*.py), the SymPy, Cython, NumPy,
+option set, the specialization (folded parameter values and compiled-in quadrature rules: the sha256 of
+their canonical JSON; see ancfgen.specialize), the sources of the templates and of the derivation (symbolic/*.py, symbolic/elements/*.py), the SymPy, Cython, NumPy,
 Python and compiler versions, the compiler and its flags (``ancfgen._buildflags``, the ones of setup.py) and the
 format of a cache entry.
 
@@ -102,8 +103,14 @@ def _sources(package: str, suffix: str) -> list[tuple[str, str]]:
     return sorted((p.name, p.read_text()) for p in files.iterdir() if p.name.endswith(suffix))
 
 
-def key_inputs(variant: str, options: dict[str, str]) -> dict:
-    """Everything the compiled module depends on (the options completed with the spec's defaults)."""
+def specialization_hash(specialization: dict) -> str:
+    """sha256 of a specialization's canonical JSON (floats as repr: exact)."""
+    return hashlib.sha256(json.dumps(specialization, sort_keys=True).encode()).hexdigest()
+
+
+def key_inputs(variant: str, options: dict[str, str], specialization: dict | None = None) -> dict:
+    """Everything the compiled module depends on (the options completed with the spec's defaults); a
+    specialization adds the key "specialization" (general kernels keep their keys)."""
     import Cython
     import numpy
     import sympy
@@ -112,7 +119,7 @@ def key_inputs(variant: str, options: dict[str, str]) -> dict:
 
     spec = get_spec(variant)
     cc = tuple(_compiler())
-    return {
+    return ({"specialization": specialization_hash(specialization)} if specialization else {}) | {
         "format": FORMAT,
         "variant": variant,
         "spec_hash": spec.content_hash(),
@@ -309,8 +316,10 @@ cmd.run()
 """
 
 
-def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: Path, entry: Path) -> None:
-    """Render, compile and install ``entry``; on failure keep ``<key>.failed/build.log`` and raise."""
+def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: Path, entry: Path,
+           specialization: dict | None) -> None:
+    """Render, compile and install ``entry`` (with ``specialization.json`` when specialized); on failure keep
+    ``<key>.failed/build.log`` and raise."""
     from .symbolic.emit import render_variant
 
     tmp = root / f"{key}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}"
@@ -320,13 +329,16 @@ def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: 
     t0 = time.perf_counter()
     try:
         try:
-            files, t_render = render_variant(variant, [options])
+            files, t_render = render_variant(variant, [options], specialization)
+            if specialization:
+                files["specialization.json"] = json.dumps(specialization, sort_keys=True) + "\n"
             for filename, text in files.items():
                 target = f"{name}.pyx" if filename == f"{variant}_binding.pyx" else filename
                 (tmp / target).write_text(text)
             job = {"module": name, "sources": [f"{name}.pyx", f"{variant}.c"], "flags": inputs["flags"]}
             with open(logfile, "w") as out:
-                out.write(f"ancfgen.jit build of {variant} {options}\nkey {key}\n"
+                out.write(f"ancfgen.jit build of {variant} {options}{' (specialized)' if specialization else ''}"
+                          f"\nkey {key}\n"
                           f"rendered in {t_render:.2f} s\n{json.dumps(job)}\n\n")
                 out.flush()
                 env = dict(os.environ, CC=" ".join(inputs["compiler"]))
@@ -367,11 +379,12 @@ def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: 
     shutil.rmtree(root / f"{key}.failed", ignore_errors=True)
 
 
-def load(variant: str, options: dict[str, str] | None = None, *, wait_timeout: float | None = None) -> JitKernels:
-    """The kernels of ``variant`` for exactly ``options`` (completed with the defaults), from the cache, built
-    first when missing or corrupted. Raises JitBuildError (naming variant, options and the compiler log) when
-    the build fails."""
-    inputs = key_inputs(variant, options or {})
+def load(variant: str, options: dict[str, str] | None = None, *, specialization: dict | None = None,
+         wait_timeout: float | None = None) -> JitKernels:
+    """The kernels of ``variant`` for exactly ``options`` (completed with the defaults) and ``specialization``
+    (ancfgen.specialize.Specialization.payload), from the cache, built first when missing or corrupted.
+    Raises JitBuildError (naming variant, options and the compiler log) when the build fails."""
+    inputs = key_inputs(variant, options or {}, specialization)
     options = inputs["options"]
     key = cache_key(inputs)
     root = cache_root()
@@ -391,7 +404,7 @@ def load(variant: str, options: dict[str, str] | None = None, *, wait_timeout: f
                     log.warning("cache entry %s is corrupted (%s): rebuilding", entry, problem)
                 log.info("compiling kernels for %s %s (cached at %s)", variant, options, entry)
                 t0 = time.perf_counter()
-                _build(variant, options, inputs, key, root, entry)
+                _build(variant, options, inputs, key, root, entry, specialization)
                 log.info("compiled kernels for %s %s in %.1f s", variant, options, time.perf_counter() - t0)
                 built = True
         finally:

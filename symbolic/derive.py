@@ -9,8 +9,9 @@ Stages (each a function of the previous output only):
    which is M_s (x) I_D for one density; f_g = f (x) g on the spatial components).
 3. ``derive_term(spec, term, options)``: the energy density at a quadrature point as a function of the
    interpolated quantities q, with its exact gradient and Hessian, CSE'd; plus the reference point parameters.
-4. ``derive_element(spec, option_sets=None)``: all of the above for every prebuilt option set (or for the
-   given ones: the on-demand kernels of ``ancfgen.jit``) -> ``ElementIR``.
+4. ``derive_element(spec, option_sets=None, constants=None)``: all of the above for every prebuilt option set
+   (or for the given ones: the on-demand kernels of ``ancfgen.jit``) -> ``ElementIR``; ``constants`` folds
+   element parameters into the expressions as exact numbers before CSE (specialized kernels).
 """
 
 from __future__ import annotations
@@ -211,11 +212,25 @@ class TermContext:
         return _sym(f"p[{len(self.ref_exprs) - 1}]")
 
 
-def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str]) -> TermIR:
-    """psi = density(ctx) * prod(size); gradient and Hessian w.r.t. the parametric quantities q."""
+def folding(spec: ElementSpec, constants: dict[str, float] | None) -> dict[sp.Symbol, sp.Rational]:
+    """c[k] -> the exact binary value of the given float (parameters folded in as constants); checks names."""
+    params = param_symbols(spec)
+    unknown = set(constants or {}) - set(params)
+    if unknown:
+        raise ValueError(f"{spec.name}: cannot fold unknown parameters {sorted(unknown)}; known: {list(params)}")
+    return {params[name]: sp.Rational(float(value)) for name, value in (constants or {}).items()}
+
+
+def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
+                constants: dict[str, float] | None = None) -> TermIR:
+    """psi = density(ctx) * prod(size); gradient and Hessian w.r.t. the parametric quantities q. With
+    ``constants``, the code blocks have those parameters substituted (``psi_expr`` stays symbolic: whether a
+    term is emitted does not depend on the folded values)."""
     ctx = TermContext(spec, term, options)
     density = term.density(ctx)
-    psi = density * ctx.measure
+    symbolic_psi = density * ctx.measure
+    fold = folding(spec, constants)
+    psi = symbolic_psi.xreplace(fold)
     q = ctx.q_symbols
     grad = [sp.diff(psi, v) for v in q]
     hess = [sp.diff(grad[i], q[j]) for i in range(len(q)) for j in range(i, len(q))]
@@ -235,11 +250,11 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str]) ->
         default_quadrature=term.quadrature,
         n_q=len(q),
         n_p=len(ctx.ref_exprs),
-        ref=cse_block(list(ctx.ref_exprs)),
+        ref=cse_block([e.xreplace(fold) for e in ctx.ref_exprs]),
         psi=cse_block([psi]),
         grad=cse_block([psi, *grad]),
         hess=cse_block([psi, *grad, *hess]),
-        psi_expr=psi,
+        psi_expr=symbolic_psi,
         ref_exprs=tuple(ctx.ref_exprs),
     )
 
@@ -255,9 +270,11 @@ def option_sets(spec: ElementSpec) -> list[dict[str, str]]:
 _prebuilt_sets = option_sets  # derive_element's parameter of the same name shadows the function
 
 
-def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None = None) -> ElementIR:
+def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None = None,
+                   constants: dict[str, float] | None = None) -> ElementIR:
     """The kernel IR of ``spec`` for its prebuilt option sets, or for ``option_sets`` (each completed with the
-    defaults and checked) when given."""
+    defaults and checked) when given; ``constants`` ({parameter: value}) are folded into every expression."""
+    fold = folding(spec, constants)
     params = param_symbols(spec)
     sizes = {s: params[s] for s in spec.sizes}
     shapes = shape_functions(spec)
@@ -268,7 +285,7 @@ def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None =
     chosen = _prebuilt_sets(spec) if option_sets is None else [spec.check_options(o) for o in option_sets]
     for opts in chosen:
         # a term whose density vanishes for this option set is not emitted
-        terms = tuple(t for t in (derive_term(spec, t, opts) for t in spec.terms) if t.psi_expr != 0)
+        terms = tuple(t for t in (derive_term(spec, t, opts, constants) for t in spec.terms) if t.psi_expr != 0)
         flavors.append(FlavorIR(flavor_id(opts), tuple(sorted(opts.items())), terms))
     n = spec.n_vectors
     return ElementIR(
@@ -286,11 +303,11 @@ def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None =
         domain=tuple((float(lo), float(hi)) for lo, hi in spec.domain),
         node_vectors=spec.node_vectors,
         params=spec.params,
-        vector_scale=scale,
+        vector_scale=tuple(s.xreplace(fold) for s in scale),
         shape_coefficients=shapes.coefficients,
         basis=spec.basis,
-        mass=cse_block([m[a][b] for _, m in blocks for a in range(n) for b in range(n)]),
-        gravity=cse_block(gravity),
+        mass=cse_block([m[a][b].xreplace(fold) for _, m in blocks for a in range(n) for b in range(n)]),
+        gravity=cse_block([f.xreplace(fold) for f in gravity]),
         flavors=tuple(flavors),
         options=tuple((k, tuple(v)) for k, v in sorted(spec.options.items())),
     )

@@ -72,7 +72,29 @@ def _hess_targets(n: int) -> list[str]:
     return out
 
 
-def _term_context(t: TermIR, n_vectors: int, dim: int) -> dict:
+def _c_array(name: str, values: list[float]) -> list[str]:
+    """A static const double array, every value printed to round-trip (repr) and eight to a line."""
+    rows = [", ".join(repr(float(v)) for v in values[k:k + 8]) for k in range(0, len(values), 8)]
+    return [f"static const double {name}[{len(values)}] = {{", *(f"    {r}," for r in rows), "};"]
+
+
+def _fixed_rule(prefix: str, t: TermIR, n_m: int, n_vectors: int, rule: dict | None) -> dict:
+    """How the eval kernel reads the term's quadrature: the runtime arguments (np_, tab_, w_), or with
+    ``rule`` ({"table": n_points x n_m x n_vectors, "weights": n_points}) compile-time constants."""
+    if rule is None:
+        return {"np": f"np_{t.name}", "tab": f"tab_{t.name}", "w": f"w_{t.name}", "rule_code": []}
+    n_points = len(rule["weights"])
+    table = [float(v) for point in rule["table"] for row in point for v in row]
+    if len(table) != n_points * n_m * n_vectors:
+        raise ValueError(f"term {t.name}: a fixed rule of {n_points} points needs a table of "
+                         f"{n_points} x {n_m} x {n_vectors} values, got {len(table)}")
+    return {"np": f"NPF_{prefix}", "tab": f"TABF_{prefix}", "w": f"WF_{prefix}",
+            "rule_code": [f"/* fixed quadrature: {n_points} points compiled in (eval ignores np_, tab_, w_) */",
+                          f"#define NPF_{prefix} {n_points}",
+                          *_c_array(f"TABF_{prefix}", table), *_c_array(f"WF_{prefix}", rule["weights"])]}
+
+
+def _term_context(t: TermIR, n_vectors: int, dim: int, prefix: str = "", rule: dict | None = None) -> dict:
     if "*/" in t.description:  # it is printed inside a C comment
         raise ValueError(f"term {t.name}: the description {t.description!r} contains '*/'")
     n_m = len(t.quantities) + len(t.fixed)
@@ -98,6 +120,7 @@ def _term_context(t: TermIR, n_vectors: int, dim: int) -> dict:
         "flops_interp": 2 * n_m * dim * n_vectors,
         "flops_force": 2 * n_vectors * n_m * dim,
         "flops_tangent": 2 * n_vectors * dim * t.n_q * n_m + 2 * n_vectors * n_vectors * dim * dim * n_m,
+        **_fixed_rule(prefix, t, n_m, n_vectors, rule),
     }
 
 
@@ -124,9 +147,15 @@ def _header(ir: ElementIR, template: str, comment: str, ops: dict) -> str:
     return "/*\n" + "\n".join(f" * {ln}" for ln in lines) + "\n */"
 
 
-def render_element(ir: ElementIR) -> dict[str, str]:
+def render_element(ir: ElementIR, rules: dict[str, dict] | None = None) -> dict[str, str]:
+    """The files of ``ir``; ``rules`` ({term name: {"table", "weights"}}) compiles those terms' quadrature in."""
+    rules = rules or {}
+    unknown = set(rules) - {t.name for f in ir.flavors for t in f.terms}
+    if unknown:
+        raise ValueError(f"{ir.name}: fixed rules for unknown terms {sorted(unknown)}")
     flavors = [{"id": f.id, "options": dict(f.options),
-                "terms": [_term_context(t, ir.n_vectors, ir.n_components) for t in f.terms]} for f in ir.flavors]
+                "terms": [_term_context(t, ir.n_vectors, ir.n_components, f"{f.id}_{t.name}", rules.get(t.name))
+                          for t in f.terms]} for f in ir.flavors]
     ops = {f"{f['id']}.{t['name']}": f"{t['ops_psi']}/{t['ops_grad']}/{t['ops_hess']}"
            for f in flavors for t in f["terms"]}
     n = ir.n_vectors
@@ -191,12 +220,19 @@ def render_element(ir: ElementIR) -> dict[str, str]:
     return files
 
 
-def render_variant(name: str, option_sets: list[dict[str, str]] | None = None) -> tuple[dict[str, str], float]:
+def render_variant(name: str, option_sets: list[dict[str, str]] | None = None,
+                   specialization: dict | None = None) -> tuple[dict[str, str], float]:
     """The files of variant ``name`` ({filename: text}) and the seconds it took: for its prebuilt option sets
     (what generated/ holds), or only for ``option_sets`` (the on-demand kernels of ``ancfgen.jit``; nothing is
-    written here)."""
+    written here). ``specialization`` (see ancfgen.specialize): {"constants": {parameter: value}} folded into
+    the expressions, {"rules": {term: {"table", "weights"}}} compiled in as constant arrays."""
     t0 = time.perf_counter()
-    files = render_element(derive_element(get_spec(name), option_sets))
+    specialization = specialization or {}
+    unknown = set(specialization) - {"constants", "rules"}
+    if unknown:
+        raise ValueError(f"{name}: unknown specialization keys {sorted(unknown)}; known: constants, rules")
+    ir = derive_element(get_spec(name), option_sets, specialization.get("constants"))
+    files = render_element(ir, specialization.get("rules"))
     return files, time.perf_counter() - t0
 
 
