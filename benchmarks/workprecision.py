@@ -1,6 +1,6 @@
 """Work-precision report: error against wall time, ancfgen and Exudyn side by side on the same models.
 
-Run: ``ancfgen bench workprecision`` (or ``python benchmarks/workprecision.py [--repeats 3] [--quick]
+Run: ``ancfgen bench workprecision`` (or ``python benchmarks/workprecision.py [--repeats 5] [--quick]
 [--no-doc]``). Needs the optional extra ``bench`` (``pip install -e ".[bench]"``: Exudyn 1.13) for the peer
 columns; without it the ancfgen columns are still measured and the report says the peer is missing. Writes
 ``docs/benchmarks/workprecision.md`` and its PNG plots with the numbers of this run and the machine. The
@@ -143,7 +143,6 @@ def header(repeats: int) -> list[str]:
 
     info = machine()
     info["build flags (ancfgen._buildflags.compile_flags())"] = " ".join(compile_flags())
-    info["Exudyn"] = exu.__version__ if exu is not None else "not installed (peer columns missing)"
     return ["# Work-precision: ancfgen and Exudyn side by side", "",
             "> written by `ancfgen bench` (benchmarks/workprecision.py) from the run's numbers — do not edit", "",
             "## Machine and versions", "", *[f"- {k}: {v}" for k, v in info.items()],
@@ -151,7 +150,7 @@ def header(repeats: int) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = report_parser("work-precision report, ancfgen and Exudyn", repeats=3)
+    parser = report_parser("work-precision report, ancfgen and Exudyn", repeats=5)
     args = parser.parse_args(argv)
     quick, plots = args.quick, not args.no_doc
     meshes = (8, 16) if quick else (8, 16, 32, 64, 128)

@@ -149,9 +149,9 @@ def exudyn_static(m: StaticModel, p: StaticPoint):
                  for i in range(n_el + 1)]
         for i in range(n_el):
             mbs.AddObject(eii.ObjectBeamGeometricallyExact2D(
-                nodeNumbers=[nodes[i], nodes[i + 1]], physicsLength=L / n_el, physicsMassPerLength=RHO * AREA,
-                physicsCrossSectionInertia=RHO * INERTIA, physicsBendingStiffness=EI,
-                physicsAxialStiffness=EA, physicsShearStiffness=shear_stiffness(NU)))
+                nodeNumbers=[nodes[i], nodes[i + 1]], length=L / n_el, massPerLength=RHO * AREA,
+                crossSectionInertia=RHO * INERTIA, bendingStiffness=EI, axialStiffness=EA,
+                shearStiffness=shear_stiffness(NU)))
         clamp = (0, 1, 2)
     else:
         raise ValueError(f"exudyn_static: unknown Exudyn object {m.kind!r}")
@@ -324,11 +324,12 @@ def plot(points: list[Point], title: str, unit: str, path: Path, error_name: str
 
 
 def section(title: str, text: str, points: list[Point], key_name: str, unit: str, png: str | None,
-            pairs=(), error_name: str = "error") -> list[str]:
-    """A report section: heading, text (the references), plot, table, ratios and verdict."""
+            pairs=(), error_name: str = "error", plotted=None) -> list[str]:
+    """A report section: heading, text (the references), plot (of the models ``plotted`` accepts; default
+    all), table, ratios and verdict."""
     lines = [f"## {title}", "", text, ""]
     if png:
-        plot(points, title, unit, DOCS / png, error_name)
+        plot([p for p in points if plotted is None or plotted(p.model)], title, unit, DOCS / png, error_name)
         lines += [f"![work-precision]({png})", ""]
     return lines + table(points, key_name, unit, error_name) + ratios(points, pairs, key_name)
 

@@ -109,8 +109,9 @@ def tolerance_section(runner: Runner, repeats: int, quick: bool, plots: bool, re
         f"Newton tolerance sweep: static cantilever (P L^2/EI = 10, {n} elements)",
         f"{mapping} Error: |tip - reference| / L; reference: **analytic** (the extensible elastica); the second "
         f"error column is the Newton error alone: against the same model and mesh solved at tolerance "
-        f"{TIGHT:g} (**a converged run**, flagged). Below the discretization error of the mesh the first "
-        "column stops falling.", static, "tolerance", "L",
+        f"{TIGHT:g} (**a converged run**, flagged). Newton converges quadratically near the solution, so the "
+        "last iterate of a load step usually lands far inside a loose tolerance (the second column shows what "
+        "is left); the first column cannot fall below the discretization error of the mesh.", static, "tolerance", "L",
         "workprecision_tolerance_static.png" if plots else None, (("cable2d 5/3", "ObjectANCFCable2D"),))
     return lines + section(
         f"Newton tolerance sweep: flexible pendulum ({n} elements, h = 1e-3 s)",
@@ -185,11 +186,13 @@ def quadrature_section(runner: Runner, repeats: int, quick: bool, plots: bool) -
             title, "Labels: strain/curvature options and Gauss points axial/bending (beam2d_full: axial x "
             "transverse). Error (plotted): |tip - reference| / L against a **converged ancfgen run** of the "
             f"same options at {n_ref} elements with the default quadrature (flagged), i.e. the discretization "
-            f"and quadrature error alone. Second column: against {analytic_text}. Exudyn's "
+            f"and quadrature error alone (the plot shows biot/material, beam2d_full and Exudyn; the other "
+            f"options are in the table). Second column: against {analytic_text}. Exudyn's "
             "useReducedOrderIntegration = 0 is Gauss order 9/5 = 5/3 points, = 1 is order 7/3 = 4/2 points.",
             pts, "elements", "L", png if plots else None,
             (("cable2d biot/material 5/3", "ObjectANCFCable2D reduced=0"),
-             ("cable2d biot/material 4/2", "ObjectANCFCable2D reduced=1")))
+             ("cable2d biot/material 4/2", "ObjectANCFCable2D reduced=1")),
+            plotted=lambda label: "/" not in label or "biot/material" in label)
         print(f"  {title.split(':')[1].split('(')[0].strip()} done", flush=True)
     return out
 
@@ -246,7 +249,7 @@ def spin_section(runner: Runner, repeats: int, quick: bool, plots: bool) -> list
     t_end = 2.0 if quick else 20.0
     meshes, steps = ((4, 8), (1e-2, 5e-3)) if quick else ((4, 8, 16, 32), (1e-2, 5e-3, 2.5e-3, 1.25e-3))
     h_mesh, n_step = steps[-2], meshes[-2]
-    ref_p = SpinPoint(16, 2.5e-3, t_end, "ref") if quick else SpinPoint(64, 6.25e-4, t_end, "ref")
+    ref_p = SpinPoint(16, 2.5e-3, t_end, "ref") if quick else SpinPoint(32, 3.125e-4, t_end, "ref")
     check_p = dataclasses.replace(ref_p, n_el=ref_p.n_el // 2, h=ref_p.h * 2)
     ref, check = runner.map(spin_solution, [ref_p, check_p])
     mesh_label, step_label = f"cable2d, h = {h_mesh:g} s", f"cable2d, {n_step} elements"
