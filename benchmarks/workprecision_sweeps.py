@@ -175,6 +175,8 @@ def quadrature_section(runner: Runner, repeats: int, quick: bool, plots: bool) -
              ("Reissner's shearable elastica (**analytic**, but another model: beam2d_full is a plane-stress "
              "continuum with a linear section field, nu = 0.3, which locks in bending and Poisson; the column "
              "holds model difference plus locking, flagged)"))):
+        peer_text = ("" if models[0].kind == "beam2d_full" else " Exudyn's useReducedOrderIntegration = 0 is "
+                     "Gauss order 9/5 = 5/3 points, = 1 is order 7/3 = 4/2 points (the test checks both pairs).")
         refs = dict(zip(models, runner.map(static_solution, [_converged_of(m, n_ref) for m in models])))
         by_label = {m.label: refs[m] for m in models}
         ana = exact_shear if models[0].kind == "beam2d_full" else exact
@@ -187,8 +189,7 @@ def quadrature_section(runner: Runner, repeats: int, quick: bool, plots: bool) -
             "transverse). Error (plotted): |tip - reference| / L against a **converged ancfgen run** of the "
             f"same options at {n_ref} elements with the default quadrature (flagged), i.e. the discretization "
             f"and quadrature error alone (the plot shows biot/material, beam2d_full and Exudyn; the other "
-            f"options are in the table). Second column: against {analytic_text}. Exudyn's "
-            "useReducedOrderIntegration = 0 is Gauss order 9/5 = 5/3 points, = 1 is order 7/3 = 4/2 points.",
+            f"options are in the table). Second column: against {analytic_text}.{peer_text}",
             pts, "elements", "L", png if plots else None,
             (("cable2d biot/material 5/3", "ObjectANCFCable2D reduced=0"),
              ("cable2d biot/material 4/2", "ObjectANCFCable2D reduced=1")),
