@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import statistics
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -102,7 +103,7 @@ def _quadrature(q: tuple) -> dict | None:
     return {k: list(v) if isinstance(v, tuple) else v for k, v in q} or None
 
 
-def ancfgen_static(m: StaticModel, p: StaticPoint):
+def ancfgen_static(m: StaticModel, p: StaticPoint) -> Callable[[], tuple]:
     """A solver closure (model built outside the timing) returning (converged, tip, message)."""
     el = ElementType(m.kind, dict(m.options), _quadrature(m.quadrature))
     end = [L, 0.0] if p.dim == 2 else [L, 0.0, 0.0]
@@ -121,7 +122,7 @@ def ancfgen_static(m: StaticModel, p: StaticPoint):
     return solve
 
 
-def exudyn_static(m: StaticModel, p: StaticPoint):
+def exudyn_static(m: StaticModel, p: StaticPoint) -> Callable[[], tuple]:
     """The same cantilever in Exudyn: ObjectANCFCable2D, ObjectBeamGeometricallyExact2D or (3D)
     ObjectANCFCable on NodePointSlope1; clamp by CoordinateConstraints (the axial slope free)."""
     n_el = p.n_el
@@ -378,7 +379,7 @@ def pendulum_reference(item: tuple[int, float, float]) -> np.ndarray:
     return r.tip
 
 
-def to_points(med: dict, error) -> list[Point]:
+def to_points(med: dict, error: Callable) -> list[Point]:
     """Points from ``median_samples`` output; error(key, label, sample) -> (error, {other errors})."""
     out = []
     for (key, label), (seconds, s) in med.items():

@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +40,8 @@ PENDULUM_PAIRS = (("cable2d, modified Newton", "ObjectANCFCable2D, modified Newt
 TIGHT = 1e-12  # the Newton tolerance of the "same model, tight tolerance" references of the tolerance sweep
 
 
-def _timed_points(runner: Runner, fn, points: list, repeats: int, key) -> dict:
+def _timed_points(runner: Runner, fn: Callable, points: list, repeats: int, key: Callable) -> dict:
+    """Medians of ``repeats`` timed repeats of every point (Runner.timed), keyed by (key(point), label)."""
     items = repeated(points, repeats)
     return median_samples(runner.timed(fn, items), [key(p) for p in items])
 
@@ -219,7 +221,7 @@ class SpinPoint:
     label: str
 
 
-def _spin_model(p: SpinPoint):
+def _spin_model(p: SpinPoint) -> tuple[Scene, Model]:
     scene = Scene.from_toml(SPIN_SCENE)
     scene = dataclasses.replace(scene, elements=p.n_el,
                                 solver=dataclasses.replace(scene.solver, h=p.h, t_end=p.t_end))
