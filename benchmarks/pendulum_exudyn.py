@@ -57,8 +57,9 @@ from ancfgen.mesh import Material, Section, straight_line
 try:
     import exudyn as exu
     import exudyn.itemInterface as eii
-except ImportError:  # pragma: no cover - the benchmark dependency is optional
-    sys.exit('this benchmark needs Exudyn 1.13: pip install -e ".[bench]"  (or pip install "exudyn==1.13.*")')
+except ImportError:  # the benchmark dependency is optional: the ancfgen models below still import
+    exu = eii = None
+NEEDS_EXUDYN = 'this benchmark needs Exudyn 1.13: pip install -e ".[bench]"  (or pip install "exudyn==1.13.*")'
 
 ROOT = Path(__file__).resolve().parents[1]
 OUTPUT = ROOT / "docs" / "benchmarks" / "pendulum.md"
@@ -270,13 +271,15 @@ def machine() -> dict[str, str]:
         "Python": platform.python_version(),
         "numpy": np.__version__,
         "scipy": scipy.__version__,
-        "exudyn": exu.__version__,
+        "exudyn": exu.__version__ if exu is not None else "not installed",
         "ancfgen commit": commit,
         "environment": ", ".join(f"{k}={v}" for k, v in env.items()),
     }
 
 
 def main() -> None:
+    if exu is None:
+        sys.exit(NEEDS_EXUDYN)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--t-end", type=float, default=2.0)
     ap.add_argument("--repeats", type=int, default=3)
