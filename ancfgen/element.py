@@ -136,6 +136,8 @@ class ElementType:
         self.terms = tuple(self._term(t, quadrature.get(t["name"])) for t in self.flavor["terms"])
         self.specialization = specialize or None
         if self.specialization:
+            if jit is False:
+                raise ValueError(f"element {variant}: specialized kernels are compiled on demand, but jit=False")
             from . import jit as _jit
 
             kernels = _jit.load(variant, self.options, specialization=self.specialization.payload(self.terms))

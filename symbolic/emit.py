@@ -29,7 +29,19 @@ from .loads import load_functions
 
 
 class KernelPrinter(C99CodePrinter):
-    """C99 with small integer and half powers written as products, divisions and sqrt."""
+    """C99 with small integer and half powers written as products, divisions and sqrt; integers and
+    rationals beyond 2^53 (folded parameters: exact products of binary fractions) as one correctly rounded
+    double literal (a C integer constant would overflow)."""
+
+    def _print_Integer(self, expr):
+        if abs(expr.p) >= 2**53:
+            return f"({float(expr)!r})" if expr < 0 else repr(float(expr))
+        return super()._print_Integer(expr)
+
+    def _print_Rational(self, expr):
+        if max(abs(expr.p), expr.q) >= 2**53:
+            return f"({float(expr)!r})" if expr < 0 else repr(float(expr))
+        return super()._print_Rational(expr)
 
     def _print_Pow(self, expr):
         base, exp = expr.as_base_exp()

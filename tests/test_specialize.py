@@ -176,3 +176,5 @@ def test_bad_specializations_are_refused():
         el.specialized(fold="section")
     with pytest.raises(ValueError, match="fold 'some' not one of"):
         el.specialized(_mesh(el).params[0], fold="some")
+    with pytest.raises(ValueError, match="compiled on demand, but jit=False"):
+        ElementType("cable2d", jit=False, specialize=Specialization(quadrature=True))

@@ -1,0 +1,186 @@
+"""Specialized kernels (ancfgen.specialize): what compiling exactly what a scene needs buys.
+
+Run: ``python benchmarks/specializations.py [--repeats 30] [--quick] [--no-doc]``; writes
+``docs/benchmarks/specializations.md`` with the numbers of this run.
+
+- Kernels per variant (default flavor, 256 elements per call, random deformed state), ns per element for the
+  internal forces and for forces + tangent: the prebuilt module of generated/ (every prebuilt flavor in one
+  module, built by setup.py), the same option set compiled alone on demand ("one option set": what "plane
+  stress only" means), and on-demand builds with the quadrature compiled in ("quadrature"), the section and
+  material parameters folded in ("section": all but L), all parameters folded ("all"), and the quadrature
+  with all parameters ("quadrature + all"). Every round calls every build once (interleaved); the table
+  has the medians over the rounds and each build's time relative to the prebuilt one (< 1: faster).
+- Build time: deriving, rendering and compiling each on-demand build into a fresh cache (wall time of the
+  ElementType construction; the derivation is most of it).
+- Static solve: a cable2d cantilever of 64 elements under a tip load PL^2/EI = 3 (Newton with load steps,
+  banded LU), the prebuilt element against "quadrature + all", interleaved, medians.
+- Gravity is not an option: it is its own kernel, evaluated once when the loads are assembled, never in the
+  per-iteration eval kernels, so there is nothing to drop from them.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import platform
+import statistics
+import sys
+import tempfile
+import time
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from ancfgen._buildflags import compile_flags
+from ancfgen.assembly import Assembly
+from ancfgen.element import ElementType
+from ancfgen.loads import LoadSet
+from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.static import StaticSettings, solve_static
+from benchmarks.common import report_parser
+from benchmarks.kernels import flops_per_element
+
+OUTPUT = ROOT / "docs" / "benchmarks" / "specializations.md"
+VARIANTS = ("cable2d", "beam2d_full", "beam3243", "beam3333", "geb2d")
+BUILDS = {  # name -> ElementType.specialized arguments (None: the option set alone, no specialization)
+    "one option set": None,
+    "quadrature": {"quadrature": True, "fold": "none"},
+    "section": {"quadrature": False, "fold": "section"},
+    "all": {"quadrature": False, "fold": "all"},
+    "quadrature + all": {"quadrature": True, "fold": "all"},
+}
+MATERIAL = Material(2.1e11, 0.3, 7850.0)
+SECTION = Section("rectangle", 0.1, 0.1)
+
+
+def _mesh(el: ElementType, n_el: int):
+    return straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el, MATERIAL, SECTION)
+
+
+def build(el: ElementType, name: str, row: np.ndarray) -> tuple[ElementType, float]:
+    """The on-demand build ``name`` of ``el`` and the seconds it took."""
+    t0 = time.perf_counter()
+    spec = BUILDS[name]
+    out = ElementType(el.variant, el.options, jit=True) if spec is None else el.specialized(row, **spec)
+    return out, time.perf_counter() - t0
+
+
+def kernel_calls(el: ElementType, n_el: int) -> tuple:
+    """(force, force + tangent): calls of ``el`` on ``n_el`` elements at one random deformed state."""
+    mesh = _mesh(el, n_el)
+    asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
+    e = mesh.e_ref + 1e-3 * np.random.default_rng(0).standard_normal(mesh.n_dof)
+    args = (asm.dofs, e, mesh.params, asm.pp, asm.rdofs, np.zeros(asm.n_free))
+    return partial(el.evaluate, *args), partial(el.evaluate, *args, asm.kmap, np.zeros(asm.nnz))
+
+
+def interleaved(calls: dict[str, object], repeats: int) -> dict[str, float]:
+    """Median seconds per call of each function, every round calling each once (after one warm-up each)."""
+    for fn in calls.values():
+        fn()
+    samples: dict[str, list[float]] = {k: [] for k in calls}
+    for _ in range(repeats):
+        for name, fn in calls.items():
+            t0 = time.perf_counter()
+            fn()
+            samples[name].append(time.perf_counter() - t0)
+    return {k: statistics.median(v) for k, v in samples.items()}
+
+
+def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
+    general = ElementType(variant)
+    row = _mesh(general, n_el).params[0]
+    elements, seconds = {"prebuilt": general}, {}
+    for name in BUILDS:
+        elements[name], seconds[name] = build(general, name, row)
+        print(f"  {variant}: built {name} in {seconds[name]:.1f} s", flush=True)
+    calls = {}
+    for name, el in elements.items():
+        force, tangent = kernel_calls(el, n_el)
+        calls[name, "force"], calls[name, "tangent"] = force, tangent
+    medians = interleaved(calls, repeats)
+    return {"variant": variant, "flavor": general.flavor["id"], "build_s": seconds,
+            "flop": flops_per_element(general, tangent=True),
+            "ns": {k: v / n_el * 1e9 for k, v in medians.items()}}
+
+
+def cantilever(el: ElementType, n_el: int = 64):
+    """A closure solving the cable2d cantilever (tip load PL^2/EI = 3) from the reference state."""
+    mesh = _mesh(el, n_el)
+    fixed = np.zeros(mesh.n_dof, bool)
+    fixed[[mesh.dof(0, v, i) for v in el.node_vectors for i in range(2)]] = True
+    asm = Assembly(mesh, fixed)
+    loads = LoadSet(mesh)
+    loads.add_force(n_el, [0.0, -3.0 * MATERIAL.E * SECTION.inertia / 2.0**2])
+
+    def solve():
+        result = solve_static(asm, loads, StaticSettings(), length_scale=2.0)
+        assert result.converged, result.message
+        return mesh.node_values(result.e)[n_el, 0]
+    return solve
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = report_parser("specialized kernels against the general ones", repeats=30)
+    args = parser.parse_args(argv)
+    variants = VARIANTS[:1] if args.quick else VARIANTS
+    repeats = min(args.repeats, 5) if args.quick else args.repeats
+    n_el = 256
+    importlib.import_module("ancfgen.symbolic.emit")  # SymPy and the derivation, before the first build is timed
+    with tempfile.TemporaryDirectory(prefix="ancfgen-specializations-") as cache:
+        previous = os.environ.get("ANCFGEN_CACHE")
+        os.environ["ANCFGEN_CACHE"] = cache  # a fresh cache: every on-demand build is timed
+        try:
+            rows = [variant_rows(v, repeats, n_el) for v in variants]
+            general = ElementType("cable2d")
+            special = general.specialized(_mesh(general, 64).params[0], quadrature=True, fold="all")
+            solves = {"prebuilt": cantilever(general), "quadrature + all": cantilever(special)}
+            tips = {k: f() for k, f in solves.items()}
+            static = interleaved(solves, max(3, repeats // 3))
+        finally:
+            if previous is None:
+                del os.environ["ANCFGEN_CACHE"]
+            else:
+                os.environ["ANCFGEN_CACHE"] = previous
+    names = ["prebuilt", *BUILDS]
+    stamp = "> written by `ancfgen bench specializations` (benchmarks/specializations.py) from the run's numbers — do not edit"
+    lines = ["# Specialized kernels", "", stamp, "",
+             (f"- machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, shared with other "
+             f"jobs while this ran (look at the ratios, measured side by side), Python {platform.python_version()}"),
+             (f"- kernel build flags: {' '.join(compile_flags())}; {n_el} elements per call; {repeats} interleaved "
+             f"rounds{' (--quick)' if args.quick else ''}"), "", (__doc__ or "").split("\n\n", 1)[1], ""]
+    for what, label in (("force", "forces"), ("tangent", "forces + tangent")):
+        lines += [f"## {label}: ns/el (time / prebuilt)", "",
+                  "| variant | flavor | " + " | ".join(names) + " |",
+                  "| --- | --- |" + " ---: |" * len(names)]
+        for r in rows:
+            base = r["ns"]["prebuilt", what]
+            cells = [f"{r['ns']['prebuilt', what]:.0f}"] + [
+                f"{r['ns'][n, what]:.0f} ({r['ns'][n, what] / base:.2f})" for n in BUILDS]
+            lines.append(f"| {r['variant']} | {r['flavor']} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines += ["## build time of each on-demand build (s)", "", "| variant | " + " | ".join(BUILDS) + " |",
+              "| --- |" + " ---: |" * len(BUILDS)]
+    lines += [f"| {r['variant']} | " + " | ".join(f"{r['build_s'][n]:.1f}" for n in BUILDS) + " |" for r in rows]
+    ratio = static["quadrature + all"] / static["prebuilt"]
+    diff = float(np.abs(tips["quadrature + all"] - tips["prebuilt"]).max())
+    lines += ["", "## static solve: cable2d cantilever, 64 elements, PL^2/EI = 3", "",
+              "| element | median s | time / prebuilt |", "| --- | ---: | ---: |",
+              f"| prebuilt | {static['prebuilt']:.4f} | 1.00 |",
+              f"| quadrature + all | {static['quadrature + all']:.4f} | {ratio:.2f} |", "",
+              f"The two tips differ by {diff:.1e} (tip at {tips['prebuilt'].round(6).tolist()})."]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if not args.no_doc:
+        OUTPUT.write_text(text)
+        print(f"wrote {OUTPUT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
