@@ -79,11 +79,14 @@ class ElementType:
 
     def __init__(self, variant: str, options: dict[str, str] | None = None,
                  quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle",
-                 jit: bool | None = None, specialize: Specialization | None = None):
+                 jit: bool | None = None, specialize: Specialization | None = None,
+                 strategy: str | None = None):
         """``jit``: None (default) loads prebuilt kernels from ancfgen.generated and compiles the others on
         demand (ancfgen.jit, cached); True compiles even a prebuilt option set; False never compiles.
         ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
-        (ancfgen.specialize; built on demand, after the general ones, which give the terms)."""
+        (ancfgen.specialize; built on demand, after the general ones, which give the terms).
+        ``strategy``: quadrature, preint or closed_form kernels (ancfgen.strategies); None: the measured default
+        of ancfgen/strategy_defaults.json (quadrature for specialized kernels)."""
         self.meta = meta = variant_metadata(variant)
         self.variant = variant
         if section not in SECTIONS:
@@ -144,6 +147,10 @@ class ElementType:
             self.module, self.cache_path = kernels.module, kernels.path
         self._setup = getattr(self.module, f"setup_{self.flavor['id']}")
         self._eval = getattr(self.module, f"eval_{self.flavor['id']}")
+        from .strategies import apply  # quadrature, preint or closed_form (None: the measured default)
+
+        self.strategy_path = None
+        self.strategy: str = apply(self, strategy)
 
     def _term(self, t: dict, order) -> Term:
         ndir = len(self.meta["directions"])
@@ -177,7 +184,8 @@ class ElementType:
         """The same variant, options and quadrature with another section rule."""
         if section == self.section:
             return self
-        return ElementType(self.variant, self.options, self._quadrature_arg, section, self.jit, self.specialization)
+        return ElementType(self.variant, self.options, self._quadrature_arg, section, self.jit, self.specialization,
+                           strategy=self.strategy)
 
     def specialized(self, c_row=None, *, quadrature: bool = True, fold: str | list[str] = "section") -> ElementType:
         """The same element with kernels specialized (ancfgen.specialize.Specialization.of): the quadrature

@@ -88,7 +88,7 @@ class Model:
     @classmethod
     def from_scene(cls, scene: Scene) -> Model:
         ch = scene.element
-        element = ElementType(ch.variant, ch.options, ch.quadrature)
+        element = ElementType(ch.variant, ch.options, ch.quadrature, strategy=ch.strategy)
         g = scene.geometry
         if isinstance(g, Arc):
             mesh = circular_arc(element, g.center, g.radius, math.radians(g.start_angle),
@@ -327,7 +327,8 @@ def _common(model: Model) -> dict:
         "source": scene.source,
         "analysis": scene.kind,
         "element": {"variant": model.element.variant, "options": model.element.options,
-                    "quadrature": {t.name: len(t.weights) for t in model.element.terms}},
+                    "quadrature": {t.name: len(t.weights) for t in model.element.terms},
+                    "strategy": model.element.strategy},
         "elements": model.mesh.n_elements,
         "dofs": {"total": model.assembly.n_dof, "free": model.assembly.n_free,
                  "constraints": model.constraints.m if model.constraints is not None else 0},

@@ -10,6 +10,7 @@ Schema (every key; see docs/scenes.md for a worked example):
     [element]   variant = "cable2d" | "beam2d_full"
                 options = { axial_strain = "biot", ... }       # the variant's options (optional)
                 quadrature = { axial = 5, bending = 4 }          # points per term (per direction: [nx, ny])
+                strategy = "preint"                             # kernels (ancfgen.strategies; default: measured)
     [material]  E = ..., nu = 0.0, rho = 0.0
     [section]   shape = "rectangle", height = h, width = w    |  shape = "circle", diameter = d
                 (optional shear_factor = k_s; default Cowper's)
@@ -58,6 +59,7 @@ from .profiles import KINDS as PROFILE_KINDS
 from .profiles import Profile
 from .rigid import RigidBody2D
 from .static import StaticSettings
+from .strategies import STRATEGIES
 
 
 class SceneError(ValueError):
@@ -92,6 +94,7 @@ class ElementChoice:
     variant: str
     options: dict[str, str] = field(default_factory=dict)
     quadrature: dict[str, int | list[int]] = field(default_factory=dict)
+    strategy: str | None = None  # kernel strategy (ancfgen.strategies); None: the measured default
 
 
 @dataclass(frozen=True)
@@ -665,7 +668,7 @@ class _Reader:
         return n
 
     def element(self, e: dict) -> ElementChoice:
-        self.only(e, "element", {"variant", "options", "quadrature"})
+        self.only(e, "element", {"variant", "options", "quadrature", "strategy"})
         variant = self.string(e, "element.variant")
         if variant not in available_variants():
             self.fail("element.variant", f"unknown variant {variant!r}; known: {available_variants()}")
@@ -674,7 +677,10 @@ class _Reader:
             if not isinstance(v, str):
                 self.fail(f"element.options.{k}", f"must be a string, got {v!r}")
         quadrature = self.table(e, "element.quadrature", required=False)
-        return ElementChoice(variant, dict(options), dict(quadrature))
+        strategy = e.get("strategy")
+        if strategy is not None and strategy not in STRATEGIES:
+            self.fail("element.strategy", f"{strategy!r} is not one of {list(STRATEGIES)}")
+        return ElementChoice(variant, dict(options), dict(quadrature), strategy)
 
     def material(self, m: dict) -> Material:
         self.only(m, "material", {"E", "nu", "rho"})

@@ -57,7 +57,7 @@ _built: dict[tuple[str, str], ElementType] = {}
 def specialized(variant: str, kind: str) -> ElementType:
     """The general element's specialization ``kind`` for the test mesh's parameters (built once per module)."""
     if (variant, kind) not in _built:
-        general = ElementType(variant, VARIANTS[variant][0])
+        general = ElementType(variant, VARIANTS[variant][0], strategy="quadrature")
         _built[variant, kind] = general.specialized(_mesh(general).params[0], **KINDS[kind])
     return _built[variant, kind]
 
@@ -74,7 +74,7 @@ def _evaluate(el: ElementType, asm: Assembly, e: np.ndarray):
 @pytest.mark.parametrize("variant", list(VARIANTS))
 def test_specialized_kernels_equal_the_general_ones(variant, kind):
     """Q, K and the energy (with and without the tangent) on three random deformed states, to 1e-13."""
-    general = ElementType(variant, VARIANTS[variant][0])
+    general = ElementType(variant, VARIANTS[variant][0], strategy="quadrature")
     special = specialized(variant, kind)
     assert special.specialization and special.cache_path is not None
     m_g, m_s = _mesh(general), _mesh(special)
@@ -110,7 +110,7 @@ def _cantilever_tip(el: ElementType) -> np.ndarray:
 def test_static_cantilever_tip_equals_the_general_one(variant):
     """A tip load PL^2/EI = 0.5 on 8 elements: the specialized element (quadrature + all parameters folded)
     lands on the general element's tip; the deflection is far from zero, so the comparison means something."""
-    tip_g = _cantilever_tip(ElementType(variant, VARIANTS[variant][0]))
+    tip_g = _cantilever_tip(ElementType(variant, VARIANTS[variant][0], strategy="quadrature"))
     tip_s = _cantilever_tip(specialized(variant, "both"))
     assert tip_g[1] < -0.05 * LENGTH
     np.testing.assert_allclose(tip_s, tip_g, rtol=0, atol=1e-10 * LENGTH)

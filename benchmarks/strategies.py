@@ -1,0 +1,181 @@
+"""Kernel strategies side by side (issue 5, item 4): quadrature-point kernels, pre-integrated St. Venant-Kirchhoff
+tensors (preint) and beam2d_full's fully integrated closed form, per variant and flavor.
+
+Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; writes
+``docs/benchmarks/strategies.md`` and the measured defaults ``ancfgen/strategy_defaults.json`` (what
+``ElementType(strategy=None)`` uses).
+
+- Timing: ns per element of one kernel call over n_el = 256 elements of a straight cantilever mesh (random
+  state around the reference), forces and forces + tangent; the strategies of one flavor are timed in
+  interleaved rounds (round r times every strategy once), medians over the rounds.
+- flop/el: quadrature from the generated code's operation counts plus the generic interpolation and
+  contraction multiply-adds (as benchmarks/kernels.py); preint from its loops (dP, S = D dP, Q, the
+  contraction Z and the upper triangle of K; 2 flops per multiply-add); closed form from the CSE'd code's
+  operation counts.
+- Setup: seconds of Assembly(mesh) for the 256 elements (ElementType.setup inside; preint: the tensors, NumPy).
+- Generation / compile: rendering (SymPy; for the closed form the exact integration, differentiation and CSE)
+  and gcc of each strategy module, in a fresh kernel cache of this run.
+- Default: per flavor, the strategy with the lowest force + tangent median, if it is also not slower than
+  quadrature for the forces alone; otherwise quadrature.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from ancfgen._buildflags import compile_flags
+from ancfgen.assembly import Assembly
+from ancfgen.element import ElementType
+from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.strategies import CLOSED_FORM, DEFAULTS_FILE, StrategyError, closed_form, pack_size
+from benchmarks.common import report_parser
+from benchmarks.kernels import flops_per_element
+
+OUTPUT = ROOT / "docs" / "benchmarks" / "strategies.md"
+DEFAULTS = ROOT / "ancfgen" / DEFAULTS_FILE
+
+CASES = [
+    ("beam2d_full", {"hypothesis": "plane_stress", "material": "svk", "poisson": "full"}),
+    ("beam2d_full", {"hypothesis": "plane_strain", "material": "svk", "poisson": "full"}),
+    ("beam2d_full", {"hypothesis": "plane_stress", "material": "svk", "poisson": "centerline"}),
+    ("beam2d_full", {"hypothesis": "plane_stress", "material": "diagonal", "poisson": "full"}),
+    ("beam2d_linear", {"hypothesis": "plane_stress"}),
+    ("beam2d_linear", {"hypothesis": "plane_strain"}),
+    ("beam3243", {"material": "svk"}),
+    ("beam3243", {"material": "diagonal"}),
+    ("beam3333", {"material": "svk"}),
+    ("beam3333", {"material": "diagonal"}),
+]
+
+
+def preint_flops(el: ElementType, tangent: bool) -> int:
+    """2 flops per multiply-add of the preint kernel's loops (templates/strategies.c.j2)."""
+    nv, D = el.n_vectors, el.n_components
+    npair, ndof = nv * (nv + 1) // 2, nv * D
+    force = npair * (6 * D + 1) + 2 * npair * npair + 3 * npair + 2 * ndof * nv + ndof
+    if not tangent:
+        return force
+    return force + 2 * npair * nv * nv * D + (ndof * (ndof + 1) // 2) * (2 * nv + 3)
+
+
+def flops(el: ElementType, tangent: bool) -> int:
+    if el.strategy == "quadrature":
+        return flops_per_element(el, tangent)
+    if el.strategy == "preint":
+        return preint_flops(el, tangent)
+    cf = closed_form(el.variant, tuple(sorted(el.options.items())))
+    return (cf.hess if tangent else cf.grad).op_count()
+
+
+def strategies_of(variant: str, options: dict[str, str]) -> list[str]:
+    allowed = CLOSED_FORM.get(variant, {})
+    cf = bool(allowed) and all(options.get(k) in v for k, v in allowed.items())
+    return ["quadrature", "preint"] + (["closed_form"] if cf else [])
+
+
+def measure(variant: str, options: dict[str, str], repeats: int, n_el: int = 256) -> list[dict]:
+    rows = []
+    for strategy in strategies_of(variant, options):
+        t0 = time.perf_counter()
+        try:
+            el = ElementType(variant, options, strategy=strategy)
+        except StrategyError as err:
+            print(f"  {variant} {strategy}: {err}", flush=True)
+            continue
+        made = time.perf_counter() - t0
+        mesh = straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el,
+                             Material(2.1e11, 0.3, 7850.0), Section("rectangle", 0.1, 0.1))
+        free = np.zeros(mesh.n_dof, bool)
+        t0 = time.perf_counter()
+        asm = Assembly(mesh, free)
+        setup = time.perf_counter() - t0
+        lib = el.strategy_path
+        seconds = json.loads((lib / "manifest.json").read_text())["seconds"] if lib else {}
+        rows.append({"strategy": strategy, "el": el, "asm": asm, "mesh": mesh, "make": made, "setup": setup,
+                     "generate": seconds.get("generate"), "compile": seconds.get("compile"),
+                     "force": [], "tangent": [], "pp": sum(p[0].size for p in asm.pp)})
+    e = rows[0]["mesh"].e_ref + 1e-3 * np.random.default_rng(0).standard_normal(rows[0]["mesh"].n_dof)
+    for _ in range(repeats):  # interleaved rounds
+        for r in rows:
+            el, asm, mesh = r["el"], r["asm"], r["mesh"]
+            Q, Kv = np.zeros(asm.n_free), np.zeros(asm.nnz)
+            t0 = time.perf_counter()
+            el.evaluate(asm.dofs, e, mesh.params, asm.pp, asm.rdofs, Q)
+            t1 = time.perf_counter()
+            el.evaluate(asm.dofs, e, mesh.params, asm.pp, asm.rdofs, Q, asm.kmap, Kv)
+            t2 = time.perf_counter()
+            r["force"].append((t1 - t0) / n_el * 1e9)
+            r["tangent"].append((t2 - t1) / n_el * 1e9)
+    for r in rows:
+        r["force_ns"], r["tangent_ns"] = statistics.median(r["force"]), statistics.median(r["tangent"])
+        r["force_flop"], r["tangent_flop"] = flops(r["el"], False), flops(r["el"], True)
+        print(f"  {variant} {r['el'].flavor['id']} {r['strategy']}: force {r['force_ns']:.0f}, "
+              f"f+K {r['tangent_ns']:.0f} ns/el", flush=True)
+    return rows
+
+
+def choose(rows: list[dict]) -> str:
+    quad = next(r for r in rows if r["strategy"] == "quadrature")
+    best = min(rows, key=lambda r: r["tangent_ns"])
+    return best["strategy"] if best["force_ns"] <= quad["force_ns"] else "quadrature"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = report_parser("kernel strategies", repeats=30)
+    args = parser.parse_args(argv)
+    cases = CASES[:1] + CASES[6:7] if args.quick else CASES
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ["ANCFGEN_CACHE"] = cache  # a fresh cache: generation and compile times of this run
+        results = [(variant, options, measure(variant, options, args.repeats)) for variant, options in cases]
+    defaults: dict = {}
+    stamp = "> written by `ancfgen bench strategies` (benchmarks/strategies.py) from the run's numbers — do not edit"
+    lines = ["# Kernel strategies", "", stamp, "",
+             (f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}, "
+             f"{os.cpu_count()} cores shared with other work during the run (look at ratios within a flavor)"),
+             f"- kernel build flags: {' '.join(compile_flags())}; {args.repeats} interleaved rounds", "",
+             (__doc__ or "").split("\n\n", 1)[1], "",
+             ("| variant | flavor | strategy | force ns/el | f+K ns/el | f+K vs quadrature | force flop/el | "
+             "f+K flop/el | pp doubles/el | setup s (256 el) | generate s | compile s | default |"),
+             "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
+    for variant, options, rows in results:
+        flavor = rows[0]["el"].flavor["id"]
+        chosen = choose(rows)
+        quad = rows[0]["tangent_ns"]
+        defaults.setdefault(variant, {})[flavor] = {
+            "strategy": chosen, "criterion": "lowest force + tangent median, not slower for forces alone",
+            "ns_per_el": {r["strategy"]: {"force": round(r["force_ns"], 1), "force_tangent": round(r["tangent_ns"], 1)}
+                          for r in rows}}
+        for r in rows:
+            fmt = (lambda v: "-" if v is None else f"{v:.2f}")
+            lines.append(f"| {variant} | {flavor} | {r['strategy']} | {r['force_ns']:.0f} | {r['tangent_ns']:.0f} | "
+                         f"{r['tangent_ns'] / quad:.2f} | {r['force_flop']} | {r['tangent_flop']} | {r['pp']} | "
+                         f"{r['setup']:.3f} | {fmt(r['generate'])} | {fmt(r['compile'])} | "
+                         f"{'**yes**' if r['strategy'] == chosen else ''} |")
+    lines += ["", (f"preint storage: D over vector pairs, packed, plus ebar: {pack_size(6, 2)} (beam2d_full), "
+              f"{pack_size(8, 3)} (beam3243), {pack_size(9, 3)} (beam3333) doubles per element.")]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if not args.no_doc and not args.quick:
+        OUTPUT.write_text(text)
+        DEFAULTS.write_text(json.dumps({"written_by": "benchmarks/strategies.py (ancfgen bench strategies)",
+                                        "n_el": 256, "repeats": args.repeats, "defaults": defaults},
+                                       indent=1, sort_keys=True) + "\n")
+        print(f"wrote {OUTPUT} and {DEFAULTS}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
