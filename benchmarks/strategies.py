@@ -15,8 +15,9 @@ Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; wr
 - Setup: seconds of Assembly(mesh) for the 256 elements (ElementType.setup inside; preint: the tensors, NumPy).
 - Generation / compile: rendering (SymPy; for the closed form the exact integration, differentiation and CSE)
   and gcc of each strategy module, in a fresh kernel cache of this run.
-- Default: per flavor, the strategy with the lowest force + tangent median, if it is also not slower than
-  quadrature for the forces alone; otherwise quadrature.
+- Default: per flavor, the strategy with the lowest force + tangent median (what Newton statics and implicit
+  dynamics call), unless it is more than FORCE_SLACK = 10 % slower than quadrature for the forces alone
+  (explicit use; the slack keeps a tie on a shared machine from flipping the choice); otherwise quadrature.
 """
 
 from __future__ import annotations
@@ -127,10 +128,13 @@ def measure(variant: str, options: dict[str, str], repeats: int, n_el: int = 256
     return rows
 
 
+FORCE_SLACK = 1.10
+
+
 def choose(rows: list[dict]) -> str:
     quad = next(r for r in rows if r["strategy"] == "quadrature")
     best = min(rows, key=lambda r: r["tangent_ns"])
-    return best["strategy"] if best["force_ns"] <= quad["force_ns"] else "quadrature"
+    return best["strategy"] if best["force_ns"] <= FORCE_SLACK * quad["force_ns"] else "quadrature"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -155,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
         chosen = choose(rows)
         quad = rows[0]["tangent_ns"]
         defaults.setdefault(variant, {})[flavor] = {
-            "strategy": chosen, "criterion": "lowest force + tangent median, not slower for forces alone",
+            "strategy": chosen, "criterion": "lowest force + tangent median, forces alone at most 10 % slower than quadrature",
             "ns_per_el": {r["strategy"]: {"force": round(r["force_ns"], 1), "force_tangent": round(r["tangent_ns"], 1)}
                           for r in rows}}
         for r in rows:
@@ -164,6 +168,12 @@ def main(argv: list[str] | None = None) -> int:
                          f"{r['tangent_ns'] / quad:.2f} | {r['force_flop']} | {r['tangent_flop']} | {r['pp']} | "
                          f"{r['setup']:.3f} | {fmt(r['generate'])} | {fmt(r['compile'])} | "
                          f"{'**yes**' if r['strategy'] == chosen else ''} |")
+    lines += ["", "Chosen defaults (ratios to quadrature, force / force + tangent):", ""]
+    for variant, options, rows in results:
+        quad = rows[0]
+        ratios = ", ".join(f"{r['strategy']} {r['force_ns'] / quad['force_ns']:.2f} / "
+                           f"{r['tangent_ns'] / quad['tangent_ns']:.2f}" for r in rows[1:])
+        lines.append(f"- {variant} {quad['el'].flavor['id']}: **{choose(rows)}** ({ratios})")
     lines += ["", (f"preint storage: D over vector pairs, packed, plus ebar: {pack_size(6, 2)} (beam2d_full), "
               f"{pack_size(8, 3)} (beam3243), {pack_size(9, 3)} (beam3333) doubles per element.")]
     text = "\n".join(lines) + "\n"
