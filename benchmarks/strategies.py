@@ -141,9 +141,16 @@ def main(argv: list[str] | None = None) -> int:
     parser = report_parser("kernel strategies", repeats=30)
     args = parser.parse_args(argv)
     cases = CASES[:1] + CASES[6:7] if args.quick else CASES
+    before = os.environ.get("ANCFGEN_CACHE")
     with tempfile.TemporaryDirectory() as cache:
         os.environ["ANCFGEN_CACHE"] = cache  # a fresh cache: generation and compile times of this run
-        results = [(variant, options, measure(variant, options, args.repeats)) for variant, options in cases]
+        try:
+            results = [(variant, options, measure(variant, options, args.repeats)) for variant, options in cases]
+        finally:
+            if before is None:
+                os.environ.pop("ANCFGEN_CACHE")
+            else:
+                os.environ["ANCFGEN_CACHE"] = before
     defaults: dict = {}
     stamp = "> written by `ancfgen bench strategies` (benchmarks/strategies.py) from the run's numbers — do not edit"
     lines = ["# Kernel strategies", "", stamp, "",
