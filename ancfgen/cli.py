@@ -83,7 +83,7 @@ def _docs(args) -> int:
     return 0
 
 
-REPORTS = ("workprecision", "roofline", "hard_cases", "strategies")  # benchmarks/<name>.py, each main(argv) -> int
+REPORTS = ("workprecision", "roofline", "hard_cases", "strategies", "specializations")  # benchmarks/<name>.py, each main(argv) -> int
 
 
 def _bench(args) -> int:

@@ -8,10 +8,14 @@ Run: ``python benchmarks/specializations.py [--repeats 30] [--quick] [--no-doc]`
   module, built by setup.py), the same option set compiled alone on demand ("one option set": what "plane
   stress only" means), and on-demand builds with the quadrature compiled in ("quadrature"), the section and
   material parameters folded in ("section": all but L), all parameters folded ("all"), and the quadrature
-  with all parameters ("quadrature + all"). Every round calls every build once (interleaved); the table
-  has the medians over the rounds and each build's time relative to the prebuilt one (< 1: faster).
-- Build time: deriving, rendering and compiling each on-demand build into a fresh cache (wall time of the
-  ElementType construction; the derivation is most of it).
+  with all parameters ("quadrature + all"). Every round calls every build once (interleaved, in a shuffled
+  order); the table has the medians over the rounds and each build's time relative to the prebuilt one
+  (< 1: faster). "prebuilt again" calls the prebuilt kernels a second time in each round: its ratio is the noise of the
+  measurement. Every column but the last runs the quadrature strategy (the one specializations apply to);
+  "default strategy" is the prebuilt element with its measured default (ancfgen.strategies: pre-integrated
+  St. Venant-Kirchhoff tensors where they won), for comparison.
+- Build time: deriving, rendering and compiling (Cython and C) each on-demand build into a fresh cache (wall
+  time of the ElementType construction).
 - Static solve: a cable2d cantilever of 64 elements under a tip load PL^2/EI = 3 (Newton with load steps,
   banded LU), the prebuilt element against "quadrature + all", interleaved, medians.
 - Gravity is not an option: it is its own kernel, evaluated once when the loads are assembled, never in the
@@ -66,7 +70,8 @@ def build(el: ElementType, name: str, row: np.ndarray) -> tuple[ElementType, flo
     """The on-demand build ``name`` of ``el`` and the seconds it took."""
     t0 = time.perf_counter()
     spec = BUILDS[name]
-    out = ElementType(el.variant, el.options, jit=True) if spec is None else el.specialized(row, **spec)
+    out = (ElementType(el.variant, el.options, jit=True, strategy="quadrature") if spec is None
+           else el.specialized(row, **spec))
     return out, time.perf_counter() - t0
 
 
@@ -80,22 +85,26 @@ def kernel_calls(el: ElementType, n_el: int) -> tuple:
 
 
 def interleaved(calls: dict[str, object], repeats: int) -> dict[str, float]:
-    """Median seconds per call of each function, every round calling each once (after one warm-up each)."""
+    """Median seconds per call of each function, every round calling each once in a shuffled order (after one
+    warm-up each): no function always runs first, after the same neighbour."""
     for fn in calls.values():
         fn()
     samples: dict[str, list[float]] = {k: [] for k in calls}
+    rng = np.random.default_rng(1)
+    names = list(calls)
     for _ in range(repeats):
-        for name, fn in calls.items():
+        for i in rng.permutation(len(names)):
             t0 = time.perf_counter()
-            fn()
-            samples[name].append(time.perf_counter() - t0)
+            calls[names[i]]()
+            samples[names[i]].append(time.perf_counter() - t0)
     return {k: statistics.median(v) for k, v in samples.items()}
 
 
 def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
-    general = ElementType(variant)
+    general = ElementType(variant, strategy="quadrature")
     row = _mesh(general, n_el).params[0]
-    elements, seconds = {"prebuilt": general}, {}
+    default = ElementType(variant)  # the measured default strategy (ancfgen.strategies), for comparison
+    elements, seconds = {"prebuilt": general, "prebuilt again": general, "default strategy": default}, {}
     for name in BUILDS:
         elements[name], seconds[name] = build(general, name, row)
         print(f"  {variant}: built {name} in {seconds[name]:.1f} s", flush=True)
@@ -104,7 +113,7 @@ def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
         force, tangent = kernel_calls(el, n_el)
         calls[name, "force"], calls[name, "tangent"] = force, tangent
     medians = interleaved(calls, repeats)
-    return {"variant": variant, "flavor": general.flavor["id"], "build_s": seconds,
+    return {"variant": variant, "flavor": general.flavor["id"], "build_s": seconds, "strategy": default.strategy,
             "flop": flops_per_element(general, tangent=True),
             "ns": {k: v / n_el * 1e9 for k, v in medians.items()}}
 
@@ -137,7 +146,7 @@ def main(argv: list[str] | None = None) -> int:
         os.environ["ANCFGEN_CACHE"] = cache  # a fresh cache: every on-demand build is timed
         try:
             rows = [variant_rows(v, repeats, n_el) for v in variants]
-            general = ElementType("cable2d")
+            general = ElementType("cable2d", strategy="quadrature")
             special = general.specialized(_mesh(general, 64).params[0], quadrature=True, fold="all")
             solves = {"prebuilt": cantilever(general), "quadrature + all": cantilever(special)}
             tips = {k: f() for k, f in solves.items()}
@@ -147,7 +156,7 @@ def main(argv: list[str] | None = None) -> int:
                 del os.environ["ANCFGEN_CACHE"]
             else:
                 os.environ["ANCFGEN_CACHE"] = previous
-    names = ["prebuilt", *BUILDS]
+    names = ["prebuilt", "prebuilt again", *BUILDS, "default strategy"]
     stamp = "> written by `ancfgen bench specializations` (benchmarks/specializations.py) from the run's numbers — do not edit"
     lines = ["# Specialized kernels", "", stamp, "",
              (f"- machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, shared with other "
@@ -160,8 +169,8 @@ def main(argv: list[str] | None = None) -> int:
                   "| --- | --- |" + " ---: |" * len(names)]
         for r in rows:
             base = r["ns"]["prebuilt", what]
-            cells = [f"{r['ns']['prebuilt', what]:.0f}"] + [
-                f"{r['ns'][n, what]:.0f} ({r['ns'][n, what] / base:.2f})" for n in BUILDS]
+            cells = [f"{base:.0f}"] + [f"{r['ns'][n, what]:.0f} ({r['ns'][n, what] / base:.2f})" for n in names[1:]]
+            cells[-1] += f" {r['strategy']}"
             lines.append(f"| {r['variant']} | {r['flavor']} | " + " | ".join(cells) + " |")
         lines.append("")
     lines += ["## build time of each on-demand build (s)", "", "| variant | " + " | ".join(BUILDS) + " |",
