@@ -95,6 +95,10 @@ class Model:
                                 math.radians(g.end_angle), scene.elements, scene.material, scene.section)
         else:
             mesh = straight_line(element, g.start, g.end, scene.elements, scene.material, scene.section, g.up)
+        if ch.specialize:  # the rule and/or the parameters of the (uniform) mesh compiled in
+            fold = next((f for f in ("all", "section") if f in ch.specialize), "none")
+            mesh.element = element = element.specialized(mesh.params[0], quadrature="quadrature" in ch.specialize,
+                                                         fold=fold)
         bodies = tuple(b.rigid_body() for b in scene.bodies)
         fixed = np.zeros(mesh.n_dof + sum(b.n_coordinates for b in bodies), bool)
         for fx in scene.fixes:

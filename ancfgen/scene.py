@@ -11,6 +11,7 @@ Schema (every key; see docs/scenes.md for a worked example):
                 options = { axial_strain = "biot", ... }       # the variant's options (optional)
                 quadrature = { axial = 5, bending = 4 }          # points per term (per direction: [nx, ny])
                 strategy = "preint"                             # kernels (ancfgen.strategies; default: measured)
+                specialize = ["quadrature", "section"]          # kernels compiled for this scene (ancfgen.specialize)
     [material]  E = ..., nu = 0.0, rho = 0.0
     [section]   shape = "rectangle", height = h, width = w    |  shape = "circle", diameter = d
                 (optional shear_factor = k_s; default Cowper's)
@@ -95,6 +96,7 @@ class ElementChoice:
     options: dict[str, str] = field(default_factory=dict)
     quadrature: dict[str, int | list[int]] = field(default_factory=dict)
     strategy: str | None = None  # kernel strategy (ancfgen.strategies); None: the measured default
+    specialize: tuple[str, ...] = ()  # "quadrature" and/or "section" | "all" (ancfgen.specialize)
 
 
 @dataclass(frozen=True)
@@ -668,7 +670,7 @@ class _Reader:
         return n
 
     def element(self, e: dict) -> ElementChoice:
-        self.only(e, "element", {"variant", "options", "quadrature", "strategy"})
+        self.only(e, "element", {"variant", "options", "quadrature", "strategy", "specialize"})
         variant = self.string(e, "element.variant")
         if variant not in available_variants():
             self.fail("element.variant", f"unknown variant {variant!r}; known: {available_variants()}")
@@ -680,7 +682,15 @@ class _Reader:
         strategy = e.get("strategy")
         if strategy is not None and strategy not in STRATEGIES:
             self.fail("element.strategy", f"{strategy!r} is not one of {list(STRATEGIES)}")
-        return ElementChoice(variant, dict(options), dict(quadrature), strategy)
+        specialize = e.get("specialize", [])
+        if not (isinstance(specialize, list) and all(isinstance(w, str) for w in specialize)
+                and set(specialize) <= {"quadrature", "section", "all"}
+                and len(set(specialize)) == len(specialize) and not {"section", "all"} <= set(specialize)):
+            self.fail("element.specialize", f"expected a list of 'quadrature' and one of 'section' or 'all', "
+                      f"got {specialize!r}")
+        if specialize and strategy not in (None, "quadrature"):
+            self.fail("element.specialize", f"specialized kernels use the quadrature strategy, not {strategy!r}")
+        return ElementChoice(variant, dict(options), dict(quadrature), strategy, tuple(specialize))
 
     def material(self, m: dict) -> Material:
         self.only(m, "material", {"E", "nu", "rho"})

@@ -8,6 +8,10 @@ one temporary cache; each build takes 10-30 s."""
 
 from __future__ import annotations
 
+import copy
+import tomllib
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -17,6 +21,8 @@ from ancfgen.dynamics import DynamicSettings, integrate
 from ancfgen.element import ElementType
 from ancfgen.loads import LoadSet
 from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.run import Model
+from ancfgen.scene import Scene, SceneError
 from ancfgen.specialize import Specialization
 from ancfgen.static import StaticSettings, solve_static
 
@@ -178,3 +184,36 @@ def test_bad_specializations_are_refused():
         el.specialized(_mesh(el).params[0], fold="some")
     with pytest.raises(ValueError, match="compiled on demand, but jit=False"):
         ElementType("cable2d", jit=False, specialize=Specialization(quadrature=True))
+
+
+CANTILEVER = tomllib.loads((Path(__file__).resolve().parent.parent / "scenes" / "cantilever.toml").read_text())
+
+
+def _scene(**element) -> Scene:
+    data = copy.deepcopy(CANTILEVER)
+    data["element"] |= element
+    return Scene.from_dict(data, source="cantilever.toml")
+
+
+def test_scene_specialize_solves_like_the_general_scene():
+    """[element] specialize = ["quadrature", "section"]: the model's element has the rule and every parameter
+    but L compiled in, and the static solve lands where the general scene's does."""
+    general, special = Model.from_scene(_scene()), Model.from_scene(_scene(specialize=["quadrature", "section"]))
+    spec = special.element.specialization
+    assert spec.quadrature and [n for n, _ in spec.constants] == ["EA", "EI", "rhoA"]
+    assert special.mesh.element is special.element and special.assembly.element is special.element
+    ra, rb = general.solve(), special.solve()
+    assert ra.converged and rb.converged
+    np.testing.assert_allclose(rb.e, ra.e, rtol=0, atol=1e-10 * np.abs(ra.e).max())
+
+
+@pytest.mark.parametrize("element, words", [
+    ({"specialize": ["quadrature", "fast"]}, "expected a list of 'quadrature' and one of 'section' or 'all'"),
+    ({"specialize": ["section", "all"]}, "expected a list of 'quadrature' and one of 'section' or 'all'"),
+    ({"specialize": "all"}, "expected a list"),
+    ({"specialize": [{"all": 1}]}, "expected a list"),
+    ({"specialize": ["all"], "strategy": "preint"}, "specialized kernels use the quadrature strategy"),
+])
+def test_bad_scene_specializations_name_their_key(element, words):
+    with pytest.raises(SceneError, match=r"\[element.specialize\].*" + words):
+        _scene(**element)
