@@ -261,6 +261,10 @@ def preint_tensors(el, quadrature_terms, dofs: np.ndarray, e_ref: np.ndarray, c:
     # W = 1/2 D dP dP with dP = P - Pbar; checked here, to rounding of the terms that cancel
     xb = e_ref[dofs]
     X = xb.reshape(n_el, nv, -1)
+    from .symbolic.elements import get_spec
+
+    pos = position_vectors(get_spec(el.variant))
+    X[:, pos] -= X[:, pos[:1]]  # translated to the element, as the kernel does with e (translate_to_element)
     Pbar = np.einsum("eai,ebi->eab", X, X)[:, ia, ib] * np.where(ia == ib, 1.0, 2.0)
     DP = np.einsum("eAB,eB->eA", Dt, Pbar)
     S0 = DP + Ct
@@ -393,7 +397,12 @@ def render(variant: str, preint: bool, closed_forms: tuple[ClosedForm, ...]) -> 
         header=header, variant=variant, name=f"{variant}_strategy", n_vectors=nv, n_components=D, n_dof=n,
         n_params=len(spec.params), n_pairs=len(pairs), n_pack=pack_size(nv, D), pair_table=table,
         mult=[1 if a == b else 2 for a, b in pairs], pair_b=[a for a, _ in pairs],
-        pair_f=[b for _, b in pairs], preint=preint, closed_forms=cfs)
+        pair_f=[b for _, b in pairs], positions=position_vectors(spec), preint=preint, closed_forms=cfs)
+
+
+def position_vectors(spec) -> list[int]:
+    """Indices of the element's position vectors (r at each node: derivative multi-index zero)."""
+    return [a for a in range(spec.n_vectors) if not any(spec.node_vectors[a % spec.n_node_vectors][1])]
 
 
 def pack_size(nv: int, D: int) -> int:
