@@ -99,6 +99,10 @@ class Model:
             fold = next((f for f in ("all", "section") if f in ch.specialize), "none")
             mesh.element = element = element.specialized(mesh.params[0], quadrature="quadrature" in ch.specialize,
                                                          fold=fold)
+            try:  # the folded values must be every element's (e.g. lengths that differ by rounding under "all")
+                element.specialization.check(element.variant, element.params, mesh.params)
+            except ValueError as err:
+                raise SceneError(f"{scene.source}: [element] specialize = {list(ch.specialize)}: {err}") from None
         bodies = tuple(b.rigid_body() for b in scene.bodies)
         fixed = np.zeros(mesh.n_dof + sum(b.n_coordinates for b in bodies), bool)
         for fx in scene.fixes:
@@ -332,7 +336,9 @@ def _common(model: Model) -> dict:
         "analysis": scene.kind,
         "element": {"variant": model.element.variant, "options": model.element.options,
                     "quadrature": {t.name: len(t.weights) for t in model.element.terms},
-                    "strategy": model.element.strategy},
+                    "strategy": model.element.strategy,
+                    "specialization": (model.element.specialization.describe() if model.element.specialization
+                                       else None)},
         "elements": model.mesh.n_elements,
         "dofs": {"total": model.assembly.n_dof, "free": model.assembly.n_free,
                  "constraints": model.constraints.m if model.constraints is not None else 0},

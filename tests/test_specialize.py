@@ -217,3 +217,19 @@ def test_scene_specialize_solves_like_the_general_scene():
 def test_bad_scene_specializations_name_their_key(element, words):
     with pytest.raises(SceneError, match=r"\[element.specialize\].*" + words):
         _scene(**element)
+
+
+def test_scene_folding_lengths_that_differ_is_a_scene_error(monkeypatch):
+    """fold "all" takes the first element's values; a mesh whose lengths differ (here one element made 1 ulp
+    longer) is refused as a SceneError naming [element] specialize, before anything is computed."""
+    from ancfgen import run
+
+    def uneven_line(*args, **kwargs):
+        mesh = straight_line(*args, **kwargs)
+        k = mesh.element.params.index("L")
+        mesh.params[3, k] = np.nextafter(mesh.params[3, k], np.inf)
+        return mesh
+
+    monkeypatch.setattr(run, "straight_line", uneven_line)
+    with pytest.raises(SceneError, match=r"cantilever.toml: \[element\] specialize = \['all'\]: .*element 3 has L"):
+        Model.from_scene(_scene(specialize=["all"]))
