@@ -33,8 +33,8 @@ def tip_load(height: float) -> float:
 
 
 @cache
-def tip_deflection(height: float, nu: float, hypothesis: str, n_el: int) -> float:
-    element = ElementType("beam2d_full", {"hypothesis": hypothesis})
+def tip_deflection(height: float, nu: float, hypothesis: str, n_el: int, strategy: str | None = None) -> float:
+    element = ElementType("beam2d_full", {"hypothesis": hypothesis}, strategy=strategy)
     mesh = straight_line(element, [0.0, 0.0], [L, 0.0], n_el, Material(E, nu, 0.0),
                          Section("rectangle", height=height, width=WIDTH))
     fixed = np.zeros(mesh.n_dof, bool)
@@ -105,7 +105,10 @@ def test_poisson_locking_nu03(hypothesis, locked):
 @pytest.mark.parametrize("height", [SLENDER, THICK])
 @pytest.mark.parametrize("n_el", [1, 4, 16])
 def test_plane_strain_equals_plane_stress_at_nu0(height, n_el):
-    stress = tip_deflection(height, 0.0, "plane_stress", n_el)
-    strain = tip_deflection(height, 0.0, "plane_strain", n_el)
-    # measured: identical (difference 0.0)
-    assert abs(strain - stress) <= 1e-10 * abs(stress)
+    """The same kernels' strategy for both hypotheses (their measured defaults differ: preint for plane stress,
+    quadrature for plane strain, which would add the two solves' Newton tolerances to the comparison)."""
+    for strategy in ("quadrature", "preint"):
+        stress = tip_deflection(height, 0.0, "plane_stress", n_el, strategy)
+        strain = tip_deflection(height, 0.0, "plane_strain", n_el, strategy)
+        # measured: identical (difference 0.0)
+        assert abs(strain - stress) <= 1e-10 * abs(stress), strategy
