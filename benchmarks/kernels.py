@@ -49,7 +49,7 @@ def bench_kernels(repeats: int) -> None:
           f"{'flop/el f+K':>11} {'GFLOP/s f+K':>11}")
     for variant in available_variants():
         for flavor in variant_metadata(variant)["flavors"]:
-            el = ElementType(variant, flavor["options"])
+            el = ElementType(variant, flavor["options"], strategy="quadrature")  # the counted flops are its
             for n_el in (16, 256, 4096):
                 m = straight_line(el, [0, 0], [2.0, 0], n_el, Material(2.1e11, 0.3, 7850),
                                   Section("rectangle", 0.1, 0.1))

@@ -9,7 +9,10 @@ Run: ``python benchmarks/roofline.py [--repeats 30] [--quick] [--no-doc]``; writ
   and with -march=native (the compiler packs the chains into AVX-512 or AVX2 FMAs, whatever
   the CPU has). Measured, not derived from flags and clock. (A scalar variant with -fno-tree-vectorize keeps
   the chains in memory and measures store forwarding, not the FPU, so it is not reported.)
-- Kernels: every variant's default flavor, the internal forces and forces + tangent of n_el elements per call
+- Kernels: every variant's default flavor with the quadrature-point kernels (the strategy whose operations the
+  generated code counts; the St. Venant-Kirchhoff continuum variants default to pre-integrated tensors, with
+  5-12x fewer flops per element: docs/benchmarks/strategies.md), the internal forces and forces + tangent of
+  n_el elements per call
   (the installed kernels, compiled with setup.py's flags: -O3 -march=native unless ANCFGEN_MARCH says otherwise;
   the flags of this run are in the header);
   flops per element from the generated code's operation counts (point functions) plus the generic
@@ -86,7 +89,7 @@ def compile_seconds(variant: str) -> float:
 def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
     rows = []
     for variant in available_variants():
-        el = ElementType(variant)
+        el = ElementType(variant, strategy="quadrature")  # the kernels whose flops the generated code counts
         mesh = straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el,
                              Material(2.1e11, 0.3, 7850.0), Section("rectangle", 0.1, 0.1))
         asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
