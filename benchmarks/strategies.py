@@ -18,6 +18,8 @@ Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; wr
 - Default: per flavor, the strategy with the lowest force + tangent median (what Newton statics and implicit
   dynamics call), unless it is more than FORCE_SLACK = 10 % slower than quadrature for the forces alone
   (explicit use; the slack keeps a tie on a shared machine from flipping the choice); otherwise quadrature.
+  Candidates are the strategies that run every mesh: quadrature and preint. The closed form is measured but
+  never the default -- it refuses curved and distorted references, and a default must not.
 """
 
 from __future__ import annotations
@@ -131,9 +133,12 @@ def measure(variant: str, options: dict[str, str], repeats: int, n_el: int = 256
 FORCE_SLACK = 1.10
 
 
+DEFAULT_CANDIDATES = ("quadrature", "preint")  # the strategies that run every reference geometry
+
+
 def choose(rows: list[dict]) -> str:
     quad = next(r for r in rows if r["strategy"] == "quadrature")
-    best = min(rows, key=lambda r: r["tangent_ns"])
+    best = min((r for r in rows if r["strategy"] in DEFAULT_CANDIDATES), key=lambda r: r["tangent_ns"])
     return best["strategy"] if best["force_ns"] <= FORCE_SLACK * quad["force_ns"] else "quadrature"
 
 

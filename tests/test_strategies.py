@@ -16,7 +16,7 @@ from ancfgen.element import ElementType
 from ancfgen.loads import LoadSet
 from ancfgen.mesh import Material, Section, circular_arc, straight_line
 from ancfgen.static import StaticSettings, solve_static
-from ancfgen.strategies import STRATEGIES, StrategyError, default_strategy, defaults
+from ancfgen.strategies import StrategyError, default_strategy, defaults
 
 MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)
 SECTION = Section("rectangle", height=0.1, width=0.05)
@@ -236,12 +236,13 @@ def test_unsupported_closed_forms_and_unknown_strategies_are_refused():
 
 
 def test_the_defaults_are_measured_data():
-    """Every default names a strategy with the medians that chose it; ElementType() picks it up."""
+    """Every default names a strategy that runs every mesh (quadrature or preint: the closed form refuses curved
+    references) with the medians that chose it; ElementType() picks it up."""
     table = defaults()
     assert table, "ancfgen/strategy_defaults.json is missing: run benchmarks/strategies.py"
     for variant, flavors in table.items():
         for flavor, row in flavors.items():
-            assert row["strategy"] in STRATEGIES
+            assert row["strategy"] in ("quadrature", "preint"), (variant, flavor)
             assert {"quadrature", row["strategy"]} <= set(row["ns_per_el"])
             assert default_strategy(variant, flavor) == row["strategy"]
     assert default_strategy("cable2d", "anything") == "quadrature"
