@@ -69,8 +69,8 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
 
+# SymPy is imported by the functions that derive (ElementType and scenes import this module at start-up)
 STRATEGIES = ("quadrature", "preint", "closed_form")
 DEFAULTS_FILE = "strategy_defaults.json"  # written by benchmarks/strategies.py
 
@@ -98,6 +98,8 @@ def _flavor_label(variant: str, options: dict[str, str]) -> str:
 
 @cache
 def _gram(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[GramTerm, ...]:
+    import sympy as sp
+
     from .symbolic.derive import TermContext
     from .symbolic.elements import get_spec
 
@@ -140,6 +142,7 @@ def _full(values, n_m: int) -> dict:
 
 def _check_gram(psi, ctx, n_m, D, A, B, c0, where: str) -> None:
     """psi == 1/2 A M M + B M + c0 exactly at two random rational points (q, p, c)."""
+    import sympy as sp
     rng = random.Random(20111)
     free = sorted(psi.free_symbols | set().union(*(e.free_symbols for e in [*A, *B, c0])), key=str)
     npairs = len(_pairs(n_m))
@@ -177,6 +180,8 @@ class GramFunctions:
 def _functions(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[GramFunctions, ...]:
     """The lambdified Gram forms; the SymPy extraction (seconds for the spatial beams) is cached as srepr text
     next to the compiled modules (ancfgen.jit.cache_root()/strategies/gram-<key>.json)."""
+    import sympy as sp
+
     from . import jit
 
     path = jit.cache_root() / "strategies" / f"gram-{_key(variant, dict(options), 'gram')}.json"
@@ -306,6 +311,8 @@ def closed_form(variant: str, options: tuple[tuple[str, str], ...]) -> ClosedFor
     """W(e, c) = int 1/2 A (M - Mbar)(M - Mbar) dxi over the parametric domain for rbar_xi = size_d e_d (Mbar its
     metric, A the Gram form at that reference; B and c0 checked to be -A Mbar and 1/2 Mbar A Mbar), with
     M_mn = q_m . q_n, q_m = sum_a T_ma s_a e_a; exact integration of the xi-monomials, gradient, Hessian, CSE."""
+    import sympy as sp
+
     from .symbolic.derive import cse_block, parametric_coordinates, shape_functions
     from .symbolic.elements import get_spec
     from .symbolic.spec import flavor_id
@@ -371,6 +378,8 @@ def closed_form(variant: str, options: tuple[tuple[str, str], ...]) -> ClosedFor
 # ---- rendering and compiling --------------------------------------------------------------------------------
 def render(variant: str, preint: bool, closed_forms: tuple[ClosedForm, ...]) -> str:
     """The C source of a strategy module (deterministic; stamped with variant, template, spec hash, SymPy)."""
+    import sympy as sp
+
     from .symbolic.elements import get_spec
     from .symbolic.emit import _environment, _hess_targets, c_lines
 
