@@ -25,6 +25,25 @@ from ancfgen.scene import Scene
 ROOT = Path(__file__).resolve().parent.parent
 
 
+MATERIAL = Material(2.1e11, 0.3, 7850.0)  # the timing beam: steel, 0.1 m square section, 2 m long
+SECTION = Section("rectangle", 0.1, 0.1)
+
+
+def bench_mesh(el: ElementType, n_el: int):
+    """The timing beam along x with n_el elements."""
+    return straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el, MATERIAL, SECTION)
+
+
+def kernel_calls(el: ElementType, n_el: int) -> tuple:
+    """(force, force + tangent): calls of ``el`` on the timing beam of ``n_el`` elements at one random deformed
+    state."""
+    mesh = bench_mesh(el, n_el)
+    asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
+    e = mesh.e_ref + 1e-3 * np.random.default_rng(0).standard_normal(mesh.n_dof)
+    args = (asm.dofs, e, mesh.params, asm.pp, asm.rdofs, np.zeros(asm.n_free))
+    return partial(el.evaluate, *args), partial(el.evaluate, *args, asm.kmap, np.zeros(asm.nnz))
+
+
 def flops_per_element(el: ElementType, tangent: bool) -> int:
     total = 0
     for term, meta in zip(el.terms, el.flavor["terms"]):

@@ -29,21 +29,16 @@ import subprocess
 import sys
 import tempfile
 import time
-from functools import partial
 from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from ancfgen._buildflags import compile_flags
-from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType, available_variants
-from ancfgen.mesh import Material, Section, straight_line
 from benchmarks.common import report_parser
-from benchmarks.kernels import flops_per_element, median_call
+from benchmarks.kernels import flops_per_element, kernel_calls, median_call
 
 OUTPUT = ROOT / "docs" / "benchmarks" / "roofline.md"
 
@@ -90,13 +85,9 @@ def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
     rows = []
     for variant in available_variants():
         el = ElementType(variant, strategy="quadrature")  # the kernels whose flops the generated code counts
-        mesh = straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el,
-                             Material(2.1e11, 0.3, 7850.0), Section("rectangle", 0.1, 0.1))
-        asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
-        e = mesh.e_ref + 1e-3 * np.random.default_rng(0).standard_normal(mesh.n_dof)
-        args = (asm.dofs, e, mesh.params, asm.pp, asm.rdofs, np.zeros(asm.n_free))
-        t_force = median_call(partial(el.evaluate, *args), repeats) / n_el
-        t_tangent = median_call(partial(el.evaluate, *args, asm.kmap, np.zeros(asm.nnz)), repeats) / n_el
+        force, force_tangent = kernel_calls(el, n_el)
+        t_force = median_call(force, repeats) / n_el
+        t_tangent = median_call(force_tangent, repeats) / n_el
         rows.append({"variant": variant, "flavor": el.flavor["id"], "ndof": el.n_dof,
                      "force_ns": t_force * 1e9, "tangent_ns": t_tangent * 1e9,
                      "force_flop": flops_per_element(el, tangent=False),

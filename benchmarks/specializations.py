@@ -31,7 +31,6 @@ import statistics
 import sys
 import tempfile
 import time
-from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -44,10 +43,9 @@ from ancfgen._buildflags import compile_flags
 from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType
 from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
 from ancfgen.static import StaticSettings, solve_static
 from benchmarks.common import report_parser
-from benchmarks.kernels import flops_per_element
+from benchmarks.kernels import MATERIAL, SECTION, bench_mesh, flops_per_element, kernel_calls
 
 OUTPUT = ROOT / "docs" / "benchmarks" / "specializations.md"
 VARIANTS = ("cable2d", "beam2d_full", "beam3243", "beam3333", "geb2d")
@@ -58,12 +56,6 @@ BUILDS = {  # name -> ElementType.specialized arguments (None: the option set al
     "all": {"quadrature": False, "fold": "all"},
     "quadrature + all": {"quadrature": True, "fold": "all"},
 }
-MATERIAL = Material(2.1e11, 0.3, 7850.0)
-SECTION = Section("rectangle", 0.1, 0.1)
-
-
-def _mesh(el: ElementType, n_el: int):
-    return straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el, MATERIAL, SECTION)
 
 
 def build(el: ElementType, name: str, row: np.ndarray) -> tuple[ElementType, float]:
@@ -73,15 +65,6 @@ def build(el: ElementType, name: str, row: np.ndarray) -> tuple[ElementType, flo
     out = (ElementType(el.variant, el.options, jit=True, strategy="quadrature") if spec is None
            else el.specialized(row, **spec))
     return out, time.perf_counter() - t0
-
-
-def kernel_calls(el: ElementType, n_el: int) -> tuple:
-    """(force, force + tangent): calls of ``el`` on ``n_el`` elements at one random deformed state."""
-    mesh = _mesh(el, n_el)
-    asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
-    e = mesh.e_ref + 1e-3 * np.random.default_rng(0).standard_normal(mesh.n_dof)
-    args = (asm.dofs, e, mesh.params, asm.pp, asm.rdofs, np.zeros(asm.n_free))
-    return partial(el.evaluate, *args), partial(el.evaluate, *args, asm.kmap, np.zeros(asm.nnz))
 
 
 def interleaved(calls: dict[str, object], repeats: int) -> dict[str, float]:
@@ -102,7 +85,7 @@ def interleaved(calls: dict[str, object], repeats: int) -> dict[str, float]:
 
 def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
     general = ElementType(variant, strategy="quadrature")
-    row = _mesh(general, n_el).params[0]
+    row = bench_mesh(general, n_el).params[0]
     default = ElementType(variant)  # the measured default strategy (ancfgen.strategies), for comparison
     elements, seconds = {"prebuilt": general, "prebuilt again": general, "default strategy": default}, {}
     for name in BUILDS:
@@ -120,7 +103,7 @@ def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
 
 def cantilever(el: ElementType, n_el: int = 64):
     """A closure solving the cable2d cantilever (tip load PL^2/EI = 3) from the reference state."""
-    mesh = _mesh(el, n_el)
+    mesh = bench_mesh(el, n_el)
     fixed = np.zeros(mesh.n_dof, bool)
     fixed[[mesh.dof(0, v, i) for v in el.node_vectors for i in range(2)]] = True
     asm = Assembly(mesh, fixed)
@@ -147,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             rows = [variant_rows(v, repeats, n_el) for v in variants]
             general = ElementType("cable2d", strategy="quadrature")
-            special = general.specialized(_mesh(general, 64).params[0], quadrature=True, fold="all")
+            special = general.specialized(bench_mesh(general, 64).params[0], quadrature=True, fold="all")
             solves = {"prebuilt": cantilever(general), "quadrature + all": cantilever(special)}
             tips = {k: f() for k, f in solves.items()}
             static = interleaved(solves, max(3, repeats // 3))

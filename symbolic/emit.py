@@ -33,15 +33,15 @@ class KernelPrinter(C99CodePrinter):
     rationals beyond 2^53 (folded parameters: exact products of binary fractions) as one correctly rounded
     double literal (a C integer constant would overflow)."""
 
+    @staticmethod
+    def _double(expr) -> str:
+        return f"({float(expr)!r})" if expr < 0 else repr(float(expr))
+
     def _print_Integer(self, expr):
-        if abs(expr.p) >= 2**53:
-            return f"({float(expr)!r})" if expr < 0 else repr(float(expr))
-        return super()._print_Integer(expr)
+        return self._double(expr) if abs(expr.p) >= 2**53 else super()._print_Integer(expr)
 
     def _print_Rational(self, expr):
-        if max(abs(expr.p), expr.q) >= 2**53:
-            return f"({float(expr)!r})" if expr < 0 else repr(float(expr))
-        return super()._print_Rational(expr)
+        return self._double(expr) if max(abs(expr.p), expr.q) >= 2**53 else super()._print_Rational(expr)
 
     def _print_Pow(self, expr):
         base, exp = expr.as_base_exp()
