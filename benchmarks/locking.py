@@ -63,13 +63,12 @@ def timoshenko(height: float, nu: float, P: float) -> float:
 
 
 def clamped_dofs(mesh) -> list[int]:
-    el = mesh.element
-    out = []
-    for vector in ("r", "r_y"):
-        if vector in el.node_vectors:
-            out += [mesh.dof(0, vector, i) for i in range(el.n_components)]
+    """Root clamp: r and the section gradients (r_y, r_z) held, r_x held transversally (its axial component
+    free: fixing it would also fix the axial strain at the root)."""
+    el, d = mesh.element, mesh.element.dim
+    out = [mesh.dof(0, v, i) for v in ("r", "r_y", "r_z") if v in el.node_vectors for i in range(el.n_components)]
     if "r_x" in el.node_vectors:
-        out.append(mesh.dof(0, "r_x", 1))
+        out += [mesh.dof(0, "r_x", i) for i in range(1, d)]
     return out
 
 

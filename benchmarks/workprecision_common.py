@@ -21,6 +21,7 @@ from ancfgen.element import ElementType
 from ancfgen.loads import LoadSet
 from ancfgen.mesh import Material, Section, straight_line
 from ancfgen.static import StaticSettings, solve_static
+from benchmarks.locking import clamped_dofs
 from tests.reference.elastica import cantilever_tip
 
 try:
@@ -89,16 +90,6 @@ def elastica_tip(load: float, shear: bool = False, angle: float = 0.0, dim: int 
     return np.array([x, y * math.cos(angle), y * math.sin(angle)])
 
 
-def clamped(mesh) -> list[int]:
-    """Root clamp: r and the section gradients (r_y, r_z) held, r_x held transversally (its axial component
-    free: fixing it would also fix the axial strain at the root)."""
-    el, d = mesh.element, mesh.element.dim
-    out = [mesh.dof(0, v, i) for v in ("r", "r_y", "r_z") if v in el.node_vectors for i in range(el.n_components)]
-    if "r_x" in el.node_vectors:
-        out += [mesh.dof(0, "r_x", i) for i in range(1, d)]
-    return out
-
-
 def _quadrature(q: tuple) -> dict | None:
     return {k: list(v) if isinstance(v, tuple) else v for k, v in q} or None
 
@@ -109,7 +100,7 @@ def ancfgen_static(m: StaticModel, p: StaticPoint) -> Callable[[], tuple]:
     end = [L, 0.0] if p.dim == 2 else [L, 0.0, 0.0]
     mesh = straight_line(el, [0.0] * p.dim, end, p.n_el, Material(E, m.nu, RHO), Section("rectangle", SIDE, SIDE))
     fixed = np.zeros(mesh.n_dof, bool)
-    fixed[clamped(mesh)] = True
+    fixed[clamped_dofs(mesh)] = True
     asm = Assembly(mesh, fixed)
     loads = LoadSet(mesh)
     loads.add_force(mesh.end_node, tip_load(p))
