@@ -42,10 +42,9 @@ if str(ROOT) not in sys.path:
 from ancfgen._buildflags import compile_flags
 from ancfgen.assembly import Assembly
 from ancfgen.element import ElementType
-from ancfgen.mesh import Material, Section, straight_line
 from ancfgen.strategies import CLOSED_FORM, DEFAULTS_FILE, StrategyError, closed_form, pack_size
 from benchmarks.common import report_parser
-from benchmarks.kernels import flops_per_element
+from benchmarks.kernels import bench_mesh, flops_per_element
 
 OUTPUT = ROOT / "docs" / "benchmarks" / "strategies.md"
 DEFAULTS = ROOT / "ancfgen" / DEFAULTS_FILE
@@ -99,8 +98,7 @@ def measure(variant: str, options: dict[str, str], repeats: int, n_el: int = 256
             print(f"  {variant} {strategy}: {err}", flush=True)
             continue
         made = time.perf_counter() - t0
-        mesh = straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el,
-                             Material(2.1e11, 0.3, 7850.0), Section("rectangle", 0.1, 0.1))
+        mesh = bench_mesh(el, n_el)
         free = np.zeros(mesh.n_dof, bool)
         t0 = time.perf_counter()
         asm = Assembly(mesh, free)
