@@ -430,7 +430,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         if abs(new.t - s.t_end) < 1e-9 * h_step:
             new.t = s.t_end
         st = new
-        h_smallest = min(h_smallest, h_step)
+        h_smallest = min(h_smallest, h)  # the controller's step, not the last one shortened to land on t_end
         result.steps += 1
         result.newton_iterations += iters
         if iters <= s.easy_iterations and h < s.h:
