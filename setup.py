@@ -11,7 +11,7 @@ from setuptools import Extension, setup
 
 HERE = Path(__file__).parent
 # one definition, shared with the on-demand kernels of ancfgen.jit (run by path: ancfgen is not importable yet)
-flags = runpy.run_path(str(HERE / "ancfgen" / "_buildflags.py"))["compile_flags"]()
+flags = runpy.run_path(str(HERE / "ancfgen" / "kernels" / "buildflags.py"))["compile_flags"]()
 
 extensions = [
     Extension(
@@ -23,7 +23,7 @@ extensions = [
     for pyx in sorted((HERE / "generated").glob("*_binding.pyx"))
 ]
 
-# the compiled time step of ancfgen.dynamics (hand-written runtime code, not generated)
-extensions.append(Extension("ancfgen._stepper", sources=["ancfgen/_stepper.pyx"], extra_compile_args=flags))
+# the compiled time step of ancfgen.solvers.dynamics (hand-written runtime code, not generated)
+extensions.append(Extension("ancfgen.solvers._stepper", sources=["ancfgen/solvers/_stepper.pyx"], extra_compile_args=flags))
 
 setup(ext_modules=cythonize(extensions, language_level=3, quiet=True))

@@ -17,11 +17,11 @@ def repository_root() -> Path:
 
 
 def _run(args) -> int:
-    from .scene import Scene, SceneError
+    from ancfgen.scene import Scene, SceneError
 
     try:
         scene = Scene.from_toml(args.scene)
-        from .run import run_scene
+        from ancfgen.study.run import run_scene
 
         _, result, _ = run_scene(scene, args.out, log=lambda *a, **k: print(*a, **k, flush=True))
     except SceneError as err:
@@ -38,8 +38,8 @@ def _sweep(args) -> int:
     installed, else serial (with a note)."""
     import os
 
-    from .scene import SceneError
-    from .sweep import SCALE_EXTRA, Runner, SchedulerError, SweepError, available, cases, parse_vary, study
+    from ancfgen.scene import SceneError
+    from ancfgen.study.sweep import SCALE_EXTRA, Runner, SchedulerError, SweepError, available, cases, parse_vary, study
 
     scheduler = args.scheduler
     if scheduler is None:
@@ -60,7 +60,7 @@ def _sweep(args) -> int:
 
 
 def _generate(args) -> int:
-    from .symbolic.emit import generate
+    from ancfgen.symbolic.emit import generate
 
     root = repository_root()
     stale = generate(args.variants or None, root / "generated", check=args.check)
@@ -73,7 +73,7 @@ def _generate(args) -> int:
 
 
 def _docs(args) -> int:
-    from .symbolic.docs import write_docs
+    from ancfgen.symbolic.docs import write_docs
 
     root = repository_root()
     stale = write_docs(args.variants or None, root / "docs" / "elements", check=args.check)

@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType, available_variants, variant_metadata
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.run import run_scene
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType, available_variants, variant_metadata
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -47,12 +47,12 @@ from pathlib import Path
 import numpy as np
 import scipy
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import Constraints, pin
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints, pin
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
 
 try:
     import exudyn as exu

@@ -35,8 +35,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from ancfgen._buildflags import compile_flags
-from ancfgen.element import ElementType, available_variants
+from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.model.element import ElementType, available_variants
 from benchmarks.common import report_parser
 from benchmarks.kernels import flops_per_element, kernel_calls, median_call
 

@@ -39,11 +39,11 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from ancfgen._buildflags import compile_flags
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.solvers.static import StaticSettings, solve_static
 from benchmarks.common import report_parser
 from benchmarks.kernels import MATERIAL, SECTION, bench_mesh, flops_per_element, kernel_calls
 

@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import simpson
 
-from ancfgen.results import read_timeseries
-from ancfgen.run import run_scene
+from ancfgen.post.timeseries import read_timeseries
+from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene, Sensor
 
 ROOT = Path(__file__).resolve().parents[1]

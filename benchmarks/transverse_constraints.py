@@ -41,13 +41,13 @@ import numpy as np
 import scipy
 import scipy.linalg as sla
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import Constraints, pin, transverse_fibres
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.eigen import natural_modes
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints, pin, transverse_fibres
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
 
 OUTPUT = Path(__file__).resolve().parents[1] / "docs" / "studies"
 NAME = "transverse_constraints"
@@ -398,7 +398,7 @@ def static_mechanism() -> list[dict]:
     interpolated, are shorter in between by ~ theta^2 / 8; the element restores the average length by
     lengthening the nodal ones: |r_y| - 1 ~ theta^2 / 12 (the mean of the two adjacent elements), minus the
     Le-independent H^2 kappa^2 / 12 of the bending strain. Measured at the node at x = L / 4."""
-    from ancfgen.static import StaticSettings, solve_static
+    from ancfgen.solvers.static import StaticSettings, solve_static
 
     rows = []
     for n_el in STATIC_MESHES:

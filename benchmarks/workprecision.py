@@ -48,8 +48,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from ancfgen._buildflags import compile_flags
-from ancfgen.sweep import Runner
+from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.study.sweep import Runner
 from benchmarks import workprecision_sweeps as sweeps
 from benchmarks.common import report_parser
 from benchmarks.workprecision_common import (
@@ -142,7 +142,7 @@ def header(repeats: int) -> list[str]:
     from benchmarks.pendulum_exudyn import machine
 
     info = machine()
-    info["build flags (ancfgen._buildflags.compile_flags())"] = " ".join(compile_flags())
+    info["build flags (ancfgen.kernels.buildflags.compile_flags())"] = " ".join(compile_flags())
     return ["# Work-precision: ancfgen and Exudyn side by side", "",
             "> written by `ancfgen bench` (benchmarks/workprecision.py) from the run's numbers — do not edit", "",
             "## Machine and versions", "", *[f"- {k}: {v}" for k, v in info.items()],

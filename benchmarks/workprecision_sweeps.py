@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ancfgen.dynamics import integrate
-from ancfgen.run import Model
+from ancfgen.solvers.dynamics import integrate
+from ancfgen.scene.build import Model
 from ancfgen.scene import Scene
-from ancfgen.sweep import Runner
+from ancfgen.study.sweep import Runner
 from benchmarks.workprecision_common import (
     NU,
     L,

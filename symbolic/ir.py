@@ -90,3 +90,15 @@ class ElementIR:
     @property
     def n_components(self) -> int:
         return len(self.components)
+
+
+@dataclass(frozen=True)
+class LoadFunction:
+    """A plain function of named scalar inputs (rendered as Python into generated/loads.py): ``code``'s outputs
+    are returned as ``outputs``."""
+
+    name: str
+    doc: str
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    code: CseBlock

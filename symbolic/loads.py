@@ -9,22 +9,10 @@ Q_v = M dtheta/dv = M (-v_2, v_1) / |v|^2 on the gradient's coordinates. It is c
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
 from .derive import cse_block
-from .ir import CseBlock
-
-
-@dataclass(frozen=True)
-class LoadFunction:
-    name: str
-    doc: str
-    inputs: tuple[str, ...]
-    outputs: tuple[str, ...]
-    code: CseBlock
-
+from .ir import LoadFunction
 
 def planar_moment() -> list[LoadFunction]:
     v1, v2, M = sp.symbols("v1 v2 M", real=True)

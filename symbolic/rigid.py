@@ -18,7 +18,7 @@ from __future__ import annotations
 import sympy as sp
 
 from .derive import cse_block
-from .loads import LoadFunction
+from .ir import LoadFunction
 
 
 def box_mass_properties() -> LoadFunction:

@@ -32,11 +32,11 @@ from functools import cache
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, circular_arc, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 
 def _solve(m, variant, loads, length):

@@ -4,8 +4,8 @@ the sparse LU when a load Jacobian reaches outside the band."""
 import numpy as np
 import scipy.sparse as sps
 
-from ancfgen.banded import BandedPattern
-from ancfgen.static import StaticSettings, _factor
+from ancfgen.solvers.banded import BandedPattern
+from ancfgen.solvers.static import StaticSettings, _factor
 
 
 def band_matrix(n: int, kl: int, ku: int, seed: int = 0) -> sps.csr_matrix:
@@ -32,13 +32,10 @@ def test_band_lu_solves_like_a_dense_solve():
 
 
 class _BandAssembly:
-    """The two things _factor asks of an Assembly: the band pattern and the CSR matrix of the values."""
+    """What _factor asks of an Assembly: the CSR matrix of the values."""
 
     def __init__(self, A: sps.csr_matrix):
         self.A = A
-
-    def band_pattern(self) -> BandedPattern | None:
-        return BandedPattern.of(self.A.shape[0], self.A.indptr, self.A.indices)
 
     def tangent_matrix(self, values: np.ndarray) -> sps.csr_matrix:
         return sps.csr_matrix((values, self.A.indices, self.A.indptr), shape=self.A.shape)
@@ -47,9 +44,9 @@ class _BandAssembly:
 def test_static_factor_falls_back_to_sparse_lu_outside_the_band():
     A = band_matrix(40, 2, 2, seed=1)
     far = sps.csr_matrix(([1.5], ([0], [30])), shape=A.shape)  # a Jacobian entry far outside the band
-    pattern = _BandAssembly(A).band_pattern()
+    pattern = BandedPattern.of(A.shape[0], A.indptr, A.indices)
     assert pattern is not None and not pattern.holds(far)
     b = np.ones(40)
-    solve, absmul = _factor(_BandAssembly(A), A.data, far, StaticSettings())
+    solve, absmul = _factor(_BandAssembly(A), pattern, A.data, far, StaticSettings())
     np.testing.assert_allclose(solve(b), np.linalg.solve((A + far).toarray(), b), rtol=1e-12)
     np.testing.assert_allclose(absmul(b), abs(A + far) @ b, rtol=1e-14)

@@ -17,14 +17,14 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import Constraints, pin, transverse_fibres
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.eigen import natural_modes
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints, pin, transverse_fibres
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.symbolic.elements.beam2d_linear import densities
 from ancfgen.symbolic.mechanics import planar_lame, svk_energy
 

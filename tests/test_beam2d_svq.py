@@ -12,13 +12,13 @@ import math
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import Constraints, pin, transverse_fibres
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints, pin, transverse_fibres
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 from .reference.elastica import cantilever_tip
 
@@ -121,7 +121,7 @@ def test_fibre_constraints_replace_the_transverse_energy():
 
 def test_rigid_rotation_costs_no_energy_and_a_curved_reference_is_stress_free():
     """Every term subtracts its reference value: a quarter circle is unstressed; rotated by 1 rad, too."""
-    from ancfgen.mesh import circular_arc
+    from ancfgen.model.mesh import circular_arc
     el = ElementType("beam2d_svq")
     mesh = circular_arc(el, [0.0, 0.0], 2.0, 0.0, math.pi / 2, 6, Material(E, NU, 7800.0),
                         Section("rectangle", 0.05, T))

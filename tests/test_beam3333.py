@@ -12,11 +12,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 L, H, T, E = 1.0, 0.02, 0.03, 2.1e11  # height along y, width along z
 IY, IZ, A = T * H**3 / 12, H * T**3 / 12, H * T

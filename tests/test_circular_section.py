@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType, disk_rule
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, circular_arc, element_parameter, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType, disk_rule
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, circular_arc, element_parameter, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.symbolic.derive import physical_coordinates, shape_functions
 from ancfgen.symbolic.elements import get_spec
 

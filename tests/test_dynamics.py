@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import ConstraintError, Constraints, clamp, pin, prescribe, rheonomic_clamp
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.element import ElementType
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import ConstraintError, Constraints, clamp, pin, prescribe, rheonomic_clamp
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.model.element import ElementType
 from ancfgen.generated import constraints_binding
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
 
 PENDULUM_MATERIAL = Material(E=2e8, nu=0.0, rho=7850.0)  # soft: visibly flexible
 PENDULUM_SECTION = Section("rectangle", height=0.01, width=0.01)
@@ -266,8 +266,8 @@ def test_convergence_sizes_of_coordinates_and_residuals():
     """Newton tests |dq_i| / size_i and |g_r| / size_r: positions and position residuals by the length
     scale, slopes, angles and unit-length residuals by 1 (so a model in millimetres keeps its slopes'
     tolerance)."""
-    from ancfgen.constraints import transverse_fibres
-    from ancfgen.rigid import RigidBody2D
+    from ancfgen.model.constraints import transverse_fibres
+    from ancfgen.model.rigid import RigidBody2D
 
     m = _mesh(2, "beam2d_full")
     body = RigidBody2D(1.0, 0.1, (0.0, 0.0))

@@ -26,12 +26,12 @@ import scipy.sparse as sps
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from ancfgen.assembly import Assembly
-from ancfgen.eigen import Modes, natural_modes
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.solvers.eigen import Modes, natural_modes
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 E, RHO, L, WIDTH = 2.07e11, 7850.0, 1.0, 0.01
 SLENDER, THICK = 0.01, 0.1  # heights: L/H = 100 and 10

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType, variant_metadata
-from ancfgen.mesh import Material, Section, circular_arc, straight_line
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType, variant_metadata
+from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
 from ancfgen.symbolic.derive import TermContext, physical_coordinates, shape_functions
 from ancfgen.symbolic.elements import VARIANTS, get_spec
 

@@ -11,13 +11,13 @@ import math
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import Constraints, pin
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints, pin
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 from .reference.elastica import cantilever_tip
 

@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ancfgen import jit
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
-from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.kernels import cache as jit
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.mesh import Material, Section, straight_line
 
 CABLE = {"axial_strain": "green", "curvature": "cubed"}  # prebuilt: built through the JIT for the comparison
 BEAM_NEW = {"hypothesis": "plane_strain", "material": "diagonal", "poisson": "full"}  # not prebuilt
@@ -29,7 +29,7 @@ SECTION = Section("rectangle", height=0.1, width=0.05)
 
 LOAD = """
 import json, sys, time
-from ancfgen import jit
+from ancfgen.kernels import cache as jit
 t0 = time.perf_counter()
 k = jit.load(sys.argv[1], json.loads(sys.argv[2]))
 print(json.dumps({"built": k.built, "path": str(k.path), "seconds": time.perf_counter() - t0}))
@@ -113,14 +113,14 @@ def test_key_changes_with_every_input(monkeypatch):
 
 
 def test_flags_are_setup_pys():
-    """One definition of the compile flags: setup.py runs ancfgen/_buildflags.py."""
-    from ancfgen._buildflags import compile_flags
+    """One definition of the compile flags: setup.py runs ancfgen/kernels/buildflags.py."""
+    from ancfgen.kernels.buildflags import compile_flags
 
     assert compile_flags({}) == ["-O3", "-std=c99", "-fno-math-errno", "-march=native"]  # the default
     assert compile_flags({"ANCFGEN_MARCH": "x86-64-v3"})[-1] == "-march=x86-64-v3"
     assert compile_flags({"ANCFGEN_MARCH": "none"}) == compile_flags({"ANCFGEN_MARCH": ""}) == [
         "-O3", "-std=c99", "-fno-math-errno"]
-    assert "_buildflags.py" in (Path(__file__).parents[1] / "setup.py").read_text()
+    assert '"kernels" / "buildflags.py"' in (Path(__file__).parents[1] / "setup.py").read_text()
 
 
 def test_cache_root(monkeypatch, tmp_path):
@@ -216,7 +216,7 @@ def test_stale_claims(tmp_path):
 def test_options_not_prebuilt_fall_back_to_the_jit(raced, monkeypatch):
     """ElementType takes an option set missing from generated/ from the JIT (here: the raced entry, with the
     prebuilt flavor hidden from the metadata); jit=False refuses it as before."""
-    from ancfgen import element
+    from ancfgen.model import element
 
     meta = element.variant_metadata("cable2d")
     hidden = meta | {"flavors": [f for f in meta["flavors"] if f["options"] != CABLE]}

@@ -8,8 +8,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from ancfgen.element import ElementType
-from ancfgen.mesh import Material, Section, circular_arc, straight_line
+from ancfgen.model.element import ElementType
+from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
 
 MAT, SEC = Material(1.0e9, 0.0, 1000.0), Section("rectangle", 0.1, 0.05)
 

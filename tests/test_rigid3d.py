@@ -7,13 +7,13 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import Constraints
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Mesh
-from ancfgen.rigid import RigidBody3D
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Mesh
+from ancfgen.model.rigid import RigidBody3D
 
 A, B, C, RHO = 0.06, 0.06, 0.3, 7800.0
 S = np.array([0.0, 0.0, -C / 2])  # body point pinned to the origin (the bottom of the top)

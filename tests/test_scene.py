@@ -14,10 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import ancfgen.run
+import ancfgen.study.run
 from ancfgen.cli import main
-from ancfgen.initial import rigid_velocity
-from ancfgen.run import Model, run_scene
+from ancfgen.model.initial import rigid_velocity
+from ancfgen.scene.build import Model
+from ancfgen.study.run import run_scene
 from ancfgen.scene import DynamicAnalysis, Fix, Force, Line, Scene, SceneError, Sensor
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
@@ -323,7 +324,7 @@ def test_dynamic_run_writes_time_series_paraview_and_plots(tmp_path):
 def test_interrupted_run_keeps_what_it_computed(tmp_path, monkeypatch):
     """Ctrl-C after 57 steps: the rows written so far are on disk, the last state is added, the .pvd is
     valid, and the interrupt reaches the caller."""
-    real = ancfgen.run.integrate
+    real = ancfgen.study.run.integrate
 
     def interrupted(*args, record, **kwargs):
         def hook(state, info):
@@ -333,7 +334,7 @@ def test_interrupted_run_keeps_what_it_computed(tmp_path, monkeypatch):
 
         return real(*args, record=hook, **kwargs)
 
-    monkeypatch.setattr(ancfgen.run, "integrate", interrupted)
+    monkeypatch.setattr(ancfgen.study.run, "integrate", interrupted)
     scene = quick(Scene.from_toml(SCENES / "pendulum.toml"), steps=500, vtu_every=2)
     with pytest.raises(KeyboardInterrupt):
         run_scene(scene, tmp_path, **QUIET)

@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.eigen import natural_modes
-from ancfgen.element import ElementType
-from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.model.assembly import Assembly
+from ancfgen.solvers.eigen import natural_modes
+from ancfgen.model.element import ElementType
+from ancfgen.model.mesh import Material, Section, straight_line
 
 E, NU, RHO, T, L = 2.0e11, 0.3, 7800.0, 0.05, 1.0
 G, KS = E / (2 * (1 + NU)), 10 * (1 + NU) / (12 + 11 * NU)

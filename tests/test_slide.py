@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import ConstraintError, Constraints, slide
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, circular_arc, straight_line
-from ancfgen.rigid import RigidBody2D, SlidingCoordinate
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import ConstraintError, Constraints, slide
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
+from ancfgen.model.rigid import RigidBody2D, SlidingCoordinate
 
 G = 9.81
 

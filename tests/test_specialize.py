@@ -15,16 +15,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ancfgen import jit
-from ancfgen.assembly import Assembly
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.run import Model
+from ancfgen.kernels import cache as jit
+from ancfgen.model.assembly import Assembly
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.scene.build import Model
 from ancfgen.scene import Scene, SceneError
-from ancfgen.specialize import Specialization
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.kernels.specialize import Specialization
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)
 SECTION = Section("rectangle", height=0.1, width=0.05)
@@ -222,7 +222,7 @@ def test_bad_scene_specializations_name_their_key(element, words):
 def test_scene_folding_lengths_that_differ_is_a_scene_error(monkeypatch):
     """fold "all" takes the first element's values; a mesh whose lengths differ (here one element made 1 ulp
     longer) is refused as a SceneError naming [element] specialize, before anything is computed."""
-    from ancfgen import run
+    from ancfgen.study import run
 
     def uneven_line(*args, **kwargs):
         mesh = straight_line(*args, **kwargs)

@@ -33,9 +33,9 @@ import numpy as np
 import pytest
 from scipy.integrate import simpson
 
-from ancfgen.profiles import ConstantRate, Harmonic, SpinUp
-from ancfgen.results import read_timeseries
-from ancfgen.run import run_scene
+from ancfgen.model.profiles import ConstantRate, Harmonic, SpinUp
+from ancfgen.post.timeseries import read_timeseries
+from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene, Sensor
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"

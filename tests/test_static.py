@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 from .reference.elastica import cantilever_tip
 
@@ -137,7 +137,7 @@ def test_quarter_circle_cantilever_matches_castigliano(curvature):
     This is exact for the material curvature. The cubed curvature (r_x x r_xx)/|r_x|^3 = K(rbar) / stretch
     couples stretch and bending on a curved reference (kappa ~ -K(rbar) eps), which shifts the answer by
     O(I / (A R^2)) = O(h^2 / 12 R^2); it is checked against that bound."""
-    from ancfgen.mesh import circular_arc
+    from ancfgen.model.mesh import circular_arc
 
     R, n_el = 1.0, 32
     el = ElementType("cable2d", {"axial_strain": "biot", "curvature": curvature})

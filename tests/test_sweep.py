@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ancfgen import sweep
+from ancfgen.study import sweep
 from ancfgen.cli import main
-from ancfgen.run import run_scene
+from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene
-from ancfgen.sweep import Runner, SchedulerError, TaskError
+from ancfgen.study.sweep import Runner, SchedulerError, TaskError
 
 CANTILEVER = Path(__file__).resolve().parents[1] / "scenes" / "cantilever.toml"
 

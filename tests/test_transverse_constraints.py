@@ -16,14 +16,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.constraints import ConstraintError, Constraints, pin, transverse_fibres
-from ancfgen.dynamics import DynamicSettings, integrate
-from ancfgen.eigen import natural_modes
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import ConstraintError, Constraints, pin, transverse_fibres
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 
 E, RHO, L, WIDTH = 2.07e11, 7850.0, 1.0, 0.01
 SLENDER, THICK = 0.01, 0.1

@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
-from ancfgen.mesh import Material, Section, straight_line
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.mesh import Material, Section, straight_line
 
 NU = 0.3
 

@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from ancfgen.assembly import Assembly
-from ancfgen.element import ElementType
-from ancfgen.loads import LoadSet
-from ancfgen.mesh import Material, Section, straight_line
-from ancfgen.static import StaticSettings, solve_static
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.static import StaticSettings, solve_static
 from benchmarks import workprecision_common as wc
 from benchmarks import workprecision_sweeps as ws
 from tests.reference.elastica import cantilever_tip
@@ -102,7 +102,7 @@ def test_spin_up_run_follows_the_scene():
     p = ws.SpinPoint(4, 1e-2, 1.0, "x")
     (_, _, ok, tip, msg), = ws.spin_repeat(p)
     assert ok, msg
-    from ancfgen.profiles import SpinUp
+    from ancfgen.model.profiles import SpinUp
 
     theta = SpinUp(6.0, 15.0)(1.0)
     radius, angle = np.hypot(*tip), math.atan2(tip[1], tip[0])

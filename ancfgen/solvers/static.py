@@ -28,8 +28,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from .assembly import Assembly
-from .loads import LoadSet
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.loads import LoadSet
+from ancfgen.solvers.banded import BandedPattern
 
 EPS = float(np.finfo(float).eps)
 ROUNDOFF_INCREMENT = 1e-12  # |de| / size below which a stagnating increment is round-off, not slow convergence
@@ -92,11 +93,10 @@ class _Unreachable(Exception):
     a smaller load step cannot help."""
 
 
-def _factor(asm: Assembly, Kv: np.ndarray, extra, s: StaticSettings):
-    """(solve, |K| @ |x|) of the tangent (CSR values Kv) + extra: banded LU for band patterns (line meshes), else
-    sparse LU (also when a load Jacobian ``extra`` reaches outside the band). Raises _Diverged for a singular
-    tangent."""
-    band = asm.band_pattern()
+def _factor(asm: Assembly, band: BandedPattern | None, Kv: np.ndarray, extra, s: StaticSettings):
+    """(solve, |K| @ |x|) of the tangent (CSR values Kv) + extra: banded LU for band patterns (``band``: line
+    meshes), else sparse LU (also when a load Jacobian ``extra`` reaches outside the band). Raises _Diverged for
+    a singular tangent."""
     if band is not None and band.holds(extra):
         lu = band.factor(Kv, extra)
         ratio = 0.0 if lu.singular else lu.pivot_ratio()
@@ -123,7 +123,8 @@ def _finite(*arrays: np.ndarray) -> bool:
     return math.isfinite(sum(float(a.sum()) for a in arrays))
 
 
-def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: StaticSettings, length: float):
+def _newton(asm: Assembly, band: BandedPattern | None, loads: LoadSet, e0: np.ndarray, lam: float,
+            s: StaticSettings, length: float):
     e = e0.copy()
     free = asm.free
     sizes = asm.coordinate_scales(length)[free]
@@ -137,7 +138,7 @@ def _newton(asm: Assembly, loads: LoadSet, e0: np.ndarray, lam: float, s: Static
         if not _finite(R, Kv):
             raise _Diverged("non-finite residual or tangent")
         res = math.sqrt(R @ R)
-        solve, absmul = _factor(asm, Kv, extra, s)
+        solve, absmul = _factor(asm, band, Kv, extra, s)
         delta = solve(-R)
         if not _finite(delta):
             raise _Diverged("non-finite increment")
@@ -165,10 +166,11 @@ def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None 
     e = (asm.e_ref if e0 is None else np.asarray(e0, float)).copy()
     result = StaticResult(e.copy(), 0.0, False, "")
     lam, step = 0.0, s.initial_step
+    band = BandedPattern.of(asm.n_free, asm.indptr, asm.indices)  # the tangent's band storage, or None
     while lam < 1.0:
         target = min(1.0, lam + step)
         try:
-            e_new, iters, res, inc = _newton(asm, loads, e, target, s, length_scale)
+            e_new, iters, res, inc = _newton(asm, band, loads, e, target, s, length_scale)
         except _Unreachable as why:
             result.message = (f"stopped at load factor {lam:.6g}: step to {target:.6g}: {why}; "
                               f"the result is the last converged state")

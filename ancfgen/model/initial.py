@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mesh import Mesh
+from ancfgen.model.mesh import Mesh
 
 
 def rigid_velocity(mesh: Mesh, angular_velocity=0.0, center=None, velocity=None,

@@ -41,11 +41,11 @@ import numpy as np
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
-from .assembly import Assembly
-from .constraints import ConstraintError, Constraints
-from .generated.constraints_binding import SIZES as CONSTRAINT_SIZES
-from .generated.constraints_binding import address as cs_address
-from .loads import LoadSet
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import ConstraintError, Constraints
+from ancfgen.generated.constraints_binding import SIZES as CONSTRAINT_SIZES
+from ancfgen.generated.constraints_binding import address as cs_address
+from ancfgen.model.loads import LoadSet
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ class DynamicSettings:
     tol_constraint: float = 1e-11  # |g_r| <= tol_constraint * size_r (the residual's size, Constraints.row_scales)
     modified_contraction: float = 0.3  # refactor when |dq_k| > this * |dq_{k-1}| under modified Newton
     h_min: float | None = None  # default h / 1024
-    compiled: bool = True  # the Newton loop of a step in C (ancfgen._stepper); False: the Python reference
+    compiled: bool = True  # the Newton loop of a step in C (ancfgen.solvers._stepper); False: the Python reference
     rayleigh_mass: float = 0.0  # alpha of the Rayleigh damping D = alpha M + beta K_0
     rayleigh_stiffness: float = 0.0  # beta; K_0 = tangent stiffness at the initial configuration (constant)
     growth: float = 2.0
@@ -123,7 +123,7 @@ def _band_index(i: np.ndarray, j: np.ndarray, perm: np.ndarray, kl: int, ldab: i
 
 
 class CompiledStepper:
-    """The arrays of ancfgen._stepper.Stepper: element batches, constraint groups, band maps.
+    """The arrays of ancfgen.solvers._stepper.Stepper: element batches, constraint groups, band maps.
 
     Unknowns: the free DOFs, then the multipliers; permuted by reverse Cuthill-McKee of the iteration
     matrix's pattern so that LAPACK's banded LU (dgbtrf) serves, with bandwidth printed in ``bandwidth``."""
@@ -131,7 +131,7 @@ class CompiledStepper:
     def __init__(self, integ: Integrator):
         from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-        from ._stepper import Stepper
+        from ancfgen.solvers._stepper import Stepper
 
         asm, cs, s = integ.asm, integ.cs, integ.s
         if integ.loads is not None and integ.loads.moments:

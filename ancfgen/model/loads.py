@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sps
 
-from .generated import loads as generated_loads
-from .mesh import Mesh
+from ancfgen.generated import loads as generated_loads
+from ancfgen.model.mesh import Mesh
 
 TimeFactor = Callable[[float], float] | None
 

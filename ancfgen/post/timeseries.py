@@ -37,9 +37,9 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 if TYPE_CHECKING:
-    from .dynamics import DynamicResult, State
-    from .eigen import Modes
-    from .run import Model
+    from ancfgen.solvers.dynamics import DynamicResult, State
+    from ancfgen.solvers.eigen import Modes
+    from ancfgen.scene.build import Model
 
 
 def read_timeseries(path: str | Path) -> dict[str, np.ndarray]:
@@ -137,7 +137,7 @@ class TimeSeries:
                  rayleigh: tuple[float, float] = (0.0, 0.0)):
         """rayleigh: (alpha, beta) of the integrator's damping D = alpha M + beta K_0 (K_0 the tangent at the
         reference), whose work is accounted for in W_damping."""
-        from .run import centre_line
+        from ancfgen.post.plots import centre_line
 
         self.model, self.out_dir = model, Path(out_dir)
         self.every, self.vtu_every = output_every, vtu_every
@@ -246,7 +246,7 @@ class TimeSeries:
             self._frame(s)
 
     def _frame(self, s: _Last) -> None:
-        from .run import centre_line
+        from ancfgen.post.plots import centre_line
 
         name = f"vtu/frame_{len(self.frames):06d}.vtu"
         line = centre_line(self.model, s.q)
@@ -282,7 +282,7 @@ class TimeSeries:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from .run import centre_line, draw_bodies
+        from ancfgen.post.plots import centre_line, draw_bodies
 
         t = self.column("t")
         comps = "xyz"[: self.model.mesh.element.dim]
@@ -348,7 +348,7 @@ def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .run import centre_line
+    from ancfgen.post.plots import centre_line
 
     count = min(count, len(modes.frequencies))
     cols = min(count, 3)

@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sps
 
-from .mesh import Mesh
-from .rigid import RigidBody2D, RigidBody3D, SlidingCoordinate
+from ancfgen.model.mesh import Mesh
+from ancfgen.model.rigid import RigidBody2D, RigidBody3D, SlidingCoordinate
 
 
 class Assembly:
@@ -72,14 +72,6 @@ class Assembly:
         if not 0 <= k < len(self.bodies):
             raise IndexError(f"rigid body {k} out of range ({len(self.bodies)} bodies)")
         return list(range(int(self.body_start[k]), int(self.body_start[k + 1])))
-
-    def band_pattern(self):
-        """The tangent's band storage map (ancfgen.banded), or None if the pattern is not a narrow band."""
-        if not hasattr(self, "_band"):
-            from .banded import BandedPattern
-
-            self._band = BandedPattern.of(self.n_free, self.indptr, self.indices)
-        return self._band
 
     def internal(self, e: np.ndarray, tangent: bool = True, energy: bool = False):
         """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""

@@ -23,7 +23,7 @@ from math import prod
 
 import numpy as np
 
-from .specialize import Specialization
+from ancfgen.kernels.specialize import Specialization
 
 
 def available_variants() -> list[str]:
@@ -86,7 +86,7 @@ class ElementType:
         ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
         (ancfgen.specialize; built on demand, after the general ones, which give the terms).
         ``strategy``: quadrature, preint or closed_form kernels (ancfgen.strategies); None: the measured default
-        of ancfgen/strategy_defaults.json (quadrature for specialized kernels)."""
+        of ancfgen/kernels/strategy_defaults.json (quadrature for specialized kernels)."""
         self.meta = meta = variant_metadata(variant)
         self.variant = variant
         if section not in SECTIONS:
@@ -109,7 +109,7 @@ class ElementType:
         self.jit = jit
         self.cache_path = None  # the cache entry of on-demand kernels
         if jit or (not flavors and jit is None):
-            from . import jit as _jit
+            from ancfgen.kernels import cache as _jit
 
             kernels = _jit.load(variant, self.options)
             self.meta = meta = kernels.meta
@@ -141,13 +141,13 @@ class ElementType:
         if self.specialization:
             if jit is False:
                 raise ValueError(f"element {variant}: specialized kernels are compiled on demand, but jit=False")
-            from . import jit as _jit
+            from ancfgen.kernels import cache as _jit
 
             kernels = _jit.load(variant, self.options, specialization=self.specialization.payload(self.terms))
             self.module, self.cache_path = kernels.module, kernels.path
         self._setup = getattr(self.module, f"setup_{self.flavor['id']}")
         self._eval = getattr(self.module, f"eval_{self.flavor['id']}")
-        from .strategies import apply  # quadrature, preint or closed_form (None: the measured default)
+        from ancfgen.kernels.strategies import apply  # quadrature, preint or closed_form (None: the measured default)
 
         self.strategy_path = None
         self.strategy: str = apply(self, strategy)

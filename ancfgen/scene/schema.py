@@ -53,14 +53,14 @@ import tomllib
 from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
 
-from .dynamics import DynamicSettings
-from .element import available_variants, variant_metadata
-from .mesh import Material, Section
-from .profiles import KINDS as PROFILE_KINDS
-from .profiles import Profile
-from .rigid import RigidBody2D
-from .static import StaticSettings
-from .strategies import STRATEGIES
+from ancfgen.solvers.dynamics import DynamicSettings
+from ancfgen.model.element import available_variants, variant_metadata
+from ancfgen.model.mesh import Material, Section
+from ancfgen.model.profiles import KINDS as PROFILE_KINDS
+from ancfgen.model.profiles import Profile
+from ancfgen.model.rigid import RigidBody2D
+from ancfgen.solvers.static import StaticSettings
+from ancfgen.kernels.strategies import STRATEGIES
 
 
 class SceneError(ValueError):

@@ -19,8 +19,8 @@ from typing import ClassVar
 import numpy as np
 import scipy.sparse as sps
 
-from .generated import constraints_binding as kernels
-from .mesh import Mesh
+from ancfgen.generated import constraints_binding as kernels
+from ancfgen.model.mesh import Mesh
 
 Param = float | Callable[[float], float]
 

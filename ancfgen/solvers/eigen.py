@@ -36,7 +36,8 @@ import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
-from .assembly import Assembly
+from ancfgen.model.assembly import Assembly
+from ancfgen.solvers.static import StaticResult
 
 SHIFT = 1e-9  # sigma = -SHIFT * lambda_max for the shift-invert solve of the lowest modes
 ZERO = 1e-15  # |lambda| <= ZERO * lambda_max: a zero (rigid-body) mode at roundoff, skipped by `spread`
@@ -160,3 +161,18 @@ def natural_modes(asm: Assembly, k: int = 6, e: np.ndarray | None = None,
     elastic = np.abs(lam) > ZERO * lam_max
     spread = omega_max / abs(omegas[elastic][0]) if elastic.any() else np.inf
     return Modes(omegas / (2 * np.pi), omegas, full, omega_max, float(spread))
+
+
+@dataclass
+class EigenResult:
+    converged: bool
+    message: str
+    e: np.ndarray  # the configuration linearized about
+    modes: Modes | None = None  # None when the analysis failed
+    static: StaticResult | None = None  # the static solve of about = "static"
+    seconds: float = 0.0
+
+    def statistics(self) -> dict:
+        return {"converged": self.converged, "message": self.message, "seconds": self.seconds}
+
+

@@ -100,8 +100,8 @@ def _flavor_label(variant: str, options: dict[str, str]) -> str:
 def _gram(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[GramTerm, ...]:
     import sympy as sp
 
-    from .symbolic.derive import TermContext
-    from .symbolic.elements import get_spec
+    from ancfgen.symbolic.derive import TermContext
+    from ancfgen.symbolic.elements import get_spec
 
     spec, opts = get_spec(variant), dict(options)
     label = _flavor_label(variant, opts)
@@ -182,7 +182,7 @@ def _functions(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[Gram
     next to the compiled modules (ancfgen.jit.cache_root()/strategies/gram-<key>.json)."""
     import sympy as sp
 
-    from . import jit
+    from ancfgen.kernels import cache as jit
 
     path = jit.cache_root() / "strategies" / f"gram-{_key(variant, dict(options), 'gram')}.json"
     try:
@@ -195,7 +195,7 @@ def _functions(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[Gram
         tmp = path.with_name(f"{path.name}.tmp-{uuid.uuid4().hex[:8]}")
         tmp.write_text(json.dumps(rows))
         os.replace(tmp, path)
-    from .symbolic.elements import get_spec
+    from ancfgen.symbolic.elements import get_spec
 
     c = [sp.Symbol(f"c[{k}]", positive=True) for k in range(len(get_spec(variant).params))]
     out = []
@@ -215,7 +215,7 @@ def gram_terms(variant: str, options: dict[str, str]) -> tuple[GramFunctions, ..
 # ---- preint: the tensors per element -------------------------------------------------------------------------
 def scales(el, c: np.ndarray) -> np.ndarray:
     """(n_el, n_vectors): s_a = prod(size_d ** k_ad), the parametric frame of the kernels (et_a = s_a e_a)."""
-    from .symbolic.elements import get_spec
+    from ancfgen.symbolic.elements import get_spec
 
     sizes, nv = get_spec(el.variant).sizes, len(el.node_vectors)
     out = np.ones((len(c), el.n_vectors))
@@ -266,7 +266,7 @@ def preint_tensors(el, quadrature_terms, dofs: np.ndarray, e_ref: np.ndarray, c:
     # W = 1/2 D dP dP with dP = P - Pbar; checked here, to rounding of the terms that cancel
     xb = e_ref[dofs]
     X = xb.reshape(n_el, nv, -1)
-    from .symbolic.elements import get_spec
+    from ancfgen.symbolic.elements import get_spec
 
     pos = position_vectors(get_spec(el.variant))
     X[:, pos] -= X[:, pos[:1]]  # translated to the element, as the kernel does with e (translate_to_element)
@@ -313,9 +313,9 @@ def closed_form(variant: str, options: tuple[tuple[str, str], ...]) -> ClosedFor
     M_mn = q_m . q_n, q_m = sum_a T_ma s_a e_a; exact integration of the xi-monomials, gradient, Hessian, CSE."""
     import sympy as sp
 
-    from .symbolic.derive import cse_block, parametric_coordinates, shape_functions
-    from .symbolic.elements import get_spec
-    from .symbolic.spec import flavor_id
+    from ancfgen.symbolic.derive import cse_block, parametric_coordinates, shape_functions
+    from ancfgen.symbolic.elements import get_spec
+    from ancfgen.symbolic.spec import flavor_id
 
     t0 = time.perf_counter()
     opts = dict(options)
@@ -380,8 +380,8 @@ def render(variant: str, preint: bool, closed_forms: tuple[ClosedForm, ...]) -> 
     """The C source of a strategy module (deterministic; stamped with variant, template, spec hash, SymPy)."""
     import sympy as sp
 
-    from .symbolic.elements import get_spec
-    from .symbolic.emit import _environment, _hess_targets, c_lines
+    from ancfgen.symbolic.elements import get_spec
+    from ancfgen.symbolic.emit import _environment, _hess_targets, c_lines
 
     spec = get_spec(variant)
     nv, D = spec.n_vectors, spec.n_components
@@ -425,7 +425,7 @@ def _generated_dir() -> Path:
 
 
 def _key(variant: str, options: dict[str, str], strategy: str) -> str:
-    from . import jit
+    from ancfgen.kernels import cache as jit
 
     inputs = jit.key_inputs(variant, options) | {
         "strategy": strategy, "strategies_source": hashlib.sha256(Path(__file__).read_bytes()).hexdigest(),
@@ -445,8 +445,8 @@ def compile_module(variant: str, options: dict[str, str], strategy: str) -> Comp
     """The strategy's shared library from the cache, rendered and compiled first when missing (an entry is
     complete when its manifest's sha256 of the library matches; two builds of one key are safe: the second
     rename fails and the first entry is used)."""
-    from . import jit
-    from ._buildflags import compile_flags
+    from ancfgen.kernels import cache as jit
+    from ancfgen.kernels.buildflags import compile_flags
 
     key = _key(variant, options, strategy)
     root = jit.cache_root() / "strategies"
@@ -618,7 +618,7 @@ def check_straight(el, q_terms, dofs: np.ndarray, e_ref: np.ndarray, c: np.ndarr
     """The closed form's reference: at every point of the element's rule, the reference gradients
     rbar_xi_d = sum_a T_da s_a e_a are orthogonal with lengths size_d and positively oriented (a rigid motion of
     the straight, undistorted element)."""
-    from .symbolic.elements import get_spec
+    from ancfgen.symbolic.elements import get_spec
 
     sizes = get_spec(el.variant).sizes
     s = scales(el, c)

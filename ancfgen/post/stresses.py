@@ -59,7 +59,7 @@ from math import prod
 import numpy as np
 import sympy as sp
 
-from .mesh import Mesh
+from ancfgen.model.mesh import Mesh
 
 CONTINUUM = "continuum"
 LINE = "line"
@@ -132,7 +132,7 @@ class ImprovedStresses:
 
 # ---- the variant's definitions, lambdified once -----------------------------------------------------------
 def _spec(variant: str):
-    from .symbolic.elements import get_spec
+    from ancfgen.symbolic.elements import get_spec
 
     return get_spec(variant)
 
@@ -156,7 +156,7 @@ class _Term:
 
 def _term_functions(spec, term, options, outputs) -> _Term:
     """Lambdify a term's point parameters and ``outputs(ctx, density)`` as derive builds them."""
-    from .symbolic.derive import TermContext
+    from ancfgen.symbolic.derive import TermContext
 
     ctx = TermContext(spec, term, options)
     density = term.density(ctx)
@@ -199,7 +199,7 @@ def _continuum_law(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[
 
 def _line_strains(ctx, variant: str):
     """(eps, kappa, g0) of an elastic line in SymPy, by the kernels' definitions (module docstring)."""
-    from .symbolic.mechanics import norm
+    from ancfgen.symbolic.mechanics import norm
 
     r_x, r_xx = ctx.r("r_x"), ctx.r("r_xx")
     rb_x, rb_xx = ctx.rbar("r_x"), ctx.rbar("r_xx")
@@ -210,11 +210,11 @@ def _line_strains(ctx, variant: str):
         eps = (r_x.dot(r_x) / g0**2 - 1) / 2
     kind = ctx.options["curvature"]
     if variant == "cable2d":
-        from .symbolic.elements.cable2d import _curvature
+        from ancfgen.symbolic.elements.cable2d import _curvature
 
         kappa = _curvature(kind, r_x, r_xx, g0) - ctx.ref(_curvature(kind, rb_x, rb_xx, norm(rb_x)))
     else:
-        from .symbolic.elements.cable3d import _curvature_squared
+        from ancfgen.symbolic.elements.cable3d import _curvature_squared
 
         kb = ctx.ref(sp.sqrt(_curvature_squared(kind, rb_x, rb_xx, norm(rb_x))))
         k = sp.sqrt(_curvature_squared(kind, r_x, r_xx, g0))
@@ -225,8 +225,8 @@ def _line_strains(ctx, variant: str):
 @cache
 def _line_law(variant: str, options: tuple[tuple[str, str], ...]) -> _Term:
     """eps and kappa at a point (quantities r_x, r_xx), checked against the kernels' energy densities."""
-    from .symbolic.derive import TermContext
-    from .symbolic.spec import EnergyTerm
+    from ancfgen.symbolic.derive import TermContext
+    from ancfgen.symbolic.spec import EnergyTerm
 
     spec = _spec(variant)
     opts = dict(options)
@@ -451,7 +451,7 @@ def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = 
     e = np.asarray(e, float)[: mesh.n_dof]
     par = dict(zip(el.params, mesh.params[element]))
     L, H, T, Emod, nu = (par[n] for n in ("L", "H", "T", "E", "nu"))
-    from .symbolic.mechanics import lame
+    from ancfgen.symbolic.mechanics import lame
 
     mu = float(lame(sp.Float(Emod), sp.Float(nu))[1])
     area = H * T

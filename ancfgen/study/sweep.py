@@ -275,7 +275,7 @@ class Case:
 def cases(scene_path: str | Path, vary: list[tuple[str, list]], out_dir: str | Path) -> list[Case]:
     """The cartesian product of the varied values (the first key varies slowest), each applied to a copy of
     the scene file's data; an unknown key is a SweepError naming it and the file."""
-    from .scene import Scene
+    from ancfgen.scene import Scene
 
     scene_path = Path(scene_path)
     Scene.from_toml(scene_path)  # the base scene must be valid (SceneError names the file and key)
@@ -304,8 +304,8 @@ def run_case(case: Case) -> dict:
     """Run one case into its folder (results.json as ``ancfgen run`` writes it, and run.log); returns its
     row: converged, message, wall seconds, and the main outputs of results.json (``outputs``). Any failure
     is caught and reported in the row (``error``) so that the rest of the sweep goes on."""
-    from .run import run_scene
-    from .scene import Scene
+    from ancfgen.study.run import run_scene
+    from ancfgen.scene import Scene
 
     t0, lines = time.perf_counter(), []
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .element import ElementType
+from ancfgen.model.element import ElementType
 
 
 @dataclass(frozen=True)

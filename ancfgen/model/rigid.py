@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .generated.loads import box_mass_properties, rectangle_mass_properties
+from ancfgen.generated.loads import box_mass_properties, rectangle_mass_properties
 
 
 @dataclass(frozen=True)

@@ -12,12 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assembly import Assembly
-from .constraints import Constraints, prescribe
-from .element import ElementType
-from .loads import LoadSet
-from .mesh import Material, Mesh, Section, straight_line
-from .rigid import RigidBody2D
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints, prescribe
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Mesh, Section, straight_line
+from ancfgen.model.rigid import RigidBody2D
 
 
 @dataclass

@@ -6,7 +6,7 @@ cache keyed by a content hash, then loaded from there.
 Key: sha256 of everything that decides the compiled module (``key_inputs``): the variant's spec hash, the
 option set, the specialization (folded parameter values and compiled-in quadrature rules: the sha256 of
 their canonical JSON; see ancfgen.specialize), the sources of the templates and of the derivation (symbolic/*.py, symbolic/elements/*.py), the SymPy, Cython, NumPy,
-Python and compiler versions, the compiler and its flags (``ancfgen._buildflags``, the ones of setup.py) and the
+Python and compiler versions, the compiler and its flags (``ancfgen.kernels.buildflags``, the ones of setup.py) and the
 format of a cache entry.
 
 Cache: ``$ANCFGEN_CACHE`` or ``$XDG_CACHE_HOME/ancfgen/kernels`` (default ``~/.cache/ancfgen/kernels``)::
@@ -48,7 +48,7 @@ from importlib import resources
 from pathlib import Path
 from types import ModuleType
 
-from ._buildflags import compile_flags
+from ancfgen.kernels.buildflags import compile_flags
 
 log = logging.getLogger("ancfgen.jit")
 
@@ -115,7 +115,7 @@ def key_inputs(variant: str, options: dict[str, str], specialization: dict | Non
     import numpy
     import sympy
 
-    from .symbolic.elements import get_spec
+    from ancfgen.symbolic.elements import get_spec
 
     spec = get_spec(variant)
     cc = tuple(_compiler())
@@ -320,7 +320,7 @@ def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: 
            specialization: dict | None) -> None:
     """Render, compile and install ``entry`` (with ``specialization.json`` when specialized); on failure keep
     ``<key>.failed/build.log`` and raise."""
-    from .symbolic.emit import render_variant
+    from ancfgen.symbolic.emit import render_variant
 
     tmp = root / f"{key}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}"
     tmp.mkdir()

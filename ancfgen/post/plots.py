@@ -1,0 +1,64 @@
+"""Plots of a run: reference and deformed shapes (with the rigid bodies), drawn from the element's own
+shape functions along the centre line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ancfgen.scene.build import Model
+
+
+def centre_line(model: Model, e: np.ndarray, per_element: int = 12) -> np.ndarray:
+    """Points of the centre line r(x, y=0), interpolated with the element's own shape functions."""
+    el, mesh = model.element, model.mesh
+    ndir = len(el.meta["directions"])
+    xi = np.zeros((per_element + 1, ndir))
+    xi[:, 0] = np.linspace(0, 1, per_element + 1)
+    N = el.basis_derivatives(xi, (0,) * ndir)  # (n_pts, n_vectors)
+    sizes = [el.params.index(s) for s in ("L", "H")[:ndir]]
+    pts = []
+    for k, dofs in enumerate(mesh.dofs):
+        vec = e[dofs].reshape(el.n_vectors, el.n_components)[:, : el.dim]  # spatial components
+        node_vectors = [el.meta["node_vectors"][a % len(el.node_vectors)][1] for a in range(el.n_vectors)]
+        scale = np.array([np.prod([mesh.params[k, s] ** m for s, m in zip(sizes, mv)]) for mv in node_vectors])
+        pts.append(N @ (scale[:, None] * vec))
+    return np.concatenate([p if i == 0 else p[1:] for i, p in enumerate(pts)])
+
+
+def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ref, cur = centre_line(model, model.mesh.e_ref), centre_line(model, e)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    ax.plot(ref[:, 0], ref[:, 1], "--", color="0.6", label="reference")
+    ax.plot(cur[:, 0], cur[:, 1], "-", color="C0", label="deformed")
+    nodes = model.mesh.node_values(model.mesh_part(e))[:, 0]
+    ax.plot(nodes[:, 0], nodes[:, 1], ".", color="C0", ms=4)
+    draw_bodies(ax, model, e)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def draw_bodies(ax, model: Model, e: np.ndarray, initial: bool = True) -> None:
+    """The rigid bodies as thick segments (or dots) at e, named, and (dashed, grey) where they start."""
+    if initial:
+        for _, pts in model.body_lines(model.e_ref):
+            ax.plot(pts[:, 0], pts[:, 1], "--", marker="o" if len(pts) == 1 else None, color="0.6", lw=2)
+    for name, pts in model.body_lines(e):
+        ax.plot(pts[:, 0], pts[:, 1], "-", marker="o" if len(pts) == 1 else None, color="C3", lw=4,
+                solid_capstyle="round")
+        ax.annotate(name, pts.mean(axis=0), textcoords="offset points", xytext=(4, 4), fontsize=8, color="C3")
+
+

@@ -1,0 +1,267 @@
+"""Scene -> model: the element, mesh, rigid bodies, fixed coordinates, joints, loads and initial velocity of a
+scene, built once. Rigid bodies ([[body]], ancfgen.model.rigid.RigidBody2D) follow the mesh's coordinates in the
+global vector, (x, y, theta) each (Model.body_dofs); their joints are rigid_point_ground2d / rigid_point_node2d /
+rigid_slope2d / coordinate constraints.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ancfgen.model import constraints as joints
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import ConstraintError, Constraints
+from ancfgen.model.element import ElementType
+from ancfgen.model.initial import rigid_velocity
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Mesh, circular_arc, straight_line
+from ancfgen.scene.schema import (
+    BODY_COORDINATES,
+    Arc,
+    BodyClamp,
+    BodyDrive,
+    BodyPin,
+    Clamp,
+    Force,
+    Gravity,
+    Moment,
+    Pin,
+    Prescribe,
+    RheonomicClamp,
+    Scene,
+    SceneError,
+    TransverseFibres,
+)
+from ancfgen.solvers.static import StaticResult, solve_static
+
+
+@dataclass(frozen=True)
+class _Offset:
+    """value + motion(t): the parameter of a prescribed coordinate."""
+
+    value: float
+    motion: object = None
+
+    def __call__(self, t: float) -> float:
+        return self.value + (self.motion(t) if self.motion is not None else 0.0)
+
+
+@dataclass
+class Model:
+    scene: Scene
+    element: ElementType
+    mesh: Mesh
+    assembly: Assembly
+    loads: LoadSet
+    constraints: Constraints | None = None  # the joints (None: no [[joint]])
+    joint_rows: list[list[int]] = field(default_factory=list)  # constraint rows of each joint
+    gravity: np.ndarray | None = None  # the gravity part of loads.constant (all DOFs)
+    v0: np.ndarray | None = None  # initial velocity (all DOFs)
+
+    @property
+    def e_ref(self) -> np.ndarray:
+        """The initial coordinates: the mesh's reference, then each rigid body's (x, y, theta)."""
+        return self.assembly.e_ref
+
+    def body_dofs(self, name: str) -> list[int]:
+        """Global DOFs (x, y, theta) of the [[body]] called name."""
+        return self.assembly.body_dofs(self.scene.body_index(name))
+
+    def mesh_part(self, e: np.ndarray) -> np.ndarray:
+        """The ANCF coordinates of a global vector (without the bodies')."""
+        return np.asarray(e)[: self.mesh.n_dof]
+
+    @classmethod
+    def from_scene(cls, scene: Scene) -> Model:
+        ch = scene.element
+        element = ElementType(ch.variant, ch.options, ch.quadrature, strategy=ch.strategy)
+        g = scene.geometry
+        if isinstance(g, Arc):
+            mesh = circular_arc(element, g.center, g.radius, math.radians(g.start_angle),
+                                math.radians(g.end_angle), scene.elements, scene.material, scene.section)
+        else:
+            mesh = straight_line(element, g.start, g.end, scene.elements, scene.material, scene.section, g.up)
+        if ch.specialize:  # the rule and/or the parameters of the (uniform) mesh compiled in
+            fold = next((f for f in ("all", "section") if f in ch.specialize), "none")
+            mesh.element = element = element.specialized(mesh.params[0], quadrature="quadrature" in ch.specialize,
+                                                         fold=fold)
+            try:  # the folded values must be every element's (e.g. lengths that differ by rounding under "all")
+                element.specialization.check(element.variant, element.params, mesh.params)
+            except ValueError as err:
+                raise SceneError(f"{scene.source}: [element] specialize = {list(ch.specialize)}: {err}") from None
+        bodies = tuple(b.rigid_body() for b in scene.bodies)
+        fixed = np.zeros(mesh.n_dof + sum(b.n_coordinates for b in bodies), bool)
+        for fx in scene.fixes:
+            node = scene.node_index(fx.node)
+            for c in fx.coordinates:
+                name, _, comp = c.partition(".")
+                comps = range(element.n_components) if not comp else [element.components.index(comp)]
+                for i in comps:
+                    fixed[mesh.dof(node, name, i)] = True
+        asm = Assembly(mesh, fixed, bodies)
+        loads, gravity = LoadSet(mesh, asm.n_dof), LoadSet(mesh, asm.n_dof)
+        for ld in scene.loads:
+            if isinstance(ld, Force):
+                loads.add_force(scene.node_index(ld.node), ld.value, ld.vector)
+            elif isinstance(ld, Moment):
+                loads.add_moment(scene.node_index(ld.node), ld.value, ld.vector)
+            elif isinstance(ld, Gravity):
+                for ls in (loads, gravity):
+                    ls.add_gravity(ld.g)
+                    for k, body in enumerate(bodies):  # m g on the body's x and y
+                        for dof, g in zip(asm.body_dofs(k), ld.g):
+                            if g:
+                                ls.add_dof_force(dof, body.mass * g)
+        model = cls(scene, element, mesh, asm, loads, gravity=gravity.constant)
+        model._add_joints()
+        if scene.kind == "dynamic":
+            model._initial_velocity()
+        return model
+
+    def _add_joints(self) -> None:
+        """Build each [[joint]]; an impossible one (unknown vector, redundant with the joints before it or
+        with [[fix]], violated in the reference configuration) is a SceneError naming it."""
+        scene, mesh = self.scene, self.mesh
+        if not scene.joints:
+            return
+        cs = Constraints(self.assembly.n_dof)
+        e_ref = self.e_ref
+        for i, jt in enumerate(scene.joints):
+            key = f"joint[{i}]"
+            first = cs.m
+            try:
+                if isinstance(jt, BodyPin | BodyClamp | BodyDrive) or isinstance(jt, Prescribe) and jt.body:
+                    self._add_body_joint(cs, jt)
+                elif isinstance(jt, Pin):
+                    joints.pin(cs, mesh, scene.node_index(jt.node),
+                               None if jt.to_node is None else scene.node_index(jt.to_node), jt.at)
+                elif isinstance(jt, Clamp):
+                    joints.clamp(cs, mesh, scene.node_index(jt.node))
+                elif isinstance(jt, RheonomicClamp):
+                    joints.rheonomic_clamp(cs, mesh, scene.node_index(jt.node), jt.angle)
+                elif isinstance(jt, TransverseFibres):
+                    nodes = None if jt.nodes is None else [scene.node_index(n) for n in jt.nodes]
+                    joints.transverse_fibres(cs, mesh, nodes)
+                elif isinstance(jt, Prescribe):
+                    k, comp = scene.node_index(jt.node), self.element.components.index(jt.component)
+                    value = mesh.nodes[k, self.element.vector_index(jt.vector), comp] if jt.value is None \
+                        else jt.value
+                    joints.prescribe(cs, mesh, k, jt.vector, comp, _Offset(float(value), jt.motion))
+                cs.check(e_ref, self.assembly.free)
+            except ConstraintError as err:
+                raise SceneError(f"{scene.source}: [{key}] {err}") from None
+            rows = list(range(first, cs.m))
+            g = cs.evaluate(e_ref, 0.0, jacobian=False)[0][rows]
+            if np.max(np.abs(g)) > 1e-10 * scene.geometry.length:
+                raise SceneError(f"{scene.source}: [{key}] the reference configuration violates this joint "
+                                 f"at t = 0 (|g| = {np.max(np.abs(g)):.3g}); the scene starts from the "
+                                 f"reference")
+            self.joint_rows.append(rows)
+        self.constraints = cs
+
+    def _add_body_joint(self, cs: Constraints, jt) -> None:
+        """body_pin, body_clamp, body_drive, and prescribe on a body coordinate."""
+        scene, mesh = self.scene, self.mesh
+        k = scene.body_index(jt.body)
+        body, dofs = self.assembly.bodies[k], self.assembly.body_dofs(k)
+        name = f"body {jt.body}"
+        if isinstance(jt, Prescribe):
+            c = BODY_COORDINATES.index(jt.coordinate)
+            value = body.coordinates[c] if jt.value is None else jt.value
+            cs.add("coordinate", [dofs[c]], [_Offset(float(value), jt.motion)],
+                   label=f"prescribe {name} {jt.coordinate}")
+        elif isinstance(jt, BodyDrive):
+            cs.add("coordinate", [dofs[2]], [_Offset(float(body.angle), jt.angle)], label=f"drive {name}")
+        elif isinstance(jt, BodyPin) and jt.node is None:
+            at = self._body_point(k, jt.point) if jt.at is None else jt.at
+            cs.add("rigid_point_ground2d", dofs, [*jt.point, *at], label=f"pin {name} to ground")
+        else:  # a pin or a clamp to an ANCF node
+            node = scene.node_index(jt.node)
+            r = [mesh.dof(node, "r", i) for i in range(2)]
+            cs.add("rigid_point_node2d", dofs + r, list(jt.point), label=f"pin {name} to node {node}")
+            if isinstance(jt, BodyClamp):
+                if self.element.rotation_component is not None:
+                    raise ConstraintError(f"body_clamp to a node of {self.element.variant} (a rotation angle "
+                                          f"coordinate) is not implemented")
+                for v, vector in enumerate(self.element.node_vectors[1:], start=1):
+                    ref = mesh.nodes[node, v]
+                    angle = float(np.arctan2(ref[1], ref[0])) - body.angle  # in the body frame
+                    cs.add("rigid_slope2d", dofs + [mesh.dof(node, vector, i) for i in range(2)], [angle],
+                           label=f"clamp {name} to node {node} {vector}")
+
+    def _body_point(self, k: int, point) -> np.ndarray:
+        """Where the body point (body frame) is in the initial configuration."""
+        body = self.assembly.bodies[k]
+        c, s = math.cos(body.angle), math.sin(body.angle)
+        return np.array(body.position) + np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
+
+    def _initial_velocity(self) -> None:
+        """v0 from [initial] (rigid motion; default at rest); it must leave [[fix]] coordinates at rest and
+        satisfy the joints at velocity level, G v0 + dg/dt = 0 at t = 0."""
+        scene, mesh = self.scene, self.mesh
+        ini = scene.initial
+        v0 = np.zeros(self.assembly.n_dof)
+        if ini is not None:
+            v0[: mesh.n_dof] = rigid_velocity(mesh, ini.angular_velocity, ini.center, ini.velocity)
+            w = ini.angular_velocity
+            for k, body in enumerate(self.assembly.bodies):  # v = v0 + w x (x - c), theta' = w
+                rel = np.array(body.position) - ini.center
+                v0[self.assembly.body_dofs(k)] = [ini.velocity[0] - w * rel[1], ini.velocity[1] + w * rel[0], w]
+        scale = max(float(np.max(np.abs(v0))), 1e-300)
+        moving = np.abs(v0[self.assembly.fixed]) > 1e-12 * scale
+        if np.any(moving):
+            dof = int(np.flatnonzero(self.assembly.fixed)[np.argmax(moving)])
+            nv, dim = mesh.nodes.shape[1:]
+            raise SceneError(f"{scene.source}: [initial] the rigid motion moves coordinates held by [[fix]] "
+                             f"(node {dof // (nv * dim)}, {self.element.node_vectors[dof // dim % nv]}."
+                             f"{'xyz'[dof % dim]}); fix fewer coordinates or move the center")
+        cs = self.constraints
+        if cs is not None:
+            dt = 1e-5 * max(self.scene.solver.t_end, 1e-300)
+            e_ref = self.e_ref
+            _, G, _ = cs.evaluate(e_ref, 0.0)
+            g_t = (cs.evaluate(e_ref, dt, jacobian=False)[0] - cs.evaluate(e_ref, -dt, jacobian=False)[0]) / (2 * dt)
+            rate = G @ v0 + g_t
+            size = max(float(np.max(np.abs(G @ v0))), float(np.max(np.abs(g_t))))
+            if np.max(np.abs(rate)) > 1e-6 * size + 1e-12:
+                row = int(np.argmax(np.abs(rate)))
+                joint = next(i for i, rows in enumerate(self.joint_rows) if row in rows)
+                raise SceneError(f"{scene.source}: [initial] the initial velocity does not fit "
+                                 f"joint[{joint}] ({cs.labels()[row]}: G v0 + dg/dt = {rate[row]:.3g} at "
+                                 f"t = 0); give the [initial] motion that the joint prescribes (e.g. "
+                                 f"angular_velocity = the hub's rate, center = the hub)")
+        self.v0 = v0
+
+    def sensors(self, e: np.ndarray) -> dict[str, dict]:
+        out = {}
+        nodes, ref = self.mesh.node_values(self.mesh_part(e)), self.mesh.nodes
+        e_ref = self.e_ref
+        for sn in self.scene.sensors:
+            if sn.body is not None:
+                dofs = self.body_dofs(sn.body)
+                out[sn.name] = {"body": sn.body, "coordinates": ["x", "y", "theta"], "value": e[dofs].tolist(),
+                                "displacement": (e[dofs] - e_ref[dofs]).tolist()}
+                continue
+            k, v = self.scene.node_index(sn.node), self.element.vector_index(sn.vector)
+            out[sn.name] = {"node": k, "vector": sn.vector, "value": nodes[k, v].tolist(),
+                            "displacement": (nodes[k, v] - ref[k, v]).tolist()}
+        return out
+
+    def body_lines(self, e: np.ndarray) -> list[tuple[str, np.ndarray]]:
+        """Each body as drawn: the segment of its length along its x axis through the centre of mass (2 x 2),
+        or its centre of mass alone (1 x 2) when it has no length."""
+        out = []
+        for b in self.scene.bodies:
+            x, y, theta = e[self.body_dofs(b.name)]
+            half = 0.5 * (b.length or 0.0) * np.array([math.cos(theta), math.sin(theta)])
+            out.append((b.name, np.array([[x, y] - half, [x, y] + half]) if b.length else np.array([[x, y]])))
+        return out
+
+    def solve(self, progress=None) -> StaticResult:
+        return solve_static(self.assembly, self.loads, self.scene.solver, length_scale=self.scene.geometry.length,
+                            progress=progress)
+
+
