@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.model.element import ElementType, available_variants, variant_metadata
+from ancfgen.kernels.variants import available_variants, variant_info
+from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, straight_line
 from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene
@@ -46,9 +47,9 @@ def kernel_calls(el: ElementType, n_el: int) -> tuple:
 
 def flops_per_element(el: ElementType, tangent: bool) -> int:
     total = 0
-    for term, meta in zip(el.terms, el.flavor["terms"]):
-        per_point = meta["flops_interp"] + meta["flops_force"]
-        per_point += meta["ops_hess"] + meta["flops_tangent"] if tangent else meta["ops_grad"]
+    for term, info in zip(el.terms, el.flavor.terms):
+        per_point = info.flops_interp + info.flops_force
+        per_point += info.ops_hess + info.flops_tangent if tangent else info.ops_grad
         total += per_point * len(term.weights)
     return total
 
@@ -67,8 +68,8 @@ def bench_kernels(repeats: int) -> None:
     print(f"{'variant':<12} {'flavor':<16} {'n_el':>6} {'force µs/el':>12} {'f+K µs/el':>10} "
           f"{'flop/el f+K':>11} {'GFLOP/s f+K':>11}")
     for variant in available_variants():
-        for flavor in variant_metadata(variant)["flavors"]:
-            el = ElementType(variant, flavor["options"], strategy="quadrature")  # the counted flops are its
+        for flavor in variant_info(variant).flavors:
+            el = ElementType(variant, flavor.options, strategy="quadrature")  # the counted flops are its
             for n_el in (16, 256, 4096):
                 m = straight_line(el, [0, 0], [2.0, 0], n_el, Material(2.1e11, 0.3, 7850),
                                   Section("rectangle", 0.1, 0.1))
@@ -86,7 +87,7 @@ def bench_kernels(repeats: int) -> None:
                 tf = median_call(force, reps) / n_el * 1e6
                 tk = median_call(force_tangent, reps) / n_el * 1e6
                 fl = flops_per_element(el, tangent=True)
-                print(f"{variant:<12} {flavor['id']:<16} {n_el:>6} {tf:>12.3f} {tk:>10.3f} {fl:>11d} "
+                print(f"{variant:<12} {flavor.id:<16} {n_el:>6} {tf:>12.3f} {tk:>10.3f} {fl:>11d} "
                       f"{fl / tk / 1e3:>11.2f}")
 
 

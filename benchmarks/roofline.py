@@ -36,7 +36,8 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from ancfgen.kernels.buildflags import compile_flags
-from ancfgen.model.element import ElementType, available_variants
+from ancfgen.kernels.variants import available_variants
+from ancfgen.model.element import ElementType
 from benchmarks.common import report_parser
 from benchmarks.kernels import flops_per_element, kernel_calls, median_call
 
@@ -88,7 +89,7 @@ def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
         force, force_tangent = kernel_calls(el, n_el)
         t_force = median_call(force, repeats) / n_el
         t_tangent = median_call(force_tangent, repeats) / n_el
-        rows.append({"variant": variant, "flavor": el.flavor["id"], "ndof": el.n_dof,
+        rows.append({"variant": variant, "flavor": el.flavor.id, "ndof": el.n_dof,
                      "force_ns": t_force * 1e9, "tangent_ns": t_tangent * 1e9,
                      "force_flop": flops_per_element(el, tangent=False),
                      "tangent_flop": flops_per_element(el, tangent=True)})

@@ -96,7 +96,7 @@ def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
         force, tangent = kernel_calls(el, n_el)
         calls[name, "force"], calls[name, "tangent"] = force, tangent
     medians = interleaved(calls, repeats)
-    return {"variant": variant, "flavor": general.flavor["id"], "build_s": seconds, "strategy": default.strategy,
+    return {"variant": variant, "flavor": general.flavor.id, "build_s": seconds, "strategy": default.strategy,
             "flop": flops_per_element(general, tangent=True),
             "ns": {k: v / n_el * 1e9 for k, v in medians.items()}}
 

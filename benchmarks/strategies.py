@@ -123,7 +123,7 @@ def measure(variant: str, options: dict[str, str], repeats: int, n_el: int = 256
     for r in rows:
         r["force_ns"], r["tangent_ns"] = statistics.median(r["force"]), statistics.median(r["tangent"])
         r["force_flop"], r["tangent_flop"] = flops(r["el"], False), flops(r["el"], True)
-        print(f"  {variant} {r['el'].flavor['id']} {r['strategy']}: force {r['force_ns']:.0f}, "
+        print(f"  {variant} {r['el'].flavor.id} {r['strategy']}: force {r['force_ns']:.0f}, "
               f"f+K {r['tangent_ns']:.0f} ns/el", flush=True)
     return rows
 
@@ -165,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
              "f+K flop/el | pp doubles/el | setup s (256 el) | generate s | compile s | default |"),
              "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
     for variant, options, rows in results:
-        flavor = rows[0]["el"].flavor["id"]
+        flavor = rows[0]["el"].flavor.id
         chosen = choose(rows)
         quad = rows[0]["tangent_ns"]
         defaults.setdefault(variant, {})[flavor] = {
@@ -183,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
         quad = rows[0]
         ratios = ", ".join(f"{r['strategy']} {r['force_ns'] / quad['force_ns']:.2f} / "
                            f"{r['tangent_ns'] / quad['tangent_ns']:.2f}" for r in rows[1:])
-        lines.append(f"- {variant} {quad['el'].flavor['id']}: **{choose(rows)}** ({ratios})")
+        lines.append(f"- {variant} {quad['el'].flavor.id}: **{choose(rows)}** ({ratios})")
     lines += ["", (f"preint storage: D over vector pairs, packed, plus ebar: {pack_size(6, 2)} (beam2d_full), "
               f"{pack_size(8, 3)} (beam3243), {pack_size(9, 3)} (beam3333) doubles per element.")]
     text = "\n".join(lines) + "\n"

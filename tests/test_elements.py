@@ -13,14 +13,15 @@ import pytest
 import sympy as sp
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.model.element import ElementType, variant_metadata
+from ancfgen.kernels.variants import variant_info
+from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
 from ancfgen.symbolic.derive import TermContext, physical_coordinates, shape_functions
 from ancfgen.symbolic.elements import VARIANTS, get_spec
 
 MATERIAL = Material(E=2.0e11, nu=0.3, rho=7800.0)
 SECTION = Section("rectangle", height=0.1, width=0.06)
-FLAVORS = [(v, f["options"]) for v in VARIANTS for f in variant_metadata(v)["flavors"]]
+FLAVORS = [(v, f.options) for v in VARIANTS for f in variant_info(v).flavors]
 
 
 def _ids(case):
@@ -217,7 +218,7 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
         for k, dofs in enumerate(m.dofs):
             cv = m.params[k]
             size = dict(zip(el.params, cv))
-            multi = [el.meta["node_vectors"][a % nvec][1] for a in range(el.n_vectors)]
+            multi = el.info.vector_orders()
             s = np.array([np.prod([size[n] ** mm for n, mm in zip(spec.sizes, mv)]) for mv in multi])
             et = s[:, None] * e[dofs].reshape(el.n_vectors, el.n_components)
             etb = s[:, None] * m.e_ref[dofs].reshape(el.n_vectors, el.n_components)

@@ -77,10 +77,10 @@ def _forces(el: ElementType, seed: int = 1):
 # ---- the key ------------------------------------------------------------------------------------------------
 
 def test_key_changes_with_every_input(monkeypatch):
-    import Cython
-    import sympy
+    import dataclasses
+    import importlib.metadata
 
-    from ancfgen.symbolic.elements import get_spec
+    import Cython
 
     base = jit.cache_key(jit.key_inputs("cable2d", CABLE))
     assert jit.cache_key(jit.key_inputs("cable2d", CABLE)) == base  # deterministic
@@ -93,8 +93,8 @@ def test_key_changes_with_every_input(monkeypatch):
             apply(mp)
             changed[name] = jit.cache_key(jit.key_inputs("cable2d", CABLE))
 
-    spec = get_spec("cable2d")
-    mutate("spec", lambda mp: mp.setattr(type(spec), "content_hash", lambda self: "0" * 16))
+    info = jit.variant_info("cable2d")
+    mutate("spec", lambda mp: mp.setattr(jit, "variant_info", lambda v: dataclasses.replace(info, spec_hash="0" * 16)))
     real_sources = jit._sources
 
     def edited(package, suffix, which):
@@ -103,7 +103,9 @@ def test_key_changes_with_every_input(monkeypatch):
 
     mutate("templates", lambda mp: mp.setattr(jit, "_sources", lambda p, s: edited(p, s, "ancfgen.templates")))
     mutate("derivation", lambda mp: mp.setattr(jit, "_sources", lambda p, s: edited(p, s, "ancfgen.symbolic")))
-    mutate("sympy", lambda mp: mp.setattr(sympy, "__version__", "0.0"))
+    real_version = importlib.metadata.version
+    mutate("sympy", lambda mp: mp.setattr(importlib.metadata, "version",
+                                          lambda d: "0.0" if d == "sympy" else real_version(d)))
     mutate("cython", lambda mp: mp.setattr(Cython, "__version__", "0.0"))
     mutate("compiler", lambda mp: mp.setenv("CC", "clang"))
     mutate("compiler version", lambda mp: mp.setattr(jit, "_compiler_version", lambda cc: "cc 0.0"))
@@ -152,7 +154,7 @@ def test_jit_kernels_equal_the_prebuilt_ones(raced):
     print(f"\nload from the cache: {time.perf_counter() - t0:.3f} s")
     prebuilt = ElementType("cable2d", CABLE)
     assert jitted.cache_path == Path(raced[0]["path"]) and prebuilt.cache_path is None
-    assert jitted.module is not prebuilt.module and jitted.flavor["id"] == prebuilt.flavor["id"]
+    assert jitted.module is not prebuilt.module and jitted.flavor.id == prebuilt.flavor.id
     for a, b in zip(_forces(jitted), _forces(prebuilt)):
         np.testing.assert_array_equal(a, b)
     c = np.ascontiguousarray(_mesh(jitted).params)
@@ -167,7 +169,7 @@ def test_corrupted_entry_is_rebuilt(raced, caplog):
     with open(so, "r+b") as f:
         f.truncate(so.stat().st_size // 2)
     assert "checksum" in jit.entry_problem(entry, entry.name)
-    with caplog.at_level(logging.INFO, logger="ancfgen.jit"):
+    with caplog.at_level(logging.INFO, logger="ancfgen.kernels.cache"):
         k = jit.load("cable2d", CABLE)
     assert any("is corrupted" in r.message for r in caplog.records)
     assert any(r.message.startswith("compiling kernels for cable2d") and f"(cached at {entry})" in r.message
@@ -216,15 +218,18 @@ def test_stale_claims(tmp_path):
 def test_options_not_prebuilt_fall_back_to_the_jit(raced, monkeypatch):
     """ElementType takes an option set missing from generated/ from the JIT (here: the raced entry, with the
     prebuilt flavor hidden from the metadata); jit=False refuses it as before."""
+    import dataclasses
+
+    from ancfgen.kernels.variants import variant_info
     from ancfgen.model import element
 
-    meta = element.variant_metadata("cable2d")
-    hidden = meta | {"flavors": [f for f in meta["flavors"] if f["options"] != CABLE]}
-    monkeypatch.setattr(element, "variant_metadata", lambda variant: hidden)
+    info = variant_info("cable2d")
+    hidden = dataclasses.replace(info, flavors=tuple(f for f in info.flavors if f.options != CABLE))
+    monkeypatch.setattr(element, "variant_info", lambda variant: hidden)
     with pytest.raises(ValueError, match="not prebuilt"):
         ElementType("cable2d", CABLE, jit=False)
     el = ElementType("cable2d", CABLE)
-    assert el.cache_path == Path(raced[0]["path"]) and el.flavor["options"] == CABLE
+    assert el.cache_path == Path(raced[0]["path"]) and el.flavor.options == CABLE
     assert el.with_section("rectangle") is el
 
 
@@ -234,10 +239,10 @@ def test_beam2d_full_plane_strain_diagonal_is_compiled_on_demand(caplog, cache):
     """A real option set that generated/ does not hold (beam2d_full plane strain with the diagonal material)."""
     with pytest.raises(ValueError, match="not prebuilt"):
         ElementType("beam2d_full", BEAM_NEW, jit=False)
-    with caplog.at_level(logging.INFO, logger="ancfgen.jit"):
+    with caplog.at_level(logging.INFO, logger="ancfgen.kernels.cache"):
         el = ElementType("beam2d_full", BEAM_NEW)
     assert any("compiling kernels for beam2d_full" in r.message and "cached at" in r.message for r in caplog.records)
-    assert el.cache_path.parent == cache and el.flavor["options"] == BEAM_NEW
+    assert el.cache_path.parent == cache and el.flavor.options == BEAM_NEW
     # the diagonal material has no lambda: plane strain equals the prebuilt plane stress
     prebuilt = ElementType("beam2d_full", BEAM_NEW | {"hypothesis": "plane_stress"})
     for a, b in zip(_forces(el), _forces(prebuilt)):

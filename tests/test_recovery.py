@@ -219,7 +219,7 @@ def test_deformation_gradient_by_finite_differences(variant):
     against the St. Venant-Kirchhoff law written here in NumPy (plane stress for the planar beams)."""
     m, e = _deformed(variant)
     el = m.element
-    ndir = len(el.meta["directions"])
+    ndir = len(el.info.directions)
     rng = np.random.default_rng(3)
     pts = np.column_stack([rng.uniform(0.1, 0.9, 4)] + [rng.uniform(-0.4, 0.4, 4) for _ in range(ndir - 1)])
     res = rc.recover(m, e, 1, pts)
@@ -268,7 +268,7 @@ def test_rigid_rotation(variant):
     def turn(coords):
         return (m.node_values(coords.copy()) @ R.T + shift).ravel()
 
-    ndir = len(m.element.meta["directions"])
+    ndir = len(m.element.info.directions)
     pts = np.array([[0.2] + [0.3] * (ndir - 1), [0.9] + [-0.5] * (ndir - 1)])
     rigid = rc.recover(m, turn(m.e_ref), 0, pts, fibre=[[0.01]], youngs_modulus=E)
     before, after = rc.recover(m, e, 0, pts), rc.recover(m, turn(e), 0, pts)
@@ -309,7 +309,7 @@ def test_uniaxial_stress_is_exact(variant, options, law):
         if name in ("r_y", "r_z"):
             nodes[:, v] *= lt
     e = nodes.ravel()
-    ndir = len(el.meta["directions"])
+    ndir = len(el.info.directions)
     pts = np.array([[0.3] + [0.4] * (ndir - 1), [0.8] + [-0.2] * (ndir - 1)])
     res = rc.recover(m, e, 1, pts, fibre=[[0.005]], youngs_modulus=E)
     if law in ("biot", "green"):

@@ -247,4 +247,4 @@ def test_the_defaults_are_measured_data():
             assert default_strategy(variant, flavor) == row["strategy"]
     assert default_strategy("cable2d", "anything") == "quadrature"
     el = ElementType("beam3243")
-    assert el.strategy == default_strategy("beam3243", el.flavor["id"])
+    assert el.strategy == default_strategy("beam3243", el.flavor.id)

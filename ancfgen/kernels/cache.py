@@ -49,8 +49,9 @@ from pathlib import Path
 from types import ModuleType
 
 from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.kernels.variants import variant_info
 
-log = logging.getLogger("ancfgen.jit")
+log = logging.getLogger("ancfgen.kernels.cache")
 
 FORMAT = 1  # of a cache entry and of this module's build recipe: bump when either changes
 HEARTBEAT = 2.0  # seconds between refreshes of a claim's mtime by its builder
@@ -109,27 +110,27 @@ def specialization_hash(specialization: dict) -> str:
 
 
 def key_inputs(variant: str, options: dict[str, str], specialization: dict | None = None) -> dict:
-    """Everything the compiled module depends on (the options completed with the spec's defaults); a
-    specialization adds the key "specialization" (general kernels keep their keys)."""
+    """Everything the compiled module depends on (the options completed with the variant's defaults); a
+    specialization adds the key "specialization" (general kernels keep their keys). Reads the variant's
+    metadata and the sources, not the derivation: finding a built entry needs no SymPy."""
+    from importlib.metadata import version
+
     import Cython
     import numpy
-    import sympy
 
-    from ancfgen.symbolic.elements import get_spec
-
-    spec = get_spec(variant)
+    info = variant_info(variant)
     cc = tuple(_compiler())
     return ({"specialization": specialization_hash(specialization)} if specialization else {}) | {
         "format": FORMAT,
         "variant": variant,
-        "spec_hash": spec.content_hash(),
-        "options": dict(sorted(spec.check_options(options).items())),
+        "spec_hash": info.spec_hash,
+        "options": dict(sorted(info.complete_options(options).items())),
         "templates": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in _sources("ancfgen.templates", ".j2")},
         # the derivation: symbolic/*.py and the element modules (one may import another's terms)
         "derivation": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in _sources("ancfgen.symbolic", ".py")}
         | {f"elements/{n}": hashlib.sha256(t.encode()).hexdigest()
            for n, t in _sources("ancfgen.symbolic.elements", ".py")},
-        "sympy": sympy.__version__,
+        "sympy": version("sympy"),
         "cython": Cython.__version__,
         "numpy": numpy.__version__,
         "python": sys.version,

@@ -220,7 +220,7 @@ def scales(el, c: np.ndarray) -> np.ndarray:
     sizes, nv = get_spec(el.variant).sizes, len(el.node_vectors)
     out = np.ones((len(c), el.n_vectors))
     for a in range(el.n_vectors):
-        for size, k in zip(sizes, el.meta["node_vectors"][a % nv][1]):
+        for size, k in zip(sizes, el.info.vector_orders()[a]):
             out[:, a] *= c[:, el.params.index(size)] ** k
     return out
 
@@ -584,7 +584,7 @@ def apply(el, strategy: str | None) -> str:
     the quadrature terms: their rules are what preint integrates (and what ElementType.setup passes), the
     point parameters become the tensors (term 0) and placeholders. Returns the strategy used."""
     if strategy is None:
-        strategy = "quadrature" if el.specialization else default_strategy(el.variant, el.flavor["id"])
+        strategy = "quadrature" if el.specialization else default_strategy(el.variant, el.flavor.id)
     if strategy not in STRATEGIES:
         raise ValueError(f"element {el.variant}: strategy {strategy!r} not one of {list(STRATEGIES)}")
     if strategy == "quadrature":
@@ -604,13 +604,13 @@ def apply(el, strategy: str | None) -> str:
         def setup(dofs, e_ref, c, *_):
             return (preint_tensors(el, q_terms, dofs, e_ref, c, q_setup), *_placeholders(len(dofs), q_terms[1:]))
     else:
-        kernel = StrategyEval(lib.lib, f"{el.variant}_strategy_{el.flavor['id']}_cf_eval", el, None)
+        kernel = StrategyEval(lib.lib, f"{el.variant}_strategy_{el.flavor.id}_cf_eval", el, None)
 
         def setup(dofs, e_ref, c, *_):
             check_straight(el, q_terms, dofs, e_ref, c)
             return _placeholders(len(dofs), q_terms)
     el._setup, el._eval = setup, kernel
-    el.module = StrategyModule(el.module, el.flavor["id"], kernel.address)
+    el.module = StrategyModule(el.module, el.flavor.id, kernel.address)
     return strategy
 
 

@@ -61,7 +61,7 @@ class Assembly:
         an ANCF nodal vector (positions ~ length, slopes ~ 1), length^(-order) for its other components (a
         rotation angle ~ 1), length or 1 for rigid-body coordinates."""
         el = self.element
-        orders = [sum(k) for _, k in el.meta["node_vectors"]]
+        orders = [sum(k) for _, k in el.info.node_vectors]
         per_node = [length ** (1 - o if i < el.dim else -o) for o in orders for i in range(el.n_components)]
         mesh = np.tile(per_node, self.mesh.n_nodes)
         bodies = [length**e for b in self.bodies for e in b.length_exponents]

@@ -14,29 +14,14 @@ over the disk, evaluated here with rules exact for their polynomial degree.
 from __future__ import annotations
 
 import importlib
-import json
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import cache
-from importlib import resources
 from math import prod
 
 import numpy as np
 
 from ancfgen.kernels.specialize import Specialization
-
-
-def available_variants() -> list[str]:
-    """Variants with kernels in generated/."""
-    return sorted(p.name.removesuffix(".json") for p in resources.files("ancfgen.generated").iterdir()
-                  if p.name.endswith(".json"))
-
-
-@cache
-def variant_metadata(variant: str) -> dict:
-    if variant not in available_variants():
-        raise KeyError(f"unknown element variant {variant!r}; known: {', '.join(available_variants())}")
-    return json.loads(resources.files("ancfgen.generated").joinpath(f"{variant}.json").read_text())
+from ancfgen.kernels.variants import FlavorInfo, TermInfo, VariantInfo, variant_info
 
 
 def gauss_rule(n: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
@@ -82,61 +67,54 @@ class ElementType:
                  jit: bool | None = None, specialize: Specialization | None = None,
                  strategy: str | None = None):
         """``jit``: None (default) loads prebuilt kernels from ancfgen.generated and compiles the others on
-        demand (ancfgen.jit, cached); True compiles even a prebuilt option set; False never compiles.
+        demand (ancfgen.kernels.cache, cached); True compiles even a prebuilt option set; False never compiles.
         ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
-        (ancfgen.specialize; built on demand, after the general ones, which give the terms).
-        ``strategy``: quadrature, preint or closed_form kernels (ancfgen.strategies); None: the measured default
-        of ancfgen/kernels/strategy_defaults.json (quadrature for specialized kernels)."""
-        self.meta = meta = variant_metadata(variant)
+        (ancfgen.kernels.specialize; built on demand, after the general ones, which give the terms).
+        ``strategy``: quadrature, preint or closed_form kernels (ancfgen.kernels.strategies); None: the measured
+        default of ancfgen/kernels/strategy_defaults.json (quadrature for specialized kernels)."""
+        info = variant_info(variant)
         self.variant = variant
         if section not in SECTIONS:
             raise ValueError(f"element {variant}: section rule {section!r} not one of {list(SECTIONS)}")
-        if section == "circle" and (meta["directions"] != ["x", "y", "z"] or
-                                    not {"H", "T", "rho"} <= set(meta["params"])):
+        if section == "circle" and (info.directions != ("x", "y", "z") or not {"H", "T", "rho"} <= set(info.params)):
             raise ValueError(f"element {variant}: a circular section needs a spatial continuum element "
                              f"(directions x, y, z; parameters H, T, rho)")
         self.section = section
         self._quadrature_arg = quadrature
-        allowed = meta["options"]
-        self.options = {k: v[0] for k, v in allowed.items()}
-        for key, value in (options or {}).items():
-            if key not in allowed:
-                raise ValueError(f"element {variant}: unknown option {key!r}; known: {sorted(allowed)}")
-            if value not in allowed[key]:
-                raise ValueError(f"element {variant}: option {key} = {value!r} not one of {allowed[key]}")
-            self.options[key] = value
-        flavors = [f for f in meta["flavors"] if f["options"] == self.options]
+        self.options: dict[str, str] = info.complete_options(options)
+        flavor = info.flavor(self.options)
         self.jit = jit
         self.cache_path = None  # the cache entry of on-demand kernels
-        if jit or (not flavors and jit is None):
+        if jit or (flavor is None and jit is None):
             from ancfgen.kernels import cache as _jit
 
             kernels = _jit.load(variant, self.options)
-            self.meta = meta = kernels.meta
+            info = VariantInfo.from_json(kernels.meta)
             self.module, self.cache_path = kernels.module, kernels.path
-            flavors = meta["flavors"]
-        elif not flavors:
+            flavor = info.flavors[0]
+        elif flavor is None:
             raise ValueError(f"element {variant}: options {self.options} are not prebuilt in generated/")
         else:
             self.module = importlib.import_module(f"ancfgen.generated.{variant}_binding")
-        self.flavor = flavors[0]
-        self.dim: int = meta["dim"]  # spatial: the first dim components of each nodal vector
+        self.info: VariantInfo = info
+        self.flavor: FlavorInfo = flavor
+        self.dim: int = info.dim  # spatial: the first dim components of each nodal vector
         # components of every nodal vector (x, y[, z], then e.g. a rotation angle theta) and their densities
-        self.components: list[str] = meta.get("components", ["x", "y", "z"][: self.dim])
+        self.components: list[str] = list(info.components)
         self.n_components: int = len(self.components)
-        self.mass_densities: list[str | None] = meta.get("mass_densities", [None])  # None: the one density
-        self.component_mass: list[int] = meta.get("component_mass", [0] * self.n_components)
-        self.n_nodes: int = meta["n_nodes"]
-        self.n_vectors: int = meta["n_vectors"]
-        self.n_dof: int = meta["n_dof"]
-        self.node_vectors: list[str] = [v for v, _ in meta["node_vectors"]]
-        self.params: list[str] = meta["params"]
+        self.mass_densities: list[str | None] = list(info.mass_densities)  # None: the one density
+        self.component_mass: list[int] = list(info.component_mass)
+        self.n_nodes: int = info.n_nodes
+        self.n_vectors: int = info.n_vectors
+        self.n_dof: int = info.n_dof
+        self.node_vectors: list[str] = list(info.vector_names)
+        self.params: list[str] = list(info.params)
         quadrature = dict(quadrature or {})
-        unknown = set(quadrature) - {t["name"] for t in self.flavor["terms"]}
+        unknown = set(quadrature) - {t.name for t in self.flavor.terms}
         if unknown:
             raise ValueError(f"element {variant}: quadrature for unknown terms {sorted(unknown)}; "
-                             f"terms: {[t['name'] for t in self.flavor['terms']]}")
-        self.terms = tuple(self._term(t, quadrature.get(t["name"])) for t in self.flavor["terms"])
+                             f"terms: {[t.name for t in self.flavor.terms]}")
+        self.terms = tuple(self._term(t, quadrature.get(t.name)) for t in self.flavor.terms)
         self.specialization = specialize or None
         if self.specialization:
             if jit is False:
@@ -145,37 +123,36 @@ class ElementType:
 
             kernels = _jit.load(variant, self.options, specialization=self.specialization.payload(self.terms))
             self.module, self.cache_path = kernels.module, kernels.path
-        self._setup = getattr(self.module, f"setup_{self.flavor['id']}")
-        self._eval = getattr(self.module, f"eval_{self.flavor['id']}")
+        self._setup = getattr(self.module, f"setup_{self.flavor.id}")
+        self._eval = getattr(self.module, f"eval_{self.flavor.id}")
         from ancfgen.kernels.strategies import apply  # quadrature, preint or closed_form (None: the measured default)
 
         self.strategy_path = None
         self.strategy: str = apply(self, strategy)
 
-    def _term(self, t: dict, order) -> Term:
-        ndir = len(self.meta["directions"])
-        order = t["default_quadrature"] if order is None else order
+    def _term(self, t: TermInfo, order) -> Term:
+        ndir = len(self.info.directions)
+        order = list(t.default_quadrature) if order is None else order
         order = [order] * ndir if isinstance(order, int) else list(order)
         if len(order) != ndir or not all(isinstance(n, int) and n >= 1 for n in order):
-            raise ValueError(f"element {self.variant}: quadrature of term {t['name']} must be "
+            raise ValueError(f"element {self.variant}: quadrature of term {t.name} must be "
                              f"{ndir} positive integer(s), got {order}")
         if self.section == "circle":  # Gauss along x times the disk rule of the same degree as the square's
             points, weights = self._disk_grid(order[0], max(order[1:]))
         else:
-            rules = [gauss_rule(n, *self.meta["domain"][d]) for d, n in enumerate(order)]
+            rules = [gauss_rule(n, *self.info.domain[d]) for d, n in enumerate(order)]
             grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")
             points = np.stack([g.ravel() for g in grids], axis=1)
             weights = prod(np.meshgrid(*[r[1] for r in rules], indexing="ij")).ravel()
-        quantities = tuple(tuple(q) for q in t["quantities"])
-        rows = [self.basis_derivatives(points, q) for q in quantities]
-        for multi, at in t.get("fixed", []):  # the same row at every point
-            rows.append(np.repeat(self.basis_derivatives(np.array([at], float), tuple(multi)), len(points), 0))
+        rows = [self.basis_derivatives(points, q) for q in t.quantities]
+        for multi, at in t.fixed:  # the same row at every point
+            rows.append(np.repeat(self.basis_derivatives(np.array([at], float), multi), len(points), 0))
         table = np.stack(rows, axis=1)
-        return Term(t["name"], quantities, np.ascontiguousarray(points), np.ascontiguousarray(weights),
+        return Term(t.name, t.quantities, np.ascontiguousarray(points), np.ascontiguousarray(weights),
                     np.ascontiguousarray(table))
 
     def _disk_grid(self, n_x: int, n_section: int) -> tuple[np.ndarray, np.ndarray]:
-        x, wx = gauss_rule(n_x, *self.meta["domain"][0])
+        x, wx = gauss_rule(n_x, *self.info.domain[0])
         yz, wyz = disk_rule(n_section)
         points = np.concatenate([np.repeat(x, len(yz))[:, None], np.tile(yz, (n_x, 1))], axis=1)
         return points, np.outer(wx, wyz).ravel()
@@ -197,22 +174,21 @@ class ElementType:
     def _section_integrals(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(rho L H T s_a s_b int_disk N_a N_b, rho L H T s_a int_disk N_a) per element, by rules exact for the
         products of the basis (Gauss along x, the disk rule across)."""
-        basis = np.array(self.meta["basis"])
+        basis = np.array(self.info.basis)
         points, weights = self._disk_grid(int(basis[:, 0].max()) + 1, int(basis[:, 1:].sum(axis=1).max()) + 1)
         N = self.basis_derivatives(points, (0, 0, 0))  # (n_points, n_vectors)
         Mq, fq = (N * weights[:, None]).T @ N, weights @ N
         size = {k: c[:, self.params.index(k)] for k in ("L", "H", "T")}
-        nv = len(self.node_vectors)
-        multi = [self.meta["node_vectors"][a % nv][1] for a in range(self.n_vectors)]
+        multi = self.info.vector_orders()
         s = np.stack([size["L"] ** m[0] * size["H"] ** m[1] * size["T"] ** m[2] for m in multi], axis=1)
         density = c[:, self.params.index("rho")] * size["L"] * size["H"] * size["T"]
         return (density[:, None, None] * s[:, :, None] * s[:, None, :] * Mq[None]), density[:, None] * s * fq[None]
 
     def basis_derivatives(self, points: np.ndarray, multi: tuple[int, ...]) -> np.ndarray:
         """(n_points, n_vectors): d^multi N_a / dxi^multi, from the exact coefficients of the derivation."""
-        coeff = np.array([[float(Fraction(c)) for c in row] for row in self.meta["shape_coefficients"]])
+        coeff = np.array([[float(Fraction(c)) for c in row] for row in self.info.shape_coefficients])
         out = np.zeros((len(points), self.n_vectors))
-        for j, exps in enumerate(self.meta["basis"]):
+        for j, exps in enumerate(self.info.basis):
             factor, powers = 1.0, []
             for k, m in zip(exps, multi):
                 if m > k:

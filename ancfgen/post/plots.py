@@ -13,7 +13,7 @@ from ancfgen.scene.build import Model
 def centre_line(model: Model, e: np.ndarray, per_element: int = 12) -> np.ndarray:
     """Points of the centre line r(x, y=0), interpolated with the element's own shape functions."""
     el, mesh = model.element, model.mesh
-    ndir = len(el.meta["directions"])
+    ndir = len(el.info.directions)
     xi = np.zeros((per_element + 1, ndir))
     xi[:, 0] = np.linspace(0, 1, per_element + 1)
     N = el.basis_derivatives(xi, (0,) * ndir)  # (n_pts, n_vectors)
@@ -21,7 +21,7 @@ def centre_line(model: Model, e: np.ndarray, per_element: int = 12) -> np.ndarra
     pts = []
     for k, dofs in enumerate(mesh.dofs):
         vec = e[dofs].reshape(el.n_vectors, el.n_components)[:, : el.dim]  # spatial components
-        node_vectors = [el.meta["node_vectors"][a % len(el.node_vectors)][1] for a in range(el.n_vectors)]
+        node_vectors = el.info.vector_orders()
         scale = np.array([np.prod([mesh.params[k, s] ** m for s, m in zip(sizes, mv)]) for mv in node_vectors])
         pts.append(N @ (scale[:, None] * vec))
     return np.concatenate([p if i == 0 else p[1:] for i, p in enumerate(pts)])

@@ -271,7 +271,7 @@ def _slot_values(mesh: Mesh, coords: np.ndarray, k: int, multi, points: np.ndarr
     spec = _spec(el.variant)
     sizes = mesh.params[k, _size_indices(mesh, spec)]
     nv = len(el.node_vectors)
-    scale = np.array([prod(s**m for s, m in zip(sizes, el.meta["node_vectors"][a % nv][1]))
+    scale = np.array([prod(s**m for s, m in zip(sizes, el.info.vector_orders()[a]))
                       for a in range(el.n_vectors)])
     vec = coords[mesh.dofs[k]].reshape(el.n_vectors, -1)
     return el.basis_derivatives(points, tuple(multi)) @ (scale[:, None] * vec)
@@ -279,10 +279,10 @@ def _slot_values(mesh: Mesh, coords: np.ndarray, k: int, multi, points: np.ndarr
 
 def _points(mesh: Mesh, xi) -> np.ndarray:
     xi = np.atleast_2d(np.asarray(xi, float))
-    ndir = len(mesh.element.meta["directions"])
+    ndir = len(mesh.element.info.directions)
     if xi.shape[1] != ndir:
         raise ValueError(f"recovery: points need {ndir} parametric coordinates, got shape {xi.shape}")
-    for d, (lo, hi) in enumerate(mesh.element.meta["domain"]):
+    for d, (lo, hi) in enumerate(mesh.element.info.domain):
         if np.any(xi[:, d] < lo - 1e-12) or np.any(xi[:, d] > hi + 1e-12):
             raise ValueError(f"recovery: parametric coordinate {d} outside the domain [{lo}, {hi}]")
     return xi

@@ -54,7 +54,7 @@ from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
 
 from ancfgen.solvers.dynamics import DynamicSettings
-from ancfgen.model.element import available_variants, variant_metadata
+from ancfgen.kernels.variants import OptionError, available_variants, variant_info
 from ancfgen.model.mesh import Material, Section
 from ancfgen.model.profiles import KINDS as PROFILE_KINDS
 from ancfgen.model.profiles import Profile
@@ -297,7 +297,7 @@ class Scene:
     def n_nodes(self) -> int:
         """Nodes of the line mesh: elements (nodes per element - 1) + 1."""
         try:
-            per = variant_metadata(self.element.variant)["n_nodes"] - 1
+            per = variant_info(self.element.variant).n_nodes - 1
         except KeyError:  # an unknown variant is reported by validate()
             per = 1
         return self.elements * per + 1
@@ -338,22 +338,18 @@ class Scene:
         err = _Reader(self.source).fail
         if self.element.variant not in available_variants():
             err("element.variant", f"unknown variant {self.element.variant!r}; known: {available_variants()}")
-        meta = variant_metadata(self.element.variant)
-        vectors = [v for v, _ in meta["node_vectors"]]
-        comps = meta.get("components", list("xyz"[: meta["dim"]]))  # e.g. x, y, theta for a GEB node
+        meta = variant_info(self.element.variant)
+        vectors = list(meta.vector_names)
+        comps = meta.components  # e.g. x, y, theta for a GEB node
         rotation = "theta" in comps  # the node's angle is a coordinate: moments act on it
-        for key, value in self.element.options.items():
-            if key not in meta["options"]:
-                err(f"element.options.{key}", f"unknown option for {self.element.variant}; "
-                    f"known: {sorted(meta['options'])}")
-            if value not in meta["options"][key]:
-                err(f"element.options.{key}", f"{value!r} is not one of {meta['options'][key]}")
-        chosen = {k: v[0] for k, v in meta["options"].items()} | dict(self.element.options)
-        flavor = next((f for f in meta["flavors"] if f["options"] == chosen), None)
-        # an option set that is not prebuilt is compiled on demand (ancfgen.jit) when the element is made; its
-        # terms are among those of the prebuilt flavors (a term whose density vanishes is dropped)
-        flavors = [flavor] if flavor is not None else meta["flavors"]
-        terms = {t["name"]: len(meta["directions"]) for f in flavors for t in f["terms"]}
+        try:
+            chosen = meta.complete_options(self.element.options)
+        except OptionError as why:
+            err(f"element.options.{why.key}", why.reason)
+        flavor = meta.flavor(chosen)
+        # an option set that is not prebuilt is compiled on demand (ancfgen.kernels.cache) when the element is
+        # made; its terms are among those of the prebuilt flavors (a term whose density vanishes is dropped)
+        terms = ({t.name: len(meta.directions) for t in flavor.terms} if flavor is not None else meta.term_names())
         for key, value in self.element.quadrature.items():
             if key not in terms:
                 err(f"element.quadrature.{key}", f"unknown term; terms of {self.element.variant}: {list(terms)}")
@@ -365,10 +361,10 @@ class Scene:
             err("mesh.elements", f"must be >= 1, got {self.elements}")
         if self.geometry.length <= 0:
             err("geometry", "the beam line has zero length")
-        if isinstance(self.geometry, Line) and len(self.geometry.start) != meta["dim"]:
-            err("geometry.start", f"{self.element.variant} is {meta['dim']}D: start and end need {meta['dim']} "
+        if isinstance(self.geometry, Line) and len(self.geometry.start) != meta.dim:
+            err("geometry.start", f"{self.element.variant} is {meta.dim}D: start and end need {meta.dim} "
                 f"coordinates, got {len(self.geometry.start)}")
-        if "H" in meta["params"] and self.section.shape != "rectangle":  # continuum beams: height, thickness
+        if "H" in meta.params and self.section.shape != "rectangle":  # continuum beams: height, thickness
             err("section.shape", f"{self.element.variant} needs a rectangular section")
 
         def node(key: str, n: int | None) -> None:
@@ -390,8 +386,8 @@ class Scene:
                     err(f"fix[{i}].coordinates", f"{c!r}: component must be one of {list(comps)}")
         for i, ld in enumerate(self.loads):
             if isinstance(ld, Gravity):
-                if len(ld.g) != meta["dim"]:
-                    err(f"load[{i}].g", f"expected {meta['dim']} components")
+                if len(ld.g) != meta.dim:
+                    err(f"load[{i}].g", f"expected {meta.dim} components")
                 continue
             node(f"load[{i}].node", ld.node)
             if isinstance(ld, Moment) and rotation:
@@ -400,9 +396,9 @@ class Scene:
                         f"theta of {vectors[0]!r}; give vector = {vectors[0]!r} or none")
                 continue
             vector(f"load[{i}].vector", ld.vector)
-            if isinstance(ld, Force) and len(ld.value) != meta["dim"]:
-                err(f"load[{i}].value", f"expected {meta['dim']} components, got {len(ld.value)}")
-            if isinstance(ld, Moment) and meta["dim"] != 2:
+            if isinstance(ld, Force) and len(ld.value) != meta.dim:
+                err(f"load[{i}].value", f"expected {meta.dim} components, got {len(ld.value)}")
+            if isinstance(ld, Moment) and meta.dim != 2:
                 err(f"load[{i}].kind", "nodal moments are planar; spatial elements take forces on gradients")
             if isinstance(ld, Moment) and ld.vector == "r":
                 err(f"load[{i}].vector", "a moment acts through a gradient vector (r_x or r_y), not r")
@@ -434,7 +430,7 @@ class Scene:
             if b.name in names:
                 err(f"{key}.name", f"duplicate body name {b.name!r}")
             names.append(b.name)
-            if meta["dim"] != 2:
+            if meta.dim != 2:
                 err(key, f"rigid bodies are planar (x, y, theta); {self.element.variant} is not")
             if len(b.position) != 2:
                 err(f"{key}.position", f"expected 2 components, got {len(b.position)}")
@@ -523,7 +519,7 @@ class Scene:
                 err(f"{key}.coordinate", "a body coordinate needs body = <name>; a nodal one is given by node, "
                     "vector and component")
             if isinstance(jt, TransverseFibres):
-                if "r_y" not in [v for v, _ in meta["node_vectors"]]:
+                if "r_y" not in [v for v, _ in meta.node_vectors]:
                     err(f"{key}.kind", f"transverse_fibres needs the gradient r_y, which "
                         f"{self.element.variant} has not")
                 for n in jt.nodes or ():
@@ -535,9 +531,9 @@ class Scene:
                     node(f"{key}.to_node", jt.to_node)
                     if self.node_index(jt.to_node) == self.node_index(jt.node):
                         err(f"{key}.to_node", "a node cannot be pinned to itself")
-                if jt.at is not None and len(jt.at) != meta["dim"]:
-                    err(f"{key}.at", f"expected {meta['dim']} components, got {len(jt.at)}")
-            elif isinstance(jt, RheonomicClamp) and meta["dim"] != 2:
+                if jt.at is not None and len(jt.at) != meta.dim:
+                    err(f"{key}.at", f"expected {meta.dim} components, got {len(jt.at)}")
+            elif isinstance(jt, RheonomicClamp) and meta.dim != 2:
                 err(f"{key}.kind", "the rheonomic clamp is planar")
             elif isinstance(jt, Prescribe):
                 vector(f"{key}.vector", jt.vector)
@@ -545,8 +541,8 @@ class Scene:
                     err(f"{key}.component", f"must be one of {list(comps)}, got {jt.component!r}")
         if self.initial is not None:
             for name in ("center", "velocity"):
-                if len(getattr(self.initial, name)) != meta["dim"]:
-                    err(f"initial.{name}", f"expected {meta['dim']} components")
+                if len(getattr(self.initial, name)) != meta.dim:
+                    err(f"initial.{name}", f"expected {meta.dim} components")
 
 
 class _Reader:

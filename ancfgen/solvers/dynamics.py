@@ -194,7 +194,7 @@ class CompiledStepper:
             "dof_scale": np.ascontiguousarray(integ.dof_scale), "row_scale": np.ascontiguousarray(integ.row_scale),
             "max_iterations": s.max_iterations, "modified": int(s.newton == "modified"),
             "contraction": s.modified_contraction, "singular_pivot": 1e-13,
-            "elements": [{"address": el.module.batch_address(el.flavor["id"]),
+            "elements": [{"address": el.module.batch_address(el.flavor.id),
                           "tables": [t.table for t in el.terms], "weights": [t.weights for t in el.terms],
                           "pp": list(asm.pp), "dofs": asm.dofs, "params": asm.mesh.params,
                           "rdofs": asm.rdofs, "kmap": asm.kmap}] if asm.mesh.n_elements else [],

@@ -1,0 +1,158 @@
+"""The element variants the kernels provide, as typed records read from their emitted metadata.
+
+``generated/<variant>.json`` (and the ``.json`` of an on-demand cache entry) is written by
+``ancfgen.symbolic.emit`` from the variant's spec; this module is its one reader. The variants are the files
+in ``generated/`` (one per spec module in ``symbolic/elements/``: the derivation's registry), so adding a
+variant adds no name to any list here.
+
+Option checking lives here too, once: ``VariantInfo.complete_options`` fills in the defaults and raises
+``OptionError`` naming the option; the element, the scene reader and the kernel cache all call it.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+from typing import Any
+
+
+class OptionError(ValueError):
+    """An option the variant does not define, or a value it does not allow; ``key`` names the option."""
+
+    def __init__(self, variant: str, key: str, message: str):
+        super().__init__(f"element {variant}: option {key}: {message}")
+        self.variant, self.key, self.reason = variant, key, message
+
+
+@dataclass(frozen=True)
+class TermInfo:
+    """One energy term of a flavor: the derivative multi-indices it interpolates at each point
+    (``quantities``), the ones at fixed points (``fixed``: (multi-index, point)), its point-function sizes and
+    operation counts, and its default Gauss points per direction."""
+
+    name: str
+    quantities: tuple[tuple[int, ...], ...]
+    fixed: tuple[tuple[tuple[int, ...], tuple[float, ...]], ...]
+    n_m: int  # table rows: quantities, then fixed quantities
+    n_q: int  # interpolated values per point (n_m * components)
+    n_p: int  # point parameters per point
+    default_quadrature: tuple[int, ...]
+    ops_psi: int
+    ops_grad: int
+    ops_hess: int
+    flops_interp: int
+    flops_force: int
+    flops_tangent: int
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> TermInfo:
+        return cls(d["name"], tuple(tuple(q) for q in d["quantities"]),
+                   tuple((tuple(m), tuple(float(x) for x in at)) for m, at in d["fixed"]), d["n_m"], d["n_q"],
+                   d["n_p"], tuple(d["default_quadrature"]), d["ops_psi"], d["ops_grad"], d["ops_hess"],
+                   d["flops_interp"], d["flops_force"], d["flops_tangent"])
+
+
+@dataclass(frozen=True)
+class FlavorInfo:
+    """One option set of a variant with its own kernels (``id``: the C name part)."""
+
+    id: str
+    options: dict[str, str]
+    terms: tuple[TermInfo, ...]
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> FlavorInfo:
+        return cls(d["id"], dict(d["options"]), tuple(TermInfo.from_json(t) for t in d["terms"]))
+
+
+@dataclass(frozen=True)
+class VariantInfo:
+    """What the derivation says of a variant (see ancfgen.symbolic.spec.ElementSpec for the conventions)."""
+
+    name: str
+    title: str
+    spec_hash: str
+    dim: int  # spatial dimension: the first dim components of each nodal vector are spatial
+    components: tuple[str, ...]  # of every nodal vector (x, y[, z], then e.g. a rotation angle theta)
+    mass_densities: tuple[str | None, ...]  # one scalar mass matrix each; (None,): the one density
+    component_mass: tuple[int, ...]  # per component: index into mass_densities
+    n_nodes: int
+    n_vectors: int  # nodal vectors per element (scalar shape functions)
+    n_dof: int
+    directions: tuple[str, ...]  # parametric directions
+    domain: tuple[tuple[float, float], ...]  # parametric interval per direction
+    node_vectors: tuple[tuple[str, tuple[int, ...]], ...]  # (name, derivative multi-index) per node
+    params: tuple[str, ...]  # element parameters, in kernel order
+    basis: tuple[tuple[int, ...], ...]  # monomial exponents
+    shape_coefficients: tuple[tuple[str, ...], ...]  # N_a = sum_j C[a][j] basis_j, exact rationals as text
+    options: dict[str, tuple[str, ...]]  # option -> allowed values, the first is the default
+    flavors: tuple[FlavorInfo, ...]  # the option sets with kernels in this module
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> VariantInfo:
+        dim = d["dim"]
+        components = tuple(d.get("components", ("x", "y", "z")[:dim]))  # written only where not the default
+        return cls(
+            name=d["name"], title=d["title"], spec_hash=d["spec_hash"], dim=dim, components=components,
+            mass_densities=tuple(d.get("mass_densities", [None])),
+            component_mass=tuple(d.get("component_mass", [0] * len(components))),
+            n_nodes=d["n_nodes"], n_vectors=d["n_vectors"], n_dof=d["n_dof"], directions=tuple(d["directions"]),
+            domain=tuple((float(lo), float(hi)) for lo, hi in d["domain"]),
+            node_vectors=tuple((v, tuple(k)) for v, k in d["node_vectors"]), params=tuple(d["params"]),
+            basis=tuple(tuple(b) for b in d["basis"]),
+            shape_coefficients=tuple(tuple(row) for row in d["shape_coefficients"]),
+            options={k: tuple(v) for k, v in d["options"].items()},
+            flavors=tuple(FlavorInfo.from_json(f) for f in d["flavors"]))
+
+    @property
+    def n_components(self) -> int:
+        return len(self.components)
+
+    @property
+    def vector_names(self) -> tuple[str, ...]:
+        """The nodal vectors of a node, e.g. ("r", "r_x", "r_y")."""
+        return tuple(v for v, _ in self.node_vectors)
+
+    def vector_orders(self) -> tuple[tuple[int, ...], ...]:
+        """Per nodal vector of the element (all nodes): its derivative multi-index."""
+        nv = len(self.node_vectors)
+        return tuple(self.node_vectors[a % nv][1] for a in range(self.n_vectors))
+
+    def default_options(self) -> dict[str, str]:
+        return {k: v[0] for k, v in self.options.items()}
+
+    def complete_options(self, options: dict[str, str] | None = None) -> dict[str, str]:
+        """``options`` completed with the defaults; OptionError for an unknown option or value."""
+        out = self.default_options()
+        for key, value in (options or {}).items():
+            if key not in self.options:
+                raise OptionError(self.name, key, f"unknown option of {self.name}; known: {sorted(self.options)}")
+            if value not in self.options[key]:
+                raise OptionError(self.name, key, f"{value!r} is not one of {list(self.options[key])}")
+            out[key] = value
+        return out
+
+    def flavor(self, options: dict[str, str]) -> FlavorInfo | None:
+        """The flavor of exactly these (completed) options in this module, or None (not prebuilt)."""
+        return next((f for f in self.flavors if f.options == options), None)
+
+    def term_names(self) -> dict[str, int]:
+        """Every term of the prebuilt flavors -> its number of quadrature directions (an option set that is not
+        prebuilt has its terms among these: a term whose density vanishes is dropped, never added)."""
+        return {t.name: len(self.directions) for f in self.flavors for t in f.terms}
+
+
+def available_variants() -> list[str]:
+    """Variants with kernels in ancfgen.generated."""
+    return sorted(p.name.removesuffix(".json") for p in resources.files("ancfgen.generated").iterdir()
+                  if p.name.endswith(".json"))
+
+
+@cache
+def variant_info(variant: str) -> VariantInfo:
+    """The prebuilt metadata of ``variant``; KeyError naming the known ones."""
+    if variant not in available_variants():
+        raise KeyError(f"unknown element variant {variant!r}; known: {', '.join(available_variants())}")
+    return VariantInfo.from_json(json.loads(resources.files("ancfgen.generated").joinpath(f"{variant}.json").read_text()))
