@@ -17,13 +17,14 @@ extensions = [
     Extension(
         f"ancfgen.generated.{pyx.stem}",
         sources=[f"generated/{pyx.name}", f"generated/{pyx.stem.removesuffix('_binding')}.c"],
-        include_dirs=["generated"],
+        include_dirs=["generated", "ancfgen/kernels"],  # ancfgen_abi.h: the batch ABI
         extra_compile_args=flags,
     )
     for pyx in sorted((HERE / "generated").glob("*_binding.pyx"))
 ]
 
 # the compiled time step of ancfgen.solvers.dynamics (hand-written runtime code, not generated)
-extensions.append(Extension("ancfgen.solvers._stepper", sources=["ancfgen/solvers/_stepper.pyx"], extra_compile_args=flags))
+extensions.append(Extension("ancfgen.solvers._stepper", sources=["ancfgen/solvers/_stepper.pyx"],
+                            include_dirs=["ancfgen/kernels"], extra_compile_args=flags))
 
 setup(ext_modules=cythonize(extensions, language_level=3, quiet=True))

@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 ROOT = Path(__file__).resolve().parents[1]

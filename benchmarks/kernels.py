@@ -16,12 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ancfgen.model.assembly import Assembly
 from ancfgen.kernels.variants import available_variants, variant_info
+from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, straight_line
-from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene
+from ancfgen.study.run import run_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 

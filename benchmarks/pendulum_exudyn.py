@@ -49,10 +49,10 @@ import scipy
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import Constraints, pin
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 
 try:
     import exudyn as exu

@@ -17,10 +17,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.mechanisms import rigid_slider_position, slider_crank
 from ancfgen.model.mesh import Material
 from ancfgen.model.profiles import SpinUp
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 
 ROOT = Path(__file__).resolve().parent.parent
 L1, L2, THETA0, N_EL = 0.15, 0.30, np.pi / 2, 8

@@ -23,8 +23,8 @@ import numpy as np
 from scipy.integrate import simpson
 
 from ancfgen.post.timeseries import read_timeseries
-from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene, Sensor
+from ancfgen.study.run import run_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "studies" / "spin_up.md"

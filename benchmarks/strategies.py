@@ -2,7 +2,7 @@
 tensors (preint) and beam2d_full's fully integrated closed form, per variant and flavor.
 
 Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; writes
-``docs/benchmarks/strategies.md`` and the measured defaults ``ancfgen/kernels/strategy_defaults.json`` (what
+``docs/benchmarks/strategies.md`` and the measured defaults ``ancfgen/model/strategy_defaults.json`` (what
 ``ElementType(strategy=None)`` uses).
 
 - Timing: ns per element of one kernel call over n_el = 256 elements of a straight cantilever mesh (random
@@ -42,7 +42,7 @@ if str(ROOT) not in sys.path:
 from ancfgen.kernels.buildflags import compile_flags
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
-from ancfgen.kernels.strategies import CLOSED_FORM, DEFAULTS_FILE, StrategyError, closed_form, pack_size
+from ancfgen.model.strategies import CLOSED_FORM, DEFAULTS_FILE, StrategyError, closed_form, pack_size
 from benchmarks.common import report_parser
 from benchmarks.kernels import bench_mesh, flops_per_element
 

@@ -43,11 +43,11 @@ import scipy.linalg as sla
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
 
 OUTPUT = Path(__file__).resolve().parents[1] / "docs" / "studies"
 NAME = "transverse_constraints"

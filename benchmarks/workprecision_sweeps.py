@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ancfgen.solvers.dynamics import integrate
-from ancfgen.scene.build import Model
 from ancfgen.scene import Scene
+from ancfgen.scene.build import Model
+from ancfgen.solvers.dynamics import integrate
 from ancfgen.study.sweep import Runner
 from benchmarks.workprecision_common import (
     NU,

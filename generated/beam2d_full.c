@@ -102,6 +102,15 @@ void beam2d_full_gravity(int n_el, const double* restrict c_all, double* restric
     }
 }
 
+/* The element's measure: what the mass density multiplies (e.g. L for a line, L H T for a volume). */
+void beam2d_full_measure(int n_el, const double* restrict c_all, double* restrict out)
+{
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        out[el] = c[0]*c[1]*c[2];
+    }
+}
+
 /* Gather the element's nodal vectors, scaled: et[a*D + i] = s[a] * e[dofs[a*D + i]]. */
 static inline void beam2d_full_gather(const int* restrict dofs, const double* restrict e,
                                      const double* restrict s, double* restrict et)
@@ -396,6 +405,75 @@ void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const 
                                 b->rdofs, Q, b->kmap, Kv, energy);
 }
 
+/* term continuum at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_plane_stress_svk_full_continuum, NPT = NP_plane_stress_svk_full_continuum };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        plane_stress_svk_full_continuum_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = plane_stress_svk_full_continuum_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 132 */
+void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
+                                                    double* restrict out_all)
+{
+    for (int i = 0; i < n; ++i) {
+        const double* restrict p = p_all + (long)i * 5;
+        const double* restrict c = c_all + (long)i * NC;
+        double* restrict out = out_all + (long)i * 13;
+        (void)p;
+        const double t0 = (p[0]*p[0]);
+        const double t1 = (p[1]*p[1]);
+        const double t2 = t0 + t1;
+        const double t3 = c[4]/((c[4]*c[4]) - 1);
+        const double t4 = (1.0/((c[4] + 1)));
+        const double t5 = c[2]*c[3]*p[4];
+        const double t6 = (1.0/4.0)*t5;
+        const double t7 = c[1]*t6;
+        const double t8 = p[0]*p[2];
+        const double t9 = p[1]*p[3];
+        const double t10 = t8 + t9;
+        const double t11 = t2*t3;
+        const double t12 = p[0]*p[3];
+        const double t13 = p[1]*p[2];
+        const double t14 = t12 + t13;
+        const double t15 = -t6*(t10*t11 - t4*((p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t14 + (p[1]*p[1]*p[1])*p[3]))/(c[0]*c[0]);
+        const double t16 = (p[2]*p[2]);
+        const double t17 = (p[3]*p[3]);
+        const double t18 = t16 + t17;
+        const double t19 = t0*t16;
+        const double t20 = t1*t17;
+        const double t21 = (1.0/(c[0]));
+        const double t22 = (1.0/(c[1]));
+        const double t23 = t21*t22*t6;
+        const double t24 = -t23*(t11*t18 - t4*(2*t12*t13 + t19 + t20));
+        const double t25 = -t6*(t10*t18*t3 - t4*(p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t14))/(c[1]*c[1]);
+        const double t26 = 2*t3 - t4;
+        const double t27 = (1.0/2.0)*t26*t5;
+        out[0] = -t7*((t2*t2)*t3 - t4*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + 2*t0*t1))/(c[0]*c[0]*c[0]);
+        out[1] = t15;
+        out[2] = t24;
+        out[3] = t15;
+        out[4] = -t23*((t10*t10)*t3 - 1.0/2.0*t4*((t14*t14) + 2*t19 + 2*t20));
+        out[5] = t25;
+        out[6] = t24;
+        out[7] = t25;
+        out[8] = -c[0]*t6*((t18*t18)*t3 - t4*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t16*t17))/(c[1]*c[1]*c[1]);
+        out[9] = c[1]*t21*t27*((1.0/2.0)*t0 + (1.0/2.0)*t1);
+        out[10] = t27*((1.0/2.0)*t8 + (1.0/2.0)*t9);
+        out[11] = c[0]*t22*t27*((1.0/2.0)*t16 + (1.0/2.0)*t17);
+        out[12] = -c[0]*t26*t7;
+    }
+}
+
 /* ---------------------------------------------------------------- flavor plane_strain_svk_full: {'hypothesis': 'plane_strain', 'material': 'svk', 'poisson': 'full'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -654,6 +732,75 @@ void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const 
     beam2d_full_plane_strain_svk_full_eval(b->n_el, b->dofs, e, b->c,
                                 b->np[0], b->tab[0], b->w[0], b->pp[0],
                                 b->rdofs, Q, b->kmap, Kv, energy);
+}
+
+/* term continuum at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_plane_strain_svk_full_continuum, NPT = NP_plane_strain_svk_full_continuum };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        plane_strain_svk_full_continuum_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = plane_strain_svk_full_continuum_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 124 */
+void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
+                                                    double* restrict out_all)
+{
+    for (int i = 0; i < n; ++i) {
+        const double* restrict p = p_all + (long)i * 5;
+        const double* restrict c = c_all + (long)i * NC;
+        double* restrict out = out_all + (long)i * 13;
+        (void)p;
+        const double t0 = (p[0]*p[0]);
+        const double t1 = (p[1]*p[1]);
+        const double t2 = t0 + t1;
+        const double t3 = 2*c[4];
+        const double t4 = (1.0/((t3 - 1)));
+        const double t5 = c[4]*t4;
+        const double t6 = c[2]*c[3]*p[4]/(c[4] + 1);
+        const double t7 = (1.0/4.0)*t6;
+        const double t8 = c[1]*t7;
+        const double t9 = p[0]*p[3];
+        const double t10 = p[1]*p[2];
+        const double t11 = t10 + t9;
+        const double t12 = p[0]*p[2];
+        const double t13 = p[1]*p[3];
+        const double t14 = t12 + t13;
+        const double t15 = t2*t5;
+        const double t16 = t7*((p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t11 + (p[1]*p[1]*p[1])*p[3] - t14*t15)/(c[0]*c[0]);
+        const double t17 = (p[2]*p[2]);
+        const double t18 = (p[3]*p[3]);
+        const double t19 = t17 + t18;
+        const double t20 = t0*t17 + t1*t18;
+        const double t21 = (1.0/(c[0]));
+        const double t22 = (1.0/(c[1]));
+        const double t23 = t21*t22*t7;
+        const double t24 = t23*(2*t10*t9 - t15*t19 + t20);
+        const double t25 = t14*t5;
+        const double t26 = t7*(p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t11 - t19*t25)/(c[1]*c[1]);
+        const double t27 = (1.0/2.0)*t6;
+        out[0] = t8*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + 2*t0*t1 - (t2*t2)*t5)/(c[0]*c[0]*c[0]);
+        out[1] = t16;
+        out[2] = t24;
+        out[3] = t16;
+        out[4] = t23*((1.0/2.0)*(t11*t11) - (t14*t14)*t5 + t20);
+        out[5] = t26;
+        out[6] = t24;
+        out[7] = t26;
+        out[8] = c[0]*t7*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t17*t18 - (t19*t19)*t5)/(c[1]*c[1]*c[1]);
+        out[9] = -c[1]*t21*t27*((1.0/2.0)*t0 + (1.0/2.0)*t1 - t15);
+        out[10] = -t27*((1.0/2.0)*t12 + (1.0/2.0)*t13 - t25);
+        out[11] = -c[0]*t22*t27*((1.0/2.0)*t17 + (1.0/2.0)*t18 - t19*t5);
+        out[12] = -c[0]*t8*(t3*t4 - 1);
+    }
 }
 
 /* ---------------------------------------------------------------- flavor plane_stress_svk_centerline: {'hypothesis': 'plane_stress', 'material': 'svk', 'poisson': 'centerline'} */
@@ -1156,6 +1303,143 @@ void beam2d_full_plane_stress_svk_centerline_eval_batch(const ancfgen_batch* b, 
                                 b->rdofs, Q, b->kmap, Kv, energy);
 }
 
+/* term continuum at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_full_plane_stress_svk_centerline_continuum_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_plane_stress_svk_centerline_continuum, NPT = NP_plane_stress_svk_centerline_continuum };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        plane_stress_svk_centerline_continuum_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = plane_stress_svk_centerline_continuum_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term poisson at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_plane_stress_svk_centerline_poisson, NPT = NP_plane_stress_svk_centerline_poisson };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        plane_stress_svk_centerline_poisson_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = plane_stress_svk_centerline_poisson_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 85 */
+void beam2d_full_plane_stress_svk_centerline_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
+                                                    double* restrict out_all)
+{
+    for (int i = 0; i < n; ++i) {
+        const double* restrict p = p_all + (long)i * 5;
+        const double* restrict c = c_all + (long)i * NC;
+        double* restrict out = out_all + (long)i * 13;
+        (void)p;
+        const double t0 = (p[0]*p[0]);
+        const double t1 = (p[1]*p[1]);
+        const double t2 = c[2]*c[3]*p[4];
+        const double t3 = (1.0/4.0)*t2;
+        const double t4 = c[1]*t3;
+        const double t5 = p[0]*p[3];
+        const double t6 = p[1]*p[2];
+        const double t7 = t5 + t6;
+        const double t8 = t3*((p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t7 + (p[1]*p[1]*p[1])*p[3])/(c[0]*c[0]);
+        const double t9 = (p[2]*p[2]);
+        const double t10 = t0*t9;
+        const double t11 = (p[3]*p[3]);
+        const double t12 = t1*t11;
+        const double t13 = (1.0/(c[0]));
+        const double t14 = (1.0/(c[1]));
+        const double t15 = t13*t14;
+        const double t16 = t15*t3*(t10 + t12 + 2*t5*t6);
+        const double t17 = t3*(p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t7)/(c[1]*c[1]);
+        const double t18 = c[0]*t3;
+        out[0] = t4*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + 2*t0*t1)/(c[0]*c[0]*c[0]);
+        out[1] = t8;
+        out[2] = t16;
+        out[3] = t8;
+        out[4] = (1.0/8.0)*t15*t2*(2*t10 + 2*t12 + (t7*t7));
+        out[5] = t17;
+        out[6] = t16;
+        out[7] = t17;
+        out[8] = t18*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t11*t9)/(c[1]*c[1]*c[1]);
+        out[9] = -t13*t4*(t0 + t1);
+        out[10] = -t3*(p[0]*p[2] + p[1]*p[3]);
+        out[11] = -t14*t18*(t11 + t9);
+        out[12] = c[0]*t4;
+    }
+}
+
+/* term poisson as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 150 */
+void beam2d_full_plane_stress_svk_centerline_poisson_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
+                                                    double* restrict out_all)
+{
+    for (int i = 0; i < n; ++i) {
+        const double* restrict p = p_all + (long)i * 5;
+        const double* restrict c = c_all + (long)i * NC;
+        double* restrict out = out_all + (long)i * 13;
+        (void)p;
+        const double t0 = (1.0/((c[4] + 1)));
+        const double t1 = (p[0]*p[0]);
+        const double t2 = (p[1]*p[1]);
+        const double t3 = (p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + 2*t1*t2;
+        const double t4 = t1 + t2;
+        const double t5 = c[4]/((c[4]*c[4]) - 1);
+        const double t6 = c[2]*c[3]*p[4];
+        const double t7 = (1.0/4.0)*t6;
+        const double t8 = c[1]*t7;
+        const double t9 = p[0]*p[3];
+        const double t10 = p[1]*p[2];
+        const double t11 = t10 + t9;
+        const double t12 = (p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t11 + (p[1]*p[1]*p[1])*p[3];
+        const double t13 = p[0]*p[2];
+        const double t14 = p[1]*p[3];
+        const double t15 = t13 + t14;
+        const double t16 = t4*t5;
+        const double t17 = -t7*(-t0*t12 + t12 + t15*t16)/(c[0]*c[0]);
+        const double t18 = (p[2]*p[2]);
+        const double t19 = t1*t18;
+        const double t20 = (p[3]*p[3]);
+        const double t21 = t2*t20;
+        const double t22 = t19 + t21;
+        const double t23 = 2*t10*t9 + t22;
+        const double t24 = t18 + t20;
+        const double t25 = (1.0/(c[0]));
+        const double t26 = (1.0/(c[1]));
+        const double t27 = t25*t26*t7;
+        const double t28 = -t27*(-t0*t23 + t16*t24 + t23);
+        const double t29 = (t11*t11);
+        const double t30 = (1.0/2.0)*t0;
+        const double t31 = p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t11;
+        const double t32 = t15*t5;
+        const double t33 = -t7*(-t0*t31 + t24*t32 + t31)/(c[1]*c[1]);
+        const double t34 = (p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t18*t20;
+        const double t35 = (1.0/2.0)*t6;
+        out[0] = -t8*(-t0*t3 + t3 + (t4*t4)*t5)/(c[0]*c[0]*c[0]);
+        out[1] = t17;
+        out[2] = t28;
+        out[3] = t17;
+        out[4] = -t27*((t15*t15)*t5 + t22 + (1.0/2.0)*t29 - t30*(2*t19 + 2*t21 + t29));
+        out[5] = t33;
+        out[6] = t28;
+        out[7] = t33;
+        out[8] = -c[0]*t7*(-t0*t34 + (t24*t24)*t5 + t34)/(c[1]*c[1]*c[1]);
+        out[9] = c[1]*t25*t35*((1.0/2.0)*t1 + t16 + (1.0/2.0)*t2 - t30*t4);
+        out[10] = t35*((1.0/2.0)*t13 + (1.0/2.0)*t14 - t15*t30 + t32);
+        out[11] = c[0]*t26*t35*((1.0/2.0)*t18 + (1.0/2.0)*t20 - t24*t30 + t24*t5);
+        out[12] = -c[0]*t8*(-t0 + 2*t5 + 1);
+    }
+}
+
 /* ---------------------------------------------------------------- flavor plane_stress_diagonal_full: {'hypothesis': 'plane_stress', 'material': 'diagonal', 'poisson': 'full'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -1398,5 +1682,219 @@ void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, c
     beam2d_full_plane_stress_diagonal_full_eval(b->n_el, b->dofs, e, b->c,
                                 b->np[0], b->tab[0], b->w[0], b->pp[0],
                                 b->rdofs, Q, b->kmap, Kv, energy);
+}
+
+/* term continuum at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_plane_stress_diagonal_full_continuum, NPT = NP_plane_stress_diagonal_full_continuum };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        plane_stress_diagonal_full_continuum_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = plane_stress_diagonal_full_continuum_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 90 */
+void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
+                                                    double* restrict out_all)
+{
+    for (int i = 0; i < n; ++i) {
+        const double* restrict p = p_all + (long)i * 5;
+        const double* restrict c = c_all + (long)i * NC;
+        double* restrict out = out_all + (long)i * 13;
+        (void)p;
+        const double t0 = (p[0]*p[0]);
+        const double t1 = (p[1]*p[1]);
+        const double t2 = (1.0/((c[4] + 1)));
+        const double t3 = 2*t2;
+        const double t4 = c[2]*c[3]*p[4];
+        const double t5 = (1.0/4.0)*t4;
+        const double t6 = c[1]*t5;
+        const double t7 = p[0]*p[3];
+        const double t8 = p[1]*p[2];
+        const double t9 = t7 + t8;
+        const double t10 = t2*t9;
+        const double t11 = t5*((p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t10 + (p[1]*p[1]*p[1])*p[3])/(c[0]*c[0]);
+        const double t12 = (p[2]*p[2]);
+        const double t13 = t0*t12;
+        const double t14 = (p[3]*p[3]);
+        const double t15 = t1*t14;
+        const double t16 = (1.0/(c[0]));
+        const double t17 = (1.0/(c[1]));
+        const double t18 = t16*t17;
+        const double t19 = t18*t5*(t13 + t15 + t3*t7*t8);
+        const double t20 = t5*(p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t10)/(c[1]*c[1]);
+        const double t21 = c[0]*t5;
+        out[0] = t6*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + t0*t1*t3)/(c[0]*c[0]*c[0]);
+        out[1] = t11;
+        out[2] = t19;
+        out[3] = t11;
+        out[4] = (1.0/8.0)*t18*t4*(2*t13 + 2*t15 + t2*(t9*t9));
+        out[5] = t20;
+        out[6] = t19;
+        out[7] = t20;
+        out[8] = t21*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + t12*t14*t3)/(c[1]*c[1]*c[1]);
+        out[9] = -t16*t6*(t0 + t1);
+        out[10] = -t5*(p[0]*p[2] + p[1]*p[3]);
+        out[11] = -t17*t21*(t12 + t14);
+        out[12] = c[0]*t6;
+    }
+}
+
+
+/* ---------------------------------------------------------------- strategy preint */
+#define NPAIR 21
+#define NPACK 243
+
+/* PAIR[a][b]: the index of the unordered pair {a, b} of nodal vectors (a <= b first, row by row) */
+static const int PAIR[NV][NV] = {
+    { 0, 1, 2, 3, 4, 5 },
+    { 1, 6, 7, 8, 9, 10 },
+    { 2, 7, 11, 12, 13, 14 },
+    { 3, 8, 12, 15, 16, 17 },
+    { 4, 9, 13, 16, 18, 19 },
+    { 5, 10, 14, 17, 19, 20 },
+};
+/* MULT[pair]: 1 for {a, a}, 2 for a != b (the pair stands for both (a, b) and (b, a)) */
+static const double MULT[NPAIR] = { 1, 2, 2, 2, 2, 2, 1, 2, 2, 2, 2, 1, 2, 2, 2, 1, 2, 2, 1, 2, 1 };
+/* PB[pair], PF[pair]: its two vectors (PB <= PF) */
+static const int PB[NPAIR] = { 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5 };
+static const int PF[NPAIR] = { 0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5 };
+/* POS: the position vectors (r at each node); the energy is invariant under a translation of them */
+#define NPOS 2
+static const int POS[NPOS] = { 0, 3 };
+
+static inline void strategy_gather(const int* restrict dofs, const double* restrict e, double* restrict x)
+{
+    for (int k = 0; k < NDOF; ++k) x[k] = e[dofs[k]];
+}
+
+/* x (current coordinates of one element) with its position vectors taken relative to the first one: W, Q and K
+   are unchanged (translation invariance), but Gram products P_ab = x_a . x_b stay of the element's size -- far
+   from the origin or after a large displacement they would otherwise be large terms that cancel */
+static inline void translate_to_element(double* restrict x)
+{
+    double o[D];
+    for (int i = 0; i < D; ++i) o[i] = x[POS[0] * D + i];
+    for (int k = 0; k < NPOS; ++k)
+        for (int i = 0; i < D; ++i) x[POS[k] * D + i] -= o[i];
+}
+
+static inline void strategy_scatter(const int* restrict rd, const int* restrict km, const double* restrict Qe,
+                           const double* restrict Ke, double* restrict Q, double* restrict Kv)
+{
+    if (Q)
+        for (int k = 0; k < NDOF; ++k)
+            if (rd[k] >= 0) Q[rd[k]] += Qe[k];
+    if (Kv)
+        for (int k = 0; k < NDOF * NDOF; ++k)
+            if (km[k] >= 0) Kv[km[k]] += Ke[k];
+}
+
+/* Pre-integrated St. Venant-Kirchhoff-type energy (see ancfgen.symbolic.strategies): with P_ab = e_a . e_b and the
+   reference's Pbar (stress-free: dW/dP = 0 and W = 0 there), W = 1/2 sum_{abcd} D_abcd dP_ab dP_cd, dP = P - Pbar
+   formed as u_a . ebar_b + ebar_a . u_b + u_a . u_b (u = e - ebar: no cancellation of large terms; e and ebar
+   both translated to the element, see translate_to_element). Per element pp holds D over pairs (the packed upper
+   triangle of the NPAIR x NPAIR matrix, row by row), then ebar, translated: NPACK doubles. S_ab = dW/dP_ab = sum_cd D_abcd dP_cd; Q_ai = 2 sum_b S_ab e_bi;
+   K_ai,bj = 2 S_ab delta_ij + 4 sum_cf D_(ac)(bf) e_ci e_fj. */
+void beam2d_full_preint_eval(int n_el, const int* restrict dofs, const double* restrict e,
+                            const double* restrict c_all, int np_preint, const double* restrict tab_preint,
+                            const double* restrict w_preint, const double* restrict pp_preint,
+                            const int* restrict rdofs, double* restrict Q,
+                            const int* restrict kmap, double* restrict Kv, double* restrict energy)
+{
+    (void)c_all; (void)np_preint; (void)tab_preint; (void)w_preint;
+    /* R[al][b][f] = D_(al)(bf): the packed rows unpacked over ordered pairs (b, f), so that the contractions
+       run over contiguous memory */
+    double x[NDOF], u[NDOF], dP[NV * NV], S[NPAIR], R[NPAIR * NV * NV], Z[NPAIR * NDOF], Qe[NDOF], Ke[NDOF * NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict t = pp_preint + (long)el * NPACK;
+        const double* restrict xb = t + NPAIR * (NPAIR + 1) / 2;
+        strategy_gather(dofs + (long)el * NDOF, e, x);
+        translate_to_element(x);
+        for (int k = 0; k < NDOF; ++k) u[k] = x[k] - xb[k];
+        for (int a = 0; a < NV; ++a)
+            for (int b = a; b < NV; ++b) {
+                double acc = 0.0;
+                for (int i = 0; i < D; ++i)
+                    acc += u[a * D + i] * (xb[b * D + i] + u[b * D + i]) + xb[a * D + i] * u[b * D + i];
+                dP[a * NV + b] = dP[b * NV + a] = acc;
+            }
+        double w_el = 0.0;
+        if (Kv) {
+            for (int k = 0, al = 0; al < NPAIR; ++al)
+                for (int be = al; be < NPAIR; ++be, ++k) {
+                    const int b = PB[be], f = PF[be], a0 = PB[al], f0 = PF[al];
+                    R[(al * NV + b) * NV + f] = R[(al * NV + f) * NV + b] = t[k];
+                    R[(be * NV + a0) * NV + f0] = R[(be * NV + f0) * NV + a0] = t[k];
+                }
+            for (int al = 0; al < NPAIR; ++al) {
+                double acc = 0.0;
+                for (int k = 0; k < NV * NV; ++k) acc += R[al * NV * NV + k] * dP[k];
+                S[al] = acc;
+            }
+        } else {  /* S = D (MULT dP) on the packed triangle */
+            double Pm[NPAIR];
+            for (int al = 0; al < NPAIR; ++al) {
+                Pm[al] = MULT[al] * dP[PB[al] * NV + PF[al]];
+                S[al] = 0.0;
+            }
+            for (int k = 0, al = 0; al < NPAIR; ++al) {
+                double acc = t[k++] * Pm[al];
+                for (int be = al + 1; be < NPAIR; ++be, ++k) {
+                    acc += t[k] * Pm[be];
+                    S[be] += t[k] * Pm[al];
+                }
+                S[al] += acc;
+            }
+        }
+        for (int al = 0; al < NPAIR; ++al) w_el += 0.5 * MULT[al] * dP[PB[al] * NV + PF[al]] * S[al];
+        if (energy) energy[el] = w_el;
+        if (!Q && !Kv) continue;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                double acc = 0.0;
+                for (int b = 0; b < NV; ++b) acc += S[PAIR[a][b]] * x[b * D + i];
+                Qe[a * D + i] = 2.0 * acc;
+            }
+        if (Kv) {
+            /* Z[(a c), (b j)] = sum_f D_(ac)(bf) e_fj */
+            for (int al = 0; al < NPAIR; ++al)
+                for (int b = 0; b < NV; ++b) {
+                    double z[D];
+                    for (int j = 0; j < D; ++j) z[j] = 0.0;
+                    for (int f = 0; f < NV; ++f)
+                        for (int j = 0; j < D; ++j) z[j] += R[(al * NV + b) * NV + f] * x[f * D + j];
+                    for (int j = 0; j < D; ++j) Z[al * NDOF + b * D + j] = z[j];
+                }
+            /* K[(a i), :] = 4 sum_c e_ci Z[(a c), :] + 2 S_ab delta_ij */
+            for (int a = 0; a < NV; ++a) {
+                double* restrict Ka = Ke + (long)a * D * NDOF;
+                for (int k = 0; k < D * NDOF; ++k) Ka[k] = 0.0;
+                for (int cc = 0; cc < NV; ++cc) {
+                    const double* restrict Zr = Z + PAIR[a][cc] * NDOF;
+                    for (int i = 0; i < D; ++i) {
+                        const double xi4 = 4.0 * x[cc * D + i];
+                        for (int k = 0; k < NDOF; ++k) Ka[i * NDOF + k] += xi4 * Zr[k];
+                    }
+                }
+                for (int b = 0; b < NV; ++b)
+                    for (int i = 0; i < D; ++i) Ka[i * NDOF + b * D + i] += 2.0 * S[PAIR[a][b]];
+            }
+        }
+        strategy_scatter(rdofs + (long)el * NDOF, kmap + (long)el * NDOF * NDOF, Qe, Ke, Q, Kv);
+    }
+}
+
+void beam2d_full_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    beam2d_full_preint_eval(b->n_el, b->dofs, e, b->c, b->np[0], b->tab[0], b->w[0], b->pp[0], b->rdofs, Q,
+                           b->kmap, Kv, energy);
 }
 

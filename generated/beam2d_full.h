@@ -9,26 +9,11 @@
 #ifndef ANCFGEN_BEAM2D_FULL_H
 #define ANCFGEN_BEAM2D_FULL_H
 
-#ifndef ANCFGEN_BATCH_DEFINED
-#define ANCFGEN_BATCH_DEFINED
-/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
-   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
-typedef struct {
-    int n_el;
-    const int* dofs;
-    const double* c;
-    const int* np;
-    const double* const* tab;
-    const double* const* w;
-    const double* const* pp;
-    const int* rdofs;
-    const int* kmap;
-} ancfgen_batch;
-typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
-#endif
+#include "ancfgen_abi.h"
 
 void beam2d_full_mass(int n_el, const double* c_all, double* out);
 void beam2d_full_gravity(int n_el, const double* c_all, double* out);
+void beam2d_full_measure(int n_el, const double* c_all, double* out);
 void beam2d_full_plane_stress_svk_full_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_continuum, const double* tab_continuum, const double* pts_continuum,
                                   double* pp_continuum);
@@ -37,6 +22,9 @@ void beam2d_full_plane_stress_svk_full_eval(int n_el, const int* dofs, const dou
                                  const double* pp_continuum,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
 void beam2d_full_plane_strain_svk_full_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_continuum, const double* tab_continuum, const double* pts_continuum,
                                   double* pp_continuum);
@@ -45,6 +33,9 @@ void beam2d_full_plane_strain_svk_full_eval(int n_el, const int* dofs, const dou
                                  const double* pp_continuum,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
 void beam2d_full_plane_stress_svk_centerline_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_continuum, const double* tab_continuum, const double* pts_continuum,
                                   double* pp_continuum,
@@ -57,6 +48,12 @@ void beam2d_full_plane_stress_svk_centerline_eval(int n_el, const int* dofs, con
                                  const double* pp_poisson,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_full_plane_stress_svk_centerline_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_full_plane_stress_svk_centerline_continuum_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_full_plane_stress_svk_centerline_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam2d_full_plane_stress_svk_centerline_poisson_gram_points(int n, const double* p, const double* c_all, double* out);
 void beam2d_full_plane_stress_diagonal_full_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_continuum, const double* tab_continuum, const double* pts_continuum,
                                   double* pp_continuum);
@@ -65,5 +62,12 @@ void beam2d_full_plane_stress_diagonal_full_eval(int n_el, const int* dofs, cons
                                  const double* pp_continuum,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam2d_full_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint,
+                            const double* tab_preint, const double* w_preint, const double* pp_preint,
+                            const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void beam2d_full_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 
 #endif

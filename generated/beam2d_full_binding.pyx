@@ -10,11 +10,19 @@
 Per flavor: setup_<flavor>(dofs, e_ref, c, tables) -> point parameters per term, and
 eval_<flavor>(dofs, e, c, tables, weights, pp, rdofs, Q, kmap, Kv, energy) adding the internal forces into
 Q[rdofs] and the tangent into Kv[kmap] (entries < 0 are skipped), and writing the strain energy per element.
+Recovery: point_gradient_<flavor>_<term>(q, qb, xi, c) -> (psi, dpsi/dq) and output_<flavor>_<name>(q, qb, xi, c)
+at arbitrary points. Strategies: eval_preint (one term's arguments: pp = the pre-integrated tensors),
+gram_<flavor>_<term>(p, c), eval_<flavor>_cf where built.
 """
+
+cdef extern from "ancfgen_abi.h" nogil:
+    ctypedef struct ancfgen_batch:
+        pass
 
 cdef extern from "beam2d_full.h" nogil:
     void beam2d_full_mass(int n_el, const double* c_all, double* out)
     void beam2d_full_gravity(int n_el, const double* c_all, double* out)
+    void beam2d_full_measure(int n_el, const double* c_all, double* out)
     void beam2d_full_plane_stress_svk_full_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* pts_continuum, double* pp_continuum)
     void beam2d_full_plane_stress_svk_full_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_full_plane_strain_svk_full_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* pts_continuum, double* pp_continuum)
@@ -23,27 +31,40 @@ cdef extern from "beam2d_full.h" nogil:
     void beam2d_full_plane_stress_svk_centerline_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_poisson, const double* tab_poisson, const double* w_poisson, const double* pp_poisson, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_full_plane_stress_diagonal_full_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* pts_continuum, double* pp_continuum)
     void beam2d_full_plane_stress_diagonal_full_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
-    ctypedef struct ancfgen_batch:
-        pass
     void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_svk_centerline_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_full_plane_stress_svk_centerline_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_full_plane_stress_svk_centerline_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam2d_full_plane_stress_svk_centerline_poisson_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam2d_full_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint, const double* tab_preint, const double* w_preint, const double* pp_preint, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
+    void beam2d_full_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 
 TERMS = {'plane_stress_svk_full': ('continuum',), 'plane_strain_svk_full': ('continuum',), 'plane_stress_svk_centerline': ('continuum', 'poisson'), 'plane_stress_diagonal_full': ('continuum',)}
 
 
-def batch_address(str flavor):
-    """Address of the flavor's batch entry point (ancfgen_batch_eval), for compiled solvers."""
-    if flavor == "plane_stress_svk_full":
+def batch_address(str kernel):
+    """Address of a batch entry point (ancfgen_batch_eval), for compiled solvers: a flavor's quadrature kernel
+    (its id), "preint", or "<flavor>_cf"."""
+    if kernel == "plane_stress_svk_full":
         return <size_t>&beam2d_full_plane_stress_svk_full_eval_batch
-    if flavor == "plane_strain_svk_full":
+    if kernel == "plane_strain_svk_full":
         return <size_t>&beam2d_full_plane_strain_svk_full_eval_batch
-    if flavor == "plane_stress_svk_centerline":
+    if kernel == "plane_stress_svk_centerline":
         return <size_t>&beam2d_full_plane_stress_svk_centerline_eval_batch
-    if flavor == "plane_stress_diagonal_full":
+    if kernel == "plane_stress_diagonal_full":
         return <size_t>&beam2d_full_plane_stress_diagonal_full_eval_batch
-    raise KeyError(f"unknown flavor {flavor!r}")
+    if kernel == "preint":
+        return <size_t>&beam2d_full_preint_eval_batch
+    raise KeyError(f"unknown kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):
@@ -62,6 +83,22 @@ def gravity(const double[:, ::1] c, double[:, ::1] out):
         beam2d_full_gravity(c.shape[0], &c[0, 0], &out[0, 0])
 
 
+def measure(const double[:, ::1] c, double[::1] out):
+    """out[el] = the element's measure (what the mass density multiplies)."""
+    if out.shape[0] != c.shape[0] or c.shape[1] != 6:
+        raise ValueError("measure: expected c (n_el, 6) and out (n_el,)")
+    if c.shape[0]:
+        beam2d_full_measure(c.shape[0], &c[0, 0], &out[0])
+
+
+cdef _check_points(str what, int nq, const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+                   const double[:, ::1] c):
+    cdef Py_ssize_t n = q.shape[0]
+    if q.shape[1] != nq or qb.shape[0] != n or qb.shape[1] != nq or xi.shape[0] != n \
+            or xi.shape[1] != 2 or c.shape[0] != n or c.shape[1] != 6:
+        raise ValueError(f"{what}: expected q, qb (n, {nq}), xi (n, 2) and c (n, 6)")
+
+
 cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c):
     if dofs.shape[1] != 12 or c.shape[1] != 6 or c.shape[0] != dofs.shape[0]:
         raise ValueError("expected dofs (n_el, 12) and c (n_el, 6)")
@@ -75,6 +112,76 @@ cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c)
 cdef _check_table(str term, int nm, const double[:, :, ::1] tab):
     if tab.shape[1] != nm or tab.shape[2] != 6:
         raise ValueError(f"table of term {term}: expected shape (n_points, {nm}, 6)")
+
+
+cdef _check_term(str term, int nm, int n_p, int n_el, const double[:, :, ::1] tab, const double[::1] w,
+                 const double[:, :, ::1] pp):
+    _check_table(term, nm, tab)
+    if w.shape[0] != tab.shape[0] or pp.shape[0] != n_el or pp.shape[1] != tab.shape[0] or pp.shape[2] != n_p:
+        raise ValueError(f"term {term}: weights or point parameters do not match the table")
+
+
+cdef _check_outputs(int n_el, const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv,
+                    double[::1] energy):
+    cdef Py_ssize_t k
+    cdef int nr = Q.shape[0] if Q is not None else 0
+    cdef int nk = Kv.shape[0] if Kv is not None else 0
+    if Q is not None:
+        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
+            raise ValueError("Q needs rdofs of shape (n_el, 12)")
+        for k in range(n_el * 12):
+            if rdofs[k // 12, k % 12] >= nr:
+                raise IndexError("rdofs: index out of range of Q")
+    if Kv is not None:
+        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
+            raise ValueError("Kv needs kmap of shape (n_el, 144)")
+        for k in range(n_el * 144):
+            if kmap[k // 144, k % 144] >= nk:
+                raise IndexError("kmap: index out of range of Kv")
+    if energy is not None and energy.shape[0] != n_el:
+        raise ValueError("energy must have one entry per element")
+
+
+ctypedef void (*strategy_eval_t)(int n_el, const int* dofs, const double* e, const double* c_all, int np_, const double* tab,
+                                 const double* w, const double* pp, const int* rdofs, double* Q, const int* kmap,
+                                 double* Kv, double* energy) noexcept nogil
+
+
+cdef _strategy_eval(strategy_eval_t fn, const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
+                    const double[:, :, ::1] tab, const double[::1] w, const double[:, :, ::1] pp,
+                    const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv, double[::1] energy):
+    """A one-term kernel of a strategy (preint, closed form): the checked arrays of eval_<flavor>."""
+    cdef int n_el = dofs.shape[0]
+    if n_el == 0:
+        return
+    if pp.shape[0] != n_el:
+        raise ValueError("the point parameters (pre-integrated tensors) do not match the elements")
+    cdef const int* p_rdofs = NULL
+    cdef const int* p_kmap = NULL
+    cdef double* p_Q = NULL
+    cdef double* p_Kv = NULL
+    cdef double* p_energy = NULL
+    if Q is not None and Q.shape[0] > 0:
+        p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
+    if energy is not None:
+        p_energy = &energy[0]
+    with nogil:
+        fn(n_el, &dofs[0, 0], &e[0], &c[0, 0], tab.shape[0], &tab[0, 0, 0], &w[0], &pp[0, 0, 0], p_rdofs, p_Q, p_kmap,
+           p_Kv, p_energy)
+
+
+def eval_preint(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
+        const double[:, :, ::1] tab, const double[::1] w, const double[:, :, ::1] pp,
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv, double[::1] energy):
+    """Pre-integrated energy: as eval_<flavor> with one term's arrays, pp (n_el, 1, 243) the tensors
+    and the reference coordinates of each element (ancfgen.kernels.strategies.preint_tensors)."""
+    _check(dofs, e, c)
+    _check_outputs(dofs.shape[0], rdofs, Q, kmap, Kv, energy)
+    if pp.shape[1] != 1 or pp.shape[2] != 243:
+        raise ValueError("eval_preint: pp must have shape (n_el, 1, 243)")
+    _strategy_eval(beam2d_full_preint_eval, dofs, e, c, tab, w, pp, rdofs, Q, kmap, Kv, energy)
 
 
 def setup_plane_stress_svk_full(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -101,27 +208,8 @@ def eval_plane_stress_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("continuum", 2, tab_continuum)
-    if w_continuum.shape[0] != tab_continuum.shape[0] or pp_continuum.shape[0] != n_el \
-            or pp_continuum.shape[1] != tab_continuum.shape[0] or pp_continuum.shape[2] != 5:
-        raise ValueError("term continuum: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
-            raise ValueError("Q needs rdofs of shape (n_el, 12)")
-        for k in range(n_el * 12):
-            if rdofs[k // 12, k % 12] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
-            raise ValueError("Kv needs kmap of shape (n_el, 144)")
-        for k in range(n_el * 144):
-            if kmap[k // 144, k % 144] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -129,9 +217,9 @@ def eval_plane_stress_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -139,6 +227,31 @@ def eval_plane_stress_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
         beam2d_full_plane_stress_svk_full_eval(n_el, &dofs[0, 0], &e[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_plane_stress_svk_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term continuum at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_stress_svk_full_continuum", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_full_plane_stress_svk_full_continuum_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_plane_stress_svk_full_continuum(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term continuum's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_stress_svk_full_continuum: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_full_plane_stress_svk_full_continuum_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 
 
 def setup_plane_strain_svk_full(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -165,27 +278,8 @@ def eval_plane_strain_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("continuum", 2, tab_continuum)
-    if w_continuum.shape[0] != tab_continuum.shape[0] or pp_continuum.shape[0] != n_el \
-            or pp_continuum.shape[1] != tab_continuum.shape[0] or pp_continuum.shape[2] != 5:
-        raise ValueError("term continuum: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
-            raise ValueError("Q needs rdofs of shape (n_el, 12)")
-        for k in range(n_el * 12):
-            if rdofs[k // 12, k % 12] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
-            raise ValueError("Kv needs kmap of shape (n_el, 144)")
-        for k in range(n_el * 144):
-            if kmap[k // 144, k % 144] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -193,9 +287,9 @@ def eval_plane_strain_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -203,6 +297,31 @@ def eval_plane_strain_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
         beam2d_full_plane_strain_svk_full_eval(n_el, &dofs[0, 0], &e[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_plane_strain_svk_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term continuum at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_strain_svk_full_continuum", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_full_plane_strain_svk_full_continuum_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_plane_strain_svk_full_continuum(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term continuum's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_strain_svk_full_continuum: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_full_plane_strain_svk_full_continuum_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 
 
 def setup_plane_stress_svk_centerline(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -237,31 +356,9 @@ def eval_plane_stress_svk_centerline(const int[:, ::1] dofs, const double[::1] e
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("continuum", 2, tab_continuum)
-    if w_continuum.shape[0] != tab_continuum.shape[0] or pp_continuum.shape[0] != n_el \
-            or pp_continuum.shape[1] != tab_continuum.shape[0] or pp_continuum.shape[2] != 5:
-        raise ValueError("term continuum: weights or point parameters do not match the table")
-    _check_table("poisson", 2, tab_poisson)
-    if w_poisson.shape[0] != tab_poisson.shape[0] or pp_poisson.shape[0] != n_el \
-            or pp_poisson.shape[1] != tab_poisson.shape[0] or pp_poisson.shape[2] != 5:
-        raise ValueError("term poisson: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
-            raise ValueError("Q needs rdofs of shape (n_el, 12)")
-        for k in range(n_el * 12):
-            if rdofs[k // 12, k % 12] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
-            raise ValueError("Kv needs kmap of shape (n_el, 144)")
-        for k in range(n_el * 144):
-            if kmap[k // 144, k % 144] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
+    _check_term("poisson", 2, 5, n_el, tab_poisson, w_poisson, pp_poisson)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -269,9 +366,9 @@ def eval_plane_stress_svk_centerline(const int[:, ::1] dofs, const double[::1] e
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -280,6 +377,56 @@ def eval_plane_stress_svk_centerline(const int[:, ::1] dofs, const double[::1] e
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             tab_poisson.shape[0], &tab_poisson[0, 0, 0], &w_poisson[0], &pp_poisson[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_plane_stress_svk_centerline_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term continuum at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_stress_svk_centerline_continuum", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_full_plane_stress_svk_centerline_continuum_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_plane_stress_svk_centerline_poisson(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term poisson at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_stress_svk_centerline_poisson", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_full_plane_stress_svk_centerline_poisson_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_plane_stress_svk_centerline_continuum(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term continuum's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_stress_svk_centerline_continuum: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_full_plane_stress_svk_centerline_continuum_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
+
+
+def gram_plane_stress_svk_centerline_poisson(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term poisson's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_stress_svk_centerline_poisson: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_full_plane_stress_svk_centerline_poisson_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 
 
 def setup_plane_stress_diagonal_full(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -306,27 +453,8 @@ def eval_plane_stress_diagonal_full(const int[:, ::1] dofs, const double[::1] e,
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("continuum", 2, tab_continuum)
-    if w_continuum.shape[0] != tab_continuum.shape[0] or pp_continuum.shape[0] != n_el \
-            or pp_continuum.shape[1] != tab_continuum.shape[0] or pp_continuum.shape[2] != 5:
-        raise ValueError("term continuum: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
-            raise ValueError("Q needs rdofs of shape (n_el, 12)")
-        for k in range(n_el * 12):
-            if rdofs[k // 12, k % 12] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
-            raise ValueError("Kv needs kmap of shape (n_el, 144)")
-        for k in range(n_el * 144):
-            if kmap[k // 144, k % 144] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -334,9 +462,9 @@ def eval_plane_stress_diagonal_full(const int[:, ::1] dofs, const double[::1] e,
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -344,4 +472,29 @@ def eval_plane_stress_diagonal_full(const int[:, ::1] dofs, const double[::1] e,
         beam2d_full_plane_stress_diagonal_full_eval(n_el, &dofs[0, 0], &e[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_plane_stress_diagonal_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term continuum at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_stress_diagonal_full_continuum", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_full_plane_stress_diagonal_full_continuum_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_plane_stress_diagonal_full_continuum(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term continuum's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_stress_diagonal_full_continuum: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_full_plane_stress_diagonal_full_continuum_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 

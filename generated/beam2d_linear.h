@@ -9,26 +9,11 @@
 #ifndef ANCFGEN_BEAM2D_LINEAR_H
 #define ANCFGEN_BEAM2D_LINEAR_H
 
-#ifndef ANCFGEN_BATCH_DEFINED
-#define ANCFGEN_BATCH_DEFINED
-/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
-   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
-typedef struct {
-    int n_el;
-    const int* dofs;
-    const double* c;
-    const int* np;
-    const double* const* tab;
-    const double* const* w;
-    const double* const* pp;
-    const int* rdofs;
-    const int* kmap;
-} ancfgen_batch;
-typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
-#endif
+#include "ancfgen_abi.h"
 
 void beam2d_linear_mass(int n_el, const double* c_all, double* out);
 void beam2d_linear_gravity(int n_el, const double* c_all, double* out);
+void beam2d_linear_measure(int n_el, const double* c_all, double* out);
 void beam2d_linear_plane_stress_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, const double* pts_axial,
                                   double* pp_axial,
@@ -45,6 +30,15 @@ void beam2d_linear_plane_stress_eval(int n_el, const int* dofs, const double* e,
                                  const double* pp_shear,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_linear_plane_stress_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_linear_plane_stress_axial_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_linear_plane_stress_transverse_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_linear_plane_stress_shear_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_linear_plane_stress_axial_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam2d_linear_plane_stress_transverse_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam2d_linear_plane_stress_shear_gram_points(int n, const double* p, const double* c_all, double* out);
 void beam2d_linear_plane_strain_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, const double* pts_axial,
                                   double* pp_axial,
@@ -61,5 +55,18 @@ void beam2d_linear_plane_strain_eval(int n_el, const int* dofs, const double* e,
                                  const double* pp_shear,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_linear_plane_strain_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_linear_plane_strain_axial_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_linear_plane_strain_transverse_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_linear_plane_strain_shear_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_linear_plane_strain_axial_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam2d_linear_plane_strain_transverse_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam2d_linear_plane_strain_shear_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam2d_linear_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint,
+                            const double* tab_preint, const double* w_preint, const double* pp_preint,
+                            const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void beam2d_linear_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 
 #endif

@@ -10,30 +10,53 @@
 Per flavor: setup_<flavor>(dofs, e_ref, c, tables) -> point parameters per term, and
 eval_<flavor>(dofs, e, c, tables, weights, pp, rdofs, Q, kmap, Kv, energy) adding the internal forces into
 Q[rdofs] and the tangent into Kv[kmap] (entries < 0 are skipped), and writing the strain energy per element.
+Recovery: point_gradient_<flavor>_<term>(q, qb, xi, c) -> (psi, dpsi/dq) and output_<flavor>_<name>(q, qb, xi, c)
+at arbitrary points. Strategies: eval_preint (one term's arguments: pp = the pre-integrated tensors),
+gram_<flavor>_<term>(p, c), eval_<flavor>_cf where built.
 """
+
+cdef extern from "ancfgen_abi.h" nogil:
+    ctypedef struct ancfgen_batch:
+        pass
 
 cdef extern from "beam2d_linear.h" nogil:
     void beam2d_linear_mass(int n_el, const double* c_all, double* out)
     void beam2d_linear_gravity(int n_el, const double* c_all, double* out)
+    void beam2d_linear_measure(int n_el, const double* c_all, double* out)
     void beam2d_linear_plane_stress_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_transverse, const double* tab_transverse, const double* pts_transverse, double* pp_transverse, int np_shear, const double* tab_shear, const double* pts_shear, double* pp_shear)
     void beam2d_linear_plane_stress_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_linear_plane_strain_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_transverse, const double* tab_transverse, const double* pts_transverse, double* pp_transverse, int np_shear, const double* tab_shear, const double* pts_shear, double* pp_shear)
     void beam2d_linear_plane_strain_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
-    ctypedef struct ancfgen_batch:
-        pass
     void beam2d_linear_plane_stress_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_linear_plane_stress_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_linear_plane_stress_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_linear_plane_stress_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_linear_plane_stress_axial_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam2d_linear_plane_stress_transverse_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam2d_linear_plane_stress_shear_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_linear_plane_strain_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_linear_plane_strain_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_linear_plane_strain_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_linear_plane_strain_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_linear_plane_strain_axial_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam2d_linear_plane_strain_transverse_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam2d_linear_plane_strain_shear_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam2d_linear_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint, const double* tab_preint, const double* w_preint, const double* pp_preint, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
+    void beam2d_linear_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 
 TERMS = {'plane_stress': ('axial', 'transverse', 'shear'), 'plane_strain': ('axial', 'transverse', 'shear')}
 
 
-def batch_address(str flavor):
-    """Address of the flavor's batch entry point (ancfgen_batch_eval), for compiled solvers."""
-    if flavor == "plane_stress":
+def batch_address(str kernel):
+    """Address of a batch entry point (ancfgen_batch_eval), for compiled solvers: a flavor's quadrature kernel
+    (its id), "preint", or "<flavor>_cf"."""
+    if kernel == "plane_stress":
         return <size_t>&beam2d_linear_plane_stress_eval_batch
-    if flavor == "plane_strain":
+    if kernel == "plane_strain":
         return <size_t>&beam2d_linear_plane_strain_eval_batch
-    raise KeyError(f"unknown flavor {flavor!r}")
+    if kernel == "preint":
+        return <size_t>&beam2d_linear_preint_eval_batch
+    raise KeyError(f"unknown kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):
@@ -52,6 +75,22 @@ def gravity(const double[:, ::1] c, double[:, ::1] out):
         beam2d_linear_gravity(c.shape[0], &c[0, 0], &out[0, 0])
 
 
+def measure(const double[:, ::1] c, double[::1] out):
+    """out[el] = the element's measure (what the mass density multiplies)."""
+    if out.shape[0] != c.shape[0] or c.shape[1] != 6:
+        raise ValueError("measure: expected c (n_el, 6) and out (n_el,)")
+    if c.shape[0]:
+        beam2d_linear_measure(c.shape[0], &c[0, 0], &out[0])
+
+
+cdef _check_points(str what, int nq, const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+                   const double[:, ::1] c):
+    cdef Py_ssize_t n = q.shape[0]
+    if q.shape[1] != nq or qb.shape[0] != n or qb.shape[1] != nq or xi.shape[0] != n \
+            or xi.shape[1] != 2 or c.shape[0] != n or c.shape[1] != 6:
+        raise ValueError(f"{what}: expected q, qb (n, {nq}), xi (n, 2) and c (n, 6)")
+
+
 cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c):
     if dofs.shape[1] != 8 or c.shape[1] != 6 or c.shape[0] != dofs.shape[0]:
         raise ValueError("expected dofs (n_el, 8) and c (n_el, 6)")
@@ -65,6 +104,76 @@ cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c)
 cdef _check_table(str term, int nm, const double[:, :, ::1] tab):
     if tab.shape[1] != nm or tab.shape[2] != 4:
         raise ValueError(f"table of term {term}: expected shape (n_points, {nm}, 4)")
+
+
+cdef _check_term(str term, int nm, int n_p, int n_el, const double[:, :, ::1] tab, const double[::1] w,
+                 const double[:, :, ::1] pp):
+    _check_table(term, nm, tab)
+    if w.shape[0] != tab.shape[0] or pp.shape[0] != n_el or pp.shape[1] != tab.shape[0] or pp.shape[2] != n_p:
+        raise ValueError(f"term {term}: weights or point parameters do not match the table")
+
+
+cdef _check_outputs(int n_el, const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv,
+                    double[::1] energy):
+    cdef Py_ssize_t k
+    cdef int nr = Q.shape[0] if Q is not None else 0
+    cdef int nk = Kv.shape[0] if Kv is not None else 0
+    if Q is not None:
+        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 8:
+            raise ValueError("Q needs rdofs of shape (n_el, 8)")
+        for k in range(n_el * 8):
+            if rdofs[k // 8, k % 8] >= nr:
+                raise IndexError("rdofs: index out of range of Q")
+    if Kv is not None:
+        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 64:
+            raise ValueError("Kv needs kmap of shape (n_el, 64)")
+        for k in range(n_el * 64):
+            if kmap[k // 64, k % 64] >= nk:
+                raise IndexError("kmap: index out of range of Kv")
+    if energy is not None and energy.shape[0] != n_el:
+        raise ValueError("energy must have one entry per element")
+
+
+ctypedef void (*strategy_eval_t)(int n_el, const int* dofs, const double* e, const double* c_all, int np_, const double* tab,
+                                 const double* w, const double* pp, const int* rdofs, double* Q, const int* kmap,
+                                 double* Kv, double* energy) noexcept nogil
+
+
+cdef _strategy_eval(strategy_eval_t fn, const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
+                    const double[:, :, ::1] tab, const double[::1] w, const double[:, :, ::1] pp,
+                    const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv, double[::1] energy):
+    """A one-term kernel of a strategy (preint, closed form): the checked arrays of eval_<flavor>."""
+    cdef int n_el = dofs.shape[0]
+    if n_el == 0:
+        return
+    if pp.shape[0] != n_el:
+        raise ValueError("the point parameters (pre-integrated tensors) do not match the elements")
+    cdef const int* p_rdofs = NULL
+    cdef const int* p_kmap = NULL
+    cdef double* p_Q = NULL
+    cdef double* p_Kv = NULL
+    cdef double* p_energy = NULL
+    if Q is not None and Q.shape[0] > 0:
+        p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
+    if energy is not None:
+        p_energy = &energy[0]
+    with nogil:
+        fn(n_el, &dofs[0, 0], &e[0], &c[0, 0], tab.shape[0], &tab[0, 0, 0], &w[0], &pp[0, 0, 0], p_rdofs, p_Q, p_kmap,
+           p_Kv, p_energy)
+
+
+def eval_preint(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
+        const double[:, :, ::1] tab, const double[::1] w, const double[:, :, ::1] pp,
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv, double[::1] energy):
+    """Pre-integrated energy: as eval_<flavor> with one term's arrays, pp (n_el, 1, 63) the tensors
+    and the reference coordinates of each element (ancfgen.kernels.strategies.preint_tensors)."""
+    _check(dofs, e, c)
+    _check_outputs(dofs.shape[0], rdofs, Q, kmap, Kv, energy)
+    if pp.shape[1] != 1 or pp.shape[2] != 63:
+        raise ValueError("eval_preint: pp must have shape (n_el, 1, 63)")
+    _strategy_eval(beam2d_linear_preint_eval, dofs, e, c, tab, w, pp, rdofs, Q, kmap, Kv, energy)
 
 
 def setup_plane_stress(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -107,35 +216,10 @@ def eval_plane_stress(const int[:, ::1] dofs, const double[::1] e, const double[
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("axial", 2, tab_axial)
-    if w_axial.shape[0] != tab_axial.shape[0] or pp_axial.shape[0] != n_el \
-            or pp_axial.shape[1] != tab_axial.shape[0] or pp_axial.shape[2] != 5:
-        raise ValueError("term axial: weights or point parameters do not match the table")
-    _check_table("transverse", 2, tab_transverse)
-    if w_transverse.shape[0] != tab_transverse.shape[0] or pp_transverse.shape[0] != n_el \
-            or pp_transverse.shape[1] != tab_transverse.shape[0] or pp_transverse.shape[2] != 5:
-        raise ValueError("term transverse: weights or point parameters do not match the table")
-    _check_table("shear", 2, tab_shear)
-    if w_shear.shape[0] != tab_shear.shape[0] or pp_shear.shape[0] != n_el \
-            or pp_shear.shape[1] != tab_shear.shape[0] or pp_shear.shape[2] != 5:
-        raise ValueError("term shear: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 8:
-            raise ValueError("Q needs rdofs of shape (n_el, 8)")
-        for k in range(n_el * 8):
-            if rdofs[k // 8, k % 8] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 64:
-            raise ValueError("Kv needs kmap of shape (n_el, 64)")
-        for k in range(n_el * 64):
-            if kmap[k // 64, k % 64] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("axial", 2, 5, n_el, tab_axial, w_axial, pp_axial)
+    _check_term("transverse", 2, 5, n_el, tab_transverse, w_transverse, pp_transverse)
+    _check_term("shear", 2, 5, n_el, tab_shear, w_shear, pp_shear)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -143,9 +227,9 @@ def eval_plane_stress(const int[:, ::1] dofs, const double[::1] e, const double[
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -155,6 +239,81 @@ def eval_plane_stress(const int[:, ::1] dofs, const double[::1] e, const double[
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_plane_stress_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term axial at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_stress_axial", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_linear_plane_stress_axial_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_plane_stress_transverse(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term transverse at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_stress_transverse", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_linear_plane_stress_transverse_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_plane_stress_shear(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term shear at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_stress_shear", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_linear_plane_stress_shear_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_plane_stress_axial(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term axial's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_stress_axial: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_linear_plane_stress_axial_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
+
+
+def gram_plane_stress_transverse(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term transverse's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_stress_transverse: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_linear_plane_stress_transverse_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
+
+
+def gram_plane_stress_shear(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term shear's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_stress_shear: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_linear_plane_stress_shear_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 
 
 def setup_plane_strain(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -197,35 +356,10 @@ def eval_plane_strain(const int[:, ::1] dofs, const double[::1] e, const double[
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("axial", 2, tab_axial)
-    if w_axial.shape[0] != tab_axial.shape[0] or pp_axial.shape[0] != n_el \
-            or pp_axial.shape[1] != tab_axial.shape[0] or pp_axial.shape[2] != 5:
-        raise ValueError("term axial: weights or point parameters do not match the table")
-    _check_table("transverse", 2, tab_transverse)
-    if w_transverse.shape[0] != tab_transverse.shape[0] or pp_transverse.shape[0] != n_el \
-            or pp_transverse.shape[1] != tab_transverse.shape[0] or pp_transverse.shape[2] != 5:
-        raise ValueError("term transverse: weights or point parameters do not match the table")
-    _check_table("shear", 2, tab_shear)
-    if w_shear.shape[0] != tab_shear.shape[0] or pp_shear.shape[0] != n_el \
-            or pp_shear.shape[1] != tab_shear.shape[0] or pp_shear.shape[2] != 5:
-        raise ValueError("term shear: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 8:
-            raise ValueError("Q needs rdofs of shape (n_el, 8)")
-        for k in range(n_el * 8):
-            if rdofs[k // 8, k % 8] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 64:
-            raise ValueError("Kv needs kmap of shape (n_el, 64)")
-        for k in range(n_el * 64):
-            if kmap[k // 64, k % 64] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("axial", 2, 5, n_el, tab_axial, w_axial, pp_axial)
+    _check_term("transverse", 2, 5, n_el, tab_transverse, w_transverse, pp_transverse)
+    _check_term("shear", 2, 5, n_el, tab_shear, w_shear, pp_shear)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -233,9 +367,9 @@ def eval_plane_strain(const int[:, ::1] dofs, const double[::1] e, const double[
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -245,4 +379,79 @@ def eval_plane_strain(const int[:, ::1] dofs, const double[::1] e, const double[
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_plane_strain_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term axial at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_strain_axial", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_linear_plane_strain_axial_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_plane_strain_transverse(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term transverse at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_strain_transverse", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_linear_plane_strain_transverse_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_plane_strain_shear(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term shear at n points: q, qb (n, 4), xi (n, 2), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_plane_strain_shear", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_linear_plane_strain_shear_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_plane_strain_axial(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term axial's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_strain_axial: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_linear_plane_strain_axial_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
+
+
+def gram_plane_strain_transverse(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term transverse's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_strain_transverse: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_linear_plane_strain_transverse_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
+
+
+def gram_plane_strain_shear(const double[:, ::1] p, const double[:, ::1] c):
+    """A (9), B (3), c0 of term shear's Gram form per point, an (n, 13) array: p (n, 5), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 5 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_plane_strain_shear: expected p (n, 5) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 13))
+    if n:
+        beam2d_linear_plane_strain_shear_gram_points(n, &p[0, 0] if 5 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 

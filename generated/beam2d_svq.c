@@ -102,6 +102,15 @@ void beam2d_svq_gravity(int n_el, const double* restrict c_all, double* restrict
     }
 }
 
+/* The element's measure: what the mass density multiplies (e.g. L for a line, L H T for a volume). */
+void beam2d_svq_measure(int n_el, const double* restrict c_all, double* restrict out)
+{
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        out[el] = c[0]*c[1]*c[2];
+    }
+}
+
 /* Gather the element's nodal vectors, scaled: et[a*D + i] = s[a] * e[dofs[a*D + i]]. */
 static inline void beam2d_svq_gather(const int* restrict dofs, const double* restrict e,
                                      const double* restrict s, double* restrict et)
@@ -793,6 +802,66 @@ void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e
                                 b->rdofs, Q, b->kmap, Kv, energy);
 }
 
+/* term axial at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_linear_energy_axial_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_linear_energy_axial, NPT = NP_linear_energy_axial };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        linear_energy_axial_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = linear_energy_axial_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term bending at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_linear_energy_bending_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_linear_energy_bending, NPT = NP_linear_energy_bending };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        linear_energy_bending_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = linear_energy_bending_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term shear at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_linear_energy_shear_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_linear_energy_shear, NPT = NP_linear_energy_shear };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        linear_energy_shear_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = linear_energy_shear_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term transverse at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_linear_energy_transverse_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_linear_energy_transverse, NPT = NP_linear_energy_transverse };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        linear_energy_transverse_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = linear_energy_transverse_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
 /* ---------------------------------------------------------------- flavor linear_none: {'shear': 'linear', 'transverse': 'none'} */
 
 /* term axial: EA/2 Gamma1^2 on the centre line; quantities [[1, 0], [0, 1]]; 4 q, 1 p */
@@ -1355,6 +1424,51 @@ void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, 
                                 b->np[1], b->tab[1], b->w[1], b->pp[1],
                                 b->np[2], b->tab[2], b->w[2], b->pp[2],
                                 b->rdofs, Q, b->kmap, Kv, energy);
+}
+
+/* term axial at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_linear_none_axial_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_linear_none_axial, NPT = NP_linear_none_axial };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        linear_none_axial_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = linear_none_axial_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term bending at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_linear_none_bending_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_linear_none_bending, NPT = NP_linear_none_bending };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        linear_none_bending_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = linear_none_bending_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term shear at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_linear_none_shear_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_linear_none_shear, NPT = NP_linear_none_shear };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        linear_none_shear_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = linear_none_shear_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
 }
 
 /* ---------------------------------------------------------------- flavor direct_energy: {'shear': 'direct', 'transverse': 'energy'} */
@@ -1924,4 +2038,65 @@ void beam2d_svq_direct_energy_eval_batch(const ancfgen_batch* b, const double* e
                                 b->np[3], b->tab[3], b->w[3], b->pp[3],
                                 b->rdofs, Q, b->kmap, Kv, energy);
 }
+
+/* term axial at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_direct_energy_axial_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_direct_energy_axial, NPT = NP_direct_energy_axial };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        direct_energy_axial_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = direct_energy_axial_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term bending at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_direct_energy_bending_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_direct_energy_bending, NPT = NP_direct_energy_bending };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        direct_energy_bending_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = direct_energy_bending_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term shear_direct at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_direct_energy_shear_direct_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_direct_energy_shear_direct, NPT = NP_direct_energy_shear_direct };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        direct_energy_shear_direct_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = direct_energy_shear_direct_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term transverse at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 2), c_all (n x NC), psi (n), g (n x NQ) */
+void beam2d_svq_direct_energy_transverse_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_direct_energy_transverse, NPT = NP_direct_energy_transverse };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        direct_energy_transverse_ref(qb + (long)i * NQT, xi + (long)i * 2, c, p);
+        psi[i] = direct_energy_transverse_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
 

@@ -9,26 +9,11 @@
 #ifndef ANCFGEN_BEAM2D_SVQ_H
 #define ANCFGEN_BEAM2D_SVQ_H
 
-#ifndef ANCFGEN_BATCH_DEFINED
-#define ANCFGEN_BATCH_DEFINED
-/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
-   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
-typedef struct {
-    int n_el;
-    const int* dofs;
-    const double* c;
-    const int* np;
-    const double* const* tab;
-    const double* const* w;
-    const double* const* pp;
-    const int* rdofs;
-    const int* kmap;
-} ancfgen_batch;
-typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
-#endif
+#include "ancfgen_abi.h"
 
 void beam2d_svq_mass(int n_el, const double* c_all, double* out);
 void beam2d_svq_gravity(int n_el, const double* c_all, double* out);
+void beam2d_svq_measure(int n_el, const double* c_all, double* out);
 void beam2d_svq_linear_energy_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, const double* pts_axial,
                                   double* pp_axial,
@@ -49,6 +34,14 @@ void beam2d_svq_linear_energy_eval(int n_el, const int* dofs, const double* e, c
                                  const double* pp_transverse,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_svq_linear_energy_axial_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_linear_energy_bending_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_linear_energy_shear_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_linear_energy_transverse_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
 void beam2d_svq_linear_none_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, const double* pts_axial,
                                   double* pp_axial,
@@ -65,6 +58,12 @@ void beam2d_svq_linear_none_eval(int n_el, const int* dofs, const double* e, con
                                  const double* pp_shear,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_svq_linear_none_axial_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_linear_none_bending_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_linear_none_shear_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
 void beam2d_svq_direct_energy_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial, const double* tab_axial, const double* pts_axial,
                                   double* pp_axial,
@@ -85,5 +84,13 @@ void beam2d_svq_direct_energy_eval(int n_el, const int* dofs, const double* e, c
                                  const double* pp_transverse,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_svq_direct_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_svq_direct_energy_axial_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_direct_energy_bending_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_direct_energy_shear_direct_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam2d_svq_direct_energy_transverse_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
 
 #endif

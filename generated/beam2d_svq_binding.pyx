@@ -10,35 +10,53 @@
 Per flavor: setup_<flavor>(dofs, e_ref, c, tables) -> point parameters per term, and
 eval_<flavor>(dofs, e, c, tables, weights, pp, rdofs, Q, kmap, Kv, energy) adding the internal forces into
 Q[rdofs] and the tangent into Kv[kmap] (entries < 0 are skipped), and writing the strain energy per element.
+Recovery: point_gradient_<flavor>_<term>(q, qb, xi, c) -> (psi, dpsi/dq) and output_<flavor>_<name>(q, qb, xi, c)
+at arbitrary points. Strategies: eval_preint (one term's arguments: pp = the pre-integrated tensors),
+gram_<flavor>_<term>(p, c), eval_<flavor>_cf where built.
 """
+
+cdef extern from "ancfgen_abi.h" nogil:
+    ctypedef struct ancfgen_batch:
+        pass
 
 cdef extern from "beam2d_svq.h" nogil:
     void beam2d_svq_mass(int n_el, const double* c_all, double* out)
     void beam2d_svq_gravity(int n_el, const double* c_all, double* out)
+    void beam2d_svq_measure(int n_el, const double* c_all, double* out)
     void beam2d_svq_linear_energy_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_bending, const double* tab_bending, const double* pts_bending, double* pp_bending, int np_shear, const double* tab_shear, const double* pts_shear, double* pp_shear, int np_transverse, const double* tab_transverse, const double* pts_transverse, double* pp_transverse)
     void beam2d_svq_linear_energy_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_svq_linear_none_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_bending, const double* tab_bending, const double* pts_bending, double* pp_bending, int np_shear, const double* tab_shear, const double* pts_shear, double* pp_shear)
     void beam2d_svq_linear_none_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_svq_direct_energy_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_bending, const double* tab_bending, const double* pts_bending, double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* pts_shear_direct, double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* pts_transverse, double* pp_transverse)
     void beam2d_svq_direct_energy_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* w_shear_direct, const double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
-    ctypedef struct ancfgen_batch:
-        pass
     void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_svq_linear_energy_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_linear_energy_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_linear_energy_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_linear_energy_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_svq_linear_none_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_linear_none_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_linear_none_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_direct_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam2d_svq_direct_energy_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_direct_energy_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_direct_energy_shear_direct_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam2d_svq_direct_energy_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
 
 TERMS = {'linear_energy': ('axial', 'bending', 'shear', 'transverse'), 'linear_none': ('axial', 'bending', 'shear'), 'direct_energy': ('axial', 'bending', 'shear_direct', 'transverse')}
 
 
-def batch_address(str flavor):
-    """Address of the flavor's batch entry point (ancfgen_batch_eval), for compiled solvers."""
-    if flavor == "linear_energy":
+def batch_address(str kernel):
+    """Address of a batch entry point (ancfgen_batch_eval), for compiled solvers: a flavor's quadrature kernel
+    (its id), "preint", or "<flavor>_cf"."""
+    if kernel == "linear_energy":
         return <size_t>&beam2d_svq_linear_energy_eval_batch
-    if flavor == "linear_none":
+    if kernel == "linear_none":
         return <size_t>&beam2d_svq_linear_none_eval_batch
-    if flavor == "direct_energy":
+    if kernel == "direct_energy":
         return <size_t>&beam2d_svq_direct_energy_eval_batch
-    raise KeyError(f"unknown flavor {flavor!r}")
+    raise KeyError(f"unknown kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):
@@ -57,6 +75,22 @@ def gravity(const double[:, ::1] c, double[:, ::1] out):
         beam2d_svq_gravity(c.shape[0], &c[0, 0], &out[0, 0])
 
 
+def measure(const double[:, ::1] c, double[::1] out):
+    """out[el] = the element's measure (what the mass density multiplies)."""
+    if out.shape[0] != c.shape[0] or c.shape[1] != 7:
+        raise ValueError("measure: expected c (n_el, 7) and out (n_el,)")
+    if c.shape[0]:
+        beam2d_svq_measure(c.shape[0], &c[0, 0], &out[0])
+
+
+cdef _check_points(str what, int nq, const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+                   const double[:, ::1] c):
+    cdef Py_ssize_t n = q.shape[0]
+    if q.shape[1] != nq or qb.shape[0] != n or qb.shape[1] != nq or xi.shape[0] != n \
+            or xi.shape[1] != 2 or c.shape[0] != n or c.shape[1] != 7:
+        raise ValueError(f"{what}: expected q, qb (n, {nq}), xi (n, 2) and c (n, 7)")
+
+
 cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c):
     if dofs.shape[1] != 12 or c.shape[1] != 7 or c.shape[0] != dofs.shape[0]:
         raise ValueError("expected dofs (n_el, 12) and c (n_el, 7)")
@@ -70,6 +104,34 @@ cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c)
 cdef _check_table(str term, int nm, const double[:, :, ::1] tab):
     if tab.shape[1] != nm or tab.shape[2] != 6:
         raise ValueError(f"table of term {term}: expected shape (n_points, {nm}, 6)")
+
+
+cdef _check_term(str term, int nm, int n_p, int n_el, const double[:, :, ::1] tab, const double[::1] w,
+                 const double[:, :, ::1] pp):
+    _check_table(term, nm, tab)
+    if w.shape[0] != tab.shape[0] or pp.shape[0] != n_el or pp.shape[1] != tab.shape[0] or pp.shape[2] != n_p:
+        raise ValueError(f"term {term}: weights or point parameters do not match the table")
+
+
+cdef _check_outputs(int n_el, const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv,
+                    double[::1] energy):
+    cdef Py_ssize_t k
+    cdef int nr = Q.shape[0] if Q is not None else 0
+    cdef int nk = Kv.shape[0] if Kv is not None else 0
+    if Q is not None:
+        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
+            raise ValueError("Q needs rdofs of shape (n_el, 12)")
+        for k in range(n_el * 12):
+            if rdofs[k // 12, k % 12] >= nr:
+                raise IndexError("rdofs: index out of range of Q")
+    if Kv is not None:
+        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
+            raise ValueError("Kv needs kmap of shape (n_el, 144)")
+        for k in range(n_el * 144):
+            if kmap[k // 144, k % 144] >= nk:
+                raise IndexError("kmap: index out of range of Kv")
+    if energy is not None and energy.shape[0] != n_el:
+        raise ValueError("energy must have one entry per element")
 
 
 def setup_linear_energy(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -120,39 +182,11 @@ def eval_linear_energy(const int[:, ::1] dofs, const double[::1] e, const double
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("axial", 2, tab_axial)
-    if w_axial.shape[0] != tab_axial.shape[0] or pp_axial.shape[0] != n_el \
-            or pp_axial.shape[1] != tab_axial.shape[0] or pp_axial.shape[2] != 1:
-        raise ValueError("term axial: weights or point parameters do not match the table")
-    _check_table("bending", 2, tab_bending)
-    if w_bending.shape[0] != tab_bending.shape[0] or pp_bending.shape[0] != n_el \
-            or pp_bending.shape[1] != tab_bending.shape[0] or pp_bending.shape[2] != 1:
-        raise ValueError("term bending: weights or point parameters do not match the table")
-    _check_table("shear", 4, tab_shear)
-    if w_shear.shape[0] != tab_shear.shape[0] or pp_shear.shape[0] != n_el \
-            or pp_shear.shape[1] != tab_shear.shape[0] or pp_shear.shape[2] != 3:
-        raise ValueError("term shear: weights or point parameters do not match the table")
-    _check_table("transverse", 1, tab_transverse)
-    if w_transverse.shape[0] != tab_transverse.shape[0] or pp_transverse.shape[0] != n_el \
-            or pp_transverse.shape[1] != tab_transverse.shape[0] or pp_transverse.shape[2] != 1:
-        raise ValueError("term transverse: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
-            raise ValueError("Q needs rdofs of shape (n_el, 12)")
-        for k in range(n_el * 12):
-            if rdofs[k // 12, k % 12] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
-            raise ValueError("Kv needs kmap of shape (n_el, 144)")
-        for k in range(n_el * 144):
-            if kmap[k // 144, k % 144] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("axial", 2, 1, n_el, tab_axial, w_axial, pp_axial)
+    _check_term("bending", 2, 1, n_el, tab_bending, w_bending, pp_bending)
+    _check_term("shear", 4, 3, n_el, tab_shear, w_shear, pp_shear)
+    _check_term("transverse", 1, 1, n_el, tab_transverse, w_transverse, pp_transverse)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -160,9 +194,9 @@ def eval_linear_energy(const int[:, ::1] dofs, const double[::1] e, const double
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -173,6 +207,58 @@ def eval_linear_energy(const int[:, ::1] dofs, const double[::1] e, const double
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_linear_energy_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term axial at n points: q, qb (n, 4), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_linear_energy_axial", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_svq_linear_energy_axial_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_linear_energy_bending(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term bending at n points: q, qb (n, 4), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_linear_energy_bending", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_svq_linear_energy_bending_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_linear_energy_shear(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term shear at n points: q, qb (n, 8), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_linear_energy_shear", 8, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 8))
+    if n:
+        beam2d_svq_linear_energy_shear_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_linear_energy_transverse(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term transverse at n points: q, qb (n, 2), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_linear_energy_transverse", 2, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 2))
+    if n:
+        beam2d_svq_linear_energy_transverse_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
 
 
 def setup_linear_none(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -215,35 +301,10 @@ def eval_linear_none(const int[:, ::1] dofs, const double[::1] e, const double[:
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("axial", 2, tab_axial)
-    if w_axial.shape[0] != tab_axial.shape[0] or pp_axial.shape[0] != n_el \
-            or pp_axial.shape[1] != tab_axial.shape[0] or pp_axial.shape[2] != 1:
-        raise ValueError("term axial: weights or point parameters do not match the table")
-    _check_table("bending", 2, tab_bending)
-    if w_bending.shape[0] != tab_bending.shape[0] or pp_bending.shape[0] != n_el \
-            or pp_bending.shape[1] != tab_bending.shape[0] or pp_bending.shape[2] != 1:
-        raise ValueError("term bending: weights or point parameters do not match the table")
-    _check_table("shear", 4, tab_shear)
-    if w_shear.shape[0] != tab_shear.shape[0] or pp_shear.shape[0] != n_el \
-            or pp_shear.shape[1] != tab_shear.shape[0] or pp_shear.shape[2] != 3:
-        raise ValueError("term shear: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
-            raise ValueError("Q needs rdofs of shape (n_el, 12)")
-        for k in range(n_el * 12):
-            if rdofs[k // 12, k % 12] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
-            raise ValueError("Kv needs kmap of shape (n_el, 144)")
-        for k in range(n_el * 144):
-            if kmap[k // 144, k % 144] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("axial", 2, 1, n_el, tab_axial, w_axial, pp_axial)
+    _check_term("bending", 2, 1, n_el, tab_bending, w_bending, pp_bending)
+    _check_term("shear", 4, 3, n_el, tab_shear, w_shear, pp_shear)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -251,9 +312,9 @@ def eval_linear_none(const int[:, ::1] dofs, const double[::1] e, const double[:
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -263,6 +324,45 @@ def eval_linear_none(const int[:, ::1] dofs, const double[::1] e, const double[:
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_linear_none_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term axial at n points: q, qb (n, 4), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_linear_none_axial", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_svq_linear_none_axial_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_linear_none_bending(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term bending at n points: q, qb (n, 4), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_linear_none_bending", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_svq_linear_none_bending_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_linear_none_shear(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term shear at n points: q, qb (n, 8), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_linear_none_shear", 8, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 8))
+    if n:
+        beam2d_svq_linear_none_shear_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
 
 
 def setup_direct_energy(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -313,39 +413,11 @@ def eval_direct_energy(const int[:, ::1] dofs, const double[::1] e, const double
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("axial", 2, tab_axial)
-    if w_axial.shape[0] != tab_axial.shape[0] or pp_axial.shape[0] != n_el \
-            or pp_axial.shape[1] != tab_axial.shape[0] or pp_axial.shape[2] != 1:
-        raise ValueError("term axial: weights or point parameters do not match the table")
-    _check_table("bending", 2, tab_bending)
-    if w_bending.shape[0] != tab_bending.shape[0] or pp_bending.shape[0] != n_el \
-            or pp_bending.shape[1] != tab_bending.shape[0] or pp_bending.shape[2] != 1:
-        raise ValueError("term bending: weights or point parameters do not match the table")
-    _check_table("shear_direct", 2, tab_shear_direct)
-    if w_shear_direct.shape[0] != tab_shear_direct.shape[0] or pp_shear_direct.shape[0] != n_el \
-            or pp_shear_direct.shape[1] != tab_shear_direct.shape[0] or pp_shear_direct.shape[2] != 1:
-        raise ValueError("term shear_direct: weights or point parameters do not match the table")
-    _check_table("transverse", 1, tab_transverse)
-    if w_transverse.shape[0] != tab_transverse.shape[0] or pp_transverse.shape[0] != n_el \
-            or pp_transverse.shape[1] != tab_transverse.shape[0] or pp_transverse.shape[2] != 1:
-        raise ValueError("term transverse: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 12:
-            raise ValueError("Q needs rdofs of shape (n_el, 12)")
-        for k in range(n_el * 12):
-            if rdofs[k // 12, k % 12] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 144:
-            raise ValueError("Kv needs kmap of shape (n_el, 144)")
-        for k in range(n_el * 144):
-            if kmap[k // 144, k % 144] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("axial", 2, 1, n_el, tab_axial, w_axial, pp_axial)
+    _check_term("bending", 2, 1, n_el, tab_bending, w_bending, pp_bending)
+    _check_term("shear_direct", 2, 1, n_el, tab_shear_direct, w_shear_direct, pp_shear_direct)
+    _check_term("transverse", 1, 1, n_el, tab_transverse, w_transverse, pp_transverse)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -353,9 +425,9 @@ def eval_direct_energy(const int[:, ::1] dofs, const double[::1] e, const double
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -366,4 +438,56 @@ def eval_direct_energy(const int[:, ::1] dofs, const double[::1] e, const double
             tab_shear_direct.shape[0], &tab_shear_direct[0, 0, 0], &w_shear_direct[0], &pp_shear_direct[0, 0, 0],
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_direct_energy_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term axial at n points: q, qb (n, 4), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_direct_energy_axial", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_svq_direct_energy_axial_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_direct_energy_bending(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term bending at n points: q, qb (n, 4), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_direct_energy_bending", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_svq_direct_energy_bending_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_direct_energy_shear_direct(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term shear_direct at n points: q, qb (n, 4), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_direct_energy_shear_direct", 4, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 4))
+    if n:
+        beam2d_svq_direct_energy_shear_direct_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_direct_energy_transverse(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term transverse at n points: q, qb (n, 2), xi (n, 2), c (n, 7)."""
+    import numpy as np
+    _check_points("point_gradient_direct_energy_transverse", 2, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 2))
+    if n:
+        beam2d_svq_direct_energy_transverse_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
 

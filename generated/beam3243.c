@@ -140,6 +140,15 @@ void beam3243_gravity(int n_el, const double* restrict c_all, double* restrict o
     }
 }
 
+/* The element's measure: what the mass density multiplies (e.g. L for a line, L H T for a volume). */
+void beam3243_measure(int n_el, const double* restrict c_all, double* restrict out)
+{
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        out[el] = c[0]*c[1]*c[2];
+    }
+}
+
 /* Gather the element's nodal vectors, scaled: et[a*D + i] = s[a] * e[dofs[a*D + i]]. */
 static inline void beam3243_gather(const int* restrict dofs, const double* restrict e,
                                      const double* restrict s, double* restrict et)
@@ -655,6 +664,198 @@ void beam3243_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q,
                                 b->rdofs, Q, b->kmap, Kv, energy);
 }
 
+/* term continuum at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 3), c_all (n x NC), psi (n), g (n x NQ) */
+void beam3243_svk_continuum_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_svk_continuum, NPT = NP_svk_continuum };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        svk_continuum_ref(qb + (long)i * NQT, xi + (long)i * 3, c, p);
+        psi[i] = svk_continuum_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
+   A (36, slot pairs row-major), B (6), c0 from p (n x 10) and c_all (n x NC); ops 458 */
+void beam3243_svk_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
+                                                    double* restrict out_all)
+{
+    for (int i = 0; i < n; ++i) {
+        const double* restrict p = p_all + (long)i * 10;
+        const double* restrict c = c_all + (long)i * NC;
+        double* restrict out = out_all + (long)i * 43;
+        (void)p;
+        const double t0 = (p[1]*p[1]);
+        const double t1 = (p[0]*p[0]);
+        const double t2 = 2*t1;
+        const double t3 = (p[2]*p[2]);
+        const double t4 = t0 + t1 + t3;
+        const double t5 = c[4]/(2*c[4] - 1);
+        const double t6 = c[3]*p[9]/(c[4] + 1);
+        const double t7 = (1.0/4.0)*t6;
+        const double t8 = c[2]*t7;
+        const double t9 = (1.0/(c[0]*c[0]));
+        const double t10 = (p[0]*p[0]*p[0]);
+        const double t11 = (p[1]*p[1]*p[1]);
+        const double t12 = (p[2]*p[2]*p[2]);
+        const double t13 = p[0]*p[4];
+        const double t14 = p[1]*p[3];
+        const double t15 = t13 + t14;
+        const double t16 = p[0]*p[1];
+        const double t17 = p[0]*p[5];
+        const double t18 = p[2]*p[3];
+        const double t19 = t17 + t18;
+        const double t20 = p[0]*p[2];
+        const double t21 = p[1]*p[5];
+        const double t22 = p[2]*p[4];
+        const double t23 = t21 + t22;
+        const double t24 = p[1]*p[2];
+        const double t25 = p[0]*p[3];
+        const double t26 = p[1]*p[4];
+        const double t27 = p[2]*p[5];
+        const double t28 = t25 + t26 + t27;
+        const double t29 = t4*t5;
+        const double t30 = t8*t9*(p[3]*t10 + p[4]*t11 + p[5]*t12 + t15*t16 + t19*t20 + t23*t24 - t28*t29);
+        const double t31 = p[0]*p[7];
+        const double t32 = p[1]*p[6];
+        const double t33 = t31 + t32;
+        const double t34 = p[0]*p[8];
+        const double t35 = p[2]*p[6];
+        const double t36 = t34 + t35;
+        const double t37 = p[1]*p[8];
+        const double t38 = p[2]*p[7];
+        const double t39 = t37 + t38;
+        const double t40 = p[0]*p[6];
+        const double t41 = p[1]*p[7];
+        const double t42 = p[2]*p[8];
+        const double t43 = t40 + t41 + t42;
+        const double t44 = c[1]*t7;
+        const double t45 = t44*t9*(p[6]*t10 + p[7]*t11 + p[8]*t12 + t16*t33 + t20*t36 + t24*t39 - t29*t43);
+        const double t46 = (p[3]*p[3]);
+        const double t47 = (p[4]*p[4]);
+        const double t48 = (p[5]*p[5]);
+        const double t49 = t46 + t47 + t48;
+        const double t50 = t0*t47 + t1*t46 + t3*t48;
+        const double t51 = (1.0/(c[1]));
+        const double t52 = t7/c[0];
+        const double t53 = c[2]*t52;
+        const double t54 = t51*t53;
+        const double t55 = t54*(2*t13*t14 + 2*t17*t18 + 2*t21*t22 - t29*t49 + t50);
+        const double t56 = p[3]*p[7];
+        const double t57 = p[4]*p[6];
+        const double t58 = t56 + t57;
+        const double t59 = p[3]*p[8];
+        const double t60 = p[5]*p[6];
+        const double t61 = t59 + t60;
+        const double t62 = p[4]*p[8];
+        const double t63 = p[5]*p[7];
+        const double t64 = t62 + t63;
+        const double t65 = p[3]*p[6];
+        const double t66 = p[4]*p[7];
+        const double t67 = p[5]*p[8];
+        const double t68 = t65 + t66 + t67;
+        const double t69 = t0*t66 + t1*t65 + t3*t67;
+        const double t70 = t52*(t16*t58 + t20*t61 + t24*t64 - t29*t68 + t69);
+        const double t71 = (p[6]*p[6]);
+        const double t72 = (p[7]*p[7]);
+        const double t73 = (p[8]*p[8]);
+        const double t74 = t71 + t72 + t73;
+        const double t75 = t0*t72 + t1*t71 + t3*t73;
+        const double t76 = (1.0/(c[2]));
+        const double t77 = c[1]*t52*t76;
+        const double t78 = t77*(-t29*t74 + 2*t31*t32 + 2*t34*t35 + 2*t37*t38 + t75);
+        const double t79 = (1.0/2.0)*t15;
+        const double t80 = (1.0/2.0)*t19;
+        const double t81 = (1.0/2.0)*t23;
+        const double t82 = t28*t5;
+        const double t83 = t52*(t33*t79 + t36*t80 + t39*t81 - t43*t82 + t69);
+        const double t84 = (1.0/(c[1]*c[1]));
+        const double t85 = (p[3]*p[3]*p[3]);
+        const double t86 = (p[4]*p[4]*p[4]);
+        const double t87 = (p[5]*p[5]*p[5]);
+        const double t88 = p[3]*p[4];
+        const double t89 = p[3]*p[5];
+        const double t90 = p[4]*p[5];
+        const double t91 = t8*t84*(p[0]*t85 + p[1]*t86 + p[2]*t87 + t15*t88 + t19*t89 + t23*t90 - t49*t82);
+        const double t92 = t40*t46 + t41*t47 + t42*t48;
+        const double t93 = t51*t7;
+        const double t94 = t93*(t58*t79 + t61*t80 + t64*t81 - t68*t82 + t92);
+        const double t95 = p[6]*p[7];
+        const double t96 = p[6]*p[8];
+        const double t97 = p[7]*p[8];
+        const double t98 = t25*t71 + t26*t72 + t27*t73;
+        const double t99 = t7*t76;
+        const double t100 = t99*(t15*t95 + t19*t96 + t23*t97 - t74*t82 + t98);
+        const double t101 = t43*t5;
+        const double t102 = t93*(-t101*t49 + t33*t88 + t36*t89 + t39*t90 + t92);
+        const double t103 = t99*(-t101*t68 + (1.0/2.0)*t33*t58 + (1.0/2.0)*t36*t61 + (1.0/2.0)*t39*t64 + t98);
+        const double t104 = (1.0/(c[2]*c[2]));
+        const double t105 = (p[6]*p[6]*p[6]);
+        const double t106 = (p[7]*p[7]*p[7]);
+        const double t107 = (p[8]*p[8]*p[8]);
+        const double t108 = t104*t44*(p[0]*t105 + p[1]*t106 + p[2]*t107 - t101*t74 + t33*t95 + t36*t96 + t39*t97);
+        const double t109 = 2*t46;
+        const double t110 = t49*t5;
+        const double t111 = c[0]*t7;
+        const double t112 = t111*t84*(p[6]*t85 + p[7]*t86 + p[8]*t87 - t110*t68 + t58*t88 + t61*t89 + t64*t90);
+        const double t113 = t46*t71 + t47*t72 + t48*t73;
+        const double t114 = c[0]*t93;
+        const double t115 = t114*t76;
+        const double t116 = t115*(-t110*t74 + t113 + 2*t56*t57 + 2*t59*t60 + 2*t62*t63);
+        const double t117 = t104*t111*(p[3]*t105 + p[4]*t106 + p[5]*t107 - t5*t68*t74 + t58*t95 + t61*t96 + t64*t97);
+        const double t118 = 2*t71;
+        const double t119 = 3*t5;
+        const double t120 = c[0]*c[1];
+        out[0] = c[1]*t8*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + (p[2]*p[2]*p[2]*p[2]) + t0*t2 + 2*t0*t3 + t2*t3 - (t4*t4)*t5)/(c[0]*c[0]*c[0]);
+        out[1] = t30;
+        out[2] = t45;
+        out[3] = t55;
+        out[4] = t70;
+        out[5] = t78;
+        out[6] = t30;
+        out[7] = t54*((1.0/2.0)*(t15*t15) + (1.0/2.0)*(t19*t19) + (1.0/2.0)*(t23*t23) - (t28*t28)*t5 + t50);
+        out[8] = t83;
+        out[9] = t91;
+        out[10] = t94;
+        out[11] = t100;
+        out[12] = t45;
+        out[13] = t83;
+        out[14] = t77*((1.0/2.0)*(t33*t33) + (1.0/2.0)*(t36*t36) + (1.0/2.0)*(t39*t39) - (t43*t43)*t5 + t75);
+        out[15] = t102;
+        out[16] = t103;
+        out[17] = t108;
+        out[18] = t55;
+        out[19] = t91;
+        out[20] = t102;
+        out[21] = c[0]*t8*((p[3]*p[3]*p[3]*p[3]) + (p[4]*p[4]*p[4]*p[4]) + (p[5]*p[5]*p[5]*p[5]) + t109*t47 + t109*t48 + 2*t47*t48 - (t49*t49)*t5)/(c[1]*c[1]*c[1]);
+        out[22] = t112;
+        out[23] = t116;
+        out[24] = t70;
+        out[25] = t94;
+        out[26] = t103;
+        out[27] = t112;
+        out[28] = t115*(t113 - t5*(t68*t68) + (1.0/2.0)*(t58*t58) + (1.0/2.0)*(t61*t61) + (1.0/2.0)*(t64*t64));
+        out[29] = t117;
+        out[30] = t78;
+        out[31] = t100;
+        out[32] = t108;
+        out[33] = t116;
+        out[34] = t117;
+        out[35] = c[0]*t44*((p[6]*p[6]*p[6]*p[6]) + (p[7]*p[7]*p[7]*p[7]) + (p[8]*p[8]*p[8]*p[8]) + t118*t72 + t118*t73 - t5*(t74*t74) + 2*t72*t73)/(c[2]*c[2]*c[2]);
+        out[36] = -c[1]*t53*(-t119*t4 + t4);
+        out[37] = -t8*(-t119*t28 + t28);
+        out[38] = -t44*(-t119*t43 + t43);
+        out[39] = -c[2]*t114*(-t119*t49 + t49);
+        out[40] = -t111*(-t119*t68 + t68);
+        out[41] = -t120*t99*(-t119*t74 + t74);
+        out[42] = -3.0/8.0*c[2]*t120*t6*(t119 - 1);
+    }
+}
+
 /* ---------------------------------------------------------------- flavor diagonal: {'material': 'diagonal'} */
 
 /* term continuum: Psi(E) det J0; quantities [[1, 0, 0], [0, 1, 0], [0, 0, 1]]; 9 q, 10 p */
@@ -1099,5 +1300,349 @@ void beam3243_diagonal_eval_batch(const ancfgen_batch* b, const double* e, doubl
     beam3243_diagonal_eval(b->n_el, b->dofs, e, b->c,
                                 b->np[0], b->tab[0], b->w[0], b->pp[0],
                                 b->rdofs, Q, b->kmap, Kv, energy);
+}
+
+/* term continuum at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 3), c_all (n x NC), psi (n), g (n x NQ) */
+void beam3243_diagonal_continuum_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_diagonal_continuum, NPT = NP_diagonal_continuum };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        diagonal_continuum_ref(qb + (long)i * NQT, xi + (long)i * 3, c, p);
+        psi[i] = diagonal_continuum_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
+   A (36, slot pairs row-major), B (6), c0 from p (n x 10) and c_all (n x NC); ops 419 */
+void beam3243_diagonal_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
+                                                    double* restrict out_all)
+{
+    for (int i = 0; i < n; ++i) {
+        const double* restrict p = p_all + (long)i * 10;
+        const double* restrict c = c_all + (long)i * NC;
+        double* restrict out = out_all + (long)i * 43;
+        (void)p;
+        const double t0 = (p[0]*p[0]);
+        const double t1 = (p[1]*p[1]);
+        const double t2 = (p[2]*p[2]);
+        const double t3 = (1.0/((c[4] + 1)));
+        const double t4 = 2*t3;
+        const double t5 = c[3]*p[9];
+        const double t6 = (1.0/4.0)*t5;
+        const double t7 = c[2]*t6;
+        const double t8 = (1.0/(c[0]*c[0]));
+        const double t9 = (p[0]*p[0]*p[0]);
+        const double t10 = (p[1]*p[1]*p[1]);
+        const double t11 = (p[2]*p[2]*p[2]);
+        const double t12 = p[0]*p[4];
+        const double t13 = p[1]*p[3];
+        const double t14 = t12 + t13;
+        const double t15 = p[0]*p[1];
+        const double t16 = p[0]*p[5];
+        const double t17 = p[2]*p[3];
+        const double t18 = t16 + t17;
+        const double t19 = p[0]*p[2];
+        const double t20 = p[1]*p[5];
+        const double t21 = p[2]*p[4];
+        const double t22 = t20 + t21;
+        const double t23 = p[1]*p[2];
+        const double t24 = t7*t8*(p[3]*t9 + p[4]*t10 + p[5]*t11 + t3*(t14*t15 + t18*t19 + t22*t23));
+        const double t25 = p[0]*p[7];
+        const double t26 = p[1]*p[6];
+        const double t27 = t25 + t26;
+        const double t28 = p[0]*p[8];
+        const double t29 = p[2]*p[6];
+        const double t30 = t28 + t29;
+        const double t31 = p[1]*p[8];
+        const double t32 = p[2]*p[7];
+        const double t33 = t31 + t32;
+        const double t34 = c[1]*t6;
+        const double t35 = t34*t8*(p[6]*t9 + p[7]*t10 + p[8]*t11 + t3*(t15*t27 + t19*t30 + t23*t33));
+        const double t36 = (p[3]*p[3]);
+        const double t37 = t0*t36;
+        const double t38 = (p[4]*p[4]);
+        const double t39 = t1*t38;
+        const double t40 = (p[5]*p[5]);
+        const double t41 = t2*t40;
+        const double t42 = t5/c[0];
+        const double t43 = (1.0/4.0)*t42;
+        const double t44 = (1.0/(c[1]));
+        const double t45 = c[2]*t44;
+        const double t46 = t43*t45*(t37 + t39 + t4*(t12*t13 + t16*t17 + t20*t21) + t41);
+        const double t47 = p[3]*p[6];
+        const double t48 = t0*t47;
+        const double t49 = p[4]*p[7];
+        const double t50 = t1*t49;
+        const double t51 = p[5]*p[8];
+        const double t52 = t2*t51;
+        const double t53 = p[3]*p[7];
+        const double t54 = p[4]*p[6];
+        const double t55 = t53 + t54;
+        const double t56 = p[3]*p[8];
+        const double t57 = p[5]*p[6];
+        const double t58 = t56 + t57;
+        const double t59 = p[4]*p[8];
+        const double t60 = p[5]*p[7];
+        const double t61 = t59 + t60;
+        const double t62 = t43*(t3*(t15*t55 + t19*t58 + t23*t61) + t48 + t50 + t52);
+        const double t63 = (p[6]*p[6]);
+        const double t64 = t0*t63;
+        const double t65 = (p[7]*p[7]);
+        const double t66 = t1*t65;
+        const double t67 = (p[8]*p[8]);
+        const double t68 = t2*t67;
+        const double t69 = (1.0/(c[2]));
+        const double t70 = c[1]*t69;
+        const double t71 = t43*t70*(t4*(t25*t26 + t28*t29 + t31*t32) + t64 + t66 + t68);
+        const double t72 = (1.0/8.0)*t42;
+        const double t73 = t72*(t3*(t14*t27 + t18*t30 + t22*t33) + 2*t48 + 2*t50 + 2*t52);
+        const double t74 = (1.0/(c[1]*c[1]));
+        const double t75 = (p[3]*p[3]*p[3]);
+        const double t76 = (p[4]*p[4]*p[4]);
+        const double t77 = (p[5]*p[5]*p[5]);
+        const double t78 = p[3]*p[4];
+        const double t79 = p[3]*p[5];
+        const double t80 = p[4]*p[5];
+        const double t81 = t7*t74*(p[0]*t75 + p[1]*t76 + p[2]*t77 + t3*(t14*t78 + t18*t79 + t22*t80));
+        const double t82 = p[0]*p[6];
+        const double t83 = t36*t82;
+        const double t84 = p[1]*p[7];
+        const double t85 = t38*t84;
+        const double t86 = p[2]*p[8];
+        const double t87 = t40*t86;
+        const double t88 = t44*t5;
+        const double t89 = (1.0/8.0)*t88;
+        const double t90 = t89*(t3*(t14*t55 + t18*t58 + t22*t61) + 2*t83 + 2*t85 + 2*t87);
+        const double t91 = p[0]*p[3];
+        const double t92 = t63*t91;
+        const double t93 = p[1]*p[4];
+        const double t94 = t65*t93;
+        const double t95 = p[2]*p[5];
+        const double t96 = t67*t95;
+        const double t97 = p[6]*p[7];
+        const double t98 = p[6]*p[8];
+        const double t99 = p[7]*p[8];
+        const double t100 = t5*t69;
+        const double t101 = (1.0/4.0)*t100;
+        const double t102 = t101*(t3*(t14*t97 + t18*t98 + t22*t99) + t92 + t94 + t96);
+        const double t103 = (1.0/4.0)*t88;
+        const double t104 = t103*(t3*(t27*t78 + t30*t79 + t33*t80) + t83 + t85 + t87);
+        const double t105 = (1.0/8.0)*t100*(t3*(t27*t55 + t30*t58 + t33*t61) + 2*t92 + 2*t94 + 2*t96);
+        const double t106 = (1.0/(c[2]*c[2]));
+        const double t107 = (p[6]*p[6]*p[6]);
+        const double t108 = (p[7]*p[7]*p[7]);
+        const double t109 = (p[8]*p[8]*p[8]);
+        const double t110 = t106*t34*(p[0]*t107 + p[1]*t108 + p[2]*t109 + t3*(t27*t97 + t30*t98 + t33*t99));
+        const double t111 = c[0]*t6;
+        const double t112 = t111*t74*(p[6]*t75 + p[7]*t76 + p[8]*t77 + t3*(t55*t78 + t58*t79 + t61*t80));
+        const double t113 = t36*t63;
+        const double t114 = t38*t65;
+        const double t115 = t40*t67;
+        const double t116 = c[0]*t69;
+        const double t117 = t103*t116*(t113 + t114 + t115 + t4*(t53*t54 + t56*t57 + t59*t60));
+        const double t118 = t106*t111*(p[3]*t107 + p[4]*t108 + p[5]*t109 + t3*(t55*t97 + t58*t98 + t61*t99));
+        const double t119 = c[1]*c[2];
+        out[0] = c[1]*t7*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + (p[2]*p[2]*p[2]*p[2]) + t4*(t0*t1 + t0*t2 + t1*t2))/(c[0]*c[0]*c[0]);
+        out[1] = t24;
+        out[2] = t35;
+        out[3] = t46;
+        out[4] = t62;
+        out[5] = t71;
+        out[6] = t24;
+        out[7] = t45*t72*(t3*((t14*t14) + (t18*t18) + (t22*t22)) + 2*t37 + 2*t39 + 2*t41);
+        out[8] = t73;
+        out[9] = t81;
+        out[10] = t90;
+        out[11] = t102;
+        out[12] = t35;
+        out[13] = t73;
+        out[14] = t70*t72*(t3*((t27*t27) + (t30*t30) + (t33*t33)) + 2*t64 + 2*t66 + 2*t68);
+        out[15] = t104;
+        out[16] = t105;
+        out[17] = t110;
+        out[18] = t46;
+        out[19] = t81;
+        out[20] = t104;
+        out[21] = c[0]*t7*((p[3]*p[3]*p[3]*p[3]) + (p[4]*p[4]*p[4]*p[4]) + (p[5]*p[5]*p[5]*p[5]) + t4*(t36*t38 + t36*t40 + t38*t40))/(c[1]*c[1]*c[1]);
+        out[22] = t112;
+        out[23] = t117;
+        out[24] = t62;
+        out[25] = t90;
+        out[26] = t105;
+        out[27] = t112;
+        out[28] = t116*t89*(2*t113 + 2*t114 + 2*t115 + t3*((t55*t55) + (t58*t58) + (t61*t61)));
+        out[29] = t118;
+        out[30] = t71;
+        out[31] = t102;
+        out[32] = t110;
+        out[33] = t117;
+        out[34] = t118;
+        out[35] = c[0]*t34*((p[6]*p[6]*p[6]*p[6]) + (p[7]*p[7]*p[7]*p[7]) + (p[8]*p[8]*p[8]*p[8]) + t4*(t63*t65 + t63*t67 + t65*t67))/(c[2]*c[2]*c[2]);
+        out[36] = -t119*t43*(t0 + t1 + t2);
+        out[37] = -t7*(t91 + t93 + t95);
+        out[38] = -t34*(t82 + t84 + t86);
+        out[39] = -c[0]*c[2]*t103*(t36 + t38 + t40);
+        out[40] = -t111*(t47 + t49 + t51);
+        out[41] = -c[0]*c[1]*t101*(t63 + t65 + t67);
+        out[42] = (3.0/8.0)*c[0]*t119*t5;
+    }
+}
+
+
+/* ---------------------------------------------------------------- strategy preint */
+#define NPAIR 36
+#define NPACK 690
+
+/* PAIR[a][b]: the index of the unordered pair {a, b} of nodal vectors (a <= b first, row by row) */
+static const int PAIR[NV][NV] = {
+    { 0, 1, 2, 3, 4, 5, 6, 7 },
+    { 1, 8, 9, 10, 11, 12, 13, 14 },
+    { 2, 9, 15, 16, 17, 18, 19, 20 },
+    { 3, 10, 16, 21, 22, 23, 24, 25 },
+    { 4, 11, 17, 22, 26, 27, 28, 29 },
+    { 5, 12, 18, 23, 27, 30, 31, 32 },
+    { 6, 13, 19, 24, 28, 31, 33, 34 },
+    { 7, 14, 20, 25, 29, 32, 34, 35 },
+};
+/* MULT[pair]: 1 for {a, a}, 2 for a != b (the pair stands for both (a, b) and (b, a)) */
+static const double MULT[NPAIR] = { 1, 2, 2, 2, 2, 2, 2, 2, 1, 2, 2, 2, 2, 2, 2, 1, 2, 2, 2, 2, 2, 1, 2, 2, 2, 2, 1, 2, 2, 2, 1, 2, 2, 1, 2, 1 };
+/* PB[pair], PF[pair]: its two vectors (PB <= PF) */
+static const int PB[NPAIR] = { 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 6, 6, 7 };
+static const int PF[NPAIR] = { 0, 1, 2, 3, 4, 5, 6, 7, 1, 2, 3, 4, 5, 6, 7, 2, 3, 4, 5, 6, 7, 3, 4, 5, 6, 7, 4, 5, 6, 7, 5, 6, 7, 6, 7, 7 };
+/* POS: the position vectors (r at each node); the energy is invariant under a translation of them */
+#define NPOS 2
+static const int POS[NPOS] = { 0, 4 };
+
+static inline void strategy_gather(const int* restrict dofs, const double* restrict e, double* restrict x)
+{
+    for (int k = 0; k < NDOF; ++k) x[k] = e[dofs[k]];
+}
+
+/* x (current coordinates of one element) with its position vectors taken relative to the first one: W, Q and K
+   are unchanged (translation invariance), but Gram products P_ab = x_a . x_b stay of the element's size -- far
+   from the origin or after a large displacement they would otherwise be large terms that cancel */
+static inline void translate_to_element(double* restrict x)
+{
+    double o[D];
+    for (int i = 0; i < D; ++i) o[i] = x[POS[0] * D + i];
+    for (int k = 0; k < NPOS; ++k)
+        for (int i = 0; i < D; ++i) x[POS[k] * D + i] -= o[i];
+}
+
+static inline void strategy_scatter(const int* restrict rd, const int* restrict km, const double* restrict Qe,
+                           const double* restrict Ke, double* restrict Q, double* restrict Kv)
+{
+    if (Q)
+        for (int k = 0; k < NDOF; ++k)
+            if (rd[k] >= 0) Q[rd[k]] += Qe[k];
+    if (Kv)
+        for (int k = 0; k < NDOF * NDOF; ++k)
+            if (km[k] >= 0) Kv[km[k]] += Ke[k];
+}
+
+/* Pre-integrated St. Venant-Kirchhoff-type energy (see ancfgen.symbolic.strategies): with P_ab = e_a . e_b and the
+   reference's Pbar (stress-free: dW/dP = 0 and W = 0 there), W = 1/2 sum_{abcd} D_abcd dP_ab dP_cd, dP = P - Pbar
+   formed as u_a . ebar_b + ebar_a . u_b + u_a . u_b (u = e - ebar: no cancellation of large terms; e and ebar
+   both translated to the element, see translate_to_element). Per element pp holds D over pairs (the packed upper
+   triangle of the NPAIR x NPAIR matrix, row by row), then ebar, translated: NPACK doubles. S_ab = dW/dP_ab = sum_cd D_abcd dP_cd; Q_ai = 2 sum_b S_ab e_bi;
+   K_ai,bj = 2 S_ab delta_ij + 4 sum_cf D_(ac)(bf) e_ci e_fj. */
+void beam3243_preint_eval(int n_el, const int* restrict dofs, const double* restrict e,
+                            const double* restrict c_all, int np_preint, const double* restrict tab_preint,
+                            const double* restrict w_preint, const double* restrict pp_preint,
+                            const int* restrict rdofs, double* restrict Q,
+                            const int* restrict kmap, double* restrict Kv, double* restrict energy)
+{
+    (void)c_all; (void)np_preint; (void)tab_preint; (void)w_preint;
+    /* R[al][b][f] = D_(al)(bf): the packed rows unpacked over ordered pairs (b, f), so that the contractions
+       run over contiguous memory */
+    double x[NDOF], u[NDOF], dP[NV * NV], S[NPAIR], R[NPAIR * NV * NV], Z[NPAIR * NDOF], Qe[NDOF], Ke[NDOF * NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict t = pp_preint + (long)el * NPACK;
+        const double* restrict xb = t + NPAIR * (NPAIR + 1) / 2;
+        strategy_gather(dofs + (long)el * NDOF, e, x);
+        translate_to_element(x);
+        for (int k = 0; k < NDOF; ++k) u[k] = x[k] - xb[k];
+        for (int a = 0; a < NV; ++a)
+            for (int b = a; b < NV; ++b) {
+                double acc = 0.0;
+                for (int i = 0; i < D; ++i)
+                    acc += u[a * D + i] * (xb[b * D + i] + u[b * D + i]) + xb[a * D + i] * u[b * D + i];
+                dP[a * NV + b] = dP[b * NV + a] = acc;
+            }
+        double w_el = 0.0;
+        if (Kv) {
+            for (int k = 0, al = 0; al < NPAIR; ++al)
+                for (int be = al; be < NPAIR; ++be, ++k) {
+                    const int b = PB[be], f = PF[be], a0 = PB[al], f0 = PF[al];
+                    R[(al * NV + b) * NV + f] = R[(al * NV + f) * NV + b] = t[k];
+                    R[(be * NV + a0) * NV + f0] = R[(be * NV + f0) * NV + a0] = t[k];
+                }
+            for (int al = 0; al < NPAIR; ++al) {
+                double acc = 0.0;
+                for (int k = 0; k < NV * NV; ++k) acc += R[al * NV * NV + k] * dP[k];
+                S[al] = acc;
+            }
+        } else {  /* S = D (MULT dP) on the packed triangle */
+            double Pm[NPAIR];
+            for (int al = 0; al < NPAIR; ++al) {
+                Pm[al] = MULT[al] * dP[PB[al] * NV + PF[al]];
+                S[al] = 0.0;
+            }
+            for (int k = 0, al = 0; al < NPAIR; ++al) {
+                double acc = t[k++] * Pm[al];
+                for (int be = al + 1; be < NPAIR; ++be, ++k) {
+                    acc += t[k] * Pm[be];
+                    S[be] += t[k] * Pm[al];
+                }
+                S[al] += acc;
+            }
+        }
+        for (int al = 0; al < NPAIR; ++al) w_el += 0.5 * MULT[al] * dP[PB[al] * NV + PF[al]] * S[al];
+        if (energy) energy[el] = w_el;
+        if (!Q && !Kv) continue;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                double acc = 0.0;
+                for (int b = 0; b < NV; ++b) acc += S[PAIR[a][b]] * x[b * D + i];
+                Qe[a * D + i] = 2.0 * acc;
+            }
+        if (Kv) {
+            /* Z[(a c), (b j)] = sum_f D_(ac)(bf) e_fj */
+            for (int al = 0; al < NPAIR; ++al)
+                for (int b = 0; b < NV; ++b) {
+                    double z[D];
+                    for (int j = 0; j < D; ++j) z[j] = 0.0;
+                    for (int f = 0; f < NV; ++f)
+                        for (int j = 0; j < D; ++j) z[j] += R[(al * NV + b) * NV + f] * x[f * D + j];
+                    for (int j = 0; j < D; ++j) Z[al * NDOF + b * D + j] = z[j];
+                }
+            /* K[(a i), :] = 4 sum_c e_ci Z[(a c), :] + 2 S_ab delta_ij */
+            for (int a = 0; a < NV; ++a) {
+                double* restrict Ka = Ke + (long)a * D * NDOF;
+                for (int k = 0; k < D * NDOF; ++k) Ka[k] = 0.0;
+                for (int cc = 0; cc < NV; ++cc) {
+                    const double* restrict Zr = Z + PAIR[a][cc] * NDOF;
+                    for (int i = 0; i < D; ++i) {
+                        const double xi4 = 4.0 * x[cc * D + i];
+                        for (int k = 0; k < NDOF; ++k) Ka[i * NDOF + k] += xi4 * Zr[k];
+                    }
+                }
+                for (int b = 0; b < NV; ++b)
+                    for (int i = 0; i < D; ++i) Ka[i * NDOF + b * D + i] += 2.0 * S[PAIR[a][b]];
+            }
+        }
+        strategy_scatter(rdofs + (long)el * NDOF, kmap + (long)el * NDOF * NDOF, Qe, Ke, Q, Kv);
+    }
+}
+
+void beam3243_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+{
+    beam3243_preint_eval(b->n_el, b->dofs, e, b->c, b->np[0], b->tab[0], b->w[0], b->pp[0], b->rdofs, Q,
+                           b->kmap, Kv, energy);
 }
 

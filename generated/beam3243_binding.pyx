@@ -10,30 +10,45 @@
 Per flavor: setup_<flavor>(dofs, e_ref, c, tables) -> point parameters per term, and
 eval_<flavor>(dofs, e, c, tables, weights, pp, rdofs, Q, kmap, Kv, energy) adding the internal forces into
 Q[rdofs] and the tangent into Kv[kmap] (entries < 0 are skipped), and writing the strain energy per element.
+Recovery: point_gradient_<flavor>_<term>(q, qb, xi, c) -> (psi, dpsi/dq) and output_<flavor>_<name>(q, qb, xi, c)
+at arbitrary points. Strategies: eval_preint (one term's arguments: pp = the pre-integrated tensors),
+gram_<flavor>_<term>(p, c), eval_<flavor>_cf where built.
 """
+
+cdef extern from "ancfgen_abi.h" nogil:
+    ctypedef struct ancfgen_batch:
+        pass
 
 cdef extern from "beam3243.h" nogil:
     void beam3243_mass(int n_el, const double* c_all, double* out)
     void beam3243_gravity(int n_el, const double* c_all, double* out)
+    void beam3243_measure(int n_el, const double* c_all, double* out)
     void beam3243_svk_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* pts_continuum, double* pp_continuum)
     void beam3243_svk_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam3243_diagonal_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* pts_continuum, double* pp_continuum)
     void beam3243_diagonal_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
-    ctypedef struct ancfgen_batch:
-        pass
     void beam3243_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam3243_svk_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam3243_svk_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam3243_diagonal_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void beam3243_diagonal_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void beam3243_diagonal_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
+    void beam3243_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint, const double* tab_preint, const double* w_preint, const double* pp_preint, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
+    void beam3243_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 
 TERMS = {'svk': ('continuum',), 'diagonal': ('continuum',)}
 
 
-def batch_address(str flavor):
-    """Address of the flavor's batch entry point (ancfgen_batch_eval), for compiled solvers."""
-    if flavor == "svk":
+def batch_address(str kernel):
+    """Address of a batch entry point (ancfgen_batch_eval), for compiled solvers: a flavor's quadrature kernel
+    (its id), "preint", or "<flavor>_cf"."""
+    if kernel == "svk":
         return <size_t>&beam3243_svk_eval_batch
-    if flavor == "diagonal":
+    if kernel == "diagonal":
         return <size_t>&beam3243_diagonal_eval_batch
-    raise KeyError(f"unknown flavor {flavor!r}")
+    if kernel == "preint":
+        return <size_t>&beam3243_preint_eval_batch
+    raise KeyError(f"unknown kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):
@@ -52,6 +67,22 @@ def gravity(const double[:, ::1] c, double[:, ::1] out):
         beam3243_gravity(c.shape[0], &c[0, 0], &out[0, 0])
 
 
+def measure(const double[:, ::1] c, double[::1] out):
+    """out[el] = the element's measure (what the mass density multiplies)."""
+    if out.shape[0] != c.shape[0] or c.shape[1] != 6:
+        raise ValueError("measure: expected c (n_el, 6) and out (n_el,)")
+    if c.shape[0]:
+        beam3243_measure(c.shape[0], &c[0, 0], &out[0])
+
+
+cdef _check_points(str what, int nq, const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+                   const double[:, ::1] c):
+    cdef Py_ssize_t n = q.shape[0]
+    if q.shape[1] != nq or qb.shape[0] != n or qb.shape[1] != nq or xi.shape[0] != n \
+            or xi.shape[1] != 3 or c.shape[0] != n or c.shape[1] != 6:
+        raise ValueError(f"{what}: expected q, qb (n, {nq}), xi (n, 3) and c (n, 6)")
+
+
 cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c):
     if dofs.shape[1] != 24 or c.shape[1] != 6 or c.shape[0] != dofs.shape[0]:
         raise ValueError("expected dofs (n_el, 24) and c (n_el, 6)")
@@ -65,6 +96,76 @@ cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c)
 cdef _check_table(str term, int nm, const double[:, :, ::1] tab):
     if tab.shape[1] != nm or tab.shape[2] != 8:
         raise ValueError(f"table of term {term}: expected shape (n_points, {nm}, 8)")
+
+
+cdef _check_term(str term, int nm, int n_p, int n_el, const double[:, :, ::1] tab, const double[::1] w,
+                 const double[:, :, ::1] pp):
+    _check_table(term, nm, tab)
+    if w.shape[0] != tab.shape[0] or pp.shape[0] != n_el or pp.shape[1] != tab.shape[0] or pp.shape[2] != n_p:
+        raise ValueError(f"term {term}: weights or point parameters do not match the table")
+
+
+cdef _check_outputs(int n_el, const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv,
+                    double[::1] energy):
+    cdef Py_ssize_t k
+    cdef int nr = Q.shape[0] if Q is not None else 0
+    cdef int nk = Kv.shape[0] if Kv is not None else 0
+    if Q is not None:
+        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 24:
+            raise ValueError("Q needs rdofs of shape (n_el, 24)")
+        for k in range(n_el * 24):
+            if rdofs[k // 24, k % 24] >= nr:
+                raise IndexError("rdofs: index out of range of Q")
+    if Kv is not None:
+        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 576:
+            raise ValueError("Kv needs kmap of shape (n_el, 576)")
+        for k in range(n_el * 576):
+            if kmap[k // 576, k % 576] >= nk:
+                raise IndexError("kmap: index out of range of Kv")
+    if energy is not None and energy.shape[0] != n_el:
+        raise ValueError("energy must have one entry per element")
+
+
+ctypedef void (*strategy_eval_t)(int n_el, const int* dofs, const double* e, const double* c_all, int np_, const double* tab,
+                                 const double* w, const double* pp, const int* rdofs, double* Q, const int* kmap,
+                                 double* Kv, double* energy) noexcept nogil
+
+
+cdef _strategy_eval(strategy_eval_t fn, const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
+                    const double[:, :, ::1] tab, const double[::1] w, const double[:, :, ::1] pp,
+                    const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv, double[::1] energy):
+    """A one-term kernel of a strategy (preint, closed form): the checked arrays of eval_<flavor>."""
+    cdef int n_el = dofs.shape[0]
+    if n_el == 0:
+        return
+    if pp.shape[0] != n_el:
+        raise ValueError("the point parameters (pre-integrated tensors) do not match the elements")
+    cdef const int* p_rdofs = NULL
+    cdef const int* p_kmap = NULL
+    cdef double* p_Q = NULL
+    cdef double* p_Kv = NULL
+    cdef double* p_energy = NULL
+    if Q is not None and Q.shape[0] > 0:
+        p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
+    if energy is not None:
+        p_energy = &energy[0]
+    with nogil:
+        fn(n_el, &dofs[0, 0], &e[0], &c[0, 0], tab.shape[0], &tab[0, 0, 0], &w[0], &pp[0, 0, 0], p_rdofs, p_Q, p_kmap,
+           p_Kv, p_energy)
+
+
+def eval_preint(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
+        const double[:, :, ::1] tab, const double[::1] w, const double[:, :, ::1] pp,
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv, double[::1] energy):
+    """Pre-integrated energy: as eval_<flavor> with one term's arrays, pp (n_el, 1, 690) the tensors
+    and the reference coordinates of each element (ancfgen.kernels.strategies.preint_tensors)."""
+    _check(dofs, e, c)
+    _check_outputs(dofs.shape[0], rdofs, Q, kmap, Kv, energy)
+    if pp.shape[1] != 1 or pp.shape[2] != 690:
+        raise ValueError("eval_preint: pp must have shape (n_el, 1, 690)")
+    _strategy_eval(beam3243_preint_eval, dofs, e, c, tab, w, pp, rdofs, Q, kmap, Kv, energy)
 
 
 def setup_svk(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -91,27 +192,8 @@ def eval_svk(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("continuum", 3, tab_continuum)
-    if w_continuum.shape[0] != tab_continuum.shape[0] or pp_continuum.shape[0] != n_el \
-            or pp_continuum.shape[1] != tab_continuum.shape[0] or pp_continuum.shape[2] != 10:
-        raise ValueError("term continuum: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 24:
-            raise ValueError("Q needs rdofs of shape (n_el, 24)")
-        for k in range(n_el * 24):
-            if rdofs[k // 24, k % 24] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 576:
-            raise ValueError("Kv needs kmap of shape (n_el, 576)")
-        for k in range(n_el * 576):
-            if kmap[k // 576, k % 576] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("continuum", 3, 10, n_el, tab_continuum, w_continuum, pp_continuum)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -119,9 +201,9 @@ def eval_svk(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -129,6 +211,31 @@ def eval_svk(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c
         beam3243_svk_eval(n_el, &dofs[0, 0], &e[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_svk_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term continuum at n points: q, qb (n, 9), xi (n, 3), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_svk_continuum", 9, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 9))
+    if n:
+        beam3243_svk_continuum_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_svk_continuum(const double[:, ::1] p, const double[:, ::1] c):
+    """A (36), B (6), c0 of term continuum's Gram form per point, an (n, 43) array: p (n, 10), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 10 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_svk_continuum: expected p (n, 10) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 43))
+    if n:
+        beam3243_svk_continuum_gram_points(n, &p[0, 0] if 10 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 
 
 def setup_diagonal(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -155,27 +262,8 @@ def eval_diagonal(const int[:, ::1] dofs, const double[::1] e, const double[:, :
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("continuum", 3, tab_continuum)
-    if w_continuum.shape[0] != tab_continuum.shape[0] or pp_continuum.shape[0] != n_el \
-            or pp_continuum.shape[1] != tab_continuum.shape[0] or pp_continuum.shape[2] != 10:
-        raise ValueError("term continuum: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 24:
-            raise ValueError("Q needs rdofs of shape (n_el, 24)")
-        for k in range(n_el * 24):
-            if rdofs[k // 24, k % 24] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 576:
-            raise ValueError("Kv needs kmap of shape (n_el, 576)")
-        for k in range(n_el * 576):
-            if kmap[k // 576, k % 576] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("continuum", 3, 10, n_el, tab_continuum, w_continuum, pp_continuum)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -183,9 +271,9 @@ def eval_diagonal(const int[:, ::1] dofs, const double[::1] e, const double[:, :
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -193,4 +281,29 @@ def eval_diagonal(const int[:, ::1] dofs, const double[::1] e, const double[:, :
         beam3243_diagonal_eval(n_el, &dofs[0, 0], &e[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_diagonal_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term continuum at n points: q, qb (n, 9), xi (n, 3), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_diagonal_continuum", 9, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 9))
+    if n:
+        beam3243_diagonal_continuum_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def gram_diagonal_continuum(const double[:, ::1] p, const double[:, ::1] c):
+    """A (36), B (6), c0 of term continuum's Gram form per point, an (n, 43) array: p (n, 10), c (n, 6)."""
+    import numpy as np
+    if p.shape[1] != 10 or c.shape[0] != p.shape[0] or c.shape[1] != 6:
+        raise ValueError("gram_diagonal_continuum: expected p (n, 10) and c (n, 6)")
+    cdef Py_ssize_t n = p.shape[0]
+    cdef double[:, ::1] out = np.zeros((n, 43))
+    if n:
+        beam3243_diagonal_continuum_gram_points(n, &p[0, 0] if 10 else NULL, &c[0, 0], &out[0, 0])
+    return np.asarray(out)
 

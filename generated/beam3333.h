@@ -9,26 +9,11 @@
 #ifndef ANCFGEN_BEAM3333_H
 #define ANCFGEN_BEAM3333_H
 
-#ifndef ANCFGEN_BATCH_DEFINED
-#define ANCFGEN_BATCH_DEFINED
-/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
-   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
-typedef struct {
-    int n_el;
-    const int* dofs;
-    const double* c;
-    const int* np;
-    const double* const* tab;
-    const double* const* w;
-    const double* const* pp;
-    const int* rdofs;
-    const int* kmap;
-} ancfgen_batch;
-typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
-#endif
+#include "ancfgen_abi.h"
 
 void beam3333_mass(int n_el, const double* c_all, double* out);
 void beam3333_gravity(int n_el, const double* c_all, double* out);
+void beam3333_measure(int n_el, const double* c_all, double* out);
 void beam3333_svk_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_continuum, const double* tab_continuum, const double* pts_continuum,
                                   double* pp_continuum);
@@ -37,6 +22,9 @@ void beam3333_svk_eval(int n_el, const int* dofs, const double* e, const double*
                                  const double* pp_continuum,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam3333_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam3333_svk_continuum_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam3333_svk_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
 void beam3333_diagonal_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_continuum, const double* tab_continuum, const double* pts_continuum,
                                   double* pp_continuum);
@@ -45,5 +33,12 @@ void beam3333_diagonal_eval(int n_el, const int* dofs, const double* e, const do
                                  const double* pp_continuum,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam3333_diagonal_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam3333_diagonal_continuum_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void beam3333_diagonal_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
+void beam3333_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint,
+                            const double* tab_preint, const double* w_preint, const double* pp_preint,
+                            const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
+void beam3333_preint_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 
 #endif

@@ -73,6 +73,15 @@ void cable2d_shear_gravity(int n_el, const double* restrict c_all, double* restr
     }
 }
 
+/* The element's measure: what the mass density multiplies (e.g. L for a line, L H T for a volume). */
+void cable2d_shear_measure(int n_el, const double* restrict c_all, double* restrict out)
+{
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        out[el] = c[0];
+    }
+}
+
 /* Gather the element's nodal vectors, scaled: et[a*D + i] = s[a] * e[dofs[a*D + i]]. */
 static inline void cable2d_shear_gather(const int* restrict dofs, const double* restrict e,
                                      const double* restrict s, double* restrict et)
@@ -1026,4 +1035,20 @@ void cable2d_shear_default_eval_batch(const ancfgen_batch* b, const double* e, d
                                 b->np[0], b->tab[0], b->w[0], b->pp[0],
                                 b->rdofs, Q, b->kmap, Kv, energy);
 }
+
+/* term elastic at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 1), c_all (n x NC), psi (n), g (n x NQ) */
+void cable2d_shear_default_elastic_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_default_elastic, NPT = NP_default_elastic };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        default_elastic_ref(qb + (long)i * NQT, xi + (long)i * 1, c, p);
+        psi[i] = default_elastic_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
 

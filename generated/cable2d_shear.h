@@ -9,26 +9,11 @@
 #ifndef ANCFGEN_CABLE2D_SHEAR_H
 #define ANCFGEN_CABLE2D_SHEAR_H
 
-#ifndef ANCFGEN_BATCH_DEFINED
-#define ANCFGEN_BATCH_DEFINED
-/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
-   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
-typedef struct {
-    int n_el;
-    const int* dofs;
-    const double* c;
-    const int* np;
-    const double* const* tab;
-    const double* const* w;
-    const double* const* pp;
-    const int* rdofs;
-    const int* kmap;
-} ancfgen_batch;
-typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
-#endif
+#include "ancfgen_abi.h"
 
 void cable2d_shear_mass(int n_el, const double* c_all, double* out);
 void cable2d_shear_gravity(int n_el, const double* c_all, double* out);
+void cable2d_shear_measure(int n_el, const double* c_all, double* out);
 void cable2d_shear_default_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_elastic, const double* tab_elastic, const double* pts_elastic,
                                   double* pp_elastic);
@@ -37,5 +22,7 @@ void cable2d_shear_default_eval(int n_el, const int* dofs, const double* e, cons
                                  const double* pp_elastic,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void cable2d_shear_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void cable2d_shear_default_elastic_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
 
 #endif

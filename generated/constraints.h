@@ -8,6 +8,8 @@
 #ifndef ANCFGEN_CONSTRAINTS_H
 #define ANCFGEN_CONSTRAINTS_H
 
+#include "ancfgen_abi.h"  /* each constraint_<type> is an ancfgen_constraint */
+
 void constraint_coordinate(int n, const int* dofs, const double* e, const double* c_all, const double* lam_all,
                              double* g_out, double* G_out, double* H_out);
 void constraint_pin_ground2d(int n, const int* dofs, const double* e, const double* c_all, const double* lam_all,

@@ -10,6 +10,10 @@ dofs (n, n_q) int32; c (n, n_c); lam (n, n_g); g (n, n_g); G (n, n_g * n_q); H (
 H = sum_k lam_k d2 g_k / dq2 (full, symmetric).
 """
 
+cdef extern from "ancfgen_abi.h" nogil:
+    ctypedef void (*ancfgen_constraint)(int n, const int* dofs, const double* e, const double* c, const double* lam,
+                                        double* g, double* G, double* H) noexcept nogil
+
 cdef extern from "constraints.h" nogil:
     void constraint_coordinate(int n, const int* dofs, const double* e, const double* c_all, const double* lam_all, double* g_out, double* G_out, double* H_out)
     void constraint_pin_ground2d(int n, const int* dofs, const double* e, const double* c_all, const double* lam_all, double* g_out, double* G_out, double* H_out)
@@ -27,13 +31,11 @@ cdef extern from "constraints.h" nogil:
     void constraint_natural_point_node3d(int n, const int* dofs, const double* e, const double* c_all, const double* lam_all, double* g_out, double* G_out, double* H_out)
     void constraint_slide_cable2d(int n, const int* dofs, const double* e, const double* c_all, const double* lam_all, double* g_out, double* G_out, double* H_out)
 
-ctypedef void (*kernel_t)(int, const int*, const double*, const double*, const double*, double*, double*, double*) noexcept nogil
-
 # name: (n_q, n_g, n_c)
 SIZES = {'coordinate': (1, 1, 1), 'pin_ground2d': (2, 2, 2), 'pin_nodes2d': (4, 2, 0), 'unit_length2d': (2, 1, 0), 'pin_ground3d': (3, 3, 3), 'pin_nodes3d': (6, 3, 0), 'unit_length3d': (3, 1, 0), 'slope_angle2d': (2, 1, 1), 'rigid_point_ground2d': (3, 2, 4), 'rigid_point_node2d': (5, 2, 2), 'rigid_slope2d': (5, 1, 1), 'orthogonal3d': (6, 1, 0), 'natural_point_ground3d': (12, 3, 6), 'natural_point_node3d': (15, 3, 3), 'slide_cable2d': (11, 2, 2)}
 
 
-cdef kernel_t _kernel(str name):
+cdef ancfgen_constraint _kernel(str name):
     if name == "coordinate":
         return constraint_coordinate
     if name == "pin_ground2d":
@@ -74,7 +76,7 @@ def address(str name):
 
 def evaluate(str name, const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c,
              const double[:, ::1] lam, double[:, ::1] g, double[:, ::1] G, double[:, ::1] H):
-    cdef kernel_t f = _kernel(name)
+    cdef ancfgen_constraint f = _kernel(name)
     n_q, n_g, n_c = SIZES[name]
     cdef int n = dofs.shape[0]
     cdef Py_ssize_t i, j

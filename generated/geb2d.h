@@ -9,26 +9,11 @@
 #ifndef ANCFGEN_GEB2D_H
 #define ANCFGEN_GEB2D_H
 
-#ifndef ANCFGEN_BATCH_DEFINED
-#define ANCFGEN_BATCH_DEFINED
-/* Everything one kernel call needs except the coordinates and the outputs: lets compiled solvers call any
-   variant through one signature. Term k: np[k] points, tables tab[k], weights w[k], point parameters pp[k]. */
-typedef struct {
-    int n_el;
-    const int* dofs;
-    const double* c;
-    const int* np;
-    const double* const* tab;
-    const double* const* w;
-    const double* const* pp;
-    const int* rdofs;
-    const int* kmap;
-} ancfgen_batch;
-typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
-#endif
+#include "ancfgen_abi.h"
 
 void geb2d_mass(int n_el, const double* c_all, double* out);
 void geb2d_gravity(int n_el, const double* c_all, double* out);
+void geb2d_measure(int n_el, const double* c_all, double* out);
 void geb2d_default_setup(int n_el, const int* dofs, const double* e, const double* c_all,
                                   int np_axial_shear, const double* tab_axial_shear, const double* pts_axial_shear,
                                   double* pp_axial_shear,
@@ -41,5 +26,9 @@ void geb2d_default_eval(int n_el, const int* dofs, const double* e, const double
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void geb2d_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void geb2d_default_axial_shear_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
+void geb2d_default_bending_points(int n, const double* q, const double* qb, const double* xi,
+                                               const double* c_all, double* psi, double* g);
 
 #endif

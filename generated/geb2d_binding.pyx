@@ -10,25 +10,34 @@
 Per flavor: setup_<flavor>(dofs, e_ref, c, tables) -> point parameters per term, and
 eval_<flavor>(dofs, e, c, tables, weights, pp, rdofs, Q, kmap, Kv, energy) adding the internal forces into
 Q[rdofs] and the tangent into Kv[kmap] (entries < 0 are skipped), and writing the strain energy per element.
+Recovery: point_gradient_<flavor>_<term>(q, qb, xi, c) -> (psi, dpsi/dq) and output_<flavor>_<name>(q, qb, xi, c)
+at arbitrary points. Strategies: eval_preint (one term's arguments: pp = the pre-integrated tensors),
+gram_<flavor>_<term>(p, c), eval_<flavor>_cf where built.
 """
+
+cdef extern from "ancfgen_abi.h" nogil:
+    ctypedef struct ancfgen_batch:
+        pass
 
 cdef extern from "geb2d.h" nogil:
     void geb2d_mass(int n_el, const double* c_all, double* out)
     void geb2d_gravity(int n_el, const double* c_all, double* out)
+    void geb2d_measure(int n_el, const double* c_all, double* out)
     void geb2d_default_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial_shear, const double* tab_axial_shear, const double* pts_axial_shear, double* pp_axial_shear, int np_bending, const double* tab_bending, const double* pts_bending, double* pp_bending)
     void geb2d_default_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial_shear, const double* tab_axial_shear, const double* w_axial_shear, const double* pp_axial_shear, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
-    ctypedef struct ancfgen_batch:
-        pass
     void geb2d_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
+    void geb2d_default_axial_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
+    void geb2d_default_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
 
 TERMS = {'default': ('axial_shear', 'bending')}
 
 
-def batch_address(str flavor):
-    """Address of the flavor's batch entry point (ancfgen_batch_eval), for compiled solvers."""
-    if flavor == "default":
+def batch_address(str kernel):
+    """Address of a batch entry point (ancfgen_batch_eval), for compiled solvers: a flavor's quadrature kernel
+    (its id), "preint", or "<flavor>_cf"."""
+    if kernel == "default":
         return <size_t>&geb2d_default_eval_batch
-    raise KeyError(f"unknown flavor {flavor!r}")
+    raise KeyError(f"unknown kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):
@@ -47,6 +56,22 @@ def gravity(const double[:, ::1] c, double[:, ::1] out):
         geb2d_gravity(c.shape[0], &c[0, 0], &out[0, 0])
 
 
+def measure(const double[:, ::1] c, double[::1] out):
+    """out[el] = the element's measure (what the mass density multiplies)."""
+    if out.shape[0] != c.shape[0] or c.shape[1] != 6:
+        raise ValueError("measure: expected c (n_el, 6) and out (n_el,)")
+    if c.shape[0]:
+        geb2d_measure(c.shape[0], &c[0, 0], &out[0])
+
+
+cdef _check_points(str what, int nq, const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+                   const double[:, ::1] c):
+    cdef Py_ssize_t n = q.shape[0]
+    if q.shape[1] != nq or qb.shape[0] != n or qb.shape[1] != nq or xi.shape[0] != n \
+            or xi.shape[1] != 1 or c.shape[0] != n or c.shape[1] != 6:
+        raise ValueError(f"{what}: expected q, qb (n, {nq}), xi (n, 1) and c (n, 6)")
+
+
 cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c):
     if dofs.shape[1] != 6 or c.shape[1] != 6 or c.shape[0] != dofs.shape[0]:
         raise ValueError("expected dofs (n_el, 6) and c (n_el, 6)")
@@ -60,6 +85,34 @@ cdef _check(const int[:, ::1] dofs, const double[::1] e, const double[:, ::1] c)
 cdef _check_table(str term, int nm, const double[:, :, ::1] tab):
     if tab.shape[1] != nm or tab.shape[2] != 2:
         raise ValueError(f"table of term {term}: expected shape (n_points, {nm}, 2)")
+
+
+cdef _check_term(str term, int nm, int n_p, int n_el, const double[:, :, ::1] tab, const double[::1] w,
+                 const double[:, :, ::1] pp):
+    _check_table(term, nm, tab)
+    if w.shape[0] != tab.shape[0] or pp.shape[0] != n_el or pp.shape[1] != tab.shape[0] or pp.shape[2] != n_p:
+        raise ValueError(f"term {term}: weights or point parameters do not match the table")
+
+
+cdef _check_outputs(int n_el, const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap, double[::1] Kv,
+                    double[::1] energy):
+    cdef Py_ssize_t k
+    cdef int nr = Q.shape[0] if Q is not None else 0
+    cdef int nk = Kv.shape[0] if Kv is not None else 0
+    if Q is not None:
+        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 6:
+            raise ValueError("Q needs rdofs of shape (n_el, 6)")
+        for k in range(n_el * 6):
+            if rdofs[k // 6, k % 6] >= nr:
+                raise IndexError("rdofs: index out of range of Q")
+    if Kv is not None:
+        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 36:
+            raise ValueError("Kv needs kmap of shape (n_el, 36)")
+        for k in range(n_el * 36):
+            if kmap[k // 36, k % 36] >= nk:
+                raise IndexError("kmap: index out of range of Kv")
+    if energy is not None and energy.shape[0] != n_el:
+        raise ValueError("energy must have one entry per element")
 
 
 def setup_default(const int[:, ::1] dofs, const double[::1] e_ref, const double[:, ::1] c,
@@ -94,31 +147,9 @@ def eval_default(const int[:, ::1] dofs, const double[::1] e, const double[:, ::
     """Add internal forces into Q and the tangent into Kv; write the energy per element (each may be None)."""
     _check(dofs, e, c)
     cdef int n_el = dofs.shape[0]
-    cdef int nr = Q.shape[0] if Q is not None else 0
-    cdef int nk = Kv.shape[0] if Kv is not None else 0
-    cdef Py_ssize_t k
-    _check_table("axial_shear", 2, tab_axial_shear)
-    if w_axial_shear.shape[0] != tab_axial_shear.shape[0] or pp_axial_shear.shape[0] != n_el \
-            or pp_axial_shear.shape[1] != tab_axial_shear.shape[0] or pp_axial_shear.shape[2] != 2:
-        raise ValueError("term axial_shear: weights or point parameters do not match the table")
-    _check_table("bending", 1, tab_bending)
-    if w_bending.shape[0] != tab_bending.shape[0] or pp_bending.shape[0] != n_el \
-            or pp_bending.shape[1] != tab_bending.shape[0] or pp_bending.shape[2] != 1:
-        raise ValueError("term bending: weights or point parameters do not match the table")
-    if Q is not None:
-        if rdofs is None or rdofs.shape[0] != n_el or rdofs.shape[1] != 6:
-            raise ValueError("Q needs rdofs of shape (n_el, 6)")
-        for k in range(n_el * 6):
-            if rdofs[k // 6, k % 6] >= nr:
-                raise IndexError("rdofs: index out of range of Q")
-    if Kv is not None:
-        if kmap is None or kmap.shape[0] != n_el or kmap.shape[1] != 36:
-            raise ValueError("Kv needs kmap of shape (n_el, 36)")
-        for k in range(n_el * 36):
-            if kmap[k // 36, k % 36] >= nk:
-                raise IndexError("kmap: index out of range of Kv")
-    if energy is not None and energy.shape[0] != n_el:
-        raise ValueError("energy must have one entry per element")
+    _check_term("axial_shear", 2, 2, n_el, tab_axial_shear, w_axial_shear, pp_axial_shear)
+    _check_term("bending", 1, 1, n_el, tab_bending, w_bending, pp_bending)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, energy)
     if n_el == 0:
         return
     cdef const int* p_rdofs = NULL
@@ -126,9 +157,9 @@ def eval_default(const int[:, ::1] dofs, const double[::1] e, const double[:, ::
     cdef double* p_Q = NULL
     cdef double* p_Kv = NULL
     cdef double* p_energy = NULL
-    if Q is not None and nr > 0:
+    if Q is not None and Q.shape[0] > 0:
         p_rdofs, p_Q = &rdofs[0, 0], &Q[0]
-    if Kv is not None and nk > 0:
+    if Kv is not None and Kv.shape[0] > 0:
         p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     if energy is not None:
         p_energy = &energy[0]
@@ -137,4 +168,30 @@ def eval_default(const int[:, ::1] dofs, const double[::1] e, const double[:, ::
             tab_axial_shear.shape[0], &tab_axial_shear[0, 0, 0], &w_axial_shear[0], &pp_axial_shear[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
             p_rdofs, p_Q, p_kmap, p_Kv, p_energy)
+
+
+def point_gradient_default_axial_shear(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term axial_shear at n points: q, qb (n, 6), xi (n, 1), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_default_axial_shear", 6, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 6))
+    if n:
+        geb2d_default_axial_shear_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
+
+
+def point_gradient_default_bending(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
+        const double[:, ::1] c):
+    """(psi, dpsi/dq) of term bending at n points: q, qb (n, 3), xi (n, 1), c (n, 6)."""
+    import numpy as np
+    _check_points("point_gradient_default_bending", 3, q, qb, xi, c)
+    cdef Py_ssize_t n = q.shape[0]
+    cdef double[::1] psi = np.zeros(n)
+    cdef double[:, ::1] g = np.zeros((n, 3))
+    if n:
+        geb2d_default_bending_points(n, &q[0, 0], &qb[0, 0], &xi[0, 0], &c[0, 0], &psi[0], &g[0, 0])
+    return np.asarray(psi), np.asarray(g)
 

@@ -70,6 +70,15 @@ void geb2d_quadratic_gravity(int n_el, const double* restrict c_all, double* res
     }
 }
 
+/* The element's measure: what the mass density multiplies (e.g. L for a line, L H T for a volume). */
+void geb2d_quadratic_measure(int n_el, const double* restrict c_all, double* restrict out)
+{
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        out[el] = c[0];
+    }
+}
+
 /* Gather the element's nodal vectors, scaled: et[a*D + i] = s[a] * e[dofs[a*D + i]]. */
 static inline void geb2d_quadratic_gather(const int* restrict dofs, const double* restrict e,
                                      const double* restrict s, double* restrict et)
@@ -392,4 +401,35 @@ void geb2d_quadratic_default_eval_batch(const ancfgen_batch* b, const double* e,
                                 b->np[1], b->tab[1], b->w[1], b->pp[1],
                                 b->rdofs, Q, b->kmap, Kv, energy);
 }
+
+/* term axial_shear at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 1), c_all (n x NC), psi (n), g (n x NQ) */
+void geb2d_quadratic_default_axial_shear_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_default_axial_shear, NPT = NP_default_axial_shear };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        default_axial_shear_ref(qb + (long)i * NQT, xi + (long)i * 1, c, p);
+        psi[i] = default_axial_shear_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
+/* term bending at n arbitrary points (recovery): point parameters from (qb, xi, c), then psi and g = dpsi/dq;
+   q, qb (n x NQ), xi (n x 1), c_all (n x NC), psi (n), g (n x NQ) */
+void geb2d_quadratic_default_bending_points(int n, const double* restrict q, const double* restrict qb,
+                                               const double* restrict xi, const double* restrict c_all,
+                                               double* restrict psi, double* restrict g)
+{
+    enum { NQT = NQ_default_bending, NPT = NP_default_bending };
+    double p[NPT + 1];
+    for (int i = 0; i < n; ++i) {
+        const double* restrict c = c_all + (long)i * NC;
+        default_bending_ref(qb + (long)i * NQT, xi + (long)i * 1, c, p);
+        psi[i] = default_bending_grad(q + (long)i * NQT, p, c, g + (long)i * NQT);
+    }
+}
+
 

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .ir import CseBlock, ElementIR, FlavorIR, TermIR
-from .spec import ElementSpec, EnergyTerm, flavor_id
+from .ir import CseBlock, ElementIR, FlavorIR, OutputIR, TermIR
+from .spec import ElementSpec, EnergyTerm, PointOutput, flavor_id
 
 
 def _sym(name: str) -> sp.Symbol:
@@ -259,6 +259,23 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
     )
 
 
+def derive_output(spec: ElementSpec, output: PointOutput, options: dict[str, str],
+                  constants: dict[str, float] | None = None) -> OutputIR:
+    """The named point values of ``output`` as C-ready blocks: point parameters from (qb, xi, c), values from
+    (q, p, c)."""
+    probe = EnergyTerm(output.name, output.quantities, (1,) * len(spec.directions), output.values)
+    ctx = TermContext(spec, probe, options)
+    values = output.values(ctx)
+    fold = folding(spec, constants)
+    leaked = {s for v in values.values() for s in sp.sympify(v).free_symbols if s.name.startswith(("qb[", "xi["))}
+    if leaked:
+        raise ValueError(f"{spec.name}.{output.name}: the values use {leaked} directly; wrap reference "
+                         f"quantities in ctx.ref()")
+    return OutputIR(output.name, output.quantities, tuple(values), len(ctx.q_symbols), len(ctx.ref_exprs),
+                    cse_block([e.xreplace(fold) for e in ctx.ref_exprs]),
+                    cse_block([sp.sympify(v).xreplace(fold) for v in values.values()]))
+
+
 def option_sets(spec: ElementSpec) -> list[dict[str, str]]:
     """The prebuilt option sets, or every combination when the spec lists none."""
     if spec.prebuilt:
@@ -286,7 +303,8 @@ def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None =
     for opts in chosen:
         # a term whose density vanishes for this option set is not emitted
         terms = tuple(t for t in (derive_term(spec, t, opts, constants) for t in spec.terms) if t.psi_expr != 0)
-        flavors.append(FlavorIR(flavor_id(opts), tuple(sorted(opts.items())), terms))
+        outputs = tuple(derive_output(spec, o, opts, constants) for o in spec.outputs)
+        flavors.append(FlavorIR(flavor_id(opts), tuple(sorted(opts.items())), terms, outputs))
     n = spec.n_vectors
     return ElementIR(
         name=spec.name,
@@ -304,6 +322,8 @@ def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None =
         node_vectors=spec.node_vectors,
         params=spec.params,
         vector_scale=tuple(s.xreplace(fold) for s in scale),
+        sizes=spec.sizes,
+        measure=cse_block([sp.sympify(spec.measure, locals=params).xreplace(fold)]),
         shape_coefficients=shapes.coefficients,
         basis=spec.basis,
         mass=cse_block([m[a][b].xreplace(fold) for _, m in blocks for a in range(n) for b in range(n)]),

@@ -53,12 +53,59 @@ class TermIR:
 
 
 @dataclass(frozen=True)
+class OutputIR:
+    """Named values at a point (e.g. the strains of an elastic line, for stress recovery): like a term's point
+    function, without integration. ``ref`` computes the point parameters from qb and xi; ``values`` the outputs
+    ``names`` from q, p and c."""
+
+    name: str
+    quantities: tuple[tuple[int, ...], ...]
+    names: tuple[str, ...]
+    n_q: int
+    n_p: int
+    ref: CseBlock  # outputs: p[0..n_p-1]
+    values: CseBlock  # outputs: one per name
+
+
+@dataclass(frozen=True)
+class GramIR:
+    """A term's density as a quadratic form in the metric of its gradients (symbolic.strategies):
+    psi = 1/2 A_(mn)(kl) M_mn M_kl + B_(mn) M_mn + c0 over unordered slot pairs; ``code`` outputs A (row-major),
+    then B, then c0, in p[k] and c[k]."""
+
+    term: str
+    n_m: int
+    n_p: int
+    A: tuple[sp.Expr, ...]
+    B: tuple[sp.Expr, ...]
+    c0: sp.Expr
+    code: CseBlock
+
+
+@dataclass(frozen=True)
+class ClosedFormIR:
+    """A flavor's energy integrated in closed form over a straight reference (symbolic.strategies):
+    W, its gradient and (upper-triangle) Hessian in the element coordinates x[k] and parameters c[k]."""
+
+    flavor: str
+    grad: CseBlock  # outputs: W, g[0..NDOF-1]
+    hess: CseBlock  # outputs: W, g, h upper triangle
+    seconds: float  # SymPy time of the derivation
+
+
+@dataclass(frozen=True)
 class FlavorIR:
-    """One option set of a variant: its own point functions."""
+    """One option set of a variant: its own point functions, recovery outputs, and the strategies derived for
+    it (``preint``: the Gram form of every term, or None with the reason in ``preint_refused``;
+    ``closed_form``: only when asked for, on demand)."""
 
     id: str
     options: tuple[tuple[str, str], ...]
     terms: tuple[TermIR, ...]
+    outputs: tuple[OutputIR, ...] = ()
+    preint: tuple[GramIR, ...] | None = None
+    preint_refused: str = "not derived"
+    closed_form: ClosedFormIR | None = None
 
 
 @dataclass(frozen=True)
@@ -82,6 +129,8 @@ class ElementIR:
     vector_scale: tuple[sp.Expr, ...]  # per nodal vector, in c[k]
     shape_coefficients: tuple[tuple[sp.Rational, ...], ...]  # N_a = sum_j C[a][j] * basis_j(xi)
     basis: tuple[tuple[int, ...], ...]
+    sizes: tuple[str, ...]  # the element parameter that scales each parametric direction
+    measure: CseBlock  # outputs: the element's measure (what the mass density multiplies), in c[k]
     mass: CseBlock  # outputs: scalar mass matrices M_s^k (n_vectors x n_vectors, row-major), k = mass_densities
     gravity: CseBlock  # outputs: per nodal vector, multiply by g
     flavors: tuple[FlavorIR, ...]

@@ -14,6 +14,7 @@ import sympy as sp
 from .derive import cse_block
 from .ir import LoadFunction
 
+
 def planar_moment() -> list[LoadFunction]:
     v1, v2, M = sp.symbols("v1 v2 M", real=True)
     theta = sp.atan2(v2, v1)

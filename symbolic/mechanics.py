@@ -46,15 +46,19 @@ def planar_lame(E: sp.Expr, nu: sp.Expr, hypothesis: str) -> tuple[sp.Expr, sp.E
     raise ValueError(f"unknown planar hypothesis {hypothesis!r}")
 
 
-def elastic_line_axial(ctx) -> sp.Expr:
-    """Axial energy density of an elastic line (cables), per dx: EA eps^2 / 2 |rbar_x| with
-    biot eps = |r_x| / |rbar_x| - 1 or green eps = (r_x.r_x / rbar_x.rbar_x - 1) / 2 (option axial_strain)."""
+def elastic_line_strain(ctx) -> tuple[sp.Expr, sp.Expr]:
+    """(eps, |rbar_x|) of an elastic line: biot eps = |r_x| / |rbar_x| - 1 or green
+    eps = (r_x.r_x / rbar_x.rbar_x - 1) / 2 (option axial_strain); |rbar_x| a point parameter."""
     r_x = ctx.r("r_x")
     g0 = ctx.ref(norm(ctx.rbar("r_x")))
     if ctx.options["axial_strain"] == "biot":
-        eps = norm(r_x) / g0 - 1
-    else:
-        eps = (r_x.dot(r_x) / g0**2 - 1) / 2
+        return norm(r_x) / g0 - 1, g0
+    return (r_x.dot(r_x) / g0**2 - 1) / 2, g0
+
+
+def elastic_line_axial(ctx) -> sp.Expr:
+    """Axial energy density of an elastic line (cables), per dx: EA eps^2 / 2 |rbar_x| (elastic_line_strain)."""
+    eps, g0 = elastic_line_strain(ctx)
     return ctx.c["EA"] * eps**2 / 2 * g0
 
 

@@ -50,6 +50,18 @@ class EnergyTerm:
 
 
 @dataclass(frozen=True)
+class PointOutput:
+    """Named values at a point of the element, not integrated: what stress recovery needs beyond the energy
+    terms (e.g. the axial strain and curvature of an elastic line). ``values(ctx) -> {name: sympy.Expr}`` is
+    built like an energy density (derive.TermContext) from the ``quantities`` at the point."""
+
+    name: str
+    quantities: tuple[tuple[int, ...], ...]
+    values: Callable
+    description: str = ""
+
+
+@dataclass(frozen=True)
 class ElementSpec:
     """What an element variant is; see the module docstring for the conventions."""
 
@@ -73,6 +85,7 @@ class ElementSpec:
     notes: str = ""
     components: tuple[str, ...] = ()  # names of each nodal vector's components; () = ("x", "y", "z")[:dim]
     component_density: tuple[str, ...] = ()  # mass-density parameter per component; () = density_param for all
+    outputs: tuple[PointOutput, ...] = ()  # point values for recovery (PointOutput)
 
     def __post_init__(self):
         if not self.components:
@@ -145,6 +158,9 @@ class ElementSpec:
         for term in self.terms:
             h.update(repr((term.name, term.quantities, term.fixed, term.quadrature)).encode())
             h.update(inspect.getsource(inspect.getmodule(term.density)).encode())
+        for out in self.outputs:
+            h.update(repr((out.name, out.quantities)).encode())
+            h.update(inspect.getsource(inspect.getmodule(out.values)).encode())
         return h.hexdigest()[:16]
 
 

@@ -19,11 +19,11 @@ import sympy as sp
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.symbolic.elements.beam2d_linear import densities
 from ancfgen.symbolic.mechanics import planar_lame, svk_energy

@@ -14,10 +14,10 @@ import pytest
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 from .reference.elastica import cantilever_tip

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 L, N_EL = 2.0, 16

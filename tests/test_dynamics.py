@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ancfgen.generated import constraints_binding
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints, clamp, pin, prescribe, rheonomic_clamp
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
-from ancfgen.generated import constraints_binding
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 
 PENDULUM_MATERIAL = Material(E=2e8, nu=0.0, rho=7850.0)  # soft: visibly flexible
 PENDULUM_SECTION = Section("rectangle", height=0.01, width=0.01)

@@ -27,10 +27,10 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.eigen import Modes, natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.eigen import Modes, natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 E, RHO, L, WIDTH = 2.07e11, 7850.0, 1.0, 0.01

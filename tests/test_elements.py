@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from ancfgen.model.assembly import Assembly
 from ancfgen.kernels.variants import variant_info
+from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
 from ancfgen.symbolic.derive import TermContext, physical_coordinates, shape_functions
@@ -204,7 +204,6 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
     e = _random_state(m, 0.05, 7)
     Q_kernel, _, W_kernel = asm.internal(e, tangent=False, energy=True)
     Q_ref, W_ref = np.zeros(m.n_dof), 0.0
-    nvec = len(el.node_vectors)
     for term in el.terms:
         tspec = next(t for t in spec.terms if t.name == term.name)
         ctx = TermContext(spec, tspec, options)  # the density itself, without derive_term's CSE and Hessian

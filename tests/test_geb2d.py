@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
-from ancfgen.scene.build import Model
 from ancfgen.scene import Scene
+from ancfgen.scene.build import Model
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 from .reference.elastica import cantilever_tip

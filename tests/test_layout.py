@@ -54,13 +54,20 @@ def _stage(module: str) -> str | None:
     return parts[1] if parts[1] in LEVEL else None
 
 
-def _imports(module: str, path: Path) -> list[tuple[str, int]]:
-    """(imported module, line) of every import in the file, function-level and TYPE_CHECKING ones included;
-    relative imports resolved against ``module``."""
+def _imports(module: str, path: Path, typing: bool = True) -> list[tuple[str, int]]:
+    """(imported module, line) of every import in the file, function-level ones included, and those under
+    ``if TYPE_CHECKING:`` when ``typing``; relative imports resolved against ``module``."""
     tree = ast.parse(path.read_text(), str(path))
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    skip = set()
+    if not typing:
+        for node in ast.walk(tree):
+            if isinstance(node, ast.If) and getattr(node.test, "id", getattr(node.test, "attr", None)) == "TYPE_CHECKING":
+                skip |= {id(n) for n in ast.walk(node)}
     out = []
     for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
         if isinstance(node, ast.Import):
             out += [(a.name, node.lineno) for a in node.names]
         elif isinstance(node, ast.ImportFrom):
@@ -91,10 +98,12 @@ def test_imports_go_down_the_stages():
 
 
 def test_no_import_cycles():
-    graph = {m: {t for t, _ in _imports(m, p) if t in MODULES and t != m} for m, p in MODULES.items()}
+    """No cycle among the imports that run (type annotations under TYPE_CHECKING may name a module above, e.g.
+    a strategy's ElementType; they still count for the direction of the stages)."""
+    graph = {m: {t for t, _ in _imports(m, p, typing=False) if t in MODULES and t != m} for m, p in MODULES.items()}
     # a package's __init__ importing its own modules is not a cycle with them
-    for m in graph:
-        graph[m] = {t for t in graph[m] if not (MODULES[t].name == "__init__.py" and m.startswith(t + "."))}
+    for m, targets in graph.items():
+        graph[m] = {t for t in targets if not (MODULES[t].name == "__init__.py" and m.startswith(t + "."))}
     state: dict[str, int] = {}
     cycles = []
 
@@ -135,7 +144,7 @@ def test_a_prebuilt_scene_imports_no_sympy(scene, tmp_path):
             "loaded = sorted(m for m in sys.modules if m == 'sympy' or m.startswith('sympy.'))\n"
             "print('SYMPY', len(loaded), loaded[:5])\n"
             "sys.exit(status)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, check=False)
     assert out.returncode == 0, out.stderr[-2000:]
     line = next(ln for ln in out.stdout.splitlines() if ln.startswith("SYMPY"))
     assert line.startswith("SYMPY 0 "), line

@@ -7,11 +7,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.post import stresses as rc
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.post import stresses as rc
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 L, H, T, E = 1.0, 0.02, 0.03, 2.1e11  # beam3243: height H along y, width T along z

@@ -9,11 +9,11 @@ from scipy.spatial.transform import Rotation
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import Constraints
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Mesh
 from ancfgen.model.rigid import RigidBody3D
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 
 A, B, C, RHO = 0.06, 0.06, 0.3, 7800.0
 S = np.array([0.0, 0.0, -C / 2])  # body point pinned to the origin (the bottom of the top)

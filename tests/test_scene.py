@@ -17,9 +17,9 @@ import pytest
 import ancfgen.study.run
 from ancfgen.cli import main
 from ancfgen.model.initial import rigid_velocity
+from ancfgen.scene import DynamicAnalysis, Fix, Force, Line, Scene, SceneError, Sensor
 from ancfgen.scene.build import Model
 from ancfgen.study.run import run_scene
-from ancfgen.scene import DynamicAnalysis, Fix, Force, Line, Scene, SceneError, Sensor
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 BASE = tomllib.loads((SCENES / "cantilever.toml").read_text())

@@ -7,11 +7,11 @@ import pytest
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints, slide
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
 from ancfgen.model.rigid import RigidBody2D, SlidingCoordinate
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 
 G = 9.81
 

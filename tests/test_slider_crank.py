@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.mechanisms import rigid_slider_position, slider_crank
 from ancfgen.model.mesh import Material
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 
 OMEGA, T_S, THETA0, L1, L2 = 150.0, 0.02, np.pi / 2, 0.15, 0.30
 

@@ -35,8 +35,8 @@ from scipy.integrate import simpson
 
 from ancfgen.model.profiles import ConstantRate, Harmonic, SpinUp
 from ancfgen.post.timeseries import read_timeseries
-from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene, Sensor
+from ancfgen.study.run import run_scene
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 VARIANTS = ("cable2d", "beam2d_full")

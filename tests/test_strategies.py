@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
+from ancfgen.model.strategies import StrategyError, default_strategy, defaults
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.solvers.static import StaticSettings, solve_static
-from ancfgen.kernels.strategies import StrategyError, default_strategy, defaults
 
 MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)
 SECTION = Section("rectangle", height=0.1, width=0.05)
@@ -239,7 +239,7 @@ def test_the_defaults_are_measured_data():
     """Every default names a strategy that runs every mesh (quadrature or preint: the closed form refuses curved
     references) with the medians that chose it; ElementType() picks it up."""
     table = defaults()
-    assert table, "ancfgen/kernels/strategy_defaults.json is missing: run benchmarks/strategies.py"
+    assert table, "ancfgen/model/strategy_defaults.json is missing: run benchmarks/strategies.py"
     for variant, flavors in table.items():
         for flavor, row in flavors.items():
             assert row["strategy"] in ("quadrature", "preint"), (variant, flavor)

@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ancfgen.study import sweep
 from ancfgen.cli import main
-from ancfgen.study.run import run_scene
 from ancfgen.scene import Scene
+from ancfgen.study import sweep
+from ancfgen.study.run import run_scene
 from ancfgen.study.sweep import Runner, SchedulerError, TaskError
 
 CANTILEVER = Path(__file__).resolve().parents[1] / "scenes" / "cantilever.toml"

@@ -18,11 +18,11 @@ import pytest
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 E, RHO, L, WIDTH = 2.07e11, 7850.0, 1.0, 0.01

@@ -1,7 +1,7 @@
 """Kernels on demand: an option set that generated/ does not hold is derived, rendered and compiled into a
 cache keyed by a content hash, then loaded from there.
 
-    load(variant, options, specialization=None) -> JitKernels(meta, module, path, built)
+    load(variant, options, specialization=None, closed_form=False) -> JitKernels(meta, module, path, built)
 
 Key: sha256 of everything that decides the compiled module (``key_inputs``): the variant's spec hash, the
 option set, the specialization (folded parameter values and compiled-in quadrature rules: the sha256 of
@@ -104,14 +104,21 @@ def _sources(package: str, suffix: str) -> list[tuple[str, str]]:
     return sorted((p.name, p.read_text()) for p in files.iterdir() if p.name.endswith(suffix))
 
 
+def _abi_header() -> Path:
+    """ancfgen_abi.h, the batch ABI every kernel includes (next to this module)."""
+    return Path(str(resources.files("ancfgen.kernels").joinpath("ancfgen_abi.h")))
+
+
 def specialization_hash(specialization: dict) -> str:
     """sha256 of a specialization's canonical JSON (floats as repr: exact)."""
     return hashlib.sha256(json.dumps(specialization, sort_keys=True).encode()).hexdigest()
 
 
-def key_inputs(variant: str, options: dict[str, str], specialization: dict | None = None) -> dict:
+def key_inputs(variant: str, options: dict[str, str], specialization: dict | None = None,
+               closed_form: bool = False) -> dict:
     """Everything the compiled module depends on (the options completed with the variant's defaults); a
-    specialization adds the key "specialization" (general kernels keep their keys). Reads the variant's
+    specialization adds the key "specialization", the closed-form kernels the key "closed_form" (general
+    kernels keep their keys). Reads the variant's
     metadata and the sources, not the derivation: finding a built entry needs no SymPy."""
     from importlib.metadata import version
 
@@ -120,12 +127,14 @@ def key_inputs(variant: str, options: dict[str, str], specialization: dict | Non
 
     info = variant_info(variant)
     cc = tuple(_compiler())
-    return ({"specialization": specialization_hash(specialization)} if specialization else {}) | {
+    return ({"specialization": specialization_hash(specialization)} if specialization else {}) | (
+        {"closed_form": True} if closed_form else {}) | {
         "format": FORMAT,
         "variant": variant,
         "spec_hash": info.spec_hash,
         "options": dict(sorted(info.complete_options(options).items())),
         "templates": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in _sources("ancfgen.templates", ".j2")},
+        "abi": hashlib.sha256(_abi_header().read_bytes()).hexdigest(),
         # the derivation: symbolic/*.py and the element modules (one may import another's terms)
         "derivation": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in _sources("ancfgen.symbolic", ".py")}
         | {f"elements/{n}": hashlib.sha256(t.encode()).hexdigest()
@@ -308,7 +317,7 @@ from Cython.Build import cythonize
 from setuptools import Distribution, Extension
 
 job = json.loads(sys.argv[1])
-ext = Extension(job["module"], sources=job["sources"], include_dirs=["."], extra_compile_args=job["flags"])
+ext = Extension(job["module"], sources=job["sources"], include_dirs=[".", job["abi"]], extra_compile_args=job["flags"])
 dist = Distribution({"ext_modules": cythonize([ext], language_level=3, quiet=True), "script_args": []})
 cmd = dist.get_command_obj("build_ext")
 cmd.inplace, cmd.build_temp = True, "build"
@@ -318,7 +327,7 @@ cmd.run()
 
 
 def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: Path, entry: Path,
-           specialization: dict | None) -> None:
+           specialization: dict | None, closed_form: bool) -> None:
     """Render, compile and install ``entry`` (with ``specialization.json`` when specialized); on failure keep
     ``<key>.failed/build.log`` and raise."""
     from ancfgen.symbolic.emit import render_variant
@@ -330,15 +339,17 @@ def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: 
     t0 = time.perf_counter()
     try:
         try:
-            files, t_render = render_variant(variant, [options], specialization)
+            files, t_render = render_variant(variant, [options], specialization, closed_form)
             if specialization:
                 files["specialization.json"] = json.dumps(specialization, sort_keys=True) + "\n"
             for filename, text in files.items():
                 target = f"{name}.pyx" if filename == f"{variant}_binding.pyx" else filename
                 (tmp / target).write_text(text)
-            job = {"module": name, "sources": [f"{name}.pyx", f"{variant}.c"], "flags": inputs["flags"]}
+            job = {"module": name, "sources": [f"{name}.pyx", f"{variant}.c"], "flags": inputs["flags"],
+                   "abi": str(_abi_header().parent)}
             with open(logfile, "w") as out:
-                out.write(f"ancfgen.jit build of {variant} {options}{' (specialized)' if specialization else ''}"
+                what = " (specialized)" if specialization else " (closed form)" if closed_form else ""
+                out.write(f"ancfgen.kernels.cache build of {variant} {options}{what}"
                           f"\nkey {key}\n"
                           f"rendered in {t_render:.2f} s\n{json.dumps(job)}\n\n")
                 out.flush()
@@ -381,11 +392,12 @@ def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: 
 
 
 def load(variant: str, options: dict[str, str] | None = None, *, specialization: dict | None = None,
+         closed_form: bool = False,
          wait_timeout: float | None = None) -> JitKernels:
     """The kernels of ``variant`` for exactly ``options`` (completed with the defaults) and ``specialization``
     (ancfgen.specialize.Specialization.payload), from the cache, built first when missing or corrupted.
     Raises JitBuildError (naming variant, options and the compiler log) when the build fails."""
-    inputs = key_inputs(variant, options or {}, specialization)
+    inputs = key_inputs(variant, options or {}, specialization, closed_form)
     options = inputs["options"]
     key = cache_key(inputs)
     root = cache_root()
@@ -405,7 +417,7 @@ def load(variant: str, options: dict[str, str] | None = None, *, specialization:
                     log.warning("cache entry %s is corrupted (%s): rebuilding", entry, problem)
                 log.info("compiling kernels for %s %s (cached at %s)", variant, options, entry)
                 t0 = time.perf_counter()
-                _build(variant, options, inputs, key, root, entry, specialization)
+                _build(variant, options, inputs, key, root, entry, specialization, closed_form)
                 log.info("compiled kernels for %s %s in %.1f s", variant, options, time.perf_counter() - t0)
                 built = True
         finally:

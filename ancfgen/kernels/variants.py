@@ -55,16 +55,57 @@ class TermInfo:
 
 
 @dataclass(frozen=True)
+class OutputInfo:
+    """Named values at a point (recovery; the binding's ``output_<flavor>_<name>``)."""
+
+    name: str
+    quantities: tuple[tuple[int, ...], ...]
+    values: tuple[str, ...]
+    n_q: int
+
+
+@dataclass(frozen=True)
+class GramTermInfo:
+    """A term's Gram form (the binding's ``gram_<flavor>_<term>``): n_A + n_B + 1 values per point."""
+
+    name: str
+    n_m: int
+    n_A: int
+    n_B: int
+
+
+@dataclass(frozen=True)
+class PreintInfo:
+    """The preint kernel of a flavor: every term's Gram form, and the doubles per element of its tensors."""
+
+    terms: tuple[GramTermInfo, ...]
+    n_pack: int
+
+
+@dataclass(frozen=True)
 class FlavorInfo:
-    """One option set of a variant with its own kernels (``id``: the C name part)."""
+    """One option set of a variant with its own kernels (``id``: the C name part), its recovery outputs and
+    strategies (``preint`` None: ``preint_refused`` says why; ``closed_form``: built into this module;
+    ``closed_form_refused``: why it cannot be, or None)."""
 
     id: str
     options: dict[str, str]
     terms: tuple[TermInfo, ...]
+    outputs: tuple[OutputInfo, ...] = ()
+    preint: PreintInfo | None = None
+    preint_refused: str | None = None
+    closed_form: bool = False
+    closed_form_refused: str | None = None
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> FlavorInfo:
-        return cls(d["id"], dict(d["options"]), tuple(TermInfo.from_json(t) for t in d["terms"]))
+        pre = d.get("preint")
+        return cls(d["id"], dict(d["options"]), tuple(TermInfo.from_json(t) for t in d["terms"]),
+                   tuple(OutputInfo(o["name"], tuple(tuple(q) for q in o["quantities"]), tuple(o["values"]), o["n_q"])
+                         for o in d.get("outputs", [])),
+                   PreintInfo(tuple(GramTermInfo(g["name"], g["n_m"], g["n_A"], g["n_B"]) for g in pre["terms"]),
+                              pre["n_pack"]) if pre else None,
+                   d.get("preint_refused"), bool(d.get("closed_form", False)), d.get("closed_form_refused"))
 
 
 @dataclass(frozen=True)
@@ -85,6 +126,7 @@ class VariantInfo:
     domain: tuple[tuple[float, float], ...]  # parametric interval per direction
     node_vectors: tuple[tuple[str, tuple[int, ...]], ...]  # (name, derivative multi-index) per node
     params: tuple[str, ...]  # element parameters, in kernel order
+    sizes: tuple[str, ...]  # the parameter that scales each parametric direction (physical = size * xi)
     basis: tuple[tuple[int, ...], ...]  # monomial exponents
     shape_coefficients: tuple[tuple[str, ...], ...]  # N_a = sum_j C[a][j] basis_j, exact rationals as text
     options: dict[str, tuple[str, ...]]  # option -> allowed values, the first is the default
@@ -101,6 +143,7 @@ class VariantInfo:
             n_nodes=d["n_nodes"], n_vectors=d["n_vectors"], n_dof=d["n_dof"], directions=tuple(d["directions"]),
             domain=tuple((float(lo), float(hi)) for lo, hi in d["domain"]),
             node_vectors=tuple((v, tuple(k)) for v, k in d["node_vectors"]), params=tuple(d["params"]),
+            sizes=tuple(d["sizes"]),
             basis=tuple(tuple(b) for b in d["basis"]),
             shape_coefficients=tuple(tuple(row) for row in d["shape_coefficients"]),
             options={k: tuple(v) for k, v in d["options"].items()},

@@ -70,8 +70,8 @@ class ElementType:
         demand (ancfgen.kernels.cache, cached); True compiles even a prebuilt option set; False never compiles.
         ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
         (ancfgen.kernels.specialize; built on demand, after the general ones, which give the terms).
-        ``strategy``: quadrature, preint or closed_form kernels (ancfgen.kernels.strategies); None: the measured
-        default of ancfgen/kernels/strategy_defaults.json (quadrature for specialized kernels)."""
+        ``strategy``: quadrature, preint or closed_form kernels (ancfgen.model.strategies); None: the measured
+        default of ancfgen/model/strategy_defaults.json (quadrature for specialized kernels)."""
         info = variant_info(variant)
         self.variant = variant
         if section not in SECTIONS:
@@ -123,12 +123,24 @@ class ElementType:
 
             kernels = _jit.load(variant, self.options, specialization=self.specialization.payload(self.terms))
             self.module, self.cache_path = kernels.module, kernels.path
-        self._setup = getattr(self.module, f"setup_{self.flavor.id}")
-        self._eval = getattr(self.module, f"eval_{self.flavor.id}")
-        from ancfgen.kernels.strategies import apply  # quadrature, preint or closed_form (None: the measured default)
+        self.set_kernels(self.module, self.flavor.id, getattr(self.module, f"eval_{self.flavor.id}"),
+                         getattr(self.module, f"setup_{self.flavor.id}"), n_terms=len(self.terms))
+        from ancfgen.model.strategies import (
+            apply,  # quadrature, preint or closed_form (None: the measured default)
+        )
 
-        self.strategy_path = None
+        self.strategy_path = None  # the cache entry of closed-form kernels
         self.strategy: str = apply(self, strategy)
+
+    def set_kernels(self, module, kernel: str, evaluate, setup, n_terms: int) -> None:
+        """The kernels this element evaluates (its strategy: ancfgen.model.strategies): ``module`` (mass,
+        gravity, measure, recovery), ``kernel`` the batch entry point's name in it, ``evaluate`` and ``setup``
+        (point parameters per term), and how many terms' (table, weights, pp) the eval kernel takes."""
+        self.module, self.kernel, self._eval, self._setup, self._kernel_terms = module, kernel, evaluate, setup, n_terms
+
+    def batch_address(self) -> int:
+        """The address of the element's batch entry point (ancfgen_abi.h), for compiled solvers."""
+        return self.module.batch_address(self.kernel)
 
     def _term(self, t: TermInfo, order) -> Term:
         ndir = len(self.info.directions)
@@ -221,7 +233,7 @@ class ElementType:
     def evaluate(self, dofs, e, c, pp, rdofs=None, Q=None, kmap=None, Kv=None, energy=None) -> None:
         """Add internal forces into Q[rdofs], tangent into Kv[kmap]; write energy per element."""
         args = []
-        for term, p in zip(self.terms, pp):
+        for term, p in zip(self.terms[: self._kernel_terms], pp):
             args += [term.table, term.weights, p]
         self._eval(dofs, e, c, *args, rdofs, Q, kmap, Kv, energy)
 

@@ -11,18 +11,19 @@ spec's domain: x/L in [0, 1], y/H and z/T in [-1/2, 1/2]) and returns
   the stress resultants N = EA eps and M = EI kappa, and -- given Young's modulus -- the axial stress at a
   section fibre, sigma_xx = E (eps - y kappa) (small-strain beam).
 
-Derived, not retyped. The stress is the one the kernels integrate: each energy term's density function
-(the variant module's, called with derive.TermContext exactly as the derivation calls it) is differentiated
-by SymPy with respect to the interpolated gradients q and lambdified, once per variant and option set
-(cached). With Psi = sum_terms density / (t det J0) the energy per reference volume (t = measure / prod(sizes),
-the out-of-plane thickness of planar elements), the first Piola-Kirchhoff stress is P = dPsi/dF =
-(dPsi/d[r_x r_y ...]) J0^T (J0 = [rbar_x rbar_y ...]), then S = F^-1 P and sigma = P F^T / J -- whatever
-material law, strain frame or split into terms the variant uses. The terms are summed at the point: an
-integration remedy (beam2d_full poisson = centerline, beam2d_linear's selective reduced integration) changes
-where a term is sampled, not the pointwise law, so S here is that law (St. Venant-Kirchhoff under the
-variant's hypothesis, or the diagonal D). The elastic-line strains are written here in SymPy from the same
-definitions (mechanics.norm, the variants' curvature functions) and checked against the kernels' energy
-densities when they are built: k eps^2 / 2 |rbar_x| must reproduce each term's density.
+Derived, not retyped. The stress is the one the kernels integrate: each energy term's generated point kernel
+(``point_gradient_<flavor>_<term>``: its density and the exact gradient with respect to the interpolated
+gradients q, from the same derivation as the element kernels) is evaluated at the points. With
+Psi = sum_terms density / (t det J0) the energy per reference volume (t = measure / prod(sizes), the
+out-of-plane thickness of planar elements; the measure from the generated ``measure`` kernel), the first
+Piola-Kirchhoff stress is P = dPsi/dF = (dPsi/d[r_x r_y ...]) J0^T (J0 = [rbar_x rbar_y ...]), then
+S = F^-1 P and sigma = P F^T / J -- whatever material law, strain frame or split into terms the variant uses.
+The terms are summed at the point: an integration remedy (beam2d_full poisson = centerline, beam2d_linear's
+selective reduced integration) changes where a term is sampled, not the pointwise law, so S here is that law
+(St. Venant-Kirchhoff under the variant's hypothesis, or the diagonal D). The elastic-line strains are the
+variant's ``line_strains`` output (symbolic/elements/cable2d.py, cable3d.py: the definitions of its axial and
+bending terms), emitted as ``output_<flavor>_line_strains``; tests/test_recovery.py checks that
+k eps^2 / 2 |rbar_x| reproduces each term's density.
 
 Tensors E and S are material (reference) tensors in the global axes of the reference configuration, sigma
 a spatial tensor in the global axes; ``frame`` is the reference beam frame at the point (columns: the unit
@@ -53,12 +54,12 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
-from functools import cache
 from math import prod
 
 import numpy as np
-import sympy as sp
 
+from ancfgen.generated import sections
+from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Mesh
 
 CONTINUUM = "continuum"
@@ -130,149 +131,58 @@ class ImprovedStresses:
         return self.S_xz_shear + self.S_xz_torsion
 
 
-# ---- the variant's definitions, lambdified once -----------------------------------------------------------
-def _spec(variant: str):
-    from ancfgen.symbolic.elements import get_spec
-
-    return get_spec(variant)
-
-
-def _kind(spec) -> str:
-    if len(spec.directions) == spec.dim and len(spec.components) == spec.dim:
+# ---- the variant's definitions, as its kernels evaluate them ----------------------------------------------
+def _kind(el: ElementType) -> str:
+    info = el.info
+    if len(info.directions) == info.dim and info.n_components == info.dim:
         return CONTINUUM
-    if spec.name in ("cable2d", "cable3d"):  # the elastic-line strains of _line_strains (not cable2d_shear's)
+    if any(o.name == "line_strains" for o in el.flavor.outputs):  # the elastic-line strains of the kernels
         return LINE
-    raise NotImplementedError(f"recovery: no strain definition for variant {spec.name} "
-                              f"(directions {spec.directions}, components {spec.components})")
+    raise NotImplementedError(f"recovery: no strain definition for variant {el.variant} "
+                              f"(directions {info.directions}, components {info.components})")
 
 
-@dataclass(frozen=True)
-class _Term:
-    slots: tuple[tuple[tuple[int, ...], tuple[float, ...] | None], ...]  # (multi-index, fixed point)
-    ref: object  # (qb, c, xi) -> point parameters p
-    out: object  # (q, p, c) -> outputs
-    n_p: int
+def _firsts(ndir: int) -> list[tuple[int, ...]]:
+    return [tuple(int(i == d) for i in range(ndir)) for d in range(ndir)]
 
 
-def _term_functions(spec, term, options, outputs) -> _Term:
-    """Lambdify a term's point parameters and ``outputs(ctx, density)`` as derive builds them."""
-    from ancfgen.symbolic.derive import TermContext
-
-    ctx = TermContext(spec, term, options)
-    density = term.density(ctx)
-    exprs = outputs(ctx, density)
-    p = [sp.Symbol(f"p[{k}]", real=True) for k in range(len(ctx.ref_exprs))]
-    c = [ctx.c[name] for name, _ in spec.params]
-    slots = tuple((tuple(m), None) for m in term.quantities) + tuple(
-        (tuple(m), tuple(float(a) for a in at)) for m, at in term.fixed)
-    ref = sp.lambdify([ctx.qb_symbols, c, ctx.xi_symbols], list(ctx.ref_exprs) or [sp.Integer(0)], cse=True)
-    out = sp.lambdify([ctx.q_symbols, p, c], exprs, cse=True)
-    return _Term(slots, ref, out, len(p))
+def _kernel_inputs(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, quantities) -> tuple[np.ndarray, ...]:
+    """q, qb (n, n_slots * D), xi and c (n, n_c) of element k at the points, as the point kernels take them."""
+    q = np.concatenate([_slot_values(mesh, e, k, m, xi) for m in quantities], axis=1)
+    qb = np.concatenate([_slot_values(mesh, mesh.e_ref, k, m, xi) for m in quantities], axis=1)
+    c = np.repeat(mesh.params[k:k + 1], len(xi), axis=0)
+    return np.ascontiguousarray(q), np.ascontiguousarray(qb), np.ascontiguousarray(xi), np.ascontiguousarray(c)
 
 
-@cache
-def _continuum_law(variant: str, options: tuple[tuple[str, str], ...]) -> tuple[_Term, ...]:
-    """Per term: d density / d q at the point's first-derivative slots (the rest must be absent)."""
-    spec = _spec(variant)
-    firsts = [tuple(int(i == d) for i in range(len(spec.directions))) for d in range(len(spec.directions))]
-
-    def gradient(ctx, density):
-        q = ctx.q_symbols
-        D = len(spec.components)
-        out = []
-        for f in firsts:
-            if f in ctx.term.quantities:
-                m = list(ctx.term.quantities).index(f)
-                out += [sp.diff(density, q[m * D + i]) for i in range(D)]
-            else:
-                out += [sp.Integer(0)] * D
-        used = {s for s in density.free_symbols if s.name.startswith("q[")}
-        allowed = {q[list(ctx.term.quantities).index(f) * D + i] for f in firsts if f in ctx.term.quantities
-                   for i in range(D)}
-        if used - allowed:
-            raise NotImplementedError(f"recovery: {variant}.{ctx.term.name} depends on more than the gradients "
-                                      f"at the point (assumed strains or higher derivatives)")
-        return out
-
-    return tuple(_term_functions(spec, t, dict(options), gradient) for t in spec.terms)
-
-
-def _line_strains(ctx, variant: str):
-    """(eps, kappa, g0) of an elastic line in SymPy, by the kernels' definitions (module docstring)."""
-    from ancfgen.symbolic.mechanics import norm
-
-    r_x, r_xx = ctx.r("r_x"), ctx.r("r_xx")
-    rb_x, rb_xx = ctx.rbar("r_x"), ctx.rbar("r_xx")
-    g0 = ctx.ref(norm(rb_x))
-    if ctx.options["axial_strain"] == "biot":  # mechanics.elastic_line_axial
-        eps = norm(r_x) / g0 - 1
-    else:
-        eps = (r_x.dot(r_x) / g0**2 - 1) / 2
-    kind = ctx.options["curvature"]
-    if variant == "cable2d":
-        from ancfgen.symbolic.elements.cable2d import _curvature
-
-        kappa = _curvature(kind, r_x, r_xx, g0) - ctx.ref(_curvature(kind, rb_x, rb_xx, norm(rb_x)))
-    else:
-        from ancfgen.symbolic.elements.cable3d import _curvature_squared
-
-        kb = ctx.ref(sp.sqrt(_curvature_squared(kind, rb_x, rb_xx, norm(rb_x))))
-        k = sp.sqrt(_curvature_squared(kind, r_x, r_xx, g0))
-        kappa = sp.Piecewise((k, sp.StrictLessThan(kb * ctx.c["L"], sp.Float(1e-9))), (k - kb, True))
-    return eps, kappa, g0
-
-
-@cache
-def _line_law(variant: str, options: tuple[tuple[str, str], ...]) -> _Term:
-    """eps and kappa at a point (quantities r_x, r_xx), checked against the kernels' energy densities."""
-    from ancfgen.symbolic.derive import TermContext
-    from ancfgen.symbolic.spec import EnergyTerm
-
-    spec = _spec(variant)
-    opts = dict(options)
-    probe = EnergyTerm("recovery", ((1,), (2,)), (1,), lambda ctx: sp.Integer(0))
-    law = _term_functions(spec, probe, opts, lambda ctx, _: list(_line_strains(ctx, variant)[:2]))
-    # the check: for each kernel term, density == k eps^2 / 2 g0 (k = EA) or k kappa^2 / 2 g0 (k = EI)
-    rng = np.random.default_rng(1)
-    assert spec.params[0][0] == "L"  # c[0] below
-    c = np.array([{"L": 0.7, "EA": 3.0, "EI": 2.0}.get(n, 1.0) for n, _ in spec.params])
-    for term in spec.terms:
-        ctx = TermContext(spec, term, opts)
-        density = term.density(ctx)
-        dens = sp.lambdify([ctx.q_symbols, ctx.qb_symbols, [ctx.c[n] for n, _ in spec.params]],
-                           density.subs({sp.Symbol(f"p[{k}]", real=True): e for k, e in
-                                         enumerate(ctx.ref_exprs)}))
-        D = spec.dim
-        for trial in range(3):
-            vals = {m: rng.normal(size=D) + (np.eye(D)[0] if m == (1,) else 0) for m in ((1,), (2,))}
-            refs = {(1,): np.eye(D)[0] * 0.7, (2,): np.zeros(D) if trial < 2 else 0.05 * rng.normal(size=D)}
-            q = np.concatenate([vals[tuple(m)] for m in term.quantities])
-            qb = np.concatenate([refs[tuple(m)] for m in term.quantities])
-            p = law.ref(np.concatenate([refs[(1,)], refs[(2,)]]), c, [0.0])
-            eps, kappa = law.out(np.concatenate([vals[(1,)], vals[(2,)]]), p, c)
-            stiff, measure = ("EA", eps) if term.name == "axial" else ("EI", kappa)
-            g0 = np.linalg.norm(refs[(1,)]) / c[0]
-            expected = c[[n for n, _ in spec.params].index(stiff)] * measure**2 / 2 * g0
-            got = float(dens(q, qb, c))
-            if not np.isclose(got, expected, rtol=1e-10, atol=1e-14):
-                raise AssertionError(f"recovery: {variant}.{term.name} ({opts}): the strain written here does "
-                                     f"not reproduce the kernel's energy density ({expected} vs {got})")
-    return law
+def _density_gradient(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray) -> np.ndarray:
+    """(n, D, ndir): d(sum of the terms' densities)/d(parametric gradient r_xi_d) at the points, from the
+    generated point kernels (psi = density * prod(size); terms with fixed points or higher derivatives refused)."""
+    el = mesh.element
+    ndir, D = len(el.info.directions), el.n_components
+    firsts = _firsts(ndir)
+    out = np.zeros((len(xi), D, ndir))
+    sizes = mesh.params[k, [el.params.index(s) for s in el.info.sizes]]
+    for term in el.flavor.terms:
+        if term.fixed or not set(term.quantities) <= set(firsts):
+            raise NotImplementedError(f"recovery: {el.variant}.{term.name} depends on more than the gradients at "
+                                      f"the point (assumed strains or higher derivatives)")
+        _, g = getattr(el.module, f"point_gradient_{el.flavor.id}_{term.name}")(
+            *_kernel_inputs(mesh, e, k, xi, term.quantities))
+        for m, multi in enumerate(term.quantities):
+            out[:, :, firsts.index(multi)] += g[:, m * D:(m + 1) * D]
+    return out / np.prod(sizes)
 
 
 # ---- interpolation --------------------------------------------------------------------------------------
-def _size_indices(mesh: Mesh, spec) -> list[int]:
-    return [mesh.element.params.index(s) for s in spec.sizes]
+def _size_indices(mesh: Mesh) -> list[int]:
+    return [mesh.element.params.index(s) for s in mesh.element.info.sizes]
 
 
 def _slot_values(mesh: Mesh, coords: np.ndarray, k: int, multi, points: np.ndarray) -> np.ndarray:
     """(n, D): the parametric derivative d^multi r / dxi^multi = sum_a d^multi N_a scale_a e_a."""
     el = mesh.element
-    spec = _spec(el.variant)
-    sizes = mesh.params[k, _size_indices(mesh, spec)]
-    nv = len(el.node_vectors)
-    scale = np.array([prod(s**m for s, m in zip(sizes, el.info.vector_orders()[a]))
-                      for a in range(el.n_vectors)])
+    sizes = mesh.params[k, _size_indices(mesh)]
+    scale = np.array([prod(s**m for s, m in zip(sizes, orders)) for orders in el.info.vector_orders()])
     vec = coords[mesh.dofs[k]].reshape(el.n_vectors, -1)
     return el.basis_derivatives(points, tuple(multi)) @ (scale[:, None] * vec)
 
@@ -298,23 +208,6 @@ def _frame(G0: np.ndarray) -> np.ndarray:
     return np.stack([t, n, np.cross(t, n)], axis=2)
 
 
-def _eval_term(term: _Term, mesh: Mesh, e: np.ndarray, e_ref: np.ndarray, k: int, xi: np.ndarray):
-    q, qb = [], []
-    for multi, at in term.slots:
-        pts = xi if at is None else np.repeat(np.array([at], float), len(xi), 0)
-        q.append(_slot_values(mesh, e, k, multi, pts))
-        qb.append(_slot_values(mesh, e_ref, k, multi, pts))
-    q, qb = np.concatenate(q, axis=1).T, np.concatenate(qb, axis=1).T
-    c = mesh.params[k]
-    n = len(xi)
-    p = [np.broadcast_to(np.asarray(v, float), (n,)) for v in term.ref(qb, c, xi.T)][: term.n_p]
-    return [np.broadcast_to(np.asarray(v, float), (n,)) for v in term.out(q, p, c)]
-
-
-def _options(mesh: Mesh) -> tuple[tuple[str, str], ...]:
-    return tuple(sorted(mesh.element.options.items()))
-
-
 # ---- recovery -------------------------------------------------------------------------------------------
 def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
             youngs_modulus: float | None = None) -> ContinuumPoints | LinePoints:
@@ -323,17 +216,18 @@ def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
     across the section; y along the reference normal in 2D, along the principal normal -- towards the centre
     of curvature -- in 3D) and ``youngs_modulus`` give sigma_xx = E (eps - y kappa)."""
     el = mesh.element
-    spec = _spec(el.variant)
     xi = _points(mesh, xi)
     e = np.asarray(e, float)[: mesh.n_dof]
     e_ref = mesh.e_ref
-    zero = (0,) * len(spec.directions)
+    zero = (0,) * len(el.info.directions)
     r = _slot_values(mesh, e, element, zero, xi)
     x = _slot_values(mesh, e_ref, element, zero, xi)
-    sizes = mesh.params[element, _size_indices(mesh, spec)]
-    if _kind(spec) == LINE:
-        law = _line_law(el.variant, _options(mesh))
-        eps, kappa = _eval_term(law, mesh, e, e_ref, element, xi)
+    sizes = mesh.params[element, _size_indices(mesh)]
+    if _kind(el) == LINE:
+        out = next(o for o in el.flavor.outputs if o.name == "line_strains")
+        values = getattr(el.module, f"output_{el.flavor.id}_line_strains")(
+            *_kernel_inputs(mesh, e, element, xi, out.quantities))
+        eps, kappa = values[:, out.values.index("eps")], values[:, out.values.index("kappa")]
         names = list(el.params)
         N, M = mesh.params[element, names.index("EA")] * eps, mesh.params[element, names.index("EI")] * kappa
         sig = None
@@ -345,21 +239,19 @@ def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
                 sig = youngs_modulus * (eps - fibre[:, 0] * kappa)
         return LinePoints(element, xi, x, r, np.array(eps), np.array(kappa), N, M, fibre, sig)
 
-    d = spec.dim
-    firsts = [tuple(int(i == j) for i in range(d)) for j in range(d)]
+    d = el.dim
+    firsts = _firsts(d)
     G = np.stack([_slot_values(mesh, e, element, f, xi) / s for f, s in zip(firsts, sizes)], axis=2)
     G0 = np.stack([_slot_values(mesh, e_ref, element, f, xi) / s for f, s in zip(firsts, sizes)], axis=2)
     G0inv = np.linalg.inv(G0)
     F = G @ G0inv
     J = np.linalg.det(F)
     Eg = (np.einsum("nki,nkj->nij", F, F) - np.eye(d)) / 2
-    dW = np.zeros_like(G)  # d(sum of densities)/d[r_x r_y ...], columns per direction
-    for term in _continuum_law(el.variant, _options(mesh)):
-        g = np.stack(_eval_term(term, mesh, e, e_ref, element, xi), axis=1).reshape(len(xi), d, d)
-        dW += np.transpose(g, (0, 2, 1)) * sizes[None, None, :]  # d/d(r_col) = size * d/dq
-    c = dict(zip(el.params, mesh.params[element]))
-    measure = sp.sympify(spec.measure, locals={s: sp.Symbol(s) for s, _ in spec.params})
-    thickness = float(measure.subs(c)) / prod(sizes)  # out of plane: measure / prod(sizes)
+    # d(sum of densities)/d[r_x r_y ...], columns per direction: d/d(r_col) = size * d/dq
+    dW = _density_gradient(mesh, e, element, xi) * sizes[None, None, :]
+    measure = np.zeros(1)
+    el.module.measure(np.ascontiguousarray(mesh.params[element:element + 1]), measure)
+    thickness = float(measure[0]) / prod(sizes)  # out of plane: measure / prod(sizes)
     P = dW @ np.transpose(G0, (0, 2, 1)) / (thickness * np.linalg.det(G0))[:, None, None]
     S = np.linalg.solve(F, P)
     S = (S + np.transpose(S, (0, 2, 1))) / 2  # symmetric to round-off
@@ -393,42 +285,29 @@ class TorsionFunction:
         return len(self.coefficients)
 
 
-TORSION_MONOMIALS = ((0, 0), (2, 0), (0, 2), (2, 2), (4, 0), (0, 4))  # exponents of y, z: even (symmetry)
-
-
-@cache
-def _ritz(n_terms: int):
-    """The Ritz system for the minimum of int (|grad Phi|^2 / 2 + Phi) dA over Phi = (y^2 - a^2)(z^2 - b^2)
-    sum_k c_k y^i_k z^j_k, derived in SymPy with the half sizes a, b symbolic: K(a, b) c = f(a, b) (lambdified;
-    solved numerically per section), the field Phi, dPhi/dy, dPhi/dz (y, z, a, b, c) and int Phi dA (a, b, c)."""
-    y, z = sp.symbols("y z", real=True)
-    a, b = sp.symbols("a b", positive=True)
-    cs = sp.symbols(f"c0:{n_terms}")
-    phi = (y**2 - a**2) * (z**2 - b**2) * sum(c * y**i * z**j for c, (i, j) in zip(cs, TORSION_MONOMIALS))
-    energy = sp.integrate(sp.expand((sp.diff(phi, y) ** 2 + sp.diff(phi, z) ** 2) / 2 + phi), (y, -a, a), (z, -b, b))
-    K, f = sp.linear_eq_to_matrix([sp.diff(energy, c) for c in cs], cs)
-    system = sp.lambdify([a, b], [K, f])
-    field = sp.lambdify([y, z, a, b, cs], [phi, sp.diff(phi, y), sp.diff(phi, z)])
-    area = sp.lambdify([a, b, cs], sp.integrate(sp.expand(phi), (y, -a, a), (z, -b, b)))
-    return system, field, area
+N_TORSION_TERMS = 6  # the Ritz bases generated/sections.py holds (ancfgen.symbolic.sections.TORSION_MONOMIALS)
 
 
 def torsion_function(H: float, T: float, n_terms: int = 4) -> TorsionFunction:
-    """Torsion function of the H x T rectangle (y across H, z across T) by Ritz with ``n_terms`` of
-    TORSION_MONOMIALS; four terms give the shear within about 1 % at the maximum, 2 % at the Gauss points
-    (thesis p. 34 says about 1 %; tests/test_recovery.py measures it against the series solution)."""
-    if not 1 <= n_terms <= len(TORSION_MONOMIALS):
-        raise ValueError(f"torsion_function: 1..{len(TORSION_MONOMIALS)} terms, got {n_terms}")
-    system, field, area = _ritz(n_terms)
+    """Torsion function of the H x T rectangle (y across H, z across T) by Ritz with ``n_terms`` even monomials
+    (ancfgen.symbolic.sections, emitted to generated/sections.py); four terms give the shear within about 1 % at
+    the maximum, 2 % at the Gauss points (thesis p. 34 says about 1 %; tests/test_recovery.py measures it against
+    the series solution)."""
+    if not 1 <= n_terms <= N_TORSION_TERMS:
+        raise ValueError(f"torsion_function: 1..{N_TORSION_TERMS} terms, got {n_terms}")
+    system = getattr(sections, f"torsion_system_{n_terms}")
+    field = getattr(sections, f"torsion_field_{n_terms}")
+    area = getattr(sections, f"torsion_area_{n_terms}")
     a, beta = H / 2, T / H  # solved on the unit problem a = 1, b = T / H: Phi(y, z) = a^2 Phi_1(y / a, z / a)
-    K, f = (np.array(m, float) for m in system(1.0, beta))
-    c = np.linalg.solve(K, f).ravel()
+    values = np.array(system(1.0, beta), float)
+    K, f = values[: n_terms**2].reshape(n_terms, n_terms), values[n_terms**2:]
+    c = np.linalg.solve(K, f)
 
     def scaled(y, z):
-        v = field(y / a, z / a, 1.0, beta, c)
+        v = field(y / a, z / a, 1.0, beta, *c)
         return [a**2 * v[0], a * v[1], a * v[2]]
 
-    return TorsionFunction(H, T, c, scaled, float(-4 * a**4 * area(1.0, beta, c)))
+    return TorsionFunction(H, T, c, scaled, float(-4 * a**4 * area(1.0, beta, *c)[0]))
 
 
 def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = "ends",
@@ -441,8 +320,7 @@ def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = 
     is G I_p, not G J: 'twist' then gives the St. Venant stress of the element's -- too small -- twist,
     'torque' the stress in equilibrium with the torque the element transmits; factor I_p / J)."""
     el = mesh.element
-    spec = _spec(el.variant)
-    if spec.dim != 3 or spec.directions != ("x", "y", "z") or _kind(spec) != CONTINUUM:
+    if el.dim != 3 or el.info.directions != ("x", "y", "z") or _kind(el) != CONTINUUM:
         raise NotImplementedError(f"improved_stresses: spatial continuum beams only, not {el.variant}")
     if shear not in ("ends", "point") or torsion not in ("twist", "torque"):
         raise ValueError(f"improved_stresses: shear 'ends' or 'point', torsion 'twist' or 'torque'; "
@@ -451,9 +329,7 @@ def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = 
     e = np.asarray(e, float)[: mesh.n_dof]
     par = dict(zip(el.params, mesh.params[element]))
     L, H, T, Emod, nu = (par[n] for n in ("L", "H", "T", "E", "nu"))
-    from ancfgen.symbolic.mechanics import lame
-
-    mu = float(lame(sp.Float(Emod), sp.Float(nu))[1])
+    mu = float(sections.lame_constants(Emod, nu)[1])
     area = H * T
     y, z = xi[:, 1] * H, xi[:, 2] * T
     at_point = recover(mesh, e, element, xi)
@@ -513,14 +389,13 @@ def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = Non
     |(S_xy, S_xz)| of Publication II (spatial); cables have none. Raises NotImplementedError for a variant
     without a recovery."""
     el = mesh.element
-    spec = _spec(el.variant)
     g, _ = np.polynomial.legendre.leggauss(SAMPLE_X)
     xs = (g + 1) / 2
-    ndir = len(spec.directions)
+    ndir = len(el.info.directions)
     across = list(itertools.product(SAMPLE_ACROSS, repeat=ndir - 1))
     pts = np.array([[x, *c] for x in xs for c in across])
     best = {"axial": (-1.0, None), "shear": (-1.0, None)}
-    kind = _kind(spec)
+    kind = _kind(el)
     if kind == LINE and (youngs_modulus is None or half_depth is None):
         raise ValueError("stress_summary: cables need Young's modulus and the section's half depth")
     for k in range(mesh.n_elements):
@@ -532,7 +407,7 @@ def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = Non
             axial = np.concatenate([s for s, _ in rows])
             where = np.concatenate([pts, pts])
             shear = None
-        elif spec.dim == 3:
+        elif el.dim == 3:
             imp = improved_stresses(mesh, e, k, pts)
             axial, shear, where = imp.S_xx, np.hypot(imp.S_xy, imp.S_xz), pts
         else:
@@ -547,9 +422,9 @@ def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = Non
                 best[name] = (abs(values[i]), (float(values[i]), k, where[i]))
     out = {"sampling": f"{SAMPLE_X} Gauss points along each element; across: faces and centre",
            "axial_measure": {LINE: "E (eps - y kappa) at y = +-half depth"}.get(
-               kind, "E E_xx (Publication II)" if spec.dim == 3 else "S_11, section frame"),
+               kind, "E E_xx (Publication II)" if el.dim == 3 else "S_11, section frame"),
            "shear_measure": None if kind == LINE else (
-               "|(S_xy, S_xz)| (Publication II)" if spec.dim == 3 else "|S_12|, section frame")}
+               "|(S_xy, S_xz)| (Publication II)" if el.dim == 3 else "|S_12|, section frame")}
     for name, (_, hit) in best.items():
         if hit is None:
             out[name] = None

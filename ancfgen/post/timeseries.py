@@ -37,9 +37,9 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 if TYPE_CHECKING:
+    from ancfgen.scene.build import Model
     from ancfgen.solvers.dynamics import DynamicResult, State
     from ancfgen.solvers.eigen import Modes
-    from ancfgen.scene.build import Model
 
 
 def read_timeseries(path: str | Path) -> dict[str, np.ndarray]:

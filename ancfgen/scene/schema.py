@@ -53,14 +53,14 @@ import tomllib
 from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
 
-from ancfgen.solvers.dynamics import DynamicSettings
 from ancfgen.kernels.variants import OptionError, available_variants, variant_info
 from ancfgen.model.mesh import Material, Section
 from ancfgen.model.profiles import KINDS as PROFILE_KINDS
 from ancfgen.model.profiles import Profile
 from ancfgen.model.rigid import RigidBody2D
+from ancfgen.model.strategies import STRATEGIES
+from ancfgen.solvers.dynamics import DynamicSettings
 from ancfgen.solvers.static import StaticSettings
-from ancfgen.kernels.strategies import STRATEGIES
 
 
 class SceneError(ValueError):

@@ -1,11 +1,11 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False, cdivision=True
 """Compiled generalized-alpha step: the whole Newton iteration of one time step in C.
 
-Calls the generated element kernels through their batch entry points and the constraint kernels through
+Calls the generated element kernels through their batch entry points (the ABI of ancfgen/kernels/ancfgen_abi.h) and the constraint kernels through
 their addresses, assembles the scaled iteration matrix straight into LAPACK band storage (unknowns permuted
 by reverse Cuthill-McKee so that multipliers sit next to their coordinates), and factors it with dgbtrf
 (partial pivoting copes with the saddle point's zero diagonal). The formulas are those of
-ancfgen.dynamics (module docstring); ancfgen.dynamics.Integrator.step is the reference implementation.
+ancfgen.solvers.dynamics (module docstring); ancfgen.solvers.dynamics.Integrator.step is the reference implementation.
 """
 
 from libc.math cimport fabs, isfinite
@@ -15,26 +15,7 @@ from scipy.linalg.cython_lapack cimport dgbtrf, dgbtrs
 
 import numpy as np
 
-cdef extern from *:
-    """
-    #ifndef ANCFGEN_BATCH_DEFINED
-    #define ANCFGEN_BATCH_DEFINED
-    typedef struct {
-        int n_el;
-        const int* dofs;
-        const double* c;
-        const int* np;
-        const double* const* tab;
-        const double* const* w;
-        const double* const* pp;
-        const int* rdofs;
-        const int* kmap;
-    } ancfgen_batch;
-    typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
-    #endif
-    typedef void (*ancfgen_constraint)(int n, const int* dofs, const double* e, const double* c, const double* lam,
-                                       double* g, double* G, double* H);
-    """
+cdef extern from "ancfgen_abi.h" nogil:
     ctypedef struct ancfgen_batch:
         int n_el
         const int* dofs
@@ -108,7 +89,7 @@ cdef class Stepper:
         self.ipiv = NULL
 
     def __init__(self, dict p):
-        """p: see ancfgen.dynamics.CompiledStepper, which builds every array (and keeps them alive)."""
+        """p: see ancfgen.solvers.dynamics.CompiledStepper, which builds every array (and keeps them alive)."""
         self.keep = p
         cdef int[::1] free_dofs = p["free"]
         cdef int[::1] indptr = p["indptr"]

@@ -41,10 +41,10 @@ import numpy as np
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
-from ancfgen.model.assembly import Assembly
-from ancfgen.model.constraints import ConstraintError, Constraints
 from ancfgen.generated.constraints_binding import SIZES as CONSTRAINT_SIZES
 from ancfgen.generated.constraints_binding import address as cs_address
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import ConstraintError, Constraints
 from ancfgen.model.loads import LoadSet
 
 
@@ -194,7 +194,7 @@ class CompiledStepper:
             "dof_scale": np.ascontiguousarray(integ.dof_scale), "row_scale": np.ascontiguousarray(integ.row_scale),
             "max_iterations": s.max_iterations, "modified": int(s.newton == "modified"),
             "contraction": s.modified_contraction, "singular_pivot": 1e-13,
-            "elements": [{"address": el.module.batch_address(el.flavor.id),
+            "elements": [{"address": el.batch_address(),
                           "tables": [t.table for t in el.terms], "weights": [t.weights for t in el.terms],
                           "pp": list(asm.pp), "dofs": asm.dofs, "params": asm.mesh.params,
                           "rdofs": asm.rdofs, "kmap": asm.kmap}] if asm.mesh.n_elements else [],

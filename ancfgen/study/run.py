@@ -199,8 +199,8 @@ def _run_dynamic(model: Model, out_dir: Path, setup: float, log) -> DynamicResul
 
 
 def _run_eigen(model: Model, out_dir: Path, setup: float, log) -> EigenResult:
-    from ancfgen.solvers.eigen import natural_modes
     from ancfgen.post.timeseries import plot_modes
+    from ancfgen.solvers.eigen import natural_modes
 
     scene, s = model.scene, model.scene.solver
     t0 = time.perf_counter()

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import cross2, elastic_line_axial, norm
-from ..spec import ElementSpec, EnergyTerm
+from ..mechanics import cross2, elastic_line_axial, elastic_line_strain, norm
+from ..spec import ElementSpec, EnergyTerm, PointOutput
 
 
 def _curvature(kind: str, r_x, r_xx, g0):
@@ -32,6 +32,15 @@ def bending(ctx) -> sp.Expr:
     k0 = ctx.ref(_curvature(kind, rb_x, rb_xx, norm(rb_x)))
     kappa = _curvature(kind, ctx.r("r_x"), ctx.r("r_xx"), g0) - k0
     return ctx.c["EI"] * kappa**2 / 2 * g0
+
+
+def line_strains(ctx) -> dict[str, sp.Expr]:
+    """eps and kappa at a point, by the definitions of the axial and bending terms (for stress recovery)."""
+    eps, g0 = elastic_line_strain(ctx)
+    kind = ctx.options["curvature"]
+    rb_x, rb_xx = ctx.rbar("r_x"), ctx.rbar("r_xx")
+    kappa = _curvature(kind, ctx.r("r_x"), ctx.r("r_xx"), g0) - ctx.ref(_curvature(kind, rb_x, rb_xx, norm(rb_x)))
+    return {"eps": eps, "kappa": kappa}
 
 
 SPEC = ElementSpec(
@@ -55,4 +64,5 @@ SPEC = ElementSpec(
         EnergyTerm("bending", ((1,), (2,)), (4,), bending, "EI kappa^2 / 2"),
     ),
     options={"axial_strain": ("biot", "green"), "curvature": ("material", "cubed")},
+    outputs=(PointOutput("line_strains", ((1,), (2,)), line_strains, "axial strain eps, curvature change kappa"),),
 )

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import elastic_line_axial, norm
-from ..spec import ElementSpec, EnergyTerm
+from ..mechanics import elastic_line_axial, elastic_line_strain, norm
+from ..spec import ElementSpec, EnergyTerm, PointOutput
 
 
 def _curvature_squared(kind: str, r_x, r_xx, g0):
@@ -37,6 +37,18 @@ def bending(ctx) -> sp.Expr:
     straight = sp.StrictLessThan(kb * ctx.c["L"], sp.Float(1e-9))  # reference straight to roundoff
     density = sp.Piecewise((k2, straight), (k2 - 2 * kb * sp.sqrt(k2) + kb**2, True))
     return ctx.c["EI"] * density / 2 * g0
+
+
+def line_strains(ctx) -> dict[str, sp.Expr]:
+    """eps and kappa - kappa_bar at a point (kappa alone where the reference is straight), by the definitions
+    of the axial and bending terms (for stress recovery)."""
+    eps, g0 = elastic_line_strain(ctx)
+    kind = ctx.options["curvature"]
+    rb_x, rb_xx = ctx.rbar("r_x"), ctx.rbar("r_xx")
+    kb = ctx.ref(sp.sqrt(_curvature_squared(kind, rb_x, rb_xx, norm(rb_x))))
+    k = sp.sqrt(_curvature_squared(kind, ctx.r("r_x"), ctx.r("r_xx"), g0))
+    kappa = sp.Piecewise((k, sp.StrictLessThan(kb * ctx.c["L"], sp.Float(1e-9))), (k - kb, True))
+    return {"eps": eps, "kappa": kappa}
 
 
 SPEC = ElementSpec(
@@ -60,4 +72,6 @@ SPEC = ElementSpec(
         EnergyTerm("bending", ((1,), (2,)), (4,), bending, "EI (kappa - kappa_bar)^2 / 2"),
     ),
     options={"axial_strain": ("biot", "green"), "curvature": ("cubed", "material")},
+    outputs=(PointOutput("line_strains", ((1,), (2,)), line_strains,
+                         "axial strain eps, curvature change kappa - kappa_bar"),),
 )
