@@ -340,3 +340,37 @@ def test_stress_summary_finds_the_largest_stress():
     assert s["axial"]["element"] == 0 and abs(s["axial"]["xi"][1]) == 0.5
     assert abs(s["axial"]["value"]) == pytest.approx(P * (L - L / 8) * (H / 2) / I_Y, rel=1e-5)
     assert s["shear"]["value"] == pytest.approx(1.5 * P / A, rel=1e-5) and s["shear"]["xi"][1] == 0.0
+
+
+# ---- the recovered line strains are the kernels' own ---------------------------------------------------
+@pytest.mark.parametrize("variant", ["cable2d", "cable3d"])
+def test_line_strains_reproduce_the_energy_densities(variant):
+    """At random points, straight and curved references, every option set: EA eps^2 / 2 |rbar_x| and
+    EI kappa^2 / 2 |rbar_x| from the line_strains output (what recovery reports) equal the axial and bending
+    terms' densities (point_gradient psi / L: the kernels' psi is density times the measure L)."""
+    from itertools import product
+
+    from ancfgen.kernels.variants import variant_info
+
+    info = variant_info(variant)
+    rng = np.random.default_rng(3)
+    length, EA, EI = 0.7, 3.0, 2.0
+    c_row = [{"L": length, "EA": EA, "EI": EI}.get(p, 1.0) for p in info.params]
+    d = info.dim
+    for options in (dict(zip(info.options, combo)) for combo in product(*info.options.values())):
+        el = ElementType(variant, options)
+        n = 6
+        qx = rng.normal(size=(n, d)) + length * np.eye(d)[0]
+        qxx = rng.normal(size=(n, d))
+        qbx = np.tile(length * np.eye(d)[0], (n, 1))
+        qbxx = np.where(np.arange(n)[:, None] < 3, 0.0, 0.05 * rng.normal(size=(n, d)))  # straight, then curved
+        xi, c = np.full((n, 1), 0.3), np.tile(c_row, (n, 1))
+        both = [np.ascontiguousarray(np.hstack(a)) for a in ((qx, qxx), (qbx, qbxx))]
+        strains = getattr(el.module, f"output_{el.flavor.id}_line_strains")(*both, xi, c)
+        eps, kappa = strains[:, 0], strains[:, 1]
+        g0 = np.linalg.norm(qbx, axis=1) / length
+        for term in el.flavor.terms:
+            q, qb = (both if term.name == "bending" else (np.ascontiguousarray(qx), np.ascontiguousarray(qbx)))
+            psi, _ = getattr(el.module, f"point_gradient_{el.flavor.id}_{term.name}")(q, qb, xi, c)
+            expected = (EA * eps**2 if term.name == "axial" else EI * kappa**2) / 2 * g0
+            np.testing.assert_allclose(psi / length, expected, rtol=1e-10, atol=1e-14, err_msg=f"{options} {term.name}")
