@@ -9,9 +9,10 @@ Stages (each a function of the previous output only):
    which is M_s (x) I_D for one density; f_g = f (x) g on the spatial components).
 3. ``derive_term(spec, term, options)``: the energy density at a quadrature point as a function of the
    interpolated quantities q, with its exact gradient and Hessian, CSE'd; plus the reference point parameters.
-4. ``derive_element(spec, option_sets=None, constants=None)``: all of the above for every prebuilt option set
-   (or for the given ones: the on-demand kernels of ``ancfgen.jit``) -> ``ElementIR``; ``constants`` folds
-   element parameters into the expressions as exact numbers before CSE (specialized kernels).
+4. ``derive_element(spec, option_sets=None, constants=None)``: all of the above for every prebuilt (options,
+   law) pair (or for the given ones: the on-demand kernels of ``ancfgen.kernels.cache``) -> ``ElementIR``;
+   ``constants`` folds element parameters into the expressions as exact numbers before CSE (specialized
+   kernels).
 """
 
 from __future__ import annotations
@@ -157,11 +158,16 @@ class TermContext:
     (one of the term's ``fixed``); ``rbar(...)``: the same in the reference configuration, to be used only
     inside ``ref``; ``point(direction)``: the parametric coordinate of the quadrature point (a point
     parameter); ``ref(expr)``: register a reference point parameter, returns the symbol to use;
-    ``c[name]``: element parameters; ``options``: the option set.
+    ``c[name]``: element parameters; ``options``: the option set; ``law``: the material law
+    (symbolic.materials.MaterialLaw; None for a variant without strain measures), ``law.energy(E, ctx.c)``.
     """
 
-    def __init__(self, spec: ElementSpec, term: EnergyTerm, options: dict[str, str]):
+    def __init__(self, spec: ElementSpec, term: EnergyTerm, options: dict[str, str], law: str | None = None):
+        from .materials import get_law
+
         self.spec, self.term, self.options = spec, term, options
+        name = spec.check_law(law)
+        self.law = get_law(name) if name else None
         self.dim = spec.dim
         self.c = param_symbols(spec)
         size = [self.c[s] for s in spec.sizes]
@@ -222,11 +228,11 @@ def folding(spec: ElementSpec, constants: dict[str, float] | None) -> dict[sp.Sy
 
 
 def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
-                constants: dict[str, float] | None = None) -> TermIR:
+                constants: dict[str, float] | None = None, law: str | None = None) -> TermIR:
     """psi = density(ctx) * prod(size); gradient and Hessian w.r.t. the parametric quantities q. With
     ``constants``, the code blocks have those parameters substituted (``psi_expr`` stays symbolic: whether a
     term is emitted does not depend on the folded values)."""
-    ctx = TermContext(spec, term, options)
+    ctx = TermContext(spec, term, options, law)
     density = term.density(ctx)
     symbolic_psi = density * ctx.measure
     fold = folding(spec, constants)
@@ -260,11 +266,11 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
 
 
 def derive_output(spec: ElementSpec, output: PointOutput, options: dict[str, str],
-                  constants: dict[str, float] | None = None) -> OutputIR:
+                  constants: dict[str, float] | None = None, law: str | None = None) -> OutputIR:
     """The named point values of ``output`` as C-ready blocks: point parameters from (qb, xi, c), values from
     (q, p, c)."""
     probe = EnergyTerm(output.name, output.quantities, (1,) * len(spec.directions), output.values)
-    ctx = TermContext(spec, probe, options)
+    ctx = TermContext(spec, probe, options, law)
     values = output.values(ctx)
     fold = folding(spec, constants)
     leaked = {s for v in values.values() for s in sp.sympify(v).free_symbols if s.name.startswith(("qb[", "xi["))}
@@ -276,21 +282,25 @@ def derive_output(spec: ElementSpec, output: PointOutput, options: dict[str, str
                     cse_block([sp.sympify(v).xreplace(fold) for v in values.values()]))
 
 
-def option_sets(spec: ElementSpec) -> list[dict[str, str]]:
-    """The prebuilt option sets, or every combination when the spec lists none."""
+def option_sets(spec: ElementSpec) -> list[tuple[dict[str, str], str | None]]:
+    """The prebuilt (options, law) pairs -- a prebuilt entry's key "law" names its law, default the variant's --
+    or every combination of options and laws when the spec lists none."""
     if spec.prebuilt:
-        return [spec.check_options(o) for o in spec.prebuilt]
+        return [(spec.check_options({k: v for k, v in o.items() if k != "law"}), spec.check_law(o.get("law")))
+                for o in spec.prebuilt]
     keys = sorted(spec.options)
-    return [dict(zip(keys, combo)) for combo in itertools.product(*(spec.options[k] for k in keys))]
+    return [(dict(zip(keys, combo)), law) for combo in itertools.product(*(spec.options[k] for k in keys))
+            for law in (spec.laws or (None,))]
 
 
 _prebuilt_sets = option_sets  # derive_element's parameter of the same name shadows the function
 
 
-def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None = None,
+def derive_element(spec: ElementSpec, option_sets: list[tuple[dict[str, str], str | None]] | None = None,
                    constants: dict[str, float] | None = None) -> ElementIR:
-    """The kernel IR of ``spec`` for its prebuilt option sets, or for ``option_sets`` (each completed with the
-    defaults and checked) when given; ``constants`` ({parameter: value}) are folded into every expression."""
+    """The kernel IR of ``spec`` for its prebuilt (options, law) pairs, or for ``option_sets`` (each completed
+    with the defaults and checked) when given; ``constants`` ({parameter: value}) are folded into every
+    expression."""
     fold = folding(spec, constants)
     params = param_symbols(spec)
     sizes = {s: params[s] for s in spec.sizes}
@@ -299,12 +309,14 @@ def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None =
     gravity = _gravity(spec, shapes, params)
     scale = tuple(s.subs({sp.Symbol(k, positive=True): v for k, v in sizes.items()}) for s in shapes.scale)
     flavors = []
-    chosen = _prebuilt_sets(spec) if option_sets is None else [spec.check_options(o) for o in option_sets]
-    for opts in chosen:
+    chosen = _prebuilt_sets(spec) if option_sets is None else [(spec.check_options(o), spec.check_law(law))
+                                                               for o, law in option_sets]
+    for opts, law in chosen:
         # a term whose density vanishes for this option set is not emitted
-        terms = tuple(t for t in (derive_term(spec, t, opts, constants) for t in spec.terms) if t.psi_expr != 0)
-        outputs = tuple(derive_output(spec, o, opts, constants) for o in spec.outputs)
-        flavors.append(FlavorIR(flavor_id(opts), tuple(sorted(opts.items())), terms, outputs))
+        terms = tuple(t for t in (derive_term(spec, t, opts, constants, law) for t in spec.terms)
+                      if t.psi_expr != 0)
+        outputs = tuple(derive_output(spec, o, opts, constants, law) for o in spec.outputs)
+        flavors.append(FlavorIR(flavor_id(opts, law), tuple(sorted(opts.items())), law, terms, outputs))
     n = spec.n_vectors
     return ElementIR(
         name=spec.name,
@@ -330,4 +342,5 @@ def derive_element(spec: ElementSpec, option_sets: list[dict[str, str]] | None =
         gravity=cse_block([f.xreplace(fold) for f in gravity]),
         flavors=tuple(flavors),
         options=tuple((k, tuple(v)) for k, v in sorted(spec.options.items())),
+        laws=spec.laws,
     )

@@ -101,6 +101,7 @@ class FlavorIR:
 
     id: str
     options: tuple[tuple[str, str], ...]
+    law: str | None  # the material law (symbolic.materials), None for a variant without strain measures
     terms: tuple[TermIR, ...]
     outputs: tuple[OutputIR, ...] = ()
     preint: tuple[GramIR, ...] | None = None
@@ -135,6 +136,7 @@ class ElementIR:
     gravity: CseBlock  # outputs: per nodal vector, multiply by g
     flavors: tuple[FlavorIR, ...]
     options: tuple[tuple[str, tuple[str, ...]], ...]  # option -> allowed values, first is the default
+    laws: tuple[str, ...] = ()  # material laws it pairs with, the default first
 
     @property
     def n_components(self) -> int:
@@ -151,3 +153,17 @@ class LoadFunction:
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
     code: CseBlock
+
+
+@dataclass(frozen=True)
+class LoadKernelIR:
+    """A configuration-dependent load as a batch kernel of the element ABI (ancfgen_abi.h): per instance, the
+    generalized force F(v; c) on n_q coordinates v (``force``: outputs F, in v[k], c[k]) and its Jacobian dF/dv
+    (``jacobian``: outputs row-major). The kernel adds -F and -dF/dv, its part of Q_int - F_ext."""
+
+    name: str
+    doc: str
+    n_q: int
+    params: tuple[str, ...]
+    force: CseBlock
+    jacobian: CseBlock

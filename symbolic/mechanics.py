@@ -1,8 +1,8 @@
 """Continuum and elastic-line mechanics used by the element variants (SymPy, dimension-generic).
 
-Sources: Green strain E = (F^T F - I)/2 and the St. Venant-Kirchhoff energy (thesis eqs. 2.9, 2.19);
-Lame constants lambda = E nu / ((1 + nu)(1 - 2 nu)), mu = E / (2 (1 + nu)); under plane stress the
-in-plane law keeps mu and replaces lambda by 2 lambda mu / (lambda + 2 mu) = E nu / (1 - nu^2).
+Sources: Green strain E = (F^T F - I)/2 (thesis eq. 2.9); Lame constants lambda = E nu / ((1 + nu)(1 - 2 nu)),
+mu = E / (2 (1 + nu)); the planar forms of a 3D law (plane strain, plane stress by condensing E_33); the material
+laws themselves are in symbolic/materials/.
 """
 
 from __future__ import annotations
@@ -29,21 +29,32 @@ def lame(E: sp.Expr, nu: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
     return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
 
 
-def svk_energy(Egreen: sp.Matrix, lam: sp.Expr, mu: sp.Expr) -> sp.Expr:
-    """Psi = lambda/2 (tr E)^2 + mu E:E (thesis eq. 2.19)."""
-    tr = Egreen.trace()
-    return lam / 2 * tr**2 + mu * sum(Egreen[i, j] ** 2 for i in range(Egreen.shape[0])
-                                      for j in range(Egreen.shape[1]))
+HYPOTHESES = ("plane_stress", "plane_strain")
 
 
-def planar_lame(E: sp.Expr, nu: sp.Expr, hypothesis: str) -> tuple[sp.Expr, sp.Expr]:
-    """In-plane (lambda, mu) for 'plane_stress' or 'plane_strain'."""
-    lam, mu = lame(E, nu)
-    if hypothesis == "plane_stress":
-        return sp.simplify(2 * lam * mu / (lam + 2 * mu)), mu
+def embed(E2: sp.Matrix, e33: sp.Expr = sp.Integer(0)) -> sp.Matrix:
+    """The 3 x 3 strain of a planar one: E_13 = E_23 = 0, E_33 = e33."""
+    return sp.Matrix([[E2[0, 0], E2[0, 1], 0], [E2[1, 0], E2[1, 1], 0], [0, 0, e33]])
+
+
+def planar_energy(law, E2: sp.Matrix, c: dict[str, sp.Expr], hypothesis: str) -> sp.Expr:
+    """Psi of a 3D law (symbolic.materials) for the in-plane strain E2 under ``hypothesis``: plane strain,
+    Psi(E2 with E_i3 = 0); plane stress, S_33 = dPsi/dE_33 = 0 solved for E_33 (E_13 = E_23 = 0), exact for a law
+    quadratic in E_33, with the result written as a polynomial in the in-plane strains with factored
+    coefficients (no 1 / (1 - 2 nu) cancellation as nu -> 1/2). For St. Venant-Kirchhoff this is lambda* =
+    2 lambda mu / (lambda + 2 mu) = E nu / (1 - nu^2) in place of lambda (tests/test_materials.py)."""
     if hypothesis == "plane_strain":
-        return lam, mu
-    raise ValueError(f"unknown planar hypothesis {hypothesis!r}")
+        return law.energy(embed(E2), c)
+    if hypothesis != "plane_stress":
+        raise ValueError(f"unknown planar hypothesis {hypothesis!r}; known: {HYPOTHESES}")
+    e11, e22, e12, e33 = sp.symbols("E_11 E_22 E_12 E_33", real=True)
+    psi = law.energy(embed(sp.Matrix([[e11, e12], [e12, e22]]), e33), c)
+    if sp.degree(sp.expand(psi), e33) > 2:
+        raise ValueError(f"material law {law.name} is not quadratic in E_33: no closed plane-stress form")
+    (solution,) = sp.solve(sp.diff(psi, e33), e33)
+    condensed = sp.Poly(sp.expand(psi.xreplace({e33: solution})), e11, e22, e12)
+    canonical = sp.Add(*[sp.factor(k) * e11**i * e22**j * e12**m for (i, j, m), k in condensed.terms()])
+    return canonical.xreplace({e11: E2[0, 0], e22: E2[1, 1], e12: E2[0, 1]})
 
 
 def elastic_line_strain(ctx) -> tuple[sp.Expr, sp.Expr]:

@@ -86,6 +86,8 @@ class ElementSpec:
     components: tuple[str, ...] = ()  # names of each nodal vector's components; () = ("x", "y", "z")[:dim]
     component_density: tuple[str, ...] = ()  # mass-density parameter per component; () = density_param for all
     outputs: tuple[PointOutput, ...] = ()  # point values for recovery (PointOutput)
+    measures: tuple[str, ...] = ()  # strain measures it provides (symbolic.materials): its laws are those of these
+    default_law: str = ""  # the law of a flavor that names none (one of ``laws``)
 
     def __post_init__(self):
         if not self.components:
@@ -133,6 +135,13 @@ class ElementSpec:
     def n_dof(self) -> int:
         return self.n_vectors * self.n_components
 
+    @property
+    def laws(self) -> tuple[str, ...]:
+        """The material laws of the measures it provides, the default first (none without measures)."""
+        from .materials import laws_for
+
+        return laws_for(self.measures, self.default_law) if self.measures else ()
+
     def default_options(self) -> dict[str, str]:
         return {k: v[0] for k, v in self.options.items()}
 
@@ -147,6 +156,17 @@ class ElementSpec:
             out[key] = value
         return out
 
+    def check_law(self, law: str | None) -> str | None:
+        """The law of a flavor: ``law`` (None: the default), checked against ``laws``; None without measures."""
+        if not self.measures:
+            if law is not None:
+                raise ValueError(f"{self.name}: has no continuum strain measure for a material law (law {law!r})")
+            return None
+        law = law or self.laws[0]
+        if law not in self.laws:
+            raise ValueError(f"{self.name}: material law {law!r} not one of {list(self.laws)}")
+        return law
+
     def content_hash(self) -> str:
         """Hash of everything that defines the variant: the data and the source of its energy functions."""
         h = hashlib.sha256()
@@ -155,6 +175,12 @@ class ElementSpec:
                        sorted(self.options.items()), self.prebuilt)).encode())
         if self.components != ("x", "y", "z")[: self.dim] or self.component_density:  # only when not default
             h.update(repr((self.components, self.component_density)).encode())
+        if self.measures:  # the laws it pairs with are part of what it is
+            from .materials import get_law
+
+            h.update(repr((self.measures, self.laws)).encode())
+            for name in self.laws:
+                h.update(inspect.getsource(inspect.getmodule(get_law(name).energy)).encode())
         for term in self.terms:
             h.update(repr((term.name, term.quantities, term.fixed, term.quadrature)).encode())
             h.update(inspect.getsource(inspect.getmodule(term.density)).encode())
@@ -164,6 +190,9 @@ class ElementSpec:
         return h.hexdigest()[:16]
 
 
-def flavor_id(options: dict[str, str]) -> str:
-    """A C identifier for an option set, e.g. axial_strain=biot, curvature=material -> 'biot_material'."""
-    return "_".join(options[k] for k in sorted(options)) or "default"
+def flavor_id(options: dict[str, str], law: str | None = None) -> str:
+    """A C identifier for an option set and law, e.g. axial_strain=biot, curvature=material -> 'biot_material';
+    the law takes the place of an option named "material" (hypothesis=plane_stress, svk, poisson=full ->
+    'plane_stress_svk_full')."""
+    named = options | ({"material": law} if law else {})
+    return "_".join(named[k] for k in sorted(named)) or "default"

@@ -41,8 +41,8 @@ from .derive import TermContext, cse_block, parametric_coordinates, shape_functi
 from .ir import ClosedFormIR, ElementIR, GramIR, TermIR
 from .spec import ElementSpec
 
-# what the closed form supports: the variants and option values (isotropic material, one term)
-CLOSED_FORM = {"beam2d_full": {"material": ("svk",), "poisson": ("full",)}}
+# what the closed form supports: the variants, their option values and laws (isotropic material, one term)
+CLOSED_FORM = {"beam2d_full": {"law": ("svk",), "poisson": ("full",)}}
 
 
 class StrategyError(ValueError):
@@ -54,18 +54,19 @@ def pairs(n: int) -> list[tuple[int, int]]:
     return [(a, b) for a in range(n) for b in range(a, n)]
 
 
-def flavor_label(variant: str, options: dict[str, str]) -> str:
-    return f"{variant} ({', '.join(f'{k} = {v}' for k, v in sorted(options.items())) or 'no options'})"
+def flavor_label(variant: str, options: dict[str, str], law: str | None = None) -> str:
+    named = options | ({"law": law} if law else {})
+    return f"{variant} ({', '.join(f'{k} = {v}' for k, v in sorted(named.items())) or 'no options'})"
 
 
 def _q_symbols(n: int) -> list[sp.Symbol]:
     return [sp.Symbol(f"q[{k}]", real=True) for k in range(n)]
 
 
-def gram_form(spec: ElementSpec, term: TermIR, options: dict[str, str]) -> GramIR:
+def gram_form(spec: ElementSpec, term: TermIR, options: dict[str, str], law: str | None = None) -> GramIR:
     """A, B, c0 of the term's density psi (module docstring); StrategyError when psi is not of that form."""
     D = spec.n_components
-    label = flavor_label(spec.name, options)
+    label = flavor_label(spec.name, options, law)
     if D != spec.dim or D < 2 or len(spec.directions) != spec.dim:
         raise StrategyError(f"strategy preint: element {label} is not a continuum element (components "
                             f"{spec.components}, directions {spec.directions})")
@@ -116,26 +117,27 @@ def _check_gram(psi, q, nu, n_m, D, A, B, c0, where: str) -> None:
                                 f"gradients (a St. Venant-Kirchhoff-type law in the Green strain)")
 
 
-def check_closed_form(variant: str, options: dict[str, str]) -> None:
-    """StrategyError unless the closed form supports the variant and options (CLOSED_FORM)."""
+def check_closed_form(variant: str, options: dict[str, str], law: str | None = None) -> None:
+    """StrategyError unless the closed form supports the variant, options and law (CLOSED_FORM)."""
     allowed = CLOSED_FORM.get(variant)
     if allowed is None:
         raise StrategyError(f"strategy closed_form: not available for element {variant} (only for "
                             f"{', '.join(CLOSED_FORM)}: small planar elements with an isotropic material)")
+    named = options | {"law": law}
     for key, values in allowed.items():
-        if options.get(key) not in values:
-            raise StrategyError(f"strategy closed_form: element {flavor_label(variant, options)}: option {key} = "
-                                f"{options.get(key)!r} is not supported (needs {key} in {list(values)})")
+        if named.get(key) not in values:
+            raise StrategyError(f"strategy closed_form: element {flavor_label(variant, options, law)}: {key} = "
+                                f"{named.get(key)!r} is not supported (needs {key} in {list(values)})")
 
 
-def closed_form(spec: ElementSpec, options: dict[str, str], flavor: str, term: TermIR,
+def closed_form(spec: ElementSpec, options: dict[str, str], law: str | None, flavor: str, term: TermIR,
                 gram: GramIR) -> ClosedFormIR:
     """W(e, c) = int 1/2 A (M - Mbar)(M - Mbar) dxi over the parametric domain for rbar_xi = size_d e_d (Mbar its
     metric, A the Gram form at that reference; B and c0 checked to be -A Mbar and 1/2 Mbar A Mbar), with
     M_mn = q_m . q_n, q_m = sum_a T_ma s_a e_a; exact integration of the xi-monomials, gradient, Hessian, CSE."""
     t0 = time.perf_counter()
-    check_closed_form(spec.name, options)
-    ctx = TermContext(spec, next(t for t in spec.terms if t.name == term.name), options)
+    check_closed_form(spec.name, options, law)
+    ctx = TermContext(spec, next(t for t in spec.terms if t.name == term.name), options, law)
     D = spec.n_components
     xi = parametric_coordinates(spec)
     size = [ctx.c[s] for s in spec.sizes]
@@ -154,7 +156,7 @@ def closed_form(spec: ElementSpec, options: dict[str, str], flavor: str, term: T
     AM = [sum(mult[t] * A[r * len(sl) + t] * Mbar[t] for t in range(len(sl))) for r in range(len(sl))]
     if any(sp.simplify(B[r] + AM[r]) != 0 for r in range(len(sl))) or \
             sp.simplify(c0[0] - sum(mult[r] * Mbar[r] * AM[r] for r in range(len(sl))) / 2) != 0:
-        raise StrategyError(f"strategy closed_form: element {flavor_label(spec.name, options)} is not stress-free "
+        raise StrategyError(f"strategy closed_form: element {flavor_label(spec.name, options, law)} is not stress-free "
                             f"in its straight reference")
     # q_m(xi) = sum_a T_ma s_a e_a; dM_mn(xi) = q_m . q_n - Mbar_mn = sum_k mu_mn,k xi^k: W is a quadratic form in
     # the mu (strain-sized: the large terms of M cancel in them, not in W)
@@ -188,10 +190,10 @@ def closed_form(spec: ElementSpec, options: dict[str, str], flavor: str, term: T
     return ClosedFormIR(flavor, cse_block([We, *grad]), cse_block([We, *grad, *hess]), time.perf_counter() - t0)
 
 
-def closed_form_refusal(variant: str, options: dict[str, str]) -> str | None:
-    """Why the closed form is not available for the options, or None."""
+def closed_form_refusal(variant: str, options: dict[str, str], law: str | None) -> str | None:
+    """Why the closed form is not available for the options and law, or None."""
     try:
-        check_closed_form(variant, options)
+        check_closed_form(variant, options, law)
     except StrategyError as why:
         return str(why)
     return None
@@ -204,16 +206,16 @@ def with_strategies(spec: ElementSpec, ir: ElementIR, closed_forms: bool = False
     for f in ir.flavors:
         opts = dict(f.options)
         try:
-            preint, refused = tuple(gram_form(spec, t, opts) for t in f.terms), ""
+            preint, refused = tuple(gram_form(spec, t, opts, f.law) for t in f.terms), ""
         except StrategyError as why:
             preint, refused = None, str(why)
         cf = None
         if closed_forms:
-            check_closed_form(spec.name, opts)
+            check_closed_form(spec.name, opts, f.law)
             if preint is None or len(f.terms) != 1:
-                raise StrategyError(f"strategy closed_form: element {flavor_label(spec.name, opts)} needs one "
-                                    f"term of the Gram form ({refused or f'{len(f.terms)} terms'})")
-            cf = closed_form(spec, opts, f.id, f.terms[0], preint[0])
+                raise StrategyError(f"strategy closed_form: element {flavor_label(spec.name, opts, f.law)} needs "
+                                    f"one term of the Gram form ({refused or f'{len(f.terms)} terms'})")
+            cf = closed_form(spec, opts, f.law, f.id, f.terms[0], preint[0])
         flavors.append(dataclasses.replace(f, preint=preint, preint_refused=refused, closed_form=cf))
     return dataclasses.replace(ir, flavors=tuple(flavors))
 

@@ -26,7 +26,7 @@ from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.symbolic.elements.beam2d_linear import densities
-from ancfgen.symbolic.mechanics import planar_lame, svk_energy
+from ancfgen.symbolic.materials import get_law
 
 from .reference.elastica import cantilever_tip
 
@@ -77,12 +77,16 @@ def beam_theory(height, nu, hypothesis="plane_stress"):
 
 
 def test_terms_sum_to_st_venant_kirchhoff_and_carry_their_own_quadrature():
+    """The three terms add up to the textbook planar St. Venant-Kirchhoff energy: lambda/2 (tr E)^2 + mu E:E with
+    lambda* = E nu / (1 - nu^2) in plane stress, lambda = E nu / ((1 + nu)(1 - 2 nu)) in plane strain."""
     Eg = sp.Matrix(2, 2, lambda i, j: sp.Symbol(f"E{min(i, j)}{max(i, j)}"))
     Ey, nu = sp.symbols("E nu", positive=True)
-    for hypothesis in ("plane_stress", "plane_strain"):
-        terms = densities(Eg, Ey, nu, hypothesis)
+    mu = Ey / (2 * (1 + nu))
+    for hypothesis, lam in (("plane_stress", Ey * nu / (1 - nu**2)), ("plane_strain", Ey * nu / ((1 + nu) * (1 - 2 * nu)))):
+        terms = densities(get_law("svk"), Eg, {"E": Ey, "nu": nu}, hypothesis)
         assert list(terms) == ["axial", "transverse", "shear"]
-        assert sp.simplify(sum(terms.values()) - svk_energy(Eg, *planar_lame(Ey, nu, hypothesis))) == 0
+        textbook = lam / 2 * Eg.trace() ** 2 + mu * sum(Eg[i, j] ** 2 for i in range(2) for j in range(2))
+        assert sp.simplify(sum(terms.values()) - textbook) == 0
     el = ElementType("beam2d_linear")
     points = {t.name: t.points for t in el.terms}
     assert [t.name for t in el.terms] == ["axial", "transverse", "shear"]

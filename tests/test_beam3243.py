@@ -19,7 +19,7 @@ IY, IZ, A = T * H**3 / 12, H * T**3 / 12, H * T  # bending in the y direction us
 
 
 def tip_response(n_el, nu, material="svk", force=None, torque=None):
-    el = ElementType("beam3243", {"material": material})
+    el = ElementType("beam3243", law=material)
     m = straight_line(el, [0, 0, 0], [L, 0, 0], n_el, Material(E, nu, 7850.0), Section("rectangle", H, T))
     fixed = np.zeros(m.n_dof, bool)
     fixed[[m.dof(0, v, i) for v in ("r", "r_y", "r_z") for i in range(3)]] = True

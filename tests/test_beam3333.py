@@ -24,7 +24,7 @@ IY, IZ, A = T * H**3 / 12, H * T**3 / 12, H * T
 
 def tip_response(n_el, nu=0.0, material="svk", force=None, torque=None, n_x=None):
     quadrature = None if n_x is None else {"continuum": [n_x, 3, 3]}
-    el = ElementType("beam3333", {"material": material}, quadrature)
+    el = ElementType("beam3333", quadrature=quadrature, law=material)
     m = straight_line(el, [0, 0, 0], [L, 0, 0], n_el, Material(E, nu, 7850.0), Section("rectangle", H, T))
     fixed = np.zeros(m.n_dof, bool)
     fixed[[m.dof(0, v, i) for v in ("r", "r_y", "r_z") for i in range(3)]] = True

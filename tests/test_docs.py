@@ -70,3 +70,29 @@ def test_write_docs_check_detects_stale_page(tmp_path):
     assert write_docs(["cable2d"], tmp_path, check=True, log=logged.append) == 1
     assert any("-M_{s}" in entry and "157" in entry for entry in logged)
     assert "157" in path.read_text()  # check mode does not write
+
+
+SCREEN = 600  # characters of LaTeX source in one line: the 2 x 2 matrix F = [r_x r_y] J^-1 of beam2d_full
+
+
+@pytest.mark.parametrize("name", VARIANTS)
+def test_no_rendered_expression_is_wider_than_a_screen(name):
+    """A continuum energy is shown as its law applied to its strain measures, each defined once: no line of a
+    page (a math line is one expression) is longer than SCREEN characters (beam3243's density was 39,383)."""
+    widest = max(page(name).splitlines(), key=len)
+    assert len(widest) <= SCREEN, f"{name}: a line of {len(widest)} characters: {widest[:120]}..."
+
+
+def test_a_spatial_continuum_page_defines_each_law_once_and_uses_it_per_flavor():
+    """beam3243: each law's Psi(E) is written out exactly once; each flavor's density is that law applied to E."""
+    text = page("beam3243")
+    for law in ("svk", "diagonal"):
+        assert text.count(rf"\Psi_{{\mathrm{{{law}}}}} = ") == 1
+        assert text.count(rf"\psi_{{\mathrm{{continuum}}}} = \Psi_{{\mathrm{{{law}}}}}(\mathbf{{E}}) \det \bar{{J}}") == 1
+
+
+def test_a_planar_page_shows_each_law_under_each_hypothesis():
+    text = page("beam2d_full")
+    for law in ("svk", "diagonal"):
+        for hypothesis in ("stress", "strain"):
+            assert text.count(rf"\Psi^{{\mathrm{{plane\ {hypothesis}}}}}_{{\mathrm{{{law}}}}} &= ") == 1

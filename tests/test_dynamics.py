@@ -280,3 +280,24 @@ def test_convergence_sizes_of_coordinates_and_residuals():
     transverse_fibres(cs, m, [1])
     cs.add("coordinate", [asm.body_dofs(0)[2]], [0.0])
     np.testing.assert_array_equal(cs.row_scales(sizes), [1000.0, 1000.0, 1.0, 1.0])
+
+
+def test_nodal_moments_take_the_compiled_step():
+    """A cantilever under a tip moment with a time factor (configuration-dependent: it follows the node's
+    rotation): the compiled step (the generated load kernel in the stepper) equals the Python reference step,
+    iteration for iteration; the result says which step ran and why."""
+    runs = {}
+    for compiled in (True, False):
+        m = _mesh(4)
+        fixed = np.zeros(m.n_dof, bool)
+        fixed[:4] = True  # clamp node 0
+        asm = Assembly(m, fixed)
+        loads = LoadSet(m)
+        loads.add_moment(4, 2.0, factor=lambda t: np.sin(15 * t))
+        r = integrate(asm, loads, None, DynamicSettings(t_end=0.2, h=1e-3, compiled=compiled))
+        assert r.converged and r.compiled_step == compiled
+        assert ("python_step_reason" in r.statistics()) == (not compiled)
+        runs[compiled] = r
+    np.testing.assert_allclose(runs[True].state.q, runs[False].state.q, rtol=0, atol=1e-11)
+    assert runs[True].newton_iterations == runs[False].newton_iterations
+    assert np.abs(runs[True].state.q - _mesh(4).e_ref).max() > 1e-3

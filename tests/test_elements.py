@@ -21,16 +21,16 @@ from ancfgen.symbolic.elements import VARIANTS, get_spec
 
 MATERIAL = Material(E=2.0e11, nu=0.3, rho=7800.0)
 SECTION = Section("rectangle", height=0.1, width=0.06)
-FLAVORS = [(v, f.options) for v in VARIANTS for f in variant_info(v).flavors]
+FLAVORS = [(v, f.options, f.law) for v in VARIANTS for f in variant_info(v).flavors]
 
 
 def _ids(case):
-    v, opts = case
-    return f"{v}-{'-'.join(opts.values())}"
+    v, opts, law = case
+    return f"{v}-{'-'.join([*opts.values(), *([law] if law else [])])}"
 
 
-def _mesh(variant, options=None, n_el=3, arc=False):
-    el = ElementType(variant, options)
+def _mesh(variant, options=None, n_el=3, arc=False, law=None):
+    el = ElementType(variant, options, law=law)
     if arc:
         return circular_arc(el, [0.2, -0.1], 1.3, 0.3, 1.9, n_el, MATERIAL, SECTION)
     if el.dim == 3:
@@ -155,8 +155,8 @@ def test_mass_matrix_equals_independent_integration(variant):
 @pytest.mark.parametrize("case", FLAVORS, ids=_ids)
 @pytest.mark.parametrize("arc", [False, True], ids=["straight", "arc"])
 def test_rigid_motion_gives_zero_energy_and_force(case, arc):
-    variant, options = case
-    m = _mesh(variant, options, arc=arc)
+    variant, options, law = case
+    m = _mesh(variant, options, arc=arc, law=law)
     asm = Assembly(m, np.zeros(m.n_dof, bool))
     e = _rigid(m, 2.5, [3.0, -1.5, 0.7]).reshape(-1)
     Q, _, W = asm.internal(e, energy=True)
@@ -174,8 +174,8 @@ def _random_state(m, amplitude, seed):
 @pytest.mark.parametrize("case", FLAVORS, ids=_ids)
 def test_taylor_remainder_of_tangent_and_forces(case):
     """|Q(e + h d) - Q(e) - h K d| = O(h^2) and |W(e + h d) - W(e) - h Q.d| = O(h^2)."""
-    variant, options = case
-    m = _mesh(variant, options, arc=True)
+    variant, options, law = case
+    m = _mesh(variant, options, arc=True, law=law)
     asm = Assembly(m, np.zeros(m.n_dof, bool))
     e = _random_state(m, 0.05, 3)
     d = np.random.default_rng(4).standard_normal(m.n_dof)
@@ -196,9 +196,9 @@ def test_taylor_remainder_of_tangent_and_forces(case):
 @pytest.mark.parametrize("case", FLAVORS, ids=_ids)
 def test_compiled_kernel_equals_numpy_evaluation(case):
     """Q_int and W from the C kernel equal a NumPy evaluation of the SymPy density (no CSE, no C printer)."""
-    variant, options = case
+    variant, options, law = case
     spec = get_spec(variant)
-    m = _mesh(variant, options, n_el=2, arc=True)
+    m = _mesh(variant, options, n_el=2, arc=True, law=law)
     el = m.element
     asm = Assembly(m, np.zeros(m.n_dof, bool))
     e = _random_state(m, 0.05, 7)
@@ -206,7 +206,7 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
     Q_ref, W_ref = np.zeros(m.n_dof), 0.0
     for term in el.terms:
         tspec = next(t for t in spec.terms if t.name == term.name)
-        ctx = TermContext(spec, tspec, options)  # the density itself, without derive_term's CSE and Hessian
+        ctx = TermContext(spec, tspec, options, law)  # the density itself, without derive_term's CSE and Hessian
         psi_expr = tspec.density(ctx) * ctx.measure
         q, qb = ctx.q_symbols, ctx.qb_symbols
         c = list(ctx.c.values())

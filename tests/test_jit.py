@@ -23,7 +23,7 @@ from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, straight_line
 
 CABLE = {"axial_strain": "green", "curvature": "cubed"}  # prebuilt: built through the JIT for the comparison
-BEAM_NEW = {"hypothesis": "plane_strain", "material": "diagonal", "poisson": "full"}  # not prebuilt
+BEAM_NEW = {"hypothesis": "plane_strain", "poisson": "full"}  # with the diagonal law: not prebuilt
 MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)
 SECTION = Section("rectangle", height=0.1, width=0.05)
 
@@ -238,13 +238,13 @@ def test_options_not_prebuilt_fall_back_to_the_jit(raced, monkeypatch):
 def test_beam2d_full_plane_strain_diagonal_is_compiled_on_demand(caplog, cache):
     """A real option set that generated/ does not hold (beam2d_full plane strain with the diagonal material)."""
     with pytest.raises(ValueError, match="not prebuilt"):
-        ElementType("beam2d_full", BEAM_NEW, jit=False)
+        ElementType("beam2d_full", BEAM_NEW, jit=False, law="diagonal")
     with caplog.at_level(logging.INFO, logger="ancfgen.kernels.cache"):
-        el = ElementType("beam2d_full", BEAM_NEW)
+        el = ElementType("beam2d_full", BEAM_NEW, law="diagonal")
     assert any("compiling kernels for beam2d_full" in r.message and "cached at" in r.message for r in caplog.records)
-    assert el.cache_path.parent == cache and el.flavor.options == BEAM_NEW
+    assert el.cache_path.parent == cache and el.flavor.options == BEAM_NEW and el.flavor.law == "diagonal"
     # the diagonal material has no lambda: plane strain equals the prebuilt plane stress
-    prebuilt = ElementType("beam2d_full", BEAM_NEW | {"hypothesis": "plane_stress"})
+    prebuilt = ElementType("beam2d_full", BEAM_NEW | {"hypothesis": "plane_stress"}, law="diagonal")
     for a, b in zip(_forces(el), _forces(prebuilt)):
         np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13 * np.abs(b).max())
 

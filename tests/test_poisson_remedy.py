@@ -14,9 +14,9 @@ from ancfgen.solvers.static import StaticSettings, solve_static
 L, E, T = 2.0, 2.07e11, 0.1
 
 
-def ratio(options, H, nu, n_el):
+def ratio(options, H, nu, n_el, law=None):
     """Tip deflection under a small tip load against Euler-Bernoulli (clamp r, r_x, r_y)."""
-    el = ElementType("beam2d_full", options)
+    el = ElementType("beam2d_full", options, law=law)
     m = straight_line(el, [0, 0], [L, 0], n_el, Material(E, nu, 7850.0), Section("rectangle", H, T))
     fixed = np.zeros(m.n_dof, bool)
     fixed[:6] = True
@@ -56,7 +56,7 @@ def test_diagonal_constitutive_matrix_neglects_poisson():
     recommended: transverse contraction is lost as well). In bending it agrees with the centre-line remedy
     to 1.3e-9 (the remedy's centre-line Poisson term still acts on the axial and transverse strains)."""
     for n_el in (4, 16):
-        diagonal = ratio({"material": "diagonal"}, 0.02, 0.3, n_el)
+        diagonal = ratio({}, 0.02, 0.3, n_el, law="diagonal")
         assert diagonal == pytest.approx(ratio(CENTERLINE, 0.02, 0.3, n_el), rel=1e-7)
         assert diagonal > 0.98
 

@@ -19,8 +19,8 @@ A, I_Y = H * T, T * H**3 / 12
 ROOT = {"cable2d": ("r", "r_x"), "beam2d_full": ("r", "r_y"), "beam3243": ("r", "r_y", "r_z")}
 
 
-def cantilever(variant, n_el, force, torque=None, nu=0.0, options=None):
-    el = ElementType(variant, options)
+def cantilever(variant, n_el, force, torque=None, nu=0.0, options=None, law=None):
+    el = ElementType(variant, options, law=law)
     d = el.dim
     m = straight_line(el, [0.0] * d, [L] + [0.0] * (d - 1), n_el, Material(E, nu, 7850.0),
                       Section("rectangle", H, T))
@@ -104,7 +104,7 @@ def test_poisson_locked_strain_gives_the_right_stress_through_the_continuum_law_
     raw, imp = rc.recover(m, e, 0, pt), rc.improved_stresses(m, e, 0, pt)
     assert raw.local(raw.S)[0, 0, 0] / exact == pytest.approx(1.0, abs=2e-3)
     assert imp.S_xx[0] / exact == pytest.approx((1 + nu) * (1 - 2 * nu) / (1 - nu), rel=2e-3)
-    m, e = cantilever("beam3243", n_el, [0.0, P, 0.0], nu=nu, options={"material": "diagonal"})
+    m, e = cantilever("beam3243", n_el, [0.0, P, 0.0], nu=nu, law="diagonal")
     raw, imp = rc.recover(m, e, 0, pt), rc.improved_stresses(m, e, 0, pt)
     assert raw.local(raw.S)[0, 0, 0] == pytest.approx(exact, rel=1e-3)
     assert imp.S_xx[0] == pytest.approx(exact, rel=1e-3)
@@ -287,7 +287,7 @@ def test_rigid_rotation(variant):
 
 # ---- (d) uniaxial stretch ------------------------------------------------------------------------------
 @pytest.mark.parametrize("variant, options, law", [
-    ("beam3243", {"material": "svk"}, "svk3"), ("beam3243", {"material": "diagonal"}, "diagonal"),
+    ("beam3243", {"law": "svk"}, "svk3"), ("beam3243", {"law": "diagonal"}, "diagonal"),
     ("beam2d_full", {"hypothesis": "plane_stress"}, "svk2"), ("beam2d_linear", {}, "svk2"),
     ("cable2d", {"axial_strain": "biot"}, "biot"), ("cable3d", {"axial_strain": "green"}, "green")])
 def test_uniaxial_stress_is_exact(variant, options, law):
@@ -297,7 +297,8 @@ def test_uniaxial_stress_is_exact(variant, options, law):
     only because it has no Poisson term); sigma_xx = lam^2 S_xx / (lam lt^(d-1)); cables eps = lam - 1 (Biot)
     or (lam^2 - 1)/2 (Green), sigma = E eps."""
     nu, stretch = 0.3, 1.05
-    el = ElementType(variant, options)
+    options = dict(options)
+    el = ElementType(variant, options, law=options.pop("law", None))
     d = el.dim
     m = straight_line(el, [0.0] * d, [L] + [0.0] * (d - 1), 2, Material(E, nu, 1.0), Section("rectangle", H, T))
     Exx = (stretch**2 - 1) / 2

@@ -31,8 +31,8 @@ SECTION = Section("rectangle", height=0.1, width=0.05)
 LENGTH = 2.0
 VARIANTS = {  # variant -> (options, end point of the beam line)
     "cable2d": ({"axial_strain": "biot", "curvature": "material"}, [LENGTH, 0.0]),
-    "beam2d_full": ({"hypothesis": "plane_stress", "material": "svk", "poisson": "full"}, [LENGTH, 0.0]),
-    "beam3243": ({"material": "svk"}, [LENGTH, 0.0, 0.0]),
+    "beam2d_full": ({"hypothesis": "plane_stress", "poisson": "full"}, [LENGTH, 0.0]),  # the default law, svk
+    "beam3243": ({}, [LENGTH, 0.0, 0.0]),  # the default law, svk
     "geb2d": ({}, [LENGTH, 0.0]),
 }
 KINDS = {  # name -> ElementType.specialized arguments

@@ -21,17 +21,17 @@ from ancfgen.solvers.static import StaticSettings, solve_static
 MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)
 SECTION = Section("rectangle", height=0.1, width=0.05)
 LENGTH = 2.0
-PS_FULL = {"hypothesis": "plane_stress", "material": "svk", "poisson": "full"}
+PS_FULL = {"hypothesis": "plane_stress", "poisson": "full", "law": "svk"}  # options and, under "law", the law
 CASES = [  # (variant, options, strategies besides quadrature)
     ("beam2d_full", PS_FULL, ("preint", "closed_form")),
-    ("beam2d_full", {"hypothesis": "plane_strain", "material": "svk", "poisson": "full"}, ("preint", "closed_form")),
-    ("beam2d_full", {"hypothesis": "plane_stress", "material": "svk", "poisson": "centerline"}, ("preint",)),
-    ("beam2d_full", {"hypothesis": "plane_stress", "material": "diagonal", "poisson": "full"}, ("preint",)),
+    ("beam2d_full", {"hypothesis": "plane_strain", "poisson": "full", "law": "svk"}, ("preint", "closed_form")),
+    ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "centerline", "law": "svk"}, ("preint",)),
+    ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "full", "law": "diagonal"}, ("preint",)),
     ("beam2d_linear", {"hypothesis": "plane_stress"}, ("preint",)),  # three terms, three rules
-    ("beam3243", {"material": "svk"}, ("preint",)),
-    ("beam3243", {"material": "diagonal"}, ("preint",)),
-    ("beam3333", {"material": "svk"}, ("preint",)),
-    ("beam3333", {"material": "diagonal"}, ("preint",)),
+    ("beam3243", {"law": "svk"}, ("preint",)),
+    ("beam3243", {"law": "diagonal"}, ("preint",)),
+    ("beam3333", {"law": "svk"}, ("preint",)),
+    ("beam3333", {"law": "diagonal"}, ("preint",)),
 ]
 PAIRS = [(v, o, s) for v, o, strategies in CASES for s in strategies]
 
@@ -52,7 +52,8 @@ _built: dict = {}
 def element(variant: str, options: dict, strategy: str) -> ElementType:
     key = (variant, tuple(sorted(options.items())), strategy)
     if key not in _built:
-        _built[key] = ElementType(variant, options, strategy=strategy)
+        opts = dict(options)
+        _built[key] = ElementType(variant, opts, strategy=strategy, law=opts.pop("law", None))
     return _built[key]
 
 
@@ -182,7 +183,7 @@ def _cantilever_tip(el: ElementType) -> np.ndarray:
 
 @pytest.mark.parametrize("variant, options, strategy",
                          [("beam2d_full", PS_FULL, "preint"), ("beam2d_full", PS_FULL, "closed_form"),
-                          ("beam3243", {"material": "svk"}, "preint"), ("beam3333", {"material": "svk"}, "preint")])
+                          ("beam3243", {"law": "svk"}, "preint"), ("beam3333", {"law": "svk"}, "preint")])
 def test_static_cantilever_tip_equals_the_quadrature_one(variant, options, strategy):
     """Tip load PL^2/EI = 0.5 on 8 elements: the same tip (the deflection is far from zero)."""
     tip_q = _cantilever_tip(element(variant, options, "quadrature"))
@@ -226,10 +227,10 @@ def test_unsupported_variants_are_refused_by_name(variant, options, message):
 def test_unsupported_closed_forms_and_unknown_strategies_are_refused():
     with pytest.raises(StrategyError, match=r"strategy closed_form: not available for element beam3243"):
         ElementType("beam3243", strategy="closed_form")
-    with pytest.raises(StrategyError, match=r"closed_form: element beam2d_full \(.*material = diagonal.*\): "
-                                            r"option material = 'diagonal' is not supported"):
-        ElementType("beam2d_full", {"material": "diagonal"}, strategy="closed_form")
-    with pytest.raises(StrategyError, match=r"option poisson = 'centerline' is not supported"):
+    with pytest.raises(StrategyError, match=r"closed_form: element beam2d_full \(.*law = diagonal.*\): "
+                                            r"law = 'diagonal' is not supported"):
+        ElementType("beam2d_full", law="diagonal", strategy="closed_form")
+    with pytest.raises(StrategyError, match=r"poisson = 'centerline' is not supported"):
         ElementType("beam2d_full", {"poisson": "centerline"}, strategy="closed_form")
     with pytest.raises(ValueError, match=r"element beam3243: strategy 'fast' not one of"):
         ElementType("beam3243", strategy="fast")

@@ -115,7 +115,7 @@ def specialization_hash(specialization: dict) -> str:
 
 
 def key_inputs(variant: str, options: dict[str, str], specialization: dict | None = None,
-               closed_form: bool = False) -> dict:
+               closed_form: bool = False, law: str | None = None) -> dict:
     """Everything the compiled module depends on (the options completed with the variant's defaults); a
     specialization adds the key "specialization", the closed-form kernels the key "closed_form" (general
     kernels keep their keys). Reads the variant's
@@ -133,6 +133,7 @@ def key_inputs(variant: str, options: dict[str, str], specialization: dict | Non
         "variant": variant,
         "spec_hash": info.spec_hash,
         "options": dict(sorted(info.complete_options(options).items())),
+        "law": info.complete_law(law),
         "templates": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in _sources("ancfgen.templates", ".j2")},
         "abi": hashlib.sha256(_abi_header().read_bytes()).hexdigest(),
         # the derivation: symbolic/*.py and the element modules (one may import another's terms)
@@ -326,7 +327,7 @@ cmd.run()
 """
 
 
-def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: Path, entry: Path,
+def _build(variant: str, options: dict[str, str], law: str | None, inputs: dict, key: str, root: Path, entry: Path,
            specialization: dict | None, closed_form: bool) -> None:
     """Render, compile and install ``entry`` (with ``specialization.json`` when specialized); on failure keep
     ``<key>.failed/build.log`` and raise."""
@@ -339,7 +340,7 @@ def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: 
     t0 = time.perf_counter()
     try:
         try:
-            files, t_render = render_variant(variant, [options], specialization, closed_form)
+            files, t_render = render_variant(variant, [(options, law)], specialization, closed_form)
             if specialization:
                 files["specialization.json"] = json.dumps(specialization, sort_keys=True) + "\n"
             for filename, text in files.items():
@@ -391,14 +392,14 @@ def _build(variant: str, options: dict[str, str], inputs: dict, key: str, root: 
     shutil.rmtree(root / f"{key}.failed", ignore_errors=True)
 
 
-def load(variant: str, options: dict[str, str] | None = None, *, specialization: dict | None = None,
-         closed_form: bool = False,
+def load(variant: str, options: dict[str, str] | None = None, *, law: str | None = None,
+         specialization: dict | None = None, closed_form: bool = False,
          wait_timeout: float | None = None) -> JitKernels:
     """The kernels of ``variant`` for exactly ``options`` (completed with the defaults) and ``specialization``
     (ancfgen.specialize.Specialization.payload), from the cache, built first when missing or corrupted.
     Raises JitBuildError (naming variant, options and the compiler log) when the build fails."""
-    inputs = key_inputs(variant, options or {}, specialization, closed_form)
-    options = inputs["options"]
+    inputs = key_inputs(variant, options or {}, specialization, closed_form, law)
+    options, law = inputs["options"], inputs["law"]
     key = cache_key(inputs)
     root = cache_root()
     entry = root / key
@@ -417,7 +418,7 @@ def load(variant: str, options: dict[str, str] | None = None, *, specialization:
                     log.warning("cache entry %s is corrupted (%s): rebuilding", entry, problem)
                 log.info("compiling kernels for %s %s (cached at %s)", variant, options, entry)
                 t0 = time.perf_counter()
-                _build(variant, options, inputs, key, root, entry, specialization, closed_form)
+                _build(variant, options, law, inputs, key, root, entry, specialization, closed_form)
                 log.info("compiled kernels for %s %s in %.1f s", variant, options, time.perf_counter() - t0)
                 built = True
         finally:

@@ -5,8 +5,9 @@
 in ``generated/`` (one per spec module in ``symbolic/elements/``: the derivation's registry), so adding a
 variant adds no name to any list here.
 
-Option checking lives here too, once: ``VariantInfo.complete_options`` fills in the defaults and raises
-``OptionError`` naming the option; the element, the scene reader and the kernel cache all call it.
+Option checking lives here too, once: ``VariantInfo.complete_options`` (and ``complete_law`` for the material
+law, the variant's other axis) fills in the defaults and raises ``OptionError`` naming the option; the element,
+the scene reader and the kernel cache all call it.
 """
 
 from __future__ import annotations
@@ -90,6 +91,7 @@ class FlavorInfo:
 
     id: str
     options: dict[str, str]
+    law: str | None  # the material law (None: a variant without continuum strain measures)
     terms: tuple[TermInfo, ...]
     outputs: tuple[OutputInfo, ...] = ()
     preint: PreintInfo | None = None
@@ -100,7 +102,7 @@ class FlavorInfo:
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> FlavorInfo:
         pre = d.get("preint")
-        return cls(d["id"], dict(d["options"]), tuple(TermInfo.from_json(t) for t in d["terms"]),
+        return cls(d["id"], dict(d["options"]), d.get("law"), tuple(TermInfo.from_json(t) for t in d["terms"]),
                    tuple(OutputInfo(o["name"], tuple(tuple(q) for q in o["quantities"]), tuple(o["values"]), o["n_q"])
                          for o in d.get("outputs", [])),
                    PreintInfo(tuple(GramTermInfo(g["name"], g["n_m"], g["n_A"], g["n_B"]) for g in pre["terms"]),
@@ -130,6 +132,7 @@ class VariantInfo:
     basis: tuple[tuple[int, ...], ...]  # monomial exponents
     shape_coefficients: tuple[tuple[str, ...], ...]  # N_a = sum_j C[a][j] basis_j, exact rationals as text
     options: dict[str, tuple[str, ...]]  # option -> allowed values, the first is the default
+    laws: tuple[str, ...]  # the material laws it pairs with, the default first (none: no continuum measure)
     flavors: tuple[FlavorInfo, ...]  # the option sets with kernels in this module
 
     @classmethod
@@ -146,7 +149,7 @@ class VariantInfo:
             sizes=tuple(d["sizes"]),
             basis=tuple(tuple(b) for b in d["basis"]),
             shape_coefficients=tuple(tuple(row) for row in d["shape_coefficients"]),
-            options={k: tuple(v) for k, v in d["options"].items()},
+            options={k: tuple(v) for k, v in d["options"].items()}, laws=tuple(d.get("laws", ())),
             flavors=tuple(FlavorInfo.from_json(f) for f in d["flavors"]))
 
     @property
@@ -177,9 +180,23 @@ class VariantInfo:
             out[key] = value
         return out
 
-    def flavor(self, options: dict[str, str]) -> FlavorInfo | None:
-        """The flavor of exactly these (completed) options in this module, or None (not prebuilt)."""
-        return next((f for f in self.flavors if f.options == options), None)
+    def complete_law(self, law: str | None = None) -> str | None:
+        """The material law: ``law`` or the default; OptionError (key "law") for a law the variant does not pair
+        with, or any law for a variant without continuum strain measures."""
+        if not self.laws:
+            if law is not None:
+                raise OptionError(self.name, "law", f"{self.name} has no continuum strain measure, so no material "
+                                                    f"law (its energy is written in its own stiffnesses); got {law!r}")
+            return None
+        if law is None:
+            return self.laws[0]
+        if law not in self.laws:
+            raise OptionError(self.name, "law", f"{law!r} is not one of {list(self.laws)}")
+        return law
+
+    def flavor(self, options: dict[str, str], law: str | None = None) -> FlavorInfo | None:
+        """The flavor of exactly these (completed) options and law in this module, or None (not prebuilt)."""
+        return next((f for f in self.flavors if f.options == options and f.law == law), None)
 
     def term_names(self) -> dict[str, int]:
         """Every term of the prebuilt flavors -> its number of quadrature directions (an option set that is not

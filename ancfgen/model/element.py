@@ -65,13 +65,14 @@ class ElementType:
     def __init__(self, variant: str, options: dict[str, str] | None = None,
                  quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle",
                  jit: bool | None = None, specialize: Specialization | None = None,
-                 strategy: str | None = None):
+                 strategy: str | None = None, law: str | None = None):
         """``jit``: None (default) loads prebuilt kernels from ancfgen.generated and compiles the others on
         demand (ancfgen.kernels.cache, cached); True compiles even a prebuilt option set; False never compiles.
         ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
         (ancfgen.kernels.specialize; built on demand, after the general ones, which give the terms).
         ``strategy``: quadrature, preint or closed_form kernels (ancfgen.model.strategies); None: the measured
-        default of ancfgen/model/strategy_defaults.json (quadrature for specialized kernels)."""
+        default of ancfgen/model/strategy_defaults.json (quadrature for specialized kernels).
+        ``law``: the material law of a continuum variant (ancfgen.symbolic.materials; None: its default)."""
         info = variant_info(variant)
         self.variant = variant
         if section not in SECTIONS:
@@ -82,18 +83,20 @@ class ElementType:
         self.section = section
         self._quadrature_arg = quadrature
         self.options: dict[str, str] = info.complete_options(options)
-        flavor = info.flavor(self.options)
+        self.law: str | None = info.complete_law(law)
+        flavor = info.flavor(self.options, self.law)
         self.jit = jit
         self.cache_path = None  # the cache entry of on-demand kernels
         if jit or (flavor is None and jit is None):
             from ancfgen.kernels import cache as _jit
 
-            kernels = _jit.load(variant, self.options)
+            kernels = _jit.load(variant, self.options, law=self.law)
             info = VariantInfo.from_json(kernels.meta)
             self.module, self.cache_path = kernels.module, kernels.path
             flavor = info.flavors[0]
         elif flavor is None:
-            raise ValueError(f"element {variant}: options {self.options} are not prebuilt in generated/")
+            raise ValueError(f"element {variant}: options {self.options}{f' with law {self.law}' if self.law else ''} "
+                             f"are not prebuilt in generated/")
         else:
             self.module = importlib.import_module(f"ancfgen.generated.{variant}_binding")
         self.info: VariantInfo = info
@@ -121,7 +124,8 @@ class ElementType:
                 raise ValueError(f"element {variant}: specialized kernels are compiled on demand, but jit=False")
             from ancfgen.kernels import cache as _jit
 
-            kernels = _jit.load(variant, self.options, specialization=self.specialization.payload(self.terms))
+            kernels = _jit.load(variant, self.options, law=self.law,
+                                specialization=self.specialization.payload(self.terms))
             self.module, self.cache_path = kernels.module, kernels.path
         self.set_kernels(self.module, self.flavor.id, getattr(self.module, f"eval_{self.flavor.id}"),
                          getattr(self.module, f"setup_{self.flavor.id}"), n_terms=len(self.terms))
@@ -174,14 +178,14 @@ class ElementType:
         if section == self.section:
             return self
         return ElementType(self.variant, self.options, self._quadrature_arg, section, self.jit, self.specialization,
-                           strategy=self.strategy)
+                           strategy=self.strategy, law=self.law)
 
     def specialized(self, c_row=None, *, quadrature: bool = True, fold: str | list[str] = "section") -> ElementType:
         """The same element with kernels specialized (ancfgen.specialize.Specialization.of): the quadrature
         compiled in, and the parameters of ``fold`` ("none", "section": all but L, "all", or names) folded
         in with their values in ``c_row`` (one row of the mesh's params)."""
         spec = Specialization.of(self.params, c_row, quadrature=quadrature, fold=fold)
-        return ElementType(self.variant, self.options, self._quadrature_arg, self.section, self.jit, spec)
+        return ElementType(self.variant, self.options, self._quadrature_arg, self.section, self.jit, spec, law=self.law)
 
     def _section_integrals(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(rho L H T s_a s_b int_disk N_a N_b, rho L H T s_a int_disk N_a) per element, by rules exact for the

@@ -68,7 +68,8 @@ def default_strategy(variant: str, flavor: str) -> str:
 
 
 def _label(el: ElementType) -> str:
-    return f"{el.variant} ({', '.join(f'{k} = {v}' for k, v in sorted(el.options.items())) or 'no options'})"
+    named = el.options | ({"law": el.law} if el.law else {})
+    return f"{el.variant} ({', '.join(f'{k} = {v}' for k, v in sorted(named.items())) or 'no options'})"
 
 
 # ---- preint: the tensors per element -------------------------------------------------------------------------
@@ -196,7 +197,7 @@ def apply(el: ElementType, strategy: str | None) -> str:
         raise StrategyError(el.flavor.closed_form_refused)
     from ancfgen.kernels import cache as _jit
 
-    kernels = _jit.load(el.variant, el.options, closed_form=True)
+    kernels = _jit.load(el.variant, el.options, law=el.law, closed_form=True)
     el.strategy_path = kernels.path
     module = kernels.module
 

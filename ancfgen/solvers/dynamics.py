@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sps
@@ -103,13 +103,15 @@ class DynamicResult:
     newton_iterations: int = 0
     factorizations: int = 0
     seconds: float = 0.0
-    history: dict[str, list] = field(default_factory=dict)
+    compiled_step: bool = False  # the Newton loop of each step ran in C (ancfgen.solvers._stepper)
+    python_step_reason: str = ""  # why not, when it did not
 
     def statistics(self) -> dict:
         return {"converged": self.converged, "message": self.message, "t_end": self.state.t,
                 "steps": self.steps, "rejected_steps": self.rejected_steps,
                 "newton_iterations": self.newton_iterations, "factorizations": self.factorizations,
-                "seconds": self.seconds}
+                "seconds": self.seconds, "compiled_step": self.compiled_step,
+                **({"python_step_reason": self.python_step_reason} if not self.compiled_step else {})}
 
 
 class _Failed(Exception):
@@ -134,8 +136,6 @@ class CompiledStepper:
         from ancfgen.solvers._stepper import Stepper
 
         asm, cs, s = integ.asm, integ.cs, integ.s
-        if integ.loads is not None and integ.loads.moments:
-            raise ValueError("the compiled step handles constant loads only (nodal moments: compiled=False)")
         n, m = asm.n_free, cs.m
         reduced = -np.ones(asm.n_dof, dtype=np.int64)
         reduced[asm.free] = np.arange(n)
@@ -194,10 +194,11 @@ class CompiledStepper:
             "dof_scale": np.ascontiguousarray(integ.dof_scale), "row_scale": np.ascontiguousarray(integ.row_scale),
             "max_iterations": s.max_iterations, "modified": int(s.newton == "modified"),
             "contraction": s.modified_contraction, "singular_pivot": 1e-13,
-            "elements": [{"address": el.batch_address(),
-                          "tables": [t.table for t in el.terms], "weights": [t.weights for t in el.terms],
-                          "pp": list(asm.pp), "dofs": asm.dofs, "params": asm.mesh.params,
-                          "rdofs": asm.rdofs, "kmap": asm.kmap}] if asm.mesh.n_elements else [],
+            "elements": ([{"address": el.batch_address(),
+                           "tables": [t.table for t in el.terms], "weights": [t.weights for t in el.terms],
+                           "pp": list(asm.pp), "dofs": asm.dofs, "params": asm.mesh.params,
+                           "rdofs": asm.rdofs, "kmap": asm.kmap}] if asm.mesh.n_elements else [])
+            + self._moment_group(integ, reduced),
             "constraints": [],
         }
         self.params = []
@@ -225,11 +226,45 @@ class CompiledStepper:
         self.rheonomic = [(g, c) for g, c in self.params if any(callable(v) for ps in g.params for v in ps)]
         self.stepper = Stepper(p)
 
+    def _moment_group(self, integ: Integrator, reduced: np.ndarray) -> list[dict]:
+        """The nodal moments (configuration-dependent loads) as one more batch of the element ABI: the generated
+        load kernel adds -F and -dF/de at the moment's gradient coordinates (their CSR positions in the tangent's
+        pattern); its parameters M f(t) are refreshed by set_time."""
+        self.moments: list = [] if integ.loads is None else list(integ.loads.moments)
+        self.moment_c = np.zeros((len(self.moments), 1))
+        if not self.moments:
+            return []
+        from ancfgen.generated import loads_binding
+
+        asm = integ.asm
+        dofs = np.ascontiguousarray([d for d, _, _ in self.moments], dtype=np.int32)
+        rdofs = np.ascontiguousarray(reduced[dofs], dtype=np.int32)
+        kmap = -np.ones((len(dofs), 4), dtype=np.int32)
+        for k, rd in enumerate(rdofs):
+            for a, (i, j) in enumerate((i, j) for i in rd for j in rd):
+                if i < 0 or j < 0:
+                    continue
+                row = asm.indices[asm.indptr[i]:asm.indptr[i + 1]]
+                at = int(np.searchsorted(row, j))
+                if at >= len(row) or row[at] != j:
+                    raise ValueError(f"compiled step: the moment on DOFs {list(dofs[k])} reaches outside the "
+                                     f"tangent's pattern")
+                kmap[k, a] = asm.indptr[i] + at
+        self._moment_params(0.0)
+        return [{"address": loads_binding.batch_address("planar_moment"), "tables": [], "weights": [], "pp": [],
+                 "dofs": dofs, "params": self.moment_c, "rdofs": rdofs, "kmap": kmap}]
+
+    def _moment_params(self, t: float) -> None:
+        for k, (_, M, factor) in enumerate(self.moments):
+            self.moment_c[k, 0] = M * (1.0 if factor is None else factor(t))
+
     def set_time(self, t: float) -> None:
-        """Refresh the external forces and the parameters of rheonomic constraints at t (in place: the
-        stepper holds the arrays)."""
+        """Refresh the external forces, the moments' time factors and the parameters of rheonomic constraints at
+        t (in place: the stepper holds the arrays)."""
         if self.timed_loads:
             self.F[...] = self.loads.configuration_independent(t)[self.free]
+        if self.moments:
+            self._moment_params(t)
         for grp, c in self.rheonomic:
             c[...] = self.cs.parameters(grp, t)
 
@@ -374,7 +409,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     q0 = asm.e_ref if q0 is None else np.asarray(q0, float).copy()
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
-    use_compiled = s.compiled and not (loads is not None and loads.moments)
+    use_compiled = s.compiled
     compiled = CompiledStepper(integ) if use_compiled else None
 
     def advance(st: State, h: float) -> tuple[State, int]:
@@ -392,7 +427,9 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         return new, iters
 
     st = integ.initial_state(q0, v0)
-    result = DynamicResult(False, "", st)
+    result = DynamicResult(False, "", st, compiled_step=use_compiled,
+                           python_step_reason="" if use_compiled else "compiled = false: the Python reference step "
+                                                                      "was asked for")
     h, h_min = s.h, s.h_min or s.h / 1024
     h_smallest = h
     if record:

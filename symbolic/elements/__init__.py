@@ -1,12 +1,15 @@
-"""Element variants, one per module; each defines ``SPEC`` (an ElementSpec)."""
+"""Element variants, one per module; each defines ``SPEC`` (an ElementSpec). The modules are the registry:
+adding a variant is adding its file (and running ``ancfgen generate``); the runtime lists the variants that
+generated/ holds (ancfgen.kernels.variants), the same set once generated/ is current (``generate --check``)."""
 
 from __future__ import annotations
 
 import importlib
+import pkgutil
 
 from ..spec import ElementSpec
 
-VARIANTS = ("cable2d", "cable2d_shear", "beam2d_full", "beam2d_linear", "beam2d_svq", "cable3d", "beam3243", "geb2d", "geb2d_quadratic", "beam3333")
+VARIANTS = tuple(sorted(m.name for m in pkgutil.iter_modules(__path__)))
 
 
 def get_spec(name: str) -> ElementSpec:

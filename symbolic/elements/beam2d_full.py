@@ -2,45 +2,40 @@
 
 12 coordinates; basis {1, x, x^2, x^3, y, x y}: cubic along x in [0, L], linear across y in [-H/2, H/2].
 Continuum mechanics: F = (dr/dx)(drbar/dx)^-1 (thesis eq. 2.10), Green strain E = (F^T F - I)/2 (2.9),
-thickness T out of plane, W = int Psi(E) T det(drbar/dx) dx dy, with
+thickness T out of plane, W = int Psi(E) T det(drbar/dx) dx dy, Psi the material law (symbolic/materials:
+St. Venant-Kirchhoff by default, or the Poisson-neglected diagonal D) in its planar form, and the options
 
-  material svk:      St. Venant-Kirchhoff (2.19) under plane stress or plane strain (option hypothesis)
-           diagonal: the Poisson-neglected D = diag(E, E, mu) in Voigt form (thesis sec. 2.3.4),
-                     Psi = E/2 (E_11^2 + E_22^2) + 2 mu E_12^2 -- not generally recommended: it removes
-                     Poisson locking by removing Poisson's effect.
-  poisson  full:       Psi integrated over the section.
-           centerline: the Poisson-locking remedy of Publication III: Psi is split into its nu = 0 part
-                       E/2 E:E, integrated over the section (term continuum), and the rest Psi - E/2 E:E,
-                       integrated on the centre line y = 0 only (term poisson, one Gauss point across):
-                       the bending strains, linear in y, vanish there, so the linear transverse field can
-                       no longer lock bending through Poisson's coupling. Bending then has the
-                       stiffness E I: it is a plane-stress remedy (prebuilt with plane stress only).
+  hypothesis plane_stress: S_33 = 0, E_33 condensed out of the law (mechanics.planar_energy)
+             plane_strain: E_i3 = 0
+  poisson    full:       Psi integrated over the section.
+             centerline: the Poisson-locking remedy of Publication III: Psi is split into its nu = 0 part
+                         (E/2 E:E for both laws), integrated over the section (term continuum), and the rest
+                         Psi - Psi(nu = 0), integrated on the centre line y = 0 only (term poisson, one Gauss
+                         point across): the bending strains, linear in y, vanish there, so the linear transverse
+                         field can no longer lock bending through Poisson's coupling. Bending then has the
+                         stiffness E I: it is a plane-stress remedy (prebuilt with plane stress only).
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import deformation_gradient, green_strain, planar_lame, svk_energy
+from ..mechanics import deformation_gradient, green_strain, planar_energy
 from ..spec import ElementSpec, EnergyTerm
 
 
-def densities(Eg: sp.Matrix, E: sp.Expr, nu: sp.Expr, options: dict[str, str]) -> dict[str, sp.Expr]:
+def densities(law, Eg: sp.Matrix, c: dict[str, sp.Expr], options: dict[str, str]) -> dict[str, sp.Expr]:
     """Psi per energy term as a function of the Green strain (terms missing here carry no energy)."""
-    lam, mu = planar_lame(E, nu, options["hypothesis"])
-    if options["material"] == "diagonal":
-        full = E / 2 * (Eg[0, 0] ** 2 + Eg[1, 1] ** 2) + 2 * mu * Eg[0, 1] ** 2
-    else:
-        full = svk_energy(Eg, lam, mu)
+    full = planar_energy(law, Eg, c, options["hypothesis"])
     if options["poisson"] == "full":
         return {"continuum": full}
-    poisson_free = svk_energy(Eg, 0, E / 2)
+    poisson_free = planar_energy(law, Eg, c | {"nu": sp.Integer(0)}, options["hypothesis"])
     return {"continuum": poisson_free, "poisson": full - poisson_free}
 
 
 def _density(ctx, term: str) -> sp.Expr:
     F, p_det = deformation_gradient(ctx, ("r_x", "r_y"))
-    psi = densities(green_strain(F), ctx.c["E"], ctx.c["nu"], ctx.options).get(term, sp.Integer(0))
+    psi = densities(ctx.law, green_strain(F), ctx.c, ctx.options).get(term, sp.Integer(0))
     return psi * ctx.c["T"] * p_det
 
 
@@ -70,12 +65,13 @@ SPEC = ElementSpec(
     measure="L*H*T",
     terms=(EnergyTerm("continuum", ((1, 0), (0, 1)), (5, 3), continuum, "Psi(E) T det J0"),
            EnergyTerm("poisson", ((1, 0), (0, 1)), (5, 1), poisson, "(Psi - Psi_nu=0) T det J0 at y = 0")),
-    options={"hypothesis": ("plane_stress", "plane_strain"), "material": ("svk", "diagonal"),
-             "poisson": ("full", "centerline")},
+    options={"hypothesis": ("plane_stress", "plane_strain"), "poisson": ("full", "centerline")},
+    measures=("green",),
+    default_law="svk",
     prebuilt=(
-        {"hypothesis": "plane_stress", "material": "svk", "poisson": "full"},
-        {"hypothesis": "plane_strain", "material": "svk", "poisson": "full"},
-        {"hypothesis": "plane_stress", "material": "svk", "poisson": "centerline"},
-        {"hypothesis": "plane_stress", "material": "diagonal", "poisson": "full"},
+        {"hypothesis": "plane_stress", "poisson": "full", "law": "svk"},
+        {"hypothesis": "plane_strain", "poisson": "full", "law": "svk"},
+        {"hypothesis": "plane_stress", "poisson": "centerline", "law": "svk"},
+        {"hypothesis": "plane_stress", "poisson": "full", "law": "diagonal"},
     ),
 )

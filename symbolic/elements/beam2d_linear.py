@@ -5,9 +5,10 @@ quadrilateral whose nodal data are the end sections' centre r and transverse gra
 r^(1))/L + y (r_y^(2) - r_y^(1))/L is constant along x; r_y does not depend on y.
 Continuum mechanics in the reference beam frame R = [t n] (t = rbar_x/|rbar_x|, n = t turned +90 deg):
 F = [r_x r_y] Jbar^-1 R with Jbar = [rbar_x rbar_y], E = (F^T F - I)/2 (thesis eqs. 2.9, 2.10), so E_11 is
-the axial, E_22 the transverse and E_12 the shear strain; thickness T out of plane. St. Venant-Kirchhoff
-(2.19) under plane stress or plane strain (option hypothesis), C11 = C22 = lambda + 2 mu, C12 = lambda,
-written exactly as three terms W = int psi T det Jbar dx dy with their own Gauss points (along x, across y):
+the axial, E_22 the transverse and E_12 the shear strain; thickness T out of plane. The material law
+(symbolic/materials, St. Venant-Kirchhoff (2.19) by default: C11 = C22 = lambda + 2 mu, C12 = lambda) under plane
+stress or plane strain (option hypothesis), a quadratic form in the strains, is written exactly as three terms
+W = int psi T det Jbar dx dy with their own Gauss points (along x, across y):
 
   Psi = E*/2 E_11^2 + C22/2 (E_22 + nu* E_11)^2 + 2 mu E_12^2,  E* = C11 - C12^2/C22,  nu* = C12/C22
         axial 2 x 2    transverse 2 x 1 (y = 0)    shear 1 x 2
@@ -39,16 +40,22 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import deformation_gradient, green_strain, norm, planar_lame
+from ..mechanics import deformation_gradient, green_strain, norm, planar_energy
 from ..spec import ElementSpec, EnergyTerm
 
 
-def moduli(E: sp.Expr, nu: sp.Expr, hypothesis: str) -> dict[str, sp.Expr]:
-    """E* (uniaxial), C22 (transverse), nu* (contraction) and mu of the planar law."""
-    lam, mu = planar_lame(E, nu, hypothesis)
-    c11 = lam + 2 * mu
-    return {"E*": sp.factor(sp.simplify(c11 - lam**2 / c11)), "C22": sp.factor(sp.simplify(c11)),
-            "nu*": sp.factor(sp.simplify(lam / c11)), "mu": mu}
+def moduli(law, c: dict[str, sp.Expr], hypothesis: str) -> dict[str, sp.Expr]:
+    """E* (uniaxial), C22 (transverse), nu* (contraction) and mu of the planar law, read off its quadratic form
+    Psi = C11/2 E_11^2 + C12 E_11 E_22 + C22/2 E_22^2 + 2 mu E_12^2 (a law with higher terms or a coupling of
+    shear and normal strains is refused)."""
+    e11, e22, e12 = sp.symbols("E_11 E_22 E_12", real=True)
+    psi = sp.expand(planar_energy(law, sp.Matrix([[e11, e12], [e12, e22]]), c, hypothesis))
+    if sp.Poly(psi, e11, e22, e12).total_degree() > 2 or sp.diff(psi, e11, e12) != 0 or sp.diff(psi, e22, e12) != 0:
+        raise ValueError(f"beam2d_linear: material law {law.name} is not of the form C11/2 E_11^2 + C12 E_11 E_22 + "
+                         f"C22/2 E_22^2 + 2 mu E_12^2 in the beam frame")
+    c11, c22, c12 = sp.diff(psi, e11, 2), sp.diff(psi, e22, 2), sp.diff(psi, e11, e22)
+    return {"E*": sp.factor(sp.simplify(c11 - c12**2 / c22)), "C22": sp.factor(sp.simplify(c22)),
+            "nu*": sp.factor(sp.simplify(c12 / c22)), "mu": sp.factor(sp.simplify(sp.diff(psi, e12, 2) / 4))}
 
 
 def split(Eg: sp.Matrix, m: dict[str, sp.Expr]) -> dict[str, sp.Expr]:
@@ -58,9 +65,9 @@ def split(Eg: sp.Matrix, m: dict[str, sp.Expr]) -> dict[str, sp.Expr]:
             "shear": 2 * m["mu"] * Eg[0, 1] ** 2}
 
 
-def densities(Eg: sp.Matrix, E: sp.Expr, nu: sp.Expr, hypothesis: str) -> dict[str, sp.Expr]:
-    """Psi per energy term; their sum is St. Venant-Kirchhoff under the hypothesis."""
-    return split(Eg, moduli(E, nu, hypothesis))
+def densities(law, Eg: sp.Matrix, c: dict[str, sp.Expr], hypothesis: str) -> dict[str, sp.Expr]:
+    """Psi per energy term; their sum is the law's planar energy under the hypothesis."""
+    return split(Eg, moduli(law, c, hypothesis))
 
 
 def beam_frame(J0: sp.Matrix) -> sp.Matrix:
@@ -71,7 +78,7 @@ def beam_frame(J0: sp.Matrix) -> sp.Matrix:
 
 def _density(ctx, term: str) -> sp.Expr:
     F, p_det = deformation_gradient(ctx, ("r_x", "r_y"), beam_frame)
-    psi = densities(green_strain(F), ctx.c["E"], ctx.c["nu"], ctx.options["hypothesis"])[term]
+    psi = densities(ctx.law, green_strain(F), ctx.c, ctx.options["hypothesis"])[term]
     return psi * ctx.c["T"] * p_det
 
 
@@ -110,4 +117,7 @@ SPEC = ElementSpec(
                       "C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0"),
            EnergyTerm("shear", QUANTITIES, (1, 2), shear, "2 mu E_12^2 T det J0 at x = L/2")),
     options={"hypothesis": ("plane_stress", "plane_strain")},
+    measures=("green",),
+    default_law="svk",
+    prebuilt=({"hypothesis": "plane_stress"}, {"hypothesis": "plane_strain"}),
 )

@@ -9,14 +9,11 @@ at x = 0, L/2, L, linear across the section y in [-H/2, H/2] (height), z in [-T/
 Nachbagauer, Gruber & Gerstmayr, J. Comput. Nonlinear Dyn. 8 (2013) for the spatial element). No axial
 slope is a nodal coordinate: r_x comes from the interpolation and is continuous across nodes only through
 the positions, as in a quadratic solid element. Continuum mechanics as beam3243: F = (dr/dx)(drbar/dx)^-1,
-Green strain E = (F^T F - I)/2 and the energy density
+Green strain E = (F^T F - I)/2 and the energy density Psi(E) of the material law (symbolic/materials:
+St. Venant-Kirchhoff by default, or the Poisson-neglected diagonal D, which removes Poisson locking by
+removing Poisson's effect altogether):
 
-    svk:      Psi = lambda/2 (tr E)^2 + mu E:E
-    diagonal: Psi = E/2 (E_11^2 + E_22^2 + E_33^2) + 2 mu (E_12^2 + E_23^2 + E_13^2), the Poisson-neglected
-              D = diag(E, E, E, mu, mu, mu) in Voigt form -- it removes Poisson locking by removing Poisson's
-              effect altogether.
-
-W = int Psi det(drbar/dx) dx dy dz over the section (rectangular, or a disk by the runtime's section rule).
+W = int Psi(E) det(drbar/dx) dx dy dz over the section (rectangular, or a disk by the runtime's section rule).
 
 Integration along x (a runtime choice, ``quadrature = {"continuum": [n_x, n_y, n_z]}``): the default is the
 reduced 2-point rule of Nachbagauer et al. With 3 points (full integration of the quadratic field) the
@@ -31,20 +28,13 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import deformation_gradient, green_strain, lame, svk_energy
+from ..mechanics import deformation_gradient, green_strain
 from ..spec import ElementSpec, EnergyTerm
 
 
 def continuum(ctx) -> sp.Expr:
     F, p_det = deformation_gradient(ctx, ("r_x", "r_y", "r_z"))
-    Eg = green_strain(F)
-    E, nu = ctx.c["E"], ctx.c["nu"]
-    lam, mu = lame(E, nu)
-    if ctx.options["material"] == "svk":
-        psi = svk_energy(Eg, lam, mu)
-    else:
-        psi = E / 2 * sum(Eg[i, i] ** 2 for i in range(3)) + 2 * mu * (Eg[0, 1] ** 2 + Eg[1, 2] ** 2 + Eg[0, 2] ** 2)
-    return psi * p_det
+    return ctx.law.energy(green_strain(F), ctx.c) * p_det
 
 
 _0, _h, _1 = sp.Integer(0), sp.Rational(1, 2), sp.Integer(1)
@@ -67,5 +57,6 @@ SPEC = ElementSpec(
     density_param="rho",
     measure="L*H*T",
     terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 3, 3), continuum, "Psi(E) det J0"),),
-    options={"material": ("svk", "diagonal")},
+    measures=("green",),
+    default_law="svk",
 )

@@ -1,0 +1,18 @@
+"""St. Venant-Kirchhoff: Psi = lambda/2 (tr E)^2 + mu E:E in the Green strain (thesis eq. 2.19), with the Lame
+constants of E and nu (mechanics.lame). Linear S = lambda tr(E) I + 2 mu E; suited to large rotations with
+small strains (it softens in compression)."""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..mechanics import lame
+from . import MaterialLaw
+
+
+def energy(E: sp.Matrix, c: dict[str, sp.Expr]) -> sp.Expr:
+    lam, mu = lame(c["E"], c["nu"])
+    return lam / 2 * E.trace() ** 2 + mu * sum(E[i, j] ** 2 for i in range(E.shape[0]) for j in range(E.shape[1]))
+
+
+LAW = MaterialLaw("svk", "St. Venant-Kirchhoff", "Matikainen (2009) thesis eq. 2.19", "green", ("E", "nu"), energy)
