@@ -213,8 +213,8 @@ def _cable3d_measures(spec: ElementSpec, opts: dict[str, str], law: str | None) 
     _check_equal(_term(spec, "bending").density(ctx), compact.subs({kappa: k}).subs(to_components))
     lines += [f"{_tex(sp.Symbol('varepsilon'))} &= {_tex(eps)}",
               rf"\kappa &= {_tex(k)}, \qquad \bar{{\kappa}} = \kappa(\bar{{\mathbf{{r}}}})",
-              rf"{_tex(_density_symbol(_term(spec, 'bending')))} &= {_tex(compact)}"
-              rf" \quad (\bar{{\kappa}} L < 10^{{-9}}: \bar{{\kappa}} = 0)"]
+              (rf"{_tex(_density_symbol(_term(spec, 'bending')))} &= {_tex(compact)}"
+               rf" \quad (\bar{{\kappa}} L < 10^{{-9}}: \bar{{\kappa}} = 0)")]
     return _math(*lines)
 
 
@@ -258,8 +258,8 @@ def _laws_section(spec: ElementSpec) -> list[str]:
         return []
     c = readable_params(spec)
     lines = ["### Material laws", "",
-             "The energy density is the material law's, applied to the Green strain above "
-             "(`symbolic/materials/`; the default first):", ""]
+             ("The energy density is the material law's, applied to the Green strain above "
+              "(`symbolic/materials/`; the default first):"), ""]
     for name in spec.laws:
         law = get_law(name)
         lines += [f"- `{name}`: {law.title} ({law.reference})", ""]
@@ -271,8 +271,8 @@ def _laws_section(spec: ElementSpec) -> list[str]:
             lines += _math(*[rf"\Psi^{{\mathrm{{{labels[h]}}}}}_{{\mathrm{{{name}}}}} &= "
                              rf"{_tex(sp.factor(planar_energy(law, Es, c, h)))}" for h in HYPOTHESES])
     if spec.dim == 2:
-        lines += ["Plane strain: $E_{i3} = 0$; plane stress: $S_{33} = \\partial \\Psi / \\partial E_{33} = 0$ "
-                  "solved for $E_{33}$ (with $E_{13} = E_{23} = 0$) in the law's 3D energy.", ""]
+        lines += [("Plane strain: $E_{i3} = 0$; plane stress: $S_{33} = \\partial \\Psi / \\partial E_{33} = 0$ "
+                   "solved for $E_{33}$ (with $E_{13} = E_{23} = 0$) in the law's 3D energy."), ""]
     return lines
 
 

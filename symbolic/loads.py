@@ -35,7 +35,7 @@ def load_kernels() -> list[LoadKernelIR]:
 
 
 def planar_moment() -> list[LoadFunction]:
-    (v1, v2, M), Q, J = _planar_moment()
+    _, Q, J = _planar_moment()
     return [
         LoadFunction("planar_moment_force", "Q_v = M dtheta/dv, theta = atan2(v2, v1)", ("v1", "v2", "M"),
                      ("Q1", "Q2"), cse_block(Q)),

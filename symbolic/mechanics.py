@@ -32,7 +32,7 @@ def lame(E: sp.Expr, nu: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
 HYPOTHESES = ("plane_stress", "plane_strain")
 
 
-def embed(E2: sp.Matrix, e33: sp.Expr = sp.Integer(0)) -> sp.Matrix:
+def embed(E2: sp.Matrix, e33: sp.Expr | int = 0) -> sp.Matrix:
     """The 3 x 3 strain of a planar one: E_13 = E_23 = 0, E_33 = e33."""
     return sp.Matrix([[E2[0, 0], E2[0, 1], 0], [E2[1, 0], E2[1, 1], 0], [0, 0, e33]])
 
