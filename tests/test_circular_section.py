@@ -51,7 +51,7 @@ def test_disk_rule_is_exact_to_degree_2n_minus_1_and_not_beyond(n):
 
 
 def _mesh(variant, n_el, nu=0.0, arc=False):
-    el = ElementType(variant)
+    el = ElementType(variant, section="circle")  # the disk rule: the mesh checks it against CIRCLE
     mat = Material(E, nu, RHO)
     if arc:
         return circular_arc(el, [0.2, -0.1], 1.3, 0.3, 1.9, n_el, mat, CIRCLE)

@@ -230,7 +230,7 @@ def test_options_not_prebuilt_fall_back_to_the_jit(raced, monkeypatch):
         ElementType("cable2d", CABLE, jit=False)
     el = ElementType("cable2d", CABLE)
     assert el.cache_path == Path(raced[0]["path"]) and el.flavor.options == CABLE
-    assert el.with_section("rectangle") is el
+    assert _mesh(el, 2).element is el  # the mesh takes the element as built: no second build
 
 
 @pytest.mark.skipif(not os.environ.get("ANCFGEN_TEST_SLOW_JIT"), reason="one more compile (~20 s): set "

@@ -20,7 +20,7 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section, line_mesh, straight_line
 from ancfgen.scene.build import Model
 from ancfgen.scene import Scene, SceneError
 from ancfgen.kernels.specialize import Specialization
@@ -222,14 +222,14 @@ def test_bad_scene_specializations_name_their_key(element, words):
 def test_scene_folding_lengths_that_differ_is_a_scene_error(monkeypatch):
     """fold "all" takes the first element's values; a mesh whose lengths differ (here one element made 1 ulp
     longer) is refused as a SceneError naming [element] specialize, before anything is computed."""
-    from ancfgen.study import run
+    from ancfgen.scene import build
 
     def uneven_line(*args, **kwargs):
-        mesh = straight_line(*args, **kwargs)
+        mesh = line_mesh(*args, **kwargs)
         k = mesh.element.params.index("L")
         mesh.params[3, k] = np.nextafter(mesh.params[3, k], np.inf)
         return mesh
 
-    monkeypatch.setattr(run, "straight_line", uneven_line)
+    monkeypatch.setattr(build, "line_mesh", uneven_line)
     with pytest.raises(SceneError, match=r"cantilever.toml: \[element\] specialize = \['all'\]: .*element 3 has L"):
         Model.from_scene(_scene(specialize=["all"]))

@@ -157,13 +157,6 @@ class ElementType:
         points = np.concatenate([np.repeat(x, len(yz))[:, None], np.tile(yz, (n_x, 1))], axis=1)
         return points, np.outer(wx, wyz).ravel()
 
-    def with_section(self, section: str) -> ElementType:
-        """The same variant, options and quadrature with another section rule."""
-        if section == self.section:
-            return self
-        return ElementType(self.variant, self.options, self._quadrature_arg, section, self.jit, self.specialization,
-                           strategy=self.strategy)
-
     def specialized(self, c_row=None, *, quadrature: bool = True, fold: str | list[str] = "section") -> ElementType:
         """The same element with kernels specialized (ancfgen.specialize.Specialization.of): the quadrature
         compiled in, and the parameters of ``fold`` ("none", "section": all but L, "all", or names) folded

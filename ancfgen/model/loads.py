@@ -2,7 +2,9 @@
 
 Nodal force F on nodal vector v of node k: virtual work F . delta v, so F adds to v's coordinates (on "r" it
 is a point force; on a gradient it is a generalized force). Gravity: f = sum_el (rho int S_a dV) g (x) on each
-nodal vector a, from the element's closed-form gravity kernel. A moment M on a node does virtual work
+nodal vector a, from the element's closed-form gravity kernel, and m g on the position of each point mass (a
+rigid body's x and y); it is part of the constant load and kept apart too (``gravity``: its potential is
+-gravity . (e - e_0), ancfgen.model.energy). A moment M on a node does virtual work
 M delta theta, with theta the angle of the node's gradient vector (generated/loads.py, derived in
 ancfgen.symbolic.loads): it depends on the configuration and contributes to the tangent. On an element whose
 nodes carry their rotation angle as a coordinate (component 'theta' of the geometrically exact beam) theta is
@@ -15,7 +17,7 @@ static analysis t is unused and the solver's load factor scales everything.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,15 +33,19 @@ TimeFactor = Callable[[float], float] | None
 class LoadSet:
     mesh: Mesh
     n_dof: int | None = None  # all DOFs (default: the mesh's; more with rigid bodies, Assembly.n_dof)
-    constant: np.ndarray = field(init=False)  # loads without a time factor
+    constant: np.ndarray = field(init=False)  # loads without a time factor (gravity included)
+    gravity: np.ndarray = field(init=False)  # the gravity part of constant
     timed: list[tuple[np.ndarray, Callable[[float], float]]] = field(default_factory=list)
     moments: list[tuple[np.ndarray, float, TimeFactor]] = field(default_factory=list)
 
     def __post_init__(self):
         self.n_dof = self.n_dof or self.mesh.n_dof
         self.constant = np.zeros(self.n_dof)
+        self.gravity = np.zeros(self.n_dof)
 
-    def _add(self, dofs, values, factor: TimeFactor) -> None:
+    def _add(self, dofs, values, factor: TimeFactor, gravity: bool = False) -> None:
+        if gravity:
+            np.add.at(self.gravity, dofs, values)
         if factor is None:
             np.add.at(self.constant, dofs, values)
         else:
@@ -57,14 +63,19 @@ class LoadSet:
             raise ValueError(f"force on node {node}: expected {self.mesh.element.dim} components, got {value}")
         self._add([self.mesh.dof(node, vector, i) for i in range(len(value))], value, factor)
 
-    def add_gravity(self, g) -> None:
+    def add_gravity(self, g, point_masses: Sequence[tuple[Sequence[int], float]] = ()) -> None:
+        """Gravity g on the mesh and on each point mass: (the global DOFs of its position, from x; its mass)."""
         g = np.asarray(g, float)
         el = self.mesh.element
         if g.shape != (el.dim,):
             raise ValueError(f"gravity: expected {el.dim} components, got {g}")
         fa = el.gravity(self.mesh.params)  # (n_el, n_vectors)
-        g = np.concatenate([g, np.zeros(el.n_components - el.dim)])  # none on non-spatial components
-        self._add(self.mesh.dofs.ravel(), (fa[:, :, None] * g[None, None, :]).reshape(-1), None)
+        full = np.concatenate([g, np.zeros(el.n_components - el.dim)])  # none on non-spatial components
+        self._add(self.mesh.dofs.ravel(), (fa[:, :, None] * full[None, None, :]).reshape(-1), None, gravity=True)
+        for dofs, mass in point_masses:
+            for dof, gi in zip(dofs, g):
+                if gi:
+                    self._add([dof], [mass * gi], None, gravity=True)
 
     def add_moment(self, node: int, value: float, vector: str = "r_x", factor: TimeFactor = None) -> None:
         if self.mesh.element.dim != 2:

@@ -156,7 +156,7 @@ def _frame_vectors(element: ElementType, position, tangent, up) -> np.ndarray:
     missing = [v for v in element.node_vectors if v not in known]
     if missing:
         raise ValueError(f"element {element.variant}: no reference rule for nodal vectors {missing}")
-    extra = list(getattr(element, "components", ()))[element.dim:]  # non-spatial ones, e.g. a rotation angle
+    extra = list(element.components)[element.dim:]  # non-spatial ones, e.g. a rotation angle
     if not extra:
         return np.array([known[v] for v in element.node_vectors])
     if extra != ["theta"] or element.dim != 2 or element.node_vectors != ["r"]:
@@ -164,48 +164,99 @@ def _frame_vectors(element: ElementType, position, tangent, up) -> np.ndarray:
     return np.array([[*position, np.arctan2(tangent[1], tangent[0])]])  # theta: the tangent's angle
 
 
-def _beam_line(element: ElementType, n_el: int, positions, tangents, lengths, material, section, up) -> Mesh:
-    """Nodes numbered along the line: ``positions``/``tangents`` hold every node in order (n_el + 1 of them for
-    2-node elements; 2 n_el + 1 for 3-node ones, node 2k + 1 the mid node of element k)."""
-    per = element.n_nodes - 1  # nodes added per element
+def section_rule(params, dim: int, section: Section) -> str:
+    """The element's rule across the section for this cross-section: "circle" (the disk rule, with mass and
+    gravity over the disk) for a circle on a spatial continuum element (parameters H and T), else
+    "rectangle" (the Gauss grid over the square; a cable's section enters through its parameters alone)."""
+    return "circle" if section.shape == "circle" and {"H", "T"} <= set(params) and dim == 3 else "rectangle"
+
+
+def element_parameters(variant: str, params, lengths, material: Material, section: Section,
+                       rule: str) -> np.ndarray:
+    """(n_el, n_params): every element's kernel parameters, by name (element_parameter), one row per length."""
+    return np.ascontiguousarray([[element_parameter(n, L, material, section, variant, rule) for n in params]
+                                 for L in lengths], dtype=float)
+
+
+@dataclass(frozen=True)
+class BeamLine:
+    """Where the nodes of a line mesh go: every node's position and unit tangent in order (n_el + 1 of them
+    for 2-node elements; 2 n_el + 1 for 3-node ones, node 2k + 1 the mid node of element k), each element's
+    length, and the direction of r_z for spatial elements."""
+
+    positions: np.ndarray
+    tangents: np.ndarray
+    lengths: np.ndarray
+    up: tuple[float, ...] = (0.0, 0.0, 1.0)
+
+    @property
+    def n_elements(self) -> int:
+        return len(self.lengths)
+
+
+def line_mesh(element: ElementType, line: BeamLine, material: Material, section: Section) -> Mesh:
+    """The mesh of ``element`` along ``line``. The element's section rule must be the one of ``section``
+    (section_rule): build the element with ``ElementType(..., section=...)``."""
+    per, n_el = element.n_nodes - 1, line.n_elements  # nodes added per element
     if per not in (1, 2):
         raise ValueError(f"element {element.variant}: line builders handle 2- and 3-node elements")
-    if positions.shape[1] != element.dim:
-        raise ValueError(f"element {element.variant} is {element.dim}D; the geometry has {positions.shape[1]} "
+    if line.positions.shape[1] != element.dim:
+        raise ValueError(f"element {element.variant} is {element.dim}D; the geometry has {line.positions.shape[1]} "
                          f"coordinates")
-    if len(positions) != per * n_el + 1:
-        raise ValueError(f"line mesh: {len(positions)} node positions for {n_el} {element.n_nodes}-node elements")
-    if {"H", "T"} <= set(element.params) and section.shape == "circle" and element.dim == 3:
-        element = element.with_section("circle")  # the disk rule across the section, mass and gravity on it
-    elif getattr(element, "section", "rectangle") != "rectangle" and section.shape == "rectangle":
-        element = element.with_section("rectangle")
-    rule = getattr(element, "section", "rectangle")
-    nodes = np.array([_frame_vectors(element, p, t, up) for p, t in zip(positions, tangents)])
+    if len(line.positions) != per * n_el + 1:
+        raise ValueError(f"line mesh: {len(line.positions)} node positions for {n_el} {element.n_nodes}-node "
+                         f"elements")
+    rule = section_rule(element.params, element.dim, section)
+    if element.section != rule:
+        raise ValueError(f"element {element.variant}: its section rule is {element.section!r}, but a "
+                         f"{section.shape} section needs {rule!r}; build it with ElementType(..., section={rule!r})")
+    nodes = np.array([_frame_vectors(element, p, t, line.up) for p, t in zip(line.positions, line.tangents)])
     for i in range(element.dim, nodes.shape[2]):  # angles continuous along the line (arcs past +-pi)
         nodes[:, :, i] = np.unwrap(nodes[:, :, i], axis=0)
     conn = per * np.arange(n_el)[:, None] + np.arange(per + 1)[None, :]
-    params = np.array([[element_parameter(n, L, material, section, element.variant, rule)
-                        for n in element.params] for L in lengths])
-    return Mesh(element, nodes, conn, np.ascontiguousarray(params, dtype=float))
+    params = element_parameters(element.variant, element.params, line.lengths, material, section, rule)
+    return Mesh(element, nodes, conn, params)
 
 
-def _line_stations(element: ElementType, n_el: int) -> np.ndarray:
+def _line_stations(n_nodes: int, n_el: int) -> np.ndarray:
     """Parameters s in [0, 1] of the nodes along a line of n_el equal elements (mid nodes at element midpoints)."""
-    return np.linspace(0.0, 1.0, (element.n_nodes - 1) * n_el + 1)
+    return np.linspace(0.0, 1.0, (n_nodes - 1) * n_el + 1)
+
+
+def straight_stations(n_nodes: int, start, end, n_el: int, up=(0.0, 0.0, 1.0)) -> BeamLine:
+    """n_el equal elements of n_nodes nodes from start to end (2 or 3 coordinates)."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    length = float(np.linalg.norm(end - start))
+    if n_el < 1 or length <= 0:
+        raise ValueError(f"straight line needs n_el >= 1 and distinct end points (got {n_el}, L = {length})")
+    t = (end - start) / length
+    s = _line_stations(n_nodes, n_el)
+    return BeamLine(start + s[:, None] * (end - start), np.array([t] * len(s)), np.full(n_el, length / n_el),
+                    tuple(float(u) for u in up))
+
+
+def arc_stations(n_nodes: int, dim: int, center, radius: float, start_angle: float, end_angle: float,
+                 n_el: int) -> BeamLine:
+    """n_el equal elements of n_nodes nodes along the arc r(phi) = center + radius (cos phi, sin phi), phi from
+    start_angle to end_angle (radians; counter-clockwise if end > start); spatial (dim 3) in the plane z = 0."""
+    if n_el < 1 or radius <= 0 or end_angle == start_angle:
+        raise ValueError("circular arc needs n_el >= 1, radius > 0 and distinct angles")
+    center = np.asarray(center, float)
+    phi = start_angle + (end_angle - start_angle) * _line_stations(n_nodes, n_el)
+    sign = 1.0 if end_angle > start_angle else -1.0
+    pos = center + radius * np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    tan = sign * np.stack([-np.sin(phi), np.cos(phi)], axis=1)
+    length = radius * abs(end_angle - start_angle)
+    if dim == 3:
+        pos, tan = np.pad(pos, ((0, 0), (0, 1))), np.pad(tan, ((0, 0), (0, 1)))
+    return BeamLine(pos, tan, np.full(n_el, length / n_el))
 
 
 def straight_line(element: ElementType, start, end, n_el: int, material: Material, section: Section,
                   up=(0.0, 0.0, 1.0)) -> Mesh:
     """n_el equal elements from start to end (2 or 3 coordinates, as the element); ``up``: spatial elements'
     r_z direction (made normal to the axis)."""
-    start, end = np.asarray(start, float), np.asarray(end, float)
-    length = float(np.linalg.norm(end - start))
-    if n_el < 1 or length <= 0:
-        raise ValueError(f"straight line needs n_el >= 1 and distinct end points (got {n_el}, L = {length})")
-    t = (end - start) / length
-    s = _line_stations(element, n_el)
-    return _beam_line(element, n_el, start + s[:, None] * (end - start), [t] * len(s),
-                      [length / n_el] * n_el, material, section, up)
+    return line_mesh(element, straight_stations(element.n_nodes, start, end, n_el, up), material, section)
 
 
 def circular_arc(element: ElementType, center, radius: float, start_angle: float, end_angle: float, n_el: int,
@@ -213,15 +264,5 @@ def circular_arc(element: ElementType, center, radius: float, start_angle: float
     """n_el equal elements along the arc r(phi) = center + radius (cos phi, sin phi), phi from start_angle
     to end_angle (radians; counter-clockwise if end > start). x runs along the arc length. Spatial elements
     get the arc in the plane z = 0, with r_z = (0, 0, 1)."""
-    if n_el < 1 or radius <= 0 or end_angle == start_angle:
-        raise ValueError("circular arc needs n_el >= 1, radius > 0 and distinct angles")
-    center = np.asarray(center, float)
-    phi = start_angle + (end_angle - start_angle) * _line_stations(element, n_el)
-    sign = 1.0 if end_angle > start_angle else -1.0
-    pos = center + radius * np.stack([np.cos(phi), np.sin(phi)], axis=1)
-    tan = sign * np.stack([-np.sin(phi), np.cos(phi)], axis=1)
-    length = radius * abs(end_angle - start_angle)
-    if element.dim == 3:
-        pos, tan = np.pad(pos, ((0, 0), (0, 1))), np.pad(tan, ((0, 0), (0, 1)))
-        center = np.pad(center, (0, 1))
-    return _beam_line(element, n_el, pos, tan, [length / n_el] * n_el, material, section, (0.0, 0.0, 1.0))
+    return line_mesh(element, arc_stations(element.n_nodes, element.dim, center, radius, start_angle, end_angle,
+                                           n_el), material, section)

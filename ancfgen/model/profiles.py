@@ -81,9 +81,3 @@ class Harmonic:
 
 Profile = SpinUp | ConstantRate | Harmonic
 
-# scene name -> (class, {key: must be > 0})
-KINDS: dict[str, tuple[type, dict[str, bool]]] = {
-    "spin_up": (SpinUp, {"omega_s": False, "T_s": True}),
-    "constant_rate": (ConstantRate, {"omega": False}),
-    "harmonic": (Harmonic, {"amplitude": False, "frequency": True}),
-}

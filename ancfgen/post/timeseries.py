@@ -11,15 +11,8 @@ Dynamic runs (formats in docs/scenes.md):
 - at the end, ``trajectory.png`` (sensor paths and components over time; rigid bodies drawn as segments)
   and ``energy.png``.
 
-Energies: E_kin = v^T M v / 2, E_strain, V_gravity = -f_g . (q - q_0) (the potential of the closed-form
-gravity load), W_loads = the work of the other applied loads, W_joints = the work of the joints' reaction
-forces -G^T lambda (the power a rheonomic joint puts in; zero for a fixed joint), W_damping = the work of the
-Rayleigh damping forces -D v (<= 0), and E_total = E_kin + E_strain + V_gravity - W_loads - W_joints -
-W_damping: the kinetic plus strain energy minus the work of every force other than the elastic ones since
-t = 0, constant for the exact solution. The work of configuration- or time-dependent loads (nodal moments,
-time factors), of the joints and of the damping is accumulated every step by the trapezoidal rule in the
-displacement, dW = (f_n + f_{n+1}) . (q_{n+1} - q_n) / 2 -- exact for constant forces, second order
-otherwise; the work of constant forces is f . (q - q_0) exactly.
+The energy columns E_kin, E_strain, V_gravity, W_loads, W_joints, W_damping, E_total and the joints'
+violation come from ancfgen.model.energy (their formulas are there), fed every step.
 
 VTU is written here as plain XML (ASCII) rather than through meshio: one polyline per frame needs a dozen
 lines of XML, and the runtime keeps no dependency for it.
@@ -35,6 +28,9 @@ from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
+
+from ancfgen.model.energy import COLUMNS as ENERGY_COLUMNS
+from ancfgen.model.energy import EnergyAccount
 
 if TYPE_CHECKING:
     from ancfgen.solvers.dynamics import DynamicResult, State
@@ -129,31 +125,17 @@ class _Last:
 
 
 class TimeSeries:
-    """The ``record`` hook of ancfgen.dynamics.integrate (call it every step): accumulates the work of
-    configuration-dependent forces, writes a CSV row every ``output_every`` steps and a VTU frame every
-    ``vtu_every`` rows. ``finish(result)`` writes the last state (if not written yet) and closes the files."""
+    """The ``record`` hook of ancfgen.solvers.dynamics.integrate (call it every step): feeds the energy
+    account every step, writes a CSV row every ``output_every`` steps and a VTU frame every ``vtu_every`` rows.
+    ``finish(result)`` writes the last state (if not written yet) and closes the files."""
 
-    def __init__(self, model: Model, out_dir: Path, output_every: int = 1, vtu_every: int | None = None,
-                 rayleigh: tuple[float, float] = (0.0, 0.0)):
-        """rayleigh: (alpha, beta) of the integrator's damping D = alpha M + beta K_0 (K_0 the tangent at the
-        reference), whose work is accounted for in W_damping."""
+    def __init__(self, model: Model, account: EnergyAccount, out_dir: Path, output_every: int = 1,
+                 vtu_every: int | None = None):
         from ancfgen.post.plots import centre_line
 
-        self.model, self.out_dir = model, Path(out_dir)
+        self.model, self.account, self.out_dir = model, account, Path(out_dir)
         self.every, self.vtu_every = output_every, vtu_every
-        mesh, asm = model.mesh, model.assembly
-        self.M = asm.mass_matrix()
-        self.cs = model.constraints
-        self.f_gravity = model.gravity
-        self.f_constant = model.loads.constant - model.gravity  # constant forces other than gravity
-        self.variable = bool(model.loads.moments or getattr(model.loads, "timed", None))
-        self.free = asm.free
-        self.D = None
-        if any(rayleigh):
-            M = self.M[asm.free][:, asm.free]
-            _, K0, _ = asm.internal(asm.e_ref)
-            self.D = (rayleigh[0] * M + rayleigh[1] * K0).tocsr()
-        self.q0: np.ndarray | None = None
+        mesh = model.mesh
         self.ref_line = centre_line(model, mesh.e_ref)
         self.sensor_dofs = []  # (name, global DOFs) per sensor: a nodal vector's, or a body's (x, y, theta)
         self.columns = ["step", "t", "h", "iterations"]
@@ -166,14 +148,9 @@ class TimeSeries:
                 dofs, comps = [mesh.dof(k, sn.vector, i) for i in range(el.n_components)], el.components
             self.sensor_dofs.append((sn.name, dofs))
             self.columns += [f"{sn.name}.{c}" for c in comps] + [f"{sn.name}.v{c}" for c in comps]
-        self.columns += ["E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total",
-                         "violation"]
+        self.columns += [*ENERGY_COLUMNS, "violation"]
         self.rows: list[list[float]] = []
         self.steps = 0
-        self.w_variable = 0.0
-        self.w_joints = 0.0
-        self.w_damping = 0.0
-        self._prev: tuple[np.ndarray, np.ndarray | None, np.ndarray | None] | None = None
         self.last: _Last | None = None
         self.written_step = -1
         self.frames: list[tuple[float, str]] = []
@@ -185,59 +162,22 @@ class TimeSeries:
         self._csv.writerow(self.columns)
         self._file.flush()
 
-    # -- forces whose work is accumulated ------------------------------------------------------------------
-    def _variable_force(self, q: np.ndarray, t: float) -> np.ndarray | None:
-        if not self.variable:
-            return None
-        return self.model.loads.force(q, t) - self.model.loads.constant
-
-    def _damping_force(self, v: np.ndarray) -> np.ndarray | None:
-        if self.D is None:
-            return None
-        f = np.zeros_like(v)
-        f[self.free] = -(self.D @ v[self.free])
-        return f
-
-    def _joint_force(self, q: np.ndarray, t: float, lam: np.ndarray) -> np.ndarray | None:
-        if self.cs is None or self.cs.m == 0:
-            return None
-        _, G, _ = self.cs.evaluate(q, t)
-        return -(G.T @ lam)
-
     def record(self, st: State, info: dict) -> None:
         q, v = np.array(st.q, float), np.array(st.v, float)
-        forces = (self._variable_force(q, st.t), self._joint_force(q, st.t, st.lam), self._damping_force(v))
-        if self._prev is None:
-            self.q0 = q.copy()
-        else:
-            q_prev, previous = self._prev
-            dq = q - q_prev
-            work = [0.0 if f is None else 0.5 * float((f0 + f) @ dq) for f0, f in zip(previous, forces)]
-            self.w_variable += work[0]
-            self.w_joints += work[1]
-            self.w_damping += work[2]
+        lam = np.array(st.lam, float)
+        if self.last is not None:
             self.steps += 1
-        self._prev = (q, forces)
-        self.last = _Last(st.t, q, v, np.array(st.lam, float), float(info.get("h", 0.0)),
-                          int(info.get("iterations", 0)))
+        self.account.step(q, v, st.t, lam)
+        self.last = _Last(st.t, q, v, lam, float(info["h"]), int(info["iterations"]))
         if self.steps % self.every == 0:
             self._write(self.last)
 
     def _write(self, s: _Last) -> None:
-        asm = self.model.assembly
         row = [self.steps, s.t, s.h, s.iterations]
         for _, dofs in self.sensor_dofs:
             row += list(s.q[dofs]) + list(s.v[dofs])
-        kinetic = 0.5 * float(s.v @ (self.M @ s.v))
-        strain = asm.strain_energy(s.q)
-        dq = s.q - self.q0
-        gravity = 0.0 - float(self.f_gravity @ dq)  # (0.0 -: no -0.0 in the file)
-        w_loads = float(self.f_constant @ dq) + self.w_variable
-        violation = 0.0
-        if self.cs is not None and self.cs.m:
-            violation = float(np.max(np.abs(self.cs.evaluate(s.q, s.t, jacobian=False)[0])))
-        row += [kinetic, strain, gravity, w_loads, self.w_joints, self.w_damping,
-                kinetic + strain + gravity - w_loads - self.w_joints - self.w_damping, violation]
+        energies = self.account.energies(s.q, s.v, s.t)
+        row += [*energies.values(), energies.violation]
         self.rows.append(row)
         self._csv.writerow([repr(float(x)) if not isinstance(x, int) else x for x in row])
         self._file.flush()
@@ -270,8 +210,7 @@ class TimeSeries:
 
     def energies(self) -> dict[str, float]:
         """The energy columns of the last row."""
-        names = ["E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total"]
-        return {n: float(self.rows[-1][self.columns.index(n)]) for n in names} if self.rows else {}
+        return {n: float(self.rows[-1][self.columns.index(n)]) for n in ENERGY_COLUMNS} if self.rows else {}
 
     def plot(self, title: str) -> list[str]:
         """trajectory.png and energy.png; returns the file names."""
@@ -317,7 +256,7 @@ class TimeSeries:
         written.append("trajectory.png")
 
         fig, (ax, bx) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, height_ratios=[3, 1])
-        for name in ("E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total"):
+        for name in ENERGY_COLUMNS:
             values = self.column(name)
             if np.any(values != 0) or name == "E_total":
                 ax.plot(t, values, "-" if name != "E_total" else "k-", lw=1.5 if name == "E_total" else 1,

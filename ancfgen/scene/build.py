@@ -11,42 +11,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ancfgen.model import constraints as joints
+from ancfgen.kernels.specialize import Specialization
+from ancfgen.kernels.variants import variant_info
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints
 from ancfgen.model.element import ElementType
 from ancfgen.model.initial import rigid_velocity
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Mesh, circular_arc, straight_line
-from ancfgen.scene.schema import (
-    BODY_COORDINATES,
-    Arc,
-    BodyClamp,
-    BodyDrive,
-    BodyPin,
-    Clamp,
-    Force,
-    Gravity,
-    Moment,
-    Pin,
-    Prescribe,
-    RheonomicClamp,
-    Scene,
-    SceneError,
-    TransverseFibres,
-)
+from ancfgen.model.mesh import BeamLine, Mesh, arc_stations, element_parameters, line_mesh, section_rule, straight_stations
+from ancfgen.scene.keys import SceneError
+from ancfgen.scene.schema import Arc, Force, Gravity, Moment, Scene
 from ancfgen.solvers.static import StaticResult, solve_static
-
-
-@dataclass(frozen=True)
-class _Offset:
-    """value + motion(t): the parameter of a prescribed coordinate."""
-
-    value: float
-    motion: object = None
-
-    def __call__(self, t: float) -> float:
-        return self.value + (self.motion(t) if self.motion is not None else 0.0)
 
 
 @dataclass
@@ -58,7 +33,6 @@ class Model:
     loads: LoadSet
     constraints: Constraints | None = None  # the joints (None: no [[joint]])
     joint_rows: list[list[int]] = field(default_factory=list)  # constraint rows of each joint
-    gravity: np.ndarray | None = None  # the gravity part of loads.constant (all DOFs)
     v0: np.ndarray | None = None  # initial velocity (all DOFs)
 
     @property
@@ -76,20 +50,24 @@ class Model:
 
     @classmethod
     def from_scene(cls, scene: Scene) -> Model:
-        ch = scene.element
-        element = ElementType(ch.variant, ch.options, ch.quadrature, strategy=ch.strategy)
-        g = scene.geometry
-        if isinstance(g, Arc):
-            mesh = circular_arc(element, g.center, g.radius, math.radians(g.start_angle),
-                                math.radians(g.end_angle), scene.elements, scene.material, scene.section)
-        else:
-            mesh = straight_line(element, g.start, g.end, scene.elements, scene.material, scene.section, g.up)
+        """In one pass: the line and the element's section rule and specialization are decided first, from
+        the scene, so that the element (and any kernel it compiles) is built once."""
+        ch, info = scene.element, variant_info(scene.element.variant)
+        line = _line(scene, info.n_nodes, info.dim)
+        rule = section_rule(info.params, info.dim, scene.section)
+        specialization = None
         if ch.specialize:  # the rule and/or the parameters of the (uniform) mesh compiled in
             fold = next((f for f in ("all", "section") if f in ch.specialize), "none")
-            mesh.element = element = element.specialized(mesh.params[0], quadrature="quadrature" in ch.specialize,
-                                                         fold=fold)
+            first = element_parameters(info.name, info.params, line.lengths[:1], scene.material, scene.section,
+                                       rule)[0]
+            specialization = Specialization.of(info.params, first, quadrature="quadrature" in ch.specialize,
+                                               fold=fold)
+        element = ElementType(ch.variant, ch.options, ch.quadrature, section=rule, specialize=specialization,
+                              strategy=ch.strategy)
+        mesh = line_mesh(element, line, scene.material, scene.section)
+        if specialization:
             try:  # the folded values must be every element's (e.g. lengths that differ by rounding under "all")
-                element.specialization.check(element.variant, element.params, mesh.params)
+                specialization.check(element.variant, element.params, mesh.params)
             except ValueError as err:
                 raise SceneError(f"{scene.source}: [element] specialize = {list(ch.specialize)}: {err}") from None
         bodies = tuple(b.rigid_body() for b in scene.bodies)
@@ -102,29 +80,24 @@ class Model:
                 for i in comps:
                     fixed[mesh.dof(node, name, i)] = True
         asm = Assembly(mesh, fixed, bodies)
-        loads, gravity = LoadSet(mesh, asm.n_dof), LoadSet(mesh, asm.n_dof)
+        loads = LoadSet(mesh, asm.n_dof)
         for ld in scene.loads:
             if isinstance(ld, Force):
                 loads.add_force(scene.node_index(ld.node), ld.value, ld.vector)
             elif isinstance(ld, Moment):
                 loads.add_moment(scene.node_index(ld.node), ld.value, ld.vector)
-            elif isinstance(ld, Gravity):
-                for ls in (loads, gravity):
-                    ls.add_gravity(ld.g)
-                    for k, body in enumerate(bodies):  # m g on the body's x and y
-                        for dof, g in zip(asm.body_dofs(k), ld.g):
-                            if g:
-                                ls.add_dof_force(dof, body.mass * g)
-        model = cls(scene, element, mesh, asm, loads, gravity=gravity.constant)
+            elif isinstance(ld, Gravity):  # on the mesh, and m g on each body's x and y
+                loads.add_gravity(ld.g, [(asm.body_dofs(k), body.mass) for k, body in enumerate(bodies)])
+        model = cls(scene, element, mesh, asm, loads)
         model._add_joints()
         if scene.kind == "dynamic":
             model._initial_velocity()
         return model
 
     def _add_joints(self) -> None:
-        """Build each [[joint]]; an impossible one (unknown vector, redundant with the joints before it or
-        with [[fix]], violated in the reference configuration) is a SceneError naming it."""
-        scene, mesh = self.scene, self.mesh
+        """Build each [[joint]] (ancfgen.scene.joints); an impossible one (unknown vector, redundant with the
+        joints before it or with [[fix]], violated in the reference configuration) is a SceneError naming it."""
+        scene = self.scene
         if not scene.joints:
             return
         cs = Constraints(self.assembly.n_dof)
@@ -133,23 +106,7 @@ class Model:
             key = f"joint[{i}]"
             first = cs.m
             try:
-                if isinstance(jt, BodyPin | BodyClamp | BodyDrive) or isinstance(jt, Prescribe) and jt.body:
-                    self._add_body_joint(cs, jt)
-                elif isinstance(jt, Pin):
-                    joints.pin(cs, mesh, scene.node_index(jt.node),
-                               None if jt.to_node is None else scene.node_index(jt.to_node), jt.at)
-                elif isinstance(jt, Clamp):
-                    joints.clamp(cs, mesh, scene.node_index(jt.node))
-                elif isinstance(jt, RheonomicClamp):
-                    joints.rheonomic_clamp(cs, mesh, scene.node_index(jt.node), jt.angle)
-                elif isinstance(jt, TransverseFibres):
-                    nodes = None if jt.nodes is None else [scene.node_index(n) for n in jt.nodes]
-                    joints.transverse_fibres(cs, mesh, nodes)
-                elif isinstance(jt, Prescribe):
-                    k, comp = scene.node_index(jt.node), self.element.components.index(jt.component)
-                    value = mesh.nodes[k, self.element.vector_index(jt.vector), comp] if jt.value is None \
-                        else jt.value
-                    joints.prescribe(cs, mesh, k, jt.vector, comp, _Offset(float(value), jt.motion))
+                jt.build(self, cs)
                 cs.check(e_ref, self.assembly.free)
             except ConstraintError as err:
                 raise SceneError(f"{scene.source}: [{key}] {err}") from None
@@ -161,42 +118,6 @@ class Model:
                                  f"reference")
             self.joint_rows.append(rows)
         self.constraints = cs
-
-    def _add_body_joint(self, cs: Constraints, jt) -> None:
-        """body_pin, body_clamp, body_drive, and prescribe on a body coordinate."""
-        scene, mesh = self.scene, self.mesh
-        k = scene.body_index(jt.body)
-        body, dofs = self.assembly.bodies[k], self.assembly.body_dofs(k)
-        name = f"body {jt.body}"
-        if isinstance(jt, Prescribe):
-            c = BODY_COORDINATES.index(jt.coordinate)
-            value = body.coordinates[c] if jt.value is None else jt.value
-            cs.add("coordinate", [dofs[c]], [_Offset(float(value), jt.motion)],
-                   label=f"prescribe {name} {jt.coordinate}")
-        elif isinstance(jt, BodyDrive):
-            cs.add("coordinate", [dofs[2]], [_Offset(float(body.angle), jt.angle)], label=f"drive {name}")
-        elif isinstance(jt, BodyPin) and jt.node is None:
-            at = self._body_point(k, jt.point) if jt.at is None else jt.at
-            cs.add("rigid_point_ground2d", dofs, [*jt.point, *at], label=f"pin {name} to ground")
-        else:  # a pin or a clamp to an ANCF node
-            node = scene.node_index(jt.node)
-            r = [mesh.dof(node, "r", i) for i in range(2)]
-            cs.add("rigid_point_node2d", dofs + r, list(jt.point), label=f"pin {name} to node {node}")
-            if isinstance(jt, BodyClamp):
-                if self.element.rotation_component is not None:
-                    raise ConstraintError(f"body_clamp to a node of {self.element.variant} (a rotation angle "
-                                          f"coordinate) is not implemented")
-                for v, vector in enumerate(self.element.node_vectors[1:], start=1):
-                    ref = mesh.nodes[node, v]
-                    angle = float(np.arctan2(ref[1], ref[0])) - body.angle  # in the body frame
-                    cs.add("rigid_slope2d", dofs + [mesh.dof(node, vector, i) for i in range(2)], [angle],
-                           label=f"clamp {name} to node {node} {vector}")
-
-    def _body_point(self, k: int, point) -> np.ndarray:
-        """Where the body point (body frame) is in the initial configuration."""
-        body = self.assembly.bodies[k]
-        c, s = math.cos(body.angle), math.sin(body.angle)
-        return np.array(body.position) + np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
 
     def _initial_velocity(self) -> None:
         """v0 from [initial] (rigid motion; default at rest); it must leave [[fix]] coordinates at rest and
@@ -265,3 +186,12 @@ class Model:
                             progress=progress)
 
 
+
+
+def _line(scene: Scene, n_nodes: int, dim: int) -> BeamLine:
+    """Where the scene's nodes go (ancfgen.model.mesh stations), before any element is built."""
+    g = scene.geometry
+    if isinstance(g, Arc):
+        return arc_stations(n_nodes, dim, g.center, g.radius, math.radians(g.start_angle),
+                            math.radians(g.end_angle), scene.elements)
+    return straight_stations(n_nodes, g.start, g.end, scene.elements, g.up)

@@ -1,0 +1,169 @@
+"""results.json of a run and what ``ancfgen run`` prints, from the model and the solver's result (formats in
+docs/scenes.md): ``write_static`` (with ``shape.png``), ``write_dynamic`` (after the time series, with
+``shape.png``, ``trajectory.png`` and ``energy.png``), ``write_eigen`` (with ``modes.png``)."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ancfgen.post.plots import plot_shapes
+from ancfgen.post.timeseries import TimeSeries, plot_modes
+from ancfgen.scene.build import Model
+from ancfgen.solvers.dynamics import DynamicResult
+from ancfgen.solvers.eigen import EigenResult
+from ancfgen.solvers.static import StaticResult
+
+Log = Callable[..., object]
+
+
+def common(model: Model) -> dict:
+    """The keys every results.json starts with: scene, analysis, element, sizes."""
+    scene, element = model.scene, model.element
+    return {
+        "scene": scene.name,
+        "source": scene.source,
+        "analysis": scene.kind,
+        "element": {"variant": element.variant, "options": element.options,
+                    "quadrature": {t.name: len(t.weights) for t in element.terms},
+                    "strategy": element.strategy,
+                    "specialization": element.specialization.describe() if element.specialization else None},
+        "elements": model.mesh.n_elements,
+        "dofs": {"total": model.assembly.n_dof, "free": model.assembly.n_free,
+                 "constraints": model.constraints.m if model.constraints is not None else 0},
+    }
+
+
+def coordinates(model: Model, e: np.ndarray) -> dict:
+    """Nodal values of a global vector, ``values[node][vector][component]``."""
+    return {"layout": "(node, nodal vector, component)", "node_vectors": model.element.node_vectors,
+            "values": model.mesh.node_values(model.mesh_part(e)).tolist()}
+
+
+def bodies(model: Model, e: np.ndarray, v: np.ndarray) -> dict:
+    """Per [[body]]: mass properties, and its coordinates and velocities at the last time."""
+    out = {}
+    for b, body in zip(model.scene.bodies, model.assembly.bodies):
+        dofs = model.body_dofs(b.name)
+        out[b.name] = {"mass": body.mass, "inertia": body.inertia, "coordinates": ["x", "y", "theta"],
+                       "value": e[dofs].tolist(), "velocity": v[dofs].tolist()}
+    return out
+
+
+def log_sensors(log: Log, sensors: dict) -> None:
+    for name, s in sensors.items():
+        what = f"body {s['body']} (x, y, theta)" if "body" in s else f"{s['vector']}(node {s['node']})"
+        log(f"  {name}: {what} = {np.array2string(np.array(s['value']), precision=9)}"
+            f"  displacement {np.array2string(np.array(s['displacement']), precision=9)}")
+
+
+def stresses(model: Model, e: np.ndarray) -> dict | None:
+    """results.json ``stresses``: the largest axial and shear stress and where (ancfgen.post.stresses); None
+    for a variant without a recovery or a scene without elements."""
+    from ancfgen.post.stresses import stress_summary
+
+    if model.mesh.n_elements == 0:
+        return None
+    section = model.scene.section
+    half_depth = (section.height if section.shape == "rectangle" else section.diameter) / 2
+    try:
+        return stress_summary(model.mesh, model.mesh_part(e), model.scene.material.E, half_depth)
+    except NotImplementedError:
+        return None
+
+
+def _summary(model: Model, message: str, seconds: float, extra: str = "") -> str:
+    return (f"{model.scene.name}: {model.element.variant} x {model.mesh.n_elements}, {model.assembly.n_free} free "
+            f"DOFs{extra}: {message} in {seconds:.3f} s")
+
+
+def write_static(model: Model, result: StaticResult, out_dir: Path, setup: float, log: Log) -> None:
+    scene = model.scene
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sensors = model.sensors(result.e)
+    data = common(model) | {
+        "solver": result.statistics() | {"setup_seconds": setup},
+        "strain_energy": model.assembly.strain_energy(result.e),
+        "sensors": sensors,
+        "coordinates": coordinates(model, result.e),
+    }
+    largest = stresses(model, result.e)
+    if largest is not None:
+        data["stresses"] = largest
+    (out_dir / "results.json").write_text(json.dumps(data, indent=1) + "\n")
+    if scene.output.plot:
+        plot_shapes(model, result.e, out_dir / "shape.png",
+                    f"{scene.name}: {model.element.variant}, {model.mesh.n_elements} elements, "
+                    f"load factor {result.load_factor:.3g}")
+    log(_summary(model, result.message, result.seconds))
+    log_sensors(log, sensors)
+
+
+def write_dynamic(model: Model, result: DynamicResult, series: TimeSeries, out_dir: Path, setup: float,
+                  log: Log) -> None:
+    """After ``series.finish(result)``: results.json from its last state, and the plots."""
+    scene, s = model.scene, model.scene.solver
+    last = series.last
+    e, v = last.q, last.v
+    sensors = model.sensors(e)
+    for name, dofs in series.sensor_dofs:
+        sensors[name]["velocity"] = v[dofs].tolist()
+    data = common(model) | {
+        "solver": result.statistics() | {"setup_seconds": setup, "h": s.h, "rho_inf": s.rho_inf,
+                                         "scheme": s.scheme, "newton": s.newton},
+        "t": last.t,
+        "energies": series.energies(),
+        "max_violation": float(np.max(series.column("violation"))) if series.rows else 0.0,
+        "sensors": sensors,
+        "joints": [{"joint": i, "rows": [model.constraints.labels()[r] for r in rows],
+                    "multipliers": last.lam[rows].tolist()} for i, rows in enumerate(model.joint_rows)],
+        "coordinates": coordinates(model, e),
+        "velocities": coordinates(model, v),
+        "bodies": bodies(model, e, v),
+        "files": {"timeseries": "timeseries.csv", "rows": len(series.rows),
+                  "paraview": "timeseries.pvd" if series.frames else None, "frames": len(series.frames)},
+    }
+    (out_dir / "results.json").write_text(json.dumps(data, indent=1) + "\n")
+    if scene.output.plot:
+        title = f"{scene.name}: {model.element.variant}, {model.mesh.n_elements} elements, t = {last.t:.4g} s"
+        plot_shapes(model, e, out_dir / "shape.png", title)
+        series.plot(title)
+    energies = series.energies()
+    log(_summary(model, result.message, result.seconds,
+                 f", {model.constraints.m if model.constraints else 0} constraints"))
+    if energies:
+        drift = energies["E_total"] - series.rows[0][series.columns.index("E_total")]
+        log(f"  energies at t = {last.t:.6g} s: kinetic {energies['E_kin']:.6g} J, strain "
+            f"{energies['E_strain']:.6g} J; total changed by {drift:.3g} J")
+    log_sensors(log, sensors)
+
+
+def write_eigen(model: Model, result: EigenResult, out_dir: Path, setup: float, log: Log) -> None:
+    scene, s = model.scene, model.scene.solver
+    out_dir.mkdir(parents=True, exist_ok=True)
+    data = common(model) | {"solver": result.statistics() | {"setup_seconds": setup, "about": s.about,
+                                                             "modes": s.modes}}
+    if result.static is not None:
+        data["static"] = result.static.statistics()
+    m = result.modes
+    if m is not None:
+        data |= {
+            "frequencies": m.frequencies.tolist(), "omegas": m.omegas.tolist(), "omega_max": m.omega_max,
+            "frequency_max": m.omega_max / (2 * math.pi), "spread": m.spread,
+            "shapes": {"layout": "(mode, node, nodal vector, component), mass-normalized",
+                       "node_vectors": model.element.node_vectors,
+                       "values": m.shapes.reshape(len(m.shapes), *model.mesh.nodes.shape).tolist()},
+        }
+    data["coordinates"] = coordinates(model, result.e)
+    (out_dir / "results.json").write_text(json.dumps(data, indent=1) + "\n")
+    if m is not None and scene.output.plot:
+        plot_modes(model, m, result.e, out_dir / "modes.png", f"{scene.name}: {model.element.variant}, "
+                   f"{model.mesh.n_elements} elements, about the {s.about}")
+    log(_summary(model, result.message, result.seconds))
+    if m is not None:
+        log("  frequencies [Hz]: " + ", ".join(f"{f:.6g}" for f in m.frequencies))
+        log(f"  omega_max = {m.omega_max:.6g} rad/s, spread omega_max / omega_1 = {m.spread:.6g}")

@@ -1,0 +1,41 @@
+"""``kind = "body_drive"``: a rigid body's angle driven: its initial angle + angle(t) (a coordinate
+constraint on theta)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, ClassVar
+
+from ancfgen.model.profiles import Profile
+from ancfgen.scene.checks import Checks
+from ancfgen.scene.joints import Joint, Offset, profile_key
+from ancfgen.scene.joints.body_pin import BODY
+from ancfgen.scene.keys import Table
+
+if TYPE_CHECKING:
+    from ancfgen.model.constraints import Constraints
+    from ancfgen.scene.build import Model
+
+
+@dataclass(frozen=True)
+class BodyDrive(Joint):
+    """The body's angle: its initial angle + angle(t)."""
+
+    kind: ClassVar[str] = "body_drive"
+    order: ClassVar[int] = 7
+    forms: ClassVar[tuple[Table, ...]] = (Table("joint", (BODY, profile_key("angle", "added to its initial "
+                                                                                   "angle (rad)")),
+                                                "the body's angle: its initial angle + angle(t) (a `coordinate` "
+                                                "constraint on theta)", 'kind = "body_drive"'),)
+
+    body: str
+    angle: Profile
+
+    def check(self, checks: Checks, where: str) -> None:
+        checks.body(f"{where}.body", self.body)
+
+    def build(self, model: Model, cs: Constraints) -> None:
+        k = model.scene.body_index(self.body)
+        cs.add("coordinate", [model.assembly.body_dofs(k)[2]], [Offset(float(model.assembly.bodies[k].angle),
+                                                                        self.angle)],
+               label=f"drive body {self.body}")
