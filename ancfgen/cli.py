@@ -73,10 +73,15 @@ def _generate(args) -> int:
 
 
 def _docs(args) -> int:
+    """docs/elements/<variant>.md from the derivations and (without variants) docs/scenes.md from the scene
+    schema (ancfgen.scene.docs)."""
+    from ancfgen.scene.docs import write_scenes_page
     from ancfgen.symbolic.docs import write_docs
 
     root = repository_root()
     stale = write_docs(args.variants or None, root / "docs" / "elements", check=args.check)
+    if not args.variants:
+        stale += write_scenes_page(root / "docs" / "scenes.md", check=args.check)
     if args.check and stale:
         print(f"ancfgen: {stale} docs page(s) are stale; run `ancfgen docs`", file=sys.stderr)
         return 1
@@ -127,8 +132,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("variants", nargs="*", help="variants (default: all)")
     p.add_argument("--check", action="store_true", help="exit 1 and show the diff if generated/ is stale")
     p.set_defaults(func=_generate)
-    p = sub.add_parser("docs", help="write docs/elements/<variant>.md from the derivations")
-    p.add_argument("variants", nargs="*", help="variants (default: all)")
+    p = sub.add_parser("docs", help="write docs/elements/<variant>.md from the derivations and docs/scenes.md "
+                                    "from the scene schema")
+    p.add_argument("variants", nargs="*", help="variants (default: all, and docs/scenes.md)")
     p.add_argument("--check", action="store_true", help="exit 1 if the committed pages are stale")
     p.set_defaults(func=_docs)
     p = sub.add_parser("bench", help="the benchmark reports of docs/benchmarks/ (work-precision against Exudyn, ...)")

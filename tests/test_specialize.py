@@ -16,14 +16,14 @@ import numpy as np
 import pytest
 
 from ancfgen.kernels import cache as jit
+from ancfgen.kernels.specialize import Specialization
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, line_mesh, straight_line
-from ancfgen.scene.build import Model
 from ancfgen.scene import Scene, SceneError
-from ancfgen.kernels.specialize import Specialization
+from ancfgen.scene.build import Model
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.solvers.static import StaticSettings, solve_static
 
 MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)

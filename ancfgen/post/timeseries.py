@@ -33,9 +33,9 @@ from ancfgen.model.energy import COLUMNS as ENERGY_COLUMNS
 from ancfgen.model.energy import EnergyAccount
 
 if TYPE_CHECKING:
+    from ancfgen.scene.build import Model
     from ancfgen.solvers.dynamics import DynamicResult, State
     from ancfgen.solvers.eigen import Modes
-    from ancfgen.scene.build import Model
 
 
 def read_timeseries(path: str | Path) -> dict[str, np.ndarray]:

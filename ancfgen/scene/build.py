@@ -18,7 +18,15 @@ from ancfgen.model.constraints import ConstraintError, Constraints
 from ancfgen.model.element import ElementType
 from ancfgen.model.initial import rigid_velocity
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import BeamLine, Mesh, arc_stations, element_parameters, line_mesh, section_rule, straight_stations
+from ancfgen.model.mesh import (
+    BeamLine,
+    Mesh,
+    arc_stations,
+    element_parameters,
+    line_mesh,
+    section_rule,
+    straight_stations,
+)
 from ancfgen.scene.keys import SceneError
 from ancfgen.scene.schema import Arc, Force, Gravity, Moment, Scene
 from ancfgen.solvers.static import StaticResult, solve_static

@@ -31,6 +31,7 @@ VECTOR = "list of numbers"
 STRINGS = "list of strings"
 TABLE = "table"
 NODES = "nodes"  # "all" or a non-empty list of node indices
+DIM = "as many as the element's dimension"  # the size of a vector that the element decides (Scene.validate)
 
 
 def alternatives(values) -> str:
@@ -44,7 +45,7 @@ class Key:
     """One key of a scene table. ``default``: REQUIRED, None (optional, no value) or the value taken when the
     key is absent. ``low``/``high``: the range (``closed``: which ends belong to it, e.g. "low" for >=);
     ``choices``: the allowed strings; ``size``: the number of components of a list (an int, checked when
-    read, or a word such as "dim" for a size that the element decides, checked by Scene.validate)."""
+    read, or words for a size that the element or another key decides, e.g. DIM, checked by Scene.validate)."""
 
     name: str
     type: str
@@ -75,7 +76,7 @@ class Key:
             return f"{'<=' if 'high' in self.closed else '<'} {self.high}"
         if isinstance(self.size, int):
             return f"{self.size} components"
-        return ""
+        return self.size or ""
 
     def violation(self, v) -> str | None:
         """Why the (well-typed) value ``v`` is not allowed, or None."""
@@ -119,7 +120,7 @@ class Choice:
     noun: str = ""  # an unknown value is "unknown <noun> 'x'; known: [...]" (default: "must be one of ...")
 
 
-def keys_of(cls: type, notes: Mapping[str, Key] = {}) -> tuple[Key, ...]:  # noqa: B006 (never mutated)
+def keys_of(cls: type, notes: Mapping[str, Key] = {}) -> tuple[Key, ...]:
     """The rows of a settings dataclass, generated from its fields: name, type and default from the field,
     meaning, unit and range from ``notes`` (a Key per field name; a field without one is documented by
     its class). The reader reads such a table "by type"."""

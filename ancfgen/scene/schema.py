@@ -25,6 +25,7 @@ from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Joint, kinds
 from ancfgen.scene.keys import (
     BOOL,
+    DIM,
     INTEGER,
     NUMBER,
     STRING,
@@ -41,6 +42,7 @@ from ancfgen.scene.keys import (
 )
 from ancfgen.solvers.dynamics import DynamicSettings
 from ancfgen.solvers.static import StaticSettings
+
 
 # ---- the records -------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
@@ -175,7 +177,6 @@ class Output:
 
 # ---- the schema: every key, once ---------------------------------------------------------------------------
 _NODE = Key("node", INTEGER, "the node (from 0; negative counts from the end, -1 the last)")
-_SIZE_NOTE = "the element's dimension"
 
 TOP = Table("scene", (Key("name", STRING, "scene name; the default results folder is `results/<name>`"),
                       Key("description", STRING, "free text", "")),
@@ -183,8 +184,8 @@ TOP = Table("scene", (Key("name", STRING, "scene name; the default results folde
 GEOMETRY = Choice("geometry", {
     "line": Table("geometry", (
         Key("start", VECTOR, "the first node: [x, y], or [x, y, z] for spatial elements", unit="m",
-            size="2 or 3"),
-        Key("end", VECTOR, "the last node, as many components as start", unit="m", size="as start"),
+            size="2 or 3 components"),
+        Key("end", VECTOR, "the last node, as many components as start", unit="m", size="as many as start"),
         Key("up", VECTOR, "spatial elements: the direction of r_z (made normal to the line)", (0.0, 0.0, 1.0),
             size=3)),
         "straight beam line", 'kind = "line"', Line),
@@ -236,14 +237,14 @@ FIX = Table("fix", (_NODE, Key("coordinates", STRINGS, "nodal vectors held (\"r\
                                                        "one (\"r_x.y\")")),
             "coordinates held at their reference values (array of tables)", record=Fix)
 LOAD = Choice("load", {
-    "force": Table("load", (_NODE, Key("value", VECTOR, "[Fx, Fy] (or [Fx, Fy, Fz])", unit="N", size="dim"),
+    "force": Table("load", (_NODE, Key("value", VECTOR, "[Fx, Fy] (or [Fx, Fy, Fz])", unit="N", size=DIM),
                             Key("vector", STRING, "the nodal vector it acts on (on a gradient: a generalized "
                                                   "force)", "r")),
                    "a nodal force", 'kind = "force"', Force),
     "moment": Table("load", (_NODE, Key("value", NUMBER, "counter-clockwise", unit="N m"),
                              Key("vector", STRING, "the gradient whose angle it turns (see below)", "r_x")),
                     "a planar nodal moment", 'kind = "moment"', Moment),
-    "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size="dim"),),
+    "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size=DIM),),
                      "closed-form element gravity vectors, and m g on each rigid body's x and y",
                      'kind = "gravity"', Gravity),
 }, "loads (array of tables)")
@@ -271,8 +272,8 @@ SENSOR_FORMS = (
 )
 INITIAL = Table("initial", (
     Key("angular_velocity", NUMBER, "ω, counter-clockwise", 0.0, "rad/s"),
-    Key("center", VECTOR, "the centre of the rotation", (0.0, 0.0), "m", size="dim"),
-    Key("velocity", VECTOR, "the translation", (0.0, 0.0), "m/s", size="dim")),
+    Key("center", VECTOR, "the centre of the rotation", (0.0, 0.0), "m", size=DIM),
+    Key("velocity", VECTOR, "the translation", (0.0, 0.0), "m/s", size=DIM)),
     "rigid initial motion of the mesh and every body, v = velocity + ω × (x − center); dynamic only",
     record=Initial)
 _STATIC_NOTES = {

@@ -304,8 +304,8 @@ def run_case(case: Case) -> dict:
     """Run one case into its folder (results.json as ``ancfgen run`` writes it, and run.log); returns its
     row: converged, message, wall seconds, and the main outputs of results.json (``outputs``). Any failure
     is caught and reported in the row (``error``) so that the rest of the sweep goes on."""
-    from ancfgen.study.run import run_scene
     from ancfgen.scene import Scene
+    from ancfgen.study.run import run_scene
 
     t0, lines = time.perf_counter(), []
 

@@ -13,15 +13,39 @@ import importlib
 import pkgutil
 from dataclasses import dataclass
 from functools import cache
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 from ancfgen.model.profiles import ConstantRate, Harmonic, Profile, SpinUp
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.keys import NUMBER, REQUIRED, TABLE, Choice, Key, Reader, Table
 
 if TYPE_CHECKING:
+    from ancfgen.model.assembly import Assembly
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
+    from ancfgen.model.element import ElementType
+    from ancfgen.model.mesh import Mesh
+
+
+class _Indices(Protocol):
+    def node_index(self, node: int) -> int: ...
+
+    def body_index(self, name: str) -> int: ...
+
+
+class Built(Protocol):
+    """What a joint's build reads of the model being built (ancfgen.scene.build.Model)."""
+
+    @property
+    def scene(self) -> _Indices: ...
+
+    @property
+    def mesh(self) -> Mesh: ...
+
+    @property
+    def element(self) -> ElementType: ...
+
+    @property
+    def assembly(self) -> Assembly: ...
 
 _KINDS: dict[str, type[Joint]] = {}
 
@@ -49,7 +73,7 @@ class Joint:
         """The checks that need the whole scene (node ranges, vector names, bodies)."""
         raise NotImplementedError
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         """Add its constraints to ``cs``; ConstraintError for an impossible one."""
         raise NotImplementedError
 

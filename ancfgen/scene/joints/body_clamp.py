@@ -10,13 +10,12 @@ import numpy as np
 
 from ancfgen.model.constraints import ConstraintError
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint
+from ancfgen.scene.joints import Built, Joint
 from ancfgen.scene.joints.body_pin import BODY, POINT, pin_to_node
 from ancfgen.scene.keys import INTEGER, Key, Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 
 @dataclass(frozen=True)
@@ -41,7 +40,7 @@ class BodyClamp(Joint):
         checks.size(f"{where}.point", self.point, 2)
         checks.node(f"{where}.node", self.node)
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         node = pin_to_node(model, cs, self.body, self.point, self.node)
         element, mesh = model.element, model.mesh
         if element.rotation_component is not None:

@@ -8,13 +8,12 @@ from typing import TYPE_CHECKING, ClassVar
 
 from ancfgen.model.profiles import Profile
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint, Offset, profile_key
+from ancfgen.scene.joints import Built, Joint, Offset, profile_key
 from ancfgen.scene.joints.body_pin import BODY
 from ancfgen.scene.keys import Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 
 @dataclass(frozen=True)
@@ -34,7 +33,7 @@ class BodyDrive(Joint):
     def check(self, checks: Checks, where: str) -> None:
         checks.body(f"{where}.body", self.body)
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         k = model.scene.body_index(self.body)
         cs.add("coordinate", [model.assembly.body_dofs(k)[2]], [Offset(float(model.assembly.bodies[k].angle),
                                                                         self.angle)],

@@ -10,12 +10,11 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint
+from ancfgen.scene.joints import Built, Joint
 from ancfgen.scene.keys import INTEGER, STRING, VECTOR, Key, Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 BODY = Key("body", STRING, "the body's name")
 POINT = Key("point", VECTOR, "the body point, in the body frame from the centre of mass", unit="m", size=2)
@@ -50,7 +49,7 @@ class BodyPin(Joint):
                 checks.fail(where, "give either node or at, not both")
         checks.size(f"{where}.at", self.at, 2)
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         k = model.scene.body_index(self.body)
         dofs, name = model.assembly.body_dofs(k), f"body {self.body}"
         if self.node is None:
@@ -60,14 +59,14 @@ class BodyPin(Joint):
         pin_to_node(model, cs, self.body, self.point, self.node)
 
 
-def body_point(model: Model, k: int, point: tuple[float, ...]) -> np.ndarray:
+def body_point(model: Built, k: int, point: tuple[float, ...]) -> np.ndarray:
     """Where the point (body frame) of body k is in the initial configuration."""
     body = model.assembly.bodies[k]
     c, s = math.cos(body.angle), math.sin(body.angle)
     return np.array(body.position) + np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
 
 
-def pin_to_node(model: Model, cs: Constraints, body: str, point: tuple[float, ...], node: int) -> int:
+def pin_to_node(model: Built, cs: Constraints, body: str, point: tuple[float, ...], node: int) -> int:
     """The body point on the node's position (rigid_point_node2d); returns the node's index."""
     k, node = model.scene.body_index(body), model.scene.node_index(node)
     r = [model.mesh.dof(node, "r", i) for i in range(2)]

@@ -7,12 +7,11 @@ from typing import TYPE_CHECKING, ClassVar
 
 from ancfgen.model import constraints
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint
+from ancfgen.scene.joints import Built, Joint
 from ancfgen.scene.keys import INTEGER, Key, Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 
 @dataclass(frozen=True)
@@ -30,5 +29,5 @@ class Clamp(Joint):
     def check(self, checks: Checks, where: str) -> None:
         checks.node(f"{where}.node", self.node)
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         constraints.clamp(cs, model.mesh, model.scene.node_index(self.node))

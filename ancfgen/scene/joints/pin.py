@@ -7,12 +7,11 @@ from typing import TYPE_CHECKING, ClassVar
 
 from ancfgen.model import constraints
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint
-from ancfgen.scene.keys import INTEGER, VECTOR, Key, Table
+from ancfgen.scene.joints import Built, Joint
+from ancfgen.scene.keys import DIM, INTEGER, VECTOR, Key, Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 
 @dataclass(frozen=True)
@@ -25,7 +24,7 @@ class Pin(Joint):
         Key("node", INTEGER, "the pinned node"),
         Key("to_node", INTEGER, "the node it is pinned to (not with at)", None),
         Key("at", VECTOR, "the ground point it is pinned to (not with to_node; default: where the node starts)",
-            None, "m", size="dim")),
+            None, "m", size=DIM)),
         "the node's position held at its reference position (or `at`), or equal to the position of "
         "`to_node` (pin_ground / pin_nodes)", 'kind = "pin"'),)
 
@@ -43,7 +42,7 @@ class Pin(Joint):
                 checks.fail(f"{where}.to_node", "a node cannot be pinned to itself")
         checks.size(f"{where}.at", self.at, checks.info.dim)
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         index = model.scene.node_index
         constraints.pin(cs, model.mesh, index(self.node), None if self.to_node is None else index(self.to_node),
                         self.at)

@@ -9,12 +9,11 @@ from typing import TYPE_CHECKING, ClassVar
 from ancfgen.model import constraints
 from ancfgen.model.profiles import Profile
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint, Offset, profile_key
+from ancfgen.scene.joints import Built, Joint, Offset, profile_key
 from ancfgen.scene.keys import INTEGER, NUMBER, STRING, Key, Reader, Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 BODY_COORDINATES = ("x", "y", "theta")
 _VALUE = Key("value", NUMBER, "the coordinate's value (default: its reference value; m, or rad for theta)", None)
@@ -75,7 +74,7 @@ class Prescribe(Joint):
         checks.vector(f"{where}.vector", self.vector)
         checks.component(f"{where}.component", self.component)
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         if self.body is not None:
             k = model.scene.body_index(self.body)
             c = BODY_COORDINATES.index(self.coordinate)

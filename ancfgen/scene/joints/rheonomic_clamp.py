@@ -8,12 +8,11 @@ from typing import TYPE_CHECKING, ClassVar
 from ancfgen.model import constraints
 from ancfgen.model.profiles import Profile
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint, profile_key
+from ancfgen.scene.joints import Built, Joint, profile_key
 from ancfgen.scene.keys import INTEGER, Key, Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 
 @dataclass(frozen=True)
@@ -37,5 +36,5 @@ class RheonomicClamp(Joint):
         if checks.info.dim != 2:
             checks.fail(f"{where}.kind", "the rheonomic clamp is planar")
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         constraints.rheonomic_clamp(cs, model.mesh, model.scene.node_index(self.node), self.angle)

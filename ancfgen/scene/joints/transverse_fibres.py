@@ -7,12 +7,11 @@ from typing import TYPE_CHECKING, ClassVar
 
 from ancfgen.model import constraints
 from ancfgen.scene.checks import Checks
-from ancfgen.scene.joints import Joint
+from ancfgen.scene.joints import Built, Joint
 from ancfgen.scene.keys import NODES, Key, Table
 
 if TYPE_CHECKING:
     from ancfgen.model.constraints import Constraints
-    from ancfgen.scene.build import Model
 
 
 @dataclass(frozen=True)
@@ -35,6 +34,6 @@ class TransverseFibres(Joint):
         for n in self.nodes or ():
             checks.node(f"{where}.nodes", n)
 
-    def build(self, model: Model, cs: Constraints) -> None:
+    def build(self, model: Built, cs: Constraints) -> None:
         nodes = None if self.nodes is None else [model.scene.node_index(n) for n in self.nodes]
         constraints.transverse_fibres(cs, model.mesh, nodes)

@@ -1,0 +1,387 @@
+"""docs/scenes.md, generated: every key of a scene (ancfgen.scene.schema and the joint kinds of
+ancfgen.scene.joints, as declared), every element variant (ancfgen.kernels.variants), and the text around
+them (the blocks below: what is not schema -- how a moment does work, the results folder, sweeps).
+``ancfgen docs`` writes the page, ``ancfgen docs --check`` fails when the committed one is stale.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+from ancfgen.kernels.variants import available_variants, variant_info
+from ancfgen.scene.joints import PROFILES, kinds
+from ancfgen.scene.keys import NODES, REQUIRED, STRINGS, Choice, Key, Table, alternatives
+from ancfgen.scene.schema import (
+    BODY_FORMS,
+    ELEMENT,
+    FIX,
+    GEOMETRY,
+    INITIAL,
+    LOAD,
+    MATERIAL,
+    MESH,
+    OUTPUT,
+    SECTION,
+    SENSOR_FORMS,
+    SOLVER,
+    TOP,
+)
+
+
+def _toml(v) -> str:
+    """A default as it would be written in the file."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, tuple | list):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{}" if not v else "{ " + ", ".join(f"{k} = {_toml(x)}" for k, x in v.items()) + " }"
+    return repr(v)
+
+
+def _type(k: Key) -> str:
+    if k.choice is not None:
+        return f"{k.choice.name} table"
+    if k.type == NODES:
+        return '"all" or list of integers'
+    return k.type
+
+
+def _default(k: Key) -> str:
+    if k.default is REQUIRED:
+        return "required"
+    return "—" if k.default is None else f"`{_toml(k.default)}`"
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def key_table(table: Table, skip: Iterable[str] = ()) -> str:
+    """One markdown table: key, type, default, allowed, unit, meaning."""
+    lines = ["| key | type | default | allowed | unit | meaning |", "|---|---|---|---|---|---|"]
+    for k in table.keys:
+        if k.name in skip:
+            continue
+        allowed = k.allowed()
+        if k.type == STRINGS and k.choices:
+            allowed = "each of " + allowed
+        lines.append(f"| `{k.name}` | {_type(k)} | {_default(k)} | {_cell(allowed)} | {k.unit} | "
+                     f"{_cell(k.meaning)} |")
+    return "\n".join(lines)
+
+
+def _forms(title: str, forms: Iterable[Table], meaning: str, skip: Iterable[str] = ()) -> str:
+    out = [f"### {title}", "", meaning[0].upper() + meaning[1:] + "." if meaning else ""]
+    for form in forms:
+        head = f"`{form.when}`: " if form.when else ""
+        out += ["", f"{head}{form.meaning}.", "", key_table(form, skip)]
+    return "\n".join(out)
+
+
+def _section(title: str, part: Table | Choice | tuple[Table, ...], meaning: str = "") -> str:
+    if isinstance(part, Choice):
+        return _forms(title, part.forms.values(), part.meaning)
+    if isinstance(part, tuple):
+        return _forms(title, part, meaning)
+    return "\n".join([f"### {title}", "", f"{part.meaning[0].upper()}{part.meaning[1:]}.", "", key_table(part)])
+
+
+def variants_table() -> str:
+    """Every element variant: name, title, options (default first), nodal vectors, components, terms."""
+    lines = ["| variant | title | options (the first value is the default) | nodal vectors | components | "
+             "energy terms (quadrature keys) |", "|---|---|---|---|---|---|"]
+    for name in available_variants():
+        info = variant_info(name)
+        options = "; ".join(f"`{k}`: " + ", ".join(f"`{v}`" for v in vs) for k, vs in info.options.items()) or "—"
+        lines.append(f"| [`{name}`](elements/{name}.md) | {_cell(info.title)} | {options} | "
+                     f"{', '.join(info.vector_names)} | {', '.join(info.components)} | "
+                     f"{', '.join(info.term_names())} |")
+    return "\n".join(lines)
+
+
+def _key(table: Table, name: str) -> str:
+    """`name` (its allowed values and default), for the text."""
+    k = table.key(name)
+    facts = [f for f in (k.allowed(), f"default {_toml(k.default)}" if k.default not in (REQUIRED, None) else "")
+             if f]
+    return f"`{name}`" + (f" ({', '.join(facts)})" if facts else "")
+
+
+def render_scenes_page() -> str:
+    dynamic = SOLVER.forms["dynamic"]
+    joints = kinds()
+    joint_forms = [f for cls in joints.values() for f in cls.forms]
+    parts = [
+        INTRO,
+        "## Schema",
+        SCHEMA_NOTE,
+        _section("Top level", TOP),
+        _section("`[geometry]`", GEOMETRY),
+        _section("`[mesh]`", MESH),
+        _section("`[element]`", ELEMENT),
+        "#### Element variants\n\n" + variants_table(),
+        _section("`[material]`", MATERIAL),
+        _section("`[section]`", SECTION),
+        _section("`[[fix]]`", FIX),
+        _section("`[[load]]`", LOAD),
+        LOADS_TEXT,
+        _section("`[[sensor]]`", SENSOR_FORMS, "what a run reports (array of tables)"),
+        _section("`[initial]`", INITIAL),
+        _section("`[output]`", OUTPUT),
+        "### Analyses: `[solver]`\n\n" + ANALYSES_TEXT.strip().format(
+            kinds=alternatives(SOLVER.forms), default=_toml(SOLVER.default), output_every=_key(dynamic, "output_every")),
+        "\n\n".join(f"`{f.when}`: {f.meaning}.\n\n{key_table(f)}" for f in SOLVER.forms.values()),
+        "### Joints: `[[joint]]`\n\n" + JOINTS_TEXT.strip(),
+        "\n\n".join(f"`{f.when}`: {f.meaning}.\n\n{key_table(f)}" for f in joint_forms),
+        "#### Profiles\n\n" + PROFILES.meaning[0].upper() + PROFILES.meaning[1:] + "; a profile is a table "
+        "with its `kind`, e.g. `angle = { kind = \"spin_up\", omega_s = 6.0, T_s = 15.0 }`.\n\n"
+        + "\n\n".join(f"`{f.when}`: f(t) = {f.meaning}.\n\n{key_table(f)}" for f in PROFILES.forms.values()),
+        BODY_JOINTS_TEXT,
+        _section("Rigid bodies: `[[body]]`", BODY_FORMS, BODIES_MEANING),
+        BODIES_TEXT,
+        MOMENT_TEXT,
+        RESULTS_TEXT,
+        SWEEPS_TEXT,
+    ]
+    return "\n\n".join(p.strip("\n") for p in parts) + "\n"
+
+
+def write_scenes_page(path: Path, check: bool = False, log: Callable[[str], object] = print) -> int:
+    """Write (or with check=True compare against) docs/scenes.md; returns 1 if it was stale, else 0."""
+    text = render_scenes_page()
+    old = path.read_text() if path.exists() else None
+    if old == text:
+        return 0
+    if check and old is None:
+        log(f"{path}: missing")
+    elif check:
+        diff = difflib.unified_diff(old.splitlines(True), text.splitlines(True), f"committed/{path.name}",
+                                    f"schema/{path.name}", n=1)
+        log("".join(list(diff)[:80]))
+    else:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+        log(f"  wrote {path}")
+    return 1
+
+
+# ---- the text around the tables -------------------------------------------------------------------------------
+INTRO = """
+# Scenes and results
+
+A scene says what to solve. It is a TOML file (`ancfgen run SCENE.toml`) or the same objects built in Python
+(`ancfgen.scene.Scene`, then `ancfgen.study.run.run_scene(scene, out_dir)`). Examples: [`scenes/`](../scenes/).
+
+<!-- generated by `ancfgen docs` from ancfgen/scene (the schema tables and ancfgen/scene/docs.py); do not edit -->
+"""
+
+SCHEMA_NOTE = f"""
+Every key of a scene file, as the reader declares it (`ancfgen/scene/schema.py`, the joints in
+`ancfgen/scene/joints/`). "required" keys must be given; a default of — means no value. Node indices count
+from 0; negative indices count from the end (`-1` is the last node). Unknown keys, missing values and
+impossible values (a value outside its allowed range, a node out of range, an unknown variant, option, term
+or nodal vector) stop with an error that names the file and the key, e.g.
+`scenes/x.toml: [material.E] must be {MATERIAL.key("E").allowed()}, got -1.0`; `ancfgen run` then exits with
+status 2 and writes nothing.
+"""
+
+LOADS_TEXT = """
+All loads are scaled together by the load factor of the static solver, from 0 to 1. In a dynamic analysis
+they act at full value from t = 0 (dead loads; a moment follows its node's rotation as below).
+"""
+
+ANALYSES_TEXT = """
+The `kind` of `[solver]` is {kinds} (default `{default}`). The static and eigen settings are the fields of
+`ancfgen.solvers.static.StaticSettings` (with 0 < `min_step` <= `initial_step` <= `max_step`,
+`initial_step` <= 1, `growth` >= 1, `max_iterations` >= 1, positive tolerances), the dynamic ones those of
+`ancfgen.solvers.dynamics.DynamicSettings`, read by their type, and {output_every}.
+
+Dynamic and eigen analyses need a mass (`rho` > 0). A static analysis has no joints (use `[[fix]]`), and
+`about = "static"` none either (its static solve knows `[[fix]]` only).
+"""
+
+JOINTS_TEXT = """
+Each `[[joint]]` has a `kind` (one module of `ancfgen/scene/joints/` each); node indices as above. Joints are
+for dynamic and eigen analyses. They are built with `ancfgen.model.constraints` and checked when the model is
+built: a joint that is redundant with the joints before it or with `[[fix]]` (e.g. a clamp on a node whose
+position is already fixed), or that the reference configuration violates at t = 0 (a pin `at` a point away
+from its node), stops with an error naming `[joint[i]]`.
+"""
+
+BODY_JOINTS_TEXT = """
+Body joints name their body by `name`; an unknown name, a `point` or `at` that is not a 2-vector, or a node
+out of range is an error naming the key, and a body joint that the initial configuration violates (a
+`body_pin` whose point is not on its node) or that repeats another (a `body_clamp` on a node already pinned
+to the body, a `prescribe` of a driven theta) stops as above.
+
+The initial velocity must fit the joints: G v0 + ∂g/∂t = 0 at t = 0, and zero on `[[fix]]` coordinates;
+otherwise the scene stops with an error naming `[initial]`. A hub turning at a constant rate therefore needs
+`[initial] angular_velocity` = its rate and `center` = the hub.
+"""
+
+BODIES_MEANING = ("planar rigid bodies (dynamic analyses only; array of tables), each with the coordinates "
+                  "(x, y, theta) of its centre of mass and its orientation, and the constant mass matrix "
+                  "diag(m, m, J) (`ancfgen.model.rigid.RigidBody2D`, appended after the mesh's coordinates in "
+                  "`ancfgen.model.assembly.Assembly`). It has no stiffness: it moves as its joints, loads and "
+                  "initial motion say")
+
+BODIES_TEXT = """
+Gravity loads act on each body with m g on its x and y (and enter `V_gravity`); the `[initial]` rigid motion
+gives each body v = v0 + ω × (x − c) and θ' = ω. A body sensor (`[[sensor]] name = "crank", body = "crank"`)
+writes the columns `<name>.x`, `<name>.y`, `<name>.theta` (rad, continuous: not wrapped to ±π) and
+`<name>.vx`, `<name>.vy`, `<name>.vtheta` to `timeseries.csv`, and `results.json` holds its `value`
+(x, y, theta), `displacement` and `velocity`. `results.json` also lists every body under `bodies` (mass,
+inertia, last `value` and `velocity`). The VTU frames hold the ANCF centre line only; `shape.png` and
+`trajectory.png` draw each body as a segment of its length through its centre of mass (a dot for a body
+without a length) with its name.
+
+Rigid bodies need a dynamic analysis: a static scene holds coordinates with `[[fix]]` only, which cannot
+hold a body, and a free body has no equilibrium (its stiffness is zero), so a static or eigen scene with a
+`[[body]]` stops with an error naming `[body]` (the eigen analysis handles the ANCF mesh only). Example:
+[`scenes/slider_crank.toml`](../scenes/slider_crank.toml), the flexible slider-crank of
+`ancfgen.model.mechanisms.slider_crank` (tests/test_scene_bodies.py checks that both give the same slider
+position).
+"""
+
+MOMENT_TEXT = """
+### How a moment does work on an ANCF node
+
+ANCF nodes have no rotation coordinate. A planar moment M acts on the orientation of one of the node's
+gradient vectors v (the slope r_x for a cable; r_x or r_y for the fully-parameterized beam), whose angle is
+theta = atan2(v_2, v_1). Its virtual work M delta(theta), with delta(theta) = (v x delta v) / |v|², gives the
+generalized force M (-v_2, v_1) / |v|² on the two coordinates of v. It follows the node's rotation (so a
+moment of 2 pi EI / L rolls a cantilever into a full circle), is conservative (potential -M theta), and its
+Jacobian enters the Newton tangent. Both are derived in `symbolic/loads.py` and emitted to `generated/loads.py`.
+
+The geometrically exact beams (`geb2d`, `geb2d_quadratic`) do have one: their nodal vector `r` has the
+components x, y, theta. A moment is then the constant generalized force M on theta (give no `vector`, or
+`vector = "r"`); `[[fix]] coordinates = ["r"]` clamps a node (x, y and theta), `["r.x", "r.y"]` pins it, and
+`r.theta` is a component for fixes, prescriptions and sensors. Forces and gravity act on x and y.
+"""
+
+RESULTS_TEXT = """
+## Results folder
+
+### Static analysis
+
+`results.json`:
+
+| key | content |
+|---|---|
+| `scene`, `source` | scene name and file |
+| `analysis` | `"static"`, `"dynamic"` or `"eigen"` |
+| `element` | variant, options, Gauss points per term, kernel strategy, specialization |
+| `elements`, `dofs` | number of elements; total (mesh and rigid bodies) and free DOFs, and constraint rows (joints) |
+| `solver` | `converged`, `message`, reached `load_factor`, accepted and rejected steps, Newton iterations, seconds, and per step: load factor, iterations, final residual norm and increment |
+| `strain_energy` | at the final state (J) |
+| `sensors` | per sensor: node, vector, `value` and `displacement` (value minus reference) |
+| `coordinates` | final nodal coordinates, `values[node][vector][component]`, vectors named in `node_vectors` |
+| `stresses` | the largest `axial` and `shear` stress (`value`, `element`, parametric `xi`, deformed `position`), sampled at 3 Gauss points along each element and at the section's faces and centre (`ancfgen.post.stresses.stress_summary`): cables E (eps - y kappa) at y = ±half depth (no shear); planar continuum beams S_11 and \\|S_12\\| (2nd Piola-Kirchhoff, section frame); spatial beams Publication II's E E_xx and \\|(S_xy, S_xz)\\| (parabolic transverse shear plus torsion) |
+
+`shape.png`: the reference and deformed centre lines, interpolated with the element's shape functions.
+
+When the solver stops early, `converged` is false, the message says where and why, and every value is that
+of the last converged load step (never a NaN); `ancfgen run` exits with status 1.
+
+### Dynamic analysis
+
+Written as the run goes, so that an interrupted run (Ctrl-C: `ancfgen run` writes what it has and exits with
+status 130) or a failed one (the step size fell below `h_min`) keeps every step it computed:
+
+`timeseries.csv`: one header line, then a row at t = 0, every `output_every` steps, and at the last computed
+step; each row is flushed when written. Columns (SI units):
+
+| column | content |
+|---|---|
+| `step` | accepted steps so far |
+| `t` | time (s) |
+| `h` | size of the step that reached t (s; 0 in the first row) |
+| `iterations` | Newton iterations of that step |
+| `<sensor>.x`, `<sensor>.y` | the sensor's nodal vector (position for `r`, slope for `r_x`, ...) |
+| `<sensor>.vx`, `<sensor>.vy` | its time derivative |
+| `<sensor>.x`, `.y`, `.theta`, `.vx`, `.vy`, `.vtheta` | a body sensor: the body's coordinates (theta in rad) and their time derivatives |
+| `E_kin` | kinetic energy v^T M v / 2 (J) |
+| `E_strain` | strain energy (J) |
+| `V_gravity` | potential of the gravity load, −f_g · (q − q_0) (J) |
+| `W_loads` | work of the other applied loads since t = 0 (J) |
+| `W_joints` | work of the joints' reaction forces −G^T λ since t = 0 (J): the energy a rheonomic joint puts in; about 0 for fixed joints |
+| `W_damping` | work of the Rayleigh damping forces −D v since t = 0 (J, <= 0; 0 without damping) |
+| `E_total` | E_kin + E_strain + V_gravity − W_loads − W_joints − W_damping: kinetic plus strain energy minus the work of all non-elastic forces; constant for the exact solution, so its change is the integrator's energy error (numerical dissipation for rho_inf < 1) |
+| `violation` | max \\|g(q, t)\\| over the joints' constraint rows (m for positions) |
+
+The energies are kept by `ancfgen.model.energy.EnergyAccount`. The work of constant forces is f · (q − q_0),
+exact; the work of nodal moments, of the joints and of the damping is summed every step (not only every row)
+by the trapezoidal rule in the displacement, (f_n + f_{n+1}) · (q_{n+1} − q_n) / 2.
+
+`timeseries.pvd` and `vtu/frame_NNNNNN.vtu`: a ParaView time series (open the `.pvd`). Each frame is a VTK
+XML unstructured grid (ASCII) holding one polyline through the centre line, interpolated with the element's
+shape functions (12 points per element), with point data `displacement` and `velocity` (3 components, z = 0);
+one frame every `vtu_every` rows and the last state. The collection is rewritten after each frame.
+
+At the end, `results.json`:
+
+| key | content |
+|---|---|
+| `scene`, `source`, `analysis`, `element`, `elements`, `dofs` | as for static |
+| `solver` | `converged`, `message`, reached `t_end`, accepted and rejected steps, Newton iterations, factorizations, seconds; `h`, `rho_inf`, `scheme`, `newton` |
+| `t`, `energies` | the last time and its energy columns |
+| `max_violation` | largest `violation` over the rows |
+| `sensors` | per sensor: node, vector, `value`, `displacement`, `velocity` at the last time (a body sensor: `body`, and (x, y, theta) for each) |
+| `bodies` | per rigid body: `mass`, `inertia`, and its `value` (x, y, theta) and `velocity` at the last time |
+| `joints` | per joint: its constraint rows' labels and their multipliers λ at the last time |
+| `coordinates`, `velocities` | last nodal coordinates and velocities, layout as for static |
+| `files` | the time series file and its number of rows, the `.pvd` and its number of frames |
+
+and, unless `plot = false`: `shape.png` (reference and last shape), `trajectory.png` (the paths of the
+position sensors in the plane, and every sensor component over time) and `energy.png` (the energy columns
+over time, and the relative change of `E_total`).
+
+`ancfgen run` exits with status 0 when the run reached `t_end`, 1 when it stopped early (the message says
+where and why), 2 for a scene error.
+
+### Eigen analysis
+
+`results.json`: the common keys, `solver` (`converged`, `message`, seconds, `about`, `modes`), `static` (the
+static solve's statistics, for `about = "static"`), `frequencies` (Hz, ascending), `omegas` (rad/s; a negative
+value is an unstable mode, ω = −sqrt(\\|λ\\|)), `omega_max` and `frequency_max` (the highest natural frequency of
+the discrete model), `spread` (omega_max / the lowest non-zero ω), `shapes` (mass-normalized mode shapes,
+`values[mode][node][vector][component]`), and `coordinates` (the configuration linearized about). `modes.png`:
+the first six mode shapes drawn on that configuration, scaled to 10 % of the beam's length.
+"""
+
+SWEEPS_TEXT = """
+## Sweeps
+
+`ancfgen sweep SCENE.toml --vary KEY=V1,V2,... [--vary KEY2=...] [--scheduler S] [--out DIR]` runs the scene
+once for every combination of the values (the cartesian product; the first `--vary` varies slowest):
+
+```
+ancfgen sweep scenes/cantilever.toml --vary mesh.elements=4,8,16 --vary material.E=2.07e11,1e12
+```
+
+- `KEY` is a dotted path into the scene file: tables by name, arrays by a 0-based index (`load.0.value`,
+  `fix.0.node`, `load.0.value.1` for one component, `element.options.axial_strain`). The key must be set in
+  the file (defaults are not keys: add the key with its base value first); an unknown key or index stops
+  with an error naming it and the file, before anything runs.
+- Values are read as TOML values: `8` an integer, `2.07e11` a float, `true` a boolean, `"biot"` or bare
+  `biot` a string, `[0.0, -1e5]` an array (`--vary "load.0.value=[0,-1e5],[0,-2e5]"`).
+- Each case is validated and run like `ancfgen run` into `DIR/<n>-<key>=<value>_.../` (`results.json` and the
+  plots, plus `run.log`, the case's log); `DIR` defaults to `results/<scene file>_sweep`. A case whose values
+  are invalid (a scene error), that does not converge or that raises is a row of the table with its message;
+  the others go on. Exit status: 0 when every case converged, 1 otherwise, 2 for a bad `--vary` or scene.
+- `DIR/summary.csv` (full precision) and `DIR/summary.md`: one row per case with the varied values,
+  `converged`, `wall_seconds` (the case's whole run), the solver's effort from `results.json` (`load_factor`
+  or `t_end`, `newton_iterations`, steps, `seconds`), the analysis' scalars (`strain_energy`; `E_kin`,
+  `E_strain`, `E_total`, `max_violation`; `f1`... and `frequency_max`), each sensor's value by component
+  (`tip.x`, `tip.y`; a body's `.theta`) and the message.
+- `--scheduler`: `local` (default) starts a Dask cluster on this machine with one single-threaded worker
+  process per core (at most one per case); an address (`tcp://host:8786`) uses a running Dask scheduler, whose
+  workers must have ancfgen installed and see `DIR`; `serial` runs the cases one by one in this process (also
+  the fallback, with a note, when Dask is not installed: `python -m pip install -e '.[scale]'`). Progress is
+  printed as cases finish.
+"""
