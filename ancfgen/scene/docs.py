@@ -93,8 +93,8 @@ def _section(title: str, part: Table | Choice | tuple[Table, ...], meaning: str 
 
 def variants_table() -> str:
     """Every element variant: name, title, options (default first), nodal vectors, components, terms."""
-    lines = ["| variant | title | options (the first value is the default) | nodal vectors | components | "
-             "energy terms (quadrature keys) |", "|---|---|---|---|---|---|"]
+    lines = [("| variant | title | options (the first value is the default) | nodal vectors | components | "
+              "energy terms (quadrature keys) |"), "|---|---|---|---|---|---|"]
     for name in available_variants():
         info = variant_info(name)
         options = "; ".join(f"`{k}`: " + ", ".join(f"`{v}`" for v in vs) for k, vs in info.options.items()) or "—"

@@ -565,9 +565,10 @@ def _validate_load(checks: Checks, ld: Load, key: str) -> None:
 
 
 def _check_record(fail, table: Table, record: Any, where: str) -> None:
-    """The range and choice of every key of ``table`` that ``record`` (a record or a dict) holds."""
+    """The range and choice of every key of ``table`` in ``record`` (a record with those fields, or a dict)."""
+    values = record if isinstance(record, dict) else vars(record)
     for key in table.keys:
-        value = record.get(key.name) if isinstance(record, dict) else getattr(record, key.name, None)
+        value = values[key.name]
         why = key.violation(value) if value is not None and key.type != STRINGS else None
         if why:
             fail(f"{where}.{key.name}", why)
