@@ -19,7 +19,6 @@ class Checks:
     info: VariantInfo  # the scene's element variant
     n_nodes: int
     bodies: tuple[str, ...]  # the [[body]] names
-    analysis: str  # "static", "dynamic" or "eigen"
 
     @property
     def components(self) -> tuple[str, ...]:

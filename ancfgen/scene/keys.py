@@ -35,7 +35,7 @@ DIM = "as many as the element's dimension"  # the size of a vector that the elem
 
 
 def alternatives(values) -> str:
-    """"'a', 'b' or 'c'"."""
+    """The values quoted and joined: 'a', 'b' or 'c'."""
     quoted = [repr(v) for v in values]
     return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " or " + quoted[-1]
 

@@ -230,7 +230,8 @@ SECTION = Choice("section", {
         Key("width", NUMBER, "out of the plane", unit="m", low=0), _SHEAR),
         "rectangular cross-section", 'shape = "rectangle"', lambda **v: Section("rectangle", **v)),
     "circle": Table("section", (Key("diameter", NUMBER, "its diameter", unit="m", low=0), _SHEAR),
-                    "circular cross-section (spatial continuum beams integrate over the disk)", 'shape = "circle"',
+                    "circular cross-section (cables and geometrically exact beams; in a scene the continuum beams, with "
+                    "parameters H and T, need a rectangle)", 'shape = "circle"',
                     lambda **v: Section("circle", **v)),
 }, "the cross-section", by="shape")
 FIX = Table("fix", (_NODE, Key("coordinates", STRINGS, "nodal vectors held (\"r\"), or one component of "
@@ -411,7 +412,7 @@ class Scene:
         if self.element.variant not in available_variants():
             fail("element.variant", f"unknown variant {self.element.variant!r}; known: {available_variants()}")
         info = variant_info(self.element.variant)
-        checks = Checks(fail, info, self.n_nodes, tuple(b.name for b in self.bodies), self.kind)
+        checks = Checks(fail, info, self.n_nodes, tuple(b.name for b in self.bodies))
         self._validate_element(checks)
         _check_record(fail, MESH, {"elements": self.elements}, "mesh")
         _check_record(fail, MATERIAL, self.material, "material")
