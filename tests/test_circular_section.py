@@ -69,6 +69,17 @@ def test_circle_parameters_and_section_rule(variant):
         element_parameter("H", 1.0, Material(E), CIRCLE, "beam2d_full")
 
 
+def test_the_mesh_checks_the_element_section_rule():
+    """The line builders take the element as built: a circle needs the disk rule, a rectangle the square's;
+    the error says how to build the element."""
+    mat = Material(E, 0.0, RHO)
+    with pytest.raises(ValueError, match=r"a circle section needs 'circle'.*ElementType\(\.\.\., section='circle'\)"):
+        straight_line(ElementType("beam3243"), [0, 0, 0], [L, 0, 0], 2, mat, CIRCLE)
+    with pytest.raises(ValueError, match=r"a rectangle section needs 'rectangle'"):
+        straight_line(ElementType("beam3243", section="circle"), [0, 0, 0], [L, 0, 0], 2, mat,
+                      Section("rectangle", D, D))
+
+
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_mass_matrix_equals_sympy_integration_over_the_disk(variant):
     """rho int_0^L int_disk S_a S_b dA dx, integrated by SymPy in polar coordinates (no quadrature)."""

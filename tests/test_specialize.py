@@ -219,6 +219,21 @@ def test_bad_scene_specializations_name_their_key(element, words):
         _scene(**element)
 
 
+def test_a_specialized_scene_builds_its_element_once(monkeypatch):
+    """Scene -> model in one pass: the section rule and the specialization are decided from the scene before
+    the element is built, so ElementType is made once (a general element, then a specialized copy, before)."""
+    made = []
+    real = ElementType.__init__
+
+    def counting(self, *args, **kwargs):
+        made.append(kwargs["specialize"])
+        real(self, *args, **kwargs)
+
+    monkeypatch.setattr(ElementType, "__init__", counting)
+    model = Model.from_scene(_scene(specialize=["quadrature", "section"]))
+    assert made == [model.element.specialization] and model.mesh.element is model.element
+
+
 def test_scene_folding_lengths_that_differ_is_a_scene_error(monkeypatch):
     """fold "all" takes the first element's values; a mesh whose lengths differ (here one element made 1 ulp
     longer) is refused as a SceneError naming [element] specialize, before anything is computed."""
