@@ -61,12 +61,10 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
-def key_table(table: Table, skip: Iterable[str] = ()) -> str:
+def key_table(table: Table) -> str:
     """One markdown table: key, type, default, allowed, unit, meaning."""
     lines = ["| key | type | default | allowed | unit | meaning |", "|---|---|---|---|---|---|"]
     for k in table.keys:
-        if k.name in skip:
-            continue
         allowed = k.allowed()
         if k.type == STRINGS and k.choices:
             allowed = "each of " + allowed
@@ -75,11 +73,11 @@ def key_table(table: Table, skip: Iterable[str] = ()) -> str:
     return "\n".join(lines)
 
 
-def _forms(title: str, forms: Iterable[Table], meaning: str, skip: Iterable[str] = ()) -> str:
+def _forms(title: str, forms: Iterable[Table], meaning: str) -> str:
     out = [f"### {title}", "", meaning[0].upper() + meaning[1:] + "." if meaning else ""]
     for form in forms:
         head = f"`{form.when}`: " if form.when else ""
-        out += ["", f"{head}{form.meaning}.", "", key_table(form, skip)]
+        out += ["", f"{head}{form.meaning}.", "", key_table(form)]
     return "\n".join(out)
 
 
