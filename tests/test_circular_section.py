@@ -51,7 +51,7 @@ def test_disk_rule_is_exact_to_degree_2n_minus_1_and_not_beyond(n):
 
 
 def _mesh(variant, n_el, nu=0.0, arc=False):
-    el = ElementType(variant)
+    el = ElementType(variant, section="circle")  # the disk rule: the mesh checks it against CIRCLE
     mat = Material(E, nu, RHO)
     if arc:
         return circular_arc(el, [0.2, -0.1], 1.3, 0.3, 1.9, n_el, mat, CIRCLE)
@@ -67,6 +67,17 @@ def test_circle_parameters_and_section_rule(variant):
     assert m.element.terms[0].weights.sum() == pytest.approx(np.pi / 4, rel=1e-14)
     with pytest.raises(ValueError, match="rectangular"):  # planar beams keep their rectangle
         element_parameter("H", 1.0, Material(E), CIRCLE, "beam2d_full")
+
+
+def test_the_mesh_checks_the_element_section_rule():
+    """The line builders take the element as built: a circle needs the disk rule, a rectangle the square's;
+    the error says how to build the element."""
+    mat = Material(E, 0.0, RHO)
+    with pytest.raises(ValueError, match=r"a circle section needs 'circle'.*ElementType\(\.\.\., section='circle'\)"):
+        straight_line(ElementType("beam3243"), [0, 0, 0], [L, 0, 0], 2, mat, CIRCLE)
+    with pytest.raises(ValueError, match=r"a rectangle section needs 'rectangle'"):
+        straight_line(ElementType("beam3243", section="circle"), [0, 0, 0], [L, 0, 0], 2, mat,
+                      Section("rectangle", D, D))
 
 
 @pytest.mark.parametrize("variant", VARIANTS)

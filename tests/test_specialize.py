@@ -20,7 +20,7 @@ from ancfgen.kernels.specialize import Specialization
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section, line_mesh, straight_line
 from ancfgen.scene import Scene, SceneError
 from ancfgen.scene.build import Model
 from ancfgen.solvers.dynamics import DynamicSettings, integrate
@@ -219,17 +219,32 @@ def test_bad_scene_specializations_name_their_key(element, words):
         _scene(**element)
 
 
+def test_a_specialized_scene_builds_its_element_once(monkeypatch):
+    """Scene -> model in one pass: the section rule and the specialization are decided from the scene before
+    the element is built, so ElementType is made once (a general element, then a specialized copy, before)."""
+    made = []
+    real = ElementType.__init__
+
+    def counting(self, *args, **kwargs):
+        made.append(kwargs["specialize"])
+        real(self, *args, **kwargs)
+
+    monkeypatch.setattr(ElementType, "__init__", counting)
+    model = Model.from_scene(_scene(specialize=["quadrature", "section"]))
+    assert made == [model.element.specialization] and model.mesh.element is model.element
+
+
 def test_scene_folding_lengths_that_differ_is_a_scene_error(monkeypatch):
     """fold "all" takes the first element's values; a mesh whose lengths differ (here one element made 1 ulp
     longer) is refused as a SceneError naming [element] specialize, before anything is computed."""
-    from ancfgen.study import run
+    from ancfgen.scene import build
 
     def uneven_line(*args, **kwargs):
-        mesh = straight_line(*args, **kwargs)
+        mesh = line_mesh(*args, **kwargs)
         k = mesh.element.params.index("L")
         mesh.params[3, k] = np.nextafter(mesh.params[3, k], np.inf)
         return mesh
 
-    monkeypatch.setattr(run, "straight_line", uneven_line)
+    monkeypatch.setattr(build, "line_mesh", uneven_line)
     with pytest.raises(SceneError, match=r"cantilever.toml: \[element\] specialize = \['all'\]: .*element 3 has L"):
         Model.from_scene(_scene(specialize=["all"]))
