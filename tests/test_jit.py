@@ -254,5 +254,6 @@ def test_a_scene_with_options_not_prebuilt_validates():
 
     data = tomllib.loads((Path(__file__).parents[1] / "scenes" / "spin_up_beam2d_full.toml").read_text())
     data["element"]["options"] = BEAM_NEW
+    data["material"]["law"] = "diagonal"
     scene = Scene.from_dict(data)
-    assert scene.element.options == BEAM_NEW
+    assert scene.element.options == BEAM_NEW and scene.material.law == "diagonal"

@@ -57,6 +57,8 @@ _DELETE = object()
     ("material.rho", -1.0, "[material.rho]", ">= 0"),
     ("material.E", _DELETE, "[material.E]", "missing"),
     ("material.G", 1.0, "[material]", "unknown key"),
+    ("material.law", "svk", "[material.law]", "cable2d has no continuum strain measure"),
+    ("material.law", 3, "[material.law]", "string"),
     ("section.height", 0.0, "[section.height]", "> 0"),
     ("section.shape", "hexagon", "[section.shape]", "rectangle"),
     ("mesh.elements", 0, "[mesh.elements]", ">= 1"),
@@ -464,3 +466,18 @@ def test_spatial_line_geometry_is_checked_against_the_element():
     data["load"] = [{"kind": "moment", "node": -1, "value": 1.0}]
     with pytest.raises(SceneError, match=r"\[load\[0\].kind\] nodal moments are planar"):
         Scene.from_dict(data)
+
+
+def test_the_material_law_is_chosen_in_the_scene(tmp_path):
+    """[material] law pairs the variant with a law: the element is built with it, results.json records it, and a
+    law the variant does not pair with names the key and the laws it does."""
+    data = tomllib.loads((Path(__file__).parents[1] / "scenes" / "cantilever_3d.toml").read_text())
+    data["element"] = {"variant": "beam3243"}
+    data["material"]["nu"] = 0.3
+    data["section"] = {"shape": "rectangle", "height": 0.02, "width": 0.03}
+    data["fix"] = [{"node": 0, "coordinates": ["r", "r_y", "r_z"]}]
+    for law in ("svk", "diagonal"):
+        scene = Scene.from_dict(_with("material.law", law, data), source="s.toml")
+        assert Model.from_scene(scene).element.law == law
+    with pytest.raises(SceneError, match=r"s.toml: \[material.law\] 'rubber' is not one of \['svk', 'diagonal'\]"):
+        Scene.from_dict(_with("material.law", "rubber", data), source="s.toml")

@@ -19,11 +19,14 @@ from ancfgen.model.element import ElementType
 
 @dataclass(frozen=True)
 class Material:
-    """Isotropic linear elastic material: Young's modulus E, Poisson's ratio nu, density rho."""
+    """Isotropic material: Young's modulus E, Poisson's ratio nu, density rho, and the material law a continuum
+    element models it with (ancfgen.symbolic.materials; None: the element's, whatever it is). The law is the
+    element's (``ElementType(..., law=...)``); a mesh checks that the two agree."""
 
     E: float
     nu: float = 0.0
     rho: float = 0.0
+    law: str | None = None
 
 
 @dataclass(frozen=True)
@@ -206,6 +209,9 @@ def line_mesh(element: ElementType, line: BeamLine, material: Material, section:
     if len(line.positions) != per * n_el + 1:
         raise ValueError(f"line mesh: {len(line.positions)} node positions for {n_el} {element.n_nodes}-node "
                          f"elements")
+    if material.law is not None and material.law != element.law:
+        raise ValueError(f"element {element.variant}: its material law is {element.law!r}, but the material says "
+                         f"{material.law!r}; build it with ElementType(..., law={material.law!r})")
     rule = section_rule(element.params, element.dim, section)
     if element.section != rule:
         raise ValueError(f"element {element.variant}: its section rule is {element.section!r}, but a "

@@ -28,7 +28,7 @@ def common(model: Model) -> dict:
         "scene": scene.name,
         "source": scene.source,
         "analysis": scene.kind,
-        "element": {"variant": element.variant, "options": element.options,
+        "element": {"variant": element.variant, "options": element.options, "law": element.law,
                     "quadrature": {t.name: len(t.weights) for t in element.terms},
                     "strategy": element.strategy,
                     "specialization": element.specialization.describe() if element.specialization else None},
@@ -135,6 +135,8 @@ def write_dynamic(model: Model, result: DynamicResult, series: TimeSeries, out_d
     energies = series.energies()
     log(_summary(model, result.message, result.seconds,
                  f", {model.constraints.m if model.constraints else 0} constraints"))
+    log("  compiled step (C Newton loop)" if result.compiled_step
+        else f"  Python step: {result.python_step_reason}")
     if energies:
         drift = energies["E_total"] - series.rows[0][series.columns.index("E_total")]
         log(f"  energies at t = {last.t:.6g} s: kinetic {energies['E_kin']:.6g} J, strain "

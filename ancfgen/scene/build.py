@@ -71,7 +71,7 @@ class Model:
             specialization = Specialization.of(info.params, first, quadrature="quadrature" in ch.specialize,
                                                fold=fold)
         element = ElementType(ch.variant, ch.options, ch.quadrature, section=rule, specialize=specialization,
-                              strategy=ch.strategy)
+                              strategy=ch.strategy, law=scene.material.law)
         mesh = line_mesh(element, line, scene.material, scene.section)
         if specialization:
             try:  # the folded values must be every element's (e.g. lengths that differ by rounding under "all")

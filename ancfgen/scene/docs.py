@@ -90,13 +90,14 @@ def _section(title: str, part: Table | Choice | tuple[Table, ...], meaning: str 
 
 
 def variants_table() -> str:
-    """Every element variant: name, title, options (default first), nodal vectors, components, terms."""
-    lines = [("| variant | title | options (the first value is the default) | nodal vectors | components | "
-              "energy terms (quadrature keys) |"), "|---|---|---|---|---|---|"]
+    """Every element variant: name, title, options (default first), laws, nodal vectors, components, terms."""
+    lines = [("| variant | title | options (the first value is the default) | material laws (`[material] law`) | "
+              "nodal vectors | components | energy terms (quadrature keys) |"), "|---|---|---|---|---|---|---|"]
     for name in available_variants():
         info = variant_info(name)
         options = "; ".join(f"`{k}`: " + ", ".join(f"`{v}`" for v in vs) for k, vs in info.options.items()) or "—"
-        lines.append(f"| [`{name}`](elements/{name}.md) | {_cell(info.title)} | {options} | "
+        laws = ", ".join(f"`{law}`" for law in info.laws) or "—"
+        lines.append(f"| [`{name}`](elements/{name}.md) | {_cell(info.title)} | {options} | {laws} | "
                      f"{', '.join(info.vector_names)} | {', '.join(info.components)} | "
                      f"{', '.join(info.term_names())} |")
     return "\n".join(lines)
@@ -273,7 +274,7 @@ RESULTS_TEXT = """
 |---|---|
 | `scene`, `source` | scene name and file |
 | `analysis` | `"static"`, `"dynamic"` or `"eigen"` |
-| `element` | variant, options, Gauss points per term, kernel strategy, specialization |
+| `element` | variant, options, material law (`law`, null for a variant without one), Gauss points per term, kernel strategy, specialization |
 | `elements`, `dofs` | number of elements; total (mesh and rigid bodies) and free DOFs, and constraint rows (joints) |
 | `solver` | `converged`, `message`, reached `load_factor`, accepted and rejected steps, Newton iterations, seconds, and per step: load factor, iterations, final residual norm and increment |
 | `strain_energy` | at the final state (J) |
@@ -326,7 +327,7 @@ At the end, `results.json`:
 | key | content |
 |---|---|
 | `scene`, `source`, `analysis`, `element`, `elements`, `dofs` | as for static |
-| `solver` | `converged`, `message`, reached `t_end`, accepted and rejected steps, Newton iterations, factorizations, seconds; `h`, `rho_inf`, `scheme`, `newton` |
+| `solver` | `converged`, `message`, reached `t_end`, accepted and rejected steps, Newton iterations, factorizations, seconds; `compiled_step` (the Newton loop of each step ran in C; when false, `python_step_reason` says why); `h`, `rho_inf`, `scheme`, `newton` |
 | `t`, `energies` | the last time and its energy columns |
 | `max_violation` | largest `violation` over the rows |
 | `sensors` | per sensor: node, vector, `value`, `displacement`, `velocity` at the last time (a body sensor: `body`, and (x, y, theta) for each) |

@@ -220,8 +220,9 @@ MATERIAL = Table("material", (
     Key("nu", NUMBER, "Poisson's ratio", 0.0, low=-1.0, high=0.5),
     Key("rho", NUMBER, "density (a dynamic or eigen analysis needs rho > 0)", 0.0, "kg/m³", low=0,
         closed=("low",)),
-    # the material-law axis adds its key here: Key("law", STRING, ..., default="svk", choices=<the laws>)
-), "isotropic linear elastic material", record=Material)
+    Key("law", STRING, "the material law of a continuum variant (its `laws` below; docs/elements/<variant>.md "
+                       "shows each): an energy density of the variant's strain measure", None),
+), "the material: elastic constants, density and the law (continuum variants)", record=Material)
 _SHEAR = Key("shear_factor", NUMBER, "k_s of the shear-deformable variants (default: Cowper's for the "
                                      "material's nu)", None, low=0)
 SECTION = Choice("section", {
@@ -445,7 +446,11 @@ class Scene:
             chosen = info.complete_options(ch.options)
         except OptionError as why:
             checks.fail(f"element.options.{why.key}", why.reason)
-        flavor = info.flavor(chosen)
+        try:
+            law = info.complete_law(self.material.law)
+        except OptionError as why:
+            checks.fail("material.law", why.reason)
+        flavor = info.flavor(chosen, law)
         # an option set that is not prebuilt is compiled on demand (ancfgen.kernels.cache) when the element is
         # made; its terms are among those of the prebuilt flavors (a term whose density vanishes is dropped)
         terms = ({t.name: len(info.directions) for t in flavor.terms} if flavor is not None else info.term_names())
