@@ -132,7 +132,7 @@ static inline void beam2d_full_interpolate(int nm, const double* restrict T, con
         }
 }
 
-/* ---------------------------------------------------------------- flavor plane_stress_svk_full: {'hypothesis': 'plane_stress', 'poisson': 'full'} */
+/* ---------------------------------------------------------------- flavor plane_stress_svk_full: {'hypothesis': 'plane_stress', 'poisson': 'full', 'law': 'svk'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_svk_full_continuum 2
@@ -435,7 +435,7 @@ void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* res
 }
 
 /* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
-   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 139 */
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 153 */
 void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
                                                     double* restrict out_all)
 {
@@ -452,45 +452,48 @@ void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double
         const double t5 = t3*t4;
         const double t6 = (1.0/4.0)*c[2]*c[3]*p[4];
         const double t7 = t6/(c[4] + 1);
-        const double t8 = p[0]*p[3];
-        const double t9 = p[1]*p[2];
-        const double t10 = t8 + t9;
-        const double t11 = c[4]*t1;
-        const double t12 = p[0]*p[2];
-        const double t13 = t12*t3;
-        const double t14 = p[1]*p[3];
-        const double t15 = -t7*((p[0]*p[0]*p[0])*p[2]*t3 - p[0]*p[1]*t10 + (p[1]*p[1]*p[1])*p[3]*t3 + t11*t13 + t14*t5)/(c[0]*c[0]);
-        const double t16 = (p[3]*p[3]);
+        const double t8 = p[0]*p[2];
+        const double t9 = p[1]*p[3];
+        const double t10 = c[4]*t1;
+        const double t11 = t3*t8;
+        const double t12 = (p[0]*p[0]*p[0])*p[2]*t3 + (p[1]*p[1]*p[1])*p[3]*t3 + t10*t11 + t5*t9;
+        const double t13 = t7/(c[0]*c[0]);
+        const double t14 = (p[3]*p[3]);
+        const double t15 = t14*t3;
+        const double t16 = (p[2]*p[2]);
         const double t17 = t16*t3;
-        const double t18 = (p[2]*p[2]);
-        const double t19 = t18*t3;
-        const double t20 = 2*t8*t9;
-        const double t21 = t0*t19 + t1*t17;
+        const double t18 = p[0]*p[3];
+        const double t19 = p[1]*p[2];
+        const double t20 = 2*t18*t19;
+        const double t21 = t0*t17 + t1*t15;
         const double t22 = (1.0/(c[0]));
         const double t23 = (1.0/(c[1]));
         const double t24 = t22*t23*t7;
-        const double t25 = -t24*(t11*t19 + t17*t4 - t20 + t21);
-        const double t26 = c[4]*t16;
-        const double t27 = c[4]*t18;
-        const double t28 = -t7*(p[0]*(p[2]*p[2]*p[2])*t3 + p[1]*(p[3]*p[3]*p[3])*t3 - p[2]*p[3]*t10 + t13*t26 + t14*t27*t3)/(c[1]*c[1]);
-        const double t29 = t3*t7;
+        const double t25 = -t24*(t10*t17 + t15*t4 - t20 + t21);
+        const double t26 = t18 + t19;
+        const double t27 = (1.0/2.0)*t26;
+        const double t28 = c[4]*t14;
+        const double t29 = c[4]*t16;
+        const double t30 = p[0]*(p[2]*p[2]*p[2])*t3 + p[1]*(p[3]*p[3]*p[3])*t3 + t11*t28 + t29*t3*t9;
+        const double t31 = t7/(c[1]*c[1]);
+        const double t32 = t3*t7;
         out[0] = -c[1]*t7*((p[0]*p[0]*p[0]*p[0])*t3 + (p[1]*p[1]*p[1]*p[1])*t3 - t0*t2 + t2*t5)/(c[0]*c[0]*c[0]);
-        out[1] = t15;
+        out[1] = -t13*(-t0*t9 - t1*t8 + t12);
         out[2] = t25;
-        out[3] = t15;
-        out[4] = -t24*(c[4]*t20*t3 - 1.0/2.0*(t10*t10) + t21);
-        out[5] = t28;
+        out[3] = -t13*(-p[0]*p[1]*t26 + t12);
+        out[4] = -t24*(c[4]*t20*t3 - t18*t27 - t19*t27 + t21);
+        out[5] = -t31*(-p[2]*p[3]*t26 + t30);
         out[6] = t25;
-        out[7] = t28;
-        out[8] = -c[0]*t7*((p[2]*p[2]*p[2]*p[2])*t3 + (p[3]*p[3]*p[3]*p[3])*t3 - 2*t16*t18 + 2*t17*t27)/(c[1]*c[1]*c[1]);
-        out[9] = c[1]*t22*t29*(t0 + t1 + t11 + t4);
-        out[10] = t29*(c[4]*t12 + c[4]*t14 + t12 + t14);
-        out[11] = c[0]*t23*t29*(t16 + t18 + t26 + t27);
+        out[7] = -t31*(-t14*t8 - t16*t9 + t30);
+        out[8] = -c[0]*t7*((p[2]*p[2]*p[2]*p[2])*t3 + (p[3]*p[3]*p[3]*p[3])*t3 - 2*t14*t16 + 2*t15*t29)/(c[1]*c[1]*c[1]);
+        out[9] = c[1]*t22*t32*(t0 + t1 + t10 + t4);
+        out[10] = t32*(c[4]*t8 + c[4]*t9 + t8 + t9);
+        out[11] = c[0]*t23*t32*(t14 + t16 + t28 + t29);
         out[12] = -c[0]*c[1]*t3*t6;
     }
 }
 
-/* ---------------------------------------------------------------- flavor plane_strain_svk_full: {'hypothesis': 'plane_strain', 'poisson': 'full'} */
+/* ---------------------------------------------------------------- flavor plane_strain_svk_full: {'hypothesis': 'plane_strain', 'poisson': 'full', 'law': 'svk'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_strain_svk_full_continuum 2
@@ -766,7 +769,7 @@ void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* res
 }
 
 /* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
-   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 124 */
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 136 */
 void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
                                                     double* restrict out_all)
 {
@@ -784,42 +787,45 @@ void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double
         const double t6 = c[2]*c[3]*p[4]/(c[4] + 1);
         const double t7 = (1.0/4.0)*t6;
         const double t8 = c[1]*t7;
-        const double t9 = p[0]*p[3];
-        const double t10 = p[1]*p[2];
+        const double t9 = p[0]*p[2];
+        const double t10 = p[1]*p[3];
         const double t11 = t10 + t9;
-        const double t12 = p[0]*p[2];
-        const double t13 = p[1]*p[3];
-        const double t14 = t12 + t13;
-        const double t15 = t2*t5;
-        const double t16 = t7*((p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t11 + (p[1]*p[1]*p[1])*p[3] - t14*t15)/(c[0]*c[0]);
-        const double t17 = (p[2]*p[2]);
-        const double t18 = (p[3]*p[3]);
-        const double t19 = t17 + t18;
-        const double t20 = t0*t17 + t1*t18;
-        const double t21 = (1.0/(c[0]));
-        const double t22 = (1.0/(c[1]));
-        const double t23 = t21*t22*t7;
-        const double t24 = t23*(2*t10*t9 - t15*t19 + t20);
-        const double t25 = t14*t5;
-        const double t26 = t7*(p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t11 - t19*t25)/(c[1]*c[1]);
-        const double t27 = (1.0/2.0)*t6;
+        const double t12 = t2*t5;
+        const double t13 = (p[0]*p[0]*p[0])*p[2] + (p[1]*p[1]*p[1])*p[3] - t11*t12;
+        const double t14 = t7/(c[0]*c[0]);
+        const double t15 = (p[2]*p[2]);
+        const double t16 = (p[3]*p[3]);
+        const double t17 = t15 + t16;
+        const double t18 = t0*t15 + t1*t16;
+        const double t19 = (1.0/(c[0]));
+        const double t20 = (1.0/(c[1]));
+        const double t21 = t19*t20*t7;
+        const double t22 = t21*(2*t10*t9 - t12*t17 + t18);
+        const double t23 = p[0]*p[3];
+        const double t24 = p[1]*p[2];
+        const double t25 = t23 + t24;
+        const double t26 = (1.0/2.0)*t25;
+        const double t27 = t17*t5;
+        const double t28 = p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) - t11*t27;
+        const double t29 = t7/(c[1]*c[1]);
+        const double t30 = (1.0/2.0)*t6;
         out[0] = t8*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + 2*t0*t1 - (t2*t2)*t5)/(c[0]*c[0]*c[0]);
-        out[1] = t16;
-        out[2] = t24;
-        out[3] = t16;
-        out[4] = t23*((1.0/2.0)*(t11*t11) - (t14*t14)*t5 + t20);
-        out[5] = t26;
-        out[6] = t24;
-        out[7] = t26;
-        out[8] = c[0]*t7*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t17*t18 - (t19*t19)*t5)/(c[1]*c[1]*c[1]);
-        out[9] = -c[1]*t21*t27*((1.0/2.0)*t0 + (1.0/2.0)*t1 - t15);
-        out[10] = -t27*((1.0/2.0)*t12 + (1.0/2.0)*t13 - t25);
-        out[11] = -c[0]*t22*t27*((1.0/2.0)*t17 + (1.0/2.0)*t18 - t19*t5);
+        out[1] = t14*(t0*t10 + t1*t9 + t13);
+        out[2] = t22;
+        out[3] = t14*(p[0]*p[1]*t25 + t13);
+        out[4] = -t21*(c[4]*(t11*t11)*t4 - t18 - t23*t26 - t24*t26);
+        out[5] = t29*(p[2]*p[3]*t25 + t28);
+        out[6] = t22;
+        out[7] = t29*(t10*t15 + t16*t9 + t28);
+        out[8] = c[0]*t7*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t15*t16 - (t17*t17)*t5)/(c[1]*c[1]*c[1]);
+        out[9] = -c[1]*t19*t30*((1.0/2.0)*t0 + (1.0/2.0)*t1 - t12);
+        out[10] = -t11*t30*(1.0/2.0 - t5);
+        out[11] = -c[0]*t20*t30*((1.0/2.0)*t15 + (1.0/2.0)*t16 - t27);
         out[12] = -c[0]*t8*(t3*t4 - 1);
     }
 }
 
-/* ---------------------------------------------------------------- flavor plane_stress_svk_centerline: {'hypothesis': 'plane_stress', 'poisson': 'centerline'} */
+/* ---------------------------------------------------------------- flavor plane_stress_svk_centerline: {'hypothesis': 'plane_stress', 'poisson': 'centerline', 'law': 'svk'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_svk_centerline_continuum 2
@@ -1386,7 +1392,7 @@ void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double*
 }
 
 /* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
-   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 80 */
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 92 */
 void beam2d_full_plane_stress_svk_centerline_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
                                                     double* restrict out_all)
 {
@@ -1399,36 +1405,41 @@ void beam2d_full_plane_stress_svk_centerline_continuum_gram_points(int n, const 
         const double t1 = (p[1]*p[1]);
         const double t2 = (1.0/4.0)*c[2]*c[3]*p[4];
         const double t3 = c[1]*t2;
-        const double t4 = p[0]*p[3];
-        const double t5 = p[1]*p[2];
-        const double t6 = t4 + t5;
-        const double t7 = t2*((p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t6 + (p[1]*p[1]*p[1])*p[3])/(c[0]*c[0]);
-        const double t8 = (p[2]*p[2]);
-        const double t9 = (p[3]*p[3]);
-        const double t10 = t0*t8 + t1*t9;
-        const double t11 = (1.0/(c[0]));
-        const double t12 = t2/c[1];
-        const double t13 = t11*t12;
-        const double t14 = t13*(t10 + 2*t4*t5);
-        const double t15 = t2*(p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t6)/(c[1]*c[1]);
+        const double t4 = p[0]*p[2];
+        const double t5 = p[1]*p[3];
+        const double t6 = (p[0]*p[0]*p[0])*p[2] + (p[1]*p[1]*p[1])*p[3];
+        const double t7 = t2/(c[0]*c[0]);
+        const double t8 = p[0]*p[3];
+        const double t9 = p[1]*p[2];
+        const double t10 = (p[2]*p[2]);
+        const double t11 = (p[3]*p[3]);
+        const double t12 = t0*t10 + t1*t11;
+        const double t13 = (1.0/(c[0]));
+        const double t14 = t2/c[1];
+        const double t15 = t13*t14;
+        const double t16 = t15*(t12 + 2*t8*t9);
+        const double t17 = t8 + t9;
+        const double t18 = (1.0/2.0)*t17;
+        const double t19 = p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]);
+        const double t20 = t2/(c[1]*c[1]);
         out[0] = t3*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + 2*t0*t1)/(c[0]*c[0]*c[0]);
-        out[1] = t7;
-        out[2] = t14;
-        out[3] = t7;
-        out[4] = t13*(t10 + (1.0/2.0)*(t6*t6));
-        out[5] = t15;
-        out[6] = t14;
-        out[7] = t15;
-        out[8] = c[0]*t2*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t8*t9)/(c[1]*c[1]*c[1]);
-        out[9] = -t11*t3*(t0 + t1);
-        out[10] = -t2*(p[0]*p[2] + p[1]*p[3]);
-        out[11] = -c[0]*t12*(t8 + t9);
+        out[1] = t7*(t0*t5 + t1*t4 + t6);
+        out[2] = t16;
+        out[3] = t7*(p[0]*p[1]*t17 + t6);
+        out[4] = t15*(t12 + t18*t8 + t18*t9);
+        out[5] = t20*(p[2]*p[3]*t17 + t19);
+        out[6] = t16;
+        out[7] = t20*(t10*t5 + t11*t4 + t19);
+        out[8] = c[0]*t2*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t10*t11)/(c[1]*c[1]*c[1]);
+        out[9] = -t13*t3*(t0 + t1);
+        out[10] = -t2*(t4 + t5);
+        out[11] = -c[0]*t14*(t10 + t11);
         out[12] = c[0]*t3;
     }
 }
 
 /* term poisson as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
-   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 166 */
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 190 */
 void beam2d_full_plane_stress_svk_centerline_poisson_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
                                                     double* restrict out_all)
 {
@@ -1447,58 +1458,64 @@ void beam2d_full_plane_stress_svk_centerline_poisson_gram_points(int n, const do
         const double t7 = c[4]*t6;
         const double t8 = (1.0/4.0)*c[2]*c[3]*p[4];
         const double t9 = c[1]*t8;
-        const double t10 = (p[0]*p[0]*p[0])*p[2];
-        const double t11 = (p[1]*p[1]*p[1])*p[3];
-        const double t12 = p[0]*p[3];
-        const double t13 = p[1]*p[2];
-        const double t14 = t12 + t13;
-        const double t15 = p[0]*p[1]*t14;
-        const double t16 = p[0]*p[2];
-        const double t17 = t3*t6;
-        const double t18 = c[4]*t17;
-        const double t19 = p[1]*p[3];
-        const double t20 = t2*t6;
-        const double t21 = c[4]*t20;
-        const double t22 = -t8*(t10*t6 + t10 + t11*t6 + t11 - t15*t5 + t15 + t16*t18 + t19*t21)/(c[0]*c[0]);
-        const double t23 = 2*t12*t13;
-        const double t24 = (p[3]*p[3]);
-        const double t25 = (p[2]*p[2]);
-        const double t26 = t2*t25;
-        const double t27 = t24*t3;
-        const double t28 = t26*t6 + t26 + t27*t6 + t27;
-        const double t29 = (1.0/(c[0]));
-        const double t30 = t8/c[1];
-        const double t31 = t29*t30;
-        const double t32 = -t31*(t18*t25 + t21*t24 - t23*t5 + t23 + t28);
-        const double t33 = (1.0/2.0)*(t14*t14);
-        const double t34 = p[0]*(p[2]*p[2]*p[2]);
-        const double t35 = p[1]*(p[3]*p[3]*p[3]);
-        const double t36 = p[2]*p[3]*t14;
-        const double t37 = t24*t6;
-        const double t38 = c[4]*t37;
-        const double t39 = t25*t6;
-        const double t40 = c[4]*t39;
-        const double t41 = -t8*(t16*t38 + t19*t40 + t34*t6 + t34 + t35*t6 + t35 - t36*t5 + t36)/(c[1]*c[1]);
-        const double t42 = (p[2]*p[2]*p[2]*p[2]);
-        const double t43 = (p[3]*p[3]*p[3]*p[3]);
-        const double t44 = 2*t24*t25;
+        const double t10 = p[0]*p[2];
+        const double t11 = t10*t3;
+        const double t12 = p[1]*p[3];
+        const double t13 = t12*t2;
+        const double t14 = (p[0]*p[0]*p[0])*p[2];
+        const double t15 = (p[1]*p[1]*p[1])*p[3];
+        const double t16 = t11*t7 + t13*t7 + t14*t6 + t14 + t15*t6 + t15;
+        const double t17 = t8/(c[0]*c[0]);
+        const double t18 = p[0]*p[3];
+        const double t19 = p[1]*p[2];
+        const double t20 = 2*t18*t19;
+        const double t21 = (p[3]*p[3]);
+        const double t22 = t2*t6;
+        const double t23 = c[4]*t22;
+        const double t24 = (p[2]*p[2]);
+        const double t25 = t3*t6;
+        const double t26 = c[4]*t25;
+        const double t27 = t2*t24;
+        const double t28 = t21*t3;
+        const double t29 = t27*t6 + t27 + t28*t6 + t28;
+        const double t30 = (1.0/(c[0]));
+        const double t31 = t8/c[1];
+        const double t32 = t30*t31;
+        const double t33 = -t32*(-t20*t5 + t20 + t21*t23 + t24*t26 + t29);
+        const double t34 = t18 + t19;
+        const double t35 = p[0]*p[1]*t34;
+        const double t36 = (1.0/2.0)*t34;
+        const double t37 = t18*t36;
+        const double t38 = t19*t36;
+        const double t39 = p[2]*p[3]*t34;
+        const double t40 = p[0]*(p[2]*p[2]*p[2]);
+        const double t41 = p[1]*(p[3]*p[3]*p[3]);
+        const double t42 = t10*t21;
+        const double t43 = t12*t24;
+        const double t44 = t40*t6 + t40 + t41*t6 + t41 + t42*t7 + t43*t7;
+        const double t45 = t8/(c[1]*c[1]);
+        const double t46 = (p[2]*p[2]*p[2]*p[2]);
+        const double t47 = (p[3]*p[3]*p[3]*p[3]);
+        const double t48 = 2*t21*t24;
+        const double t49 = t24*t6;
+        const double t50 = t21*t6;
         out[0] = -t9*(t0*t6 + t0 + t1*t6 + t1 - t4*t5 + t4*t7 + t4)/(c[0]*c[0]*c[0]);
-        out[1] = t22;
-        out[2] = t32;
-        out[3] = t22;
-        out[4] = -t31*(t23*t7 + t28 - t33*t5 + t33);
-        out[5] = t41;
-        out[6] = t32;
-        out[7] = t41;
-        out[8] = -c[0]*t8*(t42*t6 + t42 + t43*t6 + t43 - t44*t5 + t44*t7 + t44)/(c[1]*c[1]*c[1]);
-        out[9] = t29*t9*(t17 + t18 + t2 + t20 + t21 + t3);
-        out[10] = t8*(t16*t6 + t16*t7 + t16 + t19*t6 + t19*t7 + t19);
-        out[11] = c[0]*t30*(t24 + t25 + t37 + t38 + t39 + t40);
+        out[1] = -t17*(-t11*t5 + t11 - t13*t5 + t13 + t16);
+        out[2] = t33;
+        out[3] = -t17*(t16 - t35*t5 + t35);
+        out[4] = -t32*(t20*t7 + t29 - t37*t5 + t37 - t38*t5 + t38);
+        out[5] = -t45*(-t39*t5 + t39 + t44);
+        out[6] = t33;
+        out[7] = -t45*(-t42*t5 + t42 - t43*t5 + t43 + t44);
+        out[8] = -c[0]*t8*(t46*t6 + t46 + t47*t6 + t47 - t48*t5 + t48*t7 + t48)/(c[1]*c[1]*c[1]);
+        out[9] = t30*t9*(t2 + t22 + t23 + t25 + t26 + t3);
+        out[10] = t8*(t10*t6 + t10*t7 + t10 + t12*t6 + t12*t7 + t12);
+        out[11] = c[0]*t31*(c[4]*t49 + c[4]*t50 + t21 + t24 + t49 + t50);
         out[12] = -c[0]*t9*(t6 + t7 + 1);
     }
 }
 
-/* ---------------------------------------------------------------- flavor plane_stress_diagonal_full: {'hypothesis': 'plane_stress', 'poisson': 'full'} */
+/* ---------------------------------------------------------------- flavor plane_stress_diagonal_full: {'hypothesis': 'plane_stress', 'poisson': 'full', 'law': 'diagonal'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_diagonal_full_continuum 2
@@ -1756,7 +1773,7 @@ void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double
 }
 
 /* term continuum as the Gram form psi = 1/2 A M M + B M + c0 (ancfgen.symbolic.strategies): per point, out =
-   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 85 */
+   A (9, slot pairs row-major), B (3), c0 from p (n x 5) and c_all (n x NC); ops 99 */
 void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* restrict p_all, const double* restrict c_all,
                                                     double* restrict out_all)
 {
@@ -1768,34 +1785,40 @@ void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const d
         const double t0 = (p[0]*p[0]);
         const double t1 = (p[1]*p[1]);
         const double t2 = (1.0/((c[4] + 1)));
-        const double t3 = 2*t2;
+        const double t3 = t1*t2;
         const double t4 = (1.0/4.0)*c[2]*c[3]*p[4];
         const double t5 = c[1]*t4;
-        const double t6 = p[0]*p[3];
-        const double t7 = p[1]*p[2];
-        const double t8 = t6 + t7;
-        const double t9 = t2*t8;
-        const double t10 = t4*((p[0]*p[0]*p[0])*p[2] + p[0]*p[1]*t9 + (p[1]*p[1]*p[1])*p[3])/(c[0]*c[0]);
-        const double t11 = (p[2]*p[2]);
-        const double t12 = (p[3]*p[3]);
-        const double t13 = t0*t11 + t1*t12;
-        const double t14 = (1.0/(c[0]));
-        const double t15 = t4/c[1];
-        const double t16 = t14*t15;
-        const double t17 = t16*(t13 + t3*t6*t7);
-        const double t18 = t4*(p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]) + p[2]*p[3]*t9)/(c[1]*c[1]);
-        out[0] = t5*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + t0*t1*t3)/(c[0]*c[0]*c[0]);
-        out[1] = t10;
-        out[2] = t17;
-        out[3] = t10;
-        out[4] = t16*(t13 + (1.0/2.0)*t2*(t8*t8));
-        out[5] = t18;
-        out[6] = t17;
-        out[7] = t18;
-        out[8] = c[0]*t4*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + t11*t12*t3)/(c[1]*c[1]*c[1]);
-        out[9] = -t14*t5*(t0 + t1);
-        out[10] = -t4*(p[0]*p[2] + p[1]*p[3]);
-        out[11] = -c[0]*t15*(t11 + t12);
+        const double t6 = p[0]*p[2];
+        const double t7 = p[1]*p[3];
+        const double t8 = t2*t7;
+        const double t9 = (p[0]*p[0]*p[0])*p[2] + (p[1]*p[1]*p[1])*p[3];
+        const double t10 = t4/(c[0]*c[0]);
+        const double t11 = p[0]*p[3];
+        const double t12 = p[1]*p[2];
+        const double t13 = (p[2]*p[2]);
+        const double t14 = (p[3]*p[3]);
+        const double t15 = t0*t13 + t1*t14;
+        const double t16 = (1.0/(c[0]));
+        const double t17 = t4/c[1];
+        const double t18 = t16*t17;
+        const double t19 = t18*(2*t11*t12*t2 + t15);
+        const double t20 = t2*(t11 + t12);
+        const double t21 = (1.0/2.0)*t20;
+        const double t22 = p[0]*(p[2]*p[2]*p[2]) + p[1]*(p[3]*p[3]*p[3]);
+        const double t23 = t4/(c[1]*c[1]);
+        const double t24 = t14*t2;
+        out[0] = t5*((p[0]*p[0]*p[0]*p[0]) + (p[1]*p[1]*p[1]*p[1]) + 2*t0*t3)/(c[0]*c[0]*c[0]);
+        out[1] = t10*(t0*t8 + t3*t6 + t9);
+        out[2] = t19;
+        out[3] = t10*(p[0]*p[1]*t20 + t9);
+        out[4] = t18*(t11*t21 + t12*t21 + t15);
+        out[5] = t23*(p[2]*p[3]*t20 + t22);
+        out[6] = t19;
+        out[7] = t23*(t13*t8 + t22 + t24*t6);
+        out[8] = c[0]*t4*((p[2]*p[2]*p[2]*p[2]) + (p[3]*p[3]*p[3]*p[3]) + 2*t13*t24)/(c[1]*c[1]*c[1]);
+        out[9] = -t16*t5*(t0 + t1);
+        out[10] = -t4*(t6 + t7);
+        out[11] = -c[0]*t17*(t13 + t14);
         out[12] = c[0]*t5;
     }
 }

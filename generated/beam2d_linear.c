@@ -98,7 +98,7 @@ static inline void beam2d_linear_interpolate(int nm, const double* restrict T, c
         }
 }
 
-/* ---------------------------------------------------------------- flavor plane_stress_svk: {'hypothesis': 'plane_stress'} */
+/* ---------------------------------------------------------------- flavor plane_stress_svk: {'hypothesis': 'plane_stress', 'law': 'svk'} */
 
 /* term axial: E* E_11^2 / 2 T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_svk_axial 2
@@ -775,7 +775,7 @@ void beam2d_linear_plane_stress_svk_shear_gram_points(int n, const double* restr
     }
 }
 
-/* ---------------------------------------------------------------- flavor plane_strain_svk: {'hypothesis': 'plane_strain'} */
+/* ---------------------------------------------------------------- flavor plane_strain_svk: {'hypothesis': 'plane_strain', 'law': 'svk'} */
 
 /* term axial: E* E_11^2 / 2 T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_strain_svk_axial 2

@@ -77,11 +77,21 @@ def gram_form(spec: ElementSpec, term: TermIR, options: dict[str, str], law: str
     q = _q_symbols(n_m * D)
     zero = {s: 0 for s in q}
     slot_pairs = pairs(n_m)
-    B = [sp.diff(psi, q[m * D], q[n * D]).xreplace(zero) / 2 for m, n in slot_pairs]
-    A = []
+
+    # every derivative is taken at q = 0: a component that is not differentiated by is set to 0 first, and one
+    # that is, right after its last differentiation -- what remains to differentiate shrinks at every step
+    def at_zero(expr: sp.Expr, by: tuple[sp.Symbol, ...]) -> sp.Expr:
+        for v in dict.fromkeys(by):
+            expr = sp.diff(expr, v, by.count(v)).xreplace({v: 0})
+        return expr
+
+    used = {q[m * D] for m in range(n_m)} | {q[m * D + 1] for m in range(n_m)}
+    first = psi.xreplace({s: 0 for s in q if s not in used})
+    B, A = [], []
     for m, n in slot_pairs:
-        d2 = sp.diff(psi, q[m * D], q[n * D])
-        A += [sp.diff(d2, q[k * D + 1], q[l * D + 1]).xreplace(zero) / 4 for k, l in slot_pairs]
+        d_mn = at_zero(first, (q[m * D], q[n * D])).xreplace({q[j * D]: 0 for j in range(n_m)})
+        B.append(d_mn.xreplace(zero) / 2)
+        A += [at_zero(d_mn, (q[k * D + 1], q[l * D + 1])).xreplace(zero) / 4 for k, l in slot_pairs]
     c0 = psi.xreplace(zero)
     nu = sp.Symbol(f"c[{[p for p, _ in spec.params].index('nu')}]", positive=True) \
         if "nu" in [p for p, _ in spec.params] else None
