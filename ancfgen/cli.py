@@ -39,7 +39,16 @@ def _sweep(args) -> int:
     import os
 
     from ancfgen.scene import SceneError
-    from ancfgen.study.sweep import SCALE_EXTRA, Runner, SchedulerError, SweepError, available, cases, parse_vary, study
+    from ancfgen.study.sweep import (
+        SCALE_EXTRA,
+        Runner,
+        SchedulerError,
+        SweepError,
+        available,
+        cases,
+        parse_vary,
+        study,
+    )
 
     scheduler = args.scheduler
     if scheduler is None:
@@ -83,26 +92,30 @@ def _docs(args) -> int:
     return 0
 
 
-REPORTS = ("workprecision", "roofline", "hard_cases", "strategies", "specializations")  # benchmarks/<name>.py, each main(argv) -> int
+REPORTS = ("workprecision", "roofline", "hard_cases", "strategies", "specializations")  # ancfgen.bench.<name>
 
 
 def _bench(args) -> int:
-    """The reports of docs/benchmarks/ (benchmarks/<report>.py in the source tree), one after the other."""
+    """The reports of docs/benchmarks/ (``ancfgen.bench.<report>``, each ``main(argv) -> int``), one
+    after the other, into the source tree the package is imported from."""
     import importlib
 
-    root = str(repository_root())
-    if root not in sys.path:
-        sys.path.insert(0, root)
+    from ancfgen.bench.common import DOCS
+
     unknown = set(args.reports) - set(REPORTS)
     if unknown:
         print(f"ancfgen bench: unknown report(s) {sorted(unknown)}; known: {', '.join(REPORTS)}", file=sys.stderr)
+        return 2
+    if not DOCS.is_dir():
+        print(f"ancfgen bench: no {DOCS}: the reports write docs/benchmarks/ of the source tree; install it with "
+              "`pip install -e .`", file=sys.stderr)
         return 2
     argv = ((["--repeats", str(args.repeats)] if args.repeats is not None else []) + (["--quick"] if args.quick else [])
             + (["--no-doc"] if args.no_doc else []) + ["--scheduler", args.scheduler])
     status = 0
     for name in args.reports or REPORTS:
         print(f"== ancfgen bench: {name}", flush=True)
-        status = max(status, importlib.import_module(f"benchmarks.{name}").main(argv))
+        status = max(status, importlib.import_module(f"ancfgen.bench.{name}").main(argv))
     return status
 
 

@@ -13,19 +13,18 @@ against the elastica, and the bending frequencies.
 
 from __future__ import annotations
 
-import importlib
-import sys
 import textwrap
 from pathlib import Path
 
 import numpy as np
 
-from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study import models
+from ancfgen.study.elastica import cantilever_tip
 
 ROOT = Path(__file__).resolve().parents[1]
 OUTPUT = ROOT / "docs" / "studies" / "beam2d_linear.md"
@@ -53,14 +52,9 @@ def tip_load(height: float) -> float:
 
 
 def cantilever(variant, options, height, nu, n_el, quadrature=None, rho=0.0):
-    element = ElementType(variant, options, quadrature=quadrature)
-    mesh = straight_line(element, [0.0, 0.0], [LENGTH, 0.0], n_el, Material(YOUNG, nu, rho),
-                         Section("rectangle", height=height, width=WIDTH))
-    fixed = np.zeros(mesh.n_dof, bool)
-    for vector in element.node_vectors:
-        for i in range(2):
-            fixed[mesh.dof(0, vector, i)] = True
-    return mesh, Assembly(mesh, fixed)
+    """The study's cantilever, every nodal vector of the root node clamped."""
+    return models.cantilever(ElementType(variant, options, quadrature=quadrature), n_el, LENGTH,
+                             Material(YOUNG, nu, rho), Section("rectangle", height=height, width=WIDTH))
 
 
 def solve(mesh, asm, loads) -> np.ndarray:
@@ -167,12 +161,10 @@ def per_dof():
 
 def large_deflection():
     """Slender, nu = 0, tip force F = 3 EI / L^2: |tip - elastica| / L."""
-    sys.path.insert(0, str(ROOT))
-    elastica = importlib.import_module("tests.reference.elastica")
     height = 0.02
     EI, EA = YOUNG * inertia(height), YOUNG * WIDTH * height
     force = 3 * EI / LENGTH**2
-    reference = np.array(elastica.cantilever_tip(LENGTH, EI, EA, 0.0, -force))
+    reference = np.array(cantilever_tip(LENGTH, EI, EA, 0.0, -force))
     meshes = (4, 8, 16, 32, 64)
     rows = []
     for variant, options in (LINEAR, BEAM2D_FULL):

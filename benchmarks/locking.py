@@ -21,11 +21,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study.models import cantilever, cowper
 
 ROOT = Path(__file__).resolve().parents[1]
 OUTPUT = ROOT / "docs" / "studies" / "locking.md"
@@ -53,34 +53,17 @@ CASES = (
 )
 
 
-def cowper(nu: float) -> float:
-    return 10 * (1 + nu) / (12 + 11 * nu)
-
-
 def timoshenko(height: float, nu: float, P: float) -> float:
     inertia, area = WIDTH * height**3 / 12, WIDTH * height
     return P * LENGTH**3 / (3 * YOUNG * inertia) + P * LENGTH / (cowper(nu) * YOUNG / (2 * (1 + nu)) * area)
 
 
-def clamped_dofs(mesh) -> list[int]:
-    """Root clamp: r and the section gradients (r_y, r_z) held, r_x held transversally (its axial component
-    free: fixing it would also fix the axial strain at the root)."""
-    el, d = mesh.element, mesh.element.dim
-    out = [mesh.dof(0, v, i) for v in ("r", "r_y", "r_z") if v in el.node_vectors for i in range(el.n_components)]
-    if "r_x" in el.node_vectors:
-        out += [mesh.dof(0, "r_x", i) for i in range(1, d)]
-    return out
-
-
 def tip_deflection(variant: str, options: dict, quadrature, n_el: int, height: float, nu: float, P: float):
-    el = ElementType(variant, options, quadrature)
-    mesh = straight_line(el, [0.0, 0.0], [LENGTH, 0.0], n_el, Material(YOUNG, nu, 7800.0),
-                         Section("rectangle", height, WIDTH))
-    fixed = np.zeros(mesh.n_dof, bool)
-    fixed[clamped_dofs(mesh)] = True
+    mesh, asm = cantilever(ElementType(variant, options, quadrature), n_el, LENGTH, Material(YOUNG, nu, 7800.0),
+                           Section("rectangle", height, WIDTH), axial_slope=False)
     loads = LoadSet(mesh)
     loads.add_force(mesh.end_node, [0.0, -P])
-    r = solve_static(Assembly(mesh, fixed), loads, StaticSettings(), length_scale=LENGTH)
+    r = solve_static(asm, loads, StaticSettings(), length_scale=LENGTH)
     if not r.converged:
         return float("nan"), r.message
     return -float(mesh.node_values(r.e)[mesh.end_node, 0, 1]), ""

@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study.models import cantilever, cowper
 
 LENGTH = 2.0
 YOUNG = 2.07e11
@@ -52,18 +52,14 @@ def tip_deflection(height: float, nu: float, hypothesis: str, n_el: int, quadrat
     """
     quad = None if quadrature is None else {"continuum": list(quadrature)}
     element = ElementType("beam2d_full", {"hypothesis": hypothesis, **(options or {})}, quadrature=quad)
-    mesh = straight_line(element, [0.0, 0.0], [LENGTH, 0.0], n_el, Material(YOUNG, nu, 0.0),
-                         Section("rectangle", height=height, width=WIDTH))
-    fixed = np.zeros(mesh.n_dof, bool)
-    for vector in clamp:
-        for i in range(2):
-            fixed[mesh.dof(0, vector, i)] = True
+    mesh, asm = cantilever(element, n_el, LENGTH, Material(YOUNG, nu, 0.0),
+                           Section("rectangle", height=height, width=WIDTH), vectors=clamp)
     load = tip_load(height)
     loads = LoadSet(mesh)
     loads.add_force(n_el, [0.0, -load])
     if top_fibre:
         loads.add_force(n_el, [0.0, -load * height / 2], vector="r_y")
-    result = solve_static(Assembly(mesh, fixed), loads, StaticSettings(), length_scale=LENGTH)
+    result = solve_static(asm, loads, StaticSettings(), length_scale=LENGTH)
     if not result.converged:
         raise RuntimeError(f"H = {height}, nu = {nu}, {hypothesis}, {n_el} elements: {result.message}")
     return -(mesh.node_values(result.e)[n_el, 0, 1] - mesh.nodes[n_el, 0, 1])
@@ -81,11 +77,6 @@ def locked_bending_modulus(nu: float, hypothesis: str) -> float:
     if hypothesis == "plane_stress":
         return YOUNG / (1 - nu**2)
     return YOUNG * (1 - nu) / ((1 + nu) * (1 - 2 * nu))
-
-
-def cowper(nu: float) -> float:
-    """Cowper's shear coefficient of a rectangle."""
-    return 10 * (1 + nu) / (12 + 11 * nu)
 
 
 def references(height: float, nu: float, hypothesis: str) -> dict[str, float]:

@@ -8,7 +8,6 @@ Run: python benchmarks/slider_crank.py
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import matplotlib
@@ -17,38 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.model.mechanisms import rigid_slider_position, slider_crank
-from ancfgen.model.mesh import Material
-from ancfgen.model.profiles import SpinUp
+from ancfgen.study.models import slider_crank_run
 
 ROOT = Path(__file__).resolve().parent.parent
-L1, L2, THETA0, N_EL = 0.15, 0.30, np.pi / 2, 8
-DRIVE = SpinUp(150.0, 0.02)
-
-
-def angle(t: float) -> float:
-    return THETA0 + DRIVE(t)
-
-
-def run(E: float, t_end: float = 0.12):
-    mech = slider_crank(N_EL, angle, L1, L2, rod_material=Material(E, 0.3, 2770.0))
-    rows = []
-    dof = mech.mesh.dof
-
-    def record(st, info):
-        a = st.q[[dof(0, "r", 0), dof(0, "r", 1)]]
-        b = np.array([st.q[dof(N_EL, "r", 0)], 0.0])
-        mid = st.q[[dof(N_EL // 2, "r", 0), dof(N_EL // 2, "r", 1)]]
-        chord = (b - a) / np.linalg.norm(b - a)
-        rows.append((st.t, b[0], rigid_slider_position(angle(st.t), L1, L2),
-                     (mid - a)[0] * chord[1] - (mid - a)[1] * chord[0]))
-
-    t0 = time.perf_counter()
-    r = integrate(mech.assembly, mech.loads, mech.constraints,
-                  DynamicSettings(t_end=t_end, h=1e-4, rho_inf=0.8, newton="modified"), q0=mech.q0,
-                  record=record, every=2)
-    return np.array(rows), r, time.perf_counter() - t0
 
 
 def main() -> None:
@@ -60,7 +30,7 @@ def main() -> None:
              "| rod | steps | Newton iterations | wall time [s] | max abs(x_s - x_rigid) [m] | max midpoint deflection [m] |",
              "|---|---|---|---|---|---|"]
     for i, (label, E) in enumerate(cases.items()):
-        rows, r, seconds = run(E)
+        rows, r, seconds = slider_crank_run(E)
         if i == 0:
             ax1.plot(rows[:, 0], rows[:, 2], "k--", lw=1, label="rigid rod")
         ax1.plot(rows[:, 0], rows[:, 1], color=f"C{i}", label=label)

@@ -13,18 +13,17 @@ in tests/test_spin_up.py).
 
 from __future__ import annotations
 
-import dataclasses
 import tempfile
 import textwrap
 import time
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import simpson
 
 from ancfgen.post.timeseries import read_timeseries
+from ancfgen.scene import Scene
+from ancfgen.study.models import hub_frame, spin_up_scene
 from ancfgen.study.run import run_scene
-from ancfgen.scene import Scene, Sensor
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "studies" / "spin_up.md"
@@ -36,31 +35,21 @@ FINE = (16, 2.5e-3)  # the finest run: the plot and the reference for the differ
 
 
 def run(variant: str, elements: int, h: float, rho_inf: float = 0.8) -> dict:
-    scene = Scene.from_toml(ROOT / "scenes" / f"spin_up_{variant}.toml")
-    slopes = tuple(Sensor(f"slope{k}", k, "r_x") for k in range(elements + 1))  # for the elongation
-    scene = dataclasses.replace(
-        scene, elements=elements, sensors=scene.sensors + slopes,
-        solver=dataclasses.replace(scene.solver, h=h, rho_inf=rho_inf, output_every=max(1, round(1e-2 / h))),
-        output=dataclasses.replace(scene.output, plot=False, vtu_every=0))
+    scene = spin_up_scene(Scene.from_toml(ROOT / "scenes" / f"spin_up_{variant}.toml"), h, elements, rho_inf)
     with tempfile.TemporaryDirectory() as folder:
         t0 = time.perf_counter()
         _, result, out = run_scene(scene, folder, log=lambda *a, **k: None)
         wall = time.perf_counter() - t0
         col = read_timeseries(out / "timeseries.csv")
+    hub = hub_frame(scene, col)
     angle = scene.joints[0].angle
-    t = col["t"]
-    theta = np.array([angle(s) for s in t])
-    x, y = col["tip.x"], col["tip.y"]
-    px, py = np.cos(theta) * x + np.sin(theta) * y, -np.sin(theta) * x + np.cos(theta) * y
+    t, py, elongation = hub["t"], hub["transverse"], hub["elongation"]
     m, L = scene.material, scene.geometry.length
     rate = np.array([angle.rate(s) for s in t])
-    strain = np.stack([np.hypot(col[f"slope{k}.x"], col[f"slope{k}.y"]) - 1 for k in range(elements + 1)],
-                      axis=1)
-    elongation = simpson(strain, dx=L / elements, axis=1)  # int (|r_x| - 1) dx along the centre line
     out = {"variant": variant, "elements": elements, "h": h, "rho_inf": rho_inf,
            "converged": result.converged, "message": result.message, "steps": result.steps,
            "iterations": result.newton_iterations,
-           "wall": wall, "t": t, "lag": np.arctan2(py, px), "axial": px - L, "transverse": py,
+           "wall": wall, "t": t, "lag": hub["lag"], "axial": hub["axial"], "transverse": py,
            "elongation": elongation,
            "quasi_static": m.rho * rate**2 * L**3 / (3 * m.E),
            "stretch": m.rho * angle.omega_s**2 * L**3 / (3 * m.E),

@@ -41,13 +41,13 @@ import numpy as np
 import scipy
 import scipy.linalg as sla
 
-from ancfgen.model.assembly import Assembly
-from ancfgen.model.constraints import Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.solvers.eigen import natural_modes
+from ancfgen.model.constraints import Constraints, transverse_fibres
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
+from ancfgen.study import models
 
 OUTPUT = Path(__file__).resolve().parents[1] / "docs" / "studies"
 NAME = "transverse_constraints"
@@ -72,28 +72,15 @@ TOL = 1e-4  # tip error / L
 RHOS = (0.8, 1.0)
 REPEATS = 3
 SAME_H_REPEATS = 5  # the per-step cost at one common h (median and minimum reported)
-GRAVITY = (0.0, -9.81)
 
 
 # =========================================================================================================
 # (a) eigen analysis of cantilevers
 # =========================================================================================================
 def cantilever(height: float, nu: float, n_el: int):
-    mesh = straight_line(ElementType("beam2d_full"), [0.0, 0.0], [LENGTH, 0.0], n_el,
-                         Material(YOUNG, nu, DENSITY), Section("rectangle", height=height, width=WIDTH))
-    fixed = np.zeros(mesh.n_dof, bool)
-    for vector in ("r", "r_x", "r_y"):
-        for i in range(2):
-            fixed[mesh.dof(0, vector, i)] = True
-    return mesh, Assembly(mesh, fixed)
-
-
-def fibre_jacobian(mesh, asm, nodes) -> np.ndarray:
-    """G of |r_y| - 1 = 0 at the given nodes, at the reference, restricted to the free DOFs."""
-    cs = Constraints(mesh.n_dof)
-    transverse_fibres(cs, mesh, nodes=nodes)
-    _, G, _ = cs.evaluate(mesh.e_ref, 0.0)
-    return G[:, asm.free].toarray()
+    """The steel cantilever, r, r_x, r_y of the root node clamped."""
+    return models.cantilever(ElementType("beam2d_full"), n_el, LENGTH, Material(YOUNG, nu, DENSITY),
+                             Section("rectangle", height=height, width=WIDTH))
 
 
 def energy_split(mesh, phi: np.ndarray, young: float, nu: float, height: float, width: float) -> np.ndarray:
@@ -134,7 +121,7 @@ def fractions(split: np.ndarray) -> dict[str, float]:
 
 def eigen_case(height: float, nu: float, n_el: int) -> dict:
     mesh, asm = cantilever(height, nu, n_el)
-    Gf = fibre_jacobian(mesh, asm, range(1, mesh.n_nodes))
+    Gf = models.fibre_jacobian(mesh, asm, range(1, mesh.n_nodes))
     _, K, _ = asm.internal(mesh.e_ref)
     K = K.toarray()
     K = (K + K.T) / 2
@@ -167,7 +154,7 @@ def redundancy_message() -> dict:
     mesh, asm = cantilever(0.01, 0.3, 4)
     out = {}
     try:
-        natural_modes(asm, k=2, G=fibre_jacobian(mesh, asm, range(mesh.n_nodes)))
+        natural_modes(asm, k=2, G=models.fibre_jacobian(mesh, asm, range(mesh.n_nodes)))
         out["natural_modes"] = "no error"
     except ValueError as err:
         out["natural_modes"] = str(err)
@@ -200,17 +187,9 @@ def crossover() -> dict:
 # (b) dynamics: the soft flexible pendulum
 # =========================================================================================================
 def pendulum(nu: float, fibres: bool, n_el: int = PEND_ELEMENTS):
-    mesh = straight_line(ElementType("beam2d_full"), [0.0, 0.0], [LENGTH, 0.0], n_el,
-                         Material(PEND_MATERIAL["E"], nu, PEND_MATERIAL["rho"]),
-                         Section("rectangle", height=PEND_H, width=PEND_H))
-    asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
-    loads = LoadSet(mesh)
-    loads.add_gravity(GRAVITY)
-    cs = Constraints(mesh.n_dof)
-    pin(cs, mesh, 0)
-    if fibres:
-        transverse_fibres(cs, mesh)
-    return mesh, asm, loads, cs
+    """The soft pendulum of beam2d_full elements, with or without the fibres at every node."""
+    return models.pendulum(ElementType("beam2d_full"), n_el, Material(PEND_MATERIAL["E"], nu, PEND_MATERIAL["rho"]),
+                           Section("rectangle", height=PEND_H, width=PEND_H), LENGTH, fibres)
 
 
 def pendulum_modes(nu: float, fibres: bool) -> dict:
@@ -402,16 +381,12 @@ def static_mechanism() -> list[dict]:
 
     rows = []
     for n_el in STATIC_MESHES:
-        mesh = straight_line(ElementType("beam2d_full"), [0.0, 0.0], [LENGTH, 0.0], n_el,
-                             Material(PEND_MATERIAL["E"], 0.0, PEND_MATERIAL["rho"]),
-                             Section("rectangle", height=PEND_H, width=PEND_H))
-        fixed = np.zeros(mesh.n_dof, bool)
-        for vector in ("r", "r_x", "r_y"):
-            for i in range(2):
-                fixed[mesh.dof(0, vector, i)] = True
+        mesh, asm = models.cantilever(ElementType("beam2d_full"), n_el, LENGTH,
+                                      Material(PEND_MATERIAL["E"], 0.0, PEND_MATERIAL["rho"]),
+                                      Section("rectangle", height=PEND_H, width=PEND_H))
         loads = LoadSet(mesh)
         loads.add_force(n_el, [0.0, -STATIC_FORCE])
-        res = solve_static(Assembly(mesh, fixed), loads, StaticSettings(), length_scale=LENGTH)
+        res = solve_static(asm, loads, StaticSettings(), length_scale=LENGTH)
         if not res.converged:
             raise RuntimeError(f"static mechanism, {n_el} elements: {res.message}")
         ry = mesh.node_values(res.e)[:, 2]

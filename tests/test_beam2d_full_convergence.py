@@ -11,14 +11,13 @@ from __future__ import annotations
 import itertools
 from functools import cache
 
-import numpy as np
 import pytest
 
-from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study.models import cantilever, cowper
 
 L, E, WIDTH = 2.0, 2.07e11, 0.1
 SLENDER, THICK = 0.02, 0.5  # section heights: L/H = 100 and 4
@@ -35,15 +34,10 @@ def tip_load(height: float) -> float:
 @cache
 def tip_deflection(height: float, nu: float, hypothesis: str, n_el: int, strategy: str | None = None) -> float:
     element = ElementType("beam2d_full", {"hypothesis": hypothesis}, strategy=strategy)
-    mesh = straight_line(element, [0.0, 0.0], [L, 0.0], n_el, Material(E, nu, 0.0),
-                         Section("rectangle", height=height, width=WIDTH))
-    fixed = np.zeros(mesh.n_dof, bool)
-    for vector in ("r", "r_x", "r_y"):
-        for i in range(2):
-            fixed[mesh.dof(0, vector, i)] = True
+    mesh, asm = cantilever(element, n_el, L, Material(E, nu, 0.0), Section("rectangle", height=height, width=WIDTH))
     loads = LoadSet(mesh)
     loads.add_force(n_el, [0.0, -tip_load(height)])
-    result = solve_static(Assembly(mesh, fixed), loads, StaticSettings(), length_scale=L)
+    result = solve_static(asm, loads, StaticSettings(), length_scale=L)
     assert result.converged, result.message
     return -(mesh.node_values(result.e)[n_el, 0, 1] - mesh.nodes[n_el, 0, 1])
 
@@ -56,10 +50,6 @@ def euler_bernoulli(height: float, nu: float, hypothesis: str) -> float:
 def timoshenko(height: float, nu: float, hypothesis: str, kappa: float) -> float:
     shear = E / (2 * (1 + nu))
     return euler_bernoulli(height, nu, hypothesis) + tip_load(height) * L / (kappa * shear * WIDTH * height)
-
-
-def cowper(nu: float) -> float:
-    return 10 * (1 + nu) / (12 + 11 * nu)
 
 
 def test_slender_nu0_converges_to_euler_bernoulli():

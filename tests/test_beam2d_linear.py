@@ -18,17 +18,16 @@ import pytest
 import sympy as sp
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.model.constraints import Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study import models
+from ancfgen.study.elastica import cantilever_tip
 from ancfgen.symbolic.elements.beam2d_linear import densities
 from ancfgen.symbolic.mechanics import planar_lame, svk_energy
-
-from .reference.elastica import cantilever_tip
 
 L, E, WIDTH = 2.0, 2.07e11, 0.1
 SLENDER, THICK = 0.02, 0.5
@@ -39,13 +38,8 @@ ONE_POINT = {"axial": 1, "transverse": 1, "shear": 1}  # one point per term: hou
 def cantilever(height, nu, n_el, hypothesis="plane_stress", quadrature=None, length=L, young=E, rho=0.0):
     """Mesh and assembly, r and r_y clamped at node 0."""
     element = ElementType("beam2d_linear", {"hypothesis": hypothesis}, quadrature=quadrature)
-    mesh = straight_line(element, [0.0, 0.0], [length, 0.0], n_el, Material(young, nu, rho),
-                         Section("rectangle", height=height, width=WIDTH))
-    fixed = np.zeros(mesh.n_dof, bool)
-    for vector in ("r", "r_y"):
-        for i in range(2):
-            fixed[mesh.dof(0, vector, i)] = True
-    return mesh, Assembly(mesh, fixed)
+    return models.cantilever(element, n_el, length, Material(young, nu, rho),
+                             Section("rectangle", height=height, width=WIDTH))
 
 
 def tip_load(height):
@@ -221,21 +215,14 @@ def test_pendulum_keeps_the_fibres_at_unit_length():
     under gravity, 0.3 s, h = 1e-3, rho_inf = 0.8; transverse fibres |r_y| - 1 = 0 (eq. 3.13) at all nodes
     (all are free: the pin holds r only). Measured max | |r_y| - 1 | over all steps and nodes: 2.2e-16 with
     the fibres, 6.7e-3 without them; the tip ends 0.085 m apart."""
-    mesh = straight_line(ElementType("beam2d_linear"), [0.0, 0.0], [1.0, 0.0], 4, Material(SOFT, 0.3, RHO),
-                         Section("rectangle", height=0.01, width=0.01))
-    asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
-    loads = LoadSet(mesh)
-    loads.add_gravity([0.0, -9.81])
-    ry = np.array([[mesh.dof(k, "r_y", i) for i in range(2)] for k in range(mesh.n_nodes)])
     worst, tips = {}, {}
     for fibres in (False, True):
-        cs = Constraints(mesh.n_dof)
-        pin(cs, mesh, 0)
-        if fibres:
-            transverse_fibres(cs, mesh)
+        mesh, asm, loads, cs = models.pendulum(ElementType("beam2d_linear"), 4, Material(SOFT, 0.3, RHO),
+                                               Section("rectangle", height=0.01, width=0.01), fibres=fibres)
+        ry = np.array([[mesh.dof(k, "r_y", i) for i in range(2)] for k in range(mesh.n_nodes)])
         seen = []
 
-        def record(st, info, seen=seen):
+        def record(st, info, seen=seen, ry=ry):
             seen.append(np.abs(np.linalg.norm(st.q[ry], axis=1) - 1).max())
 
         r = integrate(asm, loads, cs, DynamicSettings(t_end=0.3, h=1e-3, rho_inf=0.8), record=record)
@@ -255,11 +242,8 @@ def test_fibres_restrict_the_axial_deformation_when_nu_is_nonzero():
     four lowest bending frequencies do not move (1e-8)."""
     for nu, rise in ((0.3, 4.455e-2), (0.0, 0.0)):
         mesh, asm = cantilever(0.01, nu, 8, length=1.0, rho=RHO)
-        cs = Constraints(mesh.n_dof)
-        transverse_fibres(cs, mesh, nodes=range(1, mesh.n_nodes))
-        _, G, _ = cs.evaluate(mesh.e_ref, 0.0)
         free = natural_modes(asm, k=12)
-        fib = natural_modes(asm, k=12, G=G[:, asm.free].toarray())
+        fib = natural_modes(asm, k=12, G=models.fibre_jacobian(mesh, asm, range(1, mesh.n_nodes)))
         r = np.array([mesh.dof(j, "r", 0) for j in range(mesh.n_nodes)])
 
         def axial(modes, r=r):

@@ -1,7 +1,7 @@
 """beam2d_svq: the Simo-Vu-Quoc energy inside the fully-parameterized ANCF beam (Publication III).
 
 References computed here: Timoshenko's tip deflection P L^3/(3 E I) + P L/(k_s G A) (Cowper's k_s), and
-Reissner's shearable elastica (tests/reference/elastica.py with GAs = k_s G A, solve_bvp). Clamp: r, r_y and
+Reissner's shearable elastica (ancfgen/study/elastica.py with GAs = k_s G A, solve_bvp). Clamp: r, r_y and
 the transverse component of r_x at the root (the section and the tangent's direction held; fixing all of r_x
 would also force zero axial strain there)."""
 
@@ -13,26 +13,22 @@ import numpy as np
 import pytest
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.model.constraints import Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.solvers.static import StaticSettings, solve_static
-
-from .reference.elastica import cantilever_tip
+from ancfgen.study import models
+from ancfgen.study.elastica import cantilever_tip
 
 L, T, E, NU = 1.0, 0.05, 2.0e11, 0.3
 G = E / (2 * (1 + NU))
-KS = 10 * (1 + NU) / (12 + 11 * NU)
+KS = models.cowper(NU)
 
 
 def cantilever(n_el, height, shear="linear", transverse="energy"):
     el = ElementType("beam2d_svq", {"shear": shear, "transverse": transverse})
-    mesh = straight_line(el, [0.0, 0.0], [L, 0.0], n_el, Material(E, NU, 7800.0), Section("rectangle", height, T))
-    fixed = np.zeros(mesh.n_dof, bool)
-    fixed[[mesh.dof(0, v, i) for v in ("r", "r_y") for i in range(2)] + [mesh.dof(0, "r_x", 1)]] = True
-    return mesh, Assembly(mesh, fixed)
+    return models.cantilever(el, n_el, L, Material(E, NU, 7800.0), Section("rectangle", height, T), axial_slope=False)
 
 
 def tip_position(n_el, height, load, shear="linear"):
@@ -86,16 +82,9 @@ def test_large_deflection_converges_to_reissners_shearable_elastica(load):
 def _pendulum_tip(n_el, transverse):
     """Pendulum (1 m, 1 cm x 1 cm, E = 2e8 Pa) pinned at node 0, released horizontal, 0.2 s, h = 1e-3;
     the fibres |r_y| - 1 = 0 at every node when transverse = none. Returns (tip, max | |r_y| - 1 |)."""
-    el = ElementType("beam2d_svq", {"transverse": transverse})
-    mesh = straight_line(el, [0.0, 0.0], [1.0, 0.0], n_el, Material(2.0e8, 0.3, 7800.0),
-                         Section("rectangle", height=0.01, width=0.01))
-    asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
-    loads = LoadSet(mesh)
-    loads.add_gravity([0.0, -9.81])
-    cs = Constraints(mesh.n_dof)
-    pin(cs, mesh, 0)
-    if transverse == "none":
-        transverse_fibres(cs, mesh)
+    mesh, asm, loads, cs = models.pendulum(ElementType("beam2d_svq", {"transverse": transverse}), n_el,
+                                           Material(2.0e8, 0.3, 7800.0), Section("rectangle", height=0.01, width=0.01),
+                                           fibres=transverse == "none")
     ry = np.array([[mesh.dof(k, "r_y", i) for i in range(2)] for k in range(mesh.n_nodes)])
     seen = []
     r = integrate(asm, loads, cs, DynamicSettings(t_end=0.2, h=1e-3, rho_inf=0.8),

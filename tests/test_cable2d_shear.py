@@ -1,7 +1,7 @@
 """cable2d_shear (Publication IV): Timoshenko shear in the Bernoulli-Euler ANCF cable.
 
 References computed here: Timoshenko's cantilever P L^3/(3 E I) + P L/(k_s G A) (Cowper's k_s) and Reissner's
-shearable, extensible elastica (tests/reference/elastica.py, solve_bvp). Clamp: r and the transverse
+shearable, extensible elastica (ancfgen/study/elastica.py, solve_bvp). Clamp: r and the transverse
 component of r_x at the root."""
 
 from __future__ import annotations
@@ -9,27 +9,24 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
 from ancfgen.solvers.static import StaticSettings, solve_static
-
-from .reference.elastica import cantilever_tip
+from ancfgen.study.elastica import cantilever_tip
+from ancfgen.study.models import cantilever, cowper
 
 L, T, E, NU = 1.0, 0.05, 2.0e11, 0.3
 G = E / (2 * (1 + NU))
-KS = 10 * (1 + NU) / (12 + 11 * NU)
+KS = cowper(NU)
 
 
 def tip(n_el, height, P, variant="cable2d_shear"):
-    mesh = straight_line(ElementType(variant), [0.0, 0.0], [L, 0.0], n_el, Material(E, NU, 7800.0),
-                         Section("rectangle", height, T))
-    fixed = np.zeros(mesh.n_dof, bool)
-    fixed[[mesh.dof(0, "r", 0), mesh.dof(0, "r", 1), mesh.dof(0, "r_x", 1)]] = True
+    mesh, asm = cantilever(ElementType(variant), n_el, L, Material(E, NU, 7800.0), Section("rectangle", height, T),
+                           axial_slope=False)
     loads = LoadSet(mesh)
     loads.add_force(mesh.n_nodes - 1, [0.0, -P])
-    r = solve_static(Assembly(mesh, fixed), loads, StaticSettings(), length_scale=L)
+    r = solve_static(asm, loads, StaticSettings(), length_scale=L)
     assert r.converged, r.message
     return mesh.node_values(r.e)[-1, 0]
 

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ancfgen.generated import constraints_binding
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints, clamp, pin, prescribe, rheonomic_clamp
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.element import ElementType
-from ancfgen.generated import constraints_binding
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.study import models
 
 PENDULUM_MATERIAL = Material(E=2e8, nu=0.0, rho=7850.0)  # soft: visibly flexible
 PENDULUM_SECTION = Section("rectangle", height=0.01, width=0.01)
@@ -83,12 +84,7 @@ def test_free_flight_conserves_momentum_and_energy():
 
 def pendulum(n_el, h, t_end, rho_inf=1.0, newton="full", every=1):
     """Cable pinned at (0, 0), released from the horizontal at rest under gravity."""
-    m = _mesh(n_el)
-    asm = Assembly(m, np.zeros(m.n_dof, bool))
-    loads = LoadSet(m)
-    loads.add_gravity(G)
-    cs = Constraints(m.n_dof)
-    pin(cs, m, 0)
+    m, asm, loads, cs = models.pendulum(ElementType("cable2d"), n_el, PENDULUM_MATERIAL, PENDULUM_SECTION)
     M = asm.mass_matrix()
     F = loads.force(m.e_ref)
     out = []

@@ -3,7 +3,7 @@
 References: Timoshenko cantilever tip deflection P L^3 / (3 EI) + P L / (k G A); the linear element with one-point
 (reduced) shear has the known discrete tip deflection (1 - (l_e / L)^2 / 4) P L^3 / (3 EI) + P L / (k G A)
 (bending part O(h^2), as for Publication V's linear beam); axial stretch u = F L / EA; the extensible elastica
-(tests/reference/elastica.py, shear-free: the tests make GAs 1e6 times stiffer); an end moment 2 pi EI / L rolls
+(ancfgen/study/elastica.py, shear-free: the tests make GAs 1e6 times stiffer); an end moment 2 pi EI / L rolls
 the beam into a full circle (constant curvature, which the GEB represents exactly: linear elements close a
 regular polygon of sides l_e); the Euler-Bernoulli cantilever frequency 1.8751^2 sqrt(EI / (rhoA L^4)) / 2 pi,
 which Timoshenko's shear and rotary inertia lower by O((h / L)^2).
@@ -15,15 +15,15 @@ import numpy as np
 import pytest
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
-from ancfgen.scene.build import Model
 from ancfgen.scene import Scene
+from ancfgen.scene.build import Model
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
-
-from .reference.elastica import cantilever_tip
+from ancfgen.study.elastica import cantilever_tip
+from ancfgen.study.models import cowper
 
 L = 2.0
 MATERIAL = Material(E=2.07e11, nu=0.3, rho=7800.0)
@@ -53,7 +53,7 @@ def cantilever(variant, n_el, section=SLENDER, force=None, moment=None, quadratu
 
 def _stiffness(section):
     E, nu = MATERIAL.E, MATERIAL.nu
-    k = 10 * (1 + nu) / (12 + 11 * nu)  # Cowper, rectangle
+    k = cowper(nu)
     return E * section.inertia, E * section.area, k * E / (2 * (1 + nu)) * section.area
 
 

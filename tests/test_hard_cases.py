@@ -1,67 +1,27 @@
 """Hard cases (issue 5, item 6): slenderness 1e4, two turns of roll-up, nu = 0.49, long-time energy, extreme time
-steps, tight and loose tolerances. References are independent: the elastica (tests/reference/elastica.py), closed
+steps, tight and loose tolerances. References are independent: the elastica (ancfgen/study/elastica.py), closed
 forms (circle of the pure moment, Euler-Bernoulli with the locking factors), and the energy conservation of the
-exact system. benchmarks/hard_cases.py runs the heavier sweeps and writes docs/benchmarks/hard_cases.md.
+exact system. The set-ups are those of the report (ancfgen/bench/hard_cases.py), which runs the heavier
+sweeps and writes docs/benchmarks/hard_cases.md.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
-from ancfgen.model.assembly import Assembly
-from ancfgen.model.constraints import Constraints, pin
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.model.element import ElementType
-from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
-from ancfgen.solvers.static import StaticSettings, solve_static
-
-from .reference.elastica import cantilever_tip
-
-L, E, WIDTH = 2.0, 2.07e11, 0.1
-# root clamps: cable2d r, r_x; beam2d_svq r, r_y and r_x.y; beam2d_full r, r_x, r_y; GEB x, y, theta
-ROOTS = {"cable2d": (("r", 0), ("r", 1), ("r_x", 0), ("r_x", 1)),
-         "beam2d_svq": (("r", 0), ("r", 1), ("r_y", 0), ("r_y", 1), ("r_x", 1)),
-         "beam2d_full": tuple((v, i) for v in ("r", "r_x", "r_y") for i in (0, 1)),
-         "beam2d_linear": tuple((v, i) for v in ("r", "r_y") for i in (0, 1)),
-         "geb2d": (("r", 0), ("r", 1), ("r", 2)), "geb2d_quadratic": (("r", 0), ("r", 1), ("r", 2))}
-
-
-def clamped(variant, n_el, height, nu=0.0, options=None, length=L):
-    el = ElementType(variant, options)
-    m = straight_line(el, [0.0, 0.0], [length, 0.0], n_el, Material(E, nu, 0.0), Section("rectangle", height, WIDTH))
-    fixed = np.zeros(m.n_dof, bool)
-    for v, i in ROOTS[variant]:
-        fixed[m.dof(0, v, i)] = True
-    return m, Assembly(m, fixed), LoadSet(m)
-
-
-def slender_cantilever(variant, slenderness, n_el=256, load=3.0, settings=None):
-    """Dead tip load P L^2 / EI = load on a cantilever of L/H = slenderness; returns the tip error against the
-    elastica (extensible; with the element's shear stiffness GA k for the shear-deformable ones) and the result."""
-    H = L / slenderness
-    options = {"poisson": "centerline"} if variant == "beam2d_full" else None
-    m, asm, loads = clamped(variant, n_el, H, options=options)
-    EI, EA = E * WIDTH * H**3 / 12, E * WIDTH * H
-    P = load * EI / L**2
-    loads.add_force(m.end_node, [0.0, -P])
-    result = solve_static(asm, loads, settings or StaticSettings(), length_scale=L)
-    GAs = {"cable2d": math.inf, "beam2d_svq": 10 / 12 * E / 2 * WIDTH * H, "beam2d_full": E / 2 * WIDTH * H}[variant]
-    ref = np.array(cantilever_tip(L, EI, EA, 0.0, -P, GAs=GAs))
-    tip = m.node_values(result.e)[m.end_node, 0, :2]
-    return float(np.linalg.norm(tip - ref)) / L, result, (m, asm, loads)
-
-
-def roundoff_floor_and_tolerance(asm, loads, e):
-    """At a converged state: the residual's round-off floor 100 eps | |K| |e| | (static.py) against the
-    relative part of the residual test rtol_residual |F| (StaticSettings default 1e-10)."""
-    Q, K, _ = asm.internal(e)
-    floor = 100 * np.finfo(float).eps * np.linalg.norm(abs(K) @ np.abs(e[asm.free]))
-    return floor, 1e-10 * max(np.linalg.norm(loads.force(e)[asm.free]), np.linalg.norm(Q))
-
+from ancfgen.bench.hard_cases import (
+    NU,
+    PLANE_STRAIN_EB,
+    L,
+    free_flight,
+    pendulum,
+    roll_up,
+    roundoff_floor_and_tolerance,
+    slender_cantilever,
+    tip_ratio,
+    tolerance_cantilever,
+)
 
 # ---- 1. slenderness L/H up to 1e4 with 256 elements -------------------------------------------------------------
 
@@ -80,24 +40,6 @@ def test_slenderness_1e4_static_large_deflection_converges_to_the_elastica(varia
     assert floor > relative, (floor, relative)
 
 
-def pendulum(n_el=8, height=0.01, h=1e-3, t_end=0.1, **settings):
-    """cable2d pendulum (tests/test_dynamics.py): L = 1 m, E = 2e8 Pa, rho = 7850, square section of side
-    ``height``, pinned at (0, 0), released from the horizontal under gravity. Returns the result and the total
-    energy (kinetic + strain + gravity; zero at the start, conserved by the exact system) over m g L / 2."""
-    m = straight_line(ElementType("cable2d"), [0.0, 0.0], [1.0, 0.0], n_el, Material(2e8, 0.0, 7850.0),
-                      Section("rectangle", height, height))
-    asm = Assembly(m, np.zeros(m.n_dof, bool))
-    loads = LoadSet(m)
-    loads.add_gravity([0.0, -9.81])
-    cs = Constraints(m.n_dof)
-    pin(cs, m, 0)
-    r = integrate(asm, loads, cs, DynamicSettings(t_end=t_end, h=h, **{"rho_inf": 1.0, **settings}))
-    st = r.state
-    M, F = asm.mass_matrix(), loads.force(m.e_ref)
-    energy = 0.5 * st.v @ (M @ st.v) + asm.strain_energy(st.q) - F @ (st.q - m.e_ref)
-    return r, energy / (7850.0 * height**2 * 9.81 * 0.5), m
-
-
 def test_slenderness_1e4_dynamic_pendulum_conserves_energy():
     """A cable2d pendulum of L/H = 1e4 (H = 1e-4 m), 256 elements, rho_inf = 1, compiled stepper, 100 steps of
     1e-3 s: converged, finite, and the total energy of the exact system (conserved) kept to 1e-6 of m g L / 2."""
@@ -111,14 +53,6 @@ def test_slenderness_1e4_dynamic_pendulum_conserves_energy():
 
 
 # ---- 2. two full turns of roll-up: M = 4 pi EI / L ----------------------------------------------------------------
-
-def roll_up(variant, n_el, turns=2.0):
-    H = 0.1
-    m, asm, loads = clamped(variant, n_el, H, nu=0.3)
-    loads.add_moment(m.end_node, turns * 2 * np.pi * E * WIDTH * H**3 / 12 / L)
-    result = solve_static(asm, loads, StaticSettings(initial_step=0.05), length_scale=L)
-    nodes = m.node_values(result.e)
-    return result, nodes[m.end_node, 0, :2], nodes[m.end_node // 2, 0, :2]
 
 
 @pytest.mark.parametrize("variant, n_el, tol", [("cable2d", 32, 1e-4), ("cable2d", 64, 1e-5), ("geb2d", 16, 1e-12)])
@@ -134,29 +68,6 @@ def test_two_turns_of_roll_up_bring_the_tip_and_the_midpoint_back_to_the_root(va
 
 
 # ---- 3. near-incompressible nu = 0.49 ------------------------------------------------------------------------------
-
-def tip_ratio(variant, options, nu, n_el, height=0.02):
-    """Small tip load; tip deflection over the plane-stress Euler-Bernoulli P L^3 / (3 E I)."""
-    dim = ElementType(variant, options).dim
-    el = ElementType(variant, options)
-    start, end = np.zeros(dim), np.eye(dim)[0] * L
-    m = straight_line(el, start, end, n_el, Material(E, nu, 0.0), Section("rectangle", height, WIDTH))
-    fixed = np.zeros(m.n_dof, bool)
-    roots = ("r", "r_y", "r_z") if variant == "beam3243" else tuple(v for v, _ in ROOTS[variant])
-    for v in set(roots):
-        for i in range(dim):
-            fixed[m.dof(0, v, i)] = True
-    inertia = WIDTH * height**3 / 12
-    P = 1e-6 * 3 * E * inertia / L**2
-    loads = LoadSet(m)
-    loads.add_force(m.end_node, -P * np.eye(dim)[1])
-    r = solve_static(Assembly(m, fixed), loads, StaticSettings(initial_step=1.0, max_step=1.0), length_scale=L)
-    assert r.converged, r.message
-    return -m.node_values(r.e)[m.end_node, 0, 1] / (P * L**3 / (3 * E * inertia))
-
-
-NU = 0.49
-PLANE_STRAIN_EB = 1 - NU**2  # Euler-Bernoulli with E / (1 - nu^2), over the plane-stress one
 
 
 @pytest.mark.parametrize("variant, options, expected", [
@@ -181,28 +92,6 @@ def test_nu_049_locking_and_remedies(variant, options, expected):
 
 
 # ---- 4. long-time energy of a free flexible beam -------------------------------------------------------------------
-
-def free_flight(steps, h=1e-3, n_el=4, rho_inf=1.0, every=10):
-    """Spinning (3 rad/s about the midpoint) and translating cable2d, no gravity (scenes/free_flight.toml);
-    compiled stepper, modified Newton. Returns the result and the relative total-energy history."""
-    m = straight_line(ElementType("cable2d"), [0.0, 0.0], [1.0, 0.0], n_el, Material(2e8, 0.0, 7850.0),
-                      Section("rectangle", 0.01, 0.01))
-    asm = Assembly(m, np.zeros(m.n_dof, bool))
-    M = asm.mass_matrix()
-    nodes = m.nodes
-    v = np.zeros_like(nodes)
-    rel = nodes[:, 0, :] - [0.5, 0.0]
-    v[:, 0, :] = np.array([0.3, -0.2]) + 3.0 * np.stack([-rel[:, 1], rel[:, 0]], axis=1)
-    v[:, 1, :] = 3.0 * np.stack([-nodes[:, 1, 1], nodes[:, 1, 0]], axis=1)
-    energy = []
-
-    def record(st, info):
-        energy.append(0.5 * st.v @ (M @ st.v) + asm.strain_energy(st.q))
-
-    r = integrate(asm, None, None, DynamicSettings(t_end=steps * h, h=h, rho_inf=rho_inf, newton="modified"),
-                  v0=v.ravel(), record=record, every=every)
-    energy = np.array(energy)
-    return r, energy / energy[0] - 1
 
 
 def test_free_flight_energy_bounded_over_2e4_steps():
@@ -248,16 +137,6 @@ def test_step_that_cannot_converge_stops_with_a_message_and_keeps_the_last_state
 
 
 # ---- 6. tight and loose tolerances ---------------------------------------------------------------------------------
-
-def tolerance_cantilever(tol, n_el=16, residual=None):
-    """P L^2/EI = 5 cable2d cantilever (L/H = 20) with rtol_increment = tol (and rtol_residual = residual)."""
-    m, asm, loads = clamped("cable2d", n_el, 0.1)
-    EI, EA = E * WIDTH * 0.1**3 / 12, E * WIDTH * 0.1
-    loads.add_force(n_el, [0.0, -5 * EI / L**2])
-    settings = StaticSettings(rtol_increment=tol, rtol_residual=residual or 1e-10)
-    result = solve_static(asm, loads, settings, length_scale=L)
-    ref = np.array(cantilever_tip(L, EI, EA, 0.0, -5 * EI / L**2))
-    return result, m.node_values(result.e)[n_el, 0], ref, (asm, loads)
 
 
 def test_static_tolerances_from_1e14_to_1e4():

@@ -10,7 +10,10 @@ Stages, bottom to top (a module may import its own stage and the ones below):
     solvers               static, dynamics (with its compiled step), eigen, band LU
     scene                 schema, reader, and the scene's model built once
     post                  time series, result files, plots, stresses
-    study                 one scene end to end, sweeps
+    study                 one scene end to end, sweeps, the model set-ups shared with tests and studies
+    bench                 the reports of ``ancfgen bench``: they time the whole pipeline, the derivation
+                          included (roofline's generation times), so like the command line they may reach
+                          into symbolic/; nothing below imports them
     cli                   the command line
 """
 
@@ -24,9 +27,10 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-STAGES = ("symbolic", "templates", "generated", "kernels", "model", "solvers", "scene", "post", "study", "cli")
+STAGES = ("symbolic", "templates", "generated", "kernels", "model", "solvers", "scene", "post", "study", "bench",
+          "cli")
 LEVEL = {"symbolic": 0, "templates": 0, "generated": 1, "kernels": 2, "model": 3, "solvers": 4, "scene": 5,
-         "post": 6, "study": 7, "cli": 8}
+         "post": 6, "study": 7, "bench": 8, "cli": 9}
 # the installed package: ancfgen/ plus the top-level folders installed as its subpackages (pyproject.toml)
 FOLDERS = {"ancfgen": ROOT / "ancfgen", "ancfgen.symbolic": ROOT / "symbolic", "ancfgen.generated": ROOT / "generated",
            "ancfgen.templates": ROOT / "templates"}

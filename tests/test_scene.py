@@ -17,9 +17,10 @@ import pytest
 import ancfgen.study.run
 from ancfgen.cli import main
 from ancfgen.model.initial import rigid_velocity
-from ancfgen.scene.build import Model
-from ancfgen.study.run import run_scene
 from ancfgen.scene import DynamicAnalysis, Fix, Force, Line, Scene, SceneError, Sensor
+from ancfgen.scene.build import Model
+from ancfgen.study.models import cowper
+from ancfgen.study.run import run_scene
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 BASE = tomllib.loads((SCENES / "cantilever.toml").read_text())
@@ -144,7 +145,7 @@ def test_timoshenko_scene_matches_the_closed_form(tmp_path):
     P L^3/(3 E I) + P L/(k_s G A); an explicit shear_factor = 1 gives the k_s = 1 value."""
     E, nu, H, T, P = 2.0e11, 0.3, 0.2, 0.05, 1000.0
     I, A, G = T * H**3 / 12, H * T, E / (2 * (1 + nu))
-    for k, section in ((10 * (1 + nu) / (12 + 11 * nu), {}), (1.0, {"shear_factor": 1.0})):
+    for k, section in ((cowper(nu), {}), (1.0, {"shear_factor": 1.0})):
         scene = Scene.from_toml(SCENES / "cantilever_timoshenko.toml")
         if section:
             scene = dataclasses.replace(scene, section=dataclasses.replace(scene.section, **section))

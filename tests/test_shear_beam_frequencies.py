@@ -11,12 +11,13 @@ import numpy as np
 import pytest
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.solvers.eigen import natural_modes
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.eigen import natural_modes
+from ancfgen.study.models import cowper
 
 E, NU, RHO, T, L = 2.0e11, 0.3, 7800.0, 0.05, 1.0
-G, KS = E / (2 * (1 + NU)), 10 * (1 + NU) / (12 + 11 * NU)
+G, KS = E / (2 * (1 + NU)), cowper(NU)
 
 
 def timoshenko(n, height, rotary):

@@ -5,38 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.model.mechanisms import rigid_slider_position, slider_crank
-from ancfgen.model.mesh import Material
-
-OMEGA, T_S, THETA0, L1, L2 = 150.0, 0.02, np.pi / 2, 0.15, 0.30
-
-
-def crank_angle(t):
-    """Smooth start from rest to OMEGA over T_S (the spin-up profile), from THETA0."""
-    if t < T_S:
-        return THETA0 + OMEGA / T_S * (t * t / 2 + (T_S / (2 * np.pi)) ** 2 * (np.cos(2 * np.pi * t / T_S) - 1))
-    return THETA0 + OMEGA * t - OMEGA * T_S / 2
+from ancfgen.study.models import slider_crank_run
 
 
 def run(E, n_el=8, t_end=0.1, h=1e-4):
-    mech = slider_crank(n_el, crank_angle, L1, L2, rod_material=Material(E, 0.3, 2770.0))
-    rows = []
-
-    def record(st, info):
-        a = st.q[[mech.mesh.dof(0, "r", i) for i in (0, 1)]]
-        b = np.array([st.q[mech.mesh.dof(n_el, "r", 0)], 0.0])
-        mid = st.q[[mech.mesh.dof(n_el // 2, "r", i) for i in (0, 1)]]
-        chord = (b - a) / np.linalg.norm(b - a)
-        deflection = (mid - a)[0] * chord[1] - (mid - a)[1] * chord[0]
-        rows.append((st.t, st.q[mech.mesh.dof(n_el, "r", 0)], rigid_slider_position(crank_angle(st.t), L1, L2),
-                     deflection))
-
-    r = integrate(mech.assembly, mech.loads, mech.constraints,
-                  DynamicSettings(t_end=t_end, h=h, rho_inf=0.8, newton="modified"), q0=mech.q0,
-                  record=record, every=5)
+    """Rows (t, slider x, rigid-rod slider x, rod midpoint deflection) every 5 steps of a converged run."""
+    rows, r, _ = slider_crank_run(E, n_el, t_end, h, every=5)
     assert r.converged, r.message
-    return np.array(rows)
+    return rows
 
 
 def test_stiff_rod_follows_rigid_kinematics():

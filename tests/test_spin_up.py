@@ -25,48 +25,29 @@ docs/studies/spin_up.md, refines to 16 elements and h = 2.5e-3 s).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.integrate import simpson
 
 from ancfgen.model.profiles import ConstantRate, Harmonic, SpinUp
 from ancfgen.post.timeseries import read_timeseries
+from ancfgen.scene import Scene
+from ancfgen.study.models import hub_frame, spin_up_scene
 from ancfgen.study.run import run_scene
-from ancfgen.scene import Scene, Sensor
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 VARIANTS = ("cable2d", "beam2d_full")
-
-
-def hub_frame(scene: Scene, out: Path) -> dict[str, np.ndarray]:
-    """t, theta, the tip's lag angle and its axial and transverse displacement in the hub frame."""
-    col = read_timeseries(out / "timeseries.csv")
-    angle = scene.joints[0].angle
-    t = col["t"]
-    theta = np.array([angle(s) for s in t])
-    x, y = col["tip.x"], col["tip.y"]
-    px, py = np.cos(theta) * x + np.sin(theta) * y, -np.sin(theta) * x + np.cos(theta) * y
-    n, L = scene.elements, scene.geometry.length
-    strain = np.stack([np.hypot(col[f"slope{k}.x"], col[f"slope{k}.y"]) - 1 for k in range(n + 1)], axis=1)
-    return {"t": t, "theta": theta, "lag": np.arctan2(py, px), "axial": px - L, "transverse": py,
-            "elongation": simpson(strain, dx=L / n, axis=1)}
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory) -> dict[str, tuple[Scene, object, dict]]:
     out = {}
     for variant in VARIANTS:
-        scene = Scene.from_toml(SCENES / f"spin_up_{variant}.toml")
-        slopes = tuple(Sensor(f"slope{k}", k, "r_x") for k in range(scene.n_nodes))  # for the elongation
-        scene = dataclasses.replace(scene, sensors=scene.sensors + slopes,
-                                    solver=dataclasses.replace(scene.solver, h=5e-3, output_every=2),
-                                    output=dataclasses.replace(scene.output, plot=False, vtu_every=0))
+        scene = spin_up_scene(Scene.from_toml(SCENES / f"spin_up_{variant}.toml"), h=5e-3)
         _, result, folder = run_scene(scene, tmp_path_factory.mktemp(variant), log=lambda *a, **k: None)
-        out[variant] = (scene, result, hub_frame(scene, folder))
+        out[variant] = (scene, result, hub_frame(scene, read_timeseries(folder / "timeseries.csv")))
     return out
 
 

@@ -10,8 +10,7 @@ from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
 from ancfgen.solvers.static import StaticSettings, solve_static
-
-from .reference.elastica import cantilever_tip
+from ancfgen.study.elastica import cantilever_tip
 
 L = 2.0
 MATERIAL = Material(E=2.07e11)

@@ -1,33 +1,30 @@
 """Publication III's claim: the Simo-Vu-Quoc energy inside ANCF (beam2d_svq) converges like the geometrically
 exact element (geb2d) when the interpolation orders of the section angle match (linear in both).
 
-Cantilever L = 1 m, width 0.05 m, E = 2e11 Pa, nu = 0.3, k_s Cowper's; setup of benchmarks/locking.py."""
+Cantilever L = 1 m, width 0.05 m, E = 2e11 Pa, nu = 0.3, k_s Cowper's; the set-up of the locking study
+(benchmarks/locking.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
 from ancfgen.solvers.static import StaticSettings, solve_static
-from benchmarks.locking import LENGTH, WIDTH, YOUNG, clamped_dofs, cowper
+from ancfgen.study.elastica import cantilever_tip
+from ancfgen.study.models import cantilever, cowper
 
-from .reference.elastica import cantilever_tip
-
-NU = 0.3
+LENGTH, YOUNG, WIDTH, NU = 1.0, 2.0e11, 0.05, 0.3
 
 
 def tip(variant, options, n_el, height, P):
-    mesh = straight_line(ElementType(variant, options), [0.0, 0.0], [LENGTH, 0.0], n_el,
-                         Material(YOUNG, NU, 7800.0), Section("rectangle", height, WIDTH))
-    fixed = np.zeros(mesh.n_dof, bool)
-    fixed[clamped_dofs(mesh)] = True
+    mesh, asm = cantilever(ElementType(variant, options), n_el, LENGTH, Material(YOUNG, NU, 7800.0),
+                           Section("rectangle", height, WIDTH), axial_slope=False)
     loads = LoadSet(mesh)
     loads.add_force(mesh.end_node, [0.0, -P])
-    r = solve_static(Assembly(mesh, fixed), loads, StaticSettings(), length_scale=LENGTH)
+    r = solve_static(asm, loads, StaticSettings(), length_scale=LENGTH)
     assert r.converged, r.message
     return mesh.node_values(r.e)[mesh.end_node, 0, :2]
 

@@ -16,39 +16,27 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ancfgen.model.assembly import Assembly
-from ancfgen.model.constraints import ConstraintError, Constraints, pin, transverse_fibres
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.solvers.eigen import natural_modes
+from ancfgen.model.constraints import ConstraintError, Constraints, transverse_fibres
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study import models
 
 E, RHO, L, WIDTH = 2.07e11, 7850.0, 1.0, 0.01
 SLENDER, THICK = 0.01, 0.1
 
 
 def cantilever(height: float, nu: float, n_el: int, young: float = E, width: float = WIDTH):
-    mesh = straight_line(ElementType("beam2d_full"), [0.0, 0.0], [L, 0.0], n_el, Material(young, nu, RHO),
-                         Section("rectangle", height=height, width=width))
-    fixed = np.zeros(mesh.n_dof, bool)
-    for vector in ("r", "r_x", "r_y"):
-        for i in range(2):
-            fixed[mesh.dof(0, vector, i)] = True
-    return mesh, Assembly(mesh, fixed)
-
-
-def fibres_G(mesh, asm, nodes) -> np.ndarray:
-    cs = Constraints(mesh.n_dof)
-    transverse_fibres(cs, mesh, nodes=nodes)
-    _, G, _ = cs.evaluate(mesh.e_ref, 0.0)
-    return G[:, asm.free].toarray()
+    return models.cantilever(ElementType("beam2d_full"), n_el, L, Material(young, nu, RHO),
+                             Section("rectangle", height=height, width=width))
 
 
 def both(height: float, nu: float, n_el: int, k: int = 4):
     mesh, asm = cantilever(height, nu, n_el)
-    return natural_modes(asm, k=k), natural_modes(asm, k=k, G=fibres_G(mesh, asm, range(1, mesh.n_nodes)))
+    return natural_modes(asm, k=k), natural_modes(asm, k=k, G=models.fibre_jacobian(mesh, asm, range(1, mesh.n_nodes)))
 
 
 def test_fibres_replace_the_thickness_cutoff_by_the_shear_cutoff_on_a_slender_coarse_mesh():
@@ -107,14 +95,14 @@ def test_with_nu_the_fibres_stiffen_the_axial_modes():
     for nu, rise in ((0.3, 4.62e-2), (0.0, 0.0)):
         mesh, asm = cantilever(SLENDER, nu, 8)
         free = natural_modes(asm, k=12)
-        fib = natural_modes(asm, k=12, G=fibres_G(mesh, asm, range(1, mesh.n_nodes)))
+        fib = natural_modes(asm, k=12, G=models.fibre_jacobian(mesh, asm, range(1, mesh.n_nodes)))
         assert first_axial(fib, mesh) / first_axial(free, mesh) - 1 == pytest.approx(rise, abs=5e-4)
 
 
 def test_a_fibre_at_the_clamped_node_is_refused_as_redundant():
     mesh, asm = cantilever(SLENDER, 0.3, 4)
     with pytest.raises(ValueError, match="redundant constraints: G has 5 rows but rank 4"):
-        natural_modes(asm, G=fibres_G(mesh, asm, range(mesh.n_nodes)))
+        natural_modes(asm, G=models.fibre_jacobian(mesh, asm, range(mesh.n_nodes)))
     cs = Constraints(mesh.n_dof)
     transverse_fibres(cs, mesh)
     with pytest.raises(ConstraintError, match="fibre node 0 acts only on fixed coordinates"):
@@ -129,21 +117,14 @@ def test_pendulum_keeps_the_fibres_at_unit_length_while_the_free_ones_stretch():
     h = 1e-3, rho_inf = 0.8): with the fibres, max | |r_y| - 1 | at the nodes over every step <= 1e-10
     (measured 2.2e-16); without them the fibres stretch (measured 5.4e-3, the mechanism of the next
     test) and the tip ends 0.061 m away (measured): on so coarse a mesh the constraint changes the model."""
-    mesh = straight_line(ElementType("beam2d_full"), [0.0, 0.0], [L, 0.0], 4, Material(SOFT, 0.3, RHO),
-                         Section("rectangle", height=0.01, width=0.01))
-    asm = Assembly(mesh, np.zeros(mesh.n_dof, bool))
-    loads = LoadSet(mesh)
-    loads.add_gravity([0.0, -9.81])
-    ry = np.array([[mesh.dof(k, "r_y", i) for i in range(2)] for k in range(mesh.n_nodes)])
     worst, tips = {}, {}
     for fibres in (False, True):
-        cs = Constraints(mesh.n_dof)
-        pin(cs, mesh, 0)
-        if fibres:
-            transverse_fibres(cs, mesh)
+        mesh, asm, loads, cs = models.pendulum(ElementType("beam2d_full"), 4, Material(SOFT, 0.3, RHO),
+                                               Section("rectangle", height=0.01, width=0.01), L, fibres)
+        ry = np.array([[mesh.dof(k, "r_y", i) for i in range(2)] for k in range(mesh.n_nodes)])
         seen = []
 
-        def record(st, info, seen=seen):
+        def record(st, info, seen=seen, ry=ry):
             seen.append(np.abs(np.linalg.norm(st.q[ry], axis=1) - 1).max())
 
         r = integrate(asm, loads, cs, DynamicSettings(t_end=0.3, h=1e-3, rho_inf=0.8), record=record)

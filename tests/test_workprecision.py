@@ -1,4 +1,4 @@
-"""The pieces of the work-precision bench (benchmarks/workprecision*.py): its references, its models and its
+"""The pieces of the work-precision bench (ancfgen/bench/workprecision*.py): its references, its models and its
 bookkeeping, checked against independent solves. Nothing here is timed."""
 
 from __future__ import annotations
@@ -8,14 +8,14 @@ import math
 import numpy as np
 import pytest
 
+from ancfgen.bench import workprecision_common as wc
+from ancfgen.bench import workprecision_sweeps as ws
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
 from ancfgen.solvers.static import StaticSettings, solve_static
-from benchmarks import workprecision_common as wc
-from benchmarks import workprecision_sweeps as ws
-from tests.reference.elastica import cantilever_tip
+from ancfgen.study.elastica import cantilever_tip
 
 
 def _tip(model: wc.StaticModel, point: wc.StaticPoint) -> np.ndarray:
@@ -112,7 +112,7 @@ def test_spin_up_run_follows_the_scene():
 def test_quick_report_has_every_section(capsys):
     """The smoke run (one repeat; --no-doc writes nothing): every section with its table, the peers' ratios
     where Exudyn is installed, and every model converged except beam2d_full's 2 x 2 Gauss points."""
-    from benchmarks.workprecision import OUTPUT, main
+    from ancfgen.bench.workprecision import OUTPUT, main
 
     before = OUTPUT.stat().st_mtime_ns if OUTPUT.exists() else None
     assert main(["--quick", "--no-doc", "--repeats", "1"]) == 0

@@ -1,7 +1,7 @@
 """Kernel strategies side by side (issue 5, item 4): quadrature-point kernels, pre-integrated St. Venant-Kirchhoff
 tensors (preint) and beam2d_full's fully integrated closed form, per variant and flavor.
 
-Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; writes
+Run: ``ancfgen bench strategies [--repeats 30] [--quick] [--no-doc]``; writes
 ``docs/benchmarks/strategies.md`` and the measured defaults ``ancfgen/kernels/strategy_defaults.json`` (what
 ``ElementType(strategy=None)`` uses).
 
@@ -9,7 +9,7 @@ Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; wr
   state around the reference), forces and forces + tangent; the strategies of one flavor are timed in
   interleaved rounds (round r times every strategy once), medians over the rounds.
 - flop/el: quadrature from the generated code's operation counts plus the generic interpolation and
-  contraction multiply-adds (as benchmarks/kernels.py); preint from its loops (dP, S = D dP, Q, the
+  contraction multiply-adds (as ``ancfgen.bench.timing``); preint from its loops (dP, S = D dP, Q, the
   contraction Z and the upper triangle of K; 2 flops per multiply-add); closed form from the CSE'd code's
   operation counts.
 - Setup: seconds of Assembly(mesh) for the 256 elements (ElementType.setup inside; preint: the tensors, NumPy).
@@ -31,23 +31,18 @@ import statistics
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
+from ancfgen.bench.common import DOCS, ROOT, report_parser
+from ancfgen.bench.timing import bench_mesh, flops_per_element
 from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.kernels.strategies import CLOSED_FORM, DEFAULTS_FILE, StrategyError, closed_form, pack_size
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
-from ancfgen.kernels.strategies import CLOSED_FORM, DEFAULTS_FILE, StrategyError, closed_form, pack_size
-from benchmarks.common import report_parser
-from benchmarks.kernels import bench_mesh, flops_per_element
 
-OUTPUT = ROOT / "docs" / "benchmarks" / "strategies.md"
-DEFAULTS = ROOT / "ancfgen" / DEFAULTS_FILE
+OUTPUT = DOCS / "strategies.md"
+DEFAULTS = ROOT / "ancfgen" / "kernels" / DEFAULTS_FILE  # read by ancfgen.kernels.strategies.defaults()
 
 CASES = [
     ("beam2d_full", {"hypothesis": "plane_stress", "material": "svk", "poisson": "full"}),
@@ -155,7 +150,8 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 os.environ["ANCFGEN_CACHE"] = before
     defaults: dict = {}
-    stamp = "> written by `ancfgen bench strategies` (benchmarks/strategies.py) from the run's numbers — do not edit"
+    stamp = ("> written by `ancfgen bench strategies` (ancfgen/bench/strategies.py) from the run's numbers "
+             "— do not edit")
     lines = ["# Kernel strategies", "", stamp, "",
              (f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}, "
              f"{os.cpu_count()} cores shared with other work during the run (look at ratios within a flavor)"),
@@ -190,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     print(text)
     if not args.no_doc and not args.quick:
         OUTPUT.write_text(text)
-        DEFAULTS.write_text(json.dumps({"written_by": "benchmarks/strategies.py (ancfgen bench strategies)",
+        DEFAULTS.write_text(json.dumps({"written_by": "ancfgen bench strategies (ancfgen/bench/strategies.py)",
                                         "n_el": 256, "repeats": args.repeats, "defaults": defaults},
                                        indent=1, sort_keys=True) + "\n")
         print(f"wrote {OUTPUT} and {DEFAULTS}")

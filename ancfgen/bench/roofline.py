@@ -1,8 +1,8 @@
 """Kernel roofline: ns per element per call, floating-point work per call, achieved GFLOP/s against this core's
 measured FMA peak.
 
-Run: ``python benchmarks/roofline.py [--repeats 30] [--quick] [--no-doc]``; writes
-``docs/benchmarks/roofline.md`` with the numbers of this run.
+Run: ``ancfgen bench roofline [--repeats 30] [--quick] [--no-doc]``; writes ``docs/benchmarks/roofline.md``
+with the numbers of this run.
 
 - Peak: a small C micro-benchmark compiled here with the kernels' compiler (gcc, -O3) runs 32 independent
   multiply-add chains (2 flops each): with baseline x86-64 flags (2-wide SSE2 mul + add, no FMA instruction)
@@ -16,7 +16,7 @@ Run: ``python benchmarks/roofline.py [--repeats 30] [--quick] [--no-doc]``; writ
   (the installed kernels, compiled with setup.py's flags: -O3 -march=native unless ANCFGEN_MARCH says otherwise;
   the flags of this run are in the header);
   flops per element from the generated code's operation counts (point functions) plus the generic
-  interpolation and contraction multiply-adds (generated/<variant>.json), as benchmarks/kernels.py counts them.
+  interpolation and contraction multiply-adds (generated/<variant>.json), as ``ancfgen.bench.timing`` counts them.
 - Compile time: gcc -O3 -c of each generated/<variant>.c alone; generation time (SymPy derivation and
   rendering of every prebuilt option set; minutes in all, skipped by ``--quick``) from ``render_variant``.
 """
@@ -31,17 +31,13 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
+from ancfgen.bench.common import DOCS, ROOT, finish, report_parser
+from ancfgen.bench.timing import flops_per_element, kernel_calls, median_call
 from ancfgen.kernels.buildflags import compile_flags
 from ancfgen.kernels.variants import available_variants
 from ancfgen.model.element import ElementType
-from benchmarks.common import report_parser
-from benchmarks.kernels import flops_per_element, kernel_calls, median_call
 
-OUTPUT = ROOT / "docs" / "benchmarks" / "roofline.md"
+OUTPUT = DOCS / "roofline.md"
 
 FMA_SOURCE = r"""
 #include <stdio.h>
@@ -110,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
         from ancfgen.symbolic.emit import render_variant
 
         generation = {r["variant"]: render_variant(r["variant"])[1] for r in rows}
-    stamp = "> written by `ancfgen bench roofline` (benchmarks/roofline.py) from the run's numbers — do not edit"
+    stamp = "> written by `ancfgen bench roofline` (ancfgen/bench/roofline.py) from the run's numbers — do not edit"
     lines = ["# Kernel roofline", "", stamp, "", f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}",
              (f"- measured peak of one core: baseline flags (SSE2) {baseline:.2f} GFLOP/s, SIMD FMA "
               f"(-march=native) {vector:.2f} GFLOP/s"), f"- kernel build flags: {' '.join(compile_flags())}", "", (__doc__ or "").split("\n\n", 1)[1], "",
@@ -125,12 +121,7 @@ def main(argv: list[str] | None = None) -> int:
                      f"{r['tangent_ns']:.0f} | {r['tangent_flop']} | {gk:.2f} | {100 * gk / baseline:.0f} | "
                      f"{100 * gk / vector:.0f} | {compiles[r['variant']]:.1f} |"
                      + (f" {generation[r['variant']]:.1f} |" if generation else ""))
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if not args.no_doc:
-        OUTPUT.write_text(text)
-        print(f"wrote {OUTPUT}")
-    return 0
+    return finish("\n".join(lines) + "\n", OUTPUT, args.no_doc)
 
 
 if __name__ == "__main__":

@@ -1,23 +1,22 @@
 """Work-precision report: error against wall time, ancfgen and Exudyn side by side on the same models.
 
-Run: ``ancfgen bench workprecision`` (or ``python benchmarks/workprecision.py [--repeats 5] [--quick]
-[--no-doc]``). Needs the optional extra ``bench`` (``pip install -e ".[bench]"``: Exudyn 1.13) for the peer
+Run: ``ancfgen bench workprecision [--repeats 5] [--quick] [--no-doc]``. Needs the optional extra ``bench`` (``pip install -e ".[bench]"``: Exudyn 1.13) for the peer
 columns; without it the ancfgen columns are still measured and the report says the peer is missing. Writes
 ``docs/benchmarks/workprecision.md`` and its PNG plots with the numbers of this run and the machine. The
-sections of the sweeps live in benchmarks/workprecision_sweeps.py, the shared models and tables in
-benchmarks/workprecision_common.py.
+sections of the sweeps live in ``workprecision_sweeps``, the shared models and tables in
+``workprecision_common``.
 
 Benchmarks (every error names its reference: analytic, or a converged run -- flagged as such):
 
 1. Static cantilever (the spine's, scenes/cantilever.toml): L = 2 m, 0.1 m square steel section
    (E = 2.07e11 Pa), clamped, dead tip load P L^2/EI = 3 and 10, over 8..128 elements. Reference: the
-   extensible elastica solved by scipy's solve_bvp in tests/reference/elastica.py (analytic model, ~1e-14 L);
+   extensible elastica solved by scipy's solve_bvp in ancfgen/study/elastica.py (analytic model, ~1e-14 L);
    for the shear-deformable variants Reissner's shearable elastica with GAs = k_s G A (nu = 0.3, Cowper's
    k_s). ancfgen: cable2d (quadrature 5/4, its default, and 5/3, Exudyn's), geb2d, geb2d_quadratic,
    beam2d_svq; Exudyn: ObjectANCFCable2D (against cable2d) and ObjectBeamGeometricallyExact2D (against
    geb2d). Both codes run load-stepped Newton to tight tolerances (1e-10), so the error is the
    discretization's. Time: wall time of the solve (model construction excluded).
-2. Flexible pendulum (the dynamics issue's, benchmarks/pendulum_exudyn.py): cable2d against
+2. Flexible pendulum (the dynamics issue's, ``ancfgen.bench.pendulum``): cable2d against
    ObjectANCFCable2D, generalized-alpha rho_inf = 0.8, h = 1e-3, t_end = 1 s, modified and full Newton,
    16..64 elements. Reference: a converged ancfgen run (512 elements, h = 1.25e-4; flagged as such).
 3. The pendulum over h = 4e-3..5e-4 s at 32 elements (same reference).
@@ -40,20 +39,12 @@ from __future__ import annotations
 
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
-from ancfgen.kernels.buildflags import compile_flags
-from ancfgen.study.sweep import Runner
-from benchmarks import workprecision_sweeps as sweeps
-from benchmarks.common import report_parser
-from benchmarks.workprecision_common import (
-    DOCS,
+from ancfgen.bench import workprecision_sweeps as sweeps
+from ancfgen.bench.common import DOCS, finish, machine, report_parser
+from ancfgen.bench.workprecision_common import (
     L,
     PendulumPoint,
     StaticModel,
@@ -68,6 +59,8 @@ from benchmarks.workprecision_common import (
     static_repeat,
     to_points,
 )
+from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.study.sweep import Runner
 
 OUTPUT = DOCS / "workprecision.md"
 LOADS = (3.0, 10.0)
@@ -107,7 +100,7 @@ def static_section(runner: Runner, repeats: int, meshes, plots: bool) -> list[st
         lines += section(
             f"Static cantilever, P L^2/EI = {load:g}",
             "Error: |tip - reference| / L; reference: **analytic** -- the extensible elastica by solve_bvp "
-            "(tests/reference/elastica.py); for geb2d, geb2d_quadratic, beam2d_svq and "
+            "(ancfgen/study/elastica.py); for geb2d, geb2d_quadratic, beam2d_svq and "
             "ObjectBeamGeometricallyExact2D Reissner's shearable elastica (GAs = k_s G A).",
             pts, "elements", "L", f"workprecision_static_{load:g}.png" if plots else None,
             (("cable2d 5/3", "ObjectANCFCable2D"), ("cable2d 5/4", "ObjectANCFCable2D"),
@@ -139,12 +132,11 @@ def pendulum_section(runner: Runner, repeats: int, sizes, t_end: float, ref: np.
 
 # ---- report ---------------------------------------------------------------------------------------------------
 def header(repeats: int) -> list[str]:
-    from benchmarks.pendulum_exudyn import machine
-
     info = machine()
     info["build flags (ancfgen.kernels.buildflags.compile_flags())"] = " ".join(compile_flags())
     return ["# Work-precision: ancfgen and Exudyn side by side", "",
-            "> written by `ancfgen bench` (benchmarks/workprecision.py) from the run's numbers — do not edit", "",
+            "> written by `ancfgen bench` (ancfgen/bench/workprecision.py) from the run's numbers — do not edit",
+            "",
             "## Machine and versions", "", *[f"- {k}: {v}" for k, v in info.items()],
             f"- repeats per point: {repeats} (medians)", "", (__doc__ or "").split("\n\n", 1)[1], ""]
 
@@ -165,12 +157,7 @@ def main(argv: list[str] | None = None) -> int:
         lines += pendulum_section(runner, args.repeats, sizes, t_end, pref, ref_run, plots)
         lines += sweeps.sections(runner, args.repeats, quick, plots, pref, ref_run, t_end)
     lines += [f"Total wall time of this run: {time.perf_counter() - started:.0f} s.", ""]
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if not args.no_doc:
-        OUTPUT.write_text(text)
-        print(f"wrote {OUTPUT}")
-    return 0
+    return finish("\n".join(lines) + "\n", OUTPUT, args.no_doc)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Specialized kernels (ancfgen.specialize): what compiling exactly what a scene needs buys.
 
-Run: ``python benchmarks/specializations.py [--repeats 30] [--quick] [--no-doc]``; writes
+Run: ``ancfgen bench specializations [--repeats 30] [--quick] [--no-doc]``; writes
 ``docs/benchmarks/specializations.md`` with the numbers of this run.
 
 - Kernels per variant (default flavor, 256 elements per call, random deformed state), ns per element for the
@@ -31,23 +31,18 @@ import statistics
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
+from ancfgen.bench.common import DOCS, finish, report_parser
+from ancfgen.bench.timing import MATERIAL, SECTION, bench_mesh, flops_per_element, kernel_calls
 from ancfgen.kernels.buildflags import compile_flags
-from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.solvers.static import StaticSettings, solve_static
-from benchmarks.common import report_parser
-from benchmarks.kernels import MATERIAL, SECTION, bench_mesh, flops_per_element, kernel_calls
+from ancfgen.study import models
 
-OUTPUT = ROOT / "docs" / "benchmarks" / "specializations.md"
+OUTPUT = DOCS / "specializations.md"
 VARIANTS = ("cable2d", "beam2d_full", "beam3243", "beam3333", "geb2d")
 BUILDS = {  # name -> ElementType.specialized arguments (None: the option set alone, no specialization)
     "one option set": None,
@@ -103,10 +98,7 @@ def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
 
 def cantilever(el: ElementType, n_el: int = 64):
     """A closure solving the cable2d cantilever (tip load PL^2/EI = 3) from the reference state."""
-    mesh = bench_mesh(el, n_el)
-    fixed = np.zeros(mesh.n_dof, bool)
-    fixed[[mesh.dof(0, v, i) for v in el.node_vectors for i in range(2)]] = True
-    asm = Assembly(mesh, fixed)
+    mesh, asm = models.cantilever(el, n_el, 2.0, MATERIAL, SECTION)  # the timing beam, clamped
     loads = LoadSet(mesh)
     loads.add_force(n_el, [0.0, -3.0 * MATERIAL.E * SECTION.inertia / 2.0**2])
 
@@ -140,7 +132,8 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 os.environ["ANCFGEN_CACHE"] = previous
     names = ["prebuilt", "prebuilt again", *BUILDS, "default strategy"]
-    stamp = "> written by `ancfgen bench specializations` (benchmarks/specializations.py) from the run's numbers — do not edit"
+    stamp = ("> written by `ancfgen bench specializations` (ancfgen/bench/specializations.py) from the run's "
+             "numbers — do not edit")
     lines = ["# Specialized kernels", "", stamp, "",
              (f"- machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, shared with other "
              f"jobs while this ran (look at the ratios, measured side by side), Python {platform.python_version()}"),
@@ -166,12 +159,7 @@ def main(argv: list[str] | None = None) -> int:
               f"| prebuilt | {static['prebuilt']:.4f} | 1.00 |",
               f"| quadrature + all | {static['quadrature + all']:.4f} | {ratio:.2f} |", "",
               f"The two tips differ by {diff:.1e} (tip at {tips['prebuilt'].round(6).tolist()})."]
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if not args.no_doc:
-        OUTPUT.write_text(text)
-        print(f"wrote {OUTPUT}")
-    return 0
+    return finish("\n".join(lines) + "\n", OUTPUT, args.no_doc)
 
 
 if __name__ == "__main__":

@@ -16,22 +16,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ancfgen.model.assembly import Assembly
+from ancfgen.bench import pendulum as pe
+from ancfgen.bench.common import DOCS, eii, exu
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
 from ancfgen.solvers.static import StaticSettings, solve_static
-from benchmarks.locking import clamped_dofs
-from tests.reference.elastica import cantilever_tip
+from ancfgen.study import models
+from ancfgen.study.elastica import cantilever_tip
 
-try:
-    import exudyn as exu
-    import exudyn.itemInterface as eii
-except ImportError:  # the peer is optional
-    exu = eii = None
-
-ROOT = Path(__file__).resolve().parents[1]
-DOCS = ROOT / "docs" / "benchmarks"
 # the spine's static cantilever (scenes/cantilever.toml)
 L, SIDE, E, NU, RHO = 2.0, 0.1, 2.07e11, 0.3, 7850.0
 AREA, INERTIA = SIDE**2, SIDE**4 / 12
@@ -75,13 +68,13 @@ def tip_load(p: StaticPoint) -> np.ndarray:
 
 
 def shear_stiffness(nu: float) -> float:
-    """GAs = k_s G A with Cowper's k_s = 10 (1 + nu) / (12 + 11 nu) of the square section."""
-    return 10 * (1 + nu) / (12 + 11 * nu) * E / (2 * (1 + nu)) * AREA
+    """GAs = k_s G A with Cowper's k_s of the square section."""
+    return models.cowper(nu) * E / (2 * (1 + nu)) * AREA
 
 
 def elastica_tip(load: float, shear: bool = False, angle: float = 0.0, dim: int = 2, nu: float = NU) -> np.ndarray:
     """Tip of the extensible (shear: Reissner's shearable, GAs = k_s G A of nu) elastica by solve_bvp
-    (tests/reference/elastica.py) under P = load EI/L^2; in 3D the planar solution (x, y) turned about x by
+    (ancfgen.study.elastica) under P = load EI/L^2; in 3D the planar solution (x, y) turned about x by
     ``angle``: (x, y cos angle, y sin angle), the exact solution of the rotated problem for an isotropic
     section (the load stays in the turned plane, so the deformed line does)."""
     x, y = cantilever_tip(L, EI, EA, 0.0, -load * EI / L**2, GAs=shear_stiffness(nu) if shear else math.inf)
@@ -97,11 +90,8 @@ def _quadrature(q: tuple) -> dict | None:
 def ancfgen_static(m: StaticModel, p: StaticPoint) -> Callable[[], tuple]:
     """A solver closure (model built outside the timing) returning (converged, tip, message)."""
     el = ElementType(m.kind, dict(m.options), _quadrature(m.quadrature))
-    end = [L, 0.0] if p.dim == 2 else [L, 0.0, 0.0]
-    mesh = straight_line(el, [0.0] * p.dim, end, p.n_el, Material(E, m.nu, RHO), Section("rectangle", SIDE, SIDE))
-    fixed = np.zeros(mesh.n_dof, bool)
-    fixed[clamped_dofs(mesh)] = True
-    asm = Assembly(mesh, fixed)
+    mesh, asm = models.cantilever(el, p.n_el, L, Material(E, m.nu, RHO), Section("rectangle", SIDE, SIDE),
+                                  axial_slope=False)
     loads = LoadSet(mesh)
     loads.add_force(mesh.end_node, tip_load(p))
     settings = StaticSettings(rtol_residual=m.tol, rtol_increment=m.tol)
@@ -326,7 +316,7 @@ def section(title: str, text: str, points: list[Point], key_name: str, unit: str
     return lines + table(points, key_name, unit, error_name) + ratios(points, pairs, key_name)
 
 
-# ---- flexible pendulum (benchmarks/pendulum_exudyn.py) ------------------------------------------------------
+# ---- flexible pendulum (ancfgen.bench.pendulum) --------------------------------------------------------
 PENDULUM_KEYS = {"modified": "cable2d, modified Newton", "full": "cable2d, full Newton",
                  "Exudyn": "ObjectANCFCable2D, modified Newton"}
 
@@ -345,8 +335,6 @@ class PendulumPoint:
 
 def pendulum_repeat(p: PendulumPoint) -> list[tuple]:
     """One repeat of each run of the point, alternating the codes: (label, seconds, completed, tip, note)."""
-    from benchmarks import pendulum_exudyn as pe
-
     out = []
     for key in p.runs:
         if key == "Exudyn":
@@ -361,8 +349,6 @@ def pendulum_repeat(p: PendulumPoint) -> list[tuple]:
 
 def pendulum_reference(item: tuple[int, float, float]) -> np.ndarray:
     """Untimed: the tip at t_end of an ancfgen run (n_el, h, t_end), modified Newton (a converged run)."""
-    from benchmarks import pendulum_exudyn as pe
-
     n, h, t_end = item
     r = pe.ancfgen_run(pe.SOFT, n, t_end, h=h)
     if not r.ok:

@@ -1,33 +1,149 @@
-"""Hard cases (issue 5, item 6): runs every case of tests/test_hard_cases.py, with heavier sweeps, and writes
-docs/benchmarks/hard_cases.md (converged, Newton iterations, steps, wall time, error against the reference, the
-solver's message). Run from the repository root: python benchmarks/hard_cases.py
+"""Hard cases (issue 5, item 6): slenderness 1e4, two turns of roll-up, nu = 0.49, long-time energy, extreme
+time steps, tight and loose tolerances -- their set-ups, which tests/test_hard_cases.py asserts on, and the
+report that runs each with heavier sweeps and writes docs/benchmarks/hard_cases.md (converged, Newton
+iterations, steps, wall time, error against the reference, the solver's message). Run: ``ancfgen bench
+hard_cases``.
+
+References are independent: the elastica (``ancfgen.study.elastica``), closed forms (circle of the pure
+moment, Euler-Bernoulli with the locking factors), and the energy conservation of the exact system.
 """
 
 from __future__ import annotations
 
+import math
 import platform
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-from benchmarks.common import report_parser
-from tests.test_hard_cases import (
-    NU,
-    PLANE_STRAIN_EB,
-    free_flight,
-    pendulum,
-    roll_up,
-    roundoff_floor_and_tolerance,
-    slender_cantilever,
-    tip_ratio,
-    tolerance_cantilever,
-)
+from ancfgen.bench.common import DOCS, finish, report_parser
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
+from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study import models
+from ancfgen.study.elastica import cantilever_tip
 
-OUTPUT = ROOT / "docs" / "benchmarks" / "hard_cases.md"
+L, E, WIDTH = 2.0, 2.07e11, 0.1
+# root clamps: every nodal vector of node 0 (cable2d r, r_x; beam2d_full r, r_x, r_y; beam2d_linear r, r_y;
+# GEB x, y, theta), beam2d_svq r, r_y and only the transverse component of r_x
+AXIAL_SLOPE_FREE = {"beam2d_svq"}
+
+
+def clamped(variant, n_el, height, nu=0.0, options=None, length=L):
+    """The cantilever of ``variant`` (L = ``length``, E, width WIDTH, no mass), its root clamp, no loads yet."""
+    m, asm = models.cantilever(ElementType(variant, options), n_el, length, Material(E, nu, 0.0),
+                               Section("rectangle", height, WIDTH), axial_slope=variant not in AXIAL_SLOPE_FREE)
+    return m, asm, LoadSet(m)
+
+
+def slender_cantilever(variant, slenderness, n_el=256, load=3.0, settings=None):
+    """Dead tip load P L^2 / EI = load on a cantilever of L/H = slenderness; returns the tip error against the
+    elastica (extensible; with the element's shear stiffness GA k for the shear-deformable ones) and the result."""
+    H = L / slenderness
+    options = {"poisson": "centerline"} if variant == "beam2d_full" else None
+    m, asm, loads = clamped(variant, n_el, H, options=options)
+    EI, EA = E * WIDTH * H**3 / 12, E * WIDTH * H
+    P = load * EI / L**2
+    loads.add_force(m.end_node, [0.0, -P])
+    result = solve_static(asm, loads, settings or StaticSettings(), length_scale=L)
+    GAs = {"cable2d": math.inf, "beam2d_svq": 10 / 12 * E / 2 * WIDTH * H, "beam2d_full": E / 2 * WIDTH * H}[variant]
+    ref = np.array(cantilever_tip(L, EI, EA, 0.0, -P, GAs=GAs))
+    tip = m.node_values(result.e)[m.end_node, 0, :2]
+    return float(np.linalg.norm(tip - ref)) / L, result, (m, asm, loads)
+
+
+def roundoff_floor_and_tolerance(asm, loads, e):
+    """At a converged state: the residual's round-off floor 100 eps | |K| |e| | (static.py) against the
+    relative part of the residual test rtol_residual |F| (StaticSettings default 1e-10)."""
+    Q, K, _ = asm.internal(e)
+    floor = 100 * np.finfo(float).eps * np.linalg.norm(abs(K) @ np.abs(e[asm.free]))
+    return floor, 1e-10 * max(np.linalg.norm(loads.force(e)[asm.free]), np.linalg.norm(Q))
+
+
+def pendulum(n_el=8, height=0.01, h=1e-3, t_end=0.1, **settings):
+    """cable2d pendulum (tests/test_dynamics.py): L = 1 m, E = 2e8 Pa, rho = 7850, square section of side
+    ``height``, pinned at (0, 0), released from the horizontal under gravity. Returns the result and the total
+    energy (kinetic + strain + gravity; zero at the start, conserved by the exact system) over m g L / 2."""
+    m, asm, loads, cs = models.pendulum(ElementType("cable2d"), n_el, Material(2e8, 0.0, 7850.0),
+                                        Section("rectangle", height, height))
+    r = integrate(asm, loads, cs, DynamicSettings(t_end=t_end, h=h, **{"rho_inf": 1.0, **settings}))
+    st = r.state
+    M, F = asm.mass_matrix(), loads.force(m.e_ref)
+    energy = 0.5 * st.v @ (M @ st.v) + asm.strain_energy(st.q) - F @ (st.q - m.e_ref)
+    return r, energy / (7850.0 * height**2 * models.GRAVITY * 0.5), m
+
+
+def roll_up(variant, n_el, turns=2.0):
+    """End moment turns 2 pi EI / L on the cantilever of H = 0.1, nu = 0.3 (initial load step 0.05): the
+    result, the tip and the midpoint."""
+    H = 0.1
+    m, asm, loads = clamped(variant, n_el, H, nu=0.3)
+    loads.add_moment(m.end_node, turns * 2 * np.pi * E * WIDTH * H**3 / 12 / L)
+    result = solve_static(asm, loads, StaticSettings(initial_step=0.05), length_scale=L)
+    nodes = m.node_values(result.e)
+    return result, nodes[m.end_node, 0, :2], nodes[m.end_node // 2, 0, :2]
+
+
+def tip_ratio(variant, options, nu, n_el, height=0.02):
+    """Small tip load; tip deflection over the plane-stress Euler-Bernoulli P L^3 / (3 E I). Clamp: every
+    nodal vector of node 0 (beam3243: r, r_y, r_z; its r_x free)."""
+    el = ElementType(variant, options)
+    dim = el.dim
+    m, asm = models.cantilever(el, n_el, L, Material(E, nu, 0.0), Section("rectangle", height, WIDTH),
+                               vectors=("r", "r_y", "r_z") if variant == "beam3243" else None)
+    inertia = WIDTH * height**3 / 12
+    P = 1e-6 * 3 * E * inertia / L**2
+    loads = LoadSet(m)
+    loads.add_force(m.end_node, -P * np.eye(dim)[1])
+    r = solve_static(asm, loads, StaticSettings(initial_step=1.0, max_step=1.0), length_scale=L)
+    assert r.converged, r.message
+    return -m.node_values(r.e)[m.end_node, 0, 1] / (P * L**3 / (3 * E * inertia))
+
+
+NU = 0.49
+PLANE_STRAIN_EB = 1 - NU**2  # Euler-Bernoulli with E / (1 - nu^2), over the plane-stress one
+
+
+def free_flight(steps, h=1e-3, n_el=4, rho_inf=1.0, every=10):
+    """Spinning (3 rad/s about the midpoint) and translating cable2d, no gravity (scenes/free_flight.toml);
+    compiled stepper, modified Newton. Returns the result and the relative total-energy history."""
+    m = straight_line(ElementType("cable2d"), [0.0, 0.0], [1.0, 0.0], n_el, Material(2e8, 0.0, 7850.0),
+                      Section("rectangle", 0.01, 0.01))
+    asm = Assembly(m, np.zeros(m.n_dof, bool))
+    M = asm.mass_matrix()
+    nodes = m.nodes
+    v = np.zeros_like(nodes)
+    rel = nodes[:, 0, :] - [0.5, 0.0]
+    v[:, 0, :] = np.array([0.3, -0.2]) + 3.0 * np.stack([-rel[:, 1], rel[:, 0]], axis=1)
+    v[:, 1, :] = 3.0 * np.stack([-nodes[:, 1, 1], nodes[:, 1, 0]], axis=1)
+    energy = []
+
+    def record(st, info):
+        energy.append(0.5 * st.v @ (M @ st.v) + asm.strain_energy(st.q))
+
+    r = integrate(asm, None, None, DynamicSettings(t_end=steps * h, h=h, rho_inf=rho_inf, newton="modified"),
+                  v0=v.ravel(), record=record, every=every)
+    energy = np.array(energy)
+    return r, energy / energy[0] - 1
+
+
+def tolerance_cantilever(tol, n_el=16, residual=None):
+    """P L^2/EI = 5 cable2d cantilever (L/H = 20) with rtol_increment = tol (and rtol_residual = residual)."""
+    m, asm, loads = clamped("cable2d", n_el, 0.1)
+    EI, EA = E * WIDTH * 0.1**3 / 12, E * WIDTH * 0.1
+    loads.add_force(n_el, [0.0, -5 * EI / L**2])
+    settings = StaticSettings(rtol_increment=tol, rtol_residual=residual or 1e-10)
+    result = solve_static(asm, loads, settings, length_scale=L)
+    ref = np.array(cantilever_tip(L, EI, EA, 0.0, -5 * EI / L**2))
+    return result, m.node_values(result.e)[n_el, 0], ref, (asm, loads)
+
+
+# ---- the report ----------------------------------------------------------------------------------------------
+OUTPUT = DOCS / "hard_cases.md"
 ROW = "| {} |"
 
 
@@ -47,12 +163,12 @@ def short(message: str, n: int = 160) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     args = report_parser("hard cases", repeats=1).parse_args(argv)  # one run per case (times are indicative)
-    out = ["# Hard cases", "", (f"Generated by `python benchmarks/hard_cases.py` ({platform.machine()}, Python "
+    out = ["# Hard cases", "", (f"Generated by `ancfgen bench hard_cases` ({platform.machine()}, Python "
            f"{platform.python_version()}, numpy {np.__version__}); wall times from this run, one core shared with "
            "other work (indicative). Tests: `tests/test_hard_cases.py`."), ""]
 
     out += ["## 1. Slenderness: cantilever P L^2/EI = 3, 256 elements", "",
-            ("Reference: extensible elastica (solve_bvp, tests/reference/elastica.py), with the shear stiffness for "
+            ("Reference: extensible elastica (solve_bvp, ancfgen/study/elastica.py), with the shear stiffness for "
             "beam2d_svq (k = 5/6) and beam2d_full (k = 1, plane sections; remedy 'centerline', nu = 0). "
             "floor / rtol|F|: the residual's round-off floor 100 eps | |K| |e| | over rtol_residual |F| at the "
             "solution (> 1: Newton could not converge without the floor)."), "",
@@ -150,14 +266,7 @@ def main(argv: list[str] | None = None) -> int:
         (r, energy, _), sec = timed(pendulum, 8, 0.01, 1e-3, 0.05, tol_increment=tol)
         out.append(row(f"{tol:g}", r.converged, r.steps, r.rejected_steps, r.newton_iterations, f"{sec:.2f}",
                        f"{np.abs(r.state.q - q_ref).max():.1e}", f"{energy:.1e}", short(r.message)))
-    text = "\n".join(out) + "\n"
-    if args.no_doc:
-        print(text)
-        return 0
-    OUTPUT.parent.mkdir(parents=True, exist_ok=True)
-    OUTPUT.write_text(text)
-    print(f"wrote {OUTPUT}")
-    return 0
+    return finish("\n".join(out) + "\n", OUTPUT, args.no_doc)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Work-precision sweeps beyond the mesh: time step, Newton tolerance, quadrature and strain options, the
 spin-up, and the spatial cantilever (sections 3-7 of docs/benchmarks/workprecision.md; see
-benchmarks/workprecision.py for what is measured and how).
+``ancfgen.bench.workprecision`` for what is measured and how).
 """
 
 from __future__ import annotations
@@ -13,11 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ancfgen.solvers.dynamics import integrate
-from ancfgen.scene.build import Model
-from ancfgen.scene import Scene
-from ancfgen.study.sweep import Runner
-from benchmarks.workprecision_common import (
+from ancfgen.bench.common import ROOT
+from ancfgen.bench.workprecision_common import (
     NU,
     L,
     PendulumPoint,
@@ -33,7 +30,10 @@ from benchmarks.workprecision_common import (
     static_solution,
     to_points,
 )
-from benchmarks.workprecision_common import ROOT as _ROOT
+from ancfgen.scene import Scene
+from ancfgen.scene.build import Model
+from ancfgen.solvers.dynamics import integrate
+from ancfgen.study.sweep import Runner
 
 PENDULUM_PAIRS = (("cable2d, modified Newton", "ObjectANCFCable2D, modified Newton"),
                   ("cable2d, full Newton", "ObjectANCFCable2D, modified Newton"))
@@ -201,7 +201,7 @@ def quadrature_section(runner: Runner, repeats: int, quick: bool, plots: bool) -
 
 
 # ---- d) spin-up -----------------------------------------------------------------------------------------------
-SPIN_SCENE = _ROOT / "scenes" / "spin_up_cable2d.toml"
+SPIN_SCENE = ROOT / "scenes" / "spin_up_cable2d.toml"
 SPIN_PEER = (
     "Exudyn is not run here: the scene's rheonomic clamp holds the root position and turns the root slope to "
     "the hub angle with its length free, r_x,y cos theta(t) - r_x,x sin theta(t) = 0 -- linear in the "
