@@ -21,7 +21,6 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.study import models
@@ -207,31 +206,7 @@ def test_large_deflection_converges_to_the_elastica():
     assert errors[0] > 8 * errors[1], errors
 
 
-SOFT, RHO = 2e8, 7850.0
-
-
-def test_pendulum_keeps_the_fibres_at_unit_length():
-    """Pendulum (1 m, 1 cm x 1 cm, E = 2e8 Pa, nu = 0.3, 4 elements), pinned at node 0 and released horizontal
-    under gravity, 0.3 s, h = 1e-3, rho_inf = 0.8; transverse fibres |r_y| - 1 = 0 (eq. 3.13) at all nodes
-    (all are free: the pin holds r only). Measured max | |r_y| - 1 | over all steps and nodes: 2.2e-16 with
-    the fibres, 6.7e-3 without them; the tip ends 0.085 m apart."""
-    worst, tips = {}, {}
-    for fibres in (False, True):
-        mesh, asm, loads, cs = models.pendulum(ElementType("beam2d_linear"), 4, Material(SOFT, 0.3, RHO),
-                                               Section("rectangle", height=0.01, width=0.01), fibres=fibres)
-        ry = np.array([[mesh.dof(k, "r_y", i) for i in range(2)] for k in range(mesh.n_nodes)])
-        seen = []
-
-        def record(st, info, seen=seen, ry=ry):
-            seen.append(np.abs(np.linalg.norm(st.q[ry], axis=1) - 1).max())
-
-        r = integrate(asm, loads, cs, DynamicSettings(t_end=0.3, h=1e-3, rho_inf=0.8), record=record)
-        assert r.converged and r.rejected_steps == 0, r.message
-        assert len(seen) == r.steps + 1
-        worst[fibres], tips[fibres] = max(seen), mesh.node_values(r.state.q)[-1, 0]
-    assert worst[True] <= 1e-10, worst
-    assert worst[False] > 2e-3, worst
-    assert np.linalg.norm(tips[True] - tips[False]) > 0.03, tips
+RHO = 7850.0
 
 
 def test_fibres_restrict_the_axial_deformation_when_nu_is_nonzero():

@@ -112,14 +112,17 @@ def test_a_fibre_at_the_clamped_node_is_refused_as_redundant():
 SOFT = 2e8  # the flexible pendulum's modulus (1 cm x 1 cm section)
 
 
-def test_pendulum_keeps_the_fibres_at_unit_length_while_the_free_ones_stretch():
-    """beam2d_full pendulum (4 elements, pinned, released horizontal under gravity, nu = 0.3, 0.3 s,
-    h = 1e-3, rho_inf = 0.8): with the fibres, max | |r_y| - 1 | at the nodes over every step <= 1e-10
-    (measured 2.2e-16); without them the fibres stretch (measured 5.4e-3, the mechanism of the next
-    test) and the tip ends 0.061 m away (measured): on so coarse a mesh the constraint changes the model."""
+@pytest.mark.parametrize("variant", ["beam2d_full", "beam2d_linear"])
+def test_pendulum_keeps_the_fibres_at_unit_length_while_the_free_ones_stretch(variant):
+    """A pendulum of 4 elements (1 m, 1 cm x 1 cm, E = 2e8 Pa, nu = 0.3; pinned, released horizontal under
+    gravity, 0.3 s, h = 1e-3, rho_inf = 0.8): with the fibres at every node (all are free: the pin holds r
+    only), max | |r_y| - 1 | at the nodes over every step <= 1e-10 (measured 2.2e-16 for both variants);
+    without them the fibres stretch (measured 5.4e-3 for beam2d_full, the mechanism of the next test, and
+    6.7e-3 for beam2d_linear) and the tip ends 0.061 m (beam2d_full) and 0.085 m (beam2d_linear) away
+    (measured): on so coarse a mesh the constraint changes the model."""
     worst, tips = {}, {}
     for fibres in (False, True):
-        mesh, asm, loads, cs = models.pendulum(ElementType("beam2d_full"), 4, Material(SOFT, 0.3, RHO),
+        mesh, asm, loads, cs = models.pendulum(ElementType(variant), 4, Material(SOFT, 0.3, RHO),
                                                Section("rectangle", height=0.01, width=0.01), L, fibres)
         ry = np.array([[mesh.dof(k, "r_y", i) for i in range(2)] for k in range(mesh.n_nodes)])
         seen = []
