@@ -239,7 +239,7 @@ def test_the_defaults_are_measured_data():
     """Every default names a strategy that runs every mesh (quadrature or preint: the closed form refuses curved
     references) with the medians that chose it; ElementType() picks it up."""
     table = defaults()
-    assert table, "ancfgen/kernels/strategy_defaults.json is missing: run benchmarks/strategies.py"
+    assert table, "ancfgen/kernels/strategy_defaults.json is missing: run `ancfgen bench strategies`"
     for variant, flavors in table.items():
         for flavor, row in flavors.items():
             assert row["strategy"] in ("quadrature", "preint"), (variant, flavor)

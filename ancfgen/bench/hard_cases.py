@@ -21,9 +21,9 @@ from ancfgen.bench.common import DOCS, finish, report_parser
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
-from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.model.mesh import Material, Mesh, Section, straight_line
+from ancfgen.solvers.dynamics import DynamicResult, DynamicSettings, integrate
+from ancfgen.solvers.static import StaticResult, StaticSettings, solve_static
 from ancfgen.study import models
 from ancfgen.study.elastica import cantilever_tip
 
@@ -33,14 +33,16 @@ L, E, WIDTH = 2.0, 2.07e11, 0.1
 AXIAL_SLOPE_FREE = {"beam2d_svq"}
 
 
-def clamped(variant, n_el, height, nu=0.0, options=None, length=L):
+def clamped(variant: str, n_el: int, height: float, nu: float = 0.0, options: dict | None = None,
+            length: float = L) -> tuple[Mesh, Assembly, LoadSet]:
     """The cantilever of ``variant`` (L = ``length``, E, width WIDTH, no mass), its root clamp, no loads yet."""
     m, asm = models.cantilever(ElementType(variant, options), n_el, length, Material(E, nu, 0.0),
                                Section("rectangle", height, WIDTH), axial_slope=variant not in AXIAL_SLOPE_FREE)
     return m, asm, LoadSet(m)
 
 
-def slender_cantilever(variant, slenderness, n_el=256, load=3.0, settings=None):
+def slender_cantilever(variant: str, slenderness: float, n_el: int = 256, load: float = 3.0,
+                       settings: StaticSettings | None = None) -> tuple[float, StaticResult, tuple]:
     """Dead tip load P L^2 / EI = load on a cantilever of L/H = slenderness; returns the tip error against the
     elastica (extensible; with the element's shear stiffness GA k for the shear-deformable ones) and the result."""
     H = L / slenderness
@@ -56,7 +58,7 @@ def slender_cantilever(variant, slenderness, n_el=256, load=3.0, settings=None):
     return float(np.linalg.norm(tip - ref)) / L, result, (m, asm, loads)
 
 
-def roundoff_floor_and_tolerance(asm, loads, e):
+def roundoff_floor_and_tolerance(asm: Assembly, loads: LoadSet, e: np.ndarray) -> tuple[float, float]:
     """At a converged state: the residual's round-off floor 100 eps | |K| |e| | (static.py) against the
     relative part of the residual test rtol_residual |F| (StaticSettings default 1e-10)."""
     Q, K, _ = asm.internal(e)
@@ -64,7 +66,8 @@ def roundoff_floor_and_tolerance(asm, loads, e):
     return floor, 1e-10 * max(np.linalg.norm(loads.force(e)[asm.free]), np.linalg.norm(Q))
 
 
-def pendulum(n_el=8, height=0.01, h=1e-3, t_end=0.1, **settings):
+def pendulum(n_el: int = 8, height: float = 0.01, h: float = 1e-3, t_end: float = 0.1,
+             **settings) -> tuple[DynamicResult, float, Mesh]:
     """cable2d pendulum (tests/test_dynamics.py): L = 1 m, E = 2e8 Pa, rho = 7850, square section of side
     ``height``, pinned at (0, 0), released from the horizontal under gravity. Returns the result and the total
     energy (kinetic + strain + gravity; zero at the start, conserved by the exact system) over m g L / 2."""
@@ -77,7 +80,7 @@ def pendulum(n_el=8, height=0.01, h=1e-3, t_end=0.1, **settings):
     return r, energy / (7850.0 * height**2 * models.GRAVITY * 0.5), m
 
 
-def roll_up(variant, n_el, turns=2.0):
+def roll_up(variant: str, n_el: int, turns: float = 2.0) -> tuple[StaticResult, np.ndarray, np.ndarray]:
     """End moment turns 2 pi EI / L on the cantilever of H = 0.1, nu = 0.3 (initial load step 0.05): the
     result, the tip and the midpoint."""
     H = 0.1
@@ -88,7 +91,7 @@ def roll_up(variant, n_el, turns=2.0):
     return result, nodes[m.end_node, 0, :2], nodes[m.end_node // 2, 0, :2]
 
 
-def tip_ratio(variant, options, nu, n_el, height=0.02):
+def tip_ratio(variant: str, options: dict, nu: float, n_el: int, height: float = 0.02) -> float:
     """Small tip load; tip deflection over the plane-stress Euler-Bernoulli P L^3 / (3 E I). Clamp: every
     nodal vector of node 0 (beam3243: r, r_y, r_z; its r_x free)."""
     el = ElementType(variant, options)
@@ -108,7 +111,8 @@ NU = 0.49
 PLANE_STRAIN_EB = 1 - NU**2  # Euler-Bernoulli with E / (1 - nu^2), over the plane-stress one
 
 
-def free_flight(steps, h=1e-3, n_el=4, rho_inf=1.0, every=10):
+def free_flight(steps: int, h: float = 1e-3, n_el: int = 4, rho_inf: float = 1.0,
+                every: int = 10) -> tuple[DynamicResult, np.ndarray]:
     """Spinning (3 rad/s about the midpoint) and translating cable2d, no gravity (scenes/free_flight.toml);
     compiled stepper, modified Newton. Returns the result and the relative total-energy history."""
     m = straight_line(ElementType("cable2d"), [0.0, 0.0], [1.0, 0.0], n_el, Material(2e8, 0.0, 7850.0),
@@ -131,7 +135,8 @@ def free_flight(steps, h=1e-3, n_el=4, rho_inf=1.0, every=10):
     return r, energy / energy[0] - 1
 
 
-def tolerance_cantilever(tol, n_el=16, residual=None):
+def tolerance_cantilever(tol: float, n_el: int = 16,
+                         residual: float | None = None) -> tuple[StaticResult, np.ndarray, np.ndarray, tuple]:
     """P L^2/EI = 5 cable2d cantilever (L/H = 20) with rtol_increment = tol (and rtol_residual = residual)."""
     m, asm, loads = clamped("cable2d", n_el, 0.1)
     EI, EA = E * WIDTH * 0.1**3 / 12, E * WIDTH * 0.1
