@@ -39,16 +39,7 @@ def _sweep(args) -> int:
     import os
 
     from ancfgen.scene import SceneError
-    from ancfgen.study.sweep import (
-        SCALE_EXTRA,
-        Runner,
-        SchedulerError,
-        SweepError,
-        available,
-        cases,
-        parse_vary,
-        study,
-    )
+    from ancfgen.study.sweep import SCALE_EXTRA, Runner, SchedulerError, SweepError, available, cases, parse_vary, study
 
     scheduler = args.scheduler
     if scheduler is None:

@@ -22,7 +22,8 @@ in the load fraction from the straight configuration.  The branch obtained is
 the one connected to the unloaded straight beam (for a compressive axial load
 beyond buckling this is the trivial straight branch).
 
-Only numpy and scipy are used.
+Only numpy and scipy are used: the reference of the tests, the reports and the studies is independent of the
+finite-element code it checks.
 """
 
 from __future__ import annotations
@@ -220,7 +221,7 @@ def cantilever_tip(L: float, EI: float, EA: float, Fx: float, Fy: float,
 
 
 # --------------------------------------------------------------------------
-# self-checks (run: python -m tests.reference.elastica)
+# self-checks (run: python -m ancfgen.study.elastica)
 # --------------------------------------------------------------------------
 
 def _elliptic_inextensible(p):
