@@ -21,12 +21,22 @@ from ancfgen.model.rigid import RigidBody2D
 from ancfgen.scene.build import Model
 from ancfgen.study.run import run_scene
 from ancfgen.scene import Body, BodyDrive, BodyPin, Prescribe, Scene, SceneError, Sensor
+from ancfgen.study.models import CRANK, ROD
 from tests.test_scene import _DELETE, QUIET, _with, quick
-from tests.test_slider_crank import L1, L2, crank_angle
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 SLIDER = tomllib.loads((SCENES / "slider_crank.toml").read_text())
 FREE = tomllib.loads((SCENES / "free_flight.toml").read_text())
+OMEGA, T_S, THETA0 = 150.0, 0.02, np.pi / 2
+
+
+def crank_angle(t):
+    """The scene's crank drive written out, independent of ancfgen.model.profiles.SpinUp (which the scene
+    uses): a smooth start from rest to OMEGA over T_S, from THETA0."""
+    if t < T_S:
+        return THETA0 + OMEGA / T_S * (t * t / 2 + (T_S / (2 * np.pi)) ** 2
+                                       * (np.cos(2 * np.pi * t / T_S) - 1))
+    return THETA0 + OMEGA * t - OMEGA * T_S / 2
 
 
 def _columns(out: Path) -> dict[str, np.ndarray]:
@@ -46,14 +56,14 @@ def test_slider_crank_scene_reproduces_the_python_model(tmp_path):
     model, result, out = run_scene(scene, tmp_path, **QUIET)
     assert result.converged and result.steps == 1000, result.message
 
-    mech = slider_crank(8, crank_angle, L1, L2, rod_material=Material(2e10, 0.3, 2770.0))
+    mech = slider_crank(8, crank_angle, CRANK, ROD, rod_material=Material(2e10, 0.3, 2770.0))
     assert model.assembly.n_dof == mech.assembly.n_dof and model.constraints.m == mech.constraints.m
     np.testing.assert_allclose(model.e_ref, mech.q0, rtol=0, atol=1e-16)
     np.testing.assert_allclose(model.assembly.mass_matrix().toarray(), mech.assembly.mass_matrix().toarray(),
                                rtol=1e-14, atol=0)
     api = integrate(mech.assembly, mech.loads, mech.constraints,
                     DynamicSettings(t_end=0.1, h=1e-4, rho_inf=0.8, newton="modified"), q0=mech.q0,
-                    length_scale=L2)
+                    length_scale=ROD)
     assert api.converged
     slider_api = api.state.q[mech.mesh.dof(8, "r", 0)]
     data = json.loads((out / "results.json").read_text())
@@ -64,7 +74,8 @@ def test_slider_crank_scene_reproduces_the_python_model(tmp_path):
     # the crank: its body sensor follows the drive, and its pivot stays at the origin
     np.testing.assert_allclose(col["crank.theta"], [crank_angle(t) for t in col["t"]], atol=1e-10)
     x, y, theta = col["crank.x"], col["crank.y"], col["crank.theta"]
-    np.testing.assert_allclose(np.hypot(x - L1 / 2 * np.cos(theta), y - L1 / 2 * np.sin(theta)), 0, atol=1e-10)
+    np.testing.assert_allclose(np.hypot(x - CRANK / 2 * np.cos(theta), y - CRANK / 2 * np.sin(theta)), 0,
+                               atol=1e-10)
     np.testing.assert_allclose(col["crank.vtheta"][-1], 150.0, rtol=1e-6)
     np.testing.assert_allclose(col["slider.y"], 0.0, atol=1e-12)
     crank = RigidBody2D.rectangle(0.15, 0.02, 0.01, 7800.0, (0.0, 0.075))
