@@ -13,15 +13,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.model.mechanisms import slider_crank
 from ancfgen.model.mesh import Material
 from ancfgen.model.profiles import SpinUp
 from ancfgen.model.rigid import RigidBody2D
-from ancfgen.scene.build import Model
-from ancfgen.study.run import run_scene
 from ancfgen.scene import Body, BodyDrive, BodyPin, Prescribe, Scene, SceneError, Sensor
+from ancfgen.scene.build import Model
+from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.study.models import CRANK, ROD
+from ancfgen.study.run import run_scene
 from tests.test_scene import _DELETE, QUIET, _with, quick
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
