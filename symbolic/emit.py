@@ -276,6 +276,8 @@ def render_element(ir: ElementIR, rules: dict[str, dict] | None = None) -> dict[
                         if fir.preint else None),
              "preint_refused": fir.preint_refused if not fir.preint else None,
              "closed_form": fir.closed_form is not None,
+             **({"closed_form_ops": {"grad": fir.closed_form.grad.op_count(), "hess": fir.closed_form.hess.op_count()}}
+                if fir.closed_form else {}),
              "closed_form_refused": strategies.closed_form_refusal(ir.name, dict(fir.options), fir.law)}
             for f, fir in zip(flavors, ir.flavors)
         ],

@@ -373,10 +373,12 @@ def _build(variant: str, options: dict[str, str], law: str | None, inputs: dict,
         raise JitBuildError(f"building kernels for {variant} with options {options} failed ({err}); "
                             f"compiler log: {failed / 'build.log'}", failed / "build.log") from err
     shutil.rmtree(tmp / "build", ignore_errors=True)
+    seconds = time.perf_counter() - t0
     with open(logfile, "a") as out:
-        out.write(f"\nbuilt in {time.perf_counter() - t0:.2f} s\n")
+        out.write(f"\nbuilt in {seconds:.2f} s\n")
     listed = sorted(p.name for p in tmp.iterdir() if p.is_file())
     manifest = {"format": FORMAT, "key": key, "module": name, "module_file": module_file, "inputs": inputs,
+                "seconds": {"generate": t_render, "compile": seconds - t_render},
                 "files": {n: [(tmp / n).stat().st_size, _sha256(tmp / n)] for n in listed}}
     (tmp / "manifest.json").write_text(json.dumps(manifest, indent=1) + "\n")
     if entry.exists():  # corrupted (we hold the claim and checked): move it aside, then take its place

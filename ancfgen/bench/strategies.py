@@ -1,7 +1,7 @@
 """Kernel strategies side by side (issue 5, item 4): quadrature-point kernels, pre-integrated St. Venant-Kirchhoff
 tensors (preint) and beam2d_full's fully integrated closed form, per variant and flavor.
 
-Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; writes
+Run: ``ancfgen bench strategies [--repeats 30] [--quick] [--no-doc]``; writes
 ``docs/benchmarks/strategies.md`` and the measured defaults ``ancfgen/model/strategy_defaults.json`` (what
 ``ElementType(strategy=None)`` uses).
 
@@ -9,7 +9,7 @@ Run: ``python benchmarks/strategies.py [--repeats 30] [--quick] [--no-doc]``; wr
   state around the reference), forces and forces + tangent; the strategies of one flavor are timed in
   interleaved rounds (round r times every strategy once), medians over the rounds.
 - flop/el: quadrature from the generated code's operation counts plus the generic interpolation and
-  contraction multiply-adds (as benchmarks/kernels.py); preint from its loops (dP, S = D dP, Q, the
+  contraction multiply-adds (as ``ancfgen.bench.timing``); preint from its loops (dP, S = D dP, Q, the
   contraction Z and the upper triangle of K; 2 flops per multiply-add); closed form from the CSE'd code's
   operation counts.
 - Setup: seconds of Assembly(mesh) for the 256 elements (ElementType.setup inside; preint: the tensors, NumPy).
@@ -31,40 +31,36 @@ import statistics
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
+from ancfgen.bench.common import DOCS, ROOT, report_parser
+from ancfgen.bench.timing import bench_mesh, flops_per_element
 from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.kernels.variants import variant_info
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
-from ancfgen.model.strategies import CLOSED_FORM, DEFAULTS_FILE, StrategyError, closed_form, pack_size
-from benchmarks.common import report_parser
-from benchmarks.kernels import bench_mesh, flops_per_element
+from ancfgen.model.strategies import DEFAULTS_FILE, StrategyError
 
-OUTPUT = ROOT / "docs" / "benchmarks" / "strategies.md"
-DEFAULTS = ROOT / "ancfgen" / DEFAULTS_FILE
+OUTPUT = DOCS / "strategies.md"
+DEFAULTS = ROOT / "ancfgen" / "model" / DEFAULTS_FILE  # read by ancfgen.model.strategies.defaults()
 
-CASES = [
-    ("beam2d_full", {"hypothesis": "plane_stress", "material": "svk", "poisson": "full"}),
-    ("beam2d_full", {"hypothesis": "plane_strain", "material": "svk", "poisson": "full"}),
-    ("beam2d_full", {"hypothesis": "plane_stress", "material": "svk", "poisson": "centerline"}),
-    ("beam2d_full", {"hypothesis": "plane_stress", "material": "diagonal", "poisson": "full"}),
-    ("beam2d_linear", {"hypothesis": "plane_stress"}),
-    ("beam2d_linear", {"hypothesis": "plane_strain"}),
-    ("beam3243", {"material": "svk"}),
-    ("beam3243", {"material": "diagonal"}),
-    ("beam3333", {"material": "svk"}),
-    ("beam3333", {"material": "diagonal"}),
+CASES = [  # (variant, options, law)
+    ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "full"}, "svk"),
+    ("beam2d_full", {"hypothesis": "plane_strain", "poisson": "full"}, "svk"),
+    ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "centerline"}, "svk"),
+    ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "full"}, "diagonal"),
+    ("beam2d_linear", {"hypothesis": "plane_stress"}, "svk"),
+    ("beam2d_linear", {"hypothesis": "plane_strain"}, "svk"),
+    ("beam3243", {}, "svk"),
+    ("beam3243", {}, "diagonal"),
+    ("beam3333", {}, "svk"),
+    ("beam3333", {}, "diagonal"),
 ]
 
 
 def preint_flops(el: ElementType, tangent: bool) -> int:
-    """2 flops per multiply-add of the preint kernel's loops (templates/strategies.c.j2)."""
+    """2 flops per multiply-add of the preint kernel's loops (templates/strategies.c.j2, part of kernels.c.j2)."""
     nv, D = el.n_vectors, el.n_components
     npair, ndof = nv * (nv + 1) // 2, nv * D
     force = npair * (6 * D + 1) + 2 * npair * npair + 3 * npair + 2 * ndof * nv + ndof
@@ -78,22 +74,23 @@ def flops(el: ElementType, tangent: bool) -> int:
         return flops_per_element(el, tangent)
     if el.strategy == "preint":
         return preint_flops(el, tangent)
-    cf = closed_form(el.variant, tuple(sorted(el.options.items())))
-    return (cf.hess if tangent else cf.grad).op_count()
+    meta = json.loads((el.strategy_path / f"{el.variant}.json").read_text())  # the closed-form cache entry's
+    ops = next(f for f in meta["flavors"] if f["id"] == el.flavor.id)["closed_form_ops"]
+    return ops["hess" if tangent else "grad"]
 
 
-def strategies_of(variant: str, options: dict[str, str]) -> list[str]:
-    allowed = CLOSED_FORM.get(variant, {})
-    cf = bool(allowed) and all(options.get(k) in v for k, v in allowed.items())
+def strategies_of(variant: str, options: dict[str, str], law: str) -> list[str]:
+    flavor = variant_info(variant).flavor(variant_info(variant).complete_options(options), law)
+    cf = flavor is not None and flavor.closed_form_refused is None
     return ["quadrature", "preint"] + (["closed_form"] if cf else [])
 
 
-def measure(variant: str, options: dict[str, str], repeats: int, n_el: int = 256) -> list[dict]:
+def measure(variant: str, options: dict[str, str], law: str, repeats: int, n_el: int = 256) -> list[dict]:
     rows = []
-    for strategy in strategies_of(variant, options):
+    for strategy in strategies_of(variant, options, law):
         t0 = time.perf_counter()
         try:
-            el = ElementType(variant, options, strategy=strategy)
+            el = ElementType(variant, options, strategy=strategy, law=law)
         except StrategyError as err:
             print(f"  {variant} {strategy}: {err}", flush=True)
             continue
@@ -148,14 +145,15 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as cache:
         os.environ["ANCFGEN_CACHE"] = cache  # a fresh cache: generation and compile times of this run
         try:
-            results = [(variant, options, measure(variant, options, args.repeats)) for variant, options in cases]
+            results = [(variant, options, measure(variant, options, law, args.repeats)) for variant, options, law in cases]
         finally:
             if before is None:
                 os.environ.pop("ANCFGEN_CACHE")
             else:
                 os.environ["ANCFGEN_CACHE"] = before
     defaults: dict = {}
-    stamp = "> written by `ancfgen bench strategies` (benchmarks/strategies.py) from the run's numbers — do not edit"
+    stamp = ("> written by `ancfgen bench strategies` (ancfgen/bench/strategies.py) from the run's numbers "
+             "— do not edit")
     lines = ["# Kernel strategies", "", stamp, "",
              (f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}, "
              f"{os.cpu_count()} cores shared with other work during the run (look at ratios within a flavor)"),
@@ -184,13 +182,14 @@ def main(argv: list[str] | None = None) -> int:
         ratios = ", ".join(f"{r['strategy']} {r['force_ns'] / quad['force_ns']:.2f} / "
                            f"{r['tangent_ns'] / quad['tangent_ns']:.2f}" for r in rows[1:])
         lines.append(f"- {variant} {quad['el'].flavor.id}: **{choose(rows)}** ({ratios})")
-    lines += ["", (f"preint storage: D over vector pairs, packed, plus ebar: {pack_size(6, 2)} (beam2d_full), "
-              f"{pack_size(8, 3)} (beam3243), {pack_size(9, 3)} (beam3333) doubles per element.")]
+    packs = {v: variant_info(v).flavors[0].preint.n_pack for v in ("beam2d_full", "beam3243", "beam3333")}
+    lines += ["", (f"preint storage: D over vector pairs, packed, plus ebar: {packs['beam2d_full']} (beam2d_full), "
+              f"{packs['beam3243']} (beam3243), {packs['beam3333']} (beam3333) doubles per element.")]
     text = "\n".join(lines) + "\n"
     print(text)
     if not args.no_doc and not args.quick:
         OUTPUT.write_text(text)
-        DEFAULTS.write_text(json.dumps({"written_by": "benchmarks/strategies.py (ancfgen bench strategies)",
+        DEFAULTS.write_text(json.dumps({"written_by": "ancfgen bench strategies (ancfgen/bench/strategies.py)",
                                         "n_el": 256, "repeats": args.repeats, "defaults": defaults},
                                        indent=1, sort_keys=True) + "\n")
         print(f"wrote {OUTPUT} and {DEFAULTS}")
