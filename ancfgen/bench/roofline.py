@@ -74,7 +74,8 @@ def compile_seconds(variant: str) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         subprocess.run(["gcc", *compile_flags(), "-c", str(ROOT / "generated" / f"{variant}.c"),
-                        "-I", str(ROOT / "generated"), "-o", str(Path(tmp) / "k.o")], check=True)
+                        "-I", str(ROOT / "generated"), "-I", str(ROOT / "ancfgen" / "kernels"),  # ancfgen_abi.h
+                        "-o", str(Path(tmp) / "k.o")], check=True)
         return time.perf_counter() - t0
 
 
