@@ -140,9 +140,10 @@ def test_the_runtime_stages_do_not_derive():
     assert not users, "runtime modules importing ancfgen.symbolic:\n" + "\n".join(users)
 
 
-@pytest.mark.parametrize("scene", ["cantilever.toml", "pendulum.toml"])
+@pytest.mark.parametrize("scene", ["cantilever.toml", "pendulum.toml", "arc_beam2d_full.toml"])
 def test_a_prebuilt_scene_imports_no_sympy(scene, tmp_path):
-    """Running a scene whose kernels are prebuilt loads no SymPy module (a fresh interpreter)."""
+    """Running a scene whose kernels are prebuilt loads no SymPy module (a fresh interpreter): a cable, a dynamic
+    pendulum, a curved beam2d_full with its pre-integrated default and the stress summary of a static run."""
     code = ("import sys, ancfgen.cli as c\n"
             f"status = c.main(['run', {str(ROOT / 'scenes' / scene)!r}, '--out', {str(tmp_path)!r}])\n"
             "loaded = sorted(m for m in sys.modules if m == 'sympy' or m.startswith('sympy.'))\n"
