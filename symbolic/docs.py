@@ -43,7 +43,7 @@ def _math(*lines: str) -> list[str]:
 
 
 def readable_params(spec: ElementSpec) -> dict[str, sp.Symbol]:
-    """Element parameters as readable positive symbols (L, H, EA, \\rho A, ...)."""
+    r"""Element parameters as readable positive symbols (L, H, EA, \rho A, ...)."""
     return {name: sp.Symbol(_TEX_NAMES.get(name, name), positive=True) for name, _ in spec.params}
 
 

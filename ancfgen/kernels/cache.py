@@ -61,6 +61,7 @@ class JitBuildError(RuntimeError):
     """A kernel build failed; ``log_path`` is its compiler log."""
 
     def __init__(self, message: str, log_path: Path):
+        """``message`` names the variant, options and log; ``log_path`` the compiler log."""
         super().__init__(message)
         self.log_path = log_path
 
@@ -157,6 +158,7 @@ def cache_key(inputs: dict) -> str:
 
 
 def module_name(variant: str, key: str) -> str:
+    """The import name of a cache entry's binding, unique to its key: ``ancfgen_jit_<variant>_<key[:16]>``."""
     return f"ancfgen_jit_{variant}_{key[:16]}"
 
 

@@ -45,6 +45,7 @@ class Specialization:
     constants: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self) -> None:
+        """Reject a parameter folded twice; store the constants sorted by name, as (str, float)."""
         names = [n for n, _ in self.constants]
         if len(set(names)) != len(names):
             raise ValueError(f"specialization: a parameter is folded twice: {names}")
@@ -75,6 +76,7 @@ class Specialization:
         return cls(quadrature, tuple((n, row[list(params).index(n)]) for n in names))
 
     def __bool__(self) -> bool:
+        """True when anything is compiled in."""
         return self.quadrature or bool(self.constants)
 
     def payload(self, terms: Sequence) -> dict:

@@ -23,6 +23,7 @@ class OptionError(ValueError):
     """An option the variant does not define, or a value it does not allow; ``key`` names the option."""
 
     def __init__(self, variant: str, key: str, message: str):
+        """The message reads ``element <variant>: option <key>: <message>``."""
         super().__init__(f"element {variant}: option {key}: {message}")
         self.variant, self.key, self.reason = variant, key, message
 
@@ -49,6 +50,7 @@ class TermInfo:
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> TermInfo:
+        """From one entry of a flavor's ``terms`` in the metadata."""
         return cls(d["name"], tuple(tuple(q) for q in d["quantities"]),
                    tuple((tuple(m), tuple(float(x) for x in at)) for m, at in d["fixed"]), d["n_m"], d["n_q"],
                    d["n_p"], tuple(d["default_quadrature"]), d["ops_psi"], d["ops_grad"], d["ops_hess"],
@@ -101,6 +103,7 @@ class FlavorInfo:
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> FlavorInfo:
+        """From one entry of ``flavors`` in the metadata."""
         pre = d.get("preint")
         return cls(d["id"], dict(d["options"]), d.get("law"), tuple(TermInfo.from_json(t) for t in d["terms"]),
                    tuple(OutputInfo(o["name"], tuple(tuple(q) for q in o["quantities"]), tuple(o["values"]), o["n_q"])
@@ -137,6 +140,7 @@ class VariantInfo:
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> VariantInfo:
+        """From the metadata ``<variant>.json`` (components and mass densities written only where not the default)."""
         dim = d["dim"]
         components = tuple(d.get("components", ("x", "y", "z")[:dim]))  # written only where not the default
         return cls(
@@ -154,6 +158,7 @@ class VariantInfo:
 
     @property
     def n_components(self) -> int:
+        """Components per nodal vector."""
         return len(self.components)
 
     @property
@@ -167,6 +172,7 @@ class VariantInfo:
         return tuple(self.node_vectors[a % nv][1] for a in range(self.n_vectors))
 
     def default_options(self) -> dict[str, str]:
+        """Every option at its default (the first allowed value)."""
         return {k: v[0] for k, v in self.options.items()}
 
     def complete_options(self, options: dict[str, str] | None = None) -> dict[str, str]:

@@ -14,6 +14,9 @@ from ancfgen.model.rigid import RigidBody2D, RigidBody3D, SlidingCoordinate
 
 
 class Assembly:
+    """The global system of one mesh and its rigid bodies on the free DOFs: CSR pattern, scatter maps
+    (``rdofs``, ``kmap``) and the point parameters ``pp``, all built once."""
+
     def __init__(self, mesh: Mesh, fixed: np.ndarray,
                  bodies: tuple[RigidBody2D | RigidBody3D | SlidingCoordinate, ...] = ()):
         """fixed: boolean mask over the global DOFs: the mesh's, then each rigid body's coordinates."""
@@ -98,6 +101,7 @@ class Assembly:
         return Q
 
     def strain_energy(self, e: np.ndarray) -> float:
+        """The total strain energy at ``e`` (all DOFs)."""
         W = np.zeros(self.mesh.n_elements)
         self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, energy=W)
         return float(W.sum())

@@ -39,7 +39,11 @@ class _Group:
 
 
 class Constraints:
+    """The constraint instances of a model, grouped by type: g(e, t) has ``m`` rows over ``n_dof``
+    coordinates; sliding joints (``sliders``) are re-seated after each step."""
+
     def __init__(self, n_dof: int):
+        """No constraints yet, on ``n_dof`` global coordinates."""
         self.n_dof = n_dof
         self.groups: dict[str, _Group] = {}
         self.m = 0
@@ -102,6 +106,7 @@ class Constraints:
         return out
 
     def labels(self) -> list[str]:
+        """The label of every row (``label[k]`` for the k-th row of a multi-row instance)."""
         out = [""] * self.m
         for grp in self.groups.values():
             n_g = kernels.SIZES[grp.kind][1]

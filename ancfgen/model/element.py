@@ -52,6 +52,9 @@ SECTIONS = ("rectangle", "circle")
 
 @dataclass(frozen=True)
 class Term:
+    """One energy term with its quadrature rule: the points, weights and table of shape-function derivatives
+    the kernels read."""
+
     name: str
     quantities: tuple[tuple[int, ...], ...]
     points: np.ndarray  # (n_points, n_directions)
@@ -212,6 +215,7 @@ class ElementType:
         return out
 
     def vector_index(self, name: str) -> int:
+        """The index of nodal vector ``name`` (e.g. "r_x") within a node; KeyError naming the known ones."""
         if name not in self.node_vectors:
             raise KeyError(f"element {self.variant} has nodal vectors {self.node_vectors}, not {name!r}")
         return self.node_vectors.index(name)

@@ -1,5 +1,5 @@
 """The energy account of a dynamic run, fed every step (``EnergyAccount.step``) and read where a row is
-written (``EnergyAccount.energies``):
+written (``EnergyAccount.energies``).
 
     E_kin = v^T M v / 2,   E_strain (the elements' strain energy),
     V_gravity = -f_g . (q - q_0)   (the potential of the closed-form gravity load, LoadSet.gravity),
@@ -44,6 +44,7 @@ class Energies:
 
     @property
     def E_total(self) -> float:
+        """E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping (constant when the account balances)."""
         return self.E_kin + self.E_strain + self.V_gravity - self.W_loads - self.W_joints - self.W_damping
 
     def values(self) -> tuple[float, ...]:
@@ -57,6 +58,7 @@ class EnergyAccount:
 
     def __init__(self, assembly: Assembly, loads: LoadSet, constraints: Constraints | None,
                  rayleigh: tuple[float, float] = (0.0, 0.0)):
+        """Zero work at the start; M and K_0 (for the damping) assembled once."""
         self.assembly, self.loads = assembly, loads
         self.cs = constraints if constraints is not None and constraints.m else None
         self.M = assembly.mass_matrix()

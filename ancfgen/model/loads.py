@@ -31,6 +31,10 @@ TimeFactor = Callable[[float], float] | None
 
 @dataclass
 class LoadSet:
+    """The external loads of a mesh: F_ext(e, t) = constant + sum_k f_k(t) F_k + the nodal moments (each with
+    its time factor); ``gravity`` is the part of ``constant`` that gravity contributes (its potential is
+    booked apart, ancfgen.model.energy)."""
+
     mesh: Mesh
     n_dof: int | None = None  # all DOFs (default: the mesh's; more with rigid bodies, Assembly.n_dof)
     constant: np.ndarray = field(init=False)  # loads without a time factor (gravity included)
@@ -39,6 +43,7 @@ class LoadSet:
     moments: list[tuple[np.ndarray, float, TimeFactor]] = field(default_factory=list)
 
     def __post_init__(self):
+        """Zero constant and gravity loads on all DOFs."""
         self.n_dof = self.n_dof or self.mesh.n_dof
         self.constant = np.zeros(self.n_dof)
         self.gravity = np.zeros(self.n_dof)
@@ -58,6 +63,8 @@ class LoadSet:
         self._add([dof], [value], factor)
 
     def add_force(self, node: int, value, vector: str = "r", factor: TimeFactor = None) -> None:
+        """A force ``value`` (dim components) on the nodal vector ``vector`` ("r": the position) of ``node``, times
+        ``factor(t)`` when given."""
         value = np.asarray(value, float)
         if value.shape != (self.mesh.element.dim,):
             raise ValueError(f"force on node {node}: expected {self.mesh.element.dim} components, got {value}")
@@ -78,6 +85,9 @@ class LoadSet:
                     self._add([dof], [mass * gi], None, gravity=True)
 
     def add_moment(self, node: int, value: float, vector: str = "r_x", factor: TimeFactor = None) -> None:
+        """A planar nodal moment ``value`` at ``node``, times ``factor(t)`` when given: M delta theta on the node's
+        angle where it is a coordinate (geometrically exact beams), otherwise M delta phi with phi the angle of the
+        slope ``vector`` (a configuration-dependent generalized force: ancfgen.generated.loads)."""
         if self.mesh.element.dim != 2:
             raise ValueError("nodal moments are implemented for planar elements")
         rot = self.mesh.element.rotation_component

@@ -22,6 +22,8 @@ from ancfgen.model.rigid import RigidBody2D
 
 @dataclass
 class Mechanism:
+    """A built multibody model: its rod mesh, assembly, loads, constraints and initial coordinates ``q0``."""
+
     mesh: Mesh
     assembly: Assembly
     loads: LoadSet

@@ -42,6 +42,7 @@ class Section:
 
     @property
     def area(self) -> float:
+        """A = height width (rectangle), pi d^2 / 4 (circle)."""
         return self.height * self.width if self.shape == "rectangle" else np.pi * self.diameter**2 / 4
 
     @property
@@ -93,6 +94,8 @@ def element_parameter(name: str, length: float, material: Material, section: Sec
 
 @dataclass
 class Mesh:
+    """Elements of one type on shared nodes: reference nodal vectors, connectivity and per-element parameters."""
+
     element: ElementType
     nodes: np.ndarray  # (n_nodes, n_node_vectors, n_components): reference nodal vectors
     connectivity: np.ndarray  # (n_el, nodes per element)
@@ -107,10 +110,12 @@ class Mesh:
 
     @property
     def n_nodes(self) -> int:
+        """Number of nodes."""
         return len(self.nodes)
 
     @property
     def n_elements(self) -> int:
+        """Number of elements."""
         return len(self.connectivity)
 
     @property
@@ -120,13 +125,16 @@ class Mesh:
 
     @property
     def n_dof(self) -> int:
+        """Coordinates of the mesh: nodes x nodal vectors x components."""
         return self.nodes.size
 
     @property
     def e_ref(self) -> np.ndarray:
+        """Reference coordinates (a copy), node-major."""
         return self.nodes.reshape(-1).copy()
 
     def dof(self, node: int, vector: str, component: int) -> int:
+        """The global DOF of ``component`` of nodal vector ``vector`` at ``node``."""
         nv, dim = self.nodes.shape[1:]
         return (node * nv + self.element.vector_index(vector)) * dim + component
 
@@ -194,6 +202,7 @@ class BeamLine:
 
     @property
     def n_elements(self) -> int:
+        """Number of elements along the line."""
         return len(self.lengths)
 
 

@@ -28,53 +28,68 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class SpinUp:
+    """The spin-up angle theta(t) of Simo & Vu-Quoc (1986): from rest to ``omega_s`` in ``T_s`` (module docstring)."""
+
     omega_s: float  # final angular speed (rad/s)
     T_s: float  # duration of the spin-up (s)
 
     def __call__(self, t: float) -> float:
+        """theta(t)."""
         w, T = self.omega_s, self.T_s
         if t < T:
             return w / T * (t * t / 2 + (T / (2 * math.pi)) ** 2 * (math.cos(2 * math.pi * t / T) - 1))
         return w * t - w * T / 2
 
     def rate(self, t: float) -> float:
+        """theta'(t) = (omega_s / T_s) (t - (T_s / 2 pi) sin(2 pi t / T_s)), then omega_s."""
         w, T = self.omega_s, self.T_s
         if t < T:
             return w / T * (t - T / (2 * math.pi) * math.sin(2 * math.pi * t / T))
         return w
 
     def acceleration(self, t: float) -> float:
+        """theta''(t) = (omega_s / T_s) (1 - cos(2 pi t / T_s)), then 0."""
         w, T = self.omega_s, self.T_s
         return w / T * (1 - math.cos(2 * math.pi * t / T)) if t < T else 0.0
 
 
 @dataclass(frozen=True)
 class ConstantRate:
+    """f(t) = omega t."""
+
     omega: float  # rate (rad/s for an angle, m/s for a coordinate)
 
     def __call__(self, t: float) -> float:
+        """f(t) = omega t."""
         return self.omega * t
 
     def rate(self, t: float) -> float:
+        """f'(t) = omega."""
         return self.omega
 
     def acceleration(self, t: float) -> float:
+        """f''(t) = 0."""
         return 0.0
 
 
 @dataclass(frozen=True)
 class Harmonic:
+    """f(t) = amplitude (1 - cos(2 pi frequency t)), starting at rest."""
+
     amplitude: float
     frequency: float  # Hz
 
     def __call__(self, t: float) -> float:
+        """f(t) = a (1 - cos(w t)), w = 2 pi frequency."""
         return self.amplitude * (1 - math.cos(2 * math.pi * self.frequency * t))
 
     def rate(self, t: float) -> float:
+        """f'(t) = a w sin(w t)."""
         w = 2 * math.pi * self.frequency
         return self.amplitude * w * math.sin(w * t)
 
     def acceleration(self, t: float) -> float:
+        """f''(t) = a w^2 cos(w t)."""
         w = 2 * math.pi * self.frequency
         return self.amplitude * w * w * math.cos(w * t)
 

@@ -22,6 +22,8 @@ from ancfgen.generated.loads import box_mass_properties, rectangle_mass_properti
 
 @dataclass(frozen=True)
 class RigidBody2D:
+    """A planar rigid body: coordinates (x, y, theta) of the centre of mass, mass matrix diag(m, m, J)."""
+
     mass: float
     inertia: float  # polar moment of inertia about the centre of mass
     position: tuple[float, float]
@@ -40,9 +42,11 @@ class RigidBody2D:
 
     @property
     def coordinates(self) -> tuple[float, ...]:
+        """The initial coordinates (x, y, theta)."""
         return (*self.position, self.angle)
 
     def mass_block(self) -> np.ndarray:
+        """diag(m, m, J)."""
         return np.diag([self.mass, self.mass, self.inertia])
 
 
@@ -56,14 +60,19 @@ class SlidingCoordinate:
 
     @property
     def coordinates(self) -> tuple[float, ...]:
+        """The initial coordinate (sigma)."""
         return (self.value,)
 
     def mass_block(self) -> np.ndarray:
+        """A zero block: the coordinate is massless."""
         return np.zeros((1, 1))
 
 
 @dataclass(frozen=True)
 class RigidBody3D:
+    """A spatial rigid body in natural coordinates (r, u_1, u_2, u_3): mass matrix
+    diag(m, E_11, E_22, E_33) (x) I_3 (module docstring)."""
+
     mass: float
     second_moments: tuple[float, float, float]  # E_ii = int x_i^2 dm about the centre, principal axes
     position: tuple[float, float, float]
@@ -73,6 +82,7 @@ class RigidBody3D:
 
     @classmethod
     def box(cls, a: float, b: float, c: float, density: float, position, axes=None) -> RigidBody3D:
+        """A uniform box a x b x c along its body axes ``axes`` (rows, orthonormal; default the global ones)."""
         m, *E = box_mass_properties(a, b, c, density)
         if not m > 0:
             raise ValueError("rigid body: dimensions and density must be positive")
@@ -89,9 +99,11 @@ class RigidBody3D:
 
     @property
     def coordinates(self) -> tuple[float, ...]:
+        """The initial coordinates (r, u_1, u_2, u_3)."""
         return (*self.position, *(x for axis in self.axes for x in axis))
 
     def mass_block(self) -> np.ndarray:
+        """diag(m, E_11, E_22, E_33) (x) I_3."""
         return np.kron(np.diag([self.mass, *self.second_moments]), np.eye(3))
 
     def add_rigidity(self, cs, dofs: list[int]) -> None:
