@@ -47,8 +47,10 @@ from functools import cache
 from importlib import resources
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.kernels.specialize import Payload
 from ancfgen.kernels.variants import variant_info
 
 log = logging.getLogger("ancfgen.kernels.cache")
@@ -71,7 +73,7 @@ class JitKernels:
     """A loaded cache entry: the variant metadata (one flavor), the binding module and where it lives."""
 
     key: str
-    meta: dict
+    meta: dict[str, Any]  # the entry's <variant>.json (VariantInfo.from_json reads it)
     module: ModuleType
     path: Path
     built: bool  # compiled by this call (False: loaded from the cache)
@@ -110,13 +112,13 @@ def _abi_header() -> Path:
     return Path(str(resources.files("ancfgen.kernels").joinpath("ancfgen_abi.h")))
 
 
-def specialization_hash(specialization: dict) -> str:
+def specialization_hash(specialization: Payload) -> str:
     """sha256 of a specialization's canonical JSON (floats as repr: exact)."""
     return hashlib.sha256(json.dumps(specialization, sort_keys=True).encode()).hexdigest()
 
 
-def key_inputs(variant: str, options: dict[str, str], specialization: dict | None = None,
-               closed_form: bool = False, law: str | None = None) -> dict:
+def key_inputs(variant: str, options: dict[str, str], specialization: Payload | None = None,
+               closed_form: bool = False, law: str | None = None) -> dict[str, Any]:
     """Everything the compiled module depends on (the options completed with the variant's defaults); a
     specialization adds the key "specialization", the closed-form kernels the key "closed_form" (general
     kernels keep their keys). Reads the variant's
@@ -152,7 +154,7 @@ def key_inputs(variant: str, options: dict[str, str], specialization: dict | Non
     }
 
 
-def cache_key(inputs: dict) -> str:
+def cache_key(inputs: dict[str, Any]) -> str:
     """sha256 of ``key_inputs`` (canonical JSON)."""
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
 
@@ -194,15 +196,17 @@ def entry_problem(entry: Path, key: str) -> str | None:
     return None
 
 
-_loaded: dict[str, tuple[dict, ModuleType]] = {}  # key -> (meta, module) imported in this process
+_loaded: dict[str, tuple[dict[str, Any], ModuleType]] = {}  # key -> (meta, module) imported in this process
 
 
-def _import(entry: Path, key: str) -> tuple[dict, ModuleType]:
+def _import(entry: Path, key: str) -> tuple[dict[str, Any], ModuleType]:
     if key in _loaded:  # a module cannot be imported twice under one name; a rebuilt entry has the same code
         return _loaded[key]
     manifest = json.loads((entry / "manifest.json").read_text())
     name = manifest["module"]
     spec = importlib.util.spec_from_file_location(name, entry / manifest["module_file"])
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cache entry {entry}: {manifest['module_file']} is not a loadable module")
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
     spec.loader.exec_module(module)
@@ -329,8 +333,8 @@ cmd.run()
 """
 
 
-def _build(variant: str, options: dict[str, str], law: str | None, inputs: dict, key: str, root: Path, entry: Path,
-           specialization: dict | None, closed_form: bool) -> None:
+def _build(variant: str, options: dict[str, str], law: str | None, inputs: dict[str, Any], key: str, root: Path,
+           entry: Path, specialization: Payload | None, closed_form: bool) -> None:
     """Render, compile and install ``entry`` (with ``specialization.json`` when specialized); on failure keep
     ``<key>.failed/build.log`` and raise."""
     from ancfgen.symbolic.emit import render_variant
@@ -397,7 +401,7 @@ def _build(variant: str, options: dict[str, str], law: str | None, inputs: dict,
 
 
 def load(variant: str, options: dict[str, str] | None = None, *, law: str | None = None,
-         specialization: dict | None = None, closed_form: bool = False,
+         specialization: Payload | None = None, closed_form: bool = False,
          wait_timeout: float | None = None) -> JitKernels:
     """The kernels of ``variant`` for exactly ``options`` (completed with the defaults) and ``specialization``
     (ancfgen.specialize.Specialization.payload), from the cache, built first when missing or corrupted.

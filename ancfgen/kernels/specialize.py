@@ -30,10 +30,42 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Protocol, TypedDict
 
 import numpy as np
 
 FOLD_LEVELS = ("none", "section", "all")
+
+
+class RuleTerm(Protocol):
+    """What a compiled-in rule is read from: a term of the element (ancfgen.model.element.Term)."""
+
+    @property
+    def name(self) -> str:
+        """The energy term."""
+
+    @property
+    def table(self) -> np.ndarray:
+        """(n_points, n_rows, n_vectors): the shape-function derivatives at the points."""
+
+    @property
+    def weights(self) -> np.ndarray:
+        """(n_points,)."""
+
+
+class Rule(TypedDict):
+    """One term's rule as compiled in: the shape-function table (n_points, n_rows, n_vectors) and the weights."""
+
+    table: list[list[list[float]]]
+    weights: list[float]
+
+
+class Payload(TypedDict, total=False):
+    """``Specialization.payload()``: what the kernel cache renders and hashes (a key absent: nothing folded of
+    that kind)."""
+
+    constants: dict[str, float]  # parameter name -> folded value
+    rules: dict[str, Rule]  # term name -> its compiled-in rule
 
 
 @dataclass(frozen=True)
@@ -79,10 +111,10 @@ class Specialization:
         """True when anything is compiled in."""
         return self.quadrature or bool(self.constants)
 
-    def payload(self, terms: Sequence) -> dict:
-        """What ancfgen.jit renders and hashes: {"constants": {name: value}, "rules": {term: {"table",
-        "weights"}}} (the rules from the element's Terms)."""
-        out: dict = {}
+    def payload(self, terms: Sequence[RuleTerm]) -> Payload:
+        """What the kernel cache (ancfgen.kernels.cache) renders and hashes: {"constants": {name: value},
+        "rules": {term: {"table", "weights"}}} (the rules from the element's Terms)."""
+        out: Payload = {}
         if self.constants:
             out["constants"] = dict(self.constants)
         if self.quadrature:

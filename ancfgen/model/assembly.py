@@ -80,7 +80,7 @@ class Assembly:
         """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""
         W = np.zeros(self.mesh.n_elements) if energy else None
         Q, Kv = self.internal_values(e, tangent, W)
-        return Q, (self.tangent_matrix(Kv) if tangent else None), (W.sum() if energy else None)
+        return Q, (self.tangent_matrix(Kv) if Kv is not None else None), (W.sum() if W is not None else None)
 
     def internal_values(self, e: np.ndarray, tangent: bool = True, energy: np.ndarray | None = None):
         """Q_int on the free DOFs and the tangent's CSR values (pattern indptr, indices), without building a
@@ -111,13 +111,13 @@ class Assembly:
         rigid body's constant mass block."""
         block = self.element.element_mass(self.mesh.params)
         nd = self.dofs.shape[1]
-        rows = np.repeat(self.dofs, nd, axis=1).ravel()
-        cols = np.tile(self.dofs, (1, nd)).ravel()
-        rows, cols, data = [rows], [cols], [block.ravel()]
+        rows = [np.repeat(self.dofs, nd, axis=1).ravel()]
+        cols = [np.tile(self.dofs, (1, nd)).ravel()]
+        data = [block.ravel()]
         for k, body in enumerate(self.bodies):
             d = np.array(self.body_dofs(k))
             rows.append(np.repeat(d, len(d)))
             cols.append(np.tile(d, len(d)))
             data.append(body.mass_block().ravel())
-        rows, cols, data = np.concatenate(rows), np.concatenate(cols), np.concatenate(data)
-        return sps.csr_matrix((data, (rows, cols)), shape=(self.n_dof, self.n_dof))
+        return sps.csr_matrix((np.concatenate(data), (np.concatenate(rows), np.concatenate(cols))),
+                              shape=(self.n_dof, self.n_dof))

@@ -12,7 +12,7 @@ that names the constraints involved.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import ClassVar
 
@@ -67,7 +67,7 @@ class Constraints:
                 moved = True
         return moved
 
-    def add(self, kind: str, dofs, params: list[Param] = (), label: str = "") -> range:
+    def add(self, kind: str, dofs: Iterable[int], params: Sequence[Param] = (), label: str = "") -> range:
         """One instance of a constraint type on global DOFs; returns its rows."""
         if kind not in kernels.SIZES:
             raise ConstraintError(f"unknown constraint type {kind!r}; known: {sorted(kernels.SIZES)}")
@@ -153,11 +153,11 @@ class Constraints:
             Hk = np.zeros((n, n_q * n_q)) if lam is not None else None
             kernels.evaluate(kind, dofs, e, self.parameters(grp, t), lk, gk, Gk, Hk)
             g[rows.ravel()] = gk.ravel()
-            if jacobian:
+            if Gk is not None:  # jacobian
                 Gd.append(Gk.ravel())
                 Gr.append(G_rows)
                 Gc.append(G_cols)
-            if lam is not None:
+            if Hk is not None:  # lam given
                 Hd.append(Hk.ravel())
                 Hr.append(H_rows)
                 Hc.append(H_cols)
@@ -241,6 +241,11 @@ def clamp(cs: Constraints, mesh: Mesh, node: int) -> list[range]:
     return rows
 
 
+def _turned(value0: float, angle: Callable[[float], float]) -> Callable[[float], float]:
+    """t -> value0 + angle(t)."""
+    return lambda t: value0 + angle(t)
+
+
 def rheonomic_clamp(cs: Constraints, mesh: Mesh, node: int, angle: Callable[[float], float]) -> list[range]:
     """Planar clamp to a hub turning by angle(t) about the node's reference position: the position is held,
     and each gradient keeps its reference direction turned by angle(t) (its length stays free)."""
@@ -251,13 +256,13 @@ def rheonomic_clamp(cs: Constraints, mesh: Mesh, node: int, angle: Callable[[flo
     if rot is not None:  # the node's angle is a coordinate: theta = theta_ref + angle(t)
         theta0 = float(mesh.nodes[node % mesh.n_nodes, 0, rot])
         dof = _vector_dofs(mesh, node, mesh.element.node_vectors[0], "rheonomic clamp", spatial=False)[rot]
-        rows.append(cs.add("coordinate", [dof], [lambda t, theta0=theta0: theta0 + angle(t)],
+        rows.append(cs.add("coordinate", [dof], [_turned(theta0, angle)],
                            label=f"rheonomic clamp node {node} theta"))
     for v, name in enumerate(mesh.element.node_vectors[1:], start=1):
         ref = mesh.nodes[node % mesh.n_nodes, v]
         phi0 = float(np.arctan2(ref[1], ref[0]))
         rows.append(cs.add("slope_angle2d", _vector_dofs(mesh, node, name, f"rheonomic clamp node {node}"),
-                           [lambda t, phi0=phi0: phi0 + angle(t)], label=f"rheonomic clamp node {node} {name}"))
+                           [_turned(phi0, angle)], label=f"rheonomic clamp node {node} {name}"))
     return rows
 
 

@@ -17,6 +17,8 @@ import importlib
 from dataclasses import dataclass
 from fractions import Fraction
 from math import prod
+from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -89,7 +91,7 @@ class ElementType:
         self.law: str | None = info.complete_law(law)
         flavor = info.flavor(self.options, self.law)
         self.jit = jit
-        self.cache_path = None  # the cache entry of on-demand kernels
+        self.cache_path: Path | None = None  # the cache entry of on-demand kernels
         if jit or (flavor is None and jit is None):
             from ancfgen.kernels import cache as _jit
 
@@ -136,7 +138,7 @@ class ElementType:
             apply,  # quadrature, preint or closed_form (None: the measured default)
         )
 
-        self.strategy_path = None  # the cache entry of closed-form kernels
+        self.strategy_path: Path | None = None  # the cache entry of closed-form kernels
         self.strategy: str = apply(self, strategy)
 
     def set_kernels(self, module, kernel: str, evaluate, setup, n_terms: int) -> None:
@@ -162,7 +164,7 @@ class ElementType:
             rules = [gauss_rule(n, *self.info.domain[d]) for d, n in enumerate(order)]
             grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")
             points = np.stack([g.ravel() for g in grids], axis=1)
-            weights = prod(np.meshgrid(*[r[1] for r in rules], indexing="ij")).ravel()
+            weights = cast(np.ndarray, prod(np.meshgrid(*[r[1] for r in rules], indexing="ij"))).ravel()
         rows = [self.basis_derivatives(points, q) for q in t.quantities]
         for multi, at in t.fixed:  # the same row at every point
             rows.append(np.repeat(self.basis_derivatives(np.array([at], float), multi), len(points), 0))

@@ -42,11 +42,11 @@ class LoadSet:
     timed: list[tuple[np.ndarray, Callable[[float], float]]] = field(default_factory=list)
     moments: list[tuple[np.ndarray, float, TimeFactor]] = field(default_factory=list)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         """Zero constant and gravity loads on all DOFs."""
-        self.n_dof = self.n_dof or self.mesh.n_dof
-        self.constant = np.zeros(self.n_dof)
-        self.gravity = np.zeros(self.n_dof)
+        self.n_dof = n_dof = self.n_dof or self.mesh.n_dof
+        self.constant = np.zeros(n_dof)
+        self.gravity = np.zeros(n_dof)
 
     def _add(self, dofs, values, factor: TimeFactor, gravity: bool = False) -> None:
         if gravity:
@@ -54,7 +54,7 @@ class LoadSet:
         if factor is None:
             np.add.at(self.constant, dofs, values)
         else:
-            F = np.zeros(self.n_dof)
+            F = np.zeros(len(self.constant))
             np.add.at(F, dofs, values)
             self.timed.append((F, factor))
 
@@ -127,4 +127,5 @@ class LoadSet:
             rows += [dofs[0], dofs[0], dofs[1], dofs[1]]
             cols += [dofs[0], dofs[1], dofs[0], dofs[1]]
             vals += list(J)
-        return sps.csr_matrix((vals, (rows, cols)), shape=(self.n_dof, self.n_dof))
+        n = len(self.constant)  # all DOFs (n_dof)
+        return sps.csr_matrix((vals, (rows, cols)), shape=(n, n))

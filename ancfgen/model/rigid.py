@@ -13,6 +13,7 @@ natural_point_ground3d, natural_point_node3d. Mass properties come from ancfgen.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,14 +27,14 @@ class RigidBody2D:
 
     mass: float
     inertia: float  # polar moment of inertia about the centre of mass
-    position: tuple[float, float]
+    position: tuple[float, ...]  # (x, y)
     angle: float = 0.0
     n_coordinates = 3
     length_exponents = (1, 1, 0)  # x, y are lengths, theta is dimensionless
 
     @classmethod
     def rectangle(cls, length: float, height: float, thickness: float, density: float,
-                  position: tuple[float, float], angle: float = 0.0) -> RigidBody2D:
+                  position: Sequence[float], angle: float = 0.0) -> RigidBody2D:
         """A uniform rectangular plate length x height x thickness, its long side along the body x axis."""
         m, J = rectangle_mass_properties(length, height, thickness, density)
         if not m > 0:

@@ -20,6 +20,7 @@ class BandedPattern:
     """Band storage positions of a CSR pattern (indptr, indices) of an n x n matrix."""
 
     def __init__(self, n: int, indptr: np.ndarray, indices: np.ndarray):
+        """The half-bandwidths kl, ku and each entry's row in dgbtrf's band storage."""
         rows = np.repeat(np.arange(n), np.diff(indptr))
         cols = np.asarray(indices, dtype=np.int64)
         self.n = n
@@ -30,17 +31,18 @@ class BandedPattern:
 
     @classmethod
     def of(cls, n: int, indptr: np.ndarray, indices: np.ndarray) -> BandedPattern | None:
+        """The pattern when its band is narrow enough to pay (half-bandwidth <= max(8, MAX_BAND_FRACTION n)), else None."""
         p = cls(n, indptr, indices)
         return p if n and max(p.kl, p.ku) <= max(8, MAX_BAND_FRACTION * n) else None
 
-    def holds(self, extra: sps.spmatrix | None) -> bool:
+    def holds(self, extra: sps.csr_matrix | None) -> bool:
         """Whether the entries of ``extra`` (e.g. a load Jacobian) lie inside the band."""
         if extra is None or extra.nnz == 0:
             return True
         c = extra.tocoo()
         return bool((c.row - c.col).max() <= self.kl and (c.col - c.row).max() <= self.ku)
 
-    def factor(self, values: np.ndarray, extra: sps.spmatrix | None = None) -> BandedLU:
+    def factor(self, values: np.ndarray, extra: sps.csr_matrix | None = None) -> BandedLU:
         """LU of the matrix with CSR values ``values`` (plus ``extra``, which must lie inside the band: see holds)."""
         ab = np.zeros((2 * self.kl + self.ku + 1, self.n), order="F")
         ab[self.band_rows, self.cols] = values  # CSR entries are unique
@@ -58,7 +60,10 @@ class BandedPattern:
 
 
 class BandedLU:
+    """LAPACK's banded LU factors (dgbtrf) of a matrix in a BandedPattern."""
+
     def __init__(self, pattern: BandedPattern, lu: np.ndarray, ipiv: np.ndarray, info: int):
+        """dgbtrf's output: the factors, the pivots and its info (> 0: an exactly zero pivot)."""
         self.pattern, self.lu, self.ipiv, self.info = pattern, lu, ipiv, info
 
     @property
@@ -72,6 +77,7 @@ class BandedLU:
         return float(d.min() / d.max()) if d.max() > 0 else 0.0
 
     def solve(self, b: np.ndarray) -> np.ndarray:
+        """x with A x = b (dgbtrs); RuntimeError when LAPACK fails."""
         x, info = lapack.dgbtrs(self.lu, self.pattern.kl, self.pattern.ku, b, self.ipiv)
         if info != 0:
             raise RuntimeError(f"dgbtrs failed (info = {info})")

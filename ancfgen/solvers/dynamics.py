@@ -36,6 +36,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, NotRequired, TypedDict
 
 import numpy as np
 import scipy.sparse as sps
@@ -45,11 +46,14 @@ from ancfgen.generated.constraints_binding import SIZES as CONSTRAINT_SIZES
 from ancfgen.generated.constraints_binding import address as cs_address
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints
-from ancfgen.model.loads import LoadSet
+from ancfgen.model.loads import LoadSet, TimeFactor
 
 
 @dataclass(frozen=True)
 class DynamicSettings:
+    """The integrator's settings: end time, step, scheme and its rho_inf, Newton and its tolerances, step
+    control (h_min, growth after easy steps), Rayleigh damping, and the compiled or Python step."""
+
     t_end: float
     h: float
     rho_inf: float = 0.8
@@ -85,6 +89,9 @@ class DynamicSettings:
 
 @dataclass
 class State:
+    """The state at time t on all DOFs: coordinates q, velocities v, accelerations qdd, the algorithmic
+    acceleration a of generalized-alpha, and the multipliers lambda of the constraints."""
+
     t: float
     q: np.ndarray  # all DOFs
     v: np.ndarray
@@ -93,8 +100,33 @@ class State:
     lam: np.ndarray
 
 
+class StepInfo(TypedDict):
+    """What ``integrate`` hands ``record`` with each state: the step's Newton iterations and size (0 at t = 0)."""
+
+    iterations: int
+    h: float
+
+
+class DynamicStatistics(TypedDict):
+    """``DynamicResult.statistics()``: results.json ``solver`` of a dynamic run."""
+
+    converged: bool
+    message: str
+    t_end: float  # the time reached
+    steps: int
+    rejected_steps: int
+    newton_iterations: int
+    factorizations: int
+    seconds: float
+    compiled_step: bool
+    python_step_reason: NotRequired[str]  # only when the Python step ran
+
+
 @dataclass
 class DynamicResult:
+    """The last state of a run and its statistics; ``converged``: t_end reached (``message`` says how, or where
+    and why the run stopped)."""
+
     converged: bool
     message: str
     state: State
@@ -106,12 +138,15 @@ class DynamicResult:
     compiled_step: bool = False  # the Newton loop of each step ran in C (ancfgen.solvers._stepper)
     python_step_reason: str = ""  # why not, when it did not
 
-    def statistics(self) -> dict:
-        return {"converged": self.converged, "message": self.message, "t_end": self.state.t,
-                "steps": self.steps, "rejected_steps": self.rejected_steps,
-                "newton_iterations": self.newton_iterations, "factorizations": self.factorizations,
-                "seconds": self.seconds, "compiled_step": self.compiled_step,
-                **({"python_step_reason": self.python_step_reason} if not self.compiled_step else {})}
+    def statistics(self) -> DynamicStatistics:
+        """The run's counts and times, for results.json."""
+        out = DynamicStatistics(converged=self.converged, message=self.message, t_end=self.state.t,
+                                steps=self.steps, rejected_steps=self.rejected_steps,
+                                newton_iterations=self.newton_iterations, factorizations=self.factorizations,
+                                seconds=self.seconds, compiled_step=self.compiled_step)
+        if not self.compiled_step:
+            out["python_step_reason"] = self.python_step_reason
+        return out
 
 
 class _Failed(Exception):
@@ -124,6 +159,70 @@ def _band_index(i: np.ndarray, j: np.ndarray, perm: np.ndarray, kl: int, ldab: i
     return (2 * kl + pi - pj + pj * ldab).astype(np.int32)
 
 
+class ElementBatch(TypedDict):
+    """One batch of the element ABI (ancfgen_abi.h) for the compiled step: the kernel's address, its terms'
+    tables, weights and point parameters, and the element arrays with their scatter maps."""
+
+    address: int
+    tables: list[np.ndarray]
+    weights: list[np.ndarray]
+    pp: list[np.ndarray]
+    dofs: np.ndarray
+    params: np.ndarray
+    rdofs: np.ndarray
+    kmap: np.ndarray
+
+
+class ConstraintBatch(TypedDict):
+    """One constraint group for the compiled step: the kernel's address, its instances' DOFs, parameters and
+    rows, their positions in the band storage (gband: G, gtband: G^T, hband: H), and the work arrays."""
+
+    address: int
+    dofs: np.ndarray
+    c: np.ndarray
+    rows: np.ndarray
+    qfree: np.ndarray
+    gband: np.ndarray
+    gtband: np.ndarray
+    hband: np.ndarray
+    g: np.ndarray
+    G: np.ndarray
+    H: np.ndarray
+    lam: np.ndarray
+
+
+class StepperParameters(TypedDict):
+    """What ancfgen.solvers._stepper.Stepper is built from (its constructor reads these keys): sizes, the
+    tangent's CSR pattern with the mass and damping values on it, the band permutation, the external forces F
+    (refreshed in place), the scheme's parameters, Newton's tolerances and the batches."""
+
+    n: int
+    m: int
+    free: np.ndarray
+    indptr: np.ndarray
+    indices: np.ndarray
+    Mv: np.ndarray
+    Dv: np.ndarray
+    kband: np.ndarray
+    perm: np.ndarray
+    bandwidth: int
+    F: np.ndarray
+    alpha_m: float
+    alpha_f: float
+    beta: float
+    gamma: float
+    tol_increment: float
+    tol_constraint: float
+    dof_scale: np.ndarray
+    row_scale: np.ndarray
+    max_iterations: int
+    modified: int
+    contraction: float
+    singular_pivot: float
+    elements: list[ElementBatch]
+    constraints: list[ConstraintBatch]
+
+
 class CompiledStepper:
     """The arrays of ancfgen.solvers._stepper.Stepper: element batches, constraint groups, band maps.
 
@@ -131,6 +230,7 @@ class CompiledStepper:
     matrix's pattern so that LAPACK's banded LU (dgbtrf) serves, with bandwidth printed in ``bandwidth``."""
 
     def __init__(self, integ: Integrator):
+        """The arrays of the integrator's model, its band permutation, and the compiled Stepper built on them."""
         from scipy.sparse.csgraph import reverse_cuthill_mckee
 
         from ancfgen.solvers._stepper import Stepper
@@ -185,7 +285,7 @@ class CompiledStepper:
         self.free = asm.free
         F = np.zeros(n)  # refreshed by set_time
         el = asm.element
-        p = {
+        p: StepperParameters = {
             "n": n, "m": m, "free": asm.free.astype(np.int32), "indptr": asm.indptr, "indices": asm.indices,
             "Mv": Mv, "Dv": Dv, "kband": _band_index(rows_k, cols_k, perm, kl, ldab), "perm": perm.astype(np.int32),
             "bandwidth": kl, "F": F,
@@ -194,14 +294,14 @@ class CompiledStepper:
             "dof_scale": np.ascontiguousarray(integ.dof_scale), "row_scale": np.ascontiguousarray(integ.row_scale),
             "max_iterations": s.max_iterations, "modified": int(s.newton == "modified"),
             "contraction": s.modified_contraction, "singular_pivot": 1e-13,
-            "elements": ([{"address": el.batch_address(),
-                           "tables": [t.table for t in el.terms], "weights": [t.weights for t in el.terms],
-                           "pp": list(asm.pp), "dofs": asm.dofs, "params": asm.mesh.params,
-                           "rdofs": asm.rdofs, "kmap": asm.kmap}] if asm.mesh.n_elements else [])
+            "elements": ([ElementBatch(address=el.batch_address(),
+                                       tables=[t.table for t in el.terms], weights=[t.weights for t in el.terms],
+                                       pp=list(asm.pp), dofs=asm.dofs, params=asm.mesh.params,
+                                       rdofs=asm.rdofs, kmap=asm.kmap)] if asm.mesh.n_elements else [])
             + self._moment_group(integ, reduced),
             "constraints": [],
         }
-        self.params = []
+        self.params: list[tuple[Any, np.ndarray]] = []  # (constraint group, its parameter array)
         for kind, grp, dofs, rows, qf, gi, gj, ok, hi, hj, hok in groups:
             n_q, n_g, _ = CONSTRAINT_SIZES[kind]
             gband = -np.ones(gi.shape, dtype=np.int32)
@@ -226,11 +326,12 @@ class CompiledStepper:
         self.rheonomic = [(g, c) for g, c in self.params if any(callable(v) for ps in g.params for v in ps)]
         self.stepper = Stepper(p)
 
-    def _moment_group(self, integ: Integrator, reduced: np.ndarray) -> list[dict]:
+    def _moment_group(self, integ: Integrator, reduced: np.ndarray) -> list[ElementBatch]:
         """The nodal moments (configuration-dependent loads) as one more batch of the element ABI: the generated
         load kernel adds -F and -dF/de at the moment's gradient coordinates (their CSR positions in the tangent's
         pattern); its parameters M f(t) are refreshed by set_time."""
-        self.moments: list = [] if integ.loads is None else list(integ.loads.moments)
+        self.moments: list[tuple[np.ndarray, float, TimeFactor]] = ([] if integ.loads is None
+                                                                    else list(integ.loads.moments))
         self.moment_c = np.zeros((len(self.moments), 1))
         if not self.moments:
             return []
@@ -251,8 +352,8 @@ class CompiledStepper:
                                      f"tangent's pattern")
                 kmap[k, a] = asm.indptr[i] + at
         self._moment_params(0.0)
-        return [{"address": loads_binding.batch_address("planar_moment"), "tables": [], "weights": [], "pp": [],
-                 "dofs": dofs, "params": self.moment_c, "rdofs": rdofs, "kmap": kmap}]
+        return [ElementBatch(address=loads_binding.batch_address("planar_moment"), tables=[], weights=[], pp=[],
+                             dofs=dofs, params=self.moment_c, rdofs=rdofs, kmap=kmap)]
 
     def _moment_params(self, t: float) -> None:
         for k, (_, M, factor) in enumerate(self.moments):
@@ -261,7 +362,7 @@ class CompiledStepper:
     def set_time(self, t: float) -> None:
         """Refresh the external forces, the moments' time factors and the parameters of rheonomic constraints at
         t (in place: the stepper holds the arrays)."""
-        if self.timed_loads:
+        if self.timed_loads and self.loads is not None:
             self.F[...] = self.loads.configuration_independent(t)[self.free]
         if self.moments:
             self._moment_params(t)
@@ -274,6 +375,8 @@ class Integrator:
 
     def __init__(self, asm: Assembly, loads: LoadSet | None, constraints: Constraints | None,
                  settings: DynamicSettings, length_scale: float = 1.0):
+        """The free-DOF mass matrix, the scheme's parameters, the convergence scales and the Rayleigh damping
+        matrix, once per run."""
         self.asm, self.loads, self.s = asm, loads, settings
         self.cs = constraints or Constraints(asm.n_dof)
         self.free = asm.free
@@ -285,12 +388,12 @@ class Integrator:
         self.M_full = M
         self.M = M[self.free][:, self.free].tocsr()
         self.am, self.af, self.beta, self.gamma = settings.parameters()
-        self.D = None
+        self.D: sps.csr_matrix | None = None
         if settings.rayleigh_mass or settings.rayleigh_stiffness:
             _, K0, _ = asm.internal(asm.e_ref)
             self.D = (settings.rayleigh_mass * self.M + settings.rayleigh_stiffness * K0).tocsr()
-        self._lu = None
-        self._lu_h = None
+        self._lu: spla.SuperLU | None = None  # the iteration matrix's factors, kept under modified Newton
+        self._lu_h: float | None = None  # the step they were factored for
         self.factorizations = 0
         self.full_newton = False  # set for one retry when a modified-Newton step fails
 
@@ -307,6 +410,7 @@ class Integrator:
         return Q, K
 
     def energies(self, st: State) -> dict[str, float]:
+        """Kinetic v^T M v / 2 and strain energy of a state (J)."""
         kinetic = 0.5 * st.v @ (self.M_full @ st.v)
         strain = self.asm.strain_energy(st.q)
         return {"kinetic": float(kinetic), "strain": float(strain)}
@@ -338,6 +442,8 @@ class Integrator:
             raise _Failed(f"singular iteration matrix ({err})") from None
 
     def step(self, st: State, h: float) -> tuple[State, int]:
+        """One step of size h by Newton on (q, mu) (module docstring), in Python: the new state and its
+        iterations; _Failed when Newton does not converge."""
         s, free, nf = self.s, self.free, len(self.free)
         am, af, beta, gamma = self.am, self.af, self.beta, self.gamma
         bp = (1 - am) / (beta * h * h * (1 - af))
@@ -355,7 +461,7 @@ class Integrator:
             R, K = self.forces(q, t, tangent=need_tangent)
             g, G, Hl = self.cs.evaluate(q, t, lam if self.cs.m else None)
             Gf = G[:, free] if self.cs.m else None
-            r1 = self.M @ qdd[free] + R + (Gf.T @ lam if self.cs.m else 0)
+            r1 = self.M @ qdd[free] + R + (Gf.T @ lam if Gf is not None else 0)
             if self.D is not None:
                 r1 = r1 + self.D @ v[free]
             r1 = r1 / bp
@@ -368,9 +474,10 @@ class Integrator:
                 A = self.M + K / bp
                 if self.D is not None:
                     A = A + self.D * (gamma / (beta * h) / bp)
-                if self.cs.m:
+                if Gf is not None:
                     A = sps.bmat([[A, Gf.T], [Gf, None]])
                 self._lu, self._lu_h = self._factor(A), h
+            assert self._lu is not None  # factored above when there was none
             sol = self._lu.solve(rhs)
             if not np.all(np.isfinite(sol)):
                 raise _Failed("singular iteration matrix")
@@ -397,7 +504,7 @@ class Integrator:
 
 def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | None, settings: DynamicSettings,
               q0: np.ndarray | None = None, v0: np.ndarray | None = None, length_scale: float = 1.0,
-              record: Callable[[State, dict], None] | None = None, every: int = 1,
+              record: Callable[[State, StepInfo], None] | None = None, every: int = 1,
               progress: Callable[[float], None] | None = None) -> DynamicResult:
     """Run from t = 0 to settings.t_end; ``record(state, info)`` is called at t = 0 and every ``every`` steps
     (and at the end) -- write results as they come there."""
@@ -433,7 +540,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     h, h_min = s.h, s.h_min or s.h / 1024
     h_smallest = h
     if record:
-        record(st, {"iterations": 0, "h": 0.0})
+        record(st, StepInfo(iterations=0, h=0.0))
     while st.t < s.t_end * (1 - 1e-12):
         h_step = min(h, s.t_end - st.t)
         if s.t_end - st.t - h_step < 1e-9 * h_step:  # land on t_end exactly, without a sliver of a step
@@ -473,7 +580,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         if iters <= s.easy_iterations and h < s.h:
             h = min(s.h, h * s.growth)
         if record and (result.steps % every == 0 or st.t >= s.t_end * (1 - 1e-12)):
-            record(st, {"iterations": iters, "h": h_step})
+            record(st, StepInfo(iterations=iters, h=h_step))
         if progress:
             progress(st.t / s.t_end)
     else:

@@ -30,6 +30,7 @@ time steps, omega_max dt <= 2) comes from eigsh which='LM' on (K, M) without shi
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypedDict
 
 import numpy as np
 import scipy.linalg as sla
@@ -46,6 +47,8 @@ RESIDUAL = 1e-8  # largest accepted |K phi - lambda M phi| / (lambda_max |M phi|
 
 @dataclass
 class Modes:
+    """The lowest natural modes (mass-normalized shapes on all DOFs) and the highest natural frequency."""
+
     frequencies: np.ndarray  # Hz, ascending, the lowest k: omegas / (2 pi)
     omegas: np.ndarray  # rad/s: sign(lambda) sqrt(|lambda|), lambda = omega^2 the eigenvalues of (K, M)
     shapes: np.ndarray  # (k, n_dof): mode shapes on ALL DOFs (zeros at fixed DOFs), phi^T M phi = 1
@@ -53,7 +56,7 @@ class Modes:
     spread: float  # omega_max / |omega| of the lowest computed mode that is not a zero (rigid-body) mode
 
 
-def _null_space(G, n_free: int) -> np.ndarray:
+def _null_space(G: sps.csr_matrix | np.ndarray, n_free: int) -> np.ndarray:
     """Orthonormal T (n_free x (n_free - m)) with G T = 0, from a full QR factorization of G^T.
 
     Rows of the identity give a T that is a signed permutation of the remaining coordinates, exactly."""
@@ -87,7 +90,7 @@ def _largest(K, M, n: int, v0: np.ndarray) -> float:
     return float(lam[0])
 
 
-def _dense(A) -> np.ndarray:
+def _dense(A: sps.csc_matrix | np.ndarray) -> np.ndarray:
     return A.toarray() if sps.issparse(A) else np.asarray(A)
 
 
@@ -111,7 +114,7 @@ def _lowest(K, M, k: int, n: int, lam_max: float, v0: np.ndarray) -> tuple[np.nd
 
 
 def natural_modes(asm: Assembly, k: int = 6, e: np.ndarray | None = None,
-                  G: sps.spmatrix | np.ndarray | None = None) -> Modes:
+                  G: sps.csr_matrix | np.ndarray | None = None) -> Modes:
     """The lowest k natural modes and the highest natural frequency, linearized about e.
 
     K phi = omega^2 M phi on the free DOFs asm.free, with K = dQ_int/de at e (default: the reference
@@ -163,8 +166,19 @@ def natural_modes(asm: Assembly, k: int = 6, e: np.ndarray | None = None,
     return Modes(omegas / (2 * np.pi), omegas, full, omega_max, float(spread))
 
 
+class EigenStatistics(TypedDict):
+    """``EigenResult.statistics()``: results.json ``solver`` of an eigen analysis."""
+
+    converged: bool
+    message: str
+    seconds: float
+
+
 @dataclass
 class EigenResult:
+    """An eigen analysis: the configuration linearized about, its modes (None when it failed: ``message`` says
+    why) and the static solve that found the configuration (about = "static")."""
+
     converged: bool
     message: str
     e: np.ndarray  # the configuration linearized about
@@ -172,7 +186,8 @@ class EigenResult:
     static: StaticResult | None = None  # the static solve of about = "static"
     seconds: float = 0.0
 
-    def statistics(self) -> dict:
+    def statistics(self) -> EigenStatistics:
+        """For results.json."""
         return {"converged": self.converged, "message": self.message, "seconds": self.seconds}
 
 

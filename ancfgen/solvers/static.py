@@ -23,9 +23,12 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TypedDict
 
 import numpy as np
+import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
 from ancfgen.model.assembly import Assembly
@@ -38,6 +41,9 @@ ROUNDOFF_INCREMENT = 1e-12  # |de| / size below which a stagnating increment is 
 
 @dataclass(frozen=True)
 class StaticSettings:
+    """Load stepping (first, smallest and largest load-factor increment, growth after easy steps) and Newton's
+    iterations and tolerances (module docstring)."""
+
     initial_step: float = 0.1
     min_step: float = 1e-6
     max_step: float = 0.5
@@ -50,6 +56,7 @@ class StaticSettings:
     singular_pivot: float = 1e-13  # smallest / largest LU pivot below which the tangent counts as singular
 
     def validate(self) -> None:
+        """ValueError (message starting "solver: ") for inconsistent steps or tolerances."""
         if not 0 < self.min_step <= self.initial_step <= 1 or self.max_step < self.initial_step:
             raise ValueError("solver: need 0 < min_step <= initial_step <= max_step and initial_step <= 1")
         if self.growth < 1 or self.max_iterations < 1:
@@ -60,14 +67,31 @@ class StaticSettings:
 
 @dataclass
 class StepRecord:
+    """One accepted load step: its load factor, Newton iterations, and last residual and increment norms."""
+
     load_factor: float
     iterations: int
     residual: float
     increment: float
 
 
+class StaticStatistics(TypedDict):
+    """``StaticResult.statistics()``: results.json ``solver`` of a static run."""
+
+    converged: bool
+    message: str
+    load_factor: float
+    accepted_steps: int
+    rejected_steps: int
+    newton_iterations: int
+    seconds: float
+    steps: list[dict[str, float]]  # the StepRecords' fields, per accepted step
+
+
 @dataclass
 class StaticResult:
+    """The last converged state of a load-stepped solve and its steps; ``converged``: load factor 1 reached."""
+
     e: np.ndarray  # last converged coordinates (all DOFs)
     load_factor: float  # reached load factor (1.0 when converged)
     converged: bool
@@ -77,11 +101,15 @@ class StaticResult:
     newton_iterations: int = 0
     seconds: float = 0.0
 
-    def statistics(self) -> dict:
+    def statistics(self) -> StaticStatistics:
+        """The solve's counts, times and steps, for results.json."""
         return {"converged": self.converged, "message": self.message, "load_factor": self.load_factor,
                 "accepted_steps": len(self.steps), "rejected_steps": self.rejected_steps,
                 "newton_iterations": self.newton_iterations, "seconds": self.seconds,
                 "steps": [vars(s) for s in self.steps]}
+
+
+Solve = Callable[[np.ndarray], np.ndarray]
 
 
 class _Diverged(Exception):
@@ -93,10 +121,13 @@ class _Unreachable(Exception):
     a smaller load step cannot help."""
 
 
-def _factor(asm: Assembly, band: BandedPattern | None, Kv: np.ndarray, extra, s: StaticSettings):
+def _factor(asm: Assembly, band: BandedPattern | None, Kv: np.ndarray, extra: sps.csr_matrix | None,
+            s: StaticSettings) -> tuple[Solve, Solve]:
     """(solve, |K| @ |x|) of the tangent (CSR values Kv) + extra: banded LU for band patterns (``band``: line
     meshes), else sparse LU (also when a load Jacobian ``extra`` reaches outside the band). Raises _Diverged for
     a singular tangent."""
+    solve: Solve
+    absmul: Solve
     if band is not None and band.holds(extra):
         lu = band.factor(Kv, extra)
         ratio = 0.0 if lu.singular else lu.pivot_ratio()
