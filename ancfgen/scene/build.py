@@ -7,7 +7,9 @@ rigid_slope2d / coordinate constraints.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NotRequired, TypedDict
 
 import numpy as np
 
@@ -27,13 +29,31 @@ from ancfgen.model.mesh import (
     section_rule,
     straight_stations,
 )
+from ancfgen.model.rigid import RigidBody2D
 from ancfgen.scene.keys import SceneError
 from ancfgen.scene.schema import Arc, Force, Gravity, Moment, Scene
-from ancfgen.solvers.static import StaticResult, solve_static
+from ancfgen.solvers.dynamics import DynamicSettings
+from ancfgen.solvers.static import StaticResult, StaticSettings, solve_static
+
+
+class SensorReading(TypedDict):
+    """results.json ``sensors.<name>``: a nodal vector (``node``, ``vector``) or a body's (x, y, theta) (``body``,
+    ``coordinates``), its value and displacement (and, in a dynamic run, its velocity)."""
+
+    node: NotRequired[int]
+    vector: NotRequired[str]
+    body: NotRequired[str]
+    coordinates: NotRequired[list[str]]
+    value: list[float]
+    displacement: list[float]
+    velocity: NotRequired[list[float]]
 
 
 @dataclass
 class Model:
+    """A scene built once: element type, mesh, assembly (mesh and bodies), loads, joints with their rows, and
+    the initial velocity of a dynamic scene."""
+
     scene: Scene
     element: ElementType
     mesh: Mesh
@@ -137,6 +157,7 @@ class Model:
             v0[: mesh.n_dof] = rigid_velocity(mesh, ini.angular_velocity, ini.center, ini.velocity)
             w = ini.angular_velocity
             for k, body in enumerate(self.assembly.bodies):  # v = v0 + w x (x - c), theta' = w
+                assert isinstance(body, RigidBody2D)  # a scene's [[body]]
                 rel = np.array(body.position) - ini.center
                 v0[self.assembly.body_dofs(k)] = [ini.velocity[0] - w * rel[1], ini.velocity[1] + w * rel[0], w]
         scale = max(float(np.max(np.abs(v0))), 1e-300)
@@ -149,6 +170,7 @@ class Model:
                              f"{'xyz'[dof % dim]}); fix fewer coordinates or move the center")
         cs = self.constraints
         if cs is not None:
+            assert isinstance(self.scene.solver, DynamicSettings)  # from_scene: a dynamic scene
             dt = 1e-5 * max(self.scene.solver.t_end, 1e-300)
             e_ref = self.e_ref
             _, G, _ = cs.evaluate(e_ref, 0.0)
@@ -164,8 +186,9 @@ class Model:
                                  f"angular_velocity = the hub's rate, center = the hub)")
         self.v0 = v0
 
-    def sensors(self, e: np.ndarray) -> dict[str, dict]:
-        out = {}
+    def sensors(self, e: np.ndarray) -> dict[str, SensorReading]:
+        """Each [[sensor]] at the global vector ``e``: its value and displacement from the reference."""
+        out: dict[str, SensorReading] = {}
         nodes, ref = self.mesh.node_values(self.mesh_part(e)), self.mesh.nodes
         e_ref = self.e_ref
         for sn in self.scene.sensors:
@@ -174,6 +197,7 @@ class Model:
                 out[sn.name] = {"body": sn.body, "coordinates": ["x", "y", "theta"], "value": e[dofs].tolist(),
                                 "displacement": (e[dofs] - e_ref[dofs]).tolist()}
                 continue
+            assert sn.node is not None  # a nodal sensor (Scene.validate)
             k, v = self.scene.node_index(sn.node), self.element.vector_index(sn.vector)
             out[sn.name] = {"node": k, "vector": sn.vector, "value": nodes[k, v].tolist(),
                             "displacement": (nodes[k, v] - ref[k, v]).tolist()}
@@ -189,8 +213,13 @@ class Model:
             out.append((b.name, np.array([[x, y] - half, [x, y] + half]) if b.length else np.array([[x, y]])))
         return out
 
-    def solve(self, progress=None) -> StaticResult:
-        return solve_static(self.assembly, self.loads, self.scene.solver, length_scale=self.scene.geometry.length,
+    def solve(self, progress: Callable[[float], None] | None = None) -> StaticResult:
+        """The static solve of a static scene (``progress(load_factor)`` after each step)."""
+        s = self.scene.solver
+        if not isinstance(s, StaticSettings):
+            raise TypeError(f"{self.scene.source}: Model.solve is the static solve; this scene's analysis is "
+                            f"{self.scene.kind}")
+        return solve_static(self.assembly, self.loads, s, length_scale=self.scene.geometry.length,
                             progress=progress)
 
 

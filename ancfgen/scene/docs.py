@@ -112,6 +112,8 @@ def _key(table: Table, name: str) -> str:
 
 
 def render_scenes_page() -> str:
+    """docs/scenes.md from the schema: the tables of SCHEMA, every variant with its options and laws, and
+    the joint kinds."""
     dynamic = SOLVER.forms["dynamic"]
     joints = kinds()
     joint_forms = [f for cls in joints.values() for f in cls.forms]
@@ -158,7 +160,7 @@ def write_scenes_page(path: Path, check: bool = False, log: Callable[[str], obje
         return 0
     if check and old is None:
         log(f"{path}: missing")
-    elif check:
+    elif check and old is not None:
         diff = difflib.unified_diff(old.splitlines(True), text.splitlines(True), f"committed/{path.name}",
                                     f"schema/{path.name}", n=1)
         log("".join(list(diff)[:80]))

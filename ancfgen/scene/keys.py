@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, NoReturn
 
@@ -61,6 +61,7 @@ class Key:
 
     @property
     def required(self) -> bool:
+        """The key must be given (no default)."""
         return self.default is REQUIRED
 
     def allowed(self) -> str:
@@ -101,10 +102,12 @@ class Table:
     record: Callable[..., Any] | None = None  # what a read builds from the values (by key name)
 
     def key(self, name: str) -> Key:
+        """The key called ``name``."""
         return next(k for k in self.keys if k.name == name)
 
     @property
     def names(self) -> set[str]:
+        """The names of its keys."""
         return {k.name for k in self.keys}
 
 
@@ -142,9 +145,11 @@ class Reader:
     source: str
 
     def fail(self, key: str, why: str) -> NoReturn:
+        """Raise the SceneError ``<file>: [<key>] <why>``."""
         raise SceneError(f"{self.source}: [{key}] {why}")
 
     def only(self, data: dict, where: str, allowed: set[str]) -> None:
+        """Fail on a key of ``data`` not in ``allowed``, naming the allowed ones."""
         extra = set(data) - allowed
         if extra:
             self.fail(where, f"unknown key(s) {sorted(extra)}; allowed: {sorted(allowed)}")
@@ -161,12 +166,13 @@ class Reader:
         return value
 
     def array(self, data: dict, name: str) -> list[dict]:
+        """The array of tables ``data[name]`` ([] when absent)."""
         v = data.get(name, [])
         if not isinstance(v, list) or not all(isinstance(t, dict) for t in v):
             self.fail(name, "must be an array of tables ([[" + name + "]])")
         return v
 
-    def read(self, table: Table, data: dict, where: str, extra: set[str] = frozenset()) -> dict[str, Any]:
+    def read(self, table: Table, data: dict, where: str, extra: Iterable[str] = ()) -> dict[str, Any]:
         """Every key of ``table`` from ``data`` (unknown keys refused; ``extra``: keys read elsewhere, e.g.
         the ``kind``), by name."""
         self.only(data, where, table.names | set(extra))
@@ -185,8 +191,12 @@ class Reader:
     def record(self, choice: Choice, data: dict, where: str) -> Any:
         """The record of the form that ``data`` chooses, built from its keys."""
         _, form = self.form(choice, data, where)
-        assert form.record is not None, f"scene schema: the form {form.when} of [{where}] builds no record"
-        return form.record(**self.read(form, data, where, {choice.by}))
+        return self.build(form, data, where, {choice.by})
+
+    def build(self, table: Table, data: dict, where: str, extra: Iterable[str] = ()) -> Any:
+        """``table.record`` built from the keys of ``data`` (read as ``read`` does)."""
+        assert table.record is not None, f"scene schema: [{where}] ({table.when or table.name}) builds no record"
+        return table.record(**self.read(table, data, where, extra))
 
     def value(self, data: dict, key: Key, where: str) -> Any:
         """``data[key.name]`` converted and checked as the key says (its default when absent)."""

@@ -47,17 +47,22 @@ from ancfgen.solvers.static import StaticSettings
 # ---- the records -------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Line:
+    """A straight beam line from ``start`` to ``end``."""
+
     start: tuple[float, ...]  # 2 coordinates, or 3 for spatial elements
     end: tuple[float, ...]
     up: tuple[float, ...] = (0.0, 0.0, 1.0)  # spatial elements: the direction of r_z
 
     @property
     def length(self) -> float:
+        """|end - start|."""
         return math.dist(self.start, self.end)
 
 
 @dataclass(frozen=True)
 class Arc:
+    """A circular arc in the plane z = 0, from ``start_angle`` to ``end_angle`` (degrees)."""
+
     center: tuple[float, ...]
     radius: float
     start_angle: float  # degrees
@@ -65,11 +70,14 @@ class Arc:
 
     @property
     def length(self) -> float:
+        """radius |end_angle - start_angle| (in radians)."""
         return self.radius * math.radians(abs(self.end_angle - self.start_angle))
 
 
 @dataclass(frozen=True)
 class ElementChoice:
+    """[element]: the variant, its options, quadrature, kernel strategy and specialization."""
+
     variant: str
     options: dict[str, str] = field(default_factory=dict)
     quadrature: dict[str, int | list[int]] = field(default_factory=dict)
@@ -79,12 +87,16 @@ class ElementChoice:
 
 @dataclass(frozen=True)
 class Fix:
+    """[[fix]]: coordinates of a node held at their reference values."""
+
     node: int
     coordinates: tuple[str, ...]  # "r" (all components) or "r_x.y" (one component)
 
 
 @dataclass(frozen=True)
 class Force:
+    """A nodal force on a nodal vector (on a gradient: a generalized force)."""
+
     node: int
     value: tuple[float, ...]
     vector: str = "r"
@@ -92,6 +104,8 @@ class Force:
 
 @dataclass(frozen=True)
 class Moment:
+    """A planar nodal moment, counter-clockwise (ancfgen.model.loads.LoadSet.add_moment)."""
+
     node: int
     value: float
     vector: str = "r_x"
@@ -99,6 +113,8 @@ class Moment:
 
 @dataclass(frozen=True)
 class Gravity:
+    """The acceleration of gravity, on the mesh (closed-form element vectors) and on each body."""
+
     g: tuple[float, ...]
 
 
@@ -123,10 +139,13 @@ class Body:
     inertia: float | None = None
 
     def rigid_body(self) -> RigidBody2D:
+        """The body in the model (angle in radians); its form's values are given (Scene.validate)."""
         theta = math.radians(self.angle)
         if self.shape == "rectangle":
-            return RigidBody2D.rectangle(self.length, self.height, self.thickness, self.density,
-                                         tuple(self.position), theta)
+            length, height, thickness, density = self.length, self.height, self.thickness, self.density
+            assert length is not None and height is not None and thickness is not None and density is not None
+            return RigidBody2D.rectangle(length, height, thickness, density, tuple(self.position), theta)
+        assert self.mass is not None and self.inertia is not None
         return RigidBody2D(self.mass, self.inertia, tuple(self.position), theta)
 
 
@@ -170,6 +189,8 @@ Analysis = StaticSettings | DynamicAnalysis | EigenAnalysis
 
 @dataclass(frozen=True)
 class Output:
+    """[output]: the results folder, the plots, and how often a ParaView frame is written."""
+
     folder: str | None = None
     plot: bool = True
     vtu_every: int | None = None  # records between VTU frames; None: at most ~200 frames; 0: none
@@ -349,6 +370,9 @@ def joint_choice() -> Choice:
 # ---- the scene -----------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Scene:
+    """What to solve: geometry, mesh, element, material, section, boundary conditions, loads, bodies, joints,
+    sensors, the analysis and its output; read from TOML (``from_toml``) or built in Python (``validate``)."""
+
     name: str
     geometry: Line | Arc
     elements: int
@@ -383,6 +407,7 @@ class Scene:
         return "eigen" if isinstance(self.solver, EigenAnalysis) else "static"
 
     def node_index(self, node: int) -> int:
+        """The node's index from 0 (a negative one counts from the end)."""
         return node % self.n_nodes
 
     def body_index(self, name: str) -> int:
@@ -391,6 +416,7 @@ class Scene:
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Scene:
+        """Read and check a scene file; SceneError naming the file and the key."""
         path = Path(path)
         try:
             data = tomllib.loads(path.read_text())
@@ -402,6 +428,7 @@ class Scene:
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "<dict>") -> Scene:
+        """Read and check the tables of a scene (``source`` names it in errors)."""
         scene = _read(Reader(source), data)
         scene.validate()
         return scene
@@ -592,16 +619,16 @@ def _read(r: Reader, d: dict) -> Scene:
         geometry=_geometry(r, r.table(d, "geometry")),
         elements=r.read(MESH, r.table(d, "mesh"), "mesh")["elements"],
         element=_element(r, r.table(d, "element")),
-        material=MATERIAL.record(**r.read(MATERIAL, r.table(d, "material"), "material")),
+        material=r.build(MATERIAL, r.table(d, "material"), "material"),
         section=r.record(SECTION, r.table(d, "section"), "section"),
-        fixes=tuple(FIX.record(**r.read(FIX, t, f"fix[{i}]")) for i, t in enumerate(r.array(d, "fix"))),
+        fixes=tuple(r.build(FIX, t, f"fix[{i}]") for i, t in enumerate(r.array(d, "fix"))),
         bodies=tuple(_body(r, t, f"body[{i}]") for i, t in enumerate(r.array(d, "body"))),
         loads=tuple(r.record(LOAD, t, f"load[{i}]") for i, t in enumerate(r.array(d, "load"))),
         sensors=tuple(_sensor(r, t, f"sensor[{i}]") for i, t in enumerate(r.array(d, "sensor"))),
         joints=tuple(_joint(r, t, f"joint[{i}]") for i, t in enumerate(r.array(d, "joint"))),
-        initial=INITIAL.record(**r.read(INITIAL, r.table(d, "initial"), "initial")) if "initial" in d else None,
+        initial=r.build(INITIAL, r.table(d, "initial"), "initial") if "initial" in d else None,
         solver=_solver(r, r.table(d, "solver", required=False)),
-        output=OUTPUT.record(**r.read(OUTPUT, r.table(d, "output", required=False), "output")),
+        output=r.build(OUTPUT, r.table(d, "output", required=False), "output"),
         source=r.source,
     )
 

@@ -36,16 +36,20 @@ class Built(Protocol):
     """What a joint's build reads of the model being built (ancfgen.scene.build.Model)."""
 
     @property
-    def scene(self) -> _Indices: ...
+    def scene(self) -> _Indices:
+        """The scene: its node and body indices."""
 
     @property
-    def mesh(self) -> Mesh: ...
+    def mesh(self) -> Mesh:
+        """The line mesh."""
 
     @property
-    def element(self) -> ElementType: ...
+    def element(self) -> ElementType:
+        """The element type of the mesh."""
 
     @property
-    def assembly(self) -> Assembly: ...
+    def assembly(self) -> Assembly:
+        """The assembly (the bodies' DOFs and initial coordinates)."""
 
 _KINDS: dict[str, type[Joint]] = {}
 
@@ -59,6 +63,7 @@ class Joint:
     order: ClassVar[int] = 100  # where the docs and the "must be one of" message list it
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
+        """Register the kind; TypeError for a kind defined twice."""
         super().__init_subclass__(**kwargs)
         if cls.kind in _KINDS:
             raise TypeError(f"joint kind {cls.kind!r} is defined twice: {_KINDS[cls.kind]} and {cls}")
@@ -94,6 +99,7 @@ class Offset:
     motion: Profile | None = None
 
     def __call__(self, t: float) -> float:
+        """value + motion(t)."""
         return self.value + (self.motion(t) if self.motion is not None else 0.0)
 
 

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from ancfgen.model.constraints import ConstraintError
+from ancfgen.model.rigid import RigidBody2D
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Built, Joint
 from ancfgen.scene.joints.body_pin import BODY, POINT, pin_to_node
@@ -36,11 +37,14 @@ class BodyClamp(Joint):
     node: int
 
     def check(self, checks: Checks, where: str) -> None:
+        """The body exists; a 2-component point; the node in range."""
         checks.body(f"{where}.body", self.body)
         checks.size(f"{where}.point", self.point, 2)
         checks.node(f"{where}.node", self.node)
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """The body point pinned to the node (rigid_point_node2d), and each gradient of the node at a fixed
+        angle in the body frame (rigid_slope2d)."""
         node = pin_to_node(model, cs, self.body, self.point, self.node)
         element, mesh = model.element, model.mesh
         if element.rotation_component is not None:
@@ -48,6 +52,7 @@ class BodyClamp(Joint):
                                   f"not implemented")
         k = model.scene.body_index(self.body)
         body, dofs = model.assembly.bodies[k], model.assembly.body_dofs(k)
+        assert isinstance(body, RigidBody2D)  # a scene's [[body]]
         for v, vector in enumerate(element.node_vectors[1:], start=1):
             ref = mesh.nodes[node, v]
             angle = float(np.arctan2(ref[1], ref[0])) - body.angle  # in the body frame

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
 
 from ancfgen.model.profiles import Profile
+from ancfgen.model.rigid import RigidBody2D
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Built, Joint, Offset, profile_key
 from ancfgen.scene.joints.body_pin import BODY
@@ -31,10 +32,13 @@ class BodyDrive(Joint):
     angle: Profile
 
     def check(self, checks: Checks, where: str) -> None:
+        """The body exists."""
         checks.body(f"{where}.body", self.body)
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """A coordinate constraint on the body's theta: its initial angle + ``angle(t)``."""
         k = model.scene.body_index(self.body)
-        cs.add("coordinate", [model.assembly.body_dofs(k)[2]], [Offset(float(model.assembly.bodies[k].angle),
-                                                                        self.angle)],
+        body = model.assembly.bodies[k]
+        assert isinstance(body, RigidBody2D)  # a scene's [[body]]
+        cs.add("coordinate", [model.assembly.body_dofs(k)[2]], [Offset(float(body.angle), self.angle)],
                label=f"drive body {self.body}")

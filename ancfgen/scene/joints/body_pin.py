@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
+from ancfgen.model.rigid import RigidBody2D
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Built, Joint
 from ancfgen.scene.keys import INTEGER, STRING, VECTOR, Key, Table
@@ -41,6 +42,7 @@ class BodyPin(Joint):
     at: tuple[float, ...] | None = None
 
     def check(self, checks: Checks, where: str) -> None:
+        """The body exists; a 2-component point; ``node`` or ``at``, not both."""
         checks.body(f"{where}.body", self.body)
         checks.size(f"{where}.point", self.point, 2)
         if self.node is not None:
@@ -50,6 +52,8 @@ class BodyPin(Joint):
         checks.size(f"{where}.at", self.at, 2)
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """rigid_point_node2d to ``node``, or rigid_point_ground2d to ``at`` (default: where the point
+        starts)."""
         k = model.scene.body_index(self.body)
         dofs, name = model.assembly.body_dofs(k), f"body {self.body}"
         if self.node is None:
@@ -62,6 +66,7 @@ class BodyPin(Joint):
 def body_point(model: Built, k: int, point: tuple[float, ...]) -> np.ndarray:
     """Where the point (body frame) of body k is in the initial configuration."""
     body = model.assembly.bodies[k]
+    assert isinstance(body, RigidBody2D)  # a scene's [[body]]
     c, s = math.cos(body.angle), math.sin(body.angle)
     return np.array(body.position) + np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
 

@@ -27,7 +27,9 @@ class Clamp(Joint):
     node: int
 
     def check(self, checks: Checks, where: str) -> None:
+        """The node in range."""
         checks.node(f"{where}.node", self.node)
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """ancfgen.model.constraints.clamp at the node."""
         constraints.clamp(cs, model.mesh, model.scene.node_index(self.node))

@@ -33,6 +33,7 @@ class Pin(Joint):
     at: tuple[float, ...] | None = None
 
     def check(self, checks: Checks, where: str) -> None:
+        """The nodes in range; ``to_node`` or ``at``, not both; ``at`` of the element's dimension."""
         checks.node(f"{where}.node", self.node)
         if self.to_node is not None and self.at is not None:
             checks.fail(where, "give either to_node or at, not both")
@@ -43,6 +44,7 @@ class Pin(Joint):
         checks.size(f"{where}.at", self.at, checks.info.dim)
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """pin_ground (at ``at`` or the reference position) or pin_nodes (to ``to_node``)."""
         index = model.scene.node_index
         constraints.pin(cs, model.mesh, index(self.node), None if self.to_node is None else index(self.to_node),
                         self.at)

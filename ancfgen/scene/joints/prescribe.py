@@ -56,6 +56,7 @@ class Prescribe(Joint):
         return cls(None, **reader.read(cls.forms[1], data, where, {"kind"}))
 
     def check(self, checks: Checks, where: str) -> None:
+        """One of the two forms: a body coordinate, or a node's vector and component."""
         if self.body is not None:
             checks.body(f"{where}.body", self.body)
             if self.node is not None:
@@ -75,6 +76,7 @@ class Prescribe(Joint):
         checks.component(f"{where}.component", self.component)
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """A coordinate constraint: the reference value (or ``value``) + ``motion(t)``."""
         if self.body is not None:
             k = model.scene.body_index(self.body)
             c = BODY_COORDINATES.index(self.coordinate)
@@ -83,6 +85,7 @@ class Prescribe(Joint):
                    label=f"prescribe body {self.body} {self.coordinate}")
             return
         mesh, element = model.mesh, model.element
+        assert self.node is not None  # the node form (check)
         k, comp = model.scene.node_index(self.node), element.components.index(self.component)
         value = mesh.nodes[k, element.vector_index(self.vector), comp] if self.value is None else self.value
         constraints.prescribe(cs, mesh, k, self.vector, comp, Offset(float(value), self.motion))

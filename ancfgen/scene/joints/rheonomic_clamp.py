@@ -32,9 +32,11 @@ class RheonomicClamp(Joint):
     angle: Profile
 
     def check(self, checks: Checks, where: str) -> None:
+        """The node in range; a planar element."""
         checks.node(f"{where}.node", self.node)
         if checks.info.dim != 2:
             checks.fail(f"{where}.kind", "the rheonomic clamp is planar")
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """ancfgen.model.constraints.rheonomic_clamp at the node, turning by ``angle``."""
         constraints.rheonomic_clamp(cs, model.mesh, model.scene.node_index(self.node), self.angle)

@@ -28,6 +28,7 @@ class TransverseFibres(Joint):
     nodes: tuple[int, ...] | None = None
 
     def check(self, checks: Checks, where: str) -> None:
+        """The element has r_y; the nodes in range."""
         if "r_y" not in checks.info.vector_names:
             checks.fail(f"{where}.kind", f"transverse_fibres needs the gradient r_y, which {checks.info.name} "
                         f"has not")
@@ -35,5 +36,6 @@ class TransverseFibres(Joint):
             checks.node(f"{where}.nodes", n)
 
     def build(self, model: Built, cs: Constraints) -> None:
+        """unit_length on r_y at each node (every node when ``nodes`` is None)."""
         nodes = None if self.nodes is None else [model.scene.node_index(n) for n in self.nodes]
         constraints.transverse_fibres(cs, model.mesh, nodes)
