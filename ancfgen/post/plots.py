@@ -28,6 +28,7 @@ def centre_line(model: Model, e: np.ndarray, per_element: int = 12) -> np.ndarra
 
 
 def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
+    """shape.png: the reference (dashed) and deformed centre lines, and the bodies."""
     import matplotlib
 
     matplotlib.use("Agg")

@@ -8,12 +8,15 @@ import json
 import math
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from ancfgen.model.rigid import RigidBody2D
 from ancfgen.post.plots import plot_shapes
 from ancfgen.post.timeseries import TimeSeries, plot_modes
-from ancfgen.scene.build import Model
+from ancfgen.scene.build import Model, SensorReading
+from ancfgen.scene.schema import DynamicAnalysis, EigenAnalysis
 from ancfgen.solvers.dynamics import DynamicResult
 from ancfgen.solvers.eigen import EigenResult
 from ancfgen.solvers.static import StaticResult
@@ -21,7 +24,7 @@ from ancfgen.solvers.static import StaticResult
 Log = Callable[..., object]
 
 
-def common(model: Model) -> dict:
+def common(model: Model) -> dict[str, Any]:
     """The keys every results.json starts with: scene, analysis, element, sizes."""
     scene, element = model.scene, model.element
     return {
@@ -38,30 +41,32 @@ def common(model: Model) -> dict:
     }
 
 
-def coordinates(model: Model, e: np.ndarray) -> dict:
+def coordinates(model: Model, e: np.ndarray) -> dict[str, Any]:
     """Nodal values of a global vector, ``values[node][vector][component]``."""
     return {"layout": "(node, nodal vector, component)", "node_vectors": model.element.node_vectors,
             "values": model.mesh.node_values(model.mesh_part(e)).tolist()}
 
 
-def bodies(model: Model, e: np.ndarray, v: np.ndarray) -> dict:
+def bodies(model: Model, e: np.ndarray, v: np.ndarray) -> dict[str, Any]:
     """Per [[body]]: mass properties, and its coordinates and velocities at the last time."""
     out = {}
     for b, body in zip(model.scene.bodies, model.assembly.bodies):
+        assert isinstance(body, RigidBody2D)  # a scene's [[body]]
         dofs = model.body_dofs(b.name)
         out[b.name] = {"mass": body.mass, "inertia": body.inertia, "coordinates": ["x", "y", "theta"],
                        "value": e[dofs].tolist(), "velocity": v[dofs].tolist()}
     return out
 
 
-def log_sensors(log: Log, sensors: dict) -> None:
+def log_sensors(log: Log, sensors: dict[str, SensorReading]) -> None:
+    """One line per sensor: what it reads, its value and displacement."""
     for name, s in sensors.items():
         what = f"body {s['body']} (x, y, theta)" if "body" in s else f"{s['vector']}(node {s['node']})"
         log(f"  {name}: {what} = {np.array2string(np.array(s['value']), precision=9)}"
             f"  displacement {np.array2string(np.array(s['displacement']), precision=9)}")
 
 
-def stresses(model: Model, e: np.ndarray) -> dict | None:
+def stresses(model: Model, e: np.ndarray) -> dict[str, Any] | None:
     """results.json ``stresses``: the largest axial and shear stress and where (ancfgen.post.stresses); None
     for a variant without a recovery or a scene without elements."""
     from ancfgen.post.stresses import stress_summary
@@ -82,6 +87,7 @@ def _summary(model: Model, message: str, seconds: float, extra: str = "") -> str
 
 
 def write_static(model: Model, result: StaticResult, out_dir: Path, setup: float, log: Log) -> None:
+    """results.json and shape.png of a static run, and its summary."""
     scene = model.scene
     out_dir.mkdir(parents=True, exist_ok=True)
     sensors = model.sensors(result.e)
@@ -107,9 +113,12 @@ def write_dynamic(model: Model, result: DynamicResult, series: TimeSeries, out_d
                   log: Log) -> None:
     """After ``series.finish(result)``: results.json from its last state, and the plots."""
     scene, s = model.scene, model.scene.solver
+    assert isinstance(s, DynamicAnalysis)  # a dynamic scene
     last = series.last
+    assert last is not None  # finish() wrote at least the state at t = 0
     e, v = last.q, last.v
     sensors = model.sensors(e)
+    labels = model.constraints.labels() if model.constraints is not None else []
     for name, dofs in series.sensor_dofs:
         sensors[name]["velocity"] = v[dofs].tolist()
     data = common(model) | {
@@ -119,8 +128,8 @@ def write_dynamic(model: Model, result: DynamicResult, series: TimeSeries, out_d
         "energies": series.energies(),
         "max_violation": float(np.max(series.column("violation"))) if series.rows else 0.0,
         "sensors": sensors,
-        "joints": [{"joint": i, "rows": [model.constraints.labels()[r] for r in rows],
-                    "multipliers": last.lam[rows].tolist()} for i, rows in enumerate(model.joint_rows)],
+        "joints": [{"joint": i, "rows": [labels[r] for r in rows], "multipliers": last.lam[rows].tolist()}
+                   for i, rows in enumerate(model.joint_rows)],
         "coordinates": coordinates(model, e),
         "velocities": coordinates(model, v),
         "bodies": bodies(model, e, v),
@@ -145,7 +154,9 @@ def write_dynamic(model: Model, result: DynamicResult, series: TimeSeries, out_d
 
 
 def write_eigen(model: Model, result: EigenResult, out_dir: Path, setup: float, log: Log) -> None:
+    """results.json and modes.png of an eigen analysis, and its summary."""
     scene, s = model.scene, model.scene.solver
+    assert isinstance(s, EigenAnalysis)  # an eigen scene
     out_dir.mkdir(parents=True, exist_ok=True)
     data = common(model) | {"solver": result.statistics() | {"setup_seconds": setup, "about": s.about,
                                                              "modes": s.modes}}

@@ -53,8 +53,10 @@ writes it to a static scene's results.json (``stresses``).
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
 from math import prod
+from typing import Any
 
 import numpy as np
 
@@ -124,10 +126,12 @@ class ImprovedStresses:
 
     @property
     def S_xy(self) -> np.ndarray:
+        """Shear (3.1) plus torsion (3.2)."""
         return self.S_xy_shear + self.S_xy_torsion
 
     @property
     def S_xz(self) -> np.ndarray:
+        """Shear (3.1) plus torsion (3.2)."""
         return self.S_xz_shear + self.S_xz_torsion
 
 
@@ -267,10 +271,11 @@ class TorsionFunction:
     H: float
     T: float
     coefficients: np.ndarray  # of (y^2 - a^2)(z^2 - b^2) * TORSION_MONOMIALS on the unit problem a = 1, b = T/H
-    _field: object
+    _field: Callable[[np.ndarray, np.ndarray], list[np.ndarray]]  # (y, z) -> [Phi, dPhi/dy, dPhi/dz]
     torsion_constant: float  # J = -4 int Phi dA (= 2 int phi_Prandtl dA) of the fit
 
     def __call__(self, y, z) -> np.ndarray:
+        """Phi(y, z), broadcast."""
         y, z = np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float))
         return np.broadcast_to(self._field(y, z)[0], y.shape)
 
@@ -282,6 +287,7 @@ class TorsionFunction:
 
     @property
     def n_terms(self) -> int:
+        """The Ritz terms of the fit."""
         return len(self.coefficients)
 
 
@@ -332,18 +338,18 @@ def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = 
     mu = float(sections.lame_constants(Emod, nu)[1])
     area = H * T
     y, z = xi[:, 1] * H, xi[:, 2] * T
-    at_point = recover(mesh, e, element, xi)
+    at_point = _continuum(mesh, e, element, xi)
     S_xx = Emod * at_point.local(at_point.E)[:, 0, 0]
     line = np.zeros_like(xi)
     line[:, 0] = xi[:, 0] if shear == "point" else 0.0
     if shear == "ends":
-        ends = recover(mesh, e, element, [[0.0, 0, 0], [1.0, 0, 0]])
+        ends = _continuum(mesh, e, element, [[0.0, 0, 0], [1.0, 0, 0]])
         g = 2 * ends.local(ends.E)
         s = xi[:, 0]
         gamma_xy = (1 - s) * g[0, 0, 1] + s * g[1, 0, 1]
         gamma_xz = (1 - s) * g[0, 0, 2] + s * g[1, 0, 2]
     else:
-        c = recover(mesh, e, element, line)
+        c = _continuum(mesh, e, element, line)
         g = 2 * c.local(c.E)
         gamma_xy, gamma_xz = g[:, 0, 1], g[:, 0, 2]
     Q_y, Q_z = mu * area * gamma_xy, mu * area * gamma_xz
@@ -361,6 +367,13 @@ def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = 
     S_xz_t = 2 * mu * kappa_x * dphi_y * factor
     return ImprovedStresses(element, xi, y, z, S_xx, S_xy_s, S_xz_s, S_xy_t, S_xz_t, gamma_xy, gamma_xz,
                             Q_y, Q_z, kappa_x)
+
+
+def _continuum(mesh: Mesh, e: np.ndarray, element: int, xi) -> ContinuumPoints:
+    """``recover`` for a continuum element."""
+    points = recover(mesh, e, element, xi)
+    assert isinstance(points, ContinuumPoints), f"{mesh.element.variant} is not a continuum element"
+    return points
 
 
 def _twist(mesh: Mesh, e: np.ndarray, element: int, xi: np.ndarray, sizes) -> np.ndarray:
@@ -381,7 +394,7 @@ SAMPLE_ACROSS = (-0.5, 0.0, 0.5)  # section points (faces and centre) per direct
 
 
 def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = None,
-                   half_depth: float | None = None) -> dict:
+                   half_depth: float | None = None) -> dict[str, Any]:
     """The largest axial and shear stress over the elements, with where it is (element, parametric point,
     deformed position): sampled at SAMPLE_X Gauss points along each element and, across the section, at the
     faces and the centre. Axial: the section-frame S_11 of the continuum law (beam2d_*), Publication II's
@@ -394,16 +407,20 @@ def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = Non
     ndir = len(el.info.directions)
     across = list(itertools.product(SAMPLE_ACROSS, repeat=ndir - 1))
     pts = np.array([[x, *c] for x in xs for c in across])
-    best = {"axial": (-1.0, None), "shear": (-1.0, None)}
+    best: dict[str, tuple[float, tuple[float, int, np.ndarray] | None]] = {"axial": (-1.0, None),
+                                                                          "shear": (-1.0, None)}
     kind = _kind(el)
     if kind == LINE and (youngs_modulus is None or half_depth is None):
         raise ValueError("stress_summary: cables need Young's modulus and the section's half depth")
     for k in range(mesh.n_elements):
+        shear: np.ndarray | None
         if kind == LINE:
+            assert half_depth is not None  # checked above
             rows = []
             for y in (half_depth, -half_depth):
-                res = recover(mesh, e, k, pts, fibre=[[y]], youngs_modulus=youngs_modulus)
-                rows.append((res.sigma_xx, res.r))
+                line_points = recover(mesh, e, k, pts, fibre=[[y]], youngs_modulus=youngs_modulus)
+                assert isinstance(line_points, LinePoints)
+                rows.append((line_points.sigma_xx, line_points.r))
             axial = np.concatenate([s for s, _ in rows])
             where = np.concatenate([pts, pts])
             shear = None
@@ -411,7 +428,7 @@ def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = Non
             imp = improved_stresses(mesh, e, k, pts)
             axial, shear, where = imp.S_xx, np.hypot(imp.S_xy, imp.S_xz), pts
         else:
-            res = recover(mesh, e, k, pts)
+            res = _continuum(mesh, e, k, pts)
             S = res.local(res.S)
             axial, shear, where = S[:, 0, 0], np.abs(S[:, 0, 1]), pts
         for name, values in (("axial", axial), ("shear", shear)):
@@ -420,11 +437,12 @@ def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = Non
             i = int(np.argmax(np.abs(values)))
             if abs(values[i]) > best[name][0]:
                 best[name] = (abs(values[i]), (float(values[i]), k, where[i]))
-    out = {"sampling": f"{SAMPLE_X} Gauss points along each element; across: faces and centre",
-           "axial_measure": {LINE: "E (eps - y kappa) at y = +-half depth"}.get(
-               kind, "E E_xx (Publication II)" if el.dim == 3 else "S_11, section frame"),
-           "shear_measure": None if kind == LINE else (
-               "|(S_xy, S_xz)| (Publication II)" if el.dim == 3 else "|S_12|, section frame")}
+    out: dict[str, Any] = {
+        "sampling": f"{SAMPLE_X} Gauss points along each element; across: faces and centre",
+        "axial_measure": {LINE: "E (eps - y kappa) at y = +-half depth"}.get(
+            kind, "E E_xx (Publication II)" if el.dim == 3 else "S_11, section frame"),
+        "shear_measure": None if kind == LINE else (
+            "|(S_xy, S_xz)| (Publication II)" if el.dim == 3 else "|S_12|, section frame")}
     for name, (_, hit) in best.items():
         if hit is None:
             out[name] = None

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -34,7 +35,7 @@ from ancfgen.model.energy import EnergyAccount
 
 if TYPE_CHECKING:
     from ancfgen.scene.build import Model
-    from ancfgen.solvers.dynamics import DynamicResult, State
+    from ancfgen.solvers.dynamics import DynamicResult, State, StepInfo
     from ancfgen.solvers.eigen import Modes
 
 
@@ -131,18 +132,21 @@ class TimeSeries:
 
     def __init__(self, model: Model, account: EnergyAccount, out_dir: Path, output_every: int = 1,
                  vtu_every: int | None = None):
+        """Open ``out_dir/timeseries.csv`` and write its header (and make ``vtu/`` when frames are written)."""
         from ancfgen.post.plots import centre_line
 
         self.model, self.account, self.out_dir = model, account, Path(out_dir)
         self.every, self.vtu_every = output_every, vtu_every
         mesh = model.mesh
         self.ref_line = centre_line(model, mesh.e_ref)
-        self.sensor_dofs = []  # (name, global DOFs) per sensor: a nodal vector's, or a body's (x, y, theta)
+        self.sensor_dofs: list[tuple[str, list[int]]] = []  # per sensor: a nodal vector's, or a body's (x, y, theta)
         self.columns = ["step", "t", "h", "iterations"]
         for sn in model.scene.sensors:
+            comps: Sequence[str]
             if sn.body is not None:
                 dofs, comps = model.body_dofs(sn.body), ("x", "y", "theta")
             else:
+                assert sn.node is not None  # a nodal sensor (Scene.validate)
                 k = model.scene.node_index(sn.node)
                 el = mesh.element
                 dofs, comps = [mesh.dof(k, sn.vector, i) for i in range(el.n_components)], el.components
@@ -162,7 +166,8 @@ class TimeSeries:
         self._csv.writerow(self.columns)
         self._file.flush()
 
-    def record(self, st: State, info: dict) -> None:
+    def record(self, st: State, info: StepInfo) -> None:
+        """Book the state into the energy account; write its row every ``output_every`` steps."""
         q, v = np.array(st.q, float), np.array(st.v, float)
         lam = np.array(st.lam, float)
         if self.last is not None:
@@ -206,6 +211,7 @@ class TimeSeries:
 
     # -- summaries -----------------------------------------------------------------------------------------
     def column(self, name: str) -> np.ndarray:
+        """One column of the rows written so far."""
         return np.array([r[self.columns.index(name)] for r in self.rows])
 
     def energies(self) -> dict[str, float]:
@@ -227,10 +233,12 @@ class TimeSeries:
         comps = "xyz"[: self.model.mesh.element.dim]
         written = []
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 5))
-        final = centre_line(self.model, self.last.q)
+        last = self.last
+        assert last is not None  # rows were written
+        final = centre_line(self.model, last.q)
         ax.plot(self.ref_line[:, 0], self.ref_line[:, 1], "--", color="0.6", label="reference")
-        ax.plot(final[:, 0], final[:, 1], "-", color="0.3", label=f"t = {self.last.t:.4g} s")
-        draw_bodies(ax, self.model, self.last.q)
+        ax.plot(final[:, 0], final[:, 1], "-", color="0.3", label=f"t = {last.t:.4g} s")
+        draw_bodies(ax, self.model, last.q)
         for i, (name, _) in enumerate(self.sensor_dofs):
             x, y = self.column(f"{name}.x"), self.column(f"{name}.y")
             sensor = next(s for s in self.model.scene.sensors if s.name == name)
