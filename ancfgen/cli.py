@@ -125,6 +125,7 @@ def _bench(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancfgen run | sweep | generate | docs | bench``; the exit status."""
     parser = argparse.ArgumentParser(prog="ancfgen", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("run", help="run a scene file (static, dynamic or eigen) and write its results folder")

@@ -20,7 +20,7 @@ from ancfgen.model.loads import LoadSet
 from ancfgen.model.mechanisms import rigid_slider_position, slider_crank
 from ancfgen.model.mesh import Material, Mesh, Section, straight_line
 from ancfgen.model.profiles import SpinUp
-from ancfgen.scene import Scene, Sensor
+from ancfgen.scene import DynamicAnalysis, RheonomicClamp, Scene, Sensor
 from ancfgen.solvers.dynamics import DynamicResult, DynamicSettings, integrate
 
 GRAVITY = 9.81  # m/s^2, along -y in every set-up here
@@ -124,6 +124,7 @@ def spin_up_scene(scene: Scene, h: float, elements: int | None = None, rho_inf: 
     """A spin-up scene for a refinement: ``h`` (and ``elements``, ``rho_inf`` where given) replaced, the time
     series every 0.01 s, a sensor on r_x at every node (``slope<k>``, for the elongation), no plot, no VTU."""
     scene = dataclasses.replace(scene, elements=elements or scene.elements)
+    assert isinstance(scene.solver, DynamicAnalysis), f"{scene.source}: a spin-up scene is dynamic"
     solver = dataclasses.replace(scene.solver, h=h, output_every=max(1, round(1e-2 / h)),
                                  rho_inf=scene.solver.rho_inf if rho_inf is None else rho_inf)
     slopes = tuple(Sensor(f"slope{k}", k, "r_x") for k in range(scene.n_nodes))
@@ -136,7 +137,9 @@ def hub_frame(scene: Scene, columns: dict[str, np.ndarray]) -> dict[str, np.ndar
     theta, the tip's lag angle atan2(p_y, p_x) (negative: behind the rigidly turning beam), its axial
     displacement p_x - L and transverse one p_y, and the elongation int (|r_x| - 1) dx of the centre line
     (Simpson's rule over the nodes' slopes)."""
-    angle = scene.joints[0].angle
+    hub = scene.joints[0]
+    assert isinstance(hub, RheonomicClamp), f"{scene.source}: the first joint of a spin-up scene is the hub's clamp"
+    angle = hub.angle
     t = columns["t"]
     theta = np.array([angle(s) for s in t])
     x, y = columns["tip.x"], columns["tip.y"]

@@ -14,28 +14,35 @@ from pathlib import Path
 
 from ancfgen.model.energy import EnergyAccount
 from ancfgen.post import results
+from ancfgen.post.results import Log
 from ancfgen.post.timeseries import TimeSeries, default_vtu_every
 from ancfgen.scene.build import Model
-from ancfgen.scene.schema import Scene
+from ancfgen.scene.schema import DynamicAnalysis, EigenAnalysis, Scene
 from ancfgen.solvers.dynamics import DynamicResult, integrate
 from ancfgen.solvers.eigen import EigenResult, natural_modes
 from ancfgen.solvers.static import StaticResult, solve_static
 
 
-def run_scene(scene: Scene, out_dir: Path | None = None, log=print):
+def run_scene(scene: Scene, out_dir: Path | None = None,
+              log: Log = print) -> tuple[Model, StaticResult | DynamicResult | EigenResult, Path]:
     """Run a scene's analysis and write its results folder; returns the model, the result (StaticResult,
     DynamicResult or EigenResult; each has ``converged`` and ``message``) and the folder."""
     t0 = time.perf_counter()
     model = Model.from_scene(scene)
     setup = time.perf_counter() - t0
     out_dir = Path(out_dir or scene.output.folder or Path("results") / scene.name)
-    run = {"static": _run_static, "dynamic": _run_dynamic, "eigen": _run_eigen}[scene.kind]
-    result = run(model, out_dir, setup, log)
+    result: StaticResult | DynamicResult | EigenResult
+    if scene.kind == "dynamic":
+        result = _run_dynamic(model, out_dir, setup, log)
+    elif scene.kind == "eigen":
+        result = _run_eigen(model, out_dir, setup, log)
+    else:
+        result = _run_static(model, out_dir, setup, log)
     log(f"  results in {out_dir}/")
     return model, result, out_dir
 
 
-def _run_static(model: Model, out_dir: Path, setup: float, log) -> StaticResult:
+def _run_static(model: Model, out_dir: Path, setup: float, log: Log) -> StaticResult:
     def progress(lam: float) -> None:
         log(f"\r  load factor {lam:6.3f} [{'#' * int(30 * lam):<30}]", end="")
 
@@ -49,7 +56,7 @@ def _run_static(model: Model, out_dir: Path, setup: float, log) -> StaticResult:
 class _ProgressBar:
     """One line, redrawn when the percentage changes: simulated time, bar, wall time."""
 
-    def __init__(self, log, t_end: float):
+    def __init__(self, log: Log, t_end: float):
         self.log, self.t_end, self.last, self.t0 = log, t_end, -1, time.perf_counter()
 
     def __call__(self, fraction: float) -> None:
@@ -60,8 +67,9 @@ class _ProgressBar:
                      f"{time.perf_counter() - self.t0:7.1f} s", end="")
 
 
-def _run_dynamic(model: Model, out_dir: Path, setup: float, log) -> DynamicResult:
+def _run_dynamic(model: Model, out_dir: Path, setup: float, log: Log) -> DynamicResult:
     scene, s = model.scene, model.scene.solver
+    assert isinstance(s, DynamicAnalysis)  # run_scene dispatches by scene.kind
     vtu_every = scene.output.vtu_every
     if vtu_every is None:
         vtu_every = default_vtu_every(s.t_end, s.h, s.output_every)
@@ -85,8 +93,9 @@ def _run_dynamic(model: Model, out_dir: Path, setup: float, log) -> DynamicResul
     return result
 
 
-def _run_eigen(model: Model, out_dir: Path, setup: float, log) -> EigenResult:
+def _run_eigen(model: Model, out_dir: Path, setup: float, log: Log) -> EigenResult:
     scene, s = model.scene, model.scene.solver
+    assert isinstance(s, EigenAnalysis)  # run_scene dispatches by scene.kind
     t0 = time.perf_counter()
     e, static = model.mesh.e_ref.copy(), None
     if s.about == "static":

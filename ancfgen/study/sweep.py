@@ -34,7 +34,10 @@ import tomllib
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Self
+from typing import TYPE_CHECKING, Any, Self, TypedDict
+
+if TYPE_CHECKING:
+    from distributed import Client, LocalCluster
 
 SCALE_EXTRA = 'pip install -e ".[scale]"'
 # [protocol://]host:port, the form of a Dask scheduler address
@@ -49,6 +52,7 @@ class TaskError(RuntimeError):
     """fn(item) raised; ``index`` and ``item`` say which one, the cause is the task's exception."""
 
     def __init__(self, fn: Callable, index: int, item: Any, cause: BaseException):
+        """The message names fn, the item and its index, and the cause."""
         super().__init__(f"{getattr(fn, '__qualname__', fn)}(items[{index}] = {item!r}) failed: "
                          f"{type(cause).__name__}: {cause}")
         self.index, self.item = index, item
@@ -72,6 +76,7 @@ class Runner:
 
     def __init__(self, scheduler: str = "serial", *, workers: int | None = None, connect_timeout: float = 10.0,
                  poll: float = 0.02):
+        """Check the scheduler string and that Dask is there when it is needed; connect in ``__enter__``."""
         if scheduler not in ("serial", "local") and not _ADDRESS.match(scheduler):
             raise SchedulerError(f"scheduler {scheduler!r}: expected 'serial', 'local' or a Dask scheduler "
                                  "address such as tcp://10.0.0.5:8786")
@@ -81,11 +86,14 @@ class Runner:
             raise SchedulerError(f"scheduler {scheduler!r} needs Dask (dask[distributed]), which is not "
                                  f"installed: {SCALE_EXTRA}")
         self.scheduler, self.workers, self.connect_timeout, self.poll = scheduler, workers, connect_timeout, poll
-        self.client = self.cluster = None
+        self.client: Client | None = None
+        self.cluster: LocalCluster | None = None
         self.timed_on: str | None = None  # where the last timed() call ran, in words
         self.timed_worker: str | None = None  # and the Dask worker's address (None: this process)
 
     def __enter__(self) -> Self:
+        """Start the local cluster or connect to the scheduler (nothing for serial); SchedulerError when it
+        cannot."""
         if self.scheduler == "serial":
             return self
         from distributed import Client, LocalCluster
@@ -108,6 +116,7 @@ class Runner:
         return self
 
     def __exit__(self, *exc) -> None:
+        """Close the client and the local cluster."""
         if self.client is not None:
             self.client.close()
         if self.cluster is not None:
@@ -117,7 +126,10 @@ class Runner:
     @property
     def address(self) -> str | None:
         """The Dask scheduler's address (None for serial): another Runner can join the same cluster."""
-        return self.client.scheduler.address if self.client is not None else None
+        if self.client is None:
+            return None
+        # distributed types Client.scheduler as optional; a started client (this one) always has it
+        return self.client.scheduler.address  # type: ignore[union-attr]
 
     def describe(self) -> str:
         """One line for a report: the scheduler and its workers."""
@@ -169,14 +181,14 @@ class Runner:
             results.append(_result(future, fn, i, item))
         return results
 
-    def _client(self):
+    def _client(self) -> Client:
         if self.client is None:
             raise RuntimeError(f"Runner({self.scheduler!r}) is not started: use it as `with Runner(...) as r:`")
         return self.client
 
     def _wait_idle(self) -> None:
         """Until no task is processing on any worker (other clients' tasks included)."""
-        while any(self.client.processing().values()):
+        while any(self._client().processing().values()):
             time.sleep(self.poll)
 
 
@@ -292,7 +304,10 @@ def cases(scene_path: str | Path, vary: list[tuple[str, list]], out_dir: str | P
         case = copy.deepcopy(data)
         for key, value in zip(keys, combo):
             container, index = _locate(case, key, str(scene_path))
-            container[index] = value
+            if isinstance(container, list):
+                container[int(index)] = value
+            else:
+                container[str(index)] = value
         label = "_".join(f"{k}={_text(v)}" for k, v in zip(keys, combo))
         name = f"{i:0{width}d}-" + re.sub(r"[^\w.=+-]+", "_", label)
         out.append(Case(name, dict(zip(keys, combo)), case, f"{scene_path} [{label}]",
@@ -300,20 +315,32 @@ def cases(scene_path: str | Path, vary: list[tuple[str, list]], out_dir: str | P
     return out
 
 
-def run_case(case: Case) -> dict:
+class CaseRow(TypedDict):
+    """``run_case``'s row of one case (a line of summary.md and summary.csv)."""
+
+    case: str
+    values: dict[str, Any]
+    converged: bool
+    message: str
+    error: str | None  # the exception that stopped the case, if one did
+    outputs: dict[str, float]  # ``outputs`` of its results.json
+    wall_seconds: float
+
+
+def run_case(case: Case) -> CaseRow:
     """Run one case into its folder (results.json as ``ancfgen run`` writes it, and run.log); returns its
     row: converged, message, wall seconds, and the main outputs of results.json (``outputs``). Any failure
     is caught and reported in the row (``error``) so that the rest of the sweep goes on."""
     from ancfgen.scene import Scene
     from ancfgen.study.run import run_scene
 
-    t0, lines = time.perf_counter(), []
+    t0, lines = time.perf_counter(), list[str]()
 
-    def log(*args, end="\n", **_):
+    def log(*args: object, end: str = "\n", **_: object) -> None:
         lines.append(" ".join(map(str, args)) + end)
 
-    row = {"case": case.name, "values": case.values, "converged": False, "message": "", "error": None,
-           "outputs": {}}
+    row = CaseRow(case=case.name, values=case.values, converged=False, message="", error=None, outputs={},
+                  wall_seconds=0.0)
     try:
         scene = Scene.from_dict(copy.deepcopy(case.data), source=case.source)
         _, result, folder = run_scene(scene, Path(case.out_dir), log=log)
@@ -364,7 +391,7 @@ def _text(v: Any) -> str:
     return str(v)
 
 
-def write_table(rows: list[dict], keys: list[str], out_dir: str | Path) -> tuple[Path, Path]:
+def write_table(rows: list[CaseRow], keys: list[str], out_dir: str | Path) -> tuple[Path, Path]:
     """summary.csv (full precision) and summary.md of the rows, in case order: the varied values, converged,
     wall seconds, the outputs (the union over the cases; empty where a case has none) and the message."""
     out_dir = Path(out_dir)
@@ -372,7 +399,7 @@ def write_table(rows: list[dict], keys: list[str], out_dir: str | Path) -> tuple
     names = list(dict.fromkeys(n for r in rows for n in r["outputs"]))
     header = ["case", *keys, "converged", "wall_seconds", *names, "message"]
 
-    def cells(r: dict, fmt: Callable[[Any], str]) -> list[str]:
+    def cells(r: CaseRow, fmt: Callable[[Any], str]) -> list[str]:
         return ([r["case"], *(fmt(r["values"][k]) for k in keys), fmt(r["converged"]), fmt(r["wall_seconds"]),
                  *(fmt(r["outputs"][n]) if n in r["outputs"] else "" for n in names), r["message"]])
 
@@ -387,13 +414,14 @@ def write_table(rows: list[dict], keys: list[str], out_dir: str | Path) -> tuple
     return csv_path, md_path
 
 
-def study(todo: list[Case], out_dir: str | Path, runner: Runner, log: Callable[[str], None] = print) -> list[dict]:
+def study(todo: list[Case], out_dir: str | Path, runner: Runner,
+          log: Callable[[str], None] = print) -> list[CaseRow]:
     """``ancfgen sweep``: the cases (``cases``) through ``runner.map``, progress logged as they finish, then
     the summary table in ``out_dir``; returns the rows in case order."""
     done = 0
     log(f"sweep: {len(todo)} case(s) on {runner.describe()}, into {out_dir}/")
 
-    def progress(i: int, row: dict) -> None:
+    def progress(i: int, row: CaseRow) -> None:
         nonlocal done
         done += 1
         it = row["outputs"].get("newton_iterations")
