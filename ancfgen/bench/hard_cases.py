@@ -22,7 +22,7 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Mesh, Section, straight_line
-from ancfgen.solvers.dynamics import DynamicResult, DynamicSettings, integrate
+from ancfgen.solvers.dynamics import DynamicResult, DynamicSettings, State, StepInfo, integrate
 from ancfgen.solvers.static import StaticResult, StaticSettings, solve_static
 from ancfgen.study import models
 from ancfgen.study.elastica import cantilever_tip
@@ -63,7 +63,7 @@ def roundoff_floor_and_tolerance(asm: Assembly, loads: LoadSet, e: np.ndarray) -
     relative part of the residual test rtol_residual |F| (StaticSettings default 1e-10)."""
     Q, K, _ = asm.internal(e)
     floor = 100 * np.finfo(float).eps * np.linalg.norm(abs(K) @ np.abs(e[asm.free]))
-    return floor, 1e-10 * max(np.linalg.norm(loads.force(e)[asm.free]), np.linalg.norm(Q))
+    return float(floor), float(1e-10 * max(np.linalg.norm(loads.force(e)[asm.free]), np.linalg.norm(Q)))
 
 
 def pendulum(n_el: int = 8, height: float = 0.01, h: float = 1e-3, t_end: float = 0.1,
@@ -126,14 +126,14 @@ def free_flight(steps: int, h: float = 1e-3, n_el: int = 4, rho_inf: float = 1.0
     rel = nodes[:, 0, :] - [0.5, 0.0]
     v[:, 0, :] = np.array([0.3, -0.2]) + 3.0 * np.stack([-rel[:, 1], rel[:, 0]], axis=1)
     v[:, 1, :] = 3.0 * np.stack([-nodes[:, 1, 1], nodes[:, 1, 0]], axis=1)
-    energy = []
+    energies: list[float] = []
 
-    def record(st, info):
-        energy.append(0.5 * st.v @ (M @ st.v) + asm.strain_energy(st.q))
+    def record(st: State, info: StepInfo) -> None:
+        energies.append(0.5 * st.v @ (M @ st.v) + asm.strain_energy(st.q))
 
     r = integrate(asm, None, None, DynamicSettings(t_end=steps * h, h=h, rho_inf=rho_inf, newton="modified"),
                   v0=v.ravel(), record=record, every=every)
-    energy = np.array(energy)
+    energy = np.array(energies)
     return r, energy / energy[0] - 1
 
 
@@ -212,7 +212,8 @@ def main(argv: list[str] | None = None) -> int:
             f"plane stress {1 - NU**2:.4f} (E/(1-nu^2) instead of E), beam3243 "
             f"{(1 + NU) * (1 - 2 * NU) / (1 - NU):.5f}."), "",
             row("variant", "options", "target", "4 el", "16 el", "64 el", "verdict"), row(*["---"] * 7)]
-    cases = (("beam2d_full", {"hypothesis": "plane_strain"}, PLANE_STRAIN_EB, "locks 13x"),
+    cases: tuple[tuple[str, dict[str, str], float, str], ...] = (
+             ("beam2d_full", {"hypothesis": "plane_strain"}, PLANE_STRAIN_EB, "locks 13x"),
              ("beam2d_full", {"hypothesis": "plane_stress"}, 1.0, "locks (1 - nu^2)"),
              ("beam2d_full", {"poisson": "centerline"}, 1.0, "remedy (plane stress only)"),
              ("beam2d_full", {"law": "diagonal"}, 1.0, "remedy (drops Poisson)"),

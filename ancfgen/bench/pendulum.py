@@ -138,6 +138,7 @@ def exudyn_run(p: Pendulum, n: int, t_end: float, h: float = H, criterion: str =
     mbs.AddObject(eii.RevoluteJoint2D(markerNumbers=[m_ground, m_node]))
     mbs.Assemble()
     ss = exudyn_settings(t_end, h, criterion, tol, dense)
+    t1: float  # the start of the solve (set just before it)
     if budget is not None:
         mbs.SetPreStepUserFunction(lambda mbs, t: time.perf_counter() - t1 < budget)
     t1 = time.perf_counter()

@@ -32,6 +32,9 @@ import sys
 import tempfile
 import time
 
+from collections.abc import Callable, Hashable, Mapping
+from typing import TypedDict, TypeVar
+
 import numpy as np
 
 from ancfgen.bench.common import DOCS, finish, report_parser
@@ -42,9 +45,17 @@ from ancfgen.model.loads import LoadSet
 from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.study import models
 
+K = TypeVar("K", bound=Hashable)
 OUTPUT = DOCS / "specializations.md"
 VARIANTS = ("cable2d", "beam2d_full", "beam3243", "beam3333", "geb2d")
-BUILDS = {  # name -> ElementType.specialized arguments (None: the option set alone, no specialization)
+class _Fold(TypedDict):
+    """ElementType.specialized's keyword arguments."""
+
+    quadrature: bool
+    fold: str
+
+
+BUILDS: dict[str, _Fold | None] = {  # name -> ElementType.specialized arguments (None: the option set alone)
     "one option set": None,
     "quadrature": {"quadrature": True, "fold": "none"},
     "section": {"quadrature": False, "fold": "section"},
@@ -62,12 +73,12 @@ def build(el: ElementType, name: str, row: np.ndarray) -> tuple[ElementType, flo
     return out, time.perf_counter() - t0
 
 
-def interleaved(calls: dict[str, object], repeats: int) -> dict[str, float]:
+def interleaved(calls: Mapping[K, Callable[[], object]], repeats: int) -> dict[K, float]:
     """Median seconds per call of each function, every round calling each once in a shuffled order (after one
     warm-up each): no function always runs first, after the same neighbour."""
     for fn in calls.values():
         fn()
-    samples: dict[str, list[float]] = {k: [] for k in calls}
+    samples: dict[K, list[float]] = {k: [] for k in calls}
     rng = np.random.default_rng(1)
     names = list(calls)
     for _ in range(repeats):

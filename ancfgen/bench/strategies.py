@@ -69,11 +69,19 @@ def preint_flops(el: ElementType, tangent: bool) -> int:
     return force + 2 * npair * nv * nv * D + (ndof * (ndof + 1) // 2) * (2 * nv + 3)
 
 
+def _n_pack(variant: str) -> int:
+    """Doubles per element of the preint tensors of the variant's first flavor."""
+    preint = variant_info(variant).flavors[0].preint
+    assert preint is not None, f"{variant} has no preint kernel"
+    return preint.n_pack
+
+
 def flops(el: ElementType, tangent: bool) -> int:
     if el.strategy == "quadrature":
         return flops_per_element(el, tangent)
     if el.strategy == "preint":
         return preint_flops(el, tangent)
+    assert el.strategy_path is not None  # the closed form is a cache entry
     meta = json.loads((el.strategy_path / f"{el.variant}.json").read_text())  # the closed-form cache entry's
     ops = next(f for f in meta["flavors"] if f["id"] == el.flavor.id)["closed_form_ops"]
     return ops["hess" if tangent else "grad"]
@@ -182,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
         ratios = ", ".join(f"{r['strategy']} {r['force_ns'] / quad['force_ns']:.2f} / "
                            f"{r['tangent_ns'] / quad['tangent_ns']:.2f}" for r in rows[1:])
         lines.append(f"- {variant} {quad['el'].flavor.id}: **{choose(rows)}** ({ratios})")
-    packs = {v: variant_info(v).flavors[0].preint.n_pack for v in ("beam2d_full", "beam3243", "beam3333")}
+    packs = {v: _n_pack(v) for v in ("beam2d_full", "beam3243", "beam3333")}
     lines += ["", (f"preint storage: D over vector pairs, packed, plus ebar: {packs['beam2d_full']} (beam2d_full), "
               f"{packs['beam3243']} (beam3243), {packs['beam3333']} (beam3333) doubles per element.")]
     text = "\n".join(lines) + "\n"

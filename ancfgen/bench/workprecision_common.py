@@ -117,7 +117,7 @@ def exudyn_static(m: StaticModel, p: StaticPoint) -> Callable[[], tuple]:
             mbs.AddObject(eii.ObjectANCFCable2D(nodeNumbers=[nodes[i], nodes[i + 1]], length=L / n_el,
                                                 massPerLength=RHO * AREA, axialStiffness=EA,
                                                 bendingStiffness=EI, useReducedOrderIntegration=m.reduced))
-        clamp = (0, 1, 3)
+        clamp: tuple[int, ...] = (0, 1, 3)  # the node's coordinates held
     elif m.kind == "ObjectANCFCable":
         nodes = [mbs.AddNode(eii.NodePointSlope1(referenceCoordinates=[L * i / n_el, 0.0, 0.0, 1.0, 0.0, 0.0]))
                  for i in range(n_el + 1)]

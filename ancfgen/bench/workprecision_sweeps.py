@@ -30,7 +30,7 @@ from ancfgen.bench.workprecision_common import (
     static_solution,
     to_points,
 )
-from ancfgen.scene import Scene
+from ancfgen.scene import DynamicAnalysis, Scene
 from ancfgen.scene.build import Model
 from ancfgen.solvers.dynamics import integrate
 from ancfgen.study.sweep import Runner
@@ -221,19 +221,20 @@ class SpinPoint:
     label: str
 
 
-def _spin_model(p: SpinPoint) -> tuple[Scene, Model]:
+def _spin_model(p: SpinPoint) -> tuple[Scene, DynamicAnalysis, Model]:
     scene = Scene.from_toml(SPIN_SCENE)
-    scene = dataclasses.replace(scene, elements=p.n_el,
-                                solver=dataclasses.replace(scene.solver, h=p.h, t_end=p.t_end))
-    return scene, Model.from_scene(scene)
+    assert isinstance(scene.solver, DynamicAnalysis)  # a dynamic scene
+    solver = dataclasses.replace(scene.solver, h=p.h, t_end=p.t_end)
+    scene = dataclasses.replace(scene, elements=p.n_el, solver=solver)
+    return scene, solver, Model.from_scene(scene)
 
 
 def spin_repeat(p: SpinPoint) -> list[tuple]:
     """One timed run of the spin-up scene (model built outside the timing): (label, seconds, completed,
     tip, message)."""
-    scene, model = _spin_model(p)
+    scene, solver, model = _spin_model(p)
     t0 = time.perf_counter()
-    r = integrate(model.assembly, model.loads, model.constraints, scene.solver, v0=model.v0,
+    r = integrate(model.assembly, model.loads, model.constraints, solver, v0=model.v0,
                   length_scale=scene.geometry.length)
     seconds = time.perf_counter() - t0
     tip = r.state.q[[model.mesh.dof(p.n_el, "r", i) for i in range(2)]].copy()
