@@ -36,10 +36,12 @@ def param_symbols(spec: ElementSpec) -> dict[str, sp.Symbol]:
 
 
 def physical_coordinates(spec: ElementSpec) -> tuple[sp.Symbol, ...]:
+    """The physical coordinates (x, y, ...) of the variant's directions."""
     return tuple(_sym(d) for d in spec.directions)
 
 
 def parametric_coordinates(spec: ElementSpec) -> tuple[sp.Symbol, ...]:
+    """The parametric coordinates xi_x, xi_y, ... (physical = size * xi)."""
     return tuple(_sym(f"xi_{d}") for d in spec.directions)
 
 
@@ -145,6 +147,7 @@ def mass_and_gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str
 
 
 def cse_block(exprs: list[sp.Expr], prefix: str = "t") -> CseBlock:
+    """Common subexpressions of ``exprs`` (SymPy's cse, basic optimizations) as straight-line code."""
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(prefix, real=True), optimizations="basic")
     return CseBlock(tuple(temps), tuple(reduced))
 
@@ -163,6 +166,7 @@ class TermContext:
     """
 
     def __init__(self, spec: ElementSpec, term: EnergyTerm, options: dict[str, str], law: str | None = None):
+        """The kernel's input symbols (q, qb, xi, c) and the term's quantities as physical derivatives."""
         from .materials import get_law
 
         self.spec, self.term, self.options = spec, term, options
@@ -202,6 +206,7 @@ class TermContext:
         return self._r[self._key(name, at)]
 
     def rbar(self, name: str, at=None) -> sp.Matrix:
+        """``r(name, at)`` in the reference configuration (only inside ``ref``)."""
         return self._rbar[self._key(name, at)]
 
     def point(self, direction: str) -> sp.Symbol:

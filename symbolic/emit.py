@@ -69,6 +69,7 @@ _printer = KernelPrinter()
 
 
 def c_expr(expr: sp.Expr) -> str:
+    """``expr`` as C (KernelPrinter: small integer and half-integer powers as products and sqrt)."""
     return _printer.doprint(sp.sympify(expr))
 
 

@@ -23,6 +23,7 @@ class CseBlock:
     outputs: tuple[sp.Expr, ...]
 
     def op_count(self) -> int:
+        """SymPy's operation count of the temporaries and outputs."""
         ops = sum(sp.count_ops(e) for _, e in self.temporaries)
         return int(ops + sum(sp.count_ops(e) for e in self.outputs))
 
@@ -140,6 +141,7 @@ class ElementIR:
 
     @property
     def n_components(self) -> int:
+        """Components per nodal vector."""
         return len(self.components)
 
 

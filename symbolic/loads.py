@@ -35,6 +35,7 @@ def load_kernels() -> list[LoadKernelIR]:
 
 
 def planar_moment() -> list[LoadFunction]:
+    """Q_v = M dtheta/dv and its Jacobian as plain Python functions (generated/loads.py)."""
     _, Q, J = _planar_moment()
     return [
         LoadFunction("planar_moment_force", "Q_v = M dtheta/dv, theta = atan2(v2, v1)", ("v1", "v2", "M"),
@@ -45,6 +46,7 @@ def planar_moment() -> list[LoadFunction]:
 
 
 def load_functions() -> list[LoadFunction]:
+    """Every function of generated/loads.py: the planar moment and the rigid bodies' mass properties."""
     from .rigid import box_mass_properties, rectangle_mass_properties
 
     return [*planar_moment(), rectangle_mass_properties(), box_mass_properties()]

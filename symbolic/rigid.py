@@ -33,6 +33,8 @@ def box_mass_properties() -> LoadFunction:
 
 
 def rectangle_mass_properties() -> LoadFunction:
+    """m = rho t a b and the polar inertia J = rho t int (x^2 + y^2) dA = m (a^2 + b^2) / 12 of a uniform
+    rectangle a x b (thickness t) about its centre."""
     a, b, t, rho, x, y = sp.symbols("a b t rho x y", positive=True)
     area = (x, -a / 2, a / 2), (y, -b / 2, b / 2)
     m = rho * t * sp.integrate(1, *area)

@@ -90,6 +90,7 @@ class ElementSpec:
     default_law: str = ""  # the law of a flavor that names none (one of ``laws``)
 
     def __post_init__(self):
+        """Default the components to the spatial ones; check the component densities and parameters."""
         if not self.components:
             object.__setattr__(self, "components", ("x", "y", "z")[: self.dim])
         if len(self.components) < self.dim:
@@ -120,10 +121,12 @@ class ElementSpec:
 
     @property
     def n_nodes(self) -> int:
+        """Nodes per element."""
         return len(self.nodes)
 
     @property
     def n_node_vectors(self) -> int:
+        """Nodal vectors per node."""
         return len(self.node_vectors)
 
     @property
@@ -133,6 +136,7 @@ class ElementSpec:
 
     @property
     def n_dof(self) -> int:
+        """Coordinates per element: nodal vectors x components."""
         return self.n_vectors * self.n_components
 
     @property
@@ -143,6 +147,7 @@ class ElementSpec:
         return laws_for(self.measures, self.default_law) if self.measures else ()
 
     def default_options(self) -> dict[str, str]:
+        """Every option at its default (the first allowed value)."""
         return {k: v[0] for k, v in self.options.items()}
 
     def check_options(self, options: dict[str, str]) -> dict[str, str]:

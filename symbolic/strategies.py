@@ -55,6 +55,7 @@ def pairs(n: int) -> list[tuple[int, int]]:
 
 
 def flavor_label(variant: str, options: dict[str, str], law: str | None = None) -> str:
+    """e.g. "beam2d_full (hypothesis = plane_stress, law = svk, poisson = full)" (for messages)."""
     named = options | ({"law": law} if law else {})
     return f"{variant} ({', '.join(f'{k} = {v}' for k, v in sorted(named.items())) or 'no options'})"
 

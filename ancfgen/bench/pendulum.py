@@ -55,18 +55,22 @@ class Pendulum:
 
     @property
     def area(self) -> float:
+        """A = side^2."""
         return self.side ** 2
 
     @property
     def rhoA(self) -> float:
+        """Mass per length rho A."""
         return self.rho * self.area
 
     @property
     def EA(self) -> float:
+        """Axial stiffness E A."""
         return self.E * self.area
 
     @property
     def EI(self) -> float:
+        """Bending stiffness E side^4 / 12."""
         return self.E * self.side ** 4 / 12
 
 
@@ -157,6 +161,8 @@ def exudyn_run(p: Pendulum, n: int, t_end: float, h: float = H, criterion: str =
 
 
 def exudyn_settings(t_end: float, h: float, criterion: str, tol: float, dense: bool = False):
+    """Exudyn's simulation settings matching ancfgen's run: generalized-alpha at RHO_INF, step h, the Newton
+    criterion and tolerance, one thread, no output files."""
     ss = exu.SimulationSettings()
     ss.solution.file.write = False
     ss.solution.sensors.active = False

@@ -71,6 +71,7 @@ def fma_peak(flags: list[str], repeats: int = 5) -> float:
 
 
 def compile_seconds(variant: str) -> float:
+    """Wall seconds of gcc compiling generated/<variant>.c with the build flags."""
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         subprocess.run(["gcc", *compile_flags(), "-c", str(ROOT / "generated" / f"{variant}.c"),
@@ -79,6 +80,8 @@ def compile_seconds(variant: str) -> float:
 
 
 def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
+    """Per variant (quadrature kernels): ns per element of force and force + tangent, and their GFLOP/s
+    from the generated flop counts."""
     rows = []
     for variant in available_variants():
         el = ElementType(variant, strategy="quadrature")  # the kernels whose flops the generated code counts
@@ -94,6 +97,7 @@ def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancfgen bench roofline``: writes docs/benchmarks/roofline.md."""
     parser = report_parser("kernel roofline", repeats=30)
     args = parser.parse_args(argv)
     baseline = fma_peak([])

@@ -31,7 +31,6 @@ import statistics
 import sys
 import tempfile
 import time
-
 from collections.abc import Callable, Hashable, Mapping
 from typing import TypedDict, TypeVar
 
@@ -90,6 +89,8 @@ def interleaved(calls: Mapping[K, Callable[[], object]], repeats: int) -> dict[K
 
 
 def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
+    """The variant's report rows: build seconds and kernel medians of the prebuilt, default-strategy and
+    specialized builds (BUILDS), timed interleaved."""
     general = ElementType(variant, strategy="quadrature")
     row = bench_mesh(general, n_el).params[0]
     default = ElementType(variant)  # the measured default strategy (ancfgen.strategies), for comparison
@@ -121,6 +122,7 @@ def cantilever(el: ElementType, n_el: int = 64):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancfgen bench specializations``: writes docs/benchmarks/specializations.md."""
     parser = report_parser("specialized kernels against the general ones", repeats=30)
     args = parser.parse_args(argv)
     variants = VARIANTS[:1] if args.quick else VARIANTS

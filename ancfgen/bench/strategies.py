@@ -77,6 +77,7 @@ def _n_pack(variant: str) -> int:
 
 
 def flops(el: ElementType, tangent: bool) -> int:
+    """Flops per element of one force (or force + tangent) call of the element's strategy."""
     if el.strategy == "quadrature":
         return flops_per_element(el, tangent)
     if el.strategy == "preint":
@@ -88,12 +89,14 @@ def flops(el: ElementType, tangent: bool) -> int:
 
 
 def strategies_of(variant: str, options: dict[str, str], law: str) -> list[str]:
+    """The strategies an option set and law can take: quadrature, preint, and closed_form unless refused."""
     flavor = variant_info(variant).flavor(variant_info(variant).complete_options(options), law)
     cf = flavor is not None and flavor.closed_form_refused is None
     return ["quadrature", "preint"] + (["closed_form"] if cf else [])
 
 
 def measure(variant: str, options: dict[str, str], law: str, repeats: int, n_el: int = 256) -> list[dict]:
+    """One row per strategy: build seconds, ns per element of force and tangent, flops."""
     rows = []
     for strategy in strategies_of(variant, options, law):
         t0 = time.perf_counter()
@@ -140,12 +143,15 @@ DEFAULT_CANDIDATES = ("quadrature", "preint")  # the strategies that run every r
 
 
 def choose(rows: list[dict]) -> str:
+    """The default: the fastest tangent among DEFAULT_CANDIDATES whose force is within FORCE_SLACK of
+    quadrature's, else quadrature."""
     quad = next(r for r in rows if r["strategy"] == "quadrature")
     best = min((r for r in rows if r["strategy"] in DEFAULT_CANDIDATES), key=lambda r: r["tangent_ns"])
     return best["strategy"] if best["force_ns"] <= FORCE_SLACK * quad["force_ns"] else "quadrature"
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancfgen bench strategies``: writes docs/benchmarks/strategies.md and strategy_defaults.json."""
     parser = report_parser("kernel strategies", repeats=30)
     args = parser.parse_args(argv)
     cases = CASES[:1] + CASES[6:7] if args.quick else CASES

@@ -82,12 +82,15 @@ SHEAR = {"geb2d", "geb2d_quadratic", "beam2d_svq", "ObjectBeamGeometricallyExact
 
 
 def static_points(load: float, meshes) -> list[StaticPoint]:
+    """The static cantilever points of one load: every mesh with ancfgen's models (beam2d_svq up to 64
+    elements) and Exudyn's where installed."""
     peers = EXUDYN_STATIC if exu is not None else ()
     return [StaticPoint(load, n, tuple(m for m in ANCFGEN_STATIC if m.kind != "beam2d_svq" or n <= 64) + peers)
             for n in meshes]
 
 
 def static_section(runner: Runner, repeats: int, meshes, plots: bool) -> list[str]:
+    """The static cantilever sections, one per load: error against the elastica over wall time."""
     lines = []
     for load in LOADS:
         points = static_points(load, meshes)
@@ -119,6 +122,7 @@ PENDULUM_PAIRS = (("cable2d, modified Newton", "ObjectANCFCable2D, modified Newt
 
 def pendulum_section(runner: Runner, repeats: int, sizes, t_end: float, ref: np.ndarray, ref_run: tuple,
                      plots: bool) -> list[str]:
+    """The flexible pendulum section: tip error at t_end against the converged run, over wall time."""
     points = [PendulumPoint(n, 1e-3, t_end) for n in sizes]
     med = median_samples(runner.timed(pendulum_repeat, repeated(points, repeats)),
                          [p.n_el for p in repeated(points, repeats)])
@@ -132,6 +136,7 @@ def pendulum_section(runner: Runner, repeats: int, sizes, t_end: float, ref: np.
 
 # ---- report ---------------------------------------------------------------------------------------------------
 def header(repeats: int) -> list[str]:
+    """The report's title, machine and versions, build flags and the module docstring's method."""
     info = machine()
     info["build flags (ancfgen.kernels.buildflags.compile_flags())"] = " ".join(compile_flags())
     return ["# Work-precision: ancfgen and Exudyn side by side", "",
@@ -142,6 +147,7 @@ def header(repeats: int) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancfgen bench workprecision``: writes docs/benchmarks/workprecision.md (and its plots)."""
     parser = report_parser("work-precision report, ancfgen and Exudyn", repeats=5)
     args = parser.parse_args(argv)
     quick, plots = args.quick, not args.no_doc

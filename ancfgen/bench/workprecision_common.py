@@ -61,6 +61,7 @@ class StaticPoint:
 
 
 def tip_load(p: StaticPoint) -> np.ndarray:
+    """The tip force P = load EI / L^2, downwards (2D) or at ``angle`` in the y-z plane (3D)."""
     P = p.load * EI / L**2
     if p.dim == 2:
         return np.array([0.0, -P])
@@ -210,6 +211,8 @@ def median_samples(results: list[list[tuple]], keys: list) -> dict:
 
 @dataclass
 class Point:
+    """One point of a work-precision plot: code, model, swept value, seconds and error (and further errors)."""
+
     code: str  # "ancfgen" or "Exudyn"
     model: str  # e.g. "cable2d 5/4"
     key: float  # the swept value: elements, h, tolerance
@@ -220,18 +223,22 @@ class Point:
 
 
 def code_of(label: str) -> str:
+    """"Exudyn" for Exudyn's object names, else "ancfgen"."""
     return "Exudyn" if label.startswith("Object") else "ancfgen"
 
 
 def fmt_key(key: float) -> str:
+    """A swept value as the tables print it."""
     return f"{key:d}" if isinstance(key, int) else f"{key:g}"
 
 
 def fmt_err(x: float) -> str:
+    """An error as the tables print it ("fails" when not finite)."""
     return "fails" if not np.isfinite(x) else f"{x:.2e}"
 
 
 def table(points: list[Point], key_name: str, unit: str, error_name: str = "error") -> list[str]:
+    """The Markdown table of the points, model by model in order of the swept value."""
     others = list(dict.fromkeys(k for p in points for k in p.other))
     head = f"| code | model | {key_name} | time [s] | {error_name} [{unit}] |" + "".join(f" {o} [{unit}] |"
                                                                                      for o in others)
@@ -257,6 +264,7 @@ def ratio_rows(points: list[Point], pairs) -> list[tuple]:
 
 
 def ratios(points: list[Point], pairs, key_name: str) -> list[str]:
+    """The table of time ratios ancfgen / Exudyn of the model pairs at equal swept values."""
     rows = ratio_rows(points, pairs)
     if not rows:
         return []

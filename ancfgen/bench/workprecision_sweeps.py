@@ -49,6 +49,7 @@ def _timed_points(runner: Runner, fn: Callable, points: list, repeats: int, key:
 # ---- a) time step -------------------------------------------------------------------------------------------
 def timestep_section(runner: Runner, repeats: int, quick: bool, plots: bool, ref: np.ndarray, ref_run: tuple,
                      t_end: float) -> list[str]:
+    """a) The pendulum over time steps h."""
     steps = (2e-3, 1e-3) if quick else (4e-3, 2e-3, 1e-3, 5e-4)
     n = 16 if quick else 32
     med = _timed_points(runner, pendulum_repeat, [PendulumPoint(n, h, t_end) for h in steps], repeats,
@@ -67,10 +68,12 @@ def timestep_section(runner: Runner, repeats: int, quick: bool, plots: bool, ref
 
 # ---- b) Newton tolerance ------------------------------------------------------------------------------------
 def tolerances(quick: bool) -> tuple[float, ...]:
+    """The Newton tolerances of the sweep."""
     return (1e-4, 1e-8) if quick else (1e-3, 1e-4, 1e-6, 1e-8, 1e-10)
 
 
 def static_tolerance_models(tol: float) -> tuple[StaticModel, ...]:
+    """cable2d 5/3 (and Exudyn's cable) at Newton tolerance ``tol``."""
     q = (("axial", 5), ("bending", 3))
     peers = (StaticModel("Exudyn", "ObjectANCFCable2D", "ObjectANCFCable2D", tol=tol),) if exu is not None else ()
     return (StaticModel("ancfgen", "cable2d 5/3", "cable2d", quadrature=q, tol=tol), *peers)
@@ -78,6 +81,7 @@ def static_tolerance_models(tol: float) -> tuple[StaticModel, ...]:
 
 def tolerance_section(runner: Runner, repeats: int, quick: bool, plots: bool, ref: np.ndarray, ref_run: tuple,
                       t_end: float) -> list[str]:
+    """b) The static cantilever and the pendulum over Newton tolerances."""
     tols, n = tolerances(quick), (16 if quick else 32)
     # static cantilever, P L^2/EI = 10
     exact = elastica_tip(10.0)
@@ -130,18 +134,21 @@ FULL_QUADRATURES = ((5, 3), (3, 3), (3, 2), (2, 2))
 
 
 def cable_model(strain: str, curvature: str, axial: int, bending: int) -> StaticModel:
+    """cable2d with the strain options and Gauss points of axial and bending."""
     return StaticModel("ancfgen", f"cable2d {strain}/{curvature} {axial}/{bending}", "cable2d",
                        (("axial_strain", strain), ("curvature", curvature)),
                        (("axial", axial), ("bending", bending)))
 
 
 def full_model(axial: int, transverse: int, poisson: str = "full") -> StaticModel:
+    """beam2d_full with its continuum term's Gauss points and Poisson option."""
     extra = ", Poisson remedy" if poisson != "full" else ""
     return StaticModel("ancfgen", f"beam2d_full {axial}x{transverse}{extra}", "beam2d_full",
                        (("poisson", poisson),), (("continuum", (axial, transverse)),))
 
 
 def quadrature_models(quick: bool) -> tuple[StaticModel, ...]:
+    """Every cable2d strain option at every quadrature (and Exudyn's cable, full and reduced)."""
     quads = QUADRATURES[:2] if quick else QUADRATURES
     cables = [cable_model(s, c, a, b) for s, c in OPTIONS for a, b in quads]
     peers = [StaticModel("Exudyn", f"ObjectANCFCable2D reduced={r}", "ObjectANCFCable2D", reduced=r)
@@ -150,6 +157,7 @@ def quadrature_models(quick: bool) -> tuple[StaticModel, ...]:
 
 
 def full_models(quick: bool) -> tuple[StaticModel, ...]:
+    """beam2d_full at each quadrature, and with the centre-line Poisson remedy."""
     quads = FULL_QUADRATURES[:2] if quick else FULL_QUADRATURES
     return (*(full_model(a, b) for a, b in quads), full_model(5, 3, "centerline"))
 
@@ -163,6 +171,7 @@ def _converged_of(m: StaticModel, n_ref: int) -> tuple[StaticModel, StaticPoint]
 
 
 def quadrature_section(runner: Runner, repeats: int, quick: bool, plots: bool) -> list[str]:
+    """c) Quadrature orders and strain options on the static cantilever."""
     meshes = (16,) if quick else (16, 32, 64)
     exact, exact_shear = elastica_tip(10.0), elastica_tip(10.0, shear=True)
     out = []
@@ -215,6 +224,8 @@ SPIN_PEER = (
 
 @dataclass(frozen=True)
 class SpinPoint:
+    """A spin-up run: elements, time step, end time, label."""
+
     n_el: int
     h: float
     t_end: float
@@ -250,6 +261,7 @@ def spin_solution(p: SpinPoint) -> np.ndarray:
 
 
 def spin_section(runner: Runner, repeats: int, quick: bool, plots: bool) -> list[str]:
+    """d) The spin-up scene over meshes and time steps."""
     t_end = 2.0 if quick else 20.0
     meshes, steps = ((4, 8), (1e-2, 5e-3)) if quick else ((4, 8, 16, 32), (1e-2, 5e-3, 2.5e-3, 1.25e-3))
     h_mesh, n_step = steps[-2], meshes[-2]
@@ -289,6 +301,7 @@ BEAM_REFERENCE = 128  # elements of the converged beam3333 run
 
 
 def spatial_section(runner: Runner, repeats: int, quick: bool, plots: bool) -> list[str]:
+    """e) The spatial cantilever (load at an angle) over meshes."""
     meshes = (8, 16) if quick else (8, 16, 32, 64)
     peers = (StaticModel("Exudyn", "ObjectANCFCable", "ObjectANCFCable"),) if exu is not None else ()
     exact, exact_shear = runner.map(_rotated_elastica, [False, True])
@@ -329,6 +342,7 @@ def _rotated_elastica(shear: bool) -> np.ndarray:
 
 def sections(runner: Runner, repeats: int, quick: bool, plots: bool, ref: np.ndarray, ref_run: tuple,
              t_end: float) -> list[str]:
+    """Sections a) to e) in order."""
     return (timestep_section(runner, repeats, quick, plots, ref, ref_run, t_end)
             + tolerance_section(runner, repeats, quick, plots, ref, ref_run, t_end)
             + quadrature_section(runner, repeats, quick, plots)

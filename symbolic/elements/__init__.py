@@ -13,6 +13,7 @@ VARIANTS = tuple(sorted(m.name for m in pkgutil.iter_modules(__path__)))
 
 
 def get_spec(name: str) -> ElementSpec:
+    """The SPEC of variant ``name``; KeyError naming the known ones."""
     if name not in VARIANTS:
         raise KeyError(f"unknown element variant {name!r}; known: {', '.join(VARIANTS)}")
     return importlib.import_module(f"{__name__}.{name}").SPEC

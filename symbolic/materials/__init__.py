@@ -39,6 +39,7 @@ class MaterialLaw:
     notes: str = ""
 
     def __post_init__(self) -> None:
+        """ValueError for a measure not in MEASURES."""
         if self.measure not in MEASURES:
             raise ValueError(f"material law {self.name}: unknown measure {self.measure!r}; known: {MEASURES}")
 
@@ -56,6 +57,7 @@ def laws() -> dict[str, MaterialLaw]:
 
 
 def get_law(name: str) -> MaterialLaw:
+    """The law called ``name``; KeyError naming the known ones."""
     if name not in laws():
         raise KeyError(f"unknown material law {name!r}; known: {', '.join(laws())}")
     return laws()[name]
