@@ -10,7 +10,8 @@ from Cython.Build import cythonize
 from setuptools import Extension, setup
 
 HERE = Path(__file__).parent
-# one definition, shared with the on-demand kernels of ancfgen.jit (run by path: ancfgen is not importable yet)
+# one definition, shared with the on-demand kernels of ancfgen.kernels.cache (run by path: ancfgen is not
+# importable yet)
 flags = runpy.run_path(str(HERE / "ancfgen" / "kernels" / "buildflags.py"))["compile_flags"]()
 
 extensions = [

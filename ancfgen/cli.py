@@ -34,7 +34,7 @@ def _run(args) -> int:
 
 
 def _sweep(args) -> int:
-    """A parameter study (ancfgen.sweep.study); the default scheduler is a local Dask cluster when Dask is
+    """A parameter study (ancfgen.study.sweep.study); the default scheduler is a local Dask cluster when Dask is
     installed, else serial (with a note)."""
     import os
 

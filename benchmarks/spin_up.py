@@ -1,7 +1,7 @@
 """Spin-up study: cable2d and beam2d_full clamped to an accelerating hub, refined in elements and step size.
 
 Run as ``python benchmarks/spin_up.py``. Runs the example scenes scenes/spin_up_cable2d.toml and
-scenes/spin_up_beam2d_full.toml (through ``ancfgen.run.run_scene``, so exactly what ``ancfgen run`` does) with
+scenes/spin_up_beam2d_full.toml (through ``ancfgen.study.run.run_scene``, so exactly what ``ancfgen run`` does) with
 the mesh and the step size replaced, prints the table and writes ``docs/studies/spin_up.md`` and
 ``docs/studies/spin_up.png``. The numbers are those of deterministic runs; nothing in the doc is timed or
 dated (the wall times are printed only).
@@ -189,10 +189,10 @@ def document(runs: list[dict], extra: list[dict]) -> str:
 
             θ(t) = (ω_s/T_s) (t²/2 + (T_s/2π)² (cos(2πt/T_s) − 1))  for t < T_s,  ω_s t − ω_s T_s/2 after,
 
-        with ω_s = 6 rad/s and T_s = 15 s, to t = 20 s (`ancfgen/profiles.py`). As a square section of side
+        with ω_s = 6 rad/s and T_s = 15 s, to t = 20 s (`ancfgen/model/profiles.py`). As a square section of side
         h = sqrt(12 EI/EA) = 0.0775 m: E = 4.667e9 Pa, ρ = 200 kg/m³, ν = 0; beam2d_full in plane stress,
         whose shear stiffness is then GA = EA/2 = 1.4e7 N with no correction factor (Simo & Vu-Quoc: 1e7 N),
-        which at L/h = 129 hardly matters. The clamp is the rheonomic clamp of `ancfgen.constraints` (the
+        which at L/h = 129 hardly matters. The clamp is the rheonomic clamp of `ancfgen.model.constraints` (the
         root position held, each root gradient turned by θ(t), its length free). Generalized-α with
         ρ∞ = 0.8, full Newton.
 

@@ -96,7 +96,7 @@ class ClosedFormIR:
 
 @dataclass(frozen=True)
 class FlavorIR:
-    """One option set of a variant: its own point functions, recovery outputs, and the strategies derived for
+    """A flavor: one option set and law of a variant with its own point functions, recovery outputs, and the strategies derived for
     it (``preint``: the Gram form of every term, or None with the reason in ``preint_refused``;
     ``closed_form``: only when asked for, on demand)."""
 

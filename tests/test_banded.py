@@ -1,4 +1,4 @@
-"""Band LU of assembled tangents (ancfgen/banded.py) against dense solves, and the static solver's fallback to
+"""Band LU of assembled tangents (ancfgen/solvers/banded.py) against dense solves, and the static solver's fallback to
 the sparse LU when a load Jacobian reaches outside the band."""
 
 import numpy as np

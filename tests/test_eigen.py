@@ -1,4 +1,4 @@
-"""Natural modes (ancfgen.eigen) against beam theory: Euler-Bernoulli, Timoshenko, the axially loaded beam.
+"""Natural modes (ancfgen.solvers.eigen) against beam theory: Euler-Bernoulli, Timoshenko, the axially loaded beam.
 
 Steel (E = 2.07e11 Pa, rho = 7850 kg/m^3), L = 1 m, width 0.01 m; height 0.01 m (slender, L/H = 100) or
 0.1 m (thick, L/H = 10). References are computed here:

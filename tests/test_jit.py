@@ -1,4 +1,4 @@
-"""Kernels on demand (ancfgen.jit): the cache key, concurrent builds, corrupted entries, failed builds, the
+"""Kernels on demand (ancfgen.kernels.cache): the cache key, concurrent builds, corrupted entries, failed builds, the
 ElementType fallback, and JIT-built kernels equal to the prebuilt ones.
 
 One cable2d build (two processes racing for it) is shared by the module; compiles take 5-20 s each."""

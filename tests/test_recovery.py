@@ -1,4 +1,4 @@
-"""Strain and stress recovery (ancfgen.recovery) against independent references: Euler-Bernoulli bending
+"""Strain and stress recovery (ancfgen.post.stresses) against independent references: Euler-Bernoulli bending
 stress, Timoshenko/Jourawski shear 3 Q / (2 A), the St. Venant torsion series of the rectangle (computed
 here), finite differences of the interpolated position field, rigid rotations, uniaxial stretch."""
 

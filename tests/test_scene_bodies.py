@@ -46,7 +46,7 @@ def _columns(out: Path) -> dict[str, np.ndarray]:
 
 
 def test_slider_crank_scene_reproduces_the_python_model(tmp_path):
-    """scenes/slider_crank.toml and ancfgen.mechanisms.slider_crank with the data of tests/test_slider_crank.py
+    """scenes/slider_crank.toml and ancfgen.model.mechanisms.slider_crank with the data of tests/test_slider_crank.py
     (E = 2e10 Pa, 8 elements, h = 1e-4 s, rho_inf = 0.8, modified Newton, t_end = 0.1 s): the same slider
     position at t_end (measured difference 2e-16 m). The scene's Newton tolerances are relative to the beam
     length (0.30 m), so the Python run gets the same length_scale; with the default 1 m they differ by 2e-12 m."""

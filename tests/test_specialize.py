@@ -1,4 +1,4 @@
-"""Specialized kernels (ancfgen.specialize): the quadrature rule and/or parameter values compiled in give the
+"""Specialized kernels (ancfgen.kernels.specialize): the quadrature rule and/or parameter values compiled in give the
 same forces, tangents and energies as the general kernels on random deformed states, the same static
 cantilever tip, and run in the compiled dynamic stepper; the cache key covers the specialization; a mesh
 whose parameters differ from the folded ones is refused.

@@ -1,7 +1,7 @@
 """Spin-up manoeuvre (scenes/spin_up_cable2d.toml, spin_up_beam2d_full.toml; docs/studies/spin_up.md).
 
 A beam (Simo & Vu-Quoc's data: L = 10 m, EA = 2.8e7 N, EI = 1.4e4 N m^2, rho A = 1.2 kg/m) is clamped to a
-hub whose angle follows theta(t) (ancfgen.profiles.SpinUp, omega_s = 6 rad/s, T_s = 15 s). The tip is observed
+hub whose angle follows theta(t) (ancfgen.model.profiles.SpinUp, omega_s = 6 rad/s, T_s = 15 s). The tip is observed
 in the hub's frame, p = R(-theta(t)) r_tip: its lag angle atan2(p_y, p_x) (negative = behind the rigidly
 rotating beam) and its axial displacement p_x - L.
 

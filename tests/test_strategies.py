@@ -1,4 +1,4 @@
-"""Kernel strategies (ancfgen.strategies): pre-integrated SVK tensors (preint) and beam2d_full's fully integrated
+"""Kernel strategies (ancfgen.model.strategies): pre-integrated SVK tensors (preint) and beam2d_full's fully integrated
 closed form against the quadrature-point kernels -- energy, forces and tangent on random deformed states
 (rigidly rotated, strained), on straight, curved and distorted references with non-uniform parameters; the
 tangent against central differences of the forces; a static cantilever and a compiled dynamic run; refusals

@@ -1,4 +1,4 @@
-"""ancfgen.sweep: the Runner (serial, a local Dask cluster, a scheduler address) and `ancfgen sweep`.
+"""ancfgen.study.sweep: the Runner (serial, a local Dask cluster, a scheduler address) and `ancfgen sweep`.
 
 One local cluster of 2 worker processes is shared by the module (its startup takes a few seconds); the
 address tests join it as a second client."""

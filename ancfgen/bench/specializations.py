@@ -1,4 +1,4 @@
-"""Specialized kernels (ancfgen.specialize): what compiling exactly what a scene needs buys.
+"""Specialized kernels (ancfgen.kernels.specialize): what compiling exactly what a scene needs buys.
 
 Run: ``ancfgen bench specializations [--repeats 30] [--quick] [--no-doc]``; writes
 ``docs/benchmarks/specializations.md`` with the numbers of this run.
@@ -12,7 +12,7 @@ Run: ``ancfgen bench specializations [--repeats 30] [--quick] [--no-doc]``; writ
   order); the table has the medians over the rounds and each build's time relative to the prebuilt one
   (< 1: faster). "prebuilt again" calls the prebuilt kernels a second time in each round: its ratio is the noise of the
   measurement. Every column but the last runs the quadrature strategy (the one specializations apply to);
-  "default strategy" is the prebuilt element with its measured default (ancfgen.strategies: pre-integrated
+  "default strategy" is the prebuilt element with its measured default (ancfgen.model.strategies: pre-integrated
   St. Venant-Kirchhoff tensors where they won), for comparison.
 - Build time: deriving, rendering and compiling (Cython and C) each on-demand build into a fresh cache (wall
   time of the ElementType construction).
@@ -93,7 +93,7 @@ def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
     specialized builds (BUILDS), timed interleaved."""
     general = ElementType(variant, strategy="quadrature")
     row = bench_mesh(general, n_el).params[0]
-    default = ElementType(variant)  # the measured default strategy (ancfgen.strategies), for comparison
+    default = ElementType(variant)  # the measured default strategy (ancfgen.model.strategies), for comparison
     elements, seconds = {"prebuilt": general, "prebuilt again": general, "default strategy": default}, {}
     for name in BUILDS:
         elements[name], seconds[name] = build(general, name, row)

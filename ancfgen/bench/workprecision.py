@@ -29,7 +29,7 @@ Benchmarks (every error names its reference: analytic, or a converged run -- fla
 7. A spatial cantilever with an in-plane and an out-of-plane tip load: cable3d, beam3243, beam3333 and
    Exudyn's ObjectANCFCable against the rotated planar elastica (exact for the cables).
 
-Timing: median of ``--repeats`` runs; one timed item (ancfgen.sweep.Runner.timed) is one repeat of every
+Timing: median of ``--repeats`` runs; one timed item (ancfgen.study.sweep.Runner.timed) is one repeat of every
 model at a point, so the codes alternate within a repeat and the load of a shared machine falls on both;
 references go through Runner.map. Exudyn runs with one thread. Ratios are ancfgen / Exudyn of the medians
 measured in this run; under each ratio table the report says where ancfgen is slower or less accurate.

@@ -276,7 +276,7 @@ def spin_section(runner: Runner, repeats: int, quick: bool, plots: bool) -> list
     print("  spin-up done", flush=True)
     text = (f"The model of scenes/spin_up_cable2d.toml (L = 10 m, Simo & Vu-Quoc's data, rheonomic clamp to a "
             f"hub spun up to 6 rad/s in 15 s; generalized-alpha rho_inf = 0.8, full Newton), run to t = "
-            f"{t_end:g} s through ancfgen.run.Model and integrate (model construction not timed). Error: "
+            f"{t_end:g} s through ancfgen.scene.build.Model and integrate (model construction not timed). Error: "
             f"|tip - reference| at t = {t_end:g} s in m; reference: **converged ancfgen run** ({ref_p.n_el} "
             f"elements, h = {ref_p.h:g} s; flagged), tip ({ref[0]:.6f}, {ref[1]:.6f}) m; the run with half its "
             f"elements and twice its h differs from it by {np.linalg.norm(check - ref):.1e} m. {SPIN_PEER}")

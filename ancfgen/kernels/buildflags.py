@@ -1,5 +1,5 @@
 """The C compiler flags of every compiled kernel: the prebuilt ones (setup.py) and the on-demand ones
-(ancfgen.jit). Plain standard library, so that setup.py can run this file before ancfgen is importable.
+(ancfgen.kernels.cache). Plain standard library, so that setup.py can run this file before ancfgen is importable.
 
 -O3 always, and -march=native by default: the kernels are built on the machine that runs them (editable or
 local installs), and the FMA/AVX instructions make them 1.3-2x faster (benchmarks/roofline.py: beam3243

@@ -1,13 +1,15 @@
-"""Kernels on demand: an option set that generated/ does not hold is derived, rendered and compiled into a
-cache keyed by a content hash, then loaded from there.
+"""Kernels on demand: a flavor (option set and law) that generated/ does not hold is derived, rendered and
+compiled into a cache keyed by a content hash, then loaded from there.
 
-    load(variant, options, specialization=None, closed_form=False) -> JitKernels(meta, module, path, built)
+    load(variant, options, law=None, specialization=None, closed_form=False)
+        -> JitKernels(key, meta, module, path, built)
 
 Key: sha256 of everything that decides the compiled module (``key_inputs``): the variant's spec hash, the
-option set, the specialization (folded parameter values and compiled-in quadrature rules: the sha256 of
-their canonical JSON; see ancfgen.specialize), the sources of the templates and of the derivation (symbolic/*.py, symbolic/elements/*.py), the SymPy, Cython, NumPy,
-Python and compiler versions, the compiler and its flags (``ancfgen.kernels.buildflags``, the ones of setup.py) and the
-format of a cache entry.
+option set and law, the specialization (folded parameter values and compiled-in quadrature rules: the sha256
+of their canonical JSON; see ancfgen.kernels.specialize), the templates, the batch ABI header, the sources of
+the derivation (symbolic/*.py, symbolic/elements/*.py), the SymPy, Cython, NumPy, Python and compiler
+versions, the compiler and its flags (``ancfgen.kernels.buildflags``, the ones of setup.py) and the format of
+a cache entry.
 
 Cache: ``$ANCFGEN_CACHE`` or ``$XDG_CACHE_HOME/ancfgen/kernels`` (default ``~/.cache/ancfgen/kernels``)::
 
@@ -404,7 +406,7 @@ def load(variant: str, options: dict[str, str] | None = None, *, law: str | None
          specialization: Payload | None = None, closed_form: bool = False,
          wait_timeout: float | None = None) -> JitKernels:
     """The kernels of ``variant`` for exactly ``options`` (completed with the defaults) and ``specialization``
-    (ancfgen.specialize.Specialization.payload), from the cache, built first when missing or corrupted.
+    (ancfgen.kernels.specialize.Specialization.payload), from the cache, built first when missing or corrupted.
     Raises JitBuildError (naming variant, options and the compiler log) when the build fails."""
     inputs = key_inputs(variant, options or {}, specialization, closed_form, law)
     options, law = inputs["options"], inputs["law"]

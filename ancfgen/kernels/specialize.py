@@ -1,5 +1,5 @@
 """Specialized kernels: one ElementType's kernels with its quadrature rule and/or element parameters compiled
-in as constants (issue 5 item 5), built on demand by ancfgen.jit.
+in as constants (issue 5 item 5), built on demand by ancfgen.kernels.cache.
 
     el = ElementType(variant, options, quadrature, specialize=Specialization(quadrature=True,
                                                                              constants=(("EA", 1e7),)))
@@ -20,7 +20,7 @@ mesh is assembled) raises unless every element's row equals the folded values ex
 
 Not options, because there is nothing to drop: gravity is its own kernel (``<variant>_gravity``, evaluated
 once when the loads are assembled), never part of the per-iteration eval kernels; "plane stress only" is
-what an on-demand build of one option set already is (``ElementType(..., jit=True)``).
+what an on-demand build of one flavor (option set and law) already is (``ElementType(..., jit=True)``).
 
 The jit cache key holds the sha256 of ``payload()`` (the folded values and the compiled rules), so two
 specializations never share an entry.

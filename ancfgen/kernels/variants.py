@@ -87,9 +87,9 @@ class PreintInfo:
 
 @dataclass(frozen=True)
 class FlavorInfo:
-    """One option set of a variant with its own kernels (``id``: the C name part), its recovery outputs and
-    strategies (``preint`` None: ``preint_refused`` says why; ``closed_form``: built into this module;
-    ``closed_form_refused``: why it cannot be, or None)."""
+    """A flavor: one option set and law of a variant with its own kernels (``id``: the C name part), its
+    recovery outputs and strategies (``preint`` None: ``preint_refused`` says why; ``closed_form``: built into
+    this module; ``closed_form_refused``: why it cannot be, or None)."""
 
     id: str
     options: dict[str, str]
@@ -136,7 +136,7 @@ class VariantInfo:
     shape_coefficients: tuple[tuple[str, ...], ...]  # N_a = sum_j C[a][j] basis_j, exact rationals as text
     options: dict[str, tuple[str, ...]]  # option -> allowed values, the first is the default
     laws: tuple[str, ...]  # the material laws it pairs with, the default first (none: no continuum measure)
-    flavors: tuple[FlavorInfo, ...]  # the option sets with kernels in this module
+    flavors: tuple[FlavorInfo, ...]  # the (option set, law) pairs with kernels in this module
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> VariantInfo:
@@ -205,7 +205,7 @@ class VariantInfo:
         return next((f for f in self.flavors if f.options == options and f.law == law), None)
 
     def term_names(self) -> dict[str, int]:
-        """Every term of the prebuilt flavors -> its number of quadrature directions (an option set that is not
+        """Every term of the prebuilt flavors -> its number of quadrature directions (a flavor that is not
         prebuilt has its terms among these: a term whose density vanishes is dropped, never added)."""
         return {t.name: len(self.directions) for f in self.flavors for t in f.terms}
 

@@ -1,4 +1,4 @@
-"""A compiled element variant with a chosen option set and quadrature.
+"""A compiled element variant with a chosen option set, material law and quadrature.
 
 Reads ``generated/<variant>.json`` (what the derivation produced) and binds ``<variant>_binding``. The
 quadrature is a runtime choice: tables of parametric shape-function derivatives at Gauss points are built
@@ -65,14 +65,14 @@ class Term:
 
 
 class ElementType:
-    """One variant, one option set, one quadrature: the kernels and the tables they need."""
+    """One variant, one flavor (option set and law), one quadrature: the kernels and the tables they need."""
 
     def __init__(self, variant: str, options: dict[str, str] | None = None,
                  quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle",
                  jit: bool | None = None, specialize: Specialization | None = None,
                  strategy: str | None = None, law: str | None = None):
         """``jit``: None (default) loads prebuilt kernels from ancfgen.generated and compiles the others on
-        demand (ancfgen.kernels.cache, cached); True compiles even a prebuilt option set; False never compiles.
+        demand (ancfgen.kernels.cache, cached); True compiles even a prebuilt flavor; False never compiles.
         ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
         (ancfgen.kernels.specialize; built on demand, after the general ones, which give the terms).
         ``strategy``: quadrature, preint or closed_form kernels (ancfgen.model.strategies); None: the measured
@@ -93,9 +93,9 @@ class ElementType:
         self.jit = jit
         self.cache_path: Path | None = None  # the cache entry of on-demand kernels
         if jit or (flavor is None and jit is None):
-            from ancfgen.kernels import cache as _jit
+            from ancfgen.kernels import cache as kernel_cache
 
-            kernels = _jit.load(variant, self.options, law=self.law)
+            kernels = kernel_cache.load(variant, self.options, law=self.law)
             info = VariantInfo.from_json(kernels.meta)
             self.module, self.cache_path = kernels.module, kernels.path
             flavor = info.flavors[0]
@@ -127,9 +127,9 @@ class ElementType:
         if self.specialization:
             if jit is False:
                 raise ValueError(f"element {variant}: specialized kernels are compiled on demand, but jit=False")
-            from ancfgen.kernels import cache as _jit
+            from ancfgen.kernels import cache as kernel_cache
 
-            kernels = _jit.load(variant, self.options, law=self.law,
+            kernels = kernel_cache.load(variant, self.options, law=self.law,
                                 specialization=self.specialization.payload(self.terms))
             self.module, self.cache_path = kernels.module, kernels.path
         self.set_kernels(self.module, self.flavor.id, getattr(self.module, f"eval_{self.flavor.id}"),
@@ -179,7 +179,7 @@ class ElementType:
         return points, np.outer(wx, wyz).ravel()
 
     def specialized(self, c_row=None, *, quadrature: bool = True, fold: str | list[str] = "section") -> ElementType:
-        """The same element with kernels specialized (ancfgen.specialize.Specialization.of): the quadrature
+        """The same element with kernels specialized (ancfgen.kernels.specialize.Specialization.of): the quadrature
         compiled in, and the parameters of ``fold`` ("none", "section": all but L, "all", or names) folded
         in with their values in ``c_row`` (one row of the mesh's params)."""
         spec = Specialization.of(self.params, c_row, quadrature=quadrature, fold=fold)

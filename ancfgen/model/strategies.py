@@ -195,9 +195,9 @@ def apply(el: ElementType, strategy: str | None) -> str:
         return strategy
     if el.flavor.closed_form_refused:
         raise StrategyError(el.flavor.closed_form_refused)
-    from ancfgen.kernels import cache as _jit
+    from ancfgen.kernels import cache as kernel_cache
 
-    kernels = _jit.load(el.variant, el.options, law=el.law, closed_form=True)
+    kernels = kernel_cache.load(el.variant, el.options, law=el.law, closed_form=True)
     el.strategy_path = kernels.path
     module = kernels.module
 

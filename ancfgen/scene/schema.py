@@ -478,7 +478,7 @@ class Scene:
         except OptionError as why:
             checks.fail("material.law", why.reason)
         flavor = info.flavor(chosen, law)
-        # an option set that is not prebuilt is compiled on demand (ancfgen.kernels.cache) when the element is
+        # a flavor (options and law) that is not prebuilt is compiled on demand (ancfgen.kernels.cache) when the element is
         # made; its terms are among those of the prebuilt flavors (a term whose density vanishes is dropped)
         terms = ({t.name: len(info.directions) for t in flavor.terms} if flavor is not None else info.term_names())
         for key, value in ch.quadrature.items():
