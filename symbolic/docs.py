@@ -110,21 +110,25 @@ class _DocContext:
         return ",".join(f"{_tex(sp.sympify(a))}" for a in at)
 
     def r(self, name: str, at=None) -> sp.Matrix:
+        """The components of r named ``name`` as readable symbols (at a fixed point: with its coordinates)."""
         comps = _components(self.spec, self._key(name, at))
         if at is None:
             return comps
         return comps.applyfunc(lambda v: sp.Symbol(f"{v.name}({self._at(at)})", real=True))
 
     def rbar(self, name: str, at=None) -> sp.Matrix:
+        """The same in the reference configuration (barred)."""
         comps = _components(self.spec, self._key(name, at), bar=True)
         if at is None:
             return comps
         return comps.applyfunc(lambda v: sp.Symbol(f"{v.name}({self._at(at)})", real=True))
 
     def point(self, direction: str) -> sp.Symbol:
+        """The parametric coordinate xi of ``direction``."""
         return sp.Symbol(rf"\xi_{{{direction}}}", real=True)
 
     def ref(self, expr: sp.Expr) -> sp.Expr:
+        """``expr`` itself (on the page a reference quantity stays an expression), recorded."""
         self.ref_exprs.append(sp.sympify(expr))
         return sp.sympify(expr)
 

@@ -288,6 +288,7 @@ class _Claim:
                 return
 
     def release(self) -> None:
+        """Stop the heartbeat and remove the claim."""
         self._stop.set()
         self._thread.join()
         shutil.rmtree(self.lock, ignore_errors=True)

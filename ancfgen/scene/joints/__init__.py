@@ -27,9 +27,11 @@ if TYPE_CHECKING:
 
 
 class _Indices(Protocol):
-    def node_index(self, node: int) -> int: ...
+    def node_index(self, node: int) -> int:
+        """The node's index from 0 (a negative one counts from the end)."""
 
-    def body_index(self, name: str) -> int: ...
+    def body_index(self, name: str) -> int:
+        """The index of the [[body]] called ``name``."""
 
 
 class Built(Protocol):
