@@ -23,6 +23,7 @@ class CseBlock:
     outputs: tuple[sp.Expr, ...]
 
     def op_count(self) -> int:
+        """SymPy's operation count of the temporaries and outputs."""
         ops = sum(sp.count_ops(e) for _, e in self.temporaries)
         return int(ops + sum(sp.count_ops(e) for e in self.outputs))
 
@@ -95,7 +96,7 @@ class ClosedFormIR:
 
 @dataclass(frozen=True)
 class FlavorIR:
-    """One option set of a variant: its own point functions, recovery outputs, and the strategies derived for
+    """A flavor: one option set and law of a variant with its own point functions, recovery outputs, and the strategies derived for
     it (``preint``: the Gram form of every term, or None with the reason in ``preint_refused``;
     ``closed_form``: only when asked for, on demand)."""
 
@@ -140,6 +141,7 @@ class ElementIR:
 
     @property
     def n_components(self) -> int:
+        """Components per nodal vector."""
         return len(self.components)
 
 

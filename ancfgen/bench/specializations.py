@@ -1,4 +1,4 @@
-"""Specialized kernels (ancfgen.specialize): what compiling exactly what a scene needs buys.
+"""Specialized kernels (ancfgen.kernels.specialize): what compiling exactly what a scene needs buys.
 
 Run: ``ancfgen bench specializations [--repeats 30] [--quick] [--no-doc]``; writes
 ``docs/benchmarks/specializations.md`` with the numbers of this run.
@@ -12,7 +12,7 @@ Run: ``ancfgen bench specializations [--repeats 30] [--quick] [--no-doc]``; writ
   order); the table has the medians over the rounds and each build's time relative to the prebuilt one
   (< 1: faster). "prebuilt again" calls the prebuilt kernels a second time in each round: its ratio is the noise of the
   measurement. Every column but the last runs the quadrature strategy (the one specializations apply to);
-  "default strategy" is the prebuilt element with its measured default (ancfgen.strategies: pre-integrated
+  "default strategy" is the prebuilt element with its measured default (ancfgen.model.strategies: pre-integrated
   St. Venant-Kirchhoff tensors where they won), for comparison.
 - Build time: deriving, rendering and compiling (Cython and C) each on-demand build into a fresh cache (wall
   time of the ElementType construction).
@@ -31,6 +31,8 @@ import statistics
 import sys
 import tempfile
 import time
+from collections.abc import Callable, Hashable, Mapping
+from typing import TypedDict, TypeVar
 
 import numpy as np
 
@@ -42,9 +44,17 @@ from ancfgen.model.loads import LoadSet
 from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.study import models
 
+K = TypeVar("K", bound=Hashable)
 OUTPUT = DOCS / "specializations.md"
 VARIANTS = ("cable2d", "beam2d_full", "beam3243", "beam3333", "geb2d")
-BUILDS = {  # name -> ElementType.specialized arguments (None: the option set alone, no specialization)
+class _Fold(TypedDict):
+    """ElementType.specialized's keyword arguments."""
+
+    quadrature: bool
+    fold: str
+
+
+BUILDS: dict[str, _Fold | None] = {  # name -> ElementType.specialized arguments (None: the option set alone)
     "one option set": None,
     "quadrature": {"quadrature": True, "fold": "none"},
     "section": {"quadrature": False, "fold": "section"},
@@ -62,12 +72,12 @@ def build(el: ElementType, name: str, row: np.ndarray) -> tuple[ElementType, flo
     return out, time.perf_counter() - t0
 
 
-def interleaved(calls: dict[str, object], repeats: int) -> dict[str, float]:
+def interleaved(calls: Mapping[K, Callable[[], object]], repeats: int) -> dict[K, float]:
     """Median seconds per call of each function, every round calling each once in a shuffled order (after one
     warm-up each): no function always runs first, after the same neighbour."""
     for fn in calls.values():
         fn()
-    samples: dict[str, list[float]] = {k: [] for k in calls}
+    samples: dict[K, list[float]] = {k: [] for k in calls}
     rng = np.random.default_rng(1)
     names = list(calls)
     for _ in range(repeats):
@@ -79,9 +89,11 @@ def interleaved(calls: dict[str, object], repeats: int) -> dict[str, float]:
 
 
 def variant_rows(variant: str, repeats: int, n_el: int) -> dict:
+    """The variant's report rows: build seconds and kernel medians of the prebuilt, default-strategy and
+    specialized builds (BUILDS), timed interleaved."""
     general = ElementType(variant, strategy="quadrature")
     row = bench_mesh(general, n_el).params[0]
-    default = ElementType(variant)  # the measured default strategy (ancfgen.strategies), for comparison
+    default = ElementType(variant)  # the measured default strategy (ancfgen.model.strategies), for comparison
     elements, seconds = {"prebuilt": general, "prebuilt again": general, "default strategy": default}, {}
     for name in BUILDS:
         elements[name], seconds[name] = build(general, name, row)
@@ -110,6 +122,7 @@ def cantilever(el: ElementType, n_el: int = 64):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancfgen bench specializations``: writes docs/benchmarks/specializations.md."""
     parser = report_parser("specialized kernels against the general ones", repeats=30)
     args = parser.parse_args(argv)
     variants = VARIANTS[:1] if args.quick else VARIANTS

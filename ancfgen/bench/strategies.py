@@ -69,23 +69,34 @@ def preint_flops(el: ElementType, tangent: bool) -> int:
     return force + 2 * npair * nv * nv * D + (ndof * (ndof + 1) // 2) * (2 * nv + 3)
 
 
+def _n_pack(variant: str) -> int:
+    """Doubles per element of the preint tensors of the variant's first flavor."""
+    preint = variant_info(variant).flavors[0].preint
+    assert preint is not None, f"{variant} has no preint kernel"
+    return preint.n_pack
+
+
 def flops(el: ElementType, tangent: bool) -> int:
+    """Flops per element of one force (or force + tangent) call of the element's strategy."""
     if el.strategy == "quadrature":
         return flops_per_element(el, tangent)
     if el.strategy == "preint":
         return preint_flops(el, tangent)
+    assert el.strategy_path is not None  # the closed form is a cache entry
     meta = json.loads((el.strategy_path / f"{el.variant}.json").read_text())  # the closed-form cache entry's
     ops = next(f for f in meta["flavors"] if f["id"] == el.flavor.id)["closed_form_ops"]
     return ops["hess" if tangent else "grad"]
 
 
 def strategies_of(variant: str, options: dict[str, str], law: str) -> list[str]:
+    """The strategies an option set and law can take: quadrature, preint, and closed_form unless refused."""
     flavor = variant_info(variant).flavor(variant_info(variant).complete_options(options), law)
     cf = flavor is not None and flavor.closed_form_refused is None
     return ["quadrature", "preint"] + (["closed_form"] if cf else [])
 
 
 def measure(variant: str, options: dict[str, str], law: str, repeats: int, n_el: int = 256) -> list[dict]:
+    """One row per strategy: build seconds, ns per element of force and tangent, flops."""
     rows = []
     for strategy in strategies_of(variant, options, law):
         t0 = time.perf_counter()
@@ -132,12 +143,15 @@ DEFAULT_CANDIDATES = ("quadrature", "preint")  # the strategies that run every r
 
 
 def choose(rows: list[dict]) -> str:
+    """The default: the fastest tangent among DEFAULT_CANDIDATES whose force is within FORCE_SLACK of
+    quadrature's, else quadrature."""
     quad = next(r for r in rows if r["strategy"] == "quadrature")
     best = min((r for r in rows if r["strategy"] in DEFAULT_CANDIDATES), key=lambda r: r["tangent_ns"])
     return best["strategy"] if best["force_ns"] <= FORCE_SLACK * quad["force_ns"] else "quadrature"
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancfgen bench strategies``: writes docs/benchmarks/strategies.md and strategy_defaults.json."""
     parser = report_parser("kernel strategies", repeats=30)
     args = parser.parse_args(argv)
     cases = CASES[:1] + CASES[6:7] if args.quick else CASES
@@ -182,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
         ratios = ", ".join(f"{r['strategy']} {r['force_ns'] / quad['force_ns']:.2f} / "
                            f"{r['tangent_ns'] / quad['tangent_ns']:.2f}" for r in rows[1:])
         lines.append(f"- {variant} {quad['el'].flavor.id}: **{choose(rows)}** ({ratios})")
-    packs = {v: variant_info(v).flavors[0].preint.n_pack for v in ("beam2d_full", "beam3243", "beam3333")}
+    packs = {v: _n_pack(v) for v in ("beam2d_full", "beam3243", "beam3333")}
     lines += ["", (f"preint storage: D over vector pairs, packed, plus ebar: {packs['beam2d_full']} (beam2d_full), "
               f"{packs['beam3243']} (beam3243), {packs['beam3333']} (beam3333) doubles per element.")]
     text = "\n".join(lines) + "\n"

@@ -1,5 +1,5 @@
 """Specialized kernels: one ElementType's kernels with its quadrature rule and/or element parameters compiled
-in as constants (issue 5 item 5), built on demand by ancfgen.jit.
+in as constants (issue 5 item 5), built on demand by ancfgen.kernels.cache.
 
     el = ElementType(variant, options, quadrature, specialize=Specialization(quadrature=True,
                                                                              constants=(("EA", 1e7),)))
@@ -20,7 +20,7 @@ mesh is assembled) raises unless every element's row equals the folded values ex
 
 Not options, because there is nothing to drop: gravity is its own kernel (``<variant>_gravity``, evaluated
 once when the loads are assembled), never part of the per-iteration eval kernels; "plane stress only" is
-what an on-demand build of one option set already is (``ElementType(..., jit=True)``).
+what an on-demand build of one flavor (option set and law) already is (``ElementType(..., jit=True)``).
 
 The jit cache key holds the sha256 of ``payload()`` (the folded values and the compiled rules), so two
 specializations never share an entry.
@@ -30,10 +30,42 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Protocol, TypedDict
 
 import numpy as np
 
 FOLD_LEVELS = ("none", "section", "all")
+
+
+class RuleTerm(Protocol):
+    """What a compiled-in rule is read from: a term of the element (ancfgen.model.element.Term)."""
+
+    @property
+    def name(self) -> str:
+        """The energy term."""
+
+    @property
+    def table(self) -> np.ndarray:
+        """(n_points, n_rows, n_vectors): the shape-function derivatives at the points."""
+
+    @property
+    def weights(self) -> np.ndarray:
+        """(n_points,)."""
+
+
+class Rule(TypedDict):
+    """One term's rule as compiled in: the shape-function table (n_points, n_rows, n_vectors) and the weights."""
+
+    table: list[list[list[float]]]
+    weights: list[float]
+
+
+class Payload(TypedDict, total=False):
+    """``Specialization.payload()``: what the kernel cache renders and hashes (a key absent: nothing folded of
+    that kind)."""
+
+    constants: dict[str, float]  # parameter name -> folded value
+    rules: dict[str, Rule]  # term name -> its compiled-in rule
 
 
 @dataclass(frozen=True)
@@ -45,6 +77,7 @@ class Specialization:
     constants: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self) -> None:
+        """Reject a parameter folded twice; store the constants sorted by name, as (str, float)."""
         names = [n for n, _ in self.constants]
         if len(set(names)) != len(names):
             raise ValueError(f"specialization: a parameter is folded twice: {names}")
@@ -75,12 +108,13 @@ class Specialization:
         return cls(quadrature, tuple((n, row[list(params).index(n)]) for n in names))
 
     def __bool__(self) -> bool:
+        """True when anything is compiled in."""
         return self.quadrature or bool(self.constants)
 
-    def payload(self, terms: Sequence) -> dict:
-        """What ancfgen.jit renders and hashes: {"constants": {name: value}, "rules": {term: {"table",
-        "weights"}}} (the rules from the element's Terms)."""
-        out: dict = {}
+    def payload(self, terms: Sequence[RuleTerm]) -> Payload:
+        """What the kernel cache (ancfgen.kernels.cache) renders and hashes: {"constants": {name: value},
+        "rules": {term: {"table", "weights"}}} (the rules from the element's Terms)."""
+        out: Payload = {}
         if self.constants:
             out["constants"] = dict(self.constants)
         if self.quadrature:

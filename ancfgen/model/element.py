@@ -1,4 +1,4 @@
-"""A compiled element variant with a chosen option set and quadrature.
+"""A compiled element variant with a chosen option set, material law and quadrature.
 
 Reads ``generated/<variant>.json`` (what the derivation produced) and binds ``<variant>_binding``. The
 quadrature is a runtime choice: tables of parametric shape-function derivatives at Gauss points are built
@@ -17,6 +17,8 @@ import importlib
 from dataclasses import dataclass
 from fractions import Fraction
 from math import prod
+from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -52,6 +54,9 @@ SECTIONS = ("rectangle", "circle")
 
 @dataclass(frozen=True)
 class Term:
+    """One energy term with its quadrature rule: the points, weights and table of shape-function derivatives
+    the kernels read."""
+
     name: str
     quantities: tuple[tuple[int, ...], ...]
     points: np.ndarray  # (n_points, n_directions)
@@ -60,14 +65,14 @@ class Term:
 
 
 class ElementType:
-    """One variant, one option set, one quadrature: the kernels and the tables they need."""
+    """One variant, one flavor (option set and law), one quadrature: the kernels and the tables they need."""
 
     def __init__(self, variant: str, options: dict[str, str] | None = None,
                  quadrature: dict[str, int | list[int]] | None = None, section: str = "rectangle",
                  jit: bool | None = None, specialize: Specialization | None = None,
                  strategy: str | None = None, law: str | None = None):
         """``jit``: None (default) loads prebuilt kernels from ancfgen.generated and compiles the others on
-        demand (ancfgen.kernels.cache, cached); True compiles even a prebuilt option set; False never compiles.
+        demand (ancfgen.kernels.cache, cached); True compiles even a prebuilt flavor; False never compiles.
         ``specialize``: kernels with this element's quadrature and/or parameter values compiled in
         (ancfgen.kernels.specialize; built on demand, after the general ones, which give the terms).
         ``strategy``: quadrature, preint or closed_form kernels (ancfgen.model.strategies); None: the measured
@@ -86,11 +91,11 @@ class ElementType:
         self.law: str | None = info.complete_law(law)
         flavor = info.flavor(self.options, self.law)
         self.jit = jit
-        self.cache_path = None  # the cache entry of on-demand kernels
+        self.cache_path: Path | None = None  # the cache entry of on-demand kernels
         if jit or (flavor is None and jit is None):
-            from ancfgen.kernels import cache as _jit
+            from ancfgen.kernels import cache as kernel_cache
 
-            kernels = _jit.load(variant, self.options, law=self.law)
+            kernels = kernel_cache.load(variant, self.options, law=self.law)
             info = VariantInfo.from_json(kernels.meta)
             self.module, self.cache_path = kernels.module, kernels.path
             flavor = info.flavors[0]
@@ -122,9 +127,9 @@ class ElementType:
         if self.specialization:
             if jit is False:
                 raise ValueError(f"element {variant}: specialized kernels are compiled on demand, but jit=False")
-            from ancfgen.kernels import cache as _jit
+            from ancfgen.kernels import cache as kernel_cache
 
-            kernels = _jit.load(variant, self.options, law=self.law,
+            kernels = kernel_cache.load(variant, self.options, law=self.law,
                                 specialization=self.specialization.payload(self.terms))
             self.module, self.cache_path = kernels.module, kernels.path
         self.set_kernels(self.module, self.flavor.id, getattr(self.module, f"eval_{self.flavor.id}"),
@@ -133,7 +138,7 @@ class ElementType:
             apply,  # quadrature, preint or closed_form (None: the measured default)
         )
 
-        self.strategy_path = None  # the cache entry of closed-form kernels
+        self.strategy_path: Path | None = None  # the cache entry of closed-form kernels
         self.strategy: str = apply(self, strategy)
 
     def set_kernels(self, module, kernel: str, evaluate, setup, n_terms: int) -> None:
@@ -159,7 +164,7 @@ class ElementType:
             rules = [gauss_rule(n, *self.info.domain[d]) for d, n in enumerate(order)]
             grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")
             points = np.stack([g.ravel() for g in grids], axis=1)
-            weights = prod(np.meshgrid(*[r[1] for r in rules], indexing="ij")).ravel()
+            weights = cast(np.ndarray, prod(np.meshgrid(*[r[1] for r in rules], indexing="ij"))).ravel()
         rows = [self.basis_derivatives(points, q) for q in t.quantities]
         for multi, at in t.fixed:  # the same row at every point
             rows.append(np.repeat(self.basis_derivatives(np.array([at], float), multi), len(points), 0))
@@ -174,7 +179,7 @@ class ElementType:
         return points, np.outer(wx, wyz).ravel()
 
     def specialized(self, c_row=None, *, quadrature: bool = True, fold: str | list[str] = "section") -> ElementType:
-        """The same element with kernels specialized (ancfgen.specialize.Specialization.of): the quadrature
+        """The same element with kernels specialized (ancfgen.kernels.specialize.Specialization.of): the quadrature
         compiled in, and the parameters of ``fold`` ("none", "section": all but L, "all", or names) folded
         in with their values in ``c_row`` (one row of the mesh's params)."""
         spec = Specialization.of(self.params, c_row, quadrature=quadrature, fold=fold)
@@ -212,6 +217,7 @@ class ElementType:
         return out
 
     def vector_index(self, name: str) -> int:
+        """The index of nodal vector ``name`` (e.g. "r_x") within a node; KeyError naming the known ones."""
         if name not in self.node_vectors:
             raise KeyError(f"element {self.variant} has nodal vectors {self.node_vectors}, not {name!r}")
         return self.node_vectors.index(name)

@@ -31,6 +31,10 @@ TimeFactor = Callable[[float], float] | None
 
 @dataclass
 class LoadSet:
+    """The external loads of a mesh: F_ext(e, t) = constant + sum_k f_k(t) F_k + the nodal moments (each with
+    its time factor); ``gravity`` is the part of ``constant`` that gravity contributes (its potential is
+    booked apart, ancfgen.model.energy)."""
+
     mesh: Mesh
     n_dof: int | None = None  # all DOFs (default: the mesh's; more with rigid bodies, Assembly.n_dof)
     constant: np.ndarray = field(init=False)  # loads without a time factor (gravity included)
@@ -38,10 +42,11 @@ class LoadSet:
     timed: list[tuple[np.ndarray, Callable[[float], float]]] = field(default_factory=list)
     moments: list[tuple[np.ndarray, float, TimeFactor]] = field(default_factory=list)
 
-    def __post_init__(self):
-        self.n_dof = self.n_dof or self.mesh.n_dof
-        self.constant = np.zeros(self.n_dof)
-        self.gravity = np.zeros(self.n_dof)
+    def __post_init__(self) -> None:
+        """Zero constant and gravity loads on all DOFs."""
+        self.n_dof = n_dof = self.n_dof or self.mesh.n_dof
+        self.constant = np.zeros(n_dof)
+        self.gravity = np.zeros(n_dof)
 
     def _add(self, dofs, values, factor: TimeFactor, gravity: bool = False) -> None:
         if gravity:
@@ -49,7 +54,7 @@ class LoadSet:
         if factor is None:
             np.add.at(self.constant, dofs, values)
         else:
-            F = np.zeros(self.n_dof)
+            F = np.zeros(len(self.constant))
             np.add.at(F, dofs, values)
             self.timed.append((F, factor))
 
@@ -58,6 +63,8 @@ class LoadSet:
         self._add([dof], [value], factor)
 
     def add_force(self, node: int, value, vector: str = "r", factor: TimeFactor = None) -> None:
+        """A force ``value`` (dim components) on the nodal vector ``vector`` ("r": the position) of ``node``, times
+        ``factor(t)`` when given."""
         value = np.asarray(value, float)
         if value.shape != (self.mesh.element.dim,):
             raise ValueError(f"force on node {node}: expected {self.mesh.element.dim} components, got {value}")
@@ -78,6 +85,9 @@ class LoadSet:
                     self._add([dof], [mass * gi], None, gravity=True)
 
     def add_moment(self, node: int, value: float, vector: str = "r_x", factor: TimeFactor = None) -> None:
+        """A planar nodal moment ``value`` at ``node``, times ``factor(t)`` when given: M delta theta on the node's
+        angle where it is a coordinate (geometrically exact beams), otherwise M delta phi with phi the angle of the
+        slope ``vector`` (a configuration-dependent generalized force: ancfgen.generated.loads)."""
         if self.mesh.element.dim != 2:
             raise ValueError("nodal moments are implemented for planar elements")
         rot = self.mesh.element.rotation_component
@@ -117,4 +127,5 @@ class LoadSet:
             rows += [dofs[0], dofs[0], dofs[1], dofs[1]]
             cols += [dofs[0], dofs[1], dofs[0], dofs[1]]
             vals += list(J)
-        return sps.csr_matrix((vals, (rows, cols)), shape=(self.n_dof, self.n_dof))
+        n = len(self.constant)  # all DOFs (n_dof)
+        return sps.csr_matrix((vals, (rows, cols)), shape=(n, n))

@@ -13,6 +13,7 @@ natural_point_ground3d, natural_point_node3d. Mass properties come from ancfgen.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,16 +23,18 @@ from ancfgen.generated.loads import box_mass_properties, rectangle_mass_properti
 
 @dataclass(frozen=True)
 class RigidBody2D:
+    """A planar rigid body: coordinates (x, y, theta) of the centre of mass, mass matrix diag(m, m, J)."""
+
     mass: float
     inertia: float  # polar moment of inertia about the centre of mass
-    position: tuple[float, float]
+    position: tuple[float, ...]  # (x, y)
     angle: float = 0.0
     n_coordinates = 3
     length_exponents = (1, 1, 0)  # x, y are lengths, theta is dimensionless
 
     @classmethod
     def rectangle(cls, length: float, height: float, thickness: float, density: float,
-                  position: tuple[float, float], angle: float = 0.0) -> RigidBody2D:
+                  position: Sequence[float], angle: float = 0.0) -> RigidBody2D:
         """A uniform rectangular plate length x height x thickness, its long side along the body x axis."""
         m, J = rectangle_mass_properties(length, height, thickness, density)
         if not m > 0:
@@ -40,9 +43,11 @@ class RigidBody2D:
 
     @property
     def coordinates(self) -> tuple[float, ...]:
+        """The initial coordinates (x, y, theta)."""
         return (*self.position, self.angle)
 
     def mass_block(self) -> np.ndarray:
+        """diag(m, m, J)."""
         return np.diag([self.mass, self.mass, self.inertia])
 
 
@@ -56,14 +61,19 @@ class SlidingCoordinate:
 
     @property
     def coordinates(self) -> tuple[float, ...]:
+        """The initial coordinate (sigma)."""
         return (self.value,)
 
     def mass_block(self) -> np.ndarray:
+        """A zero block: the coordinate is massless."""
         return np.zeros((1, 1))
 
 
 @dataclass(frozen=True)
 class RigidBody3D:
+    """A spatial rigid body in natural coordinates (r, u_1, u_2, u_3): mass matrix
+    diag(m, E_11, E_22, E_33) (x) I_3 (module docstring)."""
+
     mass: float
     second_moments: tuple[float, float, float]  # E_ii = int x_i^2 dm about the centre, principal axes
     position: tuple[float, float, float]
@@ -73,6 +83,7 @@ class RigidBody3D:
 
     @classmethod
     def box(cls, a: float, b: float, c: float, density: float, position, axes=None) -> RigidBody3D:
+        """A uniform box a x b x c along its body axes ``axes`` (rows, orthonormal; default the global ones)."""
         m, *E = box_mass_properties(a, b, c, density)
         if not m > 0:
             raise ValueError("rigid body: dimensions and density must be positive")
@@ -89,9 +100,11 @@ class RigidBody3D:
 
     @property
     def coordinates(self) -> tuple[float, ...]:
+        """The initial coordinates (r, u_1, u_2, u_3)."""
         return (*self.position, *(x for axis in self.axes for x in axis))
 
     def mass_block(self) -> np.ndarray:
+        """diag(m, E_11, E_22, E_33) (x) I_3."""
         return np.kron(np.diag([self.mass, *self.second_moments]), np.eye(3))
 
     def add_rigidity(self, cs, dofs: list[int]) -> None:
