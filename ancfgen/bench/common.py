@@ -8,10 +8,14 @@ import os
 import platform
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import scipy
 
+# typed Any: Exudyn ships no stubs, and mypy checks the same with the bench extra installed or not
+exu: Any
+eii: Any
 try:
     import exudyn as exu
     import exudyn.itemInterface as eii
