@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -36,8 +37,6 @@ def _run(args) -> int:
 def _sweep(args) -> int:
     """A parameter study (ancfgen.study.sweep.study); the default scheduler is a local Dask cluster when Dask is
     installed, else serial (with a note)."""
-    import os
-
     from ancfgen.scene import SceneError
     from ancfgen.study.sweep import (
         SCALE_EXTRA,
@@ -72,7 +71,7 @@ def _generate(args) -> int:
     from ancfgen.symbolic.emit import generate
 
     root = repository_root()
-    stale = generate(args.variants or None, root / "generated", check=args.check)
+    stale = generate(args.variants or None, root / "generated", check=args.check, jobs=args.jobs)
     if args.check and stale:
         print(f"ancfgen: {stale} generated file(s) are stale; run `ancfgen generate` and rebuild", file=sys.stderr)
         return 1
@@ -145,6 +144,8 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("generate", help="derive and emit the kernels into generated/")
     p.add_argument("variants", nargs="*", help="variants (default: all)")
     p.add_argument("--check", action="store_true", help="exit 1 and show the diff if generated/ is stale")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                   help="derivations in parallel processes (default: one per core)")
     p.set_defaults(func=_generate)
     p = sub.add_parser("docs", help="write docs/elements/<variant>.md from the derivations and docs/scenes.md "
                                     "from the scene schema")

@@ -13,6 +13,8 @@ from __future__ import annotations
 import difflib
 import json
 import time
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from importlib import resources
 from pathlib import Path
 
@@ -378,30 +380,38 @@ def render_constraints() -> dict[str, str]:
     return files
 
 
-def generate(names: list[str] | None, out_dir: Path, check: bool = False, log=print) -> int:
+def _render_job(name: str) -> tuple[dict[str, str], float]:
+    """One job of ``generate``: the files of a variant, or of the loads, sections or constraint library, and the
+    seconds they took."""
+    library = {"loads": render_loads, "sections": render_sections, "constraints": render_constraints}
+    if name not in library:
+        return render_variant(name)
+    t0 = time.perf_counter()
+    return library[name](), time.perf_counter() - t0
+
+
+def generate(names: list[str] | None, out_dir: Path, check: bool = False, log=print, jobs: int = 1) -> int:
     """Regenerate (or with check=True compare against) generated/ files; returns the number of stale files.
-    Without names: every variant and the load functions."""
+    Without names: every variant and the load functions. ``jobs`` > 1 derives in that many processes (each
+    derivation is independent and deterministic, so the files are the same); they are compared in order."""
     stale = 0
-    jobs = [(n, lambda n=n: render_variant(n)) for n in (names or list(VARIANTS))]
-    if not names:
-        jobs.append(("loads", lambda: (render_loads(), 0.0)))
-        jobs.append(("sections", lambda: (render_sections(), 0.0)))
-        jobs.append(("constraints", lambda: (render_constraints(), 0.0)))
-    for name, job in jobs:
-        t0 = time.perf_counter()
-        files, _ = job()
-        log(f"{name}: derived and rendered in {time.perf_counter() - t0:.1f} s")
-        for filename, text in files.items():
-            path = out_dir / filename
-            old = path.read_text() if path.exists() else None
-            if old == text:
-                continue
-            stale += 1
-            if check:
-                diff = difflib.unified_diff((old or "").splitlines(True), text.splitlines(True),
-                                            f"committed/{filename}", f"derived/{filename}", n=1)
-                log("".join(list(diff)[:80]) or f"{filename}: missing")
-            else:
-                path.write_text(text)
-                log(f"  wrote {path}")
+    todo = list(names or [*VARIANTS, "loads", "sections", "constraints"])
+    workers = max(1, min(jobs, len(todo)))
+    with ProcessPoolExecutor(workers) if workers > 1 else nullcontext() as pool:
+        results = pool.map(_render_job, todo) if pool else map(_render_job, todo)
+        for name, (files, seconds) in zip(todo, results):
+            log(f"{name}: derived and rendered in {seconds:.1f} s")
+            for filename, text in files.items():
+                path = out_dir / filename
+                old = path.read_text() if path.exists() else None
+                if old == text:
+                    continue
+                stale += 1
+                if check:
+                    diff = difflib.unified_diff((old or "").splitlines(True), text.splitlines(True),
+                                                f"committed/{filename}", f"derived/{filename}", n=1)
+                    log("".join(list(diff)[:80]) or f"{filename}: missing")
+                else:
+                    path.write_text(text)
+                    log(f"  wrote {path}")
     return stale

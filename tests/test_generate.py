@@ -9,7 +9,7 @@ import pytest
 
 from ancfgen.cli import main
 from ancfgen.symbolic.elements import VARIANTS
-from ancfgen.symbolic.emit import generate, render_constraints, render_loads, render_variant
+from ancfgen.symbolic.emit import generate, render_constraints, render_loads, render_sections, render_variant
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
@@ -26,8 +26,8 @@ def test_rendering_is_deterministic_and_committed(variant):
             assert "do not edit" in text.splitlines()[1] + text.splitlines()[2]
 
 
-def test_loads_and_constraint_modules_are_current():
-    for name, text in (render_loads() | render_constraints()).items():
+def test_loads_sections_and_constraint_modules_are_current():
+    for name, text in (render_loads() | render_sections() | render_constraints()).items():
         assert (GENERATED / name).read_text() == text, f"generated/{name} is stale: run `ancfgen generate`"
 
 
@@ -45,6 +45,16 @@ def test_check_fails_on_a_stale_file_and_generate_repairs_it(tmp_path, capsys):
 
 
 def test_cli_generate_check_passes_on_the_committed_tree():
-    """The CLI path, on one variant (every variant is compared above; CI's `ancfgen generate --check` compares
-    the whole tree once more)."""
+    """The CLI path, on one variant (every variant is compared above)."""
     assert main(["generate", "--check", "cable2d"]) == 0
+
+
+def test_parallel_generation_checks_the_same_files(tmp_path):
+    """jobs > 1 derives in worker processes: the files equal the committed ones, and a stale one is caught."""
+    out = tmp_path / "generated"
+    shutil.copytree(GENERATED, out, ignore=shutil.ignore_patterns("*.so", "__pycache__", "*_binding.c"))
+    (out / "geb2d.json").write_text("{}\n")
+    messages = []
+    assert generate(["cable2d", "geb2d"], out, check=True, log=messages.append, jobs=2) == 1
+    assert [m.split(":")[0] for m in messages if "derived and rendered" in m] == ["cable2d", "geb2d"]
+    assert any("committed/geb2d.json" in m for m in messages)

@@ -18,6 +18,9 @@ from ancfgen.model.strategies import StrategyError, default_strategy, defaults
 from ancfgen.solvers.dynamics import DynamicSettings, integrate
 from ancfgen.solvers.static import StaticSettings, solve_static
 
+# one worker for the module (pytest-xdist): its closed-form kernels take minutes to derive, once per cache
+pytestmark = pytest.mark.xdist_group("strategies")
+
 MATERIAL = Material(E=2.1e5, nu=0.3, rho=7.8e-3)
 SECTION = Section("rectangle", height=0.1, width=0.05)
 LENGTH = 2.0
