@@ -243,14 +243,18 @@ def test_rayleigh_damping_dissipates_and_compiled_equals_reference():
     assert finals[True, 1e-3][1] < finals[True, 0.0][1]
 
 
+def _clamped_cantilever() -> tuple[Assembly, LoadSet]:
+    """Four cable2d elements, node 0 clamped (its 4 coordinates fixed), and an empty load set."""
+    m = _mesh(4)
+    fixed = np.zeros(m.n_dof, bool)
+    fixed[:4] = True
+    return Assembly(m, fixed), LoadSet(m)
+
+
 def test_time_dependent_force_moves_the_compiled_and_reference_alike():
     runs = {}
     for compiled in (True, False):
-        m = _mesh(4)
-        fixed = np.zeros(m.n_dof, bool)
-        fixed[:4] = True  # clamp node 0
-        asm = Assembly(m, fixed)
-        loads = LoadSet(m)
+        asm, loads = _clamped_cantilever()
         loads.add_force(4, [0.0, -0.5], factor=lambda t: np.sin(20 * t))
         r = integrate(asm, loads, None, DynamicSettings(t_end=0.2, h=1e-3, compiled=compiled))
         runs[compiled] = r.state.q
@@ -284,11 +288,7 @@ def test_nodal_moments_take_the_compiled_step():
     iteration for iteration; the result says which step ran and why."""
     runs = {}
     for compiled in (True, False):
-        m = _mesh(4)
-        fixed = np.zeros(m.n_dof, bool)
-        fixed[:4] = True  # clamp node 0
-        asm = Assembly(m, fixed)
-        loads = LoadSet(m)
+        asm, loads = _clamped_cantilever()
         loads.add_moment(4, 2.0, factor=lambda t: np.sin(15 * t))
         r = integrate(asm, loads, None, DynamicSettings(t_end=0.2, h=1e-3, compiled=compiled))
         assert r.converged and r.compiled_step == compiled
