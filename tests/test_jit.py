@@ -233,8 +233,6 @@ def test_options_not_prebuilt_fall_back_to_the_jit(raced, monkeypatch):
     assert _mesh(el, 2).element is el  # the mesh takes the element as built: no second build
 
 
-@pytest.mark.skipif(not os.environ.get("ANCFGEN_TEST_SLOW_JIT"), reason="one more compile (~20 s): set "
-                    "ANCFGEN_TEST_SLOW_JIT=1")
 def test_beam2d_full_plane_strain_diagonal_is_compiled_on_demand(caplog, cache):
     """A real option set that generated/ does not hold (beam2d_full plane strain with the diagonal material)."""
     with pytest.raises(ValueError, match="not prebuilt"):
