@@ -8,19 +8,17 @@ import os
 import platform
 import subprocess
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import scipy
 
-# typed Any: Exudyn ships no stubs, and mypy checks the same with the bench extra installed or not
-exu: Any
-eii: Any
 try:
     import exudyn as exu
     import exudyn.itemInterface as eii
 except ImportError:  # the peer is optional (the `bench` extra): without it the ancfgen side still runs
-    exu = eii = None
+    # with the extra installed, mypy types the names as modules (Exudyn ships no stubs, so their attributes are
+    # unchecked); the reports test `exu is None` before they use it
+    exu = eii = None  # type: ignore[assignment]
 NEEDS_EXUDYN = 'this benchmark needs Exudyn 1.13: pip install -e ".[bench]"  (or pip install "exudyn==1.13.*")'
 
 # The source tree the reports read scenes/ and generated/ from and write docs/benchmarks/ into: the checkout
