@@ -1,8 +1,10 @@
 """Build the generated kernels: one extension per variant, from generated/<variant>_binding.pyx + <variant>.c.
 
-Compiler flags: -O3 always; ANCFGEN_MARCH (e.g. "native") adds -march=... for a machine-specific build.
+Compiler flags: ancfgen/kernels/buildflags.py (-O3, -march=native unless ANCFGEN_MARCH says otherwise). The
+extensions are translated (Cython) and compiled (build_ext) one per core in parallel.
 """
 
+import os
 import runpy
 from pathlib import Path
 
@@ -28,4 +30,6 @@ extensions = [
 extensions.append(Extension("ancfgen.solvers._stepper", sources=["ancfgen/solvers/_stepper.pyx"],
                             include_dirs=["ancfgen/kernels"], extra_compile_args=flags))
 
-setup(ext_modules=cythonize(extensions, language_level=3, quiet=True))
+cores = os.cpu_count() or 1
+setup(ext_modules=cythonize(extensions, language_level=3, quiet=True, nthreads=cores),
+      options={"build_ext": {"parallel": cores}})

@@ -2,7 +2,7 @@
 (ancfgen.kernels.cache). Plain standard library, so that setup.py can run this file before ancfgen is importable.
 
 -O3 always, and -march=native by default: the kernels are built on the machine that runs them (editable or
-local installs), and the FMA/AVX instructions make them 1.3-2x faster (benchmarks/roofline.py: beam3243
+local installs), and the FMA/AVX instructions make them 1.3-2x faster (ancfgen.bench.roofline: beam3243
 force + tangent 23 instead of 41 us/el). ANCFGEN_MARCH sets another target (e.g. "x86-64-v3"); "none" or ""
 leaves -march out (portable builds, e.g. wheels).
 """
