@@ -392,7 +392,8 @@ def _render_job(name: str) -> tuple[dict[str, str], float]:
 
 def generate(names: list[str] | None, out_dir: Path, check: bool = False, log=print, jobs: int = 1) -> int:
     """Regenerate (or with check=True compare against) generated/ files; returns the number of stale files.
-    Without names: every variant and the load functions. ``jobs`` > 1 derives in that many processes (each
+    Names are variants or "loads", "sections", "constraints" (the generated libraries); without names: all of
+    them. ``jobs`` > 1 derives in that many processes (each
     derivation is independent and deterministic, so the files are the same); they are compared in order."""
     stale = 0
     todo = list(names or [*VARIANTS, "loads", "sections", "constraints"])
