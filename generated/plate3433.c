@@ -293,32 +293,39 @@ static inline void plate3433_interpolate(int nm, const double* restrict T, const
 static inline void svk_shell_ref(const double* restrict qb, const double* restrict xi,
                                                 const double* restrict c, double* restrict p)
 {
-    const double t0 = (qb[0]*qb[0]) + (qb[1]*qb[1]) + (qb[2]*qb[2]);
-    const double t1 = sqrt(t0);
-    const double t2 = qb[0]*qb[3] + qb[1]*qb[4] + qb[2]*qb[5];
-    const double t3 = (1.0/(t0));
-    const double t4 = (qb[3]*qb[3]) + (qb[4]*qb[4]) + (qb[5]*qb[5]);
-    const double t5 = sqrt(-(t2*t2)*t3 + t4);
-    const double t6 = (1.0/(t5));
-    const double t7 = 1/(c[0]*c[1]);
-    const double t8 = (1.0/(c[0]*c[0]));
-    const double t9 = t2*t7;
-    const double t10 = (1.0/(c[1]*c[1]));
-    const double t11 = qb[1]*qb[5] - qb[2]*qb[4];
-    const double t12 = qb[0]*qb[4] - qb[1]*qb[3];
-    const double t13 = qb[0]*qb[5] - qb[2]*qb[3];
-    const double t14 = (1.0/sqrt((t11*t11) + (t12*t12) + (t13*t13)));
-    p[0] = c[0]/t1;
-    p[1] = -c[0]*t2*t3*t6;
-    p[2] = c[1]*t6;
-    p[3] = t1*t5*t7;
-    p[4] = t0*t8;
-    p[5] = t9;
-    p[6] = t9;
-    p[7] = t10*t4;
-    p[8] = t14*t8*(qb[6]*t11 - qb[7]*t13 + qb[8]*t12);
-    p[9] = t14*t7*(-qb[10]*t13 + qb[11]*t12 + qb[9]*t11);
-    p[10] = t10*t14*(qb[12]*t11 - qb[13]*t13 + qb[14]*t12);
+    const double t0 = (1.0/(c[0]*c[0]));
+    const double t1 = (qb[0]*qb[0])*t0 + (qb[1]*qb[1])*t0 + (qb[2]*qb[2])*t0;
+    const double t2 = sqrt(t1);
+    const double t3 = (1.0/(t1));
+    const double t4 = (1.0/(c[0]));
+    const double t5 = (1.0/(c[1]));
+    const double t6 = t4*t5;
+    const double t7 = qb[0]*t6;
+    const double t8 = qb[1]*t6;
+    const double t9 = qb[2]*t6;
+    const double t10 = qb[3]*t7 + qb[4]*t8 + qb[5]*t9;
+    const double t11 = (1.0/(c[1]*c[1]));
+    const double t12 = (qb[3]*qb[3])*t11 + (qb[4]*qb[4])*t11 + (qb[5]*qb[5])*t11;
+    const double t13 = sqrt(-(t10*t10)*t3 + t12);
+    const double t14 = (1.0/(t13));
+    const double t15 = -qb[4]*t9 + qb[5]*t8;
+    const double t16 = -qb[3]*t8 + qb[4]*t7;
+    const double t17 = qb[2]*qb[3]*t4*t5 - qb[5]*t7;
+    const double t18 = (1.0/sqrt((t15*t15) + (t16*t16) + (t17*t17)));
+    const double t19 = t0*t18;
+    const double t20 = t18*t6;
+    const double t21 = t11*t18;
+    p[0] = (1.0/(t2));
+    p[1] = -t10*t14*t3;
+    p[2] = t14;
+    p[3] = t13*t2;
+    p[4] = t1;
+    p[5] = t10;
+    p[6] = t10;
+    p[7] = t12;
+    p[8] = qb[6]*t15*t19 + qb[7]*t17*t19 + qb[8]*t16*t19;
+    p[9] = qb[10]*t17*t20 + qb[11]*t16*t20 + qb[9]*t15*t20;
+    p[10] = qb[12]*t15*t21 + qb[13]*t17*t21 + qb[14]*t16*t21;
     p[11] = xi[2];
 }
 

@@ -17,6 +17,7 @@ Stages (each a function of the previous output only):
 
 from __future__ import annotations
 
+import heapq
 import itertools
 from dataclasses import dataclass, field
 
@@ -152,58 +153,105 @@ def cse_block(exprs: list[sp.Expr], prefix: str = "t", optimizations: str | None
     return CseBlock(tuple(temps), tuple(reduced))
 
 
+def _second_order(expr: sp.Expr, q: list[sp.Symbol], u: list[sp.Symbol], D: list[dict[int, sp.Symbol]],
+                  H: list[dict[tuple[int, int], sp.Symbol]], dense: bool = False
+                  ) -> tuple[dict[int, sp.Expr], dict[tuple[int, int], sp.Expr]]:
+    """The non-zero gradient {j: g_j} and upper-triangle Hessian {(j, l): h_jl} of f(q, u) w.r.t. q, with the
+    intermediates u_k(q) given by the symbols of their derivatives D[k][j] = du_k/dq_j and H[k][j, l] (chain
+    rule, derivative_blocks); ``dense``: every j and j <= l, zeros included."""
+    zero = sp.Integer(0)
+    n = len(q)
+    used = [k for k, s in enumerate(u) if s in expr.free_symbols]
+    f_u = {k: sp.diff(expr, u[k]) for k in used}
+    rows = range(n) if dense else sorted({j for j, v in enumerate(q) if v in expr.free_symbols}
+                                         | {j for k in used for j in D[k]})
+    grad, direct = {}, {}
+    for j in rows:
+        direct[j] = sp.diff(expr, q[j])
+        g = direct[j] + sum((f_u[k] * D[k][j] for k in used if j in D[k]), zero)
+        if dense or g != 0:
+            grad[j] = g
+    f_uq = {k: {m: sp.diff(f_u[k], q[m]) for m in rows} for k in used}
+    f_uu = {k: {m: sp.diff(f_u[k], u[m]) for m in used} for k in used}
+    hess = {}
+    for a, j in enumerate(rows):
+        if not dense and j not in grad:
+            continue
+        for m in rows[a:]:
+            h = sp.diff(direct[j], q[m])
+            for k in used:
+                h += f_uq[k][m] * D[k].get(j, zero) + f_uq[k][j] * D[k].get(m, zero)
+                h += f_u[k] * H[k].get((j, m), zero)
+                if j in D[k]:
+                    h += sum((f_uu[k][i] * D[k][j] * D[i][m] for i in used if m in D[i]), zero)
+            if dense or h != 0:
+                hess[j, m] = h
+    return grad, hess
+
+
+def _ordered(items: list[tuple[sp.Symbol, sp.Expr]]) -> list[tuple[sp.Symbol, sp.Expr]]:
+    """The assignments in their given order, except that one waits until the symbols it uses that are
+    assigned in ``items`` are (a stable topological order: CSE of nested intermediates hoists temporaries that
+    use an intermediate ahead of its assignment)."""
+    defined = {s: i for i, (s, _) in enumerate(items)}
+    needs = [{defined[v] for v in e.free_symbols if v in defined} for _, e in items]
+    waiting: dict[int, list[int]] = {}
+    count = [0] * len(items)
+    ready: list[int] = []
+    for i, deps in enumerate(needs):
+        count[i] = len(deps)
+        for d in deps:
+            waiting.setdefault(d, []).append(i)
+        if not deps:
+            heapq.heappush(ready, i)
+    out = []
+    while ready:
+        i = heapq.heappop(ready)
+        out.append(items[i])
+        for w in waiting.get(i, ()):
+            count[w] -= 1
+            if not count[w]:
+                heapq.heappush(ready, w)
+    if len(out) != len(items):
+        raise ValueError("derive: intermediates depend on each other in a cycle")
+    return out
+
+
 def derivative_blocks(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol, sp.Expr]]
                       ) -> tuple[CseBlock, CseBlock, CseBlock]:
     """Straight-line code for [psi], [psi, g] and [psi, g, h] (g = dpsi/dq, h its upper triangle, row-major).
-    Without intermediates: differentiate psi and CSE. With intermediates u_i = g_i(q) and psi = f(q, u), by the
-    chain rule
-        g_j = f_,j + f_,i G_ij,   h_jl = f_,jl + f_,il G_ij + f_,ij G_il + f_,ik G_ij G_kl + f_,i G_i,jl
-    (f_,i = df/du_i, G_ij = dg_i/dq_j): the g_i and their derivatives are one CSE'd block ahead of the rest, so
-    a quantity used many times (a normal, an invariant) is differentiated once. These blocks skip CSE's "basic"
-    pre-optimizations: on plate3433 they cost 25 of its 36 s and gave 30 % more operations, not fewer."""
-    n = len(q)
-    zero = sp.Integer(0)
+    Without intermediates: differentiate psi and CSE. With intermediates u_i = g_i(q, u_<i) (each may use the
+    earlier ones) and psi = f(q, u), by the chain rule, intermediate by intermediate (forward mode),
+        Du_i/dq_j = g_i,j + g_i,k Du_k/dq_j,
+        D2u_i/dq_j dq_l = g_i,jl + g_i,kl Du_k/dq_j + g_i,kj Du_k/dq_l + g_i,km Du_k/dq_j Du_m/dq_l
+                          + g_i,k D2u_k/dq_j dq_l
+    (subscripts after the comma: partial derivatives by q_j and u_k), each non-zero entry a symbol, and psi's
+    gradient and Hessian the same way: the g_i and their derivatives are one CSE'd block ahead of the rest, so
+    a quantity used many times (a normal, an invariant, a director) is differentiated once. These blocks skip
+    CSE's "basic" pre-optimizations: on plate3433 they cost 25 of its 36 s and gave 30 % more operations."""
     if not inter:
+        n = len(q)
         grad = [sp.diff(psi, v) for v in q]
         hess = [sp.diff(grad[i], q[j]) for i in range(n) for j in range(i, n)]
         return cse_block([psi]), cse_block([psi, *grad]), cse_block([psi, *grad, *hess])
-    G: dict[tuple[int, int], sp.Symbol] = {}  # dg_i/dq_j: a symbol per non-zero entry
-    GG: dict[tuple[int, int, int], sp.Symbol] = {}  # d2g_i/dq_j dq_l, j <= l
-    first_order, second_order = [], []
-    for i, (s, g) in enumerate(inter):
-        for j, v in enumerate(q):
-            d = sp.diff(g, v)
-            if d == 0:
-                continue
-            G[i, j] = _sym(f"{s}_{j}")
-            first_order.append((G[i, j], d))
-            for m in range(j, n):
-                dd = sp.diff(d, q[m])
-                if dd != 0:
-                    GG[i, j, m] = _sym(f"{s}_{j}_{m}")
-                    second_order.append((GG[i, j, m], dd))
     u = [s for s, _ in inter]
-    f_u = [sp.diff(psi, s) for s in u]
-    grad = [sp.diff(psi, v) + sum((f_u[i] * G[i, j] for i in range(len(u)) if (i, j) in G), zero)
-            for j, v in enumerate(q)]
-    f_uq = [[sp.diff(f_u[i], v) for v in q] for i in range(len(u))]
-    f_uu = [[sp.diff(f_u[i], s) for s in u] for i in range(len(u))]
-    hess = []
-    for j in range(n):
-        for m in range(j, n):
-            h = sp.diff(psi, q[j], q[m])
-            for i in range(len(u)):
-                h += f_uq[i][m] * G.get((i, j), zero) + f_uq[i][j] * G.get((i, m), zero)
-                h += f_u[i] * GG.get((i, j, m), zero)
-                if (i, j) in G:
-                    h += sum((f_uu[i][k] * G[i, j] * G[k, m] for k in range(len(u)) if (k, m) in G), zero)
-            hess.append(h)
+    D: list[dict[int, sp.Symbol]] = []
+    H: list[dict[tuple[int, int], sp.Symbol]] = []
+    first_order, second_order = [], []
+    for k, (s, g) in enumerate(inter):
+        grad_k, hess_k = _second_order(g, q, u[:k], D, H)
+        D.append({j: _sym(f"{s}_{j}") for j in grad_k})
+        H.append({jm: _sym(f"{s}_{jm[0]}_{jm[1]}") for jm in hess_k})
+        first_order += [(D[k][j], d) for j, d in grad_k.items()]
+        second_order += [(H[k][jm], d) for jm, d in hess_k.items()]
+    grad_f, hess_f = _second_order(psi, q, u, D, H, dense=True)
+    grad, hess = list(grad_f.values()), list(hess_f.values())
 
     def block(defs: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr]) -> CseBlock:
         head = cse_block([g for _, g in defs], prefix="s", optimizations=None)
         rest = cse_block(exprs, optimizations=None)
-        return CseBlock((*head.temporaries, *zip([s for s, _ in defs], head.outputs), *rest.temporaries),
-                        rest.outputs)
+        return CseBlock((*_ordered([*head.temporaries, *zip([s for s, _ in defs], head.outputs)]),
+                         *rest.temporaries), rest.outputs)
 
     return (block(list(inter), [psi]), block([*inter, *first_order], [psi, *grad]),
             block([*inter, *first_order, *second_order], [psi, *grad, *hess]))
@@ -275,11 +323,10 @@ class TermContext:
 
     def intermediate(self, expr: sp.Expr) -> sp.Symbol:
         """A symbol u_k for ``expr`` (of the current quantities q, point and element parameters; earlier
-        intermediates inside it are replaced by their definitions): the derivation differentiates the density
-        by the chain rule through it (derive.chain_blocks), so each u_k is differentiated once, not wherever it
-        occurs -- for densities that reuse a costly quantity (a normal, an invariant)."""
-        earlier = dict(self.intermediates)
-        self.intermediates.append((_sym(f"u{len(self.intermediates)}"), sp.sympify(expr).xreplace(earlier)))
+        intermediates may occur in it): the derivation differentiates the density by the chain rule through it
+        (derivative_blocks), so each u_k is differentiated once, not wherever it occurs -- for densities that
+        reuse a costly quantity (a normal, an invariant, a director)."""
+        self.intermediates.append((_sym(f"u{len(self.intermediates)}"), sp.sympify(expr)))
         return self.intermediates[-1][0]
 
     def ref(self, expr: sp.Expr) -> sp.Symbol:
@@ -311,7 +358,8 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
     psi = symbolic_psi.xreplace(fold)
     q = ctx.q_symbols
     inter = [(u, g.xreplace(fold)) for u, g in ctx.intermediates]
-    symbolic_psi = symbolic_psi.xreplace(dict(ctx.intermediates))
+    for u, g in reversed(ctx.intermediates):  # later intermediates may use earlier ones
+        symbolic_psi = symbolic_psi.xreplace({u: g})
     blocks = derivative_blocks(psi, q, inter)
     free = set().union(*(e.free_symbols for e in ctx.ref_exprs)) if ctx.ref_exprs else set()
     stray = {s for s in free if s.name.startswith("q[")}
@@ -329,7 +377,9 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
         default_quadrature=term.quadrature,
         n_q=len(q),
         n_p=len(ctx.ref_exprs),
-        ref=cse_block([e.xreplace(fold) for e in ctx.ref_exprs]),
+        # a term with intermediates nests its reference parameters too: CSE without "basic" (plate3443_shear's
+        # reference frame: 197 s with it, 2 s without, and 10 % more operations, not fewer)
+        ref=cse_block([e.xreplace(fold) for e in ctx.ref_exprs], optimizations=None if inter else "basic"),
         psi=blocks[0],
         grad=blocks[1],
         hess=blocks[2],

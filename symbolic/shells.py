@@ -25,3 +25,28 @@ def surface_frame(ctx) -> tuple[sp.Matrix, sp.Expr]:
     a22 = sp.sqrt(rb_y.dot(rb_y) - a12**2)
     p11, p12, p22 = ctx.ref(1 / a11), ctx.ref(-a12 / (a11 * a22)), ctx.ref(1 / a22)
     return sp.Matrix([[p11, p12], [0, p22]]), ctx.ref(a11 * a22)
+
+
+def along(build, fields: dict, k: int):
+    """``build(values)`` (k = 0) or its derivative along direction k = 1, 2 of the surface, by the chain rule
+    through the fields: ``fields[name] = (value, d value/dx, d value/dy)``, and d/dx build = d/de build(value +
+    e value_x) at e = 0 -- so that derivatives of a frame or a director are SymPy's, not written out."""
+    if k == 0:
+        return build({name: f[0] for name, f in fields.items()})
+    e = sp.Dummy("e", real=True)
+    moved = build({name: f[0] + e * f[k] for name, f in fields.items()})
+    return moved.diff(e).subs(e, 0)
+
+
+def transverse_plane_stress(law, E: sp.Matrix, c: dict) -> sp.Expr:
+    """Psi of a 3D law with S_33 = dPsi/dE_33 = 0 solved for E_33 (E_13, E_23 kept): exact for a law quadratic
+    in E_33 (a ValueError names the law otherwise); the transverse plane stress of a shell with shear."""
+    names = ("E_11", "E_22", "E_33", "E_12", "E_13", "E_23")
+    e11, e22, e33, e12, e13, e23 = sp.symbols(" ".join(names), real=True)
+    S = sp.Matrix([[e11, e12, e13], [e12, e22, e23], [e13, e23, e33]])
+    psi = law.energy(S, c)
+    if sp.degree(sp.expand(psi), e33) > 2:
+        raise ValueError(f"material law {law.name} is not quadratic in E_33: no closed transverse plane stress")
+    (solution,) = sp.solve(sp.diff(psi, e33), e33)
+    condensed = sp.expand(psi.xreplace({e33: solution}))
+    return condensed.xreplace({e11: E[0, 0], e22: E[1, 1], e12: E[0, 1], e13: E[0, 2], e23: E[1, 2]})

@@ -1,0 +1,146 @@
+"""plate3443_shear: Publication I's plate -- the fully-parameterized ANCF plate with linearized transverse shear
+(Matikainen 2009 thesis sec. 3.2, eq. 3.14-3.16), 4 nodes x (r, r_x, r_y, r_z), 48 coordinates.
+
+The coordinates and the mass are plate3443's: r = S e with the mid-surface r_0(x, y) incomplete cubic and the
+transverse gradient r_z(x, y) bilinear; the mass matrix is that interpolation's, constant -- the thesis's
+inconsistent kinematics: kinetic and strain energy use different descriptions. The strain energy uses
+
+    r = r_0 + z lambda t_3,   t_3 = R_s(gamma_xz^lin, gamma_yz^lin) n                              (3.14)
+
+with n = r_0,x x r_0,y / |r_0,x x r_0,y| the unit normal of the mid-surface and R_s the rotation that tilts it
+by the shear angles in the mid-surface frame (t_1 = r_0,x / |r_0,x|, t_2 = n x t_1; the thesis's "local
+coordination", against curvature locking):
+
+    t_3 = sin(a) t_1 - cos(a) sin(b) t_2 + cos(a) cos(b) n,   a = gamma_xz^lin, b = gamma_yz^lin.
+
+The shear angles are interpolated bilinearly from their nodal values (3.15; MITC4's idea with nodal values,
+against shear locking), gamma^lin = sum_i N_i gamma^(i), and the nodal values come from the nodal vectors (3.16):
+
+    shear_angle = exact:   sin gamma_xz = r_x . r_z / (|r_x| |r_z|),   sin gamma_yz = -r_y . r_z / (|r_y| |r_z|)
+    shear_angle = linear:  gamma_xz = r_x . r_z / (|rbar_x| |rbar_z|),  gamma_yz = -r_y . r_z / (|rbar_y| |rbar_z|)
+
+(the thesis's cheaper approximation r_x . r_z; scaled by the reference lengths so that it is an angle on any
+mesh, and with the sign of the exact definition, which the thesis's text drops). The normalization leaves the
+thickness stretch undefined, so it is taken from the original description (thesis: "the original description
+for kinematics"): lambda = |r_z(x, y)|, the length of the interpolated transverse gradient.
+
+The strain is the continuum one of that map: F_c = [r_0,x + z (lambda t_3)_,x, r_0,y + z (lambda t_3)_,y,
+lambda t_3] (the x- and y-derivatives of the director by the chain rule through the fields, shells.along),
+F = F_c Fbar_c^-1 with the same map of the reference, E = (F^T F - I)/2, so the interpolated reference (flat or
+curved, its fibres normal or not) is stress free. Option ``thickness``:
+
+    continuum  Psi(E) of the 3D law (the published element: thickness locking remains, E_33 is constant
+               through the thickness);
+    decoupled  the law's transverse plane stress (S_33 = 0 condensed, E_13 and E_23 kept) plus E E_33^2 / 2 of
+               the thickness stretch, so the Poisson coupling that causes thickness locking is gone while the
+               director length keeps its stiffness.
+
+No shear correction factor (the continuum's own transverse shear). Default quadrature 4 x 4 in the plane, 3
+through the thickness (Psi is quartic in z for a law quadratic in E).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..mechanics import green_strain, norm
+from ..shells import along, transverse_plane_stress
+from ..spec import ElementSpec, EnergyTerm
+from .plate3443 import CORNERS, MID_SURFACE
+
+_0, _h, _1 = sp.Integer(0), sp.Rational(1, 2), sp.Integer(1)
+#: the nodal vectors that give the nodal shear angles, at the corners
+_NODAL = ("r_x", "r_y", "r_z")
+
+
+def _bilinear(xi: sp.Expr, eta: sp.Expr) -> list[sp.Expr]:
+    """N_i of the corners (CORNERS order) at the parametric point (xi, eta) in [0, 1]^2."""
+    return [(1 - xi) * (1 - eta), xi * (1 - eta), xi * eta, (1 - xi) * eta]
+
+
+def _nodal_angles(r_x, r_y, r_z, rb_x, rb_y, rb_z, rule: str) -> tuple[sp.Expr, sp.Expr]:
+    """(gamma_xz, gamma_yz) of one node (eq. 3.16; ``rule`` exact or linear, module docstring)."""
+    if rule == "exact":
+        return (sp.asin(r_x.dot(r_z) / (norm(r_x) * norm(r_z))), -sp.asin(r_y.dot(r_z) / (norm(r_y) * norm(r_z))))
+    return r_x.dot(r_z) / (norm(rb_x) * norm(rb_z)), -r_y.dot(r_z) / (norm(rb_y) * norm(rb_z))
+
+
+def _covariant_gradient(r, z, angles, N, N_x, N_y, intermediate) -> sp.Matrix:
+    """F_c = [dr/dx, dr/dy, dr/dz] of r = r_0 + z lambda t_3 at height z (eq. 3.14), from the quantities
+    ``r(name)`` (current or reference), the nodal ``angles`` [(gamma_xz, gamma_yz)] and the bilinear N_i with
+    their physical derivatives. ``intermediate`` names what is differentiated once (derive's intermediates; the
+    identity for the reference): the norms |r_0,x|, |r_0,x x r_0,y|, lambda = |r_z| and their derivatives, and
+    the director lambda t_3 with its derivatives, all by the chain rule through the fields (shells.along)."""
+    g1, g2, g12 = r("r_x") - z * r("r_xz"), r("r_y") - z * r("r_yz"), r("r_xy") - z * r("r_xyz")
+    fields = {"g1": (g1, r("r_xx"), g12), "g2": (g2, g12, r("r_yy")), "rz": (r("r_z"), r("r_xz"), r("r_yz"))}
+    norms = {"s1": lambda f: norm(f["g1"]), "sN": lambda f: norm(f["g1"].cross(f["g2"])), "lam": lambda f: norm(f["rz"])}
+    for name, of in norms.items():
+        fields[name] = tuple(intermediate(along(of, fields, k)) for k in range(3))
+    for k, name in enumerate(("a", "b")):
+        fields[name] = tuple(sum((w[i] * angles[i][k] for i in range(4)), _0) for w in (N, N_x, N_y))
+
+    def director(f):
+        t1, n = f["g1"] / f["s1"], f["g1"].cross(f["g2"]) / f["sN"]
+        t2 = n.cross(t1)
+        a, b = f["a"], f["b"]
+        return f["lam"] * (sp.sin(a) * t1 - sp.cos(a) * sp.sin(b) * t2 + sp.cos(a) * sp.cos(b) * n)
+
+    d, d_x, d_y = (sp.Matrix([intermediate(c) for c in along(director, fields, k)]) for k in range(3))
+    return sp.Matrix.hstack(g1 + z * d_x, g2 + z * d_y, d)
+
+
+def shear_plate(ctx) -> sp.Expr:
+    rule = ctx.options["shear_angle"]
+    xi, eta = ctx.point("x"), ctx.point("y")
+    L, W = ctx.c["L"], ctx.c["W"]
+    z = ctx.c["T"] * ctx.point("z")
+    N = _bilinear(xi, eta)
+    N_x, N_y = [sp.diff(w, xi) / L for w in N], [sp.diff(w, eta) / W for w in N]
+
+    def nodal(r, rb, intermediate):
+        return [tuple(intermediate(g) for g in _nodal_angles(*(r(k, c) for k in _NODAL), *(rb(k, c) for k in _NODAL),
+                                                             rule)) for c in CORNERS]
+
+    angles = nodal(ctx.r, lambda k, c: ctx.rbar(k, c), ctx.intermediate)
+    Fc = _covariant_gradient(ctx.r, z, angles, N, N_x, N_y, ctx.intermediate)
+    angles_b = nodal(ctx.rbar, ctx.rbar, lambda g: g)
+    Jb = _covariant_gradient(ctx.rbar, z, angles_b, N, N_x, N_y, lambda g: g).applyfunc(ctx.ref)
+    det_b = Jb.det()
+    G = Jb.adjugate() / det_b
+    p_G = sp.Matrix(3, 3, [ctx.ref(G[i, j]) for i in range(3) for j in range(3)])
+    p_det = ctx.ref(det_b)
+    E = green_strain(Fc * p_G)
+    if ctx.options["thickness"] == "continuum":
+        return ctx.law.energy(E, ctx.c) * p_det
+    return (transverse_plane_stress(ctx.law, E, ctx.c) + ctx.c["E"] * E[2, 2] ** 2 / 2) * p_det
+
+
+SPEC = ElementSpec(
+    name="plate3443_shear",
+    title="Publication I's plate: fully-parameterized ANCF plate with linearized transverse shear",
+    reference="Matikainen (2009) thesis sec. 3.2 eq. 3.14-3.16 (Publication I); coordinates of Mikkola & Shabana "
+              "(2003)",
+    dm_code="3443",
+    dim=3,
+    directions=("x", "y", "z"),
+    domain=((_0, _1), (_0, _1), (-_h, _h)),
+    sizes=("L", "W", "T"),
+    nodes=CORNERS,
+    node_vectors=(("r", (0, 0, 0)), ("r_x", (1, 0, 0)), ("r_y", (0, 1, 0)), ("r_z", (0, 0, 1))),
+    basis=tuple((i, j, 0) for i, j in MID_SURFACE) + ((0, 0, 1), (1, 0, 1), (0, 1, 1), (1, 1, 1)),
+    params=(("L", "element length (x)"), ("W", "element width (y)"), ("T", "plate thickness (z)"),
+            ("E", "Young's modulus"), ("nu", "Poisson's ratio"), ("rho", "mass density")),
+    density_param="rho",
+    measure="L*W*T",
+    # at a point: the mid-surface's first and second derivatives (r_x - z r_xz, ...: r_z is bilinear, so r_xx
+    # and r_yy do not depend on z) and the transverse-gradient field r_z, r_xz, r_yz; at the corners: the nodal
+    # vectors of the shear angles
+    terms=(EnergyTerm("shear_plate", ((1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (0, 1, 1), (2, 0, 0), (1, 1, 0),
+                                      (0, 2, 0), (1, 1, 1)),
+                      (4, 4, 3), shear_plate, "Psi(E(r_0 + z lambda R_s n)) det Fbar_c",
+                      fixed=tuple((k, c) for c in CORNERS for k in ((1, 0, 0), (0, 1, 0), (0, 0, 1)))),),
+    options={"shear_angle": ("exact", "linear"), "thickness": ("continuum", "decoupled")},
+    measures=("green",),
+    default_law="svk",
+    prebuilt=({},),  # exact angles, continuum thickness, St. Venant-Kirchhoff; the rest compile on demand
+)
