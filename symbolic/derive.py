@@ -154,14 +154,25 @@ def cse_block(exprs: list[sp.Expr], prefix: str = "t", optimizations: str | None
 
 
 def _second_order(expr: sp.Expr, q: list[sp.Symbol], u: list[sp.Symbol], D: list[dict[int, sp.Symbol]],
-                  H: list[dict[tuple[int, int], sp.Symbol]], dense: bool = False
+                  H: list[dict[tuple[int, int], sp.Symbol]], dense: bool = False,
+                  named: list | None = None
                   ) -> tuple[dict[int, sp.Expr], dict[tuple[int, int], sp.Expr]]:
     """The non-zero gradient {j: g_j} and upper-triangle Hessian {(j, l): h_jl} of f(q, u) w.r.t. q, with the
     intermediates u_k(q) given by the symbols of their derivatives D[k][j] = du_k/dq_j and H[k][j, l] (chain
-    rule, derivative_blocks); ``dense``: every j and j <= l, zeros included."""
+    rule, derivative_blocks); ``dense``: every j and j <= l, zeros included. With a list ``named``, the second
+    partial derivatives f_,uq and f_,uu that are not atoms become symbols, their definitions appended to it: a
+    density whose Hessian sums many of them (the u-u products) then leaves CSE products of symbols, not of
+    expressions (plate3443_shear's psi: minutes -> seconds)."""
     zero = sp.Integer(0)
     n = len(q)
     used = [k for k, s in enumerate(u) if s in expr.free_symbols]
+
+    def name(e: sp.Expr, label: str) -> sp.Expr:
+        if named is None or e.is_Atom:
+            return e
+        named.append((_sym(label), e))
+        return named[-1][0]
+
     f_u = {k: sp.diff(expr, u[k]) for k in used}
     rows = range(n) if dense else sorted({j for j, v in enumerate(q) if v in expr.free_symbols}
                                          | {j for k in used for j in D[k]})
@@ -171,8 +182,11 @@ def _second_order(expr: sp.Expr, q: list[sp.Symbol], u: list[sp.Symbol], D: list
         g = direct[j] + sum((f_u[k] * D[k][j] for k in used if j in D[k]), zero)
         if dense or g != 0:
             grad[j] = g
-    f_uq = {k: {m: sp.diff(f_u[k], q[m]) for m in rows} for k in used}
-    f_uu = {k: {m: sp.diff(f_u[k], u[m]) for m in used} for k in used}
+    f_uq = {k: {m: name(sp.diff(f_u[k], q[m]), f"f_{u[k]}_q{m}") for m in rows} for k in used}
+    f_uu: dict[int, dict[int, sp.Expr]] = {k: {} for k in used}
+    for a, k in enumerate(used):
+        for i in used[a:]:
+            f_uu[k][i] = f_uu[i][k] = name(sp.diff(f_u[k], u[i]), f"f_{u[k]}_{u[i]}")
     hess = {}
     for a, j in enumerate(rows):
         if not dense and j not in grad:
@@ -244,7 +258,8 @@ def derivative_blocks(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Sym
         H.append({jm: _sym(f"{s}_{jm[0]}_{jm[1]}") for jm in hess_k})
         first_order += [(D[k][j], d) for j, d in grad_k.items()]
         second_order += [(H[k][jm], d) for jm, d in hess_k.items()]
-    grad_f, hess_f = _second_order(psi, q, u, D, H, dense=True)
+    partials: list[tuple[sp.Symbol, sp.Expr]] = []
+    grad_f, hess_f = _second_order(psi, q, u, D, H, dense=True, named=partials)
     grad, hess = list(grad_f.values()), list(hess_f.values())
 
     def block(defs: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr]) -> CseBlock:
@@ -254,7 +269,7 @@ def derivative_blocks(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Sym
                          *rest.temporaries), rest.outputs)
 
     return (block(list(inter), [psi]), block([*inter, *first_order], [psi, *grad]),
-            block([*inter, *first_order, *second_order], [psi, *grad, *hess]))
+            block([*inter, *first_order, *second_order, *partials], [psi, *grad, *hess]))
 
 
 class TermContext:

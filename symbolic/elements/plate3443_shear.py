@@ -68,24 +68,29 @@ def _nodal_angles(r_x, r_y, r_z, rb_x, rb_y, rb_z, rule: str) -> tuple[sp.Expr, 
 def _covariant_gradient(r, z, angles, N, N_x, N_y, intermediate) -> sp.Matrix:
     """F_c = [dr/dx, dr/dy, dr/dz] of r = r_0 + z lambda t_3 at height z (eq. 3.14), from the quantities
     ``r(name)`` (current or reference), the nodal ``angles`` [(gamma_xz, gamma_yz)] and the bilinear N_i with
-    their physical derivatives. ``intermediate`` names what is differentiated once (derive's intermediates; the
-    identity for the reference): the norms |r_0,x|, |r_0,x x r_0,y|, lambda = |r_z| and their derivatives, and
-    the director lambda t_3 with its derivatives, all by the chain rule through the fields (shells.along)."""
+    their physical derivatives. Every field below is (value, d/dx, d/dy), the derivatives by the chain rule
+    through the fields it is built of (shells.along), and each is named by ``intermediate`` (derive's
+    intermediates: differentiated once; the identity for the reference) -- the norms |r_0,x|, |r_0,x x r_0,y|
+    and lambda = |r_z|, the frame t_1, n, t_2 and the director lambda t_3."""
     g1, g2, g12 = r("r_x") - z * r("r_xz"), r("r_y") - z * r("r_yz"), r("r_xy") - z * r("r_xyz")
     fields = {"g1": (g1, r("r_xx"), g12), "g2": (g2, g12, r("r_yy")), "rz": (r("r_z"), r("r_xz"), r("r_yz"))}
-    norms = {"s1": lambda f: norm(f["g1"]), "sN": lambda f: norm(f["g1"].cross(f["g2"])), "lam": lambda f: norm(f["rz"])}
-    for name, of in norms.items():
-        fields[name] = tuple(intermediate(along(of, fields, k)) for k in range(3))
     for k, name in enumerate(("a", "b")):
         fields[name] = tuple(sum((w[i] * angles[i][k] for i in range(4)), _0) for w in (N, N_x, N_y))
-
-    def director(f):
-        t1, n = f["g1"] / f["s1"], f["g1"].cross(f["g2"]) / f["sN"]
-        t2 = n.cross(t1)
-        a, b = f["a"], f["b"]
-        return f["lam"] * (sp.sin(a) * t1 - sp.cos(a) * sp.sin(b) * t2 + sp.cos(a) * sp.cos(b) * n)
-
-    d, d_x, d_y = (sp.Matrix([intermediate(c) for c in along(director, fields, k)]) for k in range(3))
+    stages = (
+        ("s1", lambda f: norm(f["g1"])),
+        ("sN", lambda f: norm(f["g1"].cross(f["g2"]))),
+        ("lam", lambda f: norm(f["rz"])),
+        ("t1", lambda f: f["g1"] / f["s1"]),
+        ("n", lambda f: f["g1"].cross(f["g2"]) / f["sN"]),
+        ("t2", lambda f: f["n"].cross(f["t1"])),
+        ("d", lambda f: f["lam"] * (sp.sin(f["a"]) * f["t1"] - sp.cos(f["a"]) * sp.sin(f["b"]) * f["t2"]
+                                    + sp.cos(f["a"]) * sp.cos(f["b"]) * f["n"])),
+    )
+    for name, build in stages:
+        values = (along(build, fields, k) for k in range(3))
+        fields[name] = tuple(v.applyfunc(intermediate) if isinstance(v, sp.MatrixBase) else intermediate(v)
+                             for v in values)
+    d, d_x, d_y = fields["d"]
     return sp.Matrix.hstack(g1 + z * d_x, g2 + z * d_y, d)
 
 
