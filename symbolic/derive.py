@@ -344,6 +344,12 @@ class TermContext:
         self.intermediates.append((_sym(f"u{len(self.intermediates)}"), sp.sympify(expr)))
         return self.intermediates[-1][0]
 
+    def expanded(self, expr: sp.Expr) -> sp.Expr:
+        """``expr`` with the intermediates replaced by their definitions (the last first: it may use earlier)."""
+        for u, g in reversed(self.intermediates):
+            expr = expr.xreplace({u: g})
+        return expr
+
     def ref(self, expr: sp.Expr) -> sp.Symbol:
         """A point parameter computed once from the reference configuration; point parameters inside
         ``expr`` (e.g. ctx.point) are replaced by their own definitions."""
@@ -373,8 +379,7 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
     psi = symbolic_psi.xreplace(fold)
     q = ctx.q_symbols
     inter = [(u, g.xreplace(fold)) for u, g in ctx.intermediates]
-    for u, g in reversed(ctx.intermediates):  # later intermediates may use earlier ones
-        symbolic_psi = symbolic_psi.xreplace({u: g})
+    symbolic_psi = ctx.expanded(symbolic_psi)
     blocks = derivative_blocks(psi, q, inter)
     free = set().union(*(e.free_symbols for e in ctx.ref_exprs)) if ctx.ref_exprs else set()
     stray = {s for s in free if s.name.startswith("q[")}
