@@ -35,11 +35,14 @@ SIDE, YOUNG, PRESSURE = 1.0, 1.0e6, 1e-9
 SLENDERNESS = (10, 100, 1000)
 POISSON = (0.0, 0.3)
 MESHES = (2, 4, 8, 16)
-CASES = (  # (label, variant, law, quadrature)
-    ("plate3433 (Kirchhoff-Love), SVK", "plate3433", None, None),
-    ("plate3443 (fully parameterized), SVK", "plate3443", None, None),
-    ("plate3443, SVK, reduced 3 x 3 in the plane", "plate3443", None, {"continuum": [3, 3, 3]}),
-    ("plate3443, diagonal D (no Poisson coupling)", "plate3443", "diagonal", None),
+CASES = (  # (label, variant, options, law, quadrature)
+    ("plate3433 (Kirchhoff-Love), SVK", "plate3433", None, None, None),
+    ("plate3443 (fully parameterized), SVK", "plate3443", None, None, None),
+    ("plate3443, SVK, reduced 3 x 3 in the plane", "plate3443", None, None, {"continuum": [3, 3, 3]}),
+    ("plate3443, diagonal D (no Poisson coupling)", "plate3443", None, "diagonal", None),
+    ("plate3443_shear (Publication I), SVK", "plate3443_shear", None, None, None),
+    ("plate3443_shear, r_x . r_z angles", "plate3443_shear", {"shear_angle": "linear"}, None, None),
+    ("plate3443_shear, decoupled thickness", "plate3443_shear", {"thickness": "decoupled"}, None, None),
 )
 
 
@@ -58,8 +61,8 @@ def reference(h: float, nu: float) -> tuple[str, float]:
     return name, float(np.sum(16 * PRESSURE / (np.pi**2 * m * n) * sign * shear / (D * alpha2**2)))
 
 
-def centre_deflection(variant: str, law: str | None, quadrature, n: int, h: float, nu: float) -> float:
-    element = ElementType(variant, law=law, quadrature=quadrature)
+def centre_deflection(variant: str, options, law: str | None, quadrature, n: int, h: float, nu: float) -> float:
+    element = ElementType(variant, options, law=law, quadrature=quadrature)
     mesh = surface.surface_mesh(element, surface.rectangle(SIDE, SIDE), n, n, h, Material(YOUNG, nu, 1.0, law))
     fixed = np.zeros(mesh.n_dof, bool)
     for edge in surface.EDGES:
@@ -93,8 +96,8 @@ def main(argv: list[str] | None = None) -> int:
                       "| variant | " + " | ".join(f"{n} x {n}" for n in MESHES) + " |",
                       "| --- |" + " ---: |" * len(MESHES)]
             ax = axes[row, col]
-            for label, variant, law, quadrature in CASES:
-                ratios = [centre_deflection(variant, law, quadrature, n, h, nu) / w_ref for n in MESHES]
+            for label, variant, options, law, quadrature in CASES:
+                ratios = [centre_deflection(variant, options, law, quadrature, n, h, nu) / w_ref for n in MESHES]
                 print(f"a/h = {slender}, nu = {nu}: {label}: " + " ".join(f"{r:.5f}" for r in ratios), flush=True)
                 lines.append(f"| {label} | " + " | ".join(f"{r:.5f}" for r in ratios) + " |")
                 ax.semilogx(MESHES, ratios, "o-", label=label, base=2)

@@ -155,14 +155,15 @@ def cse_block(exprs: list[sp.Expr], prefix: str = "t", optimizations: str | None
 
 def _second_order(expr: sp.Expr, q: list[sp.Symbol], u: list[sp.Symbol], D: list[dict[int, sp.Symbol]],
                   H: list[dict[tuple[int, int], sp.Symbol]], dense: bool = False,
-                  named: list | None = None
+                  named: list | None = None, tag: str = "f"
                   ) -> tuple[dict[int, sp.Expr], dict[tuple[int, int], sp.Expr]]:
     """The non-zero gradient {j: g_j} and upper-triangle Hessian {(j, l): h_jl} of f(q, u) w.r.t. q, with the
     intermediates u_k(q) given by the symbols of their derivatives D[k][j] = du_k/dq_j and H[k][j, l] (chain
     rule, derivative_blocks); ``dense``: every j and j <= l, zeros included. With a list ``named``, the second
-    partial derivatives f_,uq and f_,uu that are not atoms become symbols, their definitions appended to it: a
-    density whose Hessian sums many of them (the u-u products) then leaves CSE products of symbols, not of
-    expressions (plate3443_shear's psi: minutes -> seconds)."""
+    partial derivatives f_,uq and f_,uu and the products W = f_,uu Du/dq that are not atoms become symbols,
+    their definitions appended to it: the u-u part of the Hessian is then D^T W, one product per used u and
+    entry instead of one per pair of them, and CSE sees products of symbols, not of expressions; ``tag`` makes
+    their names unique to f."""
     zero = sp.Integer(0)
     n = len(q)
     used = [k for k, s in enumerate(u) if s in expr.free_symbols]
@@ -182,11 +183,14 @@ def _second_order(expr: sp.Expr, q: list[sp.Symbol], u: list[sp.Symbol], D: list
         g = direct[j] + sum((f_u[k] * D[k][j] for k in used if j in D[k]), zero)
         if dense or g != 0:
             grad[j] = g
-    f_uq = {k: {m: name(sp.diff(f_u[k], q[m]), f"f_{u[k]}_q{m}") for m in rows} for k in used}
+    f_uq = {k: {m: name(sp.diff(f_u[k], q[m]), f"{tag}_{u[k]}_q{m}") for m in rows} for k in used}
     f_uu: dict[int, dict[int, sp.Expr]] = {k: {} for k in used}
     for a, k in enumerate(used):
         for i in used[a:]:
-            f_uu[k][i] = f_uu[i][k] = name(sp.diff(f_u[k], u[i]), f"f_{u[k]}_{u[i]}")
+            f_uu[k][i] = f_uu[i][k] = name(sp.diff(f_u[k], u[i]), f"{tag}_{u[k]}_{u[i]}")
+    # the u-u part sum_ki f_,uk,ui Du_k/dq_j Du_i/dq_m as D^T (f_uu D): W[k][m] = sum_i f_,uk,ui Du_i/dq_m first
+    W = {k: {m: name(sum((f_uu[k][i] * D[i][m] for i in used if m in D[i]), zero), f"{tag}_w{u[k]}_q{m}")
+             for m in rows} for k in used}
     hess = {}
     for a, j in enumerate(rows):
         if not dense and j not in grad:
@@ -197,7 +201,7 @@ def _second_order(expr: sp.Expr, q: list[sp.Symbol], u: list[sp.Symbol], D: list
                 h += f_uq[k][m] * D[k].get(j, zero) + f_uq[k][j] * D[k].get(m, zero)
                 h += f_u[k] * H[k].get((j, m), zero)
                 if j in D[k]:
-                    h += sum((f_uu[k][i] * D[k][j] * D[i][m] for i in used if m in D[i]), zero)
+                    h += D[k][j] * W[k][m]
             if dense or h != 0:
                 hess[j, m] = h
     return grad, hess
@@ -253,13 +257,13 @@ def derivative_blocks(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Sym
     H: list[dict[tuple[int, int], sp.Symbol]] = []
     first_order, second_order = [], []
     for k, (s, g) in enumerate(inter):
-        grad_k, hess_k = _second_order(g, q, u[:k], D, H)
+        grad_k, hess_k = _second_order(g, q, u[:k], D, H, named=second_order, tag=f"{s}d")
         D.append({j: _sym(f"{s}_{j}") for j in grad_k})
         H.append({jm: _sym(f"{s}_{jm[0]}_{jm[1]}") for jm in hess_k})
         first_order += [(D[k][j], d) for j, d in grad_k.items()]
         second_order += [(H[k][jm], d) for jm, d in hess_k.items()]
     partials: list[tuple[sp.Symbol, sp.Expr]] = []
-    grad_f, hess_f = _second_order(psi, q, u, D, H, dense=True, named=partials)
+    grad_f, hess_f = _second_order(psi, q, u, D, H, dense=True, named=partials, tag="psid")
     grad, hess = list(grad_f.values()), list(hess_f.values())
 
     def block(defs: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr]) -> CseBlock:

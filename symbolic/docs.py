@@ -477,11 +477,43 @@ def _shell_measures(spec: ElementSpec, opts: dict[str, str], law: str | None) ->
         r"\lVert \bar{\mathbf{r}}_{x} \times \bar{\mathbf{r}}_{y} \rVert")
 
 
+def _shear_plate_measures(spec: ElementSpec, opts: dict[str, str], law: str | None) -> list[str]:
+    """Publication I's plate by its definitions (plate3443_shear: eq. 3.14-3.16 of the thesis), per option set:
+    the nodal shear angles, their bilinear interpolation, the director in the mid-surface frame, and the law."""
+    if opts["shear_angle"] == "exact":
+        angles = (r"\sin \gamma_{xz}^{(i)} &= \frac{\mathbf{r}_x^{(i)} \cdot \mathbf{r}_z^{(i)}}"
+                  r"{\lVert \mathbf{r}_x^{(i)} \rVert \lVert \mathbf{r}_z^{(i)} \rVert}, \qquad "
+                  r"\sin \gamma_{yz}^{(i)} = -\frac{\mathbf{r}_y^{(i)} \cdot \mathbf{r}_z^{(i)}}"
+                  r"{\lVert \mathbf{r}_y^{(i)} \rVert \lVert \mathbf{r}_z^{(i)} \rVert}")
+    else:
+        angles = (r"\gamma_{xz}^{(i)} &= \frac{\mathbf{r}_x^{(i)} \cdot \mathbf{r}_z^{(i)}}"
+                  r"{\lVert \bar{\mathbf{r}}_x^{(i)} \rVert \lVert \bar{\mathbf{r}}_z^{(i)} \rVert}, \qquad "
+                  r"\gamma_{yz}^{(i)} = -\frac{\mathbf{r}_y^{(i)} \cdot \mathbf{r}_z^{(i)}}"
+                  r"{\lVert \bar{\mathbf{r}}_y^{(i)} \rVert \lVert \bar{\mathbf{r}}_z^{(i)} \rVert}")
+    name = law or ""
+    psi = (rf"\Psi_{{\mathrm{{{name}}}}}(\mathbf{{E}})" if opts["thickness"] == "continuum" else
+           rf"\Psi^{{S_{{33}} = 0}}_{{\mathrm{{{name}}}}}(\mathbf{{E}}) + \tfrac{{1}}{{2}} E\, E_{{33}}^2")
+    return _math(
+        angles,
+        r"a &= \sum_{i=1}^4 N^{(i)} \gamma_{xz}^{(i)}, \qquad b = \sum_{i=1}^4 N^{(i)} \gamma_{yz}^{(i)} "
+        r"\quad (N^{(i)} \text{ bilinear})",
+        r"\mathbf{t}_1 &= \frac{\mathbf{r}_{0,x}}{\lVert \mathbf{r}_{0,x} \rVert}, \qquad \mathbf{n} = "
+        r"\frac{\mathbf{r}_{0,x} \times \mathbf{r}_{0,y}}{\lVert \mathbf{r}_{0,x} \times \mathbf{r}_{0,y} "
+        r"\rVert}, \qquad \mathbf{t}_2 = \mathbf{n} \times \mathbf{t}_1, \qquad \lambda = \lVert "
+        r"\mathbf{r}_z \rVert",
+        r"\mathbf{d} &= \lambda \left( \sin a\, \mathbf{t}_1 - \cos a \sin b\, \mathbf{t}_2 + \cos a "
+        r"\cos b\, \mathbf{n} \right), \qquad \mathbf{r} = \mathbf{r}_0 + z\, \mathbf{d}",
+        r"\mathbf{F} &= [\mathbf{r}_{0,x} + z \mathbf{d}_{,x}\ \ \mathbf{r}_{0,y} + z \mathbf{d}_{,y}\ \ "
+        r"\mathbf{d}]\, \bar{\mathbf{F}}_c^{-1}, \qquad \mathbf{E} = \tfrac{1}{2} (\mathbf{F}^T \mathbf{F} - "
+        r"\mathbf{I})",
+        rf"\psi_{{\mathrm{{shear\_plate}}}} &= {psi} \det \bar{{\mathbf{{F}}}}_c")
+
+
 _MEASURES: dict[str, Callable[[ElementSpec, dict[str, str], str | None], list[str]]] = {
     "cable2d": _cable_measures, "cable3d": _cable3d_measures, "beam2d_full": _beam_measures,
     "beam3243": _beam_measures, "beam3333": _beam_measures, "beam2d_linear": _linear_beam_measures,
     "beam2d_svq": _svq_measures, "cable2d_shear": _cable_shear_measures, "plate3443": _beam_measures,
-    "plate3433": _shell_measures}
+    "plate3433": _shell_measures, "plate3443_shear": _shear_plate_measures}
 def _geb_kinematics(spec: ElementSpec) -> list[str]:
     """The Reissner strains of a geometrically exact beam, from the variant's own strains()."""
     geb = importlib.import_module(f"{elements.__name__}.geb2d")
@@ -498,7 +530,7 @@ _KINEMATICS: dict[str, Callable[[ElementSpec], list[str]]] = {
     "beam2d_linear": _linear_beam_kinematics, "beam2d_svq": _svq_kinematics, "plate3443": _beam_kinematics}
 # terms the measures above already show compactly
 _COMPACT = {"beam2d_full": {"continuum", "poisson"}, "beam3243": {"continuum"}, "beam3333": {"continuum"},
-            "plate3443": {"continuum"}, "plate3433": {"shell"},
+            "plate3443": {"continuum"}, "plate3433": {"shell"}, "plate3443_shear": {"shear_plate"},
             "cable3d": {"bending"}, "beam2d_linear": {"axial", "transverse", "shear"},
             "beam2d_svq": {"axial", "bending", "shear", "shear_direct", "transverse"}, "cable2d_shear": {"elastic"}}
 

@@ -30,7 +30,7 @@ def test_every_law_is_found_once_and_every_continuum_variant_pairs_with_all_of_i
         assert spec.laws == expected and set(spec.laws) == (set(green) if spec.measures else set())
         assert variant_info(name).laws == spec.laws  # what the runtime reads is what the derivation emitted
     assert [n for n in VARIANTS if get_spec(n).laws] == ["beam2d_full", "beam2d_linear", "beam3243", "beam3333",
-                                                        "plate3433", "plate3443"]
+                                                        "plate3433", "plate3443", "plate3443_shear"]
 
 
 def test_plane_stress_is_the_condensed_3d_law():

@@ -140,7 +140,7 @@ def _rotation(axis, angle):
     return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
 
 
-@pytest.mark.parametrize("variant", ["plate3433", "plate3443"])
+@pytest.mark.parametrize("variant", ["plate3433", "plate3443", "plate3443_shear"])
 def test_rotated_plate_gives_the_same_answer(variant):
     """A clamped strip bent into large deflection by a tip force: the same problem placed in another plane
     gives the same displacements, turned, to 1e-10."""
@@ -167,7 +167,7 @@ CURVED = {
 }
 
 
-@pytest.mark.parametrize("variant", ["plate3433", "plate3443"])
+@pytest.mark.parametrize("variant", ["plate3433", "plate3443", "plate3443_shear"])
 @pytest.mark.parametrize("kind", sorted(CURVED))
 def test_curved_references_are_stress_free(variant, kind):
     mesh = surface.surface_mesh(ElementType(variant), CURVED[kind](), 8, 3, 0.02, Material(E, NU, RHO))

@@ -203,9 +203,9 @@ they act at full value from t = 0 (dead loads; a moment follows its node's rotat
 SURFACES_TEXT = """
 ### Plates and shells
 
-A surface element (`plate3433`, `plate3443`) takes a surface `[geometry]` (rectangle, annulus, cylinder or
-sphere), `[mesh] elements = [n_x, n_y]` and `[section] thickness`; a beam takes a line or an arc, one count
-and a `shape`. Mixing them is an error naming the key (`[geometry.kind]`, `[mesh.elements]`,
+A surface element (`plate3433`, `plate3443`, `plate3443_shear`) takes a surface `[geometry]` (rectangle,
+annulus, cylinder or sphere), `[mesh] elements = [n_x, n_y]` and `[section] thickness`; a beam takes a line or
+an arc, one count and a `shape`. Mixing them is an error naming the key (`[geometry.kind]`, `[mesh.elements]`,
 `[section.shape]` or `[section.thickness]`). The surface's parameters u (along the mesh's x) and v (along y)
 are lengths from 0 to its sides a and b: a rectangle's a and b; an annulus' inner arc `inner` × angle and its
 width `outer` − `inner`; a cylinder's arc `radius` × angle and its `length`; a sphere's equatorial arc
