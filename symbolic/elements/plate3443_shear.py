@@ -65,14 +65,14 @@ def _nodal_angles(r_x, r_y, r_z, rb_x, rb_y, rb_z, rule: str) -> tuple[sp.Expr, 
     return r_x.dot(r_z) / (norm(rb_x) * norm(rb_z)), -r_y.dot(r_z) / (norm(rb_y) * norm(rb_z))
 
 
-def _covariant_gradient(r, z, angles, N, N_x, N_y, intermediate) -> sp.Matrix:
+def _director_fields(r, angles, N, N_x, N_y, intermediate):
     """F_c = [dr/dx, dr/dy, dr/dz] of r = r_0 + z lambda t_3 at height z (eq. 3.14), from the quantities
     ``r(name)`` (current or reference), the nodal ``angles`` [(gamma_xz, gamma_yz)] and the bilinear N_i with
     their physical derivatives. Every field below is (value, d/dx, d/dy), the derivatives by the chain rule
     through the fields it is built of (shells.along), and each is named by ``intermediate`` (derive's
     intermediates: differentiated once; the identity for the reference) -- the norms |r_0,x|, |r_0,x x r_0,y|
     and lambda = |r_z|, the frame t_1, n, t_2 and the director lambda t_3."""
-    g1, g2, g12 = r("r_x") - z * r("r_xz"), r("r_y") - z * r("r_yz"), r("r_xy") - z * r("r_xyz")
+    g1, g2, g12 = r("r_x"), r("r_y"), r("r_xy")
     fields = {"g1": (g1, r("r_xx"), g12), "g2": (g2, g12, r("r_yy")), "rz": (r("r_z"), r("r_xz"), r("r_yz"))}
     for k, name in enumerate(("a", "b")):
         fields[name] = tuple(sum((w[i] * angles[i][k] for i in range(4)), _0) for w in (N, N_x, N_y))
@@ -90,15 +90,13 @@ def _covariant_gradient(r, z, angles, N, N_x, N_y, intermediate) -> sp.Matrix:
         values = (along(build, fields, k) for k in range(3))
         fields[name] = tuple(v.applyfunc(intermediate) if isinstance(v, sp.MatrixBase) else intermediate(v)
                              for v in values)
-    d, d_x, d_y = fields["d"]
-    return sp.Matrix.hstack(g1 + z * d_x, g2 + z * d_y, d)
+    return (g1, g2, *fields["d"])
 
 
 def shear_plate(ctx) -> sp.Expr:
     rule = ctx.options["shear_angle"]
     xi, eta = ctx.point("x"), ctx.point("y")
     L, W = ctx.c["L"], ctx.c["W"]
-    z = ctx.c["T"] * ctx.point("z")
     N = _bilinear(xi, eta)
     N_x, N_y = [sp.diff(w, xi) / L for w in N], [sp.diff(w, eta) / W for w in N]
 
@@ -107,17 +105,28 @@ def shear_plate(ctx) -> sp.Expr:
                                                              rule)) for c in CORNERS]
 
     angles = nodal(ctx.r, lambda k, c: ctx.rbar(k, c), ctx.intermediate)
-    Fc = _covariant_gradient(ctx.r, z, angles, N, N_x, N_y, ctx.intermediate)
+    g1, g2, d, d_x, d_y = _director_fields(ctx.r, angles, N, N_x, N_y, ctx.intermediate)
     angles_b = nodal(ctx.rbar, ctx.rbar, lambda g: g)
-    Jb = _covariant_gradient(ctx.rbar, z, angles_b, N, N_x, N_y, lambda g: g).applyfunc(ctx.ref)
-    det_b = Jb.det()
-    G = Jb.adjugate() / det_b
-    p_G = sp.Matrix(3, 3, [ctx.ref(G[i, j]) for i in range(3) for j in range(3)])
-    p_det = ctx.ref(det_b)
-    E = green_strain(Fc * p_G)
-    if ctx.options["thickness"] == "continuum":
-        return ctx.law.energy(E, ctx.c) * p_det
-    return (transverse_plane_stress(ctx.law, E, ctx.c) + ctx.c["E"] * E[2, 2] ** 2 / 2) * p_det
+    b1, b2, db, db_x, db_y = _director_fields(ctx.rbar, angles_b, N, N_x, N_y, lambda g: g)
+    zeta = sp.Symbol("zeta", real=True)
+    points = sp.solve(sp.legendre(3, 2 * zeta), zeta)
+    psi = _0
+    for zk in points:
+        lagrange = sp.Mul(*[(zeta - zo) / (zk - zo) for zo in points if zo != zk])
+        w = sp.integrate(lagrange, (zeta, -_h, _h))
+        z = ctx.c["T"] * zk
+        Fc = sp.Matrix.hstack(g1 + z * d_x, g2 + z * d_y, d)
+        Jb = sp.Matrix.hstack(b1 + z * db_x, b2 + z * db_y, db).applyfunc(ctx.ref)
+        det_b = Jb.det()
+        G = Jb.adjugate() / det_b
+        p_G = sp.Matrix(3, 3, [ctx.ref(G[i, j]) for i in range(3) for j in range(3)])
+        p_det = ctx.ref(det_b)
+        E = green_strain(Fc * p_G)
+        if ctx.options["thickness"] == "continuum":
+            psi += w * ctx.law.energy(E, ctx.c) * p_det
+        else:
+            psi += w * (transverse_plane_stress(ctx.law, E, ctx.c) + ctx.c["E"] * E[2, 2] ** 2 / 2) * p_det
+    return psi
 
 
 SPEC = ElementSpec(
@@ -141,8 +150,8 @@ SPEC = ElementSpec(
     # and r_yy do not depend on z) and the transverse-gradient field r_z, r_xz, r_yz; at the corners: the nodal
     # vectors of the shear angles
     terms=(EnergyTerm("shear_plate", ((1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (0, 1, 1), (2, 0, 0), (1, 1, 0),
-                                      (0, 2, 0), (1, 1, 1)),
-                      (4, 4, 3), shear_plate, "Psi(E(r_0 + z lambda R_s n)) det Fbar_c",
+                                      (0, 2, 0)),
+                      (4, 4, 1), shear_plate, "Psi(E(r_0 + z lambda R_s n)) det Fbar_c",
                       fixed=tuple((k, c) for c in CORNERS for k in ((1, 0, 0), (0, 1, 0), (0, 0, 1)))),),
     options={"shear_angle": ("exact", "linear"), "thickness": ("continuum", "decoupled")},
     measures=("green",),
