@@ -153,60 +153,6 @@ def cse_block(exprs: list[sp.Expr], prefix: str = "t", optimizations: str | None
     return CseBlock(tuple(temps), tuple(reduced))
 
 
-def _second_order(expr: sp.Expr, q: list[sp.Symbol], u: list[sp.Symbol], D: list[dict[int, sp.Symbol]],
-                  H: list[dict[tuple[int, int], sp.Symbol]], dense: bool = False,
-                  named: list | None = None, tag: str = "f"
-                  ) -> tuple[dict[int, sp.Expr], dict[tuple[int, int], sp.Expr]]:
-    """The non-zero gradient {j: g_j} and upper-triangle Hessian {(j, l): h_jl} of f(q, u) w.r.t. q, with the
-    intermediates u_k(q) given by the symbols of their derivatives D[k][j] = du_k/dq_j and H[k][j, l] (chain
-    rule, derivative_blocks); ``dense``: every j and j <= l, zeros included. With a list ``named``, the second
-    partial derivatives f_,uq and f_,uu and the products W = f_,uu Du/dq that are not atoms become symbols,
-    their definitions appended to it: the u-u part of the Hessian is then D^T W, one product per used u and
-    entry instead of one per pair of them, and CSE sees products of symbols, not of expressions; ``tag`` makes
-    their names unique to f."""
-    zero = sp.Integer(0)
-    n = len(q)
-    used = [k for k, s in enumerate(u) if s in expr.free_symbols]
-
-    def name(e: sp.Expr, label: str) -> sp.Expr:
-        if named is None or e.is_Atom:
-            return e
-        named.append((_sym(label), e))
-        return named[-1][0]
-
-    f_u = {k: sp.diff(expr, u[k]) for k in used}
-    rows = range(n) if dense else sorted({j for j, v in enumerate(q) if v in expr.free_symbols}
-                                         | {j for k in used for j in D[k]})
-    grad, direct = {}, {}
-    for j in rows:
-        direct[j] = sp.diff(expr, q[j])
-        g = direct[j] + sum((f_u[k] * D[k][j] for k in used if j in D[k]), zero)
-        if dense or g != 0:
-            grad[j] = g
-    f_uq = {k: {m: name(sp.diff(f_u[k], q[m]), f"{tag}_{u[k]}_q{m}") for m in rows} for k in used}
-    f_uu: dict[int, dict[int, sp.Expr]] = {k: {} for k in used}
-    for a, k in enumerate(used):
-        for i in used[a:]:
-            f_uu[k][i] = f_uu[i][k] = name(sp.diff(f_u[k], u[i]), f"{tag}_{u[k]}_{u[i]}")
-    # the u-u part sum_ki f_,uk,ui Du_k/dq_j Du_i/dq_m as D^T (f_uu D): W[k][m] = sum_i f_,uk,ui Du_i/dq_m first
-    W = {k: {m: name(sum((f_uu[k][i] * D[i][m] for i in used if m in D[i]), zero), f"{tag}_w{u[k]}_q{m}")
-             for m in rows} for k in used}
-    hess = {}
-    for a, j in enumerate(rows):
-        if not dense and j not in grad:
-            continue
-        for m in rows[a:]:
-            h = sp.diff(direct[j], q[m])
-            for k in used:
-                h += f_uq[k][m] * D[k].get(j, zero) + f_uq[k][j] * D[k].get(m, zero)
-                h += f_u[k] * H[k].get((j, m), zero)
-                if j in D[k]:
-                    h += D[k][j] * W[k][m]
-            if dense or h != 0:
-                hess[j, m] = h
-    return grad, hess
-
-
 def _ordered(items: list[tuple[sp.Symbol, sp.Expr]]) -> list[tuple[sp.Symbol, sp.Expr]]:
     """The assignments in their given order, except that one waits until the symbols it uses that are
     assigned in ``items`` are (a stable topological order: CSE of nested intermediates hoists temporaries that
@@ -235,45 +181,118 @@ def _ordered(items: list[tuple[sp.Symbol, sp.Expr]]) -> list[tuple[sp.Symbol, sp
     return out
 
 
+def _reverse(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol, sp.Expr]], hessian: bool
+             ) -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr],
+                        list[sp.Expr]]:
+    """psi's gradient w.r.t. q (and with ``hessian`` its upper-triangle Hessian, row-major), by reverse mode.
+
+    The accumulation runs through the intermediates u_k = g_k(q, u_<k), last first (second-order adjoints,
+    the "edge pushing" of Gower & Mello, Optim. Methods Softw. 27, 2012). With a = dpsi/dv and H = d2psi/dv dw
+    over the variables v still free, eliminating u_k (its arguments x, y; w any variable) adds
+
+        a_x += a_k g_k,x,     H_xw += H_kw g_k,x  (twice for w = x),     H_xy += H_kk g_k,x g_k,y + a_k g_k,xy
+
+    so the work is the arguments of each u_k times the variables it is coupled with: the forward chain rule
+    instead carries every u_k's full Hessian in q, dense once a u_k depends on many q (a director through
+    nodal angles). Returns the local partial derivatives (psi's and each g_k's, to be CSE'd with the
+    intermediates), the accumulations in order (products and sums of symbols), and the gradient and Hessian
+    expressions."""
+    zero = sp.Integer(0)
+    order = {v: i for i, v in enumerate([*q, *(s for s, _ in inter)])}
+    partials: list[tuple[sp.Symbol, sp.Expr]] = []
+    pushes: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def named(e: sp.Expr, label: str, into: list) -> sp.Expr:
+        if e.is_Atom:
+            return e
+        into.append((_sym(label), e))
+        return into[-1][0]
+
+    def local(g: sp.Expr, tag: str) -> tuple[dict, dict]:
+        args = sorted((v for v in g.free_symbols if v in order), key=order.__getitem__)
+        first = {x: sp.diff(g, x) for x in args}
+        first = {x: d for x, d in first.items() if d != 0}
+        second = {}
+        if hessian:
+            keys = list(first)
+            for i, x in enumerate(keys):
+                for y in keys[i:]:
+                    d = sp.diff(first[x], y)
+                    if d != 0:
+                        second[x, y] = named(d, f"{tag}_{order[x]}_{order[y]}", partials)
+        return {x: named(d, f"{tag}_{order[x]}", partials) for x, d in first.items()}, second
+
+    adj, H2 = local(psi, "f")
+    adj = dict(adj)
+    H: dict[sp.Symbol, dict[sp.Symbol, sp.Expr]] = {}
+
+    def add(x: sp.Symbol, y: sp.Symbol, inc: sp.Expr) -> None:
+        e = H.setdefault(x, {}).get(y, zero) + inc
+        H[x][y] = e
+        H.setdefault(y, {})[x] = e
+
+    for (x, y), d in H2.items():
+        add(x, y, d)
+    for k in reversed(range(len(inter))):
+        uk, gk = inter[k]
+        a_k = named(adj.pop(uk, zero), f"a_{uk}", pushes)
+        row = H.pop(uk, {})
+        for w in row:
+            if w != uk:
+                del H[w][uk]
+        h_kk = named(row.pop(uk, zero), f"h_{uk}_{uk}", pushes)
+        row = {w: named(e, f"h_{uk}_{order[w]}", pushes) for w, e in row.items() if e != 0}
+        if a_k == 0 and h_kk == 0 and not row:
+            continue
+        g_x, g_xy = local(gk, f"{uk}d")
+        for x, d in g_x.items():
+            if a_k != 0:
+                adj[x] = adj.get(x, zero) + a_k * d
+            for w, e in row.items():
+                add(x, w, (2 if w == x else 1) * e * d)
+        if h_kk != 0:
+            hg = {x: named(h_kk * d, f"hg_{uk}_{order[x]}", pushes) for x, d in g_x.items()}
+            keys = list(g_x)
+            for i, x in enumerate(keys):
+                for y in keys[i:]:
+                    add(x, y, hg[x] * g_x[y])
+        if a_k != 0:
+            for (x, y), d in g_xy.items():
+                add(x, y, a_k * d)
+    n = len(q)
+    grad = [adj.get(v, zero) for v in q]
+    hess = [H.get(q[i], {}).get(q[j], zero) for i in range(n) for j in range(i, n)] if hessian else []
+    return partials, pushes, grad, hess
+
+
+def _head(defs: list[tuple[sp.Symbol, sp.Expr]]) -> CseBlock:
+    """The definitions ``defs`` (symbol, expression; intermediates and their derivatives) CSE'd together, without
+    "basic" pre-optimizations, as assignments in a dependency order."""
+    head = cse_block([g for _, g in defs], prefix="s", optimizations=None)
+    return CseBlock(tuple(_ordered([*head.temporaries, *zip([s for s, _ in defs], head.outputs)])), ())
+
+
 def derivative_blocks(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol, sp.Expr]]
                       ) -> tuple[CseBlock, CseBlock, CseBlock]:
     """Straight-line code for [psi], [psi, g] and [psi, g, h] (g = dpsi/dq, h its upper triangle, row-major).
     Without intermediates: differentiate psi and CSE. With intermediates u_i = g_i(q, u_<i) (each may use the
-    earlier ones) and psi = f(q, u), by the chain rule, intermediate by intermediate (forward mode),
-        Du_i/dq_j = g_i,j + g_i,k Du_k/dq_j,
-        D2u_i/dq_j dq_l = g_i,jl + g_i,kl Du_k/dq_j + g_i,kj Du_k/dq_l + g_i,km Du_k/dq_j Du_m/dq_l
-                          + g_i,k D2u_k/dq_j dq_l
-    (subscripts after the comma: partial derivatives by q_j and u_k), each non-zero entry a symbol, and psi's
-    gradient and Hessian the same way: the g_i and their derivatives are one CSE'd block ahead of the rest, so
-    a quantity used many times (a normal, an invariant, a director) is differentiated once. These blocks skip
-    CSE's "basic" pre-optimizations: on plate3433 they cost 25 of its 36 s and gave 30 % more operations."""
+    earlier ones) and psi = f(q, u): the local partial derivatives of f and of each g_i, CSE'd in one block with
+    the g_i (without CSE's "basic" pre-optimizations: on plate3433 they cost 25 of its 36 s and gave 30 % more
+    operations), then the reverse accumulation of ``_reverse``, so that a quantity used many times (a normal,
+    a director, a strain) is differentiated once, by its own arguments only."""
     if not inter:
         n = len(q)
         grad = [sp.diff(psi, v) for v in q]
         hess = [sp.diff(grad[i], q[j]) for i in range(n) for j in range(i, n)]
         return cse_block([psi]), cse_block([psi, *grad]), cse_block([psi, *grad, *hess])
-    u = [s for s, _ in inter]
-    D: list[dict[int, sp.Symbol]] = []
-    H: list[dict[tuple[int, int], sp.Symbol]] = []
-    first_order, second_order = [], []
-    for k, (s, g) in enumerate(inter):
-        grad_k, hess_k = _second_order(g, q, u[:k], D, H, named=second_order, tag=f"{s}d")
-        D.append({j: _sym(f"{s}_{j}") for j in grad_k})
-        H.append({jm: _sym(f"{s}_{jm[0]}_{jm[1]}") for jm in hess_k})
-        first_order += [(D[k][j], d) for j, d in grad_k.items()]
-        second_order += [(H[k][jm], d) for jm, d in hess_k.items()]
-    partials: list[tuple[sp.Symbol, sp.Expr]] = []
-    grad_f, hess_f = _second_order(psi, q, u, D, H, dense=True, named=partials, tag="psid")
-    grad, hess = list(grad_f.values()), list(hess_f.values())
-
-    def block(defs: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr]) -> CseBlock:
-        head = cse_block([g for _, g in defs], prefix="s", optimizations=None)
-        rest = cse_block(exprs, optimizations=None)
-        return CseBlock((*_ordered([*head.temporaries, *zip([s for s, _ in defs], head.outputs)]),
-                         *rest.temporaries), rest.outputs)
-
-    return (block(list(inter), [psi]), block([*inter, *first_order], [psi, *grad]),
-            block([*inter, *first_order, *second_order, *partials], [psi, *grad, *hess]))
+    first = cse_block([psi], optimizations=None)
+    blocks = [CseBlock((*_head(list(inter)).temporaries, *first.temporaries), first.outputs)]
+    for hessian in (False, True):
+        partials, pushes, grad, hess = _reverse(psi, q, inter, hessian)
+        rest = cse_block([psi, *grad, *hess], optimizations=None)
+        blocks.append(CseBlock((*_head([*inter, *partials]).temporaries, *pushes, *rest.temporaries),
+                               rest.outputs))
+    return blocks[0], blocks[1], blocks[2]
 
 
 class TermContext:

@@ -31,7 +31,8 @@ def test_nested_intermediates_give_the_exact_gradient_and_hessian():
     hess = [sp.diff(full, q[i], q[j]) for i in range(n) for j in range(i, n)]
     at = dict(zip(q, np.random.default_rng(3).uniform(-0.8, 0.8, n)))
     want = [float(e.xreplace(at)) for e in [full, *grad, *hess]]
-    _, _, h_block = derivative_blocks(psi, q, inter)
-    got = _run(h_block, at)
-    np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
+    p_block, g_block, h_block = derivative_blocks(psi, q, inter)
+    for block in (p_block, g_block, h_block):
+        got = _run(block, at)
+        np.testing.assert_allclose(got, want[:len(got)], rtol=1e-13, atol=1e-13)
     assert len(h_block.outputs) == 1 + n + n * (n + 1) // 2

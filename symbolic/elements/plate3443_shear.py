@@ -65,6 +65,12 @@ def _nodal_angles(r_x, r_y, r_z, rb_x, rb_y, rb_z, rule: str) -> tuple[sp.Expr, 
     return r_x.dot(r_z) / (norm(rb_x) * norm(rb_z)), -r_y.dot(r_z) / (norm(rb_y) * norm(rb_z))
 
 
+def _named_symmetric(E: sp.Matrix, intermediate) -> sp.Matrix:
+    """The symmetric 3 x 3 ``E`` with each of its six entries one ``intermediate``."""
+    named = {(i, j): intermediate(E[i, j]) for i in range(3) for j in range(i, 3)}
+    return sp.Matrix(3, 3, lambda i, j: named[min(i, j), max(i, j)])
+
+
 def _director_fields(r, angles, N, N_x, N_y, intermediate):
     """F_c = [dr/dx, dr/dy, dr/dz] of r = r_0 + z lambda t_3 at height z (eq. 3.14), from the quantities
     ``r(name)`` (current or reference), the nodal ``angles`` [(gamma_xz, gamma_yz)] and the bilinear N_i with
@@ -75,7 +81,7 @@ def _director_fields(r, angles, N, N_x, N_y, intermediate):
     g1, g2, g12 = r("r_x"), r("r_y"), r("r_xy")
     fields = {"g1": (g1, r("r_xx"), g12), "g2": (g2, g12, r("r_yy")), "rz": (r("r_z"), r("r_xz"), r("r_yz"))}
     for k, name in enumerate(("a", "b")):
-        fields[name] = tuple(sum((w[i] * angles[i][k] for i in range(4)), _0) for w in (N, N_x, N_y))
+        fields[name] = tuple(intermediate(sum((w[i] * angles[i][k] for i in range(4)), _0)) for w in (N, N_x, N_y))
     stages = (
         ("s1", lambda f: norm(f["g1"])),
         ("sN", lambda f: norm(f["g1"].cross(f["g2"]))),
@@ -83,8 +89,12 @@ def _director_fields(r, angles, N, N_x, N_y, intermediate):
         ("t1", lambda f: f["g1"] / f["s1"]),
         ("n", lambda f: f["g1"].cross(f["g2"]) / f["sN"]),
         ("t2", lambda f: f["n"].cross(f["t1"])),
-        ("d", lambda f: f["lam"] * (sp.sin(f["a"]) * f["t1"] - sp.cos(f["a"]) * sp.sin(f["b"]) * f["t2"]
-                                    + sp.cos(f["a"]) * sp.cos(f["b"]) * f["n"])),
+        ("sa", lambda f: sp.sin(f["a"])),
+        ("ca", lambda f: sp.cos(f["a"])),
+        ("sb", lambda f: sp.sin(f["b"])),
+        ("cb", lambda f: sp.cos(f["b"])),
+        ("t3", lambda f: f["sa"] * f["t1"] - f["ca"] * f["sb"] * f["t2"] + f["ca"] * f["cb"] * f["n"]),
+        ("d", lambda f: f["lam"] * f["t3"]),
     )
     for name, build in stages:
         values = (along(build, fields, k) for k in range(3))
@@ -121,7 +131,8 @@ def shear_plate(ctx) -> sp.Expr:
         G = Jb.adjugate() / det_b
         p_G = sp.Matrix(3, 3, [ctx.ref(G[i, j]) for i in range(3) for j in range(3)])
         p_det = ctx.ref(det_b)
-        E = green_strain(Fc * p_G)
+        E = green_strain((Fc * p_G).applyfunc(ctx.intermediate))
+        E = _named_symmetric(E, ctx.intermediate)
         if ctx.options["thickness"] == "continuum":
             psi += w * ctx.law.energy(E, ctx.c) * p_det
         else:
