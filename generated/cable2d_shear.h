@@ -4,7 +4,7 @@
  * template: kernels.h.j2
  * spec hash: 3d8cb9d18eb56a52
  * sympy: 1.14.0
- * operation count per point (psi / grad / grad+hess): default.elastic: 93/292/1542
+ * operation count per point (psi / grad / grad+hess): default.elastic: 93/205/880
  */
 #ifndef ANCFGEN_CABLE2D_SHEAR_H
 #define ANCFGEN_CABLE2D_SHEAR_H

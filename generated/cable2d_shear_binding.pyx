@@ -3,7 +3,7 @@
 # template: binding.pyx.j2
 # spec hash: 3d8cb9d18eb56a52
 # sympy: 1.14.0
-# operation count per point (psi / grad / grad+hess): default.elastic: 93/292/1542
+# operation count per point (psi / grad / grad+hess): default.elastic: 93/205/880
 # cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False
 """Bindings of the cable2d_shear kernels. Arrays are C-contiguous; optional outputs may be None.
 

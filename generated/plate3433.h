@@ -4,7 +4,7 @@
  * template: kernels.h.j2
  * spec hash: 5ef76cff3671c5a8
  * sympy: 1.14.0
- * operation count per point (psi / grad / grad+hess): svk.shell: 140/521/3622
+ * operation count per point (psi / grad / grad+hess): svk.shell: 140/571/3745
  */
 #ifndef ANCFGEN_PLATE3433_H
 #define ANCFGEN_PLATE3433_H

@@ -3,7 +3,7 @@
 # template: binding.pyx.j2
 # spec hash: 5ef76cff3671c5a8
 # sympy: 1.14.0
-# operation count per point (psi / grad / grad+hess): svk.shell: 140/521/3622
+# operation count per point (psi / grad / grad+hess): svk.shell: 140/571/3745
 # cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False
 """Bindings of the plate3433 kernels. Arrays are C-contiguous; optional outputs may be None.
 

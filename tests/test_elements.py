@@ -212,9 +212,27 @@ def test_taylor_remainder_of_tangent_and_forces(case):
     assert np.allclose((K - K.T).toarray(), 0, atol=1e-12 * abs(K).max())
 
 
+def _sequential(q, p, c, intermediates, psi):
+    """psi(q, p, c) as NumPy code that evaluates the intermediates u_k = g_k(q, p, c, u_<k) one after another."""
+    names = [u for u, _ in intermediates]
+    steps = [sp.lambdify([q, p, c, names[:k]], g) for k, (_, g) in enumerate(intermediates)]
+    last = sp.lambdify([q, p, c, names], psi)
+
+    def evaluate(qv, pv, cv):
+        values: list = []
+        for step in steps:
+            values.append(step(qv, pv, cv, values))
+        return last(qv, pv, cv, values)
+
+    return evaluate
+
+
 @pytest.mark.parametrize("case", FLAVORS, ids=_ids)
 def test_compiled_kernel_equals_numpy_evaluation(case):
-    """Q_int and W from the C kernel equal a NumPy evaluation of the SymPy density (no CSE, no C printer)."""
+    """Q_int and W from the C kernel equal a NumPy evaluation of the SymPy density (no CSE, no C printer, its
+    intermediates evaluated in turn), its gradient by complex steps (exact to round-off; no symbolic
+    derivative: the expanded density of plate3443_shear's 125 nested intermediates is too large to
+    differentiate)."""
     variant, options, law = case
     spec = get_spec(variant)
     m = _mesh(variant, options, n_el=2, arc=True, law=law)
@@ -226,13 +244,12 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
     for term in el.terms:
         tspec = next(t for t in spec.terms if t.name == term.name)
         ctx = TermContext(spec, tspec, options, law)  # the density itself, without derive_term's CSE and Hessian
-        psi_expr = ctx.expanded(tspec.density(ctx) * ctx.measure)
+        psi_expr = tspec.density(ctx) * ctx.measure
         q, qb = ctx.q_symbols, ctx.qb_symbols
         c = list(ctx.c.values())
         p = [sp.Symbol(f"p[{k}]", real=True) for k in range(len(ctx.ref_exprs))]
         ref_fn = sp.lambdify([qb, ctx.xi_symbols, c], list(ctx.ref_exprs))
-        psi_fn = sp.lambdify([q, p, c], psi_expr)
-        grad_fn = sp.lambdify([q, p, c], [sp.diff(psi_expr, v) for v in q])
+        psi_fn = _sequential(q, p, c, ctx.intermediates, psi_expr)
         for k, dofs in enumerate(m.dofs):
             cv = m.params[k]
             size = dict(zip(el.params, cv))
@@ -244,7 +261,8 @@ def test_compiled_kernel_equals_numpy_evaluation(case):
                 qv = (T @ et).reshape(-1)
                 pv = ref_fn((T @ etb).reshape(-1), xi, cv)
                 W_ref += w * psi_fn(qv, pv, cv)
-                g = np.array(grad_fn(qv, pv, cv)).reshape(len(T), el.n_components)
+                steps = qv + 1e-30j * np.eye(len(qv))
+                g = np.array([psi_fn(row, pv, cv).imag / 1e-30 for row in steps]).reshape(len(T), el.n_components)
                 Q_ref[dofs] += (w * s[:, None] * (T.T @ g)).reshape(-1)
     assert W_kernel == pytest.approx(W_ref, rel=1e-12)
     np.testing.assert_allclose(Q_kernel, Q_ref, rtol=1e-10, atol=1e-12 * np.abs(Q_ref).max())
