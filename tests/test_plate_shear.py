@@ -11,7 +11,6 @@ remains with three-dimensional elasticity (nu > 0), removed by the decoupled thi
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from ancfgen.model import surface
 from ancfgen.model.assembly import Assembly
@@ -24,15 +23,16 @@ E, RHO, A = 1.0e6, 1.0, 1.0
 ONE_STEP = StaticSettings(initial_step=1.0, max_step=1.0)
 
 
-def mindlin_uniform(q: float, h: float, nu: float, k: float = 1.0, terms: int = 1601) -> float:
-    """Centre deflection of the hard simply supported a x a Mindlin plate under uniform q (odd m, n)."""
+def mindlin_uniform(q: float, h: float, nu: float, k: float = 1.0, bending: float = 1.0, terms: int = 1601) -> float:
+    """Centre deflection of the hard simply supported a x a Mindlin plate under uniform q (odd m, n), its
+    bending part times ``bending`` (the factor D / D' of a stiffer bending modulus)."""
     m = np.arange(1, terms, 2)[:, None]
     n = np.arange(1, terms, 2)[None, :]
     sign = (-1.0) ** ((m + n) // 2 - 1)
     alpha2 = np.pi**2 * (m**2 + n**2) / A**2
     D, G = E * h**3 / (12 * (1 - nu**2)), E / (2 * (1 + nu))
     q_mn = 16 * q / (np.pi**2 * m * n)
-    return float(np.sum(sign * q_mn * (1 / (D * alpha2**2) + 1 / (k * G * h * alpha2))))
+    return float(np.sum(sign * q_mn * (bending / (D * alpha2**2) + 1 / (k * G * h * alpha2))))
 
 
 def centre_deflection(variant: str, n: int, h: float, nu: float, options=None, law=None) -> float:
@@ -53,28 +53,40 @@ def centre_deflection(variant: str, n: int, h: float, nu: float, options=None, l
     return w / mindlin_uniform(q, h, nu)
 
 
+def _richardson(coarse: float, fine: float) -> tuple[float, float]:
+    """(observed order, extrapolated value) of a mesh-halving pair converging at second order."""
+    return float(np.log2(abs(coarse - 1) / abs(fine - 1))), fine + (fine - coarse) / 3
+
+
 def test_no_shear_locking_where_plate3443_locks():
-    """a / h = 100, nu = 0, 6 x 6 elements: plate3443 (r_z bilinear against cubic slopes) locks in shear;
-    the linearized shear angles do not."""
-    ratio_shear = centre_deflection("plate3443_shear", 6, 0.01, 0.0)
-    ratio_3443 = centre_deflection("plate3443", 6, 0.01, 0.0)
-    assert abs(ratio_shear - 1) < 1e-2, ratio_shear
-    assert ratio_3443 < 0.8, ratio_3443
+    """a / h = 100, nu = 0: the linearized shear angles converge to Mindlin's plate at second order from the
+    coarsest mesh (Richardson's value within 2e-3); plate3443 (r_z bilinear against cubic slopes) locks in
+    shear: a third of the deflection at 4 x 4."""
+    coarse, fine = (centre_deflection("plate3443_shear", n, 0.01, 0.0) for n in (4, 8))
+    order, extrapolated = _richardson(coarse, fine)
+    assert 1.6 < order < 2.4 and abs(extrapolated - 1) < 2e-3, (coarse, fine)
+    assert centre_deflection("plate3443", 4, 0.01, 0.0) < 0.5
 
 
 def test_thick_plate_against_mindlin_and_thickness_locking():
-    """a / h = 10, nu = 0.3: three-dimensional elasticity (thickness = continuum) locks in thickness -- E_33
-    constant through the thickness, the bending stiffened towards the plane strain modulus; the decoupled
-    thickness strain converges to Mindlin's plate (k = 1)."""
-    decoupled = [centre_deflection("plate3443_shear", n, 0.1, 0.3, {"thickness": "decoupled"}) for n in (4, 8)]
-    continuum = centre_deflection("plate3443_shear", 8, 0.1, 0.3)
-    assert abs(decoupled[1] - 1) < 5e-3 and abs(decoupled[1] - 1) < abs(decoupled[0] - 1), decoupled
-    assert continuum < decoupled[1] - 0.05, (continuum, decoupled)
+    """a / h = 10, nu = 0.3: the decoupled thickness strain converges to Mindlin's plate (k = 1) at second
+    order; three-dimensional elasticity (thickness = continuum) locks in thickness -- E_33 is constant through
+    the thickness, so bending sees the constrained modulus lambda + 2 mu instead of E / (1 - nu^2): the
+    bending part of the deflection scales by (1 - 2 nu) / (1 - nu)^2, the shear part does not."""
+    h, nu = 0.1, 0.3
+    coarse, fine = (centre_deflection("plate3443_shear", n, h, nu, {"thickness": "decoupled"}) for n in (4, 8))
+    order, extrapolated = _richardson(coarse, fine)
+    assert 1.6 < order < 2.4 and abs(extrapolated - 1) < 2e-3, (coarse, fine)
+    locked = mindlin_uniform(1.0, h, nu, bending=(1 - 2 * nu) / (1 - nu) ** 2) / mindlin_uniform(1.0, h, nu)
+    coarse, fine = (centre_deflection("plate3443_shear", n, h, nu) for n in (4, 8))
+    order, extrapolated = _richardson(coarse / locked, fine / locked)
+    assert 1.6 < order < 2.4 and abs(extrapolated - 1) < 2e-3, (coarse / locked, fine / locked)
 
 
-@pytest.mark.parametrize("rule", ["exact", "linear"])
-def test_shear_angle_rules_agree_in_the_linear_range(rule):
-    """The r_x . r_z approximation of the nodal shear angles (eq. 3.16) equals the exact angle to first
-    order: the same small-deflection answer, a / h = 20, nu = 0."""
-    ratio = centre_deflection("plate3443_shear", 4, 0.05, 0.0, {"shear_angle": rule})
-    assert abs(ratio - 1) < 2e-2, ratio
+def test_linear_shear_angles_give_the_exact_ones_tangent():
+    """The r_x . r_z rule of the nodal shear angles (eq. 3.16) has the exact angles' first derivative at the
+    (orthogonal) reference, so the same stiffness there: the same small-deflection answer to the load's
+    order, a / h = 20, nu = 0."""
+    exact = centre_deflection("plate3443_shear", 4, 0.05, 0.0)
+    linear = centre_deflection("plate3443_shear", 4, 0.05, 0.0, {"shear_angle": "linear"})
+    assert abs(linear / exact - 1) < 1e-5, (linear, exact)

@@ -21,8 +21,8 @@ against shear locking), gamma^lin = sum_i N_i gamma^(i), and the nodal values co
 
 (the thesis's cheaper approximation r_x . r_z; scaled by the reference lengths so that it is an angle on any
 mesh, and with the sign of the exact definition, which the thesis's text drops). The normalization leaves the
-thickness stretch undefined, so it is taken from the original description (thesis: "the original description
-for kinematics"): lambda = |r_z(x, y)|, the length of the interpolated transverse gradient.
+thickness stretch undefined, so it is taken from plate3443's interpolation: lambda = |r_z(x, y)|, the length of
+the interpolated transverse gradient.
 
 The strain is the continuum one of that map: F_c = [r_0,x + z (lambda t_3)_,x, r_0,y + z (lambda t_3)_,y,
 lambda t_3] (the x- and y-derivatives of the director by the chain rule through the fields, shells.along),
@@ -35,8 +35,14 @@ curved, its fibres normal or not) is stress free. Option ``thickness``:
                the thickness stretch, so the Poisson coupling that causes thickness locking is gone while the
                director length keeps its stiffness.
 
-No shear correction factor (the continuum's own transverse shear). Default quadrature 4 x 4 in the plane, 3
-through the thickness (Psi is quartic in z for a law quadratic in E).
+No shear correction factor (the continuum's own transverse shear). Quadrature: 4 x 4 in the plane; the
+thickness is integrated inside the density by Gauss-Legendre with 3 points (exact for Psi quartic in z, a law
+quadratic in E on a flat reference).
+
+Every stage is one of derive's intermediates -- the nodal angles, the angle fields, the norms, the frame, sin
+and cos of the angles, t_3, the director and, at each height, F and E: 125 of them, differentiated by reverse
+accumulation (derive._reverse), 46k operations per in-plane point for psi, gradient and Hessian (the forward
+chain rule gave 211k with the thickness points outside the density, 144k inside: too large for gcc).
 """
 
 from __future__ import annotations
@@ -58,11 +64,12 @@ def _bilinear(xi: sp.Expr, eta: sp.Expr) -> list[sp.Expr]:
     return [(1 - xi) * (1 - eta), xi * (1 - eta), xi * eta, (1 - xi) * eta]
 
 
-def _nodal_angles(r_x, r_y, r_z, rb_x, rb_y, rb_z, rule: str) -> tuple[sp.Expr, sp.Expr]:
-    """(gamma_xz, gamma_yz) of one node (eq. 3.16; ``rule`` exact or linear, module docstring)."""
+def _nodal_angles(r_x, r_y, r_z, rb_x, rb_y, rb_z, rule: str, ref) -> tuple[sp.Expr, sp.Expr]:
+    """(gamma_xz, gamma_yz) of one node (eq. 3.16; ``rule`` exact or linear, module docstring); ``ref`` names
+    the reference lengths of the linear rule (ctx.ref; the identity in the reference configuration)."""
     if rule == "exact":
         return (sp.asin(r_x.dot(r_z) / (norm(r_x) * norm(r_z))), -sp.asin(r_y.dot(r_z) / (norm(r_y) * norm(r_z))))
-    return r_x.dot(r_z) / (norm(rb_x) * norm(rb_z)), -r_y.dot(r_z) / (norm(rb_y) * norm(rb_z))
+    return (r_x.dot(r_z) * ref(1 / (norm(rb_x) * norm(rb_z))), -r_y.dot(r_z) * ref(1 / (norm(rb_y) * norm(rb_z))))
 
 
 def _named_symmetric(E: sp.Matrix, intermediate) -> sp.Matrix:
@@ -110,13 +117,13 @@ def shear_plate(ctx) -> sp.Expr:
     N = _bilinear(xi, eta)
     N_x, N_y = [sp.diff(w, xi) / L for w in N], [sp.diff(w, eta) / W for w in N]
 
-    def nodal(r, rb, intermediate):
+    def nodal(r, rb, intermediate, ref):
         return [tuple(intermediate(g) for g in _nodal_angles(*(r(k, c) for k in _NODAL), *(rb(k, c) for k in _NODAL),
-                                                             rule)) for c in CORNERS]
+                                                             rule, ref)) for c in CORNERS]
 
-    angles = nodal(ctx.r, lambda k, c: ctx.rbar(k, c), ctx.intermediate)
+    angles = nodal(ctx.r, lambda k, c: ctx.rbar(k, c), ctx.intermediate, ctx.ref)
     g1, g2, d, d_x, d_y = _director_fields(ctx.r, angles, N, N_x, N_y, ctx.intermediate)
-    angles_b = nodal(ctx.rbar, ctx.rbar, lambda g: g)
+    angles_b = nodal(ctx.rbar, ctx.rbar, lambda g: g, lambda g: g)
     b1, b2, db, db_x, db_y = _director_fields(ctx.rbar, angles_b, N, N_x, N_y, lambda g: g)
     zeta = sp.Symbol("zeta", real=True)
     points = sp.solve(sp.legendre(3, 2 * zeta), zeta)
@@ -167,5 +174,6 @@ SPEC = ElementSpec(
     options={"shear_angle": ("exact", "linear"), "thickness": ("continuum", "decoupled")},
     measures=("green",),
     default_law="svk",
+    quadratic_laws_only=({"thickness": "decoupled"},),  # the condensation S_33 = 0 in closed form
     prebuilt=({},),  # exact angles, continuum thickness, St. Venant-Kirchhoff; the rest compile on demand
 )
