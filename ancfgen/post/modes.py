@@ -76,6 +76,10 @@ class ModeClass:
     spurious: str | None
     slope_free: float
 
+    def caption(self) -> str:
+        """The label, and why the mode is spurious if it is (plot titles)."""
+        return self.label + (f" (spurious: {self.spurious})" if self.spurious else "")
+
     def record(self) -> dict[str, object]:
         """For results.json."""
         return {"label": self.label, "fractions": self.fractions, "spurious": self.spurious,

@@ -1,7 +1,8 @@
 """results.json of a run and what ``ancfgen run`` prints, from the model and the solver's result (formats in
 docs/scenes.md): ``write_static`` (with ``shape.png``; a surface also ``surface.vtu``), ``write_dynamic`` (after
 the time series, with ``shape.png``, ``trajectory.png`` and ``energy.png``; also of a run stopped early, from the
-rows it wrote), ``write_eigen`` (with ``modes.png``; a surface also ``modes.vtu``).
+rows it wrote), ``write_eigen`` (with ``modes.png``; a surface also ``modes.vtu``; each mode classified by
+ancfgen.post.modes).
 
 ``Record`` is the results.json of one run, written whatever happens: its ``status`` is ``converged``,
 ``not_converged`` (the solver stopped: ``reason`` says where and why), ``interrupted`` (Ctrl-C or SIGTERM) or
@@ -23,6 +24,7 @@ import numpy as np
 from ancfgen.model.mesh import Section
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.surface import SurfaceMesh
+from ancfgen.post.modes import classify_modes
 from ancfgen.post.plots import plot_shapes
 from ancfgen.post.surfaces import vtu_arrays
 from ancfgen.post.timeseries import TimeSeries, plot_modes, write_vtu
@@ -245,6 +247,7 @@ def write_eigen(model: Model, result: EigenResult, record: Record, setup: float,
     if result.static is not None:
         data["static"] = result.static.statistics()
     m = result.modes
+    classes = classify_modes(model.assembly, m, result.e) if m is not None else []
     if m is not None:
         data |= {
             "frequencies": m.frequencies.tolist(), "omegas": m.omegas.tolist(), "omega_max": m.omega_max,
@@ -252,6 +255,7 @@ def write_eigen(model: Model, result: EigenResult, record: Record, setup: float,
             "shapes": {"layout": "(mode, node, nodal vector, component), mass-normalized",
                        "node_vectors": model.element.node_vectors,
                        "values": m.shapes.reshape(len(m.shapes), *model.mesh.nodes.shape).tolist()},
+            "classification": [c.record() for c in classes],
         }
     data["coordinates"] = coordinates(model, result.e)
     if m is not None and isinstance(model.mesh, SurfaceMesh):  # the modes' position parts at the nodes
@@ -263,10 +267,12 @@ def write_eigen(model: Model, result: EigenResult, record: Record, setup: float,
     record.finish(result.converged, result.message)
     log(_summary(model, result.message, result.seconds))
     if m is not None:
-        log("  frequencies [Hz]: " + ", ".join(f"{f:.6g}" for f in m.frequencies))
+        log("  mode  frequency [Hz]  label           dominant fraction  spurious")
+        for j, (f, c) in enumerate(zip(m.frequencies, classes)):
+            log(f"  {j + 1:4d}  {f:14.6g}  {c.label:14s}  {max(c.fractions.values()):17.3f}  {c.spurious or ''}".rstrip())
         log(f"  omega_max = {m.omega_max:.6g} rad/s, spread omega_max / omega_1 = {m.spread:.6g}")
     if m is not None and scene.output.plot:
         record.phase = "writing the plots"
         plot_modes(model, m, result.e, out_dir / "modes.png", f"{scene.name}: {model.element.variant}, "
-                   f"{model.mesh.n_elements} elements, about the {s.about}")
+                   f"{model.mesh.n_elements} elements, about the {s.about}", [c.caption() for c in classes])
         record.plotted(["modes.png"])

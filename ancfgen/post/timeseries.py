@@ -304,13 +304,15 @@ class TimeSeries:
 
 
 # ---- eigen ---------------------------------------------------------------------------------------------
-def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str, count: int = 6) -> None:
+def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str, labels: Sequence[str],
+               count: int = 6) -> None:
     """The first ``count`` mode shapes, each drawn as e + s phi with s scaled so that the largest nodal
-    displacement is 10 % of the beam's length (the sign of a mode is arbitrary)."""
+    displacement is 10 % of the beam's length (the sign of a mode is arbitrary), titled with its frequency and
+    ``labels[j]`` (its class, ancfgen.post.modes)."""
     if isinstance(model.mesh, SurfaceMesh):
         from ancfgen.post.surfaces import plot_surface_modes
 
-        plot_surface_modes(model, modes.shapes, modes.frequencies, e, path, title, count)
+        plot_surface_modes(model, modes.shapes, modes.frequencies, e, path, title, labels, count)
         return
     import matplotlib
 
@@ -336,7 +338,7 @@ def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str
         shape = centre_line(model, e + (0.1 * length / size) * phi) if size > 0 else base
         ax.plot(base[:, 0], base[:, 1], "--", color="0.6", lw=1)
         ax.plot(shape[:, 0], shape[:, 1], "-", color="C0")
-        ax.set_title(f"mode {j + 1}: {modes.frequencies[j]:.6g} Hz", fontsize=10)
+        ax.set_title(f"mode {j + 1}: {modes.frequencies[j]:.6g} Hz, {labels[j]}", fontsize=10)
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
     fig.suptitle(title)
