@@ -421,10 +421,30 @@ the `t_end` and `steps` reached), with `status` and `reason`.
 static solve's statistics, for `about = "static"`), `frequencies` (Hz, ascending), `omegas` (rad/s; a negative
 value is an unstable mode, ω = −sqrt(\\|λ\\|)), `omega_max` and `frequency_max` (the highest natural frequency of
 the discrete model), `spread` (omega_max / the lowest non-zero ω), `shapes` (mass-normalized mode shapes,
-`values[mode][node][vector][component]`), and `coordinates` (the configuration linearized about). `modes.png`:
+`values[mode][node][vector][component]`), `classification` (per mode: `label`, `fractions`, `spurious`,
+`slope_free`; below), and `coordinates` (the configuration linearized about). `modes.png`:
 the first six mode shapes drawn on that configuration, scaled to 10 % of the beam's length (a surface: in 3D,
-to 10 % of its longer side). A surface also writes `modes.vtu`: its quadrilaterals on that configuration with
-point data `mode_1`, `mode_2`, ... (the position part of each mass-normalized shape at the nodes).
+to 10 % of its longer side), each titled with its frequency and label. A surface also writes `modes.vtu`: its
+quadrilaterals on that configuration with point data `mode_1`, `mode_2`, ... (the position part of each
+mass-normalized shape at the nodes). `ancfgen run` prints one line per mode: frequency, label, the dominant
+fraction and why it is spurious, if it is.
+
+**Mode labels** (`ancfgen.post.modes`, where the formulas are). A mode's displacement field is split, at Gauss
+points along the centre line or mid-surface and in the frame of the configuration, into mass-weighted squares
+(kinetic-energy shares; without shear they add up to the mode's kinetic energy): `axial` (a surface:
+`membrane`) the motion along the tangents; `bending` the motion along a normal plus the section turning with the
+centre line; `shear` the section's tilt relative to the centre line's rotation (from r_y, r_z; of a
+geometrically exact beam, from theta); `torsion` the section's rotation about the axis; `cross_section` (a
+surface: `thickness`) the stretch and distortion of the section vectors. A spatial line's are per plane:
+`bending_y` deflects along r_y (in the plane of r_x and r_y), `bending_z` along r_z, likewise `shear_y`,
+`shear_z`; a spatial cable, which has no section vectors, names its planes by the global z made normal to the
+axis. `fractions` are these measures over their sum, and the `label` the largest, except `rigid`: |λ| <= 1e-15
+λ_max and the shape within 1e-4 (mass norm) of the span of the configuration's rigid translations and
+rotations. `spurious` is `"zero-energy"` for |λ| <= 1e-15 λ_max without being rigid (a jointed mechanism's free
+motion counts too), `"slope-only"` when the shape with its gradient vectors along the line or surface (r_x; a
+plate's r_x, r_y) set to zero keeps less than a quarter of the kinetic energy (`slope_free` < 0.25: the slopes
+move, the nodes barely; beam2d_svq's mesh-dependent mode between bending modes 3 and 4 at h/L = 0.25), else
+null.
 """
 
 SWEEPS_TEXT = """
