@@ -11,8 +11,9 @@ int rho y_y y_z dA = 0) the kinetic energy of a mass-normalized shape phi (1 = p
 mu_0 and mu_s taken from the element's own mass matrix (the unit translation and the unit field on the r_s
 vectors), so a disk section needs no separate rule. Each part is resolved in the frame of the configuration
 linearized about: tangents t_k (the unit r_x; a surface also t_2 = n x t_1), normals n_s (planar: t turned
-+90 degrees; spatial line: the current r_y made normal to t, n_z = t x n_y, or without section vectors the
-global z made normal to t; surface: n = r_x x r_y normalized). With rot_ks = n_s . (grad u0) t_k the rotation
++90 degrees; spatial line: the current r_y made normal to t, n_z = t x n_y, or without section vectors n_z
+the global z made normal to t (global y where t lies within 26 degrees of z), n_y = n_z x t; surface: n = r_x x
+r_y normalized). With rot_ks = n_s . (grad u0) t_k the rotation
 of the centre line towards n_s, the measures, each integrated over the reference line or surface, are
 
     axial (membrane)      mu_0 (u0 . t_k)^2
