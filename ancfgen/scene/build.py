@@ -211,11 +211,12 @@ class Model:
         v0 = np.zeros(self.assembly.n_dof)
         if ini is not None:
             v0[: mesh.n_dof] = rigid_velocity(mesh, ini.angular_velocity, ini.center, ini.velocity)
-            w = ini.angular_velocity
+            w = ini.angular_velocity or 0.0
+            center, velocity = np.array(ini.center or (0.0, 0.0)), np.array(ini.velocity or (0.0, 0.0))
             for k, body in enumerate(self.assembly.bodies):  # v = v0 + w x (x - c), theta' = w
-                assert isinstance(body, RigidBody2D)  # a scene's [[body]]
-                rel = np.array(body.position) - ini.center
-                v0[self.assembly.body_dofs(k)] = [ini.velocity[0] - w * rel[1], ini.velocity[1] + w * rel[0], w]
+                assert isinstance(body, RigidBody2D) and isinstance(w, float)  # a planar scene's [[body]]
+                rel = np.array(body.position) - center
+                v0[self.assembly.body_dofs(k)] = [velocity[0] - w * rel[1], velocity[1] + w * rel[0], w]
         scale = max(float(np.max(np.abs(v0))), 1e-300)
         moving = np.abs(v0[self.assembly.fixed]) > 1e-12 * scale
         if np.any(moving):

@@ -28,6 +28,7 @@ REQUIRED: Any = _Required()  # the default of a key that must be given
 # key types: how the reader converts a TOML value, and the word the docs show
 NUMBER, INTEGER, STRING, BOOL = "number", "integer", "string", "bool"
 VECTOR = "list of numbers"
+NUMBER_OR_VECTOR = "number or list of numbers"  # e.g. an angular velocity: planar a number, spatial a 3-vector
 MATRIX = "list of lists of numbers"  # ``size`` rows of ``size`` numbers each
 COUNTS = "integer or [n_x, n_y]"  # elements along a line, or along the two directions of a surface
 STRINGS = "list of strings"
@@ -223,6 +224,10 @@ class Reader:
             if not isinstance(v, bool):
                 self.fail(where, f"must be true or false, got {v!r}")
             out = v
+        elif key.type == NUMBER_OR_VECTOR:
+            if not isinstance(v, list):
+                return self.value(data, dataclasses.replace(key, type=NUMBER), where)
+            return self.value(data, dataclasses.replace(key, type=VECTOR), where)
         elif key.type == VECTOR:
             if not isinstance(v, list) or not v or not all(
                     isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in v):

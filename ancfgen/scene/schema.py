@@ -45,6 +45,7 @@ from ancfgen.scene.keys import (
     INTEGER,
     MATRIX,
     NUMBER,
+    NUMBER_OR_VECTOR,
     REQUIRED,
     STRING,
     STRINGS,
@@ -293,11 +294,12 @@ class Sensor:
 
 @dataclass(frozen=True)
 class Initial:
-    """Rigid initial motion: velocity + angular_velocity x (r - center)."""
+    """Rigid initial motion: velocity + angular_velocity x (r - center); angular_velocity a number in the plane,
+    a 3-vector in space; None: no rotation, the origin, no translation."""
 
-    angular_velocity: float = 0.0
-    center: tuple[float, ...] = (0.0, 0.0)
-    velocity: tuple[float, ...] = (0.0, 0.0)
+    angular_velocity: float | tuple[float, ...] | None = None
+    center: tuple[float, ...] | None = None
+    velocity: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -502,9 +504,11 @@ SENSOR_FORMS = (
           "a rigid body's (x, y, theta)", "body = ..."),
 )
 INITIAL = Table("initial", (
-    Key("angular_velocity", NUMBER, "ω, counter-clockwise", 0.0, "rad/s"),
-    Key("center", VECTOR, "the centre of the rotation", (0.0, 0.0), "m", size=DIM),
-    Key("velocity", VECTOR, "the translation", (0.0, 0.0), "m/s", size=DIM)),
+    Key("angular_velocity", NUMBER_OR_VECTOR, "ω: a number (counter-clockwise) in a planar scene, a 3-vector "
+                                              "[ω_x, ω_y, ω_z] in a spatial one (default: no rotation)", None,
+        "rad/s", size="1 (planar) or 3 (spatial) components"),
+    Key("center", VECTOR, "the centre of the rotation (default: the origin)", None, "m", size=DIM),
+    Key("velocity", VECTOR, "the translation (default: none)", None, "m/s", size=DIM)),
     "rigid initial motion of the mesh and every body, v = velocity + ω × (x − center); dynamic only",
     record=Initial)
 _STATIC_NOTES = {
@@ -955,6 +959,15 @@ class Scene:
         if self.initial is not None:
             for name in ("center", "velocity"):
                 checks.size(f"initial.{name}", getattr(self.initial, name), checks.info.dim)
+            w, info = self.initial.angular_velocity, checks.info
+            given = w if w is None or isinstance(w, int | float) else list(w)
+            size = len(given) if isinstance(given, list) else None
+            if info.dim == 2 and size is not None:
+                fail("initial.angular_velocity", f"{info.name} is planar: ω is one number (rad/s, "
+                     f"counter-clockwise), got {given}")
+            if info.dim == 3 and given is not None and size != 3:
+                fail("initial.angular_velocity", f"{info.name} is spatial: ω is a vector [ω_x, ω_y, ω_z] (rad/s), "
+                     f"got {given}")
 
 
     def _validate_load(self, checks: Checks, ld: Load, key: str) -> None:
