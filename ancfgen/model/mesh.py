@@ -3,7 +3,8 @@
 Global DOF of (node k, nodal vector v, component i) = (k * n_node_vectors + v) * dim + i.
 Builders place nodes along a beam line; the reference nodal vectors come from the geometry:
 r = position, r_x = unit tangent, r_y = unit normal (the tangent turned +90 degrees), so that x is the
-arc length along the line and y the distance across it. Nodes are numbered along the line; 3-node elements
+arc length along the line and y the distance across it; spatial lines have r_z along ``up`` made normal to the
+tangent (a plane arc: its plane's normal; a helix: the binormal of its Frenet frame) and r_y = r_z x r_x. Nodes are numbered along the line; 3-node elements
 (parametric nodes at x/L = 0, 1/2, 1) get a mid node at each element's midpoint on the geometry: element k
 has nodes [2k, 2k + 1, 2k + 2]. ``Mesh.end_node`` is the last node (the tip of a cantilever).
 """
@@ -241,12 +242,13 @@ def element_parameters(variant: str, params, lengths, material: Material, sectio
 class BeamLine:
     """Where the nodes of a line mesh go: every node's position and unit tangent in order (n_el + 1 of them
     for 2-node elements; 2 n_el + 1 for 3-node ones, node 2k + 1 the mid node of element k), each element's
-    length, and the direction of r_z for spatial elements."""
+    length, and the direction of r_z for spatial elements (one ``up`` for all, or one per node)."""
 
     positions: np.ndarray
     tangents: np.ndarray
     lengths: np.ndarray
     up: tuple[float, ...] = (0.0, 0.0, 1.0)
+    binormals: np.ndarray | None = None  # spatial: r_z at every node (a curve's frame), instead of ``up``
 
     @property
     def n_elements(self) -> int:
@@ -271,7 +273,8 @@ def line_mesh(element: ElementType, line: BeamLine, material: Material, section:
     if element.section != rule:
         raise ValueError(f"element {element.variant}: its section rule is {element.section!r}, but a "
                          f"{section.shape} section needs {rule!r}; build it with ElementType(..., section={rule!r})")
-    nodes = np.array([_frame_vectors(element, p, t, line.up) for p, t in zip(line.positions, line.tangents)])
+    ups = [line.up] * len(line.positions) if line.binormals is None else line.binormals
+    nodes = np.array([_frame_vectors(element, p, t, u) for p, t, u in zip(line.positions, line.tangents, ups)])
     for i in range(element.dim, nodes.shape[2]):  # angles continuous along the line (arcs past +-pi)
         nodes[:, :, i] = np.unwrap(nodes[:, :, i], axis=0)
     conn = per * np.arange(n_el)[:, None] + np.arange(per + 1)[None, :]
@@ -296,21 +299,62 @@ def straight_stations(n_nodes: int, start, end, n_el: int, up=(0.0, 0.0, 1.0)) -
                     tuple(float(u) for u in up))
 
 
+def placement(axes, what: str) -> np.ndarray:
+    """The rotation R whose columns are the local x, y, z axes of a geometry (None: the identity); a ValueError
+    naming ``what`` unless R is a proper rotation."""
+    R = np.eye(3) if axes is None else np.asarray(axes, float)
+    if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
+        raise ValueError(f"{what} placement: axes must be a proper rotation (3 x 3, orthonormal, det +1), got {R}")
+    return R
+
+
 def arc_stations(n_nodes: int, dim: int, center, radius: float, start_angle: float, end_angle: float,
-                 n_el: int) -> BeamLine:
+                 n_el: int, axes=None) -> BeamLine:
     """n_el equal elements of n_nodes nodes along the arc r(phi) = center + radius (cos phi, sin phi), phi from
-    start_angle to end_angle (radians; counter-clockwise if end > start); spatial (dim 3) in the plane z = 0."""
+    start_angle to end_angle (radians; counter-clockwise if end > start). Spatial (dim 3): in the plane of the
+    local x and y axes (the columns of ``axes``, default the global ones) through ``center`` (3 coordinates, or
+    2 with z = 0), phi from local x towards local y, r_z along local z (the plane's normal)."""
     if n_el < 1 or radius <= 0 or end_angle == start_angle:
         raise ValueError("circular arc needs n_el >= 1, radius > 0 and distinct angles")
     center = np.asarray(center, float)
+    if center.shape not in ((dim,), (2,)):
+        raise ValueError(f"circular arc: a {dim}D centre needs {dim} coordinates, got {center.tolist()}")
+    if dim == 2 and axes is not None:
+        raise ValueError("circular arc: a planar arc lies in the x-y plane (no axes)")
     phi = start_angle + (end_angle - start_angle) * _line_stations(n_nodes, n_el)
     sign = 1.0 if end_angle > start_angle else -1.0
-    pos = center + radius * np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    pos = radius * np.stack([np.cos(phi), np.sin(phi)], axis=1)
     tan = sign * np.stack([-np.sin(phi), np.cos(phi)], axis=1)
-    length = radius * abs(end_angle - start_angle)
-    if dim == 3:
-        pos, tan = np.pad(pos, ((0, 0), (0, 1))), np.pad(tan, ((0, 0), (0, 1)))
-    return BeamLine(pos, tan, np.full(n_el, length / n_el))
+    lengths = np.full(n_el, radius * abs(end_angle - start_angle) / n_el)
+    if dim == 2:
+        return BeamLine(center + pos, tan, lengths)
+    R = placement(axes, "circular arc")
+    pos, tan = np.pad(pos, ((0, 0), (0, 1))) @ R.T, np.pad(tan, ((0, 0), (0, 1))) @ R.T
+    return BeamLine(np.pad(center, (0, 3 - len(center))) + pos, tan, lengths, tuple(float(u) for u in R[:, 2]))
+
+
+def helix_stations(n_nodes: int, center, radius: float, pitch: float, turns: float, n_el: int,
+                   axes=None) -> BeamLine:
+    """n_el equal elements of n_nodes nodes along the helix r(phi) = center + A (R cos phi, R sin phi,
+    pitch phi / (2 pi)), phi from 0 to 2 pi turns (A: the columns of ``axes``, default the identity; pitch < 0:
+    a left-handed coil). The speed |dr/dphi| = c = sqrt(R^2 + (pitch / 2 pi)^2) is constant, so equal steps in
+    phi are equal arc lengths (2 pi turns c in all). The frame is Frenet's: r_x the unit tangent t, r_y the
+    principal normal n = -(cos phi, sin phi, 0) (towards the axis), r_z the binormal b = t x n."""
+    if n_el < 1 or not radius > 0 or pitch == 0 or not turns > 0:
+        raise ValueError(f"helix needs n_el >= 1, radius > 0, pitch != 0 and turns > 0 (got {n_el}, {radius}, "
+                         f"{pitch}, {turns})")
+    R, center = placement(axes, "helix"), np.asarray(center, float)
+    if center.shape != (3,):
+        raise ValueError(f"helix: the centre needs 3 coordinates, got {center.tolist()}")
+    a = pitch / (2 * np.pi)
+    c = np.hypot(radius, a)
+    phi = 2 * np.pi * turns * _line_stations(n_nodes, n_el)
+    cos, sin, one = np.cos(phi), np.sin(phi), np.ones_like(phi)
+    pos = np.stack([radius * cos, radius * sin, a * phi], axis=1)
+    tan = np.stack([-radius * sin, radius * cos, a * one], axis=1) / c
+    binormal = np.stack([a * sin, -a * cos, radius * one], axis=1) / c  # t x n with n = -(cos, sin, 0)
+    return BeamLine(center + pos @ R.T, tan @ R.T, np.full(n_el, 2 * np.pi * turns * c / n_el),
+                    binormals=binormal @ R.T)
 
 
 def straight_line(element: ElementType, start, end, n_el: int, material: Material, section: Section,
@@ -321,9 +365,20 @@ def straight_line(element: ElementType, start, end, n_el: int, material: Materia
 
 
 def circular_arc(element: ElementType, center, radius: float, start_angle: float, end_angle: float, n_el: int,
-                 material: Material, section: Section) -> Mesh:
+                 material: Material, section: Section, axes=None) -> Mesh:
     """n_el equal elements along the arc r(phi) = center + radius (cos phi, sin phi), phi from start_angle
     to end_angle (radians; counter-clockwise if end > start). x runs along the arc length. Spatial elements
-    get the arc in the plane z = 0, with r_z = (0, 0, 1)."""
+    get the arc in the plane of the local x and y ``axes`` (default: z = 0), with r_z along local z
+    (arc_stations)."""
     return line_mesh(element, arc_stations(element.n_nodes, element.dim, center, radius, start_angle, end_angle,
-                                           n_el), material, section)
+                                           n_el, axes), material, section)
+
+
+def helix(element: ElementType, center, radius: float, pitch: float, turns: float, n_el: int, material: Material,
+          section: Section, axes=None) -> Mesh:
+    """n_el equal elements along a helix about the local z axis (helix_stations: x the arc length, the Frenet
+    frame for r_y and r_z)."""
+    if element.dim != 3:
+        raise ValueError(f"element {element.variant} is {element.dim}D; a helix is spatial")
+    return line_mesh(element, helix_stations(element.n_nodes, center, radius, pitch, turns, n_el, axes), material,
+                     section)

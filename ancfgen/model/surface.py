@@ -25,7 +25,7 @@ import numpy as np
 
 from ancfgen.kernels.variants import VariantInfo
 from ancfgen.model.element import ElementType, gauss_rule
-from ancfgen.model.mesh import Material, Mesh, check_material
+from ancfgen.model.mesh import Material, Mesh, check_material, placement
 
 Map = Callable[[np.ndarray, np.ndarray], np.ndarray]  # (u, v) arrays -> (..., 3)
 
@@ -59,9 +59,7 @@ def _placed(local: Map, origin, axes) -> Map:
 
 def _frame(origin, axes) -> tuple[np.ndarray, np.ndarray]:
     """(origin, R): the placement of a geometry, checked (default: the origin and the identity)."""
-    R = np.eye(3) if axes is None else np.asarray(axes, float)
-    if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
-        raise ValueError(f"surface placement: axes must be a proper rotation (3 x 3, orthonormal, det +1), got {R}")
+    R = placement(axes, "surface")
     return (np.zeros(3) if origin is None else np.asarray(origin, float)), R
 
 

@@ -25,6 +25,7 @@ from ancfgen.scene.schema import (
     Fix,
     Force,
     Gravity,
+    Helix,
     Initial,
     Line,
     Moment,
@@ -39,6 +40,6 @@ from ancfgen.scene.schema import (
 )
 
 __all__ = ["Annulus", "Arc", "Body", "BodyClamp", "BodyDrive", "BodyPin", "Clamp", "Cylinder", "DynamicAnalysis",
-           "EdgeLoad", "EigenAnalysis", "ElementChoice", "Fix", "Force", "Gravity", "Initial", "Line", "Moment",
+           "EdgeLoad", "EigenAnalysis", "ElementChoice", "Fix", "Force", "Gravity", "Helix", "Initial", "Line", "Moment",
            "Output", "Pin", "PlateSection", "Prescribe", "Pressure", "Rectangle", "RheonomicClamp", "Scene",
            "SceneError", "Sensor", "Sphere", "Support", "TransverseFibres"]

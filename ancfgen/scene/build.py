@@ -27,6 +27,7 @@ from ancfgen.model.mesh import (
     Section,
     arc_stations,
     element_parameters,
+    helix_stations,
     line_mesh,
     section_rule,
     straight_stations,
@@ -46,6 +47,7 @@ from ancfgen.scene.schema import (
     EdgeLoad,
     Force,
     Gravity,
+    Helix,
     Line,
     Moment,
     PlateSection,
@@ -161,7 +163,7 @@ class Model:
         longer side of a surface (max(a, b), its extents along x and y)."""
         if isinstance(self.mesh, SurfaceMesh):
             return max(self.mesh.geometry.a, self.mesh.geometry.b)
-        assert isinstance(self.scene.geometry, Line | Arc)  # a line mesh's scene
+        assert isinstance(self.scene.geometry, Line | Arc | Helix)  # a line mesh's scene
         return self.scene.geometry.length
 
     def _sensor_map(self, sn: Sensor) -> SensorMap:
@@ -319,8 +321,11 @@ def _surface(mesh: Mesh) -> SurfaceMesh:
 def _line(scene: Scene, n_nodes: int, dim: int) -> BeamLine:
     """Where the scene's nodes go (ancfgen.model.mesh stations), before any element is built."""
     g, n_el = scene.geometry, scene.elements
-    assert isinstance(g, Line | Arc) and isinstance(n_el, int)  # a beam's (Scene.validate)
+    assert isinstance(g, Line | Arc | Helix) and isinstance(n_el, int)  # a beam's (Scene.validate)
+    rotation = None if isinstance(g, Line) or g.axes is None else np.array(g.axes).T  # columns: the local axes
     if isinstance(g, Arc):
         return arc_stations(n_nodes, dim, g.center, g.radius, math.radians(g.start_angle),
-                            math.radians(g.end_angle), n_el)
+                            math.radians(g.end_angle), n_el, rotation)
+    if isinstance(g, Helix):
+        return helix_stations(n_nodes, g.center, g.radius, g.pitch, g.turns, n_el, rotation)
     return straight_stations(n_nodes, g.start, g.end, n_el, g.up)

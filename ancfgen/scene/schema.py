@@ -78,14 +78,19 @@ class Line:
         return math.dist(self.start, self.end)
 
 
+Axes = tuple[tuple[float, ...], ...] | None  # the local x, y, z axes in global coordinates (None: the global ones)
+
+
 @dataclass(frozen=True)
 class Arc:
-    """A circular arc in the plane z = 0, from ``start_angle`` to ``end_angle`` (degrees)."""
+    """A circular arc from ``start_angle`` to ``end_angle`` (degrees): in the plane z = 0, or for spatial elements
+    in the plane of the local x and y ``axes`` (ancfgen.model.mesh.arc_stations)."""
 
     center: tuple[float, ...]
     radius: float
     start_angle: float  # degrees
     end_angle: float
+    axes: Axes = None
 
     @property
     def length(self) -> float:
@@ -93,7 +98,21 @@ class Arc:
         return self.radius * math.radians(abs(self.end_angle - self.start_angle))
 
 
-Axes = tuple[tuple[float, ...], ...] | None  # the local x, y, z axes in global coordinates (None: the global ones)
+@dataclass(frozen=True)
+class Helix:
+    """A helix about the local z axis through ``center``, starting on the local x axis
+    (ancfgen.model.mesh.helix_stations)."""
+
+    radius: float
+    pitch: float  # the rise per turn along the axis; < 0: left-handed
+    turns: float
+    center: tuple[float, ...] = (0.0, 0.0, 0.0)
+    axes: Axes = None
+
+    @property
+    def length(self) -> float:
+        """turns sqrt((2 pi radius)^2 + pitch^2)."""
+        return self.turns * math.hypot(2 * math.pi * self.radius, self.pitch)
 
 
 def _rotation(axes: Axes):
@@ -168,7 +187,7 @@ class Sphere:
 
 
 SURFACES = (Rectangle, Annulus, Cylinder, Sphere)
-Geometry = Line | Arc | Rectangle | Annulus | Cylinder | Sphere
+Geometry = Line | Arc | Helix | Rectangle | Annulus | Cylinder | Sphere
 
 
 @dataclass(frozen=True)
@@ -363,12 +382,28 @@ GEOMETRY = Choice("geometry", {
             size=3)),
         "straight beam line", 'kind = "line"', Line),
     "arc": Table("geometry", (
-        Key("center", VECTOR, "the centre of the circle", unit="m", size=2),
+        Key("center", VECTOR, "the centre of the circle: [x, y], or [x, y, z] for spatial elements (two: z = 0)",
+            unit="m", size="2, or 3 for spatial elements"),
         Key("radius", NUMBER, "its radius", unit="m", low=0),
-        Key("start_angle", NUMBER, "the angle of the first node", unit="degrees"),
-        Key("end_angle", NUMBER, "the angle of the last node (counter-clockwise when > start_angle; must "
-                                 "differ from it)", unit="degrees")),
-        "circular arc in the plane z = 0", 'kind = "arc"', Arc),
+        Key("start_angle", NUMBER, "the angle of the first node (from the local x axis towards the local y axis)",
+            unit="degrees"),
+        Key("end_angle", NUMBER, "the angle of the last node (counter-clockwise about the local z axis when > "
+                                 "start_angle; must differ from it)", unit="degrees"),
+        Key("axes", MATRIX, "spatial elements: the local x, y and z axes in global coordinates (orthonormal, "
+                            "right-handed): the arc lies in the plane of local x and y, r_z along local z (default: "
+                            "the global axes, the plane z = 0)", None, size=3)),
+        "circular arc in a plane", 'kind = "arc"', Arc),
+    "helix": Table("geometry", (
+        Key("radius", NUMBER, "the coil radius (to the centre line)", unit="m", low=0),
+        Key("pitch", NUMBER, "the rise per turn along the local z axis (nonzero; negative: a left-handed coil)",
+            unit="m"),
+        Key("turns", NUMBER, "the number of turns (need not be whole)", low=0),
+        Key("center", VECTOR, "the point on the axis level with the first node", (0.0, 0.0, 0.0), "m", size=3),
+        Key("axes", MATRIX, "the local x, y and z axes in global coordinates (orthonormal, right-handed): the "
+                            "coil turns about local z, counter-clockwise, from the local x axis (default: the "
+                            "global axes)", None, size=3)),
+        "spatial elements: a helix, x the arc length along it; r_y the principal normal (towards the axis) and "
+        "r_z the binormal (the Frenet frame)", 'kind = "helix"', Helix),
     "rectangle": Table("geometry", (
         Key("a", NUMBER, "the side along x", unit="m", low=0), Key("b", NUMBER, "the side along y", unit="m", low=0),
         *_PLACEMENT), "surface elements: a flat rectangle in the local x-y plane", 'kind = "rectangle"', Rectangle),
@@ -785,10 +820,22 @@ class Scene:
             if "H" in info.params and section.shape != "rectangle":  # continuum beams: height, thickness
                 fail("section.shape", f"{info.name} needs a rectangular section")
         if not surface:
-            assert isinstance(g, Line | Arc)
+            assert isinstance(g, Line | Arc | Helix)
             if self.supports:
                 fail("support", f"edge supports hold the edges of surface elements; {info.name} is a beam: hold "
                      "its coordinates with [[fix]]")
+            if not isinstance(g, Line):
+                _check_record(fail, GEOMETRY.forms[_geometry_kind(g)], g, "geometry")
+                _check_axes(fail, g.axes)
+            if isinstance(g, Helix | Arc) and g.axes is not None and info.dim != 3:
+                fail("geometry.axes", f"{info.name} is planar: its geometry lies in the x-y plane (no axes)")
+            if isinstance(g, Helix) and info.dim != 3:
+                fail("geometry.kind", f"{info.name} is planar: a helix needs a spatial element")
+            if isinstance(g, Helix) and g.pitch == 0:
+                fail("geometry.pitch", "must be nonzero (a flat coil is an arc), got 0.0")
+            if isinstance(g, Arc) and len(g.center) not in {2, info.dim}:
+                fail("geometry.center", f"{info.name} is {info.dim}D: the centre needs "
+                     f"{'2 or 3' if info.dim == 3 else 2} coordinates, got {len(g.center)}")
             if g.length <= 0:
                 fail("geometry", "the beam line has zero length")
             if isinstance(g, Line) and len(g.start) != info.dim:
@@ -804,11 +851,7 @@ class Scene:
                  "already has two radial edges")
         if isinstance(g, Sphere) and g.end <= g.polar_hole:
             fail("geometry.end", f"must be > polar_hole = {g.polar_hole}, got {g.end}")
-        if g.axes is not None:
-            R = np.array(g.axes).T
-            if not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
-                fail("geometry.axes", f"must be three orthonormal axes, right-handed (x × y = z), got "
-                     f"{[list(a) for a in g.axes]}")
+        _check_axes(fail, g.axes)
         try:
             closed = g.surface().closed_u
         except ValueError as err:
@@ -1049,6 +1092,15 @@ def _check_record(fail, table: Table, record: Any, where: str) -> None:
         why = key.violation(value) if value is not None and key.type != STRINGS else None
         if why:
             fail(f"{where}.{key.name}", why)
+
+
+def _check_axes(fail: Callable[[str, str], NoReturn], axes: Axes) -> None:
+    """[geometry] axes (given) three orthonormal, right-handed axes."""
+    if axes is not None:
+        R = np.array(axes).T
+        if not np.allclose(R.T @ R, np.eye(3), atol=1e-12) or np.linalg.det(R) < 0:
+            fail("geometry.axes", f"must be three orthonormal axes, right-handed (x × y = z), got "
+                 f"{[list(a) for a in axes]}")
 
 
 def _geometry_kind(g: Geometry) -> str:
