@@ -4,6 +4,7 @@ shape functions along the centre line (surfaces: ancfgen.post.surfaces)."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -28,9 +29,30 @@ def centre_line(model: Model, e: np.ndarray, per_element: int = 12) -> np.ndarra
     return np.concatenate([p if i == 0 else p[1:] for i, p in enumerate(pts)])
 
 
+def spatial_axes(fig: Any, *where: int) -> Any:
+    """A 3D subplot of ``fig`` (mpl_toolkits.mplot3d; ``where``: rows, columns, index)."""
+    return fig.add_subplot(*(where or (1, 1, 1)), projection="3d")
+
+
+def true_scale(ax: Any, *curves: np.ndarray) -> None:
+    """Equal data units on the three axes of a 3D ``ax`` (limits and box aspect from the ranges of ``curves``),
+    labelled in metres; an axis too thin for readable ticks (< 5 % of the largest range) keeps none."""
+    points = np.concatenate(curves)
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    extent = hi - lo
+    pad = 1e-3 * max(float(extent.max()), 1e-300)
+    for lim, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo - pad, hi + pad):
+        lim(a, b)
+    ax.set_box_aspect(extent + 2 * pad)
+    for axis, name, size in zip((ax.xaxis, ax.yaxis, ax.zaxis), "xyz", extent):
+        axis.set_label_text(f"{name} [m]")
+        if size < 0.05 * extent.max():
+            axis.set_ticks([])
+
+
 def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
-    """shape.png: the reference (dashed) and deformed centre lines, and the bodies; of a surface, the 3D
-    surface (ancfgen.post.surfaces.plot_surface)."""
+    """shape.png: the reference (dashed) and deformed centre lines with the nodes, and the bodies; on 3D axes at
+    true scale for a spatial line mesh; of a surface, the 3D surface (ancfgen.post.surfaces.plot_surface)."""
     if isinstance(model.mesh, SurfaceMesh):
         from ancfgen.post.surfaces import plot_surface
 
@@ -42,18 +64,26 @@ def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
     import matplotlib.pyplot as plt
 
     ref, cur = centre_line(model, model.mesh.e_ref), centre_line(model, e)
-    fig, ax = plt.subplots(figsize=(7, 5))
-    ax.plot(ref[:, 0], ref[:, 1], "--", color="0.6", label="reference")
-    ax.plot(cur[:, 0], cur[:, 1], "-", color="C0", label="deformed")
     nodes = model.mesh.node_values(model.mesh_part(e))[:, 0]
-    ax.plot(nodes[:, 0], nodes[:, 1], ".", color="C0", ms=4)
-    draw_bodies(ax, model, e)
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    if model.element.dim == 3:
+        fig = plt.figure(figsize=(7, 6))
+        ax = spatial_axes(fig)
+        ax.plot(*ref.T, "--", color="0.6", label="reference")
+        ax.plot(*cur.T, "-", color="C0", label="deformed")
+        ax.plot(*nodes[:, :3].T, ".", color="C0", ms=4, label="nodes")
+        true_scale(ax, ref, cur)
+    else:
+        fig, ax = plt.subplots(figsize=(7, 5))
+        ax.plot(ref[:, 0], ref[:, 1], "--", color="0.6", label="reference")
+        ax.plot(cur[:, 0], cur[:, 1], "-", color="C0", label="deformed")
+        ax.plot(nodes[:, 0], nodes[:, 1], ".", color="C0", ms=4)
+        draw_bodies(ax, model, e)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.grid(alpha=0.3)
     ax.set_title(title)
     ax.legend()
-    ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -20,6 +20,7 @@ connectivity (ancfgen.model.surface).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -190,10 +191,13 @@ def plot_surface(model: Model, e: np.ndarray, path: Path, title: str) -> None:
 
 
 def plot_surface_modes(model: Model, shapes: np.ndarray, frequencies: np.ndarray, e: np.ndarray, path: Path,
-                       title: str, count: int = 6) -> None:
+                       title: str, count: int = 6, labels: Sequence[str | None] | None = None) -> None:
     """modes.png of a surface: the first ``count`` mode shapes drawn on ``e``, each scaled so that its largest
-    nodal displacement is 10 % of the surface's longer side (Model.length_scale), coloured by its size."""
+    nodal displacement is 10 % of the surface's longer side (Model.length_scale), coloured by its size, titled
+    as ancfgen.post.timeseries.mode_title says (with ``labels[j]``, optional)."""
     import matplotlib
+
+    from ancfgen.post.timeseries import mode_title
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -210,7 +214,7 @@ def plot_surface_modes(model: Model, shapes: np.ndarray, frequencies: np.ndarray
         size = np.abs(mesh.node_values(phi)[:, 0]).max()
         ax = fig.add_subplot(rows, cols, j + 1, projection="3d")
         _draw(ax, mesh, base + (0.1 * model.length_scale / size) * phi if size > 0 else base, base)
-        ax.set_title(f"mode {j + 1}: {frequencies[j]:.6g} Hz", fontsize=10)
+        ax.set_title(mode_title(j, frequencies[j], labels[j] if labels is not None else None), fontsize=10)
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

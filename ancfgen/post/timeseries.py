@@ -239,33 +239,41 @@ class TimeSeries:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from ancfgen.post.plots import centre_line, draw_bodies
+        from ancfgen.post.plots import centre_line, draw_bodies, spatial_axes, true_scale
 
         t = self.column("t")
-        comps = "xyz"[: self.model.mesh.element.dim]
+        dim = self.model.mesh.element.dim
+        comps = "xyz"[:dim]
         written = []
         last = self.last
         assert last is not None  # rows were written
         if self.surface:  # the sensor components over time alone (shape.png draws the last surface)
             fig, bx = plt.subplots(figsize=(8, 5))
         else:
-            fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 5))
+            fig = plt.figure(figsize=(12, 5))
+            ax = spatial_axes(fig, 1, 2, 1) if dim == 3 else fig.add_subplot(1, 2, 1)
+            bx = fig.add_subplot(1, 2, 2)
             final = centre_line(self.model, last.q)
             assert self.ref_line is not None  # a line mesh's
-            ax.plot(self.ref_line[:, 0], self.ref_line[:, 1], "--", color="0.6", label="reference")
-            ax.plot(final[:, 0], final[:, 1], "-", color="0.3", label=f"t = {last.t:.4g} s")
+            ax.plot(*self.ref_line.T, "--", color="0.6", label="reference")
+            ax.plot(*final.T, "-", color="0.3", label=f"t = {last.t:.4g} s")
             draw_bodies(ax, self.model, last.q)
+            curves = [self.ref_line, final]
         for i, sensor in enumerate(self.model.scene.sensors):
             name = sensor.name
             if sensor.vector == "r" and not self.surface:
-                ax.plot(self.column(f"{name}.x"), self.column(f"{name}.y"), "-", color=f"C{i}", lw=1,
-                        label=f"{name} path")
+                path = np.stack([self.column(f"{name}.{c}") for c in comps], axis=1)
+                ax.plot(*path.T, "-", color=f"C{i}", lw=1, label=f"{name} path")
+                curves.append(path)
             for c, style in zip(comps, ("-", "--", ":")):
                 bx.plot(t, self.column(f"{name}.{c}"), style, color=f"C{i}", label=f"{name}.{c}")
         if not self.surface:
-            ax.set_aspect("equal", adjustable="datalim")
-            ax.set_xlabel("x [m]")
-            ax.set_ylabel("y [m]")
+            if dim == 3:
+                true_scale(ax, *curves)
+            else:
+                ax.set_aspect("equal", adjustable="datalim")
+                ax.set_xlabel("x [m]")
+                ax.set_ylabel("y [m]")
             ax.set_title("sensor paths")
             ax.legend(fontsize=8)
             ax.grid(alpha=0.3)
@@ -304,41 +312,52 @@ class TimeSeries:
 
 
 # ---- eigen ---------------------------------------------------------------------------------------------
-def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str, count: int = 6) -> None:
+def mode_title(j: int, frequency: float, label: str | None = None) -> str:
+    """The title of mode j (from 0) in a mode plot: its number, frequency and, given, its label (e.g. the
+    mode's class, "bending (x-z)")."""
+    return f"mode {j + 1}: {frequency:.6g} Hz" + (f", {label}" if label else "")
+
+
+def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str, count: int = 6,
+               labels: Sequence[str | None] | None = None) -> None:
     """The first ``count`` mode shapes, each drawn as e + s phi with s scaled so that the largest nodal
-    displacement is 10 % of the beam's length (the sign of a mode is arbitrary)."""
+    displacement is 10 % of the beam's length (the sign of a mode is arbitrary), titled by mode_title with
+    ``labels[j]`` (one per mode, optional); on 3D axes at true scale for a spatial line mesh."""
     if isinstance(model.mesh, SurfaceMesh):
         from ancfgen.post.surfaces import plot_surface_modes
 
-        plot_surface_modes(model, modes.shapes, modes.frequencies, e, path, title, count)
+        plot_surface_modes(model, modes.shapes, modes.frequencies, e, path, title, count, labels)
         return
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ancfgen.post.plots import centre_line
+    from ancfgen.post.plots import centre_line, spatial_axes, true_scale
 
     count = min(count, len(modes.frequencies))
     cols = min(count, 3)
     rows = math.ceil(count / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    spatial = model.element.dim == 3
+    fig = plt.figure(figsize=(4.2 * cols, (3.8 if spatial else 3.2) * rows))
     base = centre_line(model, e)
     length = model.length_scale
     mesh = model.mesh
     position = [mesh.dof(k, "r", i) for k in range(mesh.n_nodes) for i in range(mesh.element.dim)]
-    for j, ax in enumerate(axes.ravel()):
-        if j >= count:
-            ax.axis("off")
-            continue
+    for j in range(count):
         phi = modes.shapes[j]
         size = np.max(np.abs(phi[position]))
         shape = centre_line(model, e + (0.1 * length / size) * phi) if size > 0 else base
-        ax.plot(base[:, 0], base[:, 1], "--", color="0.6", lw=1)
-        ax.plot(shape[:, 0], shape[:, 1], "-", color="C0")
-        ax.set_title(f"mode {j + 1}: {modes.frequencies[j]:.6g} Hz", fontsize=10)
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(alpha=0.3)
+        if spatial:
+            ax = spatial_axes(fig, rows, cols, j + 1)
+            true_scale(ax, base, shape)
+        else:
+            ax = fig.add_subplot(rows, cols, j + 1)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.grid(alpha=0.3)
+        ax.plot(*base.T, "--", color="0.6", lw=1)
+        ax.plot(*shape.T, "-", color="C0")
+        ax.set_title(mode_title(j, modes.frequencies[j], labels[j] if labels is not None else None), fontsize=10)
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

@@ -211,7 +211,7 @@ SURFACES_TEXT = """
 ### Plates and shells
 
 A surface element (`plate3433`, `plate3443`) takes a surface `[geometry]` (rectangle, annulus, cylinder or
-sphere), `[mesh] elements = [n_x, n_y]` and `[section] thickness`; a beam takes a line or an arc, one count
+sphere), `[mesh] elements = [n_x, n_y]` and `[section] thickness`; a beam takes a line, an arc or a helix, one count
 and a `shape`. Mixing them is an error naming the key (`[geometry.kind]`, `[mesh.elements]`,
 `[section.shape]` or `[section.thickness]`). The surface's parameters u (along the mesh's x) and v (along y)
 are lengths from 0 to its sides a and b: a rectangle's a and b; an annulus' inner arc `inner` × angle and its

@@ -23,7 +23,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from ancfgen.kernels.variants import OptionError, VariantInfo, available_variants, variant_info
-from ancfgen.model.mesh import Material, Section, material_problem
+from ancfgen.model.mesh import Material, Section, material_problem, section_rule
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.strategies import STRATEGIES
 from ancfgen.model.surface import (
@@ -403,7 +403,7 @@ GEOMETRY = Choice("geometry", {
                             "coil turns about local z, counter-clockwise, from the local x axis (default: the "
                             "global axes)", None, size=3)),
         "spatial elements: a helix, x the arc length along it; r_y the principal normal (towards the axis) and "
-        "r_z the binormal (the Frenet frame)", 'kind = "helix"', Helix),
+        "r_z the binormal (the Frenet frame); example: scenes/helix_spring.toml", 'kind = "helix"', Helix),
     "rectangle": Table("geometry", (
         Key("a", NUMBER, "the side along x", unit="m", low=0), Key("b", NUMBER, "the side along y", unit="m", low=0),
         *_PLACEMENT), "surface elements: a flat rectangle in the local x-y plane", 'kind = "rectangle"', Rectangle),
@@ -544,7 +544,8 @@ INITIAL = Table("initial", (
         "rad/s", size="1 (planar) or 3 (spatial) components"),
     Key("center", VECTOR, "the centre of the rotation (default: the origin)", None, "m", size=DIM),
     Key("velocity", VECTOR, "the translation (default: none)", None, "m/s", size=DIM)),
-    "rigid initial motion of the mesh and every body, v = velocity + ω × (x − center); dynamic only",
+    "rigid initial motion of the mesh and every body, v = velocity + ω × (x − center); dynamic only (examples: "
+    "scenes/free_flight.toml, planar; scenes/spin_3d.toml, spatial)",
     record=Initial)
 _STATIC_NOTES = {
     "initial_step": Key("", "", "the first load-factor increment"),
@@ -817,8 +818,10 @@ class Scene:
             if section.shape not in SECTION.forms:
                 fail("section.shape", f"must be one of {alternatives(SECTION.forms)}, got {section.shape!r}")
             _check_record(fail, SECTION.forms[section.shape], section, "section")
-            if "H" in info.params and section.shape != "rectangle":  # continuum beams: height, thickness
-                fail("section.shape", f"{info.name} needs a rectangular section")
+            if "H" in info.params and section.shape != "rectangle" and \
+                    section_rule(info.params, info.dim, section) != "circle":  # continuum beams: height, thickness
+                fail("section.shape", f"{info.name} needs a rectangular section (a circle: spatial continuum "
+                     "beams only)")
         if not surface:
             assert isinstance(g, Line | Arc | Helix)
             if self.supports:
