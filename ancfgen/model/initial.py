@@ -24,10 +24,10 @@ def rigid_velocity(mesh: Mesh, angular_velocity: float | Sequence[float] | None 
     every other nodal vector omega x vector. A value of the wrong size is a ValueError naming it."""
     dim = mesh.element.dim
     nodes = mesh.nodes if e is None else mesh.node_values(np.asarray(e, float))
-    center = np.zeros(dim) if center is None else np.asarray(center, float)
-    velocity = np.zeros(dim) if velocity is None else np.asarray(velocity, float)
+    c = np.zeros(dim) if center is None else np.asarray(center, float)
+    v0 = np.zeros(dim) if velocity is None else np.asarray(velocity, float)
     omega = np.zeros(() if dim == 2 else 3) if angular_velocity is None else np.asarray(angular_velocity, float)
-    for name, value, shape in (("center", center, (dim,)), ("velocity", velocity, (dim,)),
+    for name, value, shape in (("center", c, (dim,)), ("velocity", v0, (dim,)),
                                ("angular_velocity", omega, () if dim == 2 else (3,))):
         if value.shape != shape:
             raise ValueError(f"rigid_velocity: {name} of a {dim}D mesh ({mesh.element.variant}) needs "
@@ -41,7 +41,7 @@ def rigid_velocity(mesh: Mesh, angular_velocity: float | Sequence[float] | None 
     v = np.zeros_like(nodes)
     for a, name in enumerate(mesh.element.node_vectors):
         if name == "r":
-            v[:, a, :dim] = velocity + cross(nodes[:, a, :dim] - center)
+            v[:, a, :dim] = v0 + cross(nodes[:, a, :dim] - c)
         else:
             v[:, a, :dim] = cross(nodes[:, a, :dim])
     if mesh.element.rotation_component is not None:  # a node's rotation angle turns with omega (planar)
