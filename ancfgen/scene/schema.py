@@ -792,7 +792,8 @@ class Scene:
         g, surface = self.geometry, is_surface(info)
         what = "a surface element (plate, shell)" if surface else "a beam"
         if surface != self.surface:
-            kinds = [k for k, form in GEOMETRY.forms.items() if (form.record in SURFACES) == surface]
+            kinds = [k for k, form in GEOMETRY.forms.items() if (form.record in SURFACES) == surface
+                     and (form.record is not Helix or info.dim == 3)]  # a helix is spatial
             fail("geometry.kind", f"{info.name} is {what}: the geometry must be {alternatives(kinds)}, got "
                  f"{_geometry_kind(g)!r}")
         n = tuple(self.elements) if isinstance(self.elements, list) else self.elements  # a Python scene's list too
