@@ -274,5 +274,5 @@ def write_eigen(model: Model, result: EigenResult, record: Record, setup: float,
     if m is not None and scene.output.plot:
         record.phase = "writing the plots"
         plot_modes(model, m, result.e, out_dir / "modes.png", f"{scene.name}: {model.element.variant}, "
-                   f"{model.mesh.n_elements} elements, about the {s.about}", [c.caption() for c in classes])
+                   f"{model.mesh.n_elements} elements, about the {s.about}", labels=[c.caption() for c in classes])
         record.plotted(["modes.png"])
