@@ -4,6 +4,7 @@ nodes where the solution puts them; planar plots stay 2D; mode titles with their
 from __future__ import annotations
 
 import dataclasses
+import json
 import tomllib
 from pathlib import Path
 
@@ -12,7 +13,7 @@ import pytest
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d import Axes3D
 
-from ancfgen.post.timeseries import mode_title
+from ancfgen.post.modes import mode_title
 from ancfgen.scene import Scene
 from ancfgen.study.run import run_scene
 
@@ -69,8 +70,8 @@ def test_planar_shape_stays_2d(tmp_path, figures):
 
 
 def test_spatial_modes_are_3d_and_titled(tmp_path, figures):
-    """The planar eigen scene turned spatial (cable3d along x): every mode on 3D axes, titled with its number
-    and the frequency that results.json reports."""
+    """The planar eigen scene turned spatial (cable3d along x): every mode on 3D axes, titled with its number,
+    the frequency and the class that results.json reports."""
     data = tomllib.loads((SCENES / "cantilever_modes.toml").read_text())
     g = data["geometry"]
     g["start"], g["end"] = [*g["start"], 0.0], [*g["end"], 0.0]
@@ -84,7 +85,9 @@ def test_spatial_modes_are_3d_and_titled(tmp_path, figures):
     axes = [ax for ax in figures["modes.png"].axes if ax.get_title()]
     assert len(axes) == 4 and all(isinstance(ax, Axes3D) for ax in axes)
     f = result.modes.frequencies
-    assert [ax.get_title() for ax in axes] == [f"mode {j + 1}: {f[j]:.6g} Hz" for j in range(4)]
+    classes = json.loads((out / "results.json").read_text())["classification"]
+    assert [ax.get_title() for ax in axes] == [f"mode {j + 1}: {f[j]:.6g} Hz, {classes[j]['label']}"
+                                               for j in range(4)]
     # the square section bends alike in x-y and x-z: the modes 1 and 2 are a pair
     assert f[1] == pytest.approx(f[0], rel=1e-8)
 

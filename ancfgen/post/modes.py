@@ -275,3 +275,9 @@ def classify_modes(asm: Assembly, modes: Modes, e: np.ndarray) -> list[ModeClass
         out.append(ModeClass("rigid" if rigid else max(fractions, key=lambda k: fractions[k]), fractions, spurious,
                              slope_free))
     return out
+
+
+def mode_title(j: int, frequency: float, label: str | None = None) -> str:
+    """The title of mode j (from 0) in a mode plot: its number, frequency and, given, its label (e.g. the
+    mode's class, "bending (x-z)")."""
+    return f"mode {j + 1}: {frequency:.6g} Hz" + (f", {label}" if label else "")

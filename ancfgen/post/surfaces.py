@@ -194,10 +194,10 @@ def plot_surface_modes(model: Model, shapes: np.ndarray, frequencies: np.ndarray
                        title: str, count: int = 6, labels: Sequence[str | None] | None = None) -> None:
     """modes.png of a surface: the first ``count`` mode shapes drawn on ``e``, each scaled so that its largest
     nodal displacement is 10 % of the surface's longer side (Model.length_scale), coloured by its size, titled
-    as ancfgen.post.timeseries.mode_title says (with ``labels[j]``, optional)."""
+    as ancfgen.post.modes.mode_title says (with ``labels[j]``, optional)."""
     import matplotlib
 
-    from ancfgen.post.timeseries import mode_title
+    from ancfgen.post.modes import mode_title
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -312,12 +312,6 @@ class TimeSeries:
 
 
 # ---- eigen ---------------------------------------------------------------------------------------------
-def mode_title(j: int, frequency: float, label: str | None = None) -> str:
-    """The title of mode j (from 0) in a mode plot: its number, frequency and, given, its label (e.g. the
-    mode's class, "bending (x-z)")."""
-    return f"mode {j + 1}: {frequency:.6g} Hz" + (f", {label}" if label else "")
-
-
 def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str, count: int = 6,
                labels: Sequence[str | None] | None = None) -> None:
     """The first ``count`` mode shapes, each drawn as e + s phi with s scaled so that the largest nodal
@@ -333,6 +327,7 @@ def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ancfgen.post.modes import mode_title
     from ancfgen.post.plots import centre_line, spatial_axes, true_scale
 
     count = min(count, len(modes.frequencies))
