@@ -76,6 +76,15 @@ class Assembly:
             raise IndexError(f"rigid body {k} out of range ({len(self.bodies)} bodies)")
         return list(range(int(self.body_start[k]), int(self.body_start[k + 1])))
 
+    def coordinate_name(self, dof: int) -> tuple[str, int, str]:
+        """(place, index, coordinate) of a global DOF: ("node", 0, "r_x.y") on the mesh, ("body", 1,
+        "coordinate 2") on a rigid body."""
+        if dof < self.mesh.n_dof:
+            node, name = self.mesh.dof_name(dof)
+            return "node", node, name
+        k = int(np.searchsorted(self.body_start, dof, side="right")) - 1
+        return "body", k, f"coordinate {dof - int(self.body_start[k])}"
+
     def internal(self, e: np.ndarray, tangent: bool = True, energy: bool = False):
         """Q_int on the free DOFs, the CSR tangent (or None) and the strain energy (or None)."""
         W = np.zeros(self.mesh.n_elements) if energy else None

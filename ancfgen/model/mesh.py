@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ancfgen.kernels.variants import VariantInfo
 from ancfgen.model.element import ElementType
 
 
@@ -178,6 +179,13 @@ class Mesh:
         """The global DOF of ``component`` of nodal vector ``vector`` at ``node``."""
         nv, dim = self.nodes.shape[1:]
         return (node * nv + self.element.vector_index(vector)) * dim + component
+
+    def dof_name(self, dof: int) -> tuple[int, str]:
+        """(node, "vector.component") of a global DOF of the mesh, e.g. (0, "r_x.y"): the inverse of ``dof``."""
+        nv, dim = self.nodes.shape[1:]
+        node, rest = divmod(int(dof), nv * dim)
+        v, i = divmod(rest, dim)
+        return node, f"{self.element.node_vectors[v]}.{self.element.components[i]}"
 
     @property
     def dofs(self) -> np.ndarray:
@@ -382,3 +390,90 @@ def helix(element: ElementType, center, radius: float, pitch: float, turns: floa
         raise ValueError(f"element {element.variant} is {element.dim}D; a helix is spatial")
     return line_mesh(element, helix_stations(element.n_nodes, center, radius, pitch, turns, n_el, axes), material,
                      section)
+
+
+# ---- supports of a line mesh's node ---------------------------------------------------------------------------
+LINE_SUPPORTS = ("clamp", "pin", "simple")
+
+
+def node_tangent(info: VariantInfo, vectors: np.ndarray) -> np.ndarray:
+    """The unit tangent of the beam line at a node, read back from its reference nodal vectors (``vectors``:
+    n_node_vectors x n_components, as ``_frame_vectors`` placed them): r_x; without r_x the angle theta of a
+    geometrically exact beam, the fibre r_y turned -90 degrees (planar) or r_y x r_z (spatial)."""
+    names = info.vector_names
+    if "r_x" in names:
+        t = vectors[names.index("r_x"), :info.dim]
+    elif "theta" in info.components:
+        theta = vectors[0, info.components.index("theta")]
+        t = np.array([np.cos(theta), np.sin(theta)])
+    elif info.dim == 2:
+        ry = vectors[names.index("r_y"), :2]
+        t = np.array([ry[1], -ry[0]])
+    else:
+        t = np.cross(vectors[names.index("r_y"), :3], vectors[names.index("r_z"), :3])
+    return np.asarray(t, float) / np.linalg.norm(t)
+
+
+def frame_along_x(info: VariantInfo) -> np.ndarray:
+    """The reference nodal vectors of a node on a beam line along global x (r = 0, r_x = e_x, r_y = e_y,
+    r_z = e_z, theta = 0): what the docs' table of the supports is computed at."""
+    return np.array([[float(v == f"r_{c}") for c in info.components] for v in info.vector_names])
+
+
+def _along_axis(vector: np.ndarray) -> int | None:
+    """The global axis a unit vector lies along (to 1e-12), or None."""
+    k = int(np.argmax(np.abs(vector)))
+    return k if abs(abs(vector[k]) - 1.0) <= 1e-12 else None
+
+
+def support_coordinates(info: VariantInfo, vectors: np.ndarray, kind: str) -> list[tuple[str, int]]:
+    """The (nodal vector, component) pairs a support of ``kind`` holds at a line mesh's node.
+
+    ``info``: the variant, ``vectors``: the node's reference nodal vectors. One rule for every line variant, read
+    from its nodal-vector layout (r: order 0; the axial gradient r_x: order 1 along the line's direction x; the
+    fibres r_y, r_z: order 1 across it):
+
+    clamp   built into a rigid wall: every component of r (with a rotation angle such as geb2d's theta) and of the
+            fibres r_y, r_z (the cross-section neither turns nor contracts at the wall, as a bonded face of a
+            solid: u = 0 over the section), and of r_x all but its axial component: the direction of the beam
+            line is held, its stretch (the axial strain at the wall) stays free. Where the line is not along a
+            global axis, r_x is held entirely (a coordinate cannot hold its direction alone).
+    pin     a hinge (planar) or a ball joint (spatial): the spatial components of r; gradients and angles free.
+    simple  a roller: the components of r normal to the beam line (which must lie along a global axis), free
+            to slide along it and to turn; spatial elements with two fibres (r_y, r_z) also hold the twist, r_y's
+            component along r_z (a fork support: otherwise a beam on pins and rollers turns freely about its axis).
+
+    ValueError for an unknown kind, or a simple support where the line (or, spatial, r_z) is off the axes."""
+    if kind not in LINE_SUPPORTS:
+        raise ValueError(f"unknown support kind {kind!r}; known: {list(LINE_SUPPORTS)}")
+    layout = info.node_vectors  # (name, derivative multi-index) per nodal vector
+    position = next(v for v, m in layout if not any(m))
+    axial = next((v for v, m in layout if tuple(m) == (1,) + (0,) * (len(m) - 1)), None)
+    fibres = [v for v, m in layout if sum(m) == 1 and m[0] == 0]
+    t = node_tangent(info, vectors)
+    axis = _along_axis(t)
+    if kind == "clamp":
+        return [(v, i) for v, _ in layout for i in range(info.n_components) if not (v == axial and i == axis)]
+    if kind == "pin":
+        return [(position, i) for i in range(info.dim)]
+    if axis is None:
+        raise ValueError(f"a simple support (roller) holds the components of r normal to the beam line, which "
+                         f"must lie along a global axis; here it runs along {np.round(t, 6).tolist()}: hold "
+                         f"coordinates instead")
+    held = [(position, i) for i in range(info.dim) if i != axis]
+    if info.dim == 3 and len(fibres) == 2:
+        second = vectors[info.vector_names.index(fibres[1]), :3]
+        across = _along_axis(second / np.linalg.norm(second))
+        if across is None:
+            raise ValueError(f"a simple support of {info.name} holds the twist as {fibres[0]}'s component along "
+                             f"{fibres[1]}, which must lie along a global axis; here {fibres[1]} = "
+                             f"{np.round(second, 6).tolist()}: hold coordinates instead")
+        held.append((fibres[0], across))
+    return held
+
+
+def support_dofs(mesh: Mesh, node: int, kind: str) -> list[int]:
+    """The global DOFs a support of ``kind`` (support_coordinates) holds at ``node`` of a line mesh (negative:
+    from the end)."""
+    k = node % mesh.n_nodes
+    return [mesh.dof(k, v, i) for v, i in support_coordinates(mesh.element.info, mesh.nodes[k], kind)]

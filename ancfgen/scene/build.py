@@ -31,6 +31,7 @@ from ancfgen.model.mesh import (
     line_mesh,
     section_rule,
     straight_stations,
+    support_dofs,
 )
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.surface import (
@@ -123,8 +124,13 @@ class Model:
         element, mesh = _element_and_mesh(scene)
         bodies = tuple(b.rigid_body() for b in scene.bodies)
         fixed = np.zeros(mesh.n_dof + sum(b.n_coordinates for b in bodies), bool)
-        for fx in scene.fixes:
+        for i, fx in enumerate(scene.fixes):
             node = scene.node_index(fx.node)
+            if fx.kind is not None:  # a line mesh's (Scene.validate)
+                try:
+                    fixed[support_dofs(mesh, node, fx.kind)] = True
+                except ValueError as err:  # a roller on a line off the global axes
+                    raise SceneError(f"{scene.source}: [fix[{i}].kind] {fx.kind} at node {fx.node}: {err}") from None
             for c in fx.coordinates:
                 name, _, comp = c.partition(".")
                 comps = range(element.n_components) if not comp else [element.components.index(comp)]

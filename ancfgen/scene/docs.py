@@ -11,6 +11,8 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from ancfgen.kernels.variants import available_variants, variant_info
+from ancfgen.model.mesh import LINE_SUPPORTS, frame_along_x, support_coordinates
+from ancfgen.model.surface import is_surface
 from ancfgen.scene.joints import PROFILES, kinds
 from ancfgen.scene.keys import NODES, REQUIRED, STRINGS, Choice, Key, Table, alternatives
 from ancfgen.scene.schema import (
@@ -112,6 +114,20 @@ def variants_table() -> str:
     return "\n".join(lines)
 
 
+def supports_table() -> str:
+    """What ``[[fix]] kind`` holds on every line variant, at a node of a line along global x
+    (ancfgen.model.mesh.support_coordinates)."""
+    lines = [f"| variant | {' | '.join(f'`{k}`' for k in LINE_SUPPORTS)} |", "|---|" + "---|" * len(LINE_SUPPORTS)]
+    for name in available_variants():
+        info = variant_info(name)
+        if is_surface(info):
+            continue
+        cells = [", ".join(f"{v}.{info.components[i]}" for v, i in support_coordinates(info, frame_along_x(info), k))
+                 for k in LINE_SUPPORTS]
+        lines.append(f"| `{name}` | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def _key(table: Table, name: str) -> str:
     """`name` (its allowed values and default), for the text."""
     k = table.key(name)
@@ -138,6 +154,7 @@ def render_scenes_page() -> str:
         _section("`[material]`", MATERIAL),
         _forms("`[section]`", [*SECTION.forms.values(), PLATE_SECTION], SECTION.meaning),
         _section("`[[fix]]`", FIX),
+        FIX_TEXT + supports_table(),
         _section("`[[support]]`", SUPPORT),
         _section("`[[load]]`", LOAD),
         LOADS_TEXT,
@@ -200,6 +217,36 @@ impossible values (a value outside its allowed range, a node out of range, an un
 or nodal vector) stop with an error that names the file and the key, e.g.
 `scenes/x.toml: [material.E] must be {MATERIAL.key("E").allowed()}, got -1.0`; `ancfgen run` then exits with
 status 2 and writes nothing.
+"""
+
+FIX_TEXT = """
+`kind` is a support preset of a line mesh's node (`ancfgen.model.mesh.support_coordinates`, one rule read from
+each variant's nodal vectors): with `coordinates` too, both are held (their union, e.g. `kind = "simple"` with
+`coordinates = ["r_x.y"]` is a sliding clamp). On a surface, `kind` is refused: hold edges with `[[support]]`.
+
+- `clamp`: a rigid wall. r entirely (with geb2d's theta), the fibres r_y and r_z entirely, and r_x's transverse
+  components: the position, the section's orientation and the direction of the beam line are held; r_x's axial
+  component, the stretch of the line at the wall, stays free (holding it would fix the axial strain there).
+  The fibres are held entirely, lengths too: the section does not contract at the wall, as the bonded face of
+  a solid (u = 0 over the section) and as the existing tests clamp the continuum beams. Freeing r_y.y would
+  model a wall the section slides along, and leaves beam2d_svq with `transverse = "none"` a zero-energy mode;
+  under bending it changes nothing to first order (a field linear across the section carries no Poisson
+  contraction linear in y), under an axial load it adds Saint-Venant's end zone of about one height. r_x's
+  direction is held on every variant that has it: the cables' only orientation, and beam2d_svq's
+  linear shear field cannot see it otherwise (a zero-energy mode); on the continuum beams it also holds the
+  shear at the wall node (Euler-Bernoulli's clamp of the line; Timoshenko's leaves r_x free, the difference
+  is of the order of the shear deflection). A line off the global axes has r_x held entirely.
+- `pin`: a hinge (planar) or ball joint (spatial): r's spatial components (geb2d's theta free). A spatial
+  beam with fibres pinned at both ends turns freely about its axis: support one end with `simple`.
+  beam2d_svq's default linear shear field has a zero-energy mode when r_x is free at both ends of the
+  line (its element page): on pins and rollers take `shear = "direct"`, or hold an r_x.y.
+- `simple`: a roller: r's components normal to the line, free to slide along it and to turn; spatial beams
+  with r_y and r_z also hold r_y's component along r_z (a fork support: no twist). A simply supported beam is
+  `pin` at one end and `simple` at the other (`scenes/simply_supported.toml`). The line (and r_z) must lie
+  along global axes there (an error naming the entry otherwise).
+
+On a beam along x:
+
 """
 
 LOADS_TEXT = """
@@ -293,7 +340,8 @@ Jacobian enters the Newton tangent. Both are derived in `symbolic/loads.py` and 
 
 The geometrically exact beams (`geb2d`, `geb2d_quadratic`) do have one: their nodal vector `r` has the
 components x, y, theta. A moment is then the constant generalized force M on theta (give no `vector`, or
-`vector = "r"`); `[[fix]] coordinates = ["r"]` clamps a node (x, y and theta), `["r.x", "r.y"]` pins it, and
+`vector = "r"`); `[[fix]] coordinates = ["r"]` (or `kind = "clamp"`) clamps a node (x, y and theta),
+`["r.x", "r.y"]` (`kind = "pin"`) pins it, and
 `r.theta` is a component for fixes, prescriptions and sensors. Forces and gravity act on x and y.
 """
 

@@ -23,7 +23,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from ancfgen.kernels.variants import OptionError, VariantInfo, available_variants, variant_info
-from ancfgen.model.mesh import Material, Section, material_problem, section_rule
+from ancfgen.model.mesh import LINE_SUPPORTS, Material, Section, material_problem, section_rule
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.strategies import STRATEGIES
 from ancfgen.model.surface import (
@@ -210,10 +210,12 @@ class ElementChoice:
 
 @dataclass(frozen=True)
 class Fix:
-    """[[fix]]: coordinates of a node held at their reference values."""
+    """[[fix]]: coordinates of a node held at their reference values: the listed ``coordinates``, and those of
+    the support ``kind`` of a line mesh (ancfgen.model.mesh.support_coordinates), the union of both."""
 
     node: int
-    coordinates: tuple[str, ...]  # "r" (all components) or "r_x.y" (one component)
+    coordinates: tuple[str, ...] = ()  # "r" (all components) or "r_x.y" (one component)
+    kind: str | None = None  # "clamp", "pin" or "simple" (line meshes)
 
 
 @dataclass(frozen=True)
@@ -478,9 +480,16 @@ SECTION = Choice("section", {
 }, "the cross-section", by="shape")
 PLATE_SECTION = Table("section", (Key("thickness", NUMBER, "the plate's or shell's thickness", unit="m", low=0),),
                       "surface elements (plates, shells): the thickness alone", "no shape", record=PlateSection)
-FIX = Table("fix", (_NODE, Key("coordinates", STRINGS, "nodal vectors held (\"r\"), or one component of "
-                                                       "one (\"r_x.y\")")),
-            "coordinates held at their reference values (array of tables)", record=Fix)
+FIX = Table("fix", (
+    _NODE,
+    Key("coordinates", STRINGS, "nodal vectors held (\"r\"), or one component of one (\"r_x.y\")", ()),
+    Key("kind", STRING, "line meshes: a support preset, its coordinates added to `coordinates` (see below; "
+                        "ancfgen.model.mesh.support_coordinates): clamp (a rigid wall: r, the fibres r_y, r_z, and "
+                        "r_x's transverse components), pin (r's spatial components) or simple (a roller: r's "
+                        "components normal to the line; spatial beams with r_y and r_z also r_y's component along "
+                        "r_z, the twist)", None, choices=LINE_SUPPORTS)),
+            "coordinates held at their reference values (array of tables): `coordinates`, `kind` or both (their "
+            "union)", record=Fix)
 SUPPORT = Table("support", (
     Key("edge", STRING, "the edge of the surface (x0: u = 0, x1: u = a, y0: v = 0, y1: v = b)", choices=EDGES),
     Key("kind", STRING, "clamp: every coordinate of the edge's nodes; simple: r and the gradient along the edge "
@@ -722,6 +731,14 @@ class Scene:
         _check_record(fail, MATERIAL, self.material, "material")
         for i, fx in enumerate(self.fixes):
             checks.node(f"fix[{i}].node", fx.node)
+            if not fx.coordinates and fx.kind is None:
+                fail(f"fix[{i}]", "give coordinates (e.g. [\"r\", \"r_x.y\"]), a kind (\"clamp\", \"pin\" or "
+                     "\"simple\") or both")
+            if fx.kind is not None and fx.kind not in LINE_SUPPORTS:
+                fail(f"fix[{i}].kind", f"must be one of {alternatives(LINE_SUPPORTS)}, got {fx.kind!r}")
+            if fx.kind is not None and self.surface:
+                fail(f"fix[{i}].kind", f"{info.name} is a surface element: a support kind holds a node of a beam "
+                     "line; hold the edges of a surface with [[support]] (edge, kind), or give coordinates")
             for c in fx.coordinates:
                 name, _, comp = c.partition(".")
                 checks.vector(f"fix[{i}].coordinates", name)

@@ -13,6 +13,8 @@ EI / L_e^3 on fine meshes, and no Newton iteration can go below it.
 A step that diverges (non-finite values, a singular tangent, or no convergence in max_iterations) is
 retried with half the load increment (a tangent whose smallest LU pivot is below singular_pivot times
 the largest counts as singular: a mechanism or a zero-energy mode of an under-integrated element); a step that converges in few iterations lets the next one grow.
+When the increment falls below min_step on a singular tangent, the message names the coordinates that its
+zero-energy modes move (ancfgen.solvers.nullspace; computed on that failure path only).
 When the increment falls below min_step the solver stops with a message and returns the last converged
 state -- never a NaN. An increment tolerance below the round-off of the coordinates (the residual at its floor,
 |delta| / size stagnating below 1e-12) stops the solver at once with a message that names the tolerance: a
@@ -34,6 +36,7 @@ import scipy.sparse.linalg as spla
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.loads import LoadSet
 from ancfgen.solvers.banded import BandedPattern
+from ancfgen.solvers.nullspace import describe_null_space
 
 EPS = float(np.finfo(float).eps)
 ROUNDOFF_INCREMENT = 1e-12  # |de| / size below which a stagnating increment is round-off, not slow convergence
@@ -113,7 +116,12 @@ Solve = Callable[[np.ndarray], np.ndarray]
 
 
 class _Diverged(Exception):
-    pass
+    """A Newton step that failed; for a singular tangent, ``tangent`` builds it (free DOFs) and ``head`` says so
+    ("singular tangent (pivot ratio ...)") without the generic advice."""
+
+    def __init__(self, message: str, tangent: Callable[[], sps.csr_matrix] | None = None, head: str = ""):
+        super().__init__(message)
+        self.tangent, self.head = tangent, head
 
 
 class _Unreachable(Exception):
@@ -139,14 +147,27 @@ def _factor(asm: Assembly, band: BandedPattern | None, Kv: np.ndarray, extra: sp
         try:
             splu = spla.splu(A.tocsc())
         except RuntimeError as err:  # exactly singular factor
-            raise _Diverged(f"singular tangent ({err})") from None
+            raise _Diverged(f"singular tangent ({err})", lambda: A, f"singular tangent ({err})") from None
         pivots = np.abs(splu.U.diagonal())
         ratio = float(pivots.min() / pivots.max()) if len(pivots) and pivots.max() > 0 else 0.0
         solve, absmul = splu.solve, (lambda x: abs(A) @ np.abs(x))
     if ratio <= s.singular_pivot:
-        raise _Diverged(f"singular tangent (pivot ratio {ratio:.1e}): a mechanism "
-                        f"or zero-energy mode -- check the boundary conditions and the quadrature")
+        head = f"singular tangent (pivot ratio {ratio:.1e})"
+        raise _Diverged(f"{head}: a mechanism or zero-energy mode -- check the boundary conditions and the quadrature",
+                        lambda: asm.tangent_matrix(Kv) + (extra if extra is not None else 0), head)
     return solve, absmul
+
+
+def _singular_message(asm: Assembly, why: _Diverged) -> str:
+    """The failure ``why``, and for a singular tangent what it leaves free (ancfgen.solvers.nullspace), named by
+    node and coordinate."""
+    if why.tangent is None:
+        return str(why)
+    free = describe_null_space(why.tangent(), lambda i: asm.coordinate_name(int(asm.free[i])))
+    if not free:
+        return str(why)
+    return (f"{why.head}: {free} (under-constrained: hold them, e.g. add them to [[fix]] or use kind = \"clamp\"; "
+            f"or an under-integrated element: check the quadrature)")
 
 
 def _finite(*arrays: np.ndarray) -> bool:
@@ -210,7 +231,8 @@ def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None 
             result.rejected_steps += 1
             step /= 2
             if step < s.min_step:
-                result.message = (f"stopped at load factor {lam:.6g}: step to {target:.6g} failed ({why}) and "
+                result.message = (f"stopped at load factor {lam:.6g}: step to {target:.6g} failed "
+                                  f"({_singular_message(asm, why)}) and "
                                   f"the load increment fell below min_step = {s.min_step:g}; "
                                   f"the result is the last converged state")
                 break
