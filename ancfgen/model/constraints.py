@@ -170,6 +170,19 @@ class Constraints:
                                 np.concatenate(Hc) if Hc else [])), shape=(self.n_dof, self.n_dof))
         return g, G, H
 
+    def reaction(self, e: np.ndarray, t: float, lam: np.ndarray) -> np.ndarray:
+        """G(e, t)^T lam on all DOFs, scattered from the kernels' blocks without forming G (the energy account
+        books the joints' work every step)."""
+        out = np.zeros(self.n_dof)
+        for kind, grp in self.groups.items():
+            dofs, rows, *_ = self.arrays()[kind]
+            n_q, n_g, _ = kernels.SIZES[kind]
+            n = len(dofs)
+            gk, Gk = np.zeros((n, n_g)), np.zeros((n, n_g * n_q))
+            kernels.evaluate(kind, dofs, e, self.parameters(grp, t), None, gk, Gk, None)
+            np.add.at(out, dofs, np.einsum("igq,ig->iq", Gk.reshape(n, n_g, n_q), lam[rows]))
+        return out
+
     def second_time_derivative(self, e: np.ndarray, v: np.ndarray, t: float, dt: float = 1e-4) -> np.ndarray:
         """d2/dt2 g(e + t v, t) at t: v^T (d2 g_k/de2) v exactly (from the Hessian kernel), plus the explicit
         time terms of rheonomic parameters by central differences in time (step dt)."""

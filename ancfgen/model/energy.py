@@ -15,10 +15,15 @@ t = 0: constant for the exact solution, so its change is the integrator's energy
 variable loads, of the joints and of the damping is accumulated every step by the trapezoidal rule in the
 displacement, dW = (f_n + f_{n+1}) . (q_{n+1} - q_n) / 2 -- exact for constant forces, second order otherwise;
 the work of constant forces is f . (q - q_0) exactly.
+
+A state can be proposed before it is booked (``trial``, then ``commit``): the energy monitor of
+ancfgen.solvers.dynamics reads the energies of a step before the step is accepted, and a rejected step leaves
+the account as it was (the commit-on-acceptance rule of the solvers' history).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,7 +37,7 @@ COLUMNS = ("E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping",
 
 @dataclass(frozen=True)
 class Energies:
-    """The energies of one state (J), and the largest joint violation max |g(q, t)| there."""
+    """The energies of one state (J), and the largest joint violation max |g(q, t)| there (NaN: not evaluated)."""
 
     E_kin: float
     E_strain: float
@@ -72,37 +77,67 @@ class EnergyAccount:
         self.q0: np.ndarray | None = None
         self.w_variable = self.w_joints = self.w_damping = 0.0
         self._prev: tuple[np.ndarray, tuple[np.ndarray | None, ...]] | None = None
+        self._trial: tuple[np.ndarray, tuple[np.ndarray | None, ...], tuple[float, ...]] | None = None
 
     def _forces(self, q: np.ndarray, v: np.ndarray, t: float, lam: np.ndarray) -> tuple[np.ndarray | None, ...]:
         """The forces whose work is accumulated: variable loads, joint reactions, damping (None: none)."""
         variable = self.loads.force(q, t) - self.loads.constant if self.variable else None
-        joints = -(self.cs.evaluate(q, t)[1].T @ lam) if self.cs is not None else None
+        joints = -self.cs.reaction(q, t, lam) if self.cs is not None else None
         damping = None
         if self.D is not None:
             damping = np.zeros_like(v)
             damping[self.assembly.free] = -(self.D @ v[self.assembly.free])
         return variable, joints, damping
 
-    def step(self, q: np.ndarray, v: np.ndarray, t: float, lam: np.ndarray) -> None:
-        """Take the state of the next step (the first call: the initial state) and add the work done since the
-        last one."""
+    def _propose(self, q: np.ndarray, v: np.ndarray, t: float, lam: np.ndarray) -> tuple[float, ...]:
+        """Hold the state as the trial one, with the work of the accumulated forces since the last commit."""
         forces = self._forces(q, v, t, lam)
-        if self._prev is None:
-            self.q0 = q.copy()
-        else:
+        work = (0.0, 0.0, 0.0)
+        if self._prev is not None:
             q_prev, previous = self._prev
             dq = q - q_prev
-            work = [0.0 if f is None else 0.5 * float((f0 + f) @ dq) for f0, f in zip(previous, forces)]
-            self.w_variable += work[0]
-            self.w_joints += work[1]
-            self.w_damping += work[2]
-        self._prev = (q, forces)
+            work = tuple(0.0 if f is None else 0.5 * float((f0 + f) @ dq) for f0, f in zip(previous, forces))
+        self._trial = (q.copy(), forces, work)
+        return work
+
+    def trial(self, q: np.ndarray, v: np.ndarray, t: float, lam: np.ndarray, violation: bool = False) -> Energies:
+        """The energies of a proposed next state (the first call: the initial state), with the work done since
+        the last committed one; nothing is booked until ``commit``. ``violation``: evaluate max |g| too (else
+        NaN)."""
+        work = self._propose(q, v, t, lam)
+        return self._energies(q, v, t, q if self.q0 is None else self.q0, self.w_variable + work[0],
+                              self.w_joints + work[1], self.w_damping + work[2], violation)
+
+    def commit(self) -> None:
+        """Book the state of the last ``trial``."""
+        if self._trial is None:
+            raise RuntimeError("EnergyAccount.commit: no trial state")
+        q, forces, work = self._trial
+        if self.q0 is None:
+            self.q0 = q
+        self.w_variable += work[0]
+        self.w_joints += work[1]
+        self.w_damping += work[2]
+        self._prev, self._trial = (q, forces), None
+
+    def step(self, q: np.ndarray, v: np.ndarray, t: float, lam: np.ndarray) -> None:
+        """Take the state of the next step (the first call: the initial state) and add the work done since the
+        last one (``trial`` and ``commit`` at once)."""
+        self._propose(q, v, t, lam)
+        self.commit()
 
     def energies(self, q: np.ndarray, v: np.ndarray, t: float) -> Energies:
-        """At the state last given to ``step``."""
-        dq = q - self.q0
-        violation = float(np.max(np.abs(self.cs.evaluate(q, t, jacobian=False)[0]))) if self.cs is not None else 0.0
+        """At the state last given to ``step`` (or committed)."""
+        assert self.q0 is not None, "EnergyAccount.energies before the first step"
+        return self._energies(q, v, t, self.q0, self.w_variable, self.w_joints, self.w_damping, True)
+
+    def _energies(self, q: np.ndarray, v: np.ndarray, t: float, q0: np.ndarray, w_variable: float,
+                  w_joints: float, w_damping: float, violation: bool) -> Energies:
+        dq = q - q0
+        g_max = math.nan
+        if violation:
+            g_max = float(np.max(np.abs(self.cs.evaluate(q, t, jacobian=False)[0]))) if self.cs is not None else 0.0
         return Energies(E_kin=0.5 * float(v @ (self.M @ v)), E_strain=self.assembly.strain_energy(q),
                         V_gravity=0.0 - float(self.loads.gravity @ dq),  # (0.0 -: no -0.0 in the file)
-                        W_loads=float(self.f_constant @ dq) + self.w_variable, W_joints=self.w_joints,
-                        W_damping=self.w_damping, violation=violation)
+                        W_loads=float(self.f_constant @ dq) + w_variable, W_joints=w_joints,
+                        W_damping=w_damping, violation=g_max)

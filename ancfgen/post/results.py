@@ -183,7 +183,8 @@ def write_static(model: Model, result: StaticResult, record: Record, setup: floa
 def write_dynamic(model: Model, result: DynamicResult | None, series: TimeSeries, record: Record, setup: float,
                   log: Log, stopped: BaseException | None = None) -> None:
     """After ``series.finish(result)``: results.json from its last state, and the plots. A run ``stopped``
-    early (``result`` None: interrupted, or an error) is recorded from the rows it wrote, as ``stop`` says."""
+    early (interrupted, or an error) is recorded from the rows it wrote, as ``stop`` says, with the solver's
+    statistics when there is a ``result`` (the energy monitor's EnergyGrowthError carries one), else None."""
     scene, s, out_dir = model.scene, model.scene.solver, record.path.parent
     assert isinstance(s, DynamicAnalysis)  # a dynamic scene
     last = series.last

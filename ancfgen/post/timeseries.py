@@ -142,15 +142,18 @@ class _Last:
 
 class TimeSeries:
     """The ``record`` hook of ancfgen.solvers.dynamics.integrate (call it every step): feeds the energy
-    account every step, writes a CSV row every ``output_every`` steps and a VTU frame every ``vtu_every`` rows.
+    account every step (or reads it, when the integrator books it: ``booked``), writes a CSV row every
+    ``output_every`` steps and a VTU frame every ``vtu_every`` rows.
     ``finish(result)`` writes the last state (if not written yet) and closes the files."""
 
     def __init__(self, model: Model, account: EnergyAccount, out_dir: Path, output_every: int = 1,
-                 vtu_every: int | None = None):
-        """Open ``out_dir/timeseries.csv`` and write its header (and make ``vtu/`` when frames are written)."""
+                 vtu_every: int | None = None, booked: bool = False):
+        """Open ``out_dir/timeseries.csv`` and write its header (and make ``vtu/`` when frames are written).
+        ``booked``: the integrator books the account (``integrate(..., account=account)``, its energy monitor);
+        ``record`` then only reads it."""
         from ancfgen.post.plots import centre_line
 
-        self.model, self.account, self.out_dir = model, account, Path(out_dir)
+        self.model, self.account, self.out_dir, self.booked = model, account, Path(out_dir), booked
         self.every, self.vtu_every = output_every, vtu_every
         mesh = model.mesh
         self.surface = isinstance(mesh, SurfaceMesh)  # frames of quadrilaterals, no centre line
@@ -174,12 +177,14 @@ class TimeSeries:
         self._file.flush()
 
     def record(self, st: State, info: StepInfo) -> None:
-        """Book the state into the energy account; write its row every ``output_every`` steps."""
+        """Book the state into the energy account (unless ``booked``); write its row every ``output_every``
+        steps."""
         q, v = np.array(st.q, float), np.array(st.v, float)
         lam = np.array(st.lam, float)
         if self.last is not None:
             self.steps += 1
-        self.account.step(q, v, st.t, lam)
+        if not self.booked:
+            self.account.step(q, v, st.t, lam)
         self.last = _Last(st.t, q, v, lam, float(info["h"]), int(info["iterations"]))
         if self.steps % self.every == 0:
             self._write(self.last)

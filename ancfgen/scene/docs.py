@@ -386,6 +386,16 @@ The energies are kept by `ancfgen.model.energy.EnergyAccount`. The work of const
 exact; the work of nodal moments, of the joints and of the damping is summed every step (not only every row)
 by the trapezoidal rule in the displacement, (f_n + f_{n+1}) · (q_{n+1} − q_n) / 2.
 
+The energy monitor (`[solver] energy_tolerance`, `ancfgen.solvers.dynamics.EnergyMonitor`) reads this balance
+after every converged step, before the step is accepted: a converged Newton iteration does not make a sound
+run (at rho_inf = 1 a flexible model can pump energy into its high-frequency modes until it blows up while
+every step converges). E_total only falls by the scheme's dissipation (rho_inf < 1), so the check is one-sided:
+when E_total(t) − E_total(0) exceeds `energy_tolerance` times S(t), the largest energy in play so far
+(E_kin + E_strain + \\|V_gravity\\| + \\|W_loads\\| + \\|W_joints\\| + \\|W_damping\\|, over every step), the step is rejected and the
+run stops with status `failed` (exit status 3): `reason` names the time, the growth and S; the rows up to the
+last accepted state are kept and `results.json` holds its `t` and the solver's statistics. The default 0.1 lies
+far above the drift of the example scenes (at most 2e-6 of S) and far below a blow-up.
+
 `timeseries.pvd` and `vtu/frame_NNNNNN.vtu`: a ParaView time series (open the `.pvd`). Each frame is a VTK
 XML unstructured grid (ASCII) holding one polyline through the centre line, interpolated with the element's
 shape functions (12 points per element), with point data `displacement` and `velocity` (3 components, z = 0);
@@ -397,7 +407,7 @@ At the end, `results.json`:
 | key | content |
 |---|---|
 | `scene`, `source`, `analysis`, `element`, `elements`, `dofs` | as for static |
-| `solver` | `converged`, `message`, reached `t_end`, accepted and rejected steps, Newton iterations, factorizations, seconds; `compiled_step` (the Newton loop of each step ran in C; when false, `python_step_reason` says why); `h`, `rho_inf`, `scheme`, `newton` |
+| `solver` | `converged`, `message`, reached `t_end`, accepted and rejected steps, Newton iterations, factorizations, seconds; `compiled_step` (the Newton loop of each step ran in C; when false, `python_step_reason` says why); `h`, `rho_inf`, `scheme`, `newton`; `energy`: the monitor's `tolerance`, `initial` E_total (J), `growth` E_total − E_total(0) and `scale` S at the last state (J), `max_relative_growth` (the largest (E_total − E_total(0)) / S over the steps) and `t_max_growth` (when), and `exceeded` (the rejected step's numbers) when it stopped the run |
 | `t`, `energies` | the last time and its energy columns |
 | `max_violation` | largest `violation` over the rows |
 | `sensors` | per sensor: node, vector, `value`, `displacement`, `velocity` at the last time (a body sensor: `body`, and (x, y, theta) for each) |
@@ -413,7 +423,8 @@ over time, and the relative change of `E_total`).
 `ancfgen run` exits with status 0 when the run reached `t_end`, 1 when it stopped early (the message says
 where and why), 2 for a scene error, 3 for an error during the run, 130 when interrupted. An interrupted or
 failed run writes the same `results.json` from its last recorded state (`solver` then holds `converged` false,
-the `t_end` and `steps` reached), with `status` and `reason`.
+the `t_end` and `steps` reached; the full statistics when the energy monitor stopped it), with `status` and
+`reason`.
 
 ### Eigen analysis
 

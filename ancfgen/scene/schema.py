@@ -584,6 +584,12 @@ _DYNAMIC_NOTES = {
     "growth": Key("", "", "step growth factor after easy steps", low=1, closed=("low",)),
     "easy_iterations": Key("", "", "a step that converged in at most this many iterations lets the next grow",
                            low=0, closed=("low",)),
+    "energy_tolerance": Key("", "", "the energy monitor: the run stops (status failed) when the energy balance "
+                                    "H = E_kin + E_strain + V_gravity − W_loads − W_joints − W_damping grows by more "
+                                    "than this fraction of the largest energy in play so far, E_kin + E_strain + "
+                                    "|V_gravity| + |W_loads| + |W_joints| + |W_damping| "
+                                    "(ancfgen.solvers.dynamics.EnergyMonitor). H <= S, so 1 never stops a run (it "
+                                    "only measures, as the Python API's None)", low=0, high=1, closed=("high",)),
     "output_every": Key("", "", "steps between the rows of timeseries.csv", low=1, closed=("low",)),
 }
 STATIC_KEYS = keys_of(StaticSettings, _STATIC_NOTES)

@@ -29,10 +29,40 @@ keeps every step already computed.
 Optional Rayleigh damping adds D v to the equations of motion, D = alpha M + beta K_0 with K_0 the tangent
 stiffness at the initial configuration: linear viscous damping, documented as such (it is not objective
 under large rotations when beta > 0: a rigid rotation of a stiffness-damped body dissipates energy).
+
+Energy monitor (``energy_tolerance``, ``EnergyMonitor``): Newton converging at every step does not mean the
+run is sound -- at rho_inf = 1 the trapezoidal rule has no numerical dissipation, and a nonlinear flexible model
+can gain energy until it blows up while every step still converges (the flexible pendulum of
+scenes/pendulum.toml run to 20 s at h = 1e-3 s: H falls by up to 1.2 % of S below H(0) until t = 18.83 s,
+then jumps to +136 J in 9 accepted steps and to +9.5e3 J by 18.86 s, where Newton finally fails). After every
+converged step, in Python and shared by the compiled and the Python step, the balance of ancfgen.model.energy
+is read for the new state before the step is accepted:
+
+    H(t) = E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping
+
+(kinetic plus strain energy minus the work of every non-elastic force since t = 0: conservative loads through
+their potential, time-dependent loads, nodal moments, joints -- rheonomic ones put energy in -- and Rayleigh
+damping through their work, booked by the trapezoidal rule in the displacement: exact for constant forces,
+second order otherwise). H is constant for the exact solution; the scheme's dissipation (rho_inf < 1) only
+lowers it, so the criterion is one-sided:
+
+    H(t) - H(0) > energy_tolerance * S(t),   S(t) = max over tau <= t of (E_kin + |E_strain| + |V_gravity|
+                                                    + |W_loads| + |W_joints| + |W_damping|)
+
+S is the largest energy in play so far, not H(0): that is 0 for a body released from rest (V_gravity is
+measured from the initial state) and does not grow with the energy a drive puts in. H <= S and H(0) =
+E_kin(0) + E_strain(0) >= 0, so (H - H(0)) / S <= 1: the tolerance is the fraction of the energy in play that
+the balance may gain, in (0, 1] (1 never stops a run); a blow-up's spurious energy soon dominates S and drives
+the ratio to 1. A step beyond the tolerance is rejected and the run stops: ``integrate`` raises
+EnergyGrowthError with the result up to the last accepted state. The step is not retried with a smaller h: the
+criterion is on the drift accumulated since t = 0, which one shorter step does not undo, and the blow-up above
+takes 9 steps of 1e-3 s, each converging. ``energy_tolerance = None`` switches the check off (the statistics
+are still kept when the caller passes an account to book).
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -46,7 +76,14 @@ from ancfgen.generated.constraints_binding import SIZES as CONSTRAINT_SIZES
 from ancfgen.generated.constraints_binding import address as cs_address
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints
+from ancfgen.model.energy import EnergyAccount, Energies
 from ancfgen.model.loads import LoadSet, TimeFactor
+
+# default energy_tolerance (DynamicSettings; EnergyMonitor): the shipped dynamic scenes gain at most 3.8e-3 of S
+# (scenes/slider_crank.toml, in its second step: the drive's work booked by the trapezoidal rule while S is
+# still small; the spin-ups 1.5e-3 in their first step, the pendulum 1.6e-8 over 2 s), a blow-up drives the
+# ratio to 1 (the 20 s pendulum: 0.75 in the first step of its blow-up)
+ENERGY_TOLERANCE = 0.1
 
 
 @dataclass(frozen=True)
@@ -69,6 +106,7 @@ class DynamicSettings:
     rayleigh_stiffness: float = 0.0  # beta; K_0 = tangent stiffness at the initial configuration (constant)
     growth: float = 2.0
     easy_iterations: int = 4
+    energy_tolerance: float | None = ENERGY_TOLERANCE  # stop when H(t) - H(0) > this * S(t) (EnergyMonitor)
 
     def parameters(self) -> tuple[float, float, float, float]:
         """(alpha_m, alpha_f, beta, gamma)."""
@@ -107,6 +145,27 @@ class StepInfo(TypedDict):
     h: float
 
 
+class EnergyExcess(TypedDict):
+    """The step the energy monitor rejected: its time, H - H(0) and S there (J), and their ratio."""
+
+    t: float
+    growth: float
+    scale: float
+    relative: float
+
+
+class EnergyStatistics(TypedDict):
+    """results.json ``solver.energy``: the energy monitor of a run (EnergyMonitor; J and s)."""
+
+    tolerance: float | None  # None: not checked, only measured
+    initial: float  # H(0)
+    growth: float  # H(t) - H(0) at the last accepted state
+    scale: float  # S(t) there
+    max_relative_growth: float  # max over accepted states of (H - H(0)) / S
+    t_max_growth: float  # where
+    exceeded: NotRequired[EnergyExcess]  # the rejected step, when the monitor stopped the run
+
+
 class DynamicStatistics(TypedDict):
     """``DynamicResult.statistics()``: results.json ``solver`` of a dynamic run."""
 
@@ -120,6 +179,7 @@ class DynamicStatistics(TypedDict):
     seconds: float
     compiled_step: bool
     python_step_reason: NotRequired[str]  # only when the Python step ran
+    energy: NotRequired[EnergyStatistics]  # only when the energies were booked (EnergyMonitor)
 
 
 @dataclass
@@ -137,6 +197,7 @@ class DynamicResult:
     seconds: float = 0.0
     compiled_step: bool = False  # the Newton loop of each step ran in C (ancfgen.solvers._stepper)
     python_step_reason: str = ""  # why not, when it did not
+    energy: EnergyStatistics | None = None  # the energy monitor's, when the energies were booked
 
     def statistics(self) -> DynamicStatistics:
         """The run's counts and times, for results.json."""
@@ -146,6 +207,74 @@ class DynamicResult:
                                 seconds=self.seconds, compiled_step=self.compiled_step)
         if not self.compiled_step:
             out["python_step_reason"] = self.python_step_reason
+        if self.energy is not None:
+            out["energy"] = self.energy
+        return out
+
+
+class EnergyGrowthError(RuntimeError):
+    """The energy monitor stopped a run: H(t) - H(0) exceeded energy_tolerance * S(t) (EnergyMonitor).
+    ``result``: the run up to the last accepted state (converged false, its message the reason)."""
+
+    def __init__(self, result: DynamicResult):
+        """The error of the run ``result``; its message is the result's."""
+        super().__init__(result.message)
+        self.result = result
+
+
+class EnergyMonitor:
+    """The energy balance of a run, read after every converged step before it is accepted (module docstring):
+
+        H = E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping      (ancfgen.model.energy)
+        reject when H - H(0) > tolerance * S,  S = max so far of E_kin + E_strain + |V_gravity| + |W_*|
+
+    ``account`` books the accepted states (``trial``, then ``commit`` on acceptance); ``tolerance`` None only
+    measures."""
+
+    def __init__(self, account: EnergyAccount, tolerance: float | None):
+        """A monitor with nothing booked yet (``start`` books the initial state)."""
+        if tolerance is not None and not 0 < tolerance <= 1:  # (False for NaN)
+            raise ValueError(f"dynamics: energy_tolerance must lie in (0, 1] (or be None), got {tolerance}")
+        self.account, self.tolerance = account, tolerance
+        self.initial = self.scale = self.growth = self.max_growth = self.t_max = 0.0
+        self.exceeded: EnergyExcess | None = None
+
+    @staticmethod
+    def in_play(e: Energies) -> float:
+        """E_kin + E_strain + |V_gravity| + |W_loads| + |W_joints| + |W_damping| (J)."""
+        return (e.E_kin + abs(e.E_strain) + abs(e.V_gravity) + abs(e.W_loads) + abs(e.W_joints)
+                + abs(e.W_damping))
+
+    def start(self, st: State) -> None:
+        """Book the initial state: H(0) and S(0)."""
+        e = self.account.trial(st.q, st.v, st.t, st.lam)
+        self.account.commit()
+        self.initial, self.scale, self.t_max = e.E_total, self.in_play(e), st.t
+
+    def check(self, st: State) -> str | None:
+        """Read the energies of a converged step's state: None (booked) within the tolerance, else why not
+        (nothing booked)."""
+        e = self.account.trial(st.q, st.v, st.t, st.lam)
+        scale = max(self.scale, self.in_play(e))
+        growth = e.E_total - self.initial
+        relative = growth / scale if growth > 0 else 0.0
+        if self.tolerance is not None and (relative > self.tolerance or not math.isfinite(e.E_total)):
+            self.exceeded = EnergyExcess(t=st.t, growth=growth, scale=scale, relative=relative)
+            return (f"the energy grew beyond energy_tolerance = {self.tolerance:g} in the step to t = {st.t:.6g} s "
+                    f"although Newton converged: H(t) - H(0) = {growth:.4g} J, {relative:.3g} of the energy in play "
+                    f"S = {scale:.4g} J (H(0) = {self.initial:.6g} J)")
+        self.account.commit()
+        self.scale, self.growth = scale, growth
+        if relative > self.max_growth:
+            self.max_growth, self.t_max = relative, st.t
+        return None
+
+    def statistics(self) -> EnergyStatistics:
+        """For results.json (``solver.energy``)."""
+        out = EnergyStatistics(tolerance=self.tolerance, initial=self.initial, growth=self.growth, scale=self.scale,
+                               max_relative_growth=self.max_growth, t_max_growth=self.t_max)
+        if self.exceeded is not None:
+            out["exceeded"] = self.exceeded
         return out
 
 
@@ -505,9 +634,14 @@ class Integrator:
 def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | None, settings: DynamicSettings,
               q0: np.ndarray | None = None, v0: np.ndarray | None = None, length_scale: float = 1.0,
               record: Callable[[State, StepInfo], None] | None = None, every: int = 1,
-              progress: Callable[[float], None] | None = None) -> DynamicResult:
+              progress: Callable[[float], None] | None = None, account: EnergyAccount | None = None) -> DynamicResult:
     """Run from t = 0 to settings.t_end; ``record(state, info)`` is called at t = 0 and every ``every`` steps
-    (and at the end) -- write results as they come there."""
+    (and at the end) -- write results as they come there.
+
+    The energy monitor (EnergyMonitor) books every accepted state into ``account`` (made here when none is given
+    and ``settings.energy_tolerance`` is set; pass one to read the energies of the states ``record`` sees, e.g.
+    ancfgen.post.timeseries.TimeSeries with ``booked=True``). EnergyGrowthError when the energy grows beyond the
+    tolerance: its ``result`` holds the last accepted state; the states already recorded stay recorded."""
     t0 = time.perf_counter()
     s = settings
     if s.h <= 0 or s.t_end <= 0:
@@ -537,6 +671,14 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     result = DynamicResult(False, "", st, compiled_step=use_compiled,
                            python_step_reason="" if use_compiled else "compiled = false: the Python reference step "
                                                                       "was asked for")
+    monitor = None
+    if s.energy_tolerance is not None or account is not None:
+        if account is None:
+            account = EnergyAccount(asm, loads if loads is not None else LoadSet(asm.mesh, asm.n_dof), integ.cs,
+                                    (s.rayleigh_mass, s.rayleigh_stiffness))
+        monitor = EnergyMonitor(account, s.energy_tolerance)
+        monitor.start(st)
+    energy_stop = False
     h, h_min = s.h, s.h_min or s.h / 1024
     h_smallest = h
     if record:
@@ -562,6 +704,12 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
                                   f"the step size fell below h_min = {h_min:.3g}; every step until then is kept")
                 break
             continue
+        if monitor is not None:  # before after_step: a rejected state must not move a sliding joint on
+            why = monitor.check(new)
+            if why is not None:
+                result.message = f"stopped at t = {st.t:.6g}: {why}; every step until then is kept"
+                energy_stop = True
+                break
         try:
             if integ.cs.after_step(new.q):  # a sliding joint moved to the next element: new pattern
                 integ._lu = None
@@ -596,4 +744,8 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     result.state = st
     result.factorizations = compiled.stepper.factorizations if compiled else integ.factorizations
     result.seconds = time.perf_counter() - t0
+    if monitor is not None:
+        result.energy = monitor.statistics()
+    if energy_stop:
+        raise EnergyGrowthError(result)
     return result

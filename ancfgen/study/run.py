@@ -7,7 +7,9 @@ as the run goes (ancfgen.post.timeseries, energies from ancfgen.model.energy), t
 
 Whatever happens after the model is built, results.json is written with the run's ``status`` (converged,
 not_converged, interrupted, failed) and ``reason``: an interrupted or failed dynamic run keeps its time series
-and records its last state (``t``) with the plots of its rows; a static one the last load factor reached.
+and records its last state (``t``) with the plots of its rows; a static one the last load factor reached. A
+dynamic run stopped by the energy monitor (EnergyGrowthError: the energy grew beyond ``energy_tolerance``) is
+a failed one, recorded with the solver's statistics up to the last accepted state.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from ancfgen.post.timeseries import TimeSeries, default_vtu_every
 from ancfgen.scene.build import Model
 from ancfgen.scene.keys import SceneError
 from ancfgen.scene.schema import DynamicAnalysis, EigenAnalysis, Scene
-from ancfgen.solvers.dynamics import DynamicResult, integrate
+from ancfgen.solvers.dynamics import DynamicResult, EnergyGrowthError, integrate
 from ancfgen.solvers.eigen import EigenResult, natural_modes
 from ancfgen.solvers.static import StaticResult, solve_static
 
@@ -142,18 +144,19 @@ def _run_dynamic(model: Model, record: Record, setup: float, log: Log) -> Dynami
     if vtu_every is None:
         vtu_every = default_vtu_every(s.t_end, s.h, s.output_every)
     account = EnergyAccount(model.assembly, model.loads, model.constraints, (s.rayleigh_mass, s.rayleigh_stiffness))
-    series = TimeSeries(model, account, out_dir, s.output_every, vtu_every)
+    series = TimeSeries(model, account, out_dir, s.output_every, vtu_every, booked=True)
     tty = sys.stdout.isatty()
     try:
         result = integrate(model.assembly, model.loads, model.constraints, s, v0=model.v0,
                            length_scale=model.length_scale, record=series.record, every=1,
-                           progress=_ProgressBar(log, s.t_end) if tty else None)
+                           progress=_ProgressBar(log, s.t_end) if tty else None, account=account)
     except BaseException as err:  # interrupted or failed: the record of the rows written, then the exception
         if tty:
             log("")
         series.finish()
         try:
-            results.write_dynamic(model, None, series, record, setup, log, stopped=err)
+            stopped = err.result if isinstance(err, EnergyGrowthError) else None  # its statistics, energy's too
+            results.write_dynamic(model, stopped, series, record, setup, log, stopped=err)
         except Exception as also:  # noqa: BLE001 -- the record without the last state; the first error goes on
             log(f"  writing the results of the stopped run failed too: {type(also).__name__}: {also}")
             record.data["t"] = series.last.t if series.last else None
