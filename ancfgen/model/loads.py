@@ -70,19 +70,33 @@ class LoadSet:
             raise ValueError(f"force on node {node}: expected {self.mesh.element.dim} components, got {value}")
         self._add([self.mesh.dof(node, vector, i) for i in range(len(value))], value, factor)
 
-    def add_gravity(self, g, point_masses: Sequence[tuple[Sequence[int], float]] = ()) -> None:
-        """Gravity g on the mesh and on each point mass: (the global DOFs of its position, from x; its mass)."""
+    def add_vector(self, values: np.ndarray, factor: TimeFactor = None) -> None:
+        """A load vector on the mesh's DOFs (the first mesh.n_dof; e.g. a pressure's element vectors assembled),
+        times ``factor(t)`` when given."""
+        values = np.asarray(values, float)
+        if values.shape != (self.mesh.n_dof,):
+            raise ValueError(f"load vector: expected {self.mesh.n_dof} values (the mesh's DOFs), got {values.shape}")
+        self._add(np.arange(self.mesh.n_dof), values, factor)
+
+    def add_gravity(self, g, point_masses: Sequence[tuple[Sequence[int], float]] = (),
+                    factor: TimeFactor = None) -> None:
+        """Gravity g on the mesh and on each point mass: (the global DOFs of its position, from x; its mass);
+        with ``factor(t)`` it is a timed load (its work is booked with the loads', not as a potential)."""
         g = np.asarray(g, float)
         el = self.mesh.element
         if g.shape != (el.dim,):
             raise ValueError(f"gravity: expected {el.dim} components, got {g}")
         fa = self.mesh.element_gravity()  # (n_el, n_vectors)
         full = np.concatenate([g, np.zeros(el.n_components - el.dim)])  # none on non-spatial components
-        self._add(self.mesh.dofs.ravel(), (fa[:, :, None] * full[None, None, :]).reshape(-1), None, gravity=True)
-        for dofs, mass in point_masses:
-            for dof, gi in zip(dofs, g):
+        potential = factor is None  # a timed gravity does work; a constant one has a potential
+        values = (fa[:, :, None] * full[None, None, :]).reshape(-1)
+        dofs = list(self.mesh.dofs.ravel())
+        for body_dofs, mass in point_masses:
+            for dof, gi in zip(body_dofs, g):
                 if gi:
-                    self._add([dof], [mass * gi], None, gravity=True)
+                    dofs.append(dof)
+                    values = np.append(values, mass * gi)
+        self._add(dofs, values, factor, gravity=potential)
 
     def add_moment(self, node: int, value: float, vector: str = "r_x", factor: TimeFactor = None) -> None:
         """A planar nodal moment ``value`` at ``node``, times ``factor(t)`` when given: M delta theta on the node's

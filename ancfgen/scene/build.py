@@ -147,15 +147,15 @@ class Model:
         for ld in scene.loads:
             if isinstance(ld, Force):
                 node = scene.node_index(ld.node) if ld.node is not None else _surface(mesh).node_at(*ld.at or ())
-                loads.add_force(node, ld.value, ld.vector)
+                loads.add_force(node, ld.value, ld.vector, ld.profile)
             elif isinstance(ld, Moment):
-                loads.add_moment(scene.node_index(ld.node), ld.value, ld.vector)
+                loads.add_moment(scene.node_index(ld.node), ld.value, ld.vector, ld.profile)
             elif isinstance(ld, Gravity):  # on the mesh, and m g on each body's x and y
-                loads.add_gravity(ld.g, [(asm.body_dofs(k), body.mass) for k, body in enumerate(bodies)])
+                loads.add_gravity(ld.g, [(asm.body_dofs(k), body.mass) for k, body in enumerate(bodies)], ld.profile)
             elif isinstance(ld, Pressure):
-                loads.constant[: mesh.n_dof] += pressure_load(_surface(mesh), ld.value, ld.direction)
+                loads.add_vector(pressure_load(_surface(mesh), ld.value, ld.direction), ld.profile)
             elif isinstance(ld, EdgeLoad):
-                loads.constant[: mesh.n_dof] += edge_load(_surface(mesh), ld.edge, ld.value)
+                loads.add_vector(edge_load(_surface(mesh), ld.edge, ld.value), ld.profile)
         model = cls(scene, element, mesh, asm, loads)
         model.sensor_maps = {sn.name: model._sensor_map(sn) for sn in scene.sensors}
         model._add_joints()

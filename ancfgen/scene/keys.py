@@ -199,7 +199,13 @@ class Reader:
     def build(self, table: Table, data: dict, where: str, extra: Iterable[str] = ()) -> Any:
         """``table.record`` built from the keys of ``data`` (read as ``read`` does)."""
         assert table.record is not None, f"scene schema: [{where}] ({table.when or table.name}) builds no record"
-        return table.record(**self.read(table, data, where, extra))
+        values = self.read(table, data, where, extra)
+        try:
+            return table.record(**values)
+        except SceneError:
+            raise
+        except ValueError as why:  # a record that checks its values together (e.g. a profile's start and end)
+            self.fail(where, str(why))
 
     def value(self, data: dict, key: Key, where: str) -> Any:
         """``data[key.name]`` converted and checked as the key says (its default when absent)."""

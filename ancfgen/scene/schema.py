@@ -24,6 +24,8 @@ import numpy as np
 
 from ancfgen.kernels.variants import OptionError, VariantInfo, available_variants, variant_info
 from ancfgen.model.mesh import LINE_SUPPORTS, Material, Section, material_problem, section_rule
+from ancfgen.model.profiles import LoadFactor, Ramp, Sine, SmoothStep, Step
+from ancfgen.model.profiles import Table as TableFactor
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.strategies import STRATEGIES
 from ancfgen.model.surface import (
@@ -235,6 +237,7 @@ class Force:
     value: tuple[float, ...]
     vector: str = "r"
     at: tuple[float, ...] | None = None
+    profile: LoadFactor | None = None  # the time factor f(t) (dynamic analyses); None: 1
 
 
 @dataclass(frozen=True)
@@ -244,6 +247,7 @@ class Pressure:
 
     value: float
     direction: tuple[float, ...] | None = None
+    profile: LoadFactor | None = None
 
 
 @dataclass(frozen=True)
@@ -252,6 +256,7 @@ class EdgeLoad:
 
     edge: str
     value: tuple[float, ...]
+    profile: LoadFactor | None = None
 
 
 @dataclass(frozen=True)
@@ -261,6 +266,7 @@ class Moment:
     node: int
     value: float
     vector: str = "r_x"
+    profile: LoadFactor | None = None
 
 
 @dataclass(frozen=True)
@@ -268,6 +274,7 @@ class Gravity:
     """The acceleration of gravity, on the mesh (closed-form element vectors) and on each body."""
 
     g: tuple[float, ...]
+    profile: LoadFactor | None = None  # with a profile, gravity is a timed load (its work is booked in W_loads)
 
 
 Load = Force | Moment | Gravity | Pressure | EdgeLoad
@@ -498,28 +505,51 @@ SUPPORT = Table("support", (
                         "nothing (ancfgen.model.surface.edge_dofs)", choices=SUPPORTS)),
     "surface elements: an edge held at its reference values (array of tables); simple_hard and symmetry need "
     "the edge's tangent (and normal) along global axes", record=Support)
+_START = Key("start", NUMBER, "the time the factor leaves 0", 0.0, "s")
+_OFF = Key("off", NUMBER, "the switch-off time: f = 0 from then on (after start)", None, "s")
+LOAD_PROFILES = Choice("profile", {
+    "ramp": Table("profile", (Key("end", NUMBER, "the time f reaches 1 (after start)", unit="s"), _START, _OFF),
+                  "(t − start)/(end − start) between 0 and 1", 'kind = "ramp"', Ramp),
+    "smooth_step": Table("profile", (Key("end", NUMBER, "the time f reaches 1 (after start)", unit="s"),
+                                     _START, _OFF),
+                         "s²(3 − 2s), s = (t − start)/(end − start) between 0 and 1 (f′ = 0 at both ends)",
+                         'kind = "smooth_step"', SmoothStep),
+    "step": Table("profile", (_START, _OFF), "0 before start, 1 from start on", 'kind = "step"', Step),
+    "sine": Table("profile", (Key("frequency", NUMBER, "f", unit="Hz", low=0),
+                              Key("phase", NUMBER, "φ", 0.0, "degrees"),
+                              Key("start", NUMBER, "the time the sine starts (0 before)", 0.0, "s"), _OFF),
+                  "sin(2π f (t − start) + φ) from start on", 'kind = "sine"', Sine),
+    "table": Table("profile", (Key("times", VECTOR, "t_i, increasing", unit="s"),
+                               Key("values", VECTOR, "f_i, as many as times"), _OFF),
+                   "piecewise linear through (t_i, f_i); f_0 before t_0, the last value after the last time",
+                   'kind = "table"', TableFactor),
+}, "the time factor f(t) of a load in a dynamic analysis (ancfgen.model.profiles): the load is F f(t); every "
+   "profile takes `off`, a switch-off time", noun="load profile")
+_PROFILE = Key("profile", TABLE, "its time factor f(t) in a dynamic analysis (default: 1; Load profiles below)",
+               None, choice=LOAD_PROFILES)
 LOAD = Choice("load", {
     "force": Table("load", (_NODE_OR_AT, Key("value", VECTOR, "[Fx, Fy] (or [Fx, Fy, Fz])", unit="N", size=DIM),
                             Key("vector", STRING, "the nodal vector it acts on (on a gradient: a generalized "
                                                   "force)", "r"),
                             _at("the node nearest to the surface point [u, v] (lengths along the mesh's x "
-                                "and y; SurfaceMesh.node_at)")),
+                                "and y; SurfaceMesh.node_at)"), _PROFILE),
                    "a nodal force", 'kind = "force"', Force),
     "moment": Table("load", (_NODE, Key("value", NUMBER, "counter-clockwise", unit="N m"),
-                             Key("vector", STRING, "the gradient whose angle it turns (see below)", "r_x")),
+                             Key("vector", STRING, "the gradient whose angle it turns (see below)", "r_x"),
+                             _PROFILE),
                     "a planar nodal moment", 'kind = "moment"', Moment),
-    "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size=DIM),),
+    "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size=DIM), _PROFILE),
                      "closed-form element gravity vectors, and m g on each rigid body's x and y",
                      'kind = "gravity"', Gravity),
     "pressure": Table("load", (
         Key("value", NUMBER, "the pressure, positive along the reference normal r_x × r_y (or along `direction`)",
             unit="Pa"),
         Key("direction", VECTOR, "a fixed direction of the pressure instead of the reference normal", None,
-            size=3)),
+            size=3), _PROFILE),
         "surface elements: a dead pressure over the reference surface", 'kind = "pressure"', Pressure),
     "edge": Table("load", (
         Key("edge", STRING, "the edge it acts along (as for [[support]])", choices=EDGES),
-        Key("value", VECTOR, "[Fx, Fy, Fz] per length of the reference edge", unit="N/m", size=3)),
+        Key("value", VECTOR, "[Fx, Fy, Fz] per length of the reference edge", unit="N/m", size=3), _PROFILE),
         "surface elements: a dead line load along an edge", 'kind = "edge"', EdgeLoad),
 }, "loads (array of tables)")
 _POSITION = Key("position", VECTOR, "the centre of mass at t = 0", unit="m", size=2)
@@ -1042,6 +1072,9 @@ class Scene:
 
     def _validate_load(self, checks: Checks, ld: Load, key: str) -> None:
         info, fail = checks.info, checks.fail
+        if ld.profile is not None and self.kind != "dynamic":
+            fail(f"{key}.profile", f"a time factor needs a dynamic analysis; this one is {self.kind!r} (a static "
+                 "analysis scales every load by its load factor)")
         if isinstance(ld, Gravity):
             checks.size(f"{key}.g", ld.g, info.dim)
             return

@@ -49,7 +49,9 @@ lowers it, so the criterion is one-sided:
     H(t) - H(0) > energy_tolerance * S(t),   S(t) = max over tau <= t of (E_kin + |E_strain| + |V_gravity|
                                                     + |W_loads| + |W_joints| + |W_damping|)
 
-S is the largest energy in play so far, not H(0): that is 0 for a body released from rest (V_gravity is
+S is the largest energy in play so far (and at least the round-off floor eps E_ref, E_ref = l^2 max diag(K_0) / 2
+with l the model's length scale and K_0 the tangent at the reference: below it the energies are noise, e.g.
+the first step of a load that starts while the body is at rest), not H(0): that is 0 for a body released from rest (V_gravity is
 measured from the initial state) and does not grow with the energy a drive puts in. H <= S and H(0) =
 E_kin(0) + E_strain(0) >= 0, so (H - H(0)) / S <= 1: the tolerance is the fraction of the energy in play that
 the balance may gain, in (0, 1] (1 never stops a run); a blow-up's spurious energy soon dominates S and drives
@@ -76,7 +78,7 @@ from ancfgen.generated.constraints_binding import SIZES as CONSTRAINT_SIZES
 from ancfgen.generated.constraints_binding import address as cs_address
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints
-from ancfgen.model.energy import EnergyAccount, Energies
+from ancfgen.model.energy import Energies, EnergyAccount
 from ancfgen.model.loads import LoadSet, TimeFactor
 
 # default energy_tolerance (DynamicSettings; EnergyMonitor): the shipped dynamic scenes gain at most 3.8e-3 of S
@@ -223,19 +225,21 @@ class EnergyGrowthError(RuntimeError):
 
 
 class EnergyMonitor:
-    """The energy balance of a run, read after every converged step before it is accepted (module docstring):
+    """The energy balance of a run, read after every converged step before it is accepted (module docstring).
 
         H = E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping      (ancfgen.model.energy)
-        reject when H - H(0) > tolerance * S,  S = max so far of E_kin + E_strain + |V_gravity| + |W_*|
+        reject when H - H(0) > tolerance * max(S, floor),  S = max so far of E_kin + E_strain + |V_gravity|
+                                                               + |W_*|
 
     ``account`` books the accepted states (``trial``, then ``commit`` on acceptance); ``tolerance`` None only
     measures."""
 
-    def __init__(self, account: EnergyAccount, tolerance: float | None):
-        """A monitor with nothing booked yet (``start`` books the initial state)."""
+    def __init__(self, account: EnergyAccount, tolerance: float | None, floor: float = 0.0):
+        """A monitor with nothing booked yet (``start`` books the initial state); ``floor``: the least S (J),
+        the energies' round-off (module docstring)."""
         if tolerance is not None and not 0 < tolerance <= 1:  # (False for NaN)
             raise ValueError(f"dynamics: energy_tolerance must lie in (0, 1] (or be None), got {tolerance}")
-        self.account, self.tolerance = account, tolerance
+        self.account, self.tolerance, self.floor = account, tolerance, floor
         self.initial = self.scale = self.growth = self.max_growth = self.t_max = 0.0
         self.exceeded: EnergyExcess | None = None
 
@@ -257,7 +261,7 @@ class EnergyMonitor:
         e = self.account.trial(st.q, st.v, st.t, st.lam)
         scale = max(self.scale, self.in_play(e))
         growth = e.E_total - self.initial
-        relative = growth / scale if growth > 0 else 0.0
+        relative = growth / max(scale, self.floor) if growth > 0 else 0.0
         if self.tolerance is not None and (relative > self.tolerance or not math.isfinite(e.E_total)):
             self.exceeded = EnergyExcess(t=st.t, growth=growth, scale=scale, relative=relative)
             return (f"the energy grew beyond energy_tolerance = {self.tolerance:g} in the step to t = {st.t:.6g} s "
@@ -631,6 +635,13 @@ class Integrator:
         raise _Failed(f"no convergence in {s.max_iterations} iterations")
 
 
+def _energy_floor(asm: Assembly, length_scale: float) -> float:
+    """eps E_ref, E_ref = l^2 max diag(K_0) / 2: the round-off level of the energies (module docstring)."""
+    _, K0, _ = asm.internal(asm.e_ref)
+    stiffness = float(np.max(np.abs(K0.diagonal()))) if K0.shape[0] else 0.0
+    return float(np.finfo(float).eps) * 0.5 * length_scale**2 * stiffness
+
+
 def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | None, settings: DynamicSettings,
               q0: np.ndarray | None = None, v0: np.ndarray | None = None, length_scale: float = 1.0,
               record: Callable[[State, StepInfo], None] | None = None, every: int = 1,
@@ -676,7 +687,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         if account is None:
             account = EnergyAccount(asm, loads if loads is not None else LoadSet(asm.mesh, asm.n_dof), integ.cs,
                                     (s.rayleigh_mass, s.rayleigh_stiffness))
-        monitor = EnergyMonitor(account, s.energy_tolerance)
+        monitor = EnergyMonitor(account, s.energy_tolerance, _energy_floor(asm, length_scale))
         monitor.start(st)
     energy_stop = False
     h, h_min = s.h, s.h_min or s.h / 1024
