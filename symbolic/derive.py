@@ -509,4 +509,6 @@ def derive_element(spec: ElementSpec, option_sets: list[tuple[dict[str, str], st
         flavors=tuple(flavors),
         options=tuple((k, tuple(v)) for k, v in sorted(spec.options.items())),
         laws=spec.laws,
+        law_conditions=spec.law_conditions(),
+        law_params=spec.law_params(),
     )

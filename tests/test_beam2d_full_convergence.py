@@ -11,6 +11,7 @@ from __future__ import annotations
 import itertools
 from functools import cache
 
+import numpy as np
 import pytest
 
 from ancfgen.model.element import ElementType
@@ -96,9 +97,15 @@ def test_poisson_locking_nu03(hypothesis, locked):
 @pytest.mark.parametrize("n_el", [1, 4, 16])
 def test_plane_strain_equals_plane_stress_at_nu0(height, n_el):
     """The same kernels' strategy for both hypotheses (their measured defaults differ: preint for plane stress,
-    quadrature for plane strain, which would add the two solves' Newton tolerances to the comparison)."""
+    quadrature for plane strain, which would add the two solves' Newton tolerances to the comparison). At nu = 0
+    the two laws are the same function, evaluated by differently ordered generated code: the tip deflections
+    agree to the round-off of a solve with the tangent's condition number kappa, |du| / u <= 16 eps kappa
+    (measured: identical on one processor, 4.5e-10 relative at L/H = 100 with 4 and 16 elements on an AVX-512
+    one, where 16 eps kappa = 1.1e-8 and 1.6e-7)."""
+    element = ElementType("beam2d_full", {"hypothesis": "plane_stress"})
+    _, asm = cantilever(element, n_el, L, Material(E, 0.0, 0.0), Section("rectangle", height=height, width=WIDTH))
+    kappa = np.linalg.cond(asm.internal(asm.e_ref)[1].toarray())
     for strategy in ("quadrature", "preint"):
         stress = tip_deflection(height, 0.0, "plane_stress", n_el, strategy)
         strain = tip_deflection(height, 0.0, "plane_strain", n_el, strategy)
-        # measured: identical (difference 0.0)
-        assert abs(strain - stress) <= 1e-10 * abs(stress), strategy
+        assert abs(strain - stress) <= 16 * np.finfo(float).eps * kappa * abs(stress), strategy

@@ -22,6 +22,7 @@ from ancfgen.bench.hard_cases import (
     tip_ratio,
     tolerance_cantilever,
 )
+from ancfgen.solvers.dynamics import EnergyGrowthError
 
 # ---- 1. slenderness L/H up to 1e4 with 256 elements -------------------------------------------------------------
 
@@ -116,9 +117,15 @@ def test_free_flight_energy_bounded_over_2e4_steps():
 def test_pendulum_small_and_large_time_steps(h, t_end, tol):
     """h = 1e-6 ... 0.1 s (8 elements, rho_inf = 1): every run converges (h = 0.1 with one step cut to 0.05),
     never a NaN; the energy error is round-off at small h and grows with h (measured 1.3e-4 at 1e-2, 0.24 at
-    0.1 of m g L / 2: the large step is stable, not accurate)."""
+    0.1 of m g L / 2: the large step is stable, not accurate). At h = 0.1 the energy monitor (default
+    tolerance) stops the run -- the balance gains 0.108 of the energy in play at t = 0.95 s -- so the
+    robustness of the large step is shown with the monitor off."""
+    monitor = {"energy_tolerance": None} if h == 0.1 else {}
+    if h == 0.1:
+        with pytest.raises(EnergyGrowthError, match="energy grew beyond energy_tolerance = 0.1"):
+            pendulum(8, 0.01, h, t_end)
     for compiled in (True, False):
-        r, energy, _ = pendulum(8, 0.01, h, t_end, compiled=compiled)
+        r, energy, _ = pendulum(8, 0.01, h, t_end, compiled=compiled, **monitor)
         assert r.converged, r.message
         assert r.state.t == t_end
         assert np.all(np.isfinite(r.state.q)) and np.isfinite(energy)
