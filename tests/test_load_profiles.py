@@ -10,11 +10,15 @@ record, LoadSet time factor, the compiled step's force refresh) of every profile
 from __future__ import annotations
 
 import copy
+import math
 import re
+import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import cumulative_trapezoid
+from scipy.linalg import eigh
 
 from ancfgen.model import profiles
 from ancfgen.model.energy import Energies, EnergyAccount
@@ -175,3 +179,41 @@ def test_profile_in_a_static_scene_is_an_error():
     """A static analysis scales every load by its load factor: a time factor there would be ignored."""
     with pytest.raises(SceneError, match=r"\[load\[0\]\.profile\] a time factor needs a dynamic analysis"):
         Scene.from_dict(_scene({"kind": "ramp", "end": 0.1}, kind="static"))
+
+
+@pytest.mark.parametrize("periods", [0.0, 1.5, 2.0])
+def test_a_ramp_over_whole_periods_leaves_no_vibration(tmp_path, periods):
+    """scenes/cantilever_ramp_load.toml with its ramp over `periods` first-mode periods (0: a step): after the
+    ramp, one mode of a linear model vibrates about the static deflection with the amplitude
+    A_1 = |sin(w T_r / 2) / (w T_r / 2)| (1 for a step, 0 for whole periods). The cantilever is that mode plus
+    the others, whose share of the static tip deflection, 1 - s_1, bounds what they add: |A / u_st - s_1 A_1|
+    <= 1 - s_1, with w_1 and s_1 from the model's own K and M (dense eigenproblem). Measured: s_1 = 0.9707;
+    A / u_st = 0.9941 (step), 0.2063 (1.5 periods; s_1 A_1 = 0.2060), 6.9e-4 (2 periods)."""
+    data = tomllib.loads(Path("scenes/cantilever_ramp_load.toml").read_text())
+    model0 = Model.from_scene(Scene.from_dict(copy.deepcopy(data)))
+    asm, free = model0.assembly, model0.assembly.free
+    K = asm.internal(asm.e_ref)[1].toarray()
+    M = asm.mass_matrix()[free][:, free].toarray()
+    F = model0.loads.configuration_independent(1.0)[free]
+    w2, modes = eigh(K, M)
+    tip = list(free).index(model0.mesh.dof(model0.mesh.end_node, "r", 1))
+    u_static = np.linalg.solve(K, F)[tip]
+    share = modes[tip, 0] * (modes[:, 0] @ F) / w2[0] / u_static
+    w1 = math.sqrt(w2[0])
+    if periods:
+        data["load"][0]["profile"]["end"] = periods * 2 * math.pi / w1
+    else:
+        data["load"][0]["profile"] = {"kind": "step"}
+    data["solver"]["t_end"] = 2 * math.pi / w1 * (periods + 2.5)
+    model = Model.from_scene(Scene.from_dict(data))
+    tips = []
+    result = integrate(model.assembly, model.loads, model.constraints, model.scene.solver, v0=model.v0,
+                       record=lambda st, info: tips.append((st.t, st.q[model.mesh.dof(model.mesh.end_node, "r", 1)])))
+    assert result.converged
+    t, y = np.array(tips).T
+    after = y[t >= periods * 2 * math.pi / w1] - model.mesh.nodes[model.mesh.end_node, 0, 1]
+    amplitude = (after.max() - after.min()) / 2 / abs(u_static)
+    one_mode = abs(math.sin(math.pi * periods) / (math.pi * periods)) if periods else 1.0
+    print(f"ramp over {periods} periods: A / u_st = {amplitude:.4g}, s_1 A_1 = {share * one_mode:.4g}, "
+          f"s_1 = {share:.4f}")
+    assert 0.9 < share < 1 and abs(amplitude - share * one_mode) <= 1 - share, (amplitude, share, one_mode)

@@ -22,6 +22,7 @@ from ancfgen.scene.schema import (
     GEOMETRY,
     INITIAL,
     LOAD,
+    LOAD_PROFILES,
     MATERIAL,
     MESH,
     OUTPUT,
@@ -158,6 +159,8 @@ def render_scenes_page() -> str:
         _section("`[[support]]`", SUPPORT),
         _section("`[[load]]`", LOAD),
         LOADS_TEXT,
+        "#### Load profiles\n\n" + LOAD_PROFILES.meaning[0].upper() + LOAD_PROFILES.meaning[1:] + ".\n\n"
+        + "\n\n".join(f"`{f.when}`: f(t) = {f.meaning}.\n\n{key_table(f)}" for f in LOAD_PROFILES.forms.values()),
         SURFACES_TEXT,
         _section("`[[sensor]]`", SENSOR_FORMS, "what a run reports (array of tables)"),
         _section("`[initial]`", INITIAL),
@@ -251,7 +254,12 @@ On a beam along x:
 
 LOADS_TEXT = """
 All loads are scaled together by the load factor of the static solver, from 0 to 1. In a dynamic analysis
-they act at full value from t = 0 (dead loads; a moment follows its node's rotation as below).
+each acts at full value from t = 0 (dead loads; a moment follows its node's rotation as below), or times its
+`profile` f(t), e.g. `profile = { kind = "ramp", end = 0.5 }` (or a `[load.profile]` table after its
+`[[load]]`); a profile in a static or eigen scene is an error. The integrator reads f at the end of each step:
+a profile that jumps inside a step (a step, a sine's start, a switch-off) is felt from the end of that step,
+an impulse error of at most |Δf| F h (first order in h; land the jump on a step time to avoid it). Gravity with
+a profile does work (booked in `W_loads`) instead of having a potential.
 """
 
 SURFACES_TEXT = """

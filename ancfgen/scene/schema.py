@@ -506,7 +506,7 @@ SUPPORT = Table("support", (
     "surface elements: an edge held at its reference values (array of tables); simple_hard and symmetry need "
     "the edge's tangent (and normal) along global axes", record=Support)
 _START = Key("start", NUMBER, "the time the factor leaves 0", 0.0, "s")
-_OFF = Key("off", NUMBER, "the switch-off time: f = 0 from then on (after start)", None, "s")
+_OFF = Key("off", NUMBER, "the switch-off time: f = 0 from then on (after start, or the first time)", None, "s")
 LOAD_PROFILES = Choice("profile", {
     "ramp": Table("profile", (Key("end", NUMBER, "the time f reaches 1 (after start)", unit="s"), _START, _OFF),
                   "(t − start)/(end − start) between 0 and 1", 'kind = "ramp"', Ramp),
@@ -515,10 +515,10 @@ LOAD_PROFILES = Choice("profile", {
                          "s²(3 − 2s), s = (t − start)/(end − start) between 0 and 1 (f′ = 0 at both ends)",
                          'kind = "smooth_step"', SmoothStep),
     "step": Table("profile", (_START, _OFF), "0 before start, 1 from start on", 'kind = "step"', Step),
-    "sine": Table("profile", (Key("frequency", NUMBER, "f", unit="Hz", low=0),
-                              Key("phase", NUMBER, "φ", 0.0, "degrees"),
+    "sine": Table("profile", (Key("frequency", NUMBER, "", unit="Hz", low=0),
+                              Key("phase", NUMBER, "", 0.0, "degrees"),
                               Key("start", NUMBER, "the time the sine starts (0 before)", 0.0, "s"), _OFF),
-                  "sin(2π f (t − start) + φ) from start on", 'kind = "sine"', Sine),
+                  "sin(2π frequency (t − start) + phase) from start on", 'kind = "sine"', Sine),
     "table": Table("profile", (Key("times", VECTOR, "t_i, increasing", unit="s"),
                                Key("values", VECTOR, "f_i, as many as times"), _OFF),
                    "piecewise linear through (t_i, f_i); f_0 before t_0, the last value after the last time",
