@@ -97,7 +97,7 @@ def strategies_of(variant: str, options: dict[str, str], law: str) -> list[str]:
 
 def measure(variant: str, options: dict[str, str], law: str, repeats: int, n_el: int = 256) -> list[dict]:
     """One row per strategy: build seconds, ns per element of force and tangent, flops."""
-    rows = []
+    rows: list[dict] = []
     for strategy in strategies_of(variant, options, law):
         t0 = time.perf_counter()
         try:

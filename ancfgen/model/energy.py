@@ -96,7 +96,8 @@ class EnergyAccount:
         if self._prev is not None:
             q_prev, previous = self._prev
             dq = q - q_prev
-            work = tuple(0.0 if f is None else 0.5 * float((f0 + f) @ dq) for f0, f in zip(previous, forces))
+            done = [0.0 if f is None else 0.5 * float((f0 + f) @ dq) for f0, f in zip(previous, forces)]
+            work = (done[0], done[1], done[2])
         self._trial = (q.copy(), forces, work)
         return work
 

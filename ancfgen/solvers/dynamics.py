@@ -716,9 +716,9 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
                 break
             continue
         if monitor is not None:  # before after_step: a rejected state must not move a sliding joint on
-            why = monitor.check(new)
-            if why is not None:
-                result.message = f"stopped at t = {st.t:.6g}: {why}; every step until then is kept"
+            excess = monitor.check(new)
+            if excess is not None:
+                result.message = f"stopped at t = {st.t:.6g}: {excess}; every step until then is kept"
                 energy_stop = True
                 break
         try:
