@@ -1,4 +1,4 @@
-"""External loads on the global coordinates: nodal forces, gravity (closed form), nodal moments.
+"""External loads on the global coordinates: nodal forces, gravity (closed form), nodal moments, line loads.
 
 Nodal force F on nodal vector v of node k: virtual work F . delta v, so F adds to v's coordinates (on "r" it
 is a point force; on a gradient it is a generalized force). Gravity: f = sum_el (rho int S_a dV) g (x) on each
@@ -24,9 +24,45 @@ import numpy as np
 import scipy.sparse as sps
 
 from ancfgen.generated import loads as generated_loads
+from ancfgen.model.element import gauss_rule
 from ancfgen.model.mesh import Mesh
 
 TimeFactor = Callable[[float], float] | None
+
+
+def line_load(mesh: Mesh, value: Sequence[float], elements: Sequence[int] | None = None, n: int = 5
+              ) -> np.ndarray:
+    """The load vector (mesh DOFs) of a dead distributed load ``value`` (force per reference length, fixed
+    direction) along the centre line of a line mesh, on ``elements`` (None: all): f_a = int S_a q ds over the
+    interpolated reference line, ds = |d rbar / d xi| d xi, S_a the element's shape functions on the centre line
+    (the derivation's exact coefficients, ElementType.basis_derivatives), n Gauss points per element."""
+    el = mesh.element
+    q = np.asarray(value, float)
+    if q.shape != (el.dim,):
+        raise ValueError(f"line load: expected {el.dim} components, got {list(q)}")
+    chosen = np.arange(mesh.n_elements) if elements is None else np.asarray(elements, dtype=np.int64)
+    if len(chosen) and (chosen.min() < -mesh.n_elements or chosen.max() >= mesh.n_elements):
+        raise ValueError(f"line load: element indices must lie in [0, {mesh.n_elements}), got {list(chosen)}")
+    chosen = np.unique(chosen % max(mesh.n_elements, 1))
+    xi, w = gauss_rule(n, *el.info.domain[0])
+    points = np.zeros((n, len(el.info.domain)))
+    points[:, 0] = xi  # the centre line: the section coordinates at 0
+    p = mesh.params[chosen]
+    sizes = [p[:, el.params.index(k)] if k in el.params else np.ones(len(chosen))
+             for k in ("L", "H", "T")[:len(el.info.domain)]]
+    orders = np.array(el.info.vector_orders())  # (n_vectors, directions)
+    s = np.prod([sz[:, None] ** orders[None, :, d] for d, sz in enumerate(sizes)], axis=0)  # (n_el, n_vectors)
+    e_el = mesh.nodes[mesh.connectivity[chosen]].reshape(len(chosen), -1, el.n_components)[..., :el.dim]
+    N = el.basis_derivatives(points, (0,) * len(el.info.domain))  # (n, n_vectors)
+    dN = el.basis_derivatives(points, (1,) + (0,) * (len(el.info.domain) - 1))
+    tangent = np.einsum("pa,ea,eai->epi", dN, s, e_el)  # d rbar / d xi (n_el, n, dim)
+    ds = np.linalg.norm(tangent, axis=-1) * w[None]  # (n_el, n)
+    fe = np.einsum("ep,pa,ea,i->eai", ds, N, s, q)  # (n_el, n_vectors, dim)
+    full = np.zeros((len(chosen), fe.shape[1], el.n_components))
+    full[..., :el.dim] = fe  # none on non-spatial components (a rotation angle)
+    f = np.zeros(mesh.n_dof)
+    np.add.at(f, mesh.dofs[chosen].ravel(), full.reshape(-1))
+    return f
 
 
 @dataclass

@@ -20,7 +20,7 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints
 from ancfgen.model.element import ElementType
 from ancfgen.model.initial import rigid_velocity
-from ancfgen.model.loads import LoadSet
+from ancfgen.model.loads import LoadSet, line_load
 from ancfgen.model.mesh import (
     BeamLine,
     Mesh,
@@ -50,6 +50,7 @@ from ancfgen.scene.schema import (
     Gravity,
     Helix,
     Line,
+    LineLoad,
     Moment,
     PlateSection,
     Pressure,
@@ -156,6 +157,8 @@ class Model:
                 loads.add_vector(pressure_load(_surface(mesh), ld.value, ld.direction), ld.profile)
             elif isinstance(ld, EdgeLoad):
                 loads.add_vector(edge_load(_surface(mesh), ld.edge, ld.value), ld.profile)
+            elif isinstance(ld, LineLoad):
+                loads.add_vector(line_load(mesh, ld.value, ld.elements), ld.profile)
         model = cls(scene, element, mesh, asm, loads)
         model.sensor_maps = {sn.name: model._sensor_map(sn) for sn in scene.sensors}
         model._add_joints()

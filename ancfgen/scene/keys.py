@@ -33,7 +33,7 @@ MATRIX = "list of lists of numbers"  # ``size`` rows of ``size`` numbers each
 COUNTS = "integer or [n_x, n_y]"  # elements along a line, or along the two directions of a surface
 STRINGS = "list of strings"
 TABLE = "table"
-NODES = "nodes"  # "all" or a non-empty list of node indices
+NODES = "nodes"  # "all" or a non-empty list of indices (of nodes, or of elements)
 DIM = "as many as the element's dimension"  # the size of a vector that the element decides (Scene.validate)
 
 
@@ -271,7 +271,7 @@ class Reader:
             if v == "all":
                 return None
             if not (isinstance(v, list) and v and all(isinstance(n, int) and not isinstance(n, bool) for n in v)):
-                self.fail(where, f"must be 'all' or a non-empty list of node indices, got {v!r}")
+                self.fail(where, f"must be 'all' or a non-empty list of indices, got {v!r}")
             return tuple(v)
         else:
             raise TypeError(f"scene schema: key {where} has no reader for type {key.type!r}")

@@ -46,6 +46,7 @@ from ancfgen.scene.keys import (
     DIM,
     INTEGER,
     MATRIX,
+    NODES,
     NUMBER,
     NUMBER_OR_VECTOR,
     REQUIRED,
@@ -260,6 +261,16 @@ class EdgeLoad:
 
 
 @dataclass(frozen=True)
+class LineLoad:
+    """A dead distributed load (force per reference length, fixed direction) along a line mesh, on all its
+    elements or the listed ones (ancfgen.model.loads.line_load)."""
+
+    value: tuple[float, ...]
+    elements: tuple[int, ...] | None = None
+    profile: LoadFactor | None = None
+
+
+@dataclass(frozen=True)
 class Moment:
     """A planar nodal moment, counter-clockwise (ancfgen.model.loads.LoadSet.add_moment)."""
 
@@ -277,7 +288,7 @@ class Gravity:
     profile: LoadFactor | None = None  # with a profile, gravity is a timed load (its work is booked in W_loads)
 
 
-Load = Force | Moment | Gravity | Pressure | EdgeLoad
+Load = Force | Moment | Gravity | Pressure | EdgeLoad | LineLoad
 
 
 @dataclass(frozen=True)
@@ -541,6 +552,11 @@ LOAD = Choice("load", {
     "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size=DIM), _PROFILE),
                      "closed-form element gravity vectors, and m g on each rigid body's x and y",
                      'kind = "gravity"', Gravity),
+    "line": Table("load", (
+        Key("value", VECTOR, "[qx, qy] (or [qx, qy, qz]) per length of the reference line", unit="N/m", size=DIM),
+        Key("elements", NODES, "the elements it acts on (from 0; negative counts from the end)", None),
+        _PROFILE),
+        "line meshes: a dead distributed load along the beam's centre line", 'kind = "line"', LineLoad),
     "pressure": Table("load", (
         Key("value", NUMBER, "the pressure, positive along the reference normal r_x × r_y (or along `direction`)",
             unit="Pa"),
@@ -1077,6 +1093,16 @@ class Scene:
                  "analysis scales every load by its load factor)")
         if isinstance(ld, Gravity):
             checks.size(f"{key}.g", ld.g, info.dim)
+            return
+        if isinstance(ld, LineLoad):
+            if self.surface:
+                fail(f"{key}.kind", f"a line load acts along a beam line; on the surface element {info.name} use "
+                     "kind = \"edge\" (along an edge) or \"pressure\"")
+            checks.size(f"{key}.value", ld.value, info.dim)
+            for k in ld.elements or ():
+                if not -self.n_elements <= k < self.n_elements:
+                    fail(f"{key}.elements", f"element {k} is out of range: the mesh has {self.n_elements} elements "
+                         f"(0 to {self.n_elements - 1}, or negative from the end)")
             return
         if isinstance(ld, Pressure | EdgeLoad):
             if not self.surface:
