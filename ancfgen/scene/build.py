@@ -7,8 +7,9 @@ rigid_slope2d / coordinate constraints.
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import NotRequired, TypedDict
 
@@ -51,6 +52,7 @@ from ancfgen.scene.schema import (
     Helix,
     Line,
     LineLoad,
+    Load,
     Moment,
     PlateSection,
     Pressure,
@@ -103,6 +105,7 @@ class Model:
     constraints: Constraints | None = None  # the joints (None: no [[joint]])
     joint_rows: list[list[int]] = field(default_factory=list)  # constraint rows of each joint
     v0: np.ndarray | None = None  # initial velocity (all DOFs)
+    q0: np.ndarray | None = None  # initial coordinates (all DOFs; None: the reference, e_ref)
     sensor_maps: dict[str, SensorMap] = field(default_factory=dict)  # by sensor name, in the scene's order
 
     @property
@@ -144,25 +147,13 @@ class Model:
             except ValueError as err:  # a component-wise support on an edge that is not along the axes
                 raise SceneError(f"{scene.source}: [support[{i}]] {err}") from None
         asm = Assembly(mesh, fixed, bodies)
-        loads = LoadSet(mesh, asm.n_dof)
-        for ld in scene.loads:
-            if isinstance(ld, Force):
-                node = scene.node_index(ld.node) if ld.node is not None else _surface(mesh).node_at(*ld.at or ())
-                loads.add_force(node, ld.value, ld.vector, ld.profile)
-            elif isinstance(ld, Moment):
-                loads.add_moment(scene.node_index(ld.node), ld.value, ld.vector, ld.profile)
-            elif isinstance(ld, Gravity):  # on the mesh, and m g on each body's x and y
-                loads.add_gravity(ld.g, [(asm.body_dofs(k), body.mass) for k, body in enumerate(bodies)], ld.profile)
-            elif isinstance(ld, Pressure):
-                loads.add_vector(pressure_load(_surface(mesh), ld.value, ld.direction), ld.profile)
-            elif isinstance(ld, EdgeLoad):
-                loads.add_vector(edge_load(_surface(mesh), ld.edge, ld.value), ld.profile)
-            elif isinstance(ld, LineLoad):
-                loads.add_vector(line_load(mesh, ld.value, ld.elements), ld.profile)
+        released = set(scene.initial.released or ()) if scene.initial is not None else set()
+        loads = _load_set(scene, mesh, asm, bodies, [ld for ld in scene.loads if ld.name not in released])
         model = cls(scene, element, mesh, asm, loads)
         model.sensor_maps = {sn.name: model._sensor_map(sn) for sn in scene.sensors}
         model._add_joints()
         if scene.kind == "dynamic":
+            model._initial_state()
             model._initial_velocity()
         return model
 
@@ -213,6 +204,21 @@ class Model:
                                  f"reference")
             self.joint_rows.append(rows)
         self.constraints = cs
+
+    def _initial_state(self) -> None:
+        """q0 from [initial] static: the static solution under the named loads at full value (profiles aside),
+        with the [[fix]] coordinates held (a SceneError naming the key when it does not converge)."""
+        ini = self.scene.initial
+        if ini is None or not ini.static:
+            return
+        named = [ld for ld in self.scene.loads if ld.name in ini.static]
+        static = _load_set(self.scene, self.mesh, self.assembly, (),
+                           [dataclasses.replace(ld, profile=None) for ld in named])
+        result = solve_static(self.assembly, static, StaticSettings(), length_scale=self.length_scale)
+        if not result.converged:
+            raise SceneError(f"{self.scene.source}: [initial.static] the static start under {list(ini.static)} "
+                             f"did not converge: {result.message}")
+        self.q0 = result.e
 
     def _initial_velocity(self) -> None:
         """v0 from [initial] (rigid motion; default at rest); it must leave [[fix]] coordinates at rest and
@@ -291,6 +297,28 @@ class Model:
         return solve_static(self.assembly, self.loads, s, length_scale=self.length_scale, progress=progress)
 
 
+
+
+def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBody2D], loads: Sequence[Load]
+              ) -> LoadSet:
+    """The LoadSet of ``loads`` (records of the scene) on the assembly's DOFs (``bodies``: the scene's, the
+    first of the assembly's)."""
+    out = LoadSet(mesh, asm.n_dof)
+    for ld in loads:
+        if isinstance(ld, Force):
+            node = scene.node_index(ld.node) if ld.node is not None else _surface(mesh).node_at(*ld.at or ())
+            out.add_force(node, ld.value, ld.vector, ld.profile)
+        elif isinstance(ld, Moment):
+            out.add_moment(scene.node_index(ld.node), ld.value, ld.vector, ld.profile)
+        elif isinstance(ld, Gravity):  # on the mesh, and m g on each body's x and y
+            out.add_gravity(ld.g, [(asm.body_dofs(k), body.mass) for k, body in enumerate(bodies)], ld.profile)
+        elif isinstance(ld, Pressure):
+            out.add_vector(pressure_load(_surface(mesh), ld.value, ld.direction), ld.profile)
+        elif isinstance(ld, EdgeLoad):
+            out.add_vector(edge_load(_surface(mesh), ld.edge, ld.value), ld.profile)
+        elif isinstance(ld, LineLoad):
+            out.add_vector(line_load(mesh, ld.value, ld.elements), ld.profile)
+    return out
 
 
 def _element_and_mesh(scene: Scene) -> tuple[ElementType, Mesh]:

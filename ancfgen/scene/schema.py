@@ -239,6 +239,7 @@ class Force:
     vector: str = "r"
     at: tuple[float, ...] | None = None
     profile: LoadFactor | None = None  # the time factor f(t) (dynamic analyses); None: 1
+    name: str | None = None  # for [initial] static / released
 
 
 @dataclass(frozen=True)
@@ -249,6 +250,7 @@ class Pressure:
     value: float
     direction: tuple[float, ...] | None = None
     profile: LoadFactor | None = None
+    name: str | None = None  # for [initial] static / released
 
 
 @dataclass(frozen=True)
@@ -258,6 +260,7 @@ class EdgeLoad:
     edge: str
     value: tuple[float, ...]
     profile: LoadFactor | None = None
+    name: str | None = None  # for [initial] static / released
 
 
 @dataclass(frozen=True)
@@ -268,6 +271,7 @@ class LineLoad:
     value: tuple[float, ...]
     elements: tuple[int, ...] | None = None
     profile: LoadFactor | None = None
+    name: str | None = None  # for [initial] static / released
 
 
 @dataclass(frozen=True)
@@ -278,6 +282,7 @@ class Moment:
     value: float
     vector: str = "r_x"
     profile: LoadFactor | None = None
+    name: str | None = None  # for [initial] static / released
 
 
 @dataclass(frozen=True)
@@ -286,6 +291,7 @@ class Gravity:
 
     g: tuple[float, ...]
     profile: LoadFactor | None = None  # with a profile, gravity is a timed load (its work is booked in W_loads)
+    name: str | None = None  # for [initial] static / released
 
 
 Load = Force | Moment | Gravity | Pressure | EdgeLoad | LineLoad
@@ -334,11 +340,14 @@ class Sensor:
 @dataclass(frozen=True)
 class Initial:
     """Rigid initial motion: velocity + angular_velocity x (r - center); angular_velocity a number in the plane,
-    a 3-vector in space; None: no rotation, the origin, no translation."""
+    a 3-vector in space; None: no rotation, the origin, no translation. ``static``: the initial displacement is
+    the static solution under the named loads (a pre-stressed start), ``released`` of them act in it only."""
 
     angular_velocity: float | tuple[float, ...] | None = None
     center: tuple[float, ...] | None = None
     velocity: tuple[float, ...] | None = None
+    static: tuple[str, ...] | None = None  # start from the static solution under these [[load]] names
+    released: tuple[str, ...] | None = None  # of those, the loads that act in the static start only
 
 
 @dataclass(frozen=True)
@@ -538,34 +547,35 @@ LOAD_PROFILES = Choice("profile", {
    "profile takes `off`, a switch-off time", noun="load profile")
 _PROFILE = Key("profile", TABLE, "its time factor f(t) in a dynamic analysis (default: 1; Load profiles below)",
                None, choice=LOAD_PROFILES)
+_LOAD_NAME = Key("name", STRING, "its name, unique (for [initial] static and released)", None)
 LOAD = Choice("load", {
     "force": Table("load", (_NODE_OR_AT, Key("value", VECTOR, "[Fx, Fy] (or [Fx, Fy, Fz])", unit="N", size=DIM),
                             Key("vector", STRING, "the nodal vector it acts on (on a gradient: a generalized "
                                                   "force)", "r"),
                             _at("the node nearest to the surface point [u, v] (lengths along the mesh's x "
-                                "and y; SurfaceMesh.node_at)"), _PROFILE),
+                                "and y; SurfaceMesh.node_at)"), _PROFILE, _LOAD_NAME),
                    "a nodal force", 'kind = "force"', Force),
     "moment": Table("load", (_NODE, Key("value", NUMBER, "counter-clockwise", unit="N m"),
                              Key("vector", STRING, "the gradient whose angle it turns (see below)", "r_x"),
-                             _PROFILE),
+                             _PROFILE, _LOAD_NAME),
                     "a planar nodal moment", 'kind = "moment"', Moment),
-    "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size=DIM), _PROFILE),
+    "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size=DIM), _PROFILE, _LOAD_NAME),
                      "closed-form element gravity vectors, and m g on each rigid body's x and y",
                      'kind = "gravity"', Gravity),
     "line": Table("load", (
         Key("value", VECTOR, "[qx, qy] (or [qx, qy, qz]) per length of the reference line", unit="N/m", size=DIM),
         Key("elements", NODES, "the elements it acts on (from 0; negative counts from the end)", None),
-        _PROFILE),
+        _PROFILE, _LOAD_NAME),
         "line meshes: a dead distributed load along the beam's centre line", 'kind = "line"', LineLoad),
     "pressure": Table("load", (
         Key("value", NUMBER, "the pressure, positive along the reference normal r_x × r_y (or along `direction`)",
             unit="Pa"),
         Key("direction", VECTOR, "a fixed direction of the pressure instead of the reference normal", None,
-            size=3), _PROFILE),
+            size=3), _PROFILE, _LOAD_NAME),
         "surface elements: a dead pressure over the reference surface", 'kind = "pressure"', Pressure),
     "edge": Table("load", (
         Key("edge", STRING, "the edge it acts along (as for [[support]])", choices=EDGES),
-        Key("value", VECTOR, "[Fx, Fy, Fz] per length of the reference edge", unit="N/m", size=3), _PROFILE),
+        Key("value", VECTOR, "[Fx, Fy, Fz] per length of the reference edge", unit="N/m", size=3), _PROFILE, _LOAD_NAME),
         "surface elements: a dead line load along an edge", 'kind = "edge"', EdgeLoad),
 }, "loads (array of tables)")
 _POSITION = Key("position", VECTOR, "the centre of mass at t = 0", unit="m", size=2)
@@ -598,9 +608,14 @@ INITIAL = Table("initial", (
                                               "[ω_x, ω_y, ω_z] in a spatial one (default: no rotation)", None,
         "rad/s", size="1 (planar) or 3 (spatial) components"),
     Key("center", VECTOR, "the centre of the rotation (default: the origin)", None, "m", size=DIM),
-    Key("velocity", VECTOR, "the translation (default: none)", None, "m/s", size=DIM)),
-    "rigid initial motion of the mesh and every body, v = velocity + ω × (x − center); dynamic only (examples: "
-    "scenes/free_flight.toml, planar; scenes/spin_3d.toml, spatial)",
+    Key("velocity", VECTOR, "the translation (default: none)", None, "m/s", size=DIM),
+    Key("static", STRINGS, "start displaced: from the static solution under the [[load]]s of these names (at "
+                           "full value, profiles aside; [[fix]] held, no joints or bodies)", None),
+    Key("released", STRINGS, "of the `static` loads, those that act in the static start only, not in the run "
+                             "(a pluck: released at t = 0)", None)),
+    "the initial state of a dynamic analysis: a rigid motion of the mesh and every body, v = velocity + ω × "
+    "(x − center) (examples: scenes/free_flight.toml, planar; scenes/spin_3d.toml, spatial), and a pre-stressed "
+    "start (scenes/pluck.toml)",
     record=Initial)
 _STATIC_NOTES = {
     "initial_step": Key("", "", "the first load-factor increment"),
@@ -1072,6 +1087,7 @@ class Scene:
         _check_record(fail, OUTPUT, self.output, "output")
         for i, jt in enumerate(self.joints):
             jt.check(checks, f"joint[{i}]")
+        self._validate_load_names(fail)
         if self.initial is not None:
             for name in ("center", "velocity"):
                 checks.size(f"initial.{name}", getattr(self.initial, name), checks.info.dim)
@@ -1085,6 +1101,34 @@ class Scene:
                 fail("initial.angular_velocity", f"{info.name} is spatial: ω is a vector [ω_x, ω_y, ω_z] (rad/s), "
                      f"got {given}")
 
+
+    def _validate_load_names(self, fail: Callable[[str, str], NoReturn]) -> None:
+        """Load names unique; [initial] static names loads, released some of those; the static start holds
+        [[fix]] only (the static solver takes no joints or bodies) and takes no rigid rotation."""
+        names: list[str] = []
+        for i, ld in enumerate(self.loads):
+            if ld.name is not None and ld.name in names:
+                fail(f"load[{i}].name", f"duplicate load name {ld.name!r}")
+            if ld.name is not None:
+                names.append(ld.name)
+        ini = self.initial
+        if ini is None:
+            return
+        for name in ini.static or ():
+            if name not in names:
+                fail("initial.static", f"no [[load]] is named {name!r}; " +
+                     (f"the named ones: {names}" if names else "give the load a name = ..."))
+        for name in ini.released or ():
+            if name not in (ini.static or ()):
+                fail("initial.released", f"{name!r} is not among initial.static = {list(ini.static or ())}: only "
+                     "a load of the static start can be released")
+        if ini.static and self.joints:
+            fail("initial.static", "the static start holds [[fix]] coordinates only, not joints")
+        if ini.static and self.bodies:
+            fail("initial.static", "the static start is of the mesh alone; a scene with [[body]] cannot have one")
+        if ini.static and ini.angular_velocity:
+            fail("initial.angular_velocity", "a rigid rotation of a pre-stressed start is not supported (its "
+                 "velocity field is of the reference positions); give velocity only")
 
     def _validate_load(self, checks: Checks, ld: Load, key: str) -> None:
         info, fail = checks.info, checks.fail

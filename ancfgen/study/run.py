@@ -147,7 +147,7 @@ def _run_dynamic(model: Model, record: Record, setup: float, log: Log) -> Dynami
     series = TimeSeries(model, account, out_dir, s.output_every, vtu_every, booked=True)
     tty = sys.stdout.isatty()
     try:
-        result = integrate(model.assembly, model.loads, model.constraints, s, v0=model.v0,
+        result = integrate(model.assembly, model.loads, model.constraints, s, q0=model.q0, v0=model.v0,
                            length_scale=model.length_scale, record=series.record, every=1,
                            progress=_ProgressBar(log, s.t_end) if tty else None, account=account)
     except BaseException as err:  # interrupted or failed: the record of the rows written, then the exception
