@@ -285,7 +285,10 @@ class TimeSeries:
         bx.set_xlabel("t [s]")
         bx.set_ylabel("sensor value")
         bx.set_title("sensor components")
-        bx.legend(fontsize=8)
+        if self.model.scene.sensors:
+            bx.legend(fontsize=8)
+        else:
+            bx.text(0.5, 0.5, "no [[sensor]] in the scene", ha="center", va="center", transform=bx.transAxes)
         bx.grid(alpha=0.3)
         fig.suptitle(title)
         fig.tight_layout()

@@ -660,6 +660,12 @@ _DYNAMIC_NOTES = {
                                     "|V_gravity| + |W_loads| + |W_joints| + |W_damping| "
                                     "(ancfgen.solvers.dynamics.EnergyMonitor). H <= S, so 1 never stops a run (it "
                                     "only measures, as the Python API's None)", low=0, high=1, closed=("high",)),
+    "error_tolerance": Key("", "", "error-controlled steps: the error of the coordinates at t_end, as a fraction "
+                                   "of their sizes (the length scale for positions, 1 for slopes), held by error "
+                                   "per unit step -- each step's local error (Zienkiewicz-Xie estimate) at most "
+                                   "error_tolerance size_i h / t_end; h is the first step (default: fixed steps)",
+                           low=0, high=1),
+    "h_max": Key("", "", "error-controlled steps: the largest step (default t_end / 10)", unit="s", low=0),
     "output_every": Key("", "", "steps between the rows of timeseries.csv", low=1, closed=("low",)),
 }
 STATIC_KEYS = keys_of(StaticSettings, _STATIC_NOTES)
@@ -1067,6 +1073,11 @@ class Scene:
                 fail("solver.h", f"must be <= t_end = {s.t_end}, got {s.h}")
             if s.h_min is not None and s.h_min > s.h:
                 fail("solver.h_min", f"must be <= h = {s.h}, got {s.h_min}")
+            if s.h_max is not None and s.error_tolerance is None:
+                fail("solver.h_max", "bounds the steps of error control; give error_tolerance too (fixed steps "
+                     "take h)")
+            if s.h_max is not None and s.h_max < s.h:
+                fail("solver.h_max", f"must be >= h = {s.h} (the first step), got {s.h_max}")
             try:
                 s.parameters()
             except ValueError as why:

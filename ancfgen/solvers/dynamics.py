@@ -30,6 +30,21 @@ Optional Rayleigh damping adds D v to the equations of motion, D = alpha M + bet
 stiffness at the initial configuration: linear viscous damping, documented as such (it is not objective
 under large rotations when beta > 0: a rigid rotation of a stiffness-damped body dissipates energy).
 
+Error control (``error_tolerance``; None, the default: fixed steps h, cut only when Newton fails). The local
+error of q in a step is estimated as Zienkiewicz & Xie do for Newmark (Earthquake Eng. Struct. Dyn. 20 (1991)
+871), carried to the generalized-alpha form: with a_n = qdd(t_n + (alpha_m - alpha_f) h) + O(h^2) (Arnold &
+Bruls, Multibody Syst. Dyn. 18 (2007) 185), the displacement update differs from the Taylor series by
+
+    e = h^3 qddd (beta - 1/6 + (alpha_m - alpha_f) / 2) ~ h^2 (beta - 1/6 + (alpha_m - alpha_f) / 2) (qdd_{n+1} - qdd_n)
+
+(h^2/12 (qdd_{n+1} - qdd_n) for the trapezoidal rule, rho_inf = 1). The tolerance is on the error at t_end,
+relative to the coordinates' sizes (the length scale for positions, 1 for slopes), held by error per unit
+step: a step is accepted when max_i |e_i| / size_i <= error_tolerance h / t_end, so the local errors add up to
+at most error_tolerance over the run (the global error of an oscillation, whose phase error accumulates, and
+not of an unstable motion that amplifies them). With E the ratio of the error to its allowance (e ~ h^3
+against an allowance ~ h, so E ~ h^2), the next step is 0.9 h / sqrt(E), clipped to [0.2, growth] h and to
+``h_max``; a rejected step (E > 1) is retried at the size the same rule gives; below h_min the run stops.
+
 Energy monitor (``energy_tolerance``, ``EnergyMonitor``): Newton converging at every step does not mean the
 run is sound -- at rho_inf = 1 the trapezoidal rule has no numerical dissipation, and a nonlinear flexible model
 can gain energy until it blows up while every step still converges (the flexible pendulum of
@@ -86,6 +101,7 @@ from ancfgen.model.loads import LoadSet, TimeFactor
 # still small; the spin-ups 1.5e-3 in their first step, the pendulum 1.6e-8 over 2 s), a blow-up drives the
 # ratio to 1 (the 20 s pendulum: 0.75 in the first step of its blow-up)
 ENERGY_TOLERANCE = 0.1
+ESTIMATOR = "Zienkiewicz-Xie, generalized-alpha form: h^2 (beta - 1/6 + (alpha_m - alpha_f)/2) (qdd_n+1 - qdd_n)"
 
 
 @dataclass(frozen=True)
@@ -109,6 +125,9 @@ class DynamicSettings:
     growth: float = 2.0
     easy_iterations: int = 4
     energy_tolerance: float | None = ENERGY_TOLERANCE  # stop when H(t) - H(0) > this * S(t) (EnergyMonitor)
+    error_tolerance: float | None = None  # error control (module docstring): the error at t_end, relative to
+    # the coordinates' sizes; None: fixed steps h (cut only when Newton fails)
+    h_max: float | None = None  # error control: the largest step (default t_end / 10); h is the first step
 
     def parameters(self) -> tuple[float, float, float, float]:
         """(alpha_m, alpha_f, beta, gamma)."""
@@ -147,6 +166,17 @@ class StepInfo(TypedDict):
     h: float
 
 
+class ErrorControl(TypedDict):
+    """results.json ``solver.error_control``: the step controller's tolerance, its rejected steps and the
+    range of the steps it took (s)."""
+
+    tolerance: float
+    estimator: str
+    rejected_steps: int
+    h_smallest: float
+    h_largest: float
+
+
 class EnergyExcess(TypedDict):
     """The step the energy monitor rejected: its time, H - H(0) and S there (J), and their ratio."""
 
@@ -182,6 +212,7 @@ class DynamicStatistics(TypedDict):
     compiled_step: bool
     python_step_reason: NotRequired[str]  # only when the Python step ran
     energy: NotRequired[EnergyStatistics]  # only when the energies were booked (EnergyMonitor)
+    error_control: NotRequired[ErrorControl]  # only with error_tolerance
 
 
 @dataclass
@@ -200,6 +231,7 @@ class DynamicResult:
     compiled_step: bool = False  # the Newton loop of each step ran in C (ancfgen.solvers._stepper)
     python_step_reason: str = ""  # why not, when it did not
     energy: EnergyStatistics | None = None  # the energy monitor's, when the energies were booked
+    error_control: ErrorControl | None = None  # the step controller's, with error_tolerance
 
     def statistics(self) -> DynamicStatistics:
         """The run's counts and times, for results.json."""
@@ -211,6 +243,8 @@ class DynamicResult:
             out["python_step_reason"] = self.python_step_reason
         if self.energy is not None:
             out["energy"] = self.energy
+        if self.error_control is not None:
+            out["error_control"] = self.error_control
         return out
 
 
@@ -530,6 +564,16 @@ class Integrator:
         self.factorizations = 0
         self.full_newton = False  # set for one retry when a modified-Newton step fails
 
+    def local_error(self, st: State, new: State, h: float) -> float:
+        """The step's local error of q against what error per unit step allows (<= 1: accept; module
+        docstring): max_i |h^2 c (qdd_{n+1} - qdd_n)_i| / (tol size_i h / t_end), c = beta - 1/6 +
+        (alpha_m - alpha_f) / 2."""
+        assert self.s.error_tolerance is not None
+        c = self.beta - 1.0 / 6.0 + (self.am - self.af) / 2.0
+        e = h * h * abs(c) * np.abs((new.qdd - st.qdd)[self.free])
+        allowed = self.s.error_tolerance * self.dof_scale * h / self.s.t_end
+        return float(np.max(e / allowed)) if len(e) else 0.0
+
     # ---- the pieces of the residual -------------------------------------------------------------------------
     def forces(self, q: np.ndarray, t: float, tangent: bool):
         """Q_int - F_ext on the free DOFs, and its tangent (or None)."""
@@ -692,6 +736,9 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     energy_stop = False
     h, h_min = s.h, s.h_min or s.h / 1024
     h_smallest = h
+    control = s.error_tolerance is not None
+    h_max = s.h_max or s.t_end / 10
+    h_largest, error_rejections = 0.0, 0
     if record:
         record(st, StepInfo(iterations=0, h=0.0))
     while st.t < s.t_end * (1 - 1e-12):
@@ -715,6 +762,19 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
                                   f"the step size fell below h_min = {h_min:.3g}; every step until then is kept")
                 break
             continue
+        if control:  # the step controller (module docstring): reject, or accept and choose the next step
+            ratio = integ.local_error(st, new, h_step)
+            factor = min(s.growth, max(0.2, 0.9 / math.sqrt(ratio))) if ratio > 0 else s.growth
+            if ratio > 1:
+                error_rejections += 1
+                h = h_step * factor
+                if h < h_min:
+                    result.message = (f"stopped at t = {st.t:.6g}: the error control needs a step below h_min = "
+                                      f"{h_min:.3g} (the local error of the step to {st.t + h_step:.6g} is "
+                                      f"{ratio:.3g} times what error_tolerance = {s.error_tolerance:g} allows); "
+                                      f"every step until then is kept")
+                    break
+                continue
         if monitor is not None:  # before after_step: a rejected state must not move a sliding joint on
             excess = monitor.check(new)
             if excess is not None:
@@ -736,7 +796,12 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         h_smallest = min(h_smallest, h)  # the controller's step, not the last one shortened to land on t_end
         result.steps += 1
         result.newton_iterations += iters
-        if iters <= s.easy_iterations and h < s.h:
+        if control:
+            h_largest = max(h_largest, h_step)
+            h_smallest = min(h_smallest, h_step)
+            if h_step >= h * (1 - 1e-12):  # not a step shortened to land on t_end
+                h = min(h_max, h_step * factor)
+        elif iters <= s.easy_iterations and h < s.h:
             h = min(s.h, h * s.growth)
         if record and (result.steps % every == 0 or st.t >= s.t_end * (1 - 1e-12)):
             record(st, StepInfo(iterations=iters, h=h_step))
@@ -752,6 +817,14 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
                 result.message += (f" -- tol_increment = {s.tol_increment:g} is below double-precision round-off: "
                                    f"a step passes only once its Newton increment vanishes, so steps were cut until "
                                    f"it did; loosen it (e.g. to 1e-12)")
+    if control:
+        assert s.error_tolerance is not None
+        result.error_control = ErrorControl(tolerance=s.error_tolerance, estimator=ESTIMATOR,
+                                            rejected_steps=error_rejections, h_smallest=h_smallest,
+                                            h_largest=h_largest)
+        if result.converged:
+            result.message += (f"; error control: steps from {h_smallest:.3g} to {h_largest:.3g} s, "
+                               f"{error_rejections} rejected for their error")
     result.state = st
     result.factorizations = compiled.stepper.factorizations if compiled else integ.factorizations
     result.seconds = time.perf_counter() - t0
