@@ -738,7 +738,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     h_smallest = h
     control = s.error_tolerance is not None
     h_max = s.h_max or s.t_end / 10
-    h_largest, error_rejections = 0.0, 0
+    h_largest, h_controlled, error_rejections = 0.0, math.inf, 0
     if record:
         record(st, StepInfo(iterations=0, h=0.0))
     while st.t < s.t_end * (1 - 1e-12):
@@ -793,13 +793,13 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         if abs(new.t - s.t_end) < 1e-9 * h_step:
             new.t = s.t_end
         st = new
-        h_smallest = min(h_smallest, h)  # the controller's step, not the last one shortened to land on t_end
+        if not control:
+            h_smallest = min(h_smallest, h)  # the step h, not the last one shortened to land on t_end
         result.steps += 1
         result.newton_iterations += iters
         if control:
-            h_largest = max(h_largest, h_step)
-            h_smallest = min(h_smallest, h_step)
-            if h_step >= h * (1 - 1e-12):  # not a step shortened to land on t_end
+            if h_step >= h * (1 - 1e-12):  # the controller's step (not one shortened to land on t_end)
+                h_largest, h_controlled = max(h_largest, h_step), min(h_controlled, h_step)
                 h = min(h_max, h_step * factor)
         elif iters <= s.easy_iterations and h < s.h:
             h = min(s.h, h * s.growth)
@@ -819,11 +819,12 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
                                    f"it did; loosen it (e.g. to 1e-12)")
     if control:
         assert s.error_tolerance is not None
+        h_controlled = h_controlled if h_largest else 0.0  # (no step of the controller's own size taken)
         result.error_control = ErrorControl(tolerance=s.error_tolerance, estimator=ESTIMATOR,
-                                            rejected_steps=error_rejections, h_smallest=h_smallest,
+                                            rejected_steps=error_rejections, h_smallest=h_controlled,
                                             h_largest=h_largest)
         if result.converged:
-            result.message += (f"; error control: steps from {h_smallest:.3g} to {h_largest:.3g} s, "
+            result.message += (f"; error control: steps from {h_controlled:.3g} to {h_largest:.3g} s, "
                                f"{error_rejections} rejected for their error")
     result.state = st
     result.factorizations = compiled.stepper.factorizations if compiled else integ.factorizations
