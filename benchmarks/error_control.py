@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import math
 import statistics
 import time
 import tomllib
@@ -34,7 +35,7 @@ CASES = {  # scene file, its changes, fixed steps, tolerances, first step of the
                  [2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4], [1e-3, 1e-4, 1e-5], 1e-3),
     "free_flight": ("free_flight.toml", {"solver": {"t_end": 1.0}}, [2e-3, 1e-3, 5e-4, 2.5e-4],
                     [1e-3, 1e-4, 1e-5], 1e-3),
-    "spin_up": ("spin_up_cable2d.toml", {}, [2e-2, 1e-2, 5e-3, 2.5e-3], [1e-3, 1e-4, 1e-5], 1e-2),
+    "spin_up": ("spin_up_cable2d.toml", {}, [2e-2, 1e-2, 5e-3, 2.5e-3], [1e-2, 1e-3, 1e-4], 1e-2),
 }
 
 
@@ -56,9 +57,8 @@ def _run(model: Model, settings: DynamicSettings) -> tuple[np.ndarray, float, di
     r = integrate(model.assembly, model.loads, model.constraints, settings, q0=model.q0, v0=model.v0,
                   length_scale=model.length_scale)
     seconds = time.perf_counter() - t0
-    if not r.converged:
-        raise RuntimeError(f"{settings}: {r.message}")
-    info = {"steps": r.steps, "rejected": (r.error_control or {}).get("rejected_steps", 0)}
+    info = {"steps": r.steps, "rejected": (r.error_control or {}).get("rejected_steps", 0),
+            "stopped": "" if r.converged else f"stopped at t = {r.state.t:.4g} s"}
     return r.state.q, seconds, info
 
 
@@ -80,7 +80,7 @@ def measure(name: str, repeats: int) -> list[dict]:
             q, seconds, info = _run(model, settings)
             times[i].append(seconds)
             if repeat == 0:
-                error = float(np.max(np.abs(q - reference) / scales))
+                error = float(np.max(np.abs(q - reference) / scales)) if not info["stopped"] else math.nan
                 rows.append({"case": name, "kind": kind, "value": value, "error": error, **info})
     for i, row in enumerate(rows):
         row["seconds"] = statistics.median(times[i])
@@ -93,8 +93,9 @@ def table(rows: list[dict]) -> str:
               "median s |")
     lines = [header, "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        ratio = f"{r['error'] / r['value']:.2f}" if r["kind"] == "controller" else ""
-        lines.append(f"| {r['case']} | {r['kind']} | {r['value']:g} | {r['error']:.3g} | {ratio} | {r['steps']} | "
+        ratio = f"{r['error'] / r['value']:.2g}" if r["kind"] == "controller" and not r["stopped"] else ""
+        error = r["stopped"] or f"{r['error']:.3g}"
+        lines.append(f"| {r['case']} | {r['kind']} | {r['value']:g} | {error} | {ratio} | {r['steps']} | "
                      f"{r['rejected']} | {r['seconds']:.3g} |")
     return "\n".join(lines)
 

@@ -8,9 +8,12 @@ a converged run of the flexible pendulum at a tiny fixed step (the error at t_en
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import re
+import tomllib
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,6 +22,7 @@ from scipy.linalg import eigh
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section
+from ancfgen.scene.build import Model
 from ancfgen.scene.keys import SceneError
 from ancfgen.scene.schema import Scene
 from ancfgen.solvers.dynamics import DynamicSettings, State, integrate
@@ -32,7 +36,8 @@ def test_the_estimate_is_the_local_error_of_a_linear_mode(scheme):
     """A clamped cable2d started on its first mode, q = q_ref + A phi sin(w t) (A = 1e-6 L: linear to 1e-12):
     after one step from the exact state the error against the exact solution is h^3 qddd / 12 to leading order
     for the trapezoidal rule (rho_inf = 1) and average acceleration alike, and so is the estimate
-    h^2 (beta - 1/6 + (alpha_m - alpha_f)/2) (qdd_1 - qdd_0): their ratio within 2 % of 1 at w h = 0.01."""
+    h^2 (beta - 1/6 + (alpha_m - alpha_f)/2) (a_1 - a_0) (a = qdd at rho_inf = 1): their ratio within 2 % of 1
+    at w h = 0.01."""
     _, asm = models.cantilever(ElementType("cable2d"), 8, 1.0, MATERIAL, SECTION)
     free = asm.free
     K = asm.internal(asm.e_ref)[1].toarray()
@@ -51,7 +56,7 @@ def test_the_estimate_is_the_local_error_of_a_linear_mode(scheme):
     exact = asm.e_ref[free] + A * phi * math.sin(w * h)
     true = second.q[free] - exact
     am, af, beta, _ = settings.parameters()
-    estimate = h * h * (beta - 1 / 6 + (am - af) / 2) * (second.qdd - first.qdd)[free]
+    estimate = h * h * (beta - 1 / 6 + (am - af) / 2) * (second.a - first.a)[free]
     k = int(np.argmax(np.abs(true)))
     assert abs(true[k]) > 1e3 * np.finfo(float).eps * abs(exact[k])  # well above round-off
     print(f"{scheme}: estimate / true local error = {estimate[k] / true[k]:.5f}")
@@ -120,10 +125,44 @@ def test_the_scene_keys_reach_the_controller(tmp_path):
     """`[solver] error_tolerance` and `h_max` in a scene: results.json has the controller's statistics."""
     import json
 
-    from ancfgen.study.run import run_scene
+    from ancfgen.study.run import run_scene  # (the CLI's runner)
 
     run_scene(Scene.from_dict(copy.deepcopy(SCENE)), tmp_path, log=lambda *a: None)
     solver = json.loads((tmp_path / "results.json").read_text())["solver"]
     ec = solver["error_control"]
     assert ec["tolerance"] == 1e-4 and ec["h_largest"] <= 0.01 and solver["converged"]
     assert ec["estimator"].startswith("Zienkiewicz-Xie")
+
+
+@pytest.mark.parametrize("tolerance", [1e-2, 1e-3])
+def test_the_stiff_spin_up_runs_under_the_controller_within_its_tolerance(tolerance):
+    """scenes/spin_up_cable2d.toml (rho_inf = 0.8, 20 s): the estimate on the algorithmic acceleration a keeps
+    the steps away from the scheme's spurious oscillation of qdd after large steps (with qdd differences the
+    run stopped at 7-9 s, its steps below h_min = 1e-5 s). The error at t_end against a fixed step of
+    2.5e-4 s (its own error 2.3e-6 of the sizes at 2.5e-3, falling as h^2) is below the tolerance; measured:
+    0.014 and 0.0015 of it (2462 and 7869 steps): the bound holds, but error per unit step over-resolves this
+    damped run (fixed steps of 1e-2 s reach 3.9e-5 in 2000)."""
+    model = _spin_up_model()
+    reference = _spin_up_reference()
+    settings = dataclasses.replace(model.scene.solver, energy_tolerance=None, error_tolerance=tolerance)
+    r = integrate(model.assembly, model.loads, model.constraints, settings, v0=model.v0,
+                  length_scale=model.length_scale)
+    assert r.converged, r.message
+    error = np.max(np.abs(r.state.q - reference) / model.assembly.coordinate_scales(model.length_scale))
+    assert error < tolerance, error / tolerance
+
+
+def _spin_up_model() -> Model:
+    """The model of scenes/spin_up_cable2d.toml."""
+    return Model.from_scene(Scene.from_dict(tomllib.loads(Path("scenes/spin_up_cable2d.toml").read_text())))
+
+
+@cache
+def _spin_up_reference() -> np.ndarray:
+    """The spin-up's coordinates at 20 s from a fixed step of 2.5e-4 s."""
+    model = _spin_up_model()
+    settings = dataclasses.replace(model.scene.solver, h=2.5e-4, energy_tolerance=None)
+    r = integrate(model.assembly, model.loads, model.constraints, settings, v0=model.v0,
+                  length_scale=model.length_scale)
+    assert r.converged
+    return r.state.q

@@ -35,9 +35,13 @@ error of q in a step is estimated as Zienkiewicz & Xie do for Newmark (Earthquak
 871), carried to the generalized-alpha form: with a_n = qdd(t_n + (alpha_m - alpha_f) h) + O(h^2) (Arnold &
 Bruls, Multibody Syst. Dyn. 18 (2007) 185), the displacement update differs from the Taylor series by
 
-    e = h^3 qddd (beta - 1/6 + (alpha_m - alpha_f) / 2) ~ h^2 (beta - 1/6 + (alpha_m - alpha_f) / 2) (qdd_{n+1} - qdd_n)
+    e = h^3 qddd (beta - 1/6 + (alpha_m - alpha_f) / 2) ~ h^2 (beta - 1/6 + (alpha_m - alpha_f) / 2) (a_{n+1} - a_n)
 
-(h^2/12 (qdd_{n+1} - qdd_n) for the trapezoidal rule, rho_inf = 1). The tolerance is on the error at t_end,
+(h^2/12 (qdd_{n+1} - qdd_n) for the trapezoidal rule, rho_inf = 1, where a = qdd). The difference is taken of
+the algorithmic acceleration a, not of qdd: both give h qddd to leading order, but after large steps
+(omega h >> 1) qdd carries the scheme's spurious high-frequency oscillation, decaying only as rho_inf^n, which
+a filters out -- with qdd, the spin-up of scenes/spin_up_cable2d.toml drove the controller to steps of 1e-8 s
+(benchmarks/error_control.py). The tolerance is on the error at t_end,
 relative to the coordinates' sizes (the length scale for positions, 1 for slopes), held by error per unit
 step: a step is accepted when max_i |e_i| / size_i <= error_tolerance h / t_end, so the local errors add up to
 at most error_tolerance over the run (the global error of an oscillation, whose phase error accumulates, and
@@ -101,7 +105,7 @@ from ancfgen.model.loads import LoadSet, TimeFactor
 # still small; the spin-ups 1.5e-3 in their first step, the pendulum 1.6e-8 over 2 s), a blow-up drives the
 # ratio to 1 (the 20 s pendulum: 0.75 in the first step of its blow-up)
 ENERGY_TOLERANCE = 0.1
-ESTIMATOR = "Zienkiewicz-Xie, generalized-alpha form: h^2 (beta - 1/6 + (alpha_m - alpha_f)/2) (qdd_n+1 - qdd_n)"
+ESTIMATOR = "Zienkiewicz-Xie, generalized-alpha form: h^2 (beta - 1/6 + (alpha_m - alpha_f)/2) (a_n+1 - a_n)"
 
 
 @dataclass(frozen=True)
@@ -566,12 +570,16 @@ class Integrator:
 
     def local_error(self, st: State, new: State, h: float) -> float:
         """The step's local error of q against what error per unit step allows (<= 1: accept; module
-        docstring): max_i |h^2 c (qdd_{n+1} - qdd_n)_i| / (tol size_i h / t_end), c = beta - 1/6 +
-        (alpha_m - alpha_f) / 2."""
+        docstring): max_i |h^2 c (a_{n+1} - a_n)_i| / (tol size_i h / t_end), c = beta - 1/6 +
+        (alpha_m - alpha_f) / 2, a the algorithmic acceleration."""
         assert self.s.error_tolerance is not None
-        c = self.beta - 1.0 / 6.0 + (self.am - self.af) / 2.0
-        e = h * h * abs(c) * np.abs((new.qdd - st.qdd)[self.free])
-        allowed = self.s.error_tolerance * self.dof_scale * h / self.s.t_end
+        c = abs(self.beta - 1.0 / 6.0 + (self.am - self.af) / 2.0)
+        e = h * h * c * np.abs((new.a - st.a)[self.free])
+        # Newton leaves q within tol_increment size_i of the step's solution, so qdd (and a) within beta' times that
+        # (beta' = (1 - alpha_m) / (beta h^2 (1 - alpha_f))): the estimate's noise is h-independent, and an
+        # allowance below it (error per unit step shrinks with h) would cut the step without end
+        noise = 10 * c * (1 - self.am) / (self.beta * (1 - self.af)) * self.s.tol_increment * self.dof_scale
+        allowed = np.maximum(self.s.error_tolerance * self.dof_scale * h / self.s.t_end, noise)
         return float(np.max(e / allowed)) if len(e) else 0.0
 
     # ---- the pieces of the residual -------------------------------------------------------------------------
@@ -738,7 +746,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     h_smallest = h
     control = s.error_tolerance is not None
     h_max = s.h_max or s.t_end / 10
-    h_largest, h_controlled, error_rejections = 0.0, math.inf, 0
+    h_largest, h_controlled, error_rejections, just_rejected = 0.0, math.inf, 0, False
     if record:
         record(st, StepInfo(iterations=0, h=0.0))
     while st.t < s.t_end * (1 - 1e-12):
@@ -764,7 +772,9 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
             continue
         if control:  # the step controller (module docstring): reject, or accept and choose the next step
             ratio = integ.local_error(st, new, h_step)
-            factor = min(s.growth, max(0.2, 0.9 / math.sqrt(ratio))) if ratio > 0 else s.growth
+            growth = 1.0 if just_rejected else s.growth  # no growth right after a rejection (Hairer et al.)
+            factor = min(growth, max(0.2, 0.9 / math.sqrt(ratio))) if ratio > 0 else growth
+            just_rejected = ratio > 1
             if ratio > 1:
                 error_rejections += 1
                 h = h_step * factor
