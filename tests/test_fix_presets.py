@@ -9,8 +9,9 @@ with k_s = 10 (1 + nu) / (12 + 11 nu) (Cowper) for the shear-deformable variants
 0.15 % of a cantilever's deflection (0.6 % simply supported), so the shear-rigid cables (cable2d, cable3d) are
 checked against the Euler-Bernoulli part alone, every other variant against the sum. The continuum beams (the
 variants with a material law: beam2d_full, beam2d_linear, beam3243, beam3333) carry a shear constant over the
-section (their field is linear across it), so their shear stiffness is G A: k_s = 1 for them (the section's
-shear_factor does not enter them); Cowper's for cable2d_shear, beam2d_svq and the geometrically exact beams.
+section (their field is linear across it), so their shear stiffness is G A: k_s = 1 for them (a
+shear_factor is an error for them, and for the cables); Cowper's for cable2d_shear, beam2d_svq and the
+geometrically exact beams.
 """
 
 from __future__ import annotations
@@ -65,7 +66,8 @@ def scene_data(variant: str, fixes: list[dict], load_node: int, elements: int | 
     return {"name": "preset", "geometry": {"kind": "line", "start": [0.0] * dim, "end": [L] + [0.0] * (dim - 1)},
             "mesh": {"elements": n}, "element": {"variant": variant},
             "material": {"E": E, "nu": NU, "rho": 7850.0},
-            "section": {"shape": "rectangle", "height": H, "width": H, "shear_factor": KS},
+            "section": {"shape": "rectangle", "height": H, "width": H,
+                        **({"shear_factor": KS} if {"GAs", "ks"} & set(variant_info(variant).params) else {})},
             "fix": fixes, "load": [{"kind": "force", "node": load_node, "value": [0.0, -P] + [0.0] * (dim - 2)}],
             "sensor": [{"name": "at", "node": load_node}],
             "solver": {"kind": "static", "initial_step": 1.0, "max_step": 1.0}}

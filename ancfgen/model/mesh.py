@@ -73,13 +73,19 @@ def check_material(element: ElementType, material: Material) -> None:
 @dataclass(frozen=True)
 class Section:
     """Planar cross-section. rectangle: height (in the plane of bending) x width (out of plane);
-    circle: diameter."""
+    circle: diameter; stiffnesses: the section's stiffnesses and inertias themselves, for the variants whose
+    energy is written in them (cables, geometrically exact beams: their parameters EA, EI, GAs, rhoA, rhoI)."""
 
     shape: str
     height: float = 0.0
     width: float = 0.0
     diameter: float = 0.0
     shear_factor: float | None = None  # k_s; None: Cowper's (J. Appl. Mech. 33, 1966) for the material's nu
+    EA: float | None = None  # shape "stiffnesses": axial stiffness (N)
+    EI: float | None = None  # bending stiffness (N m^2)
+    GA: float | None = None  # shear stiffness k_s G A (N)
+    rhoA: float | None = None  # mass per length (kg/m)
+    rhoI: float | None = None  # rotary inertia per length (kg m)
 
     @property
     def area(self) -> float:
@@ -103,10 +109,22 @@ class Section:
         return 6 * (1 + nu) / (7 + 6 * nu)
 
 
-def element_parameter(name: str, length: float, material: Material, section: Section, variant: str,
+def element_parameter(name: str, length: float, material: Material | None, section: Section, variant: str,
                       section_rule: str = "rectangle") -> float:
     """The value of a kernel parameter, by its name in the spec. H and T: the rectangle's height and width,
-    or the diameter of a circle for an element that integrates over the disk (``section_rule`` "circle")."""
+    or the diameter of a circle for an element that integrates over the disk (``section_rule`` "circle"). A
+    section of shape "stiffnesses" gives EA, EI, GAs (its GA), rhoA and rhoI itself (the masses 0 when not
+    given: a static model), and ``material`` is not read (None)."""
+    if section.shape == "stiffnesses":
+        given = {"EA": section.EA, "EI": section.EI, "GAs": section.GA, "rhoA": section.rhoA or 0.0,
+                 "rhoI": section.rhoI or 0.0}
+        if name == "L":
+            return length
+        value = given.get(name)
+        if value is None:
+            raise ValueError(f"element {variant}: the section of stiffnesses gives no {name!r}")
+        return value
+    assert material is not None, f"element {variant}: a section of {section.shape} needs the material"
     values = {
         "L": lambda: length,
         "EA": lambda: material.E * section.area,
@@ -239,7 +257,7 @@ def section_rule(params, dim: int, section: Section) -> str:
     return "circle" if section.shape == "circle" and {"H", "T"} <= set(params) and dim == 3 else "rectangle"
 
 
-def element_parameters(variant: str, params, lengths, material: Material, section: Section,
+def element_parameters(variant: str, params, lengths, material: Material | None, section: Section,
                        rule: str) -> np.ndarray:
     """(n_el, n_params): every element's kernel parameters, by name (element_parameter), one row per length."""
     return np.ascontiguousarray([[element_parameter(n, L, material, section, variant, rule) for n in params]
@@ -264,9 +282,10 @@ class BeamLine:
         return len(self.lengths)
 
 
-def line_mesh(element: ElementType, line: BeamLine, material: Material, section: Section) -> Mesh:
+def line_mesh(element: ElementType, line: BeamLine, material: Material | None, section: Section) -> Mesh:
     """The mesh of ``element`` along ``line``. The element's section rule must be the one of ``section``
-    (section_rule): build the element with ``ElementType(..., section=...)``."""
+    (section_rule): build the element with ``ElementType(..., section=...)``. ``material`` None: the section
+    gives the stiffnesses (shape "stiffnesses")."""
     per, n_el = element.n_nodes - 1, line.n_elements  # nodes added per element
     if per not in (1, 2):
         raise ValueError(f"element {element.variant}: line builders handle 2- and 3-node elements")
@@ -276,7 +295,10 @@ def line_mesh(element: ElementType, line: BeamLine, material: Material, section:
     if len(line.positions) != per * n_el + 1:
         raise ValueError(f"line mesh: {len(line.positions)} node positions for {n_el} {element.n_nodes}-node "
                          f"elements")
-    check_material(element, material)
+    if material is not None:
+        check_material(element, material)
+    elif section.shape != "stiffnesses":
+        raise ValueError(f"element {element.variant}: a section of {section.shape} needs the material")
     rule = section_rule(element.params, element.dim, section)
     if element.section != rule:
         raise ValueError(f"element {element.variant}: its section rule is {element.section!r}, but a "

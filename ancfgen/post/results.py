@@ -136,11 +136,13 @@ def stresses(model: Model, e: np.ndarray) -> dict[str, Any] | None:
 
     if model.mesh.n_elements == 0 or isinstance(model.mesh, SurfaceMesh):  # surfaces: strains in surface.vtu
         return None
-    section = model.scene.section
+    section, material = model.scene.section, model.scene.material
     assert isinstance(section, Section)  # a beam's
+    if material is None:  # a section of stiffnesses: no depth, no modulus
+        return None
     half_depth = (section.height if section.shape == "rectangle" else section.diameter) / 2
     try:
-        return stress_summary(model.mesh, model.mesh_part(e), model.scene.material.E, half_depth)
+        return stress_summary(model.mesh, model.mesh_part(e), material.E, half_depth)
     except NotImplementedError:
         return None
 

@@ -327,6 +327,7 @@ def _element_and_mesh(scene: Scene) -> tuple[ElementType, Mesh]:
     ch, info = scene.element, variant_info(scene.element.variant)
     if scene.surface:
         assert isinstance(scene.section, PlateSection) and isinstance(scene.elements, tuple)  # Scene.validate
+        assert scene.material is not None  # a surface's (Scene.validate)
         element = ElementType(ch.variant, ch.options, ch.quadrature, strategy=ch.strategy, law=scene.material.law)
         geometry = scene.geometry.surface()  # type: ignore[union-attr]  # a surface (scene.surface)
         return element, surface_mesh(element, geometry, *scene.elements, scene.section.thickness, scene.material)
@@ -339,7 +340,7 @@ def _element_and_mesh(scene: Scene) -> tuple[ElementType, Mesh]:
         first = element_parameters(info.name, info.params, line.lengths[:1], scene.material, scene.section, rule)[0]
         specialization = Specialization.of(info.params, first, quadrature="quadrature" in ch.specialize, fold=fold)
     element = ElementType(ch.variant, ch.options, ch.quadrature, section=rule, specialize=specialization,
-                          strategy=ch.strategy, law=scene.material.law)
+                          strategy=ch.strategy, law=scene.material.law if scene.material is not None else None)
     mesh = line_mesh(element, line, scene.material, scene.section)
     if specialization:
         try:  # the folded values must be every element's (e.g. lengths that differ by rounding under "all")

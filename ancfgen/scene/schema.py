@@ -504,7 +504,21 @@ SECTION = Choice("section", {
                     "circular cross-section (cables and geometrically exact beams; in a scene the continuum beams, with "
                     "parameters H and T, need a rectangle)", 'shape = "circle"',
                     lambda **v: Section("circle", **v)),
+    "stiffnesses": Table("section", (
+        Key("EA", NUMBER, "axial stiffness", None, "N", low=0),
+        Key("EI", NUMBER, "bending stiffness", None, "N m²", low=0),
+        Key("GA", NUMBER, "shear stiffness k_s G A (the correction included)", None, "N", low=0),
+        Key("rhoA", NUMBER, "mass per length (a dynamic or eigen analysis needs it)", None, "kg/m", low=0),
+        Key("rhoI", NUMBER, "rotary inertia per length (geometrically exact beams; dynamic or eigen)", None,
+            "kg m", low=0)),
+        "the section by the stiffnesses and inertias the variant's energy is written in (cables, geometrically "
+        "exact beams; [material] is then absent): each key the variant has must be given, any other is an "
+        "error", 'shape = "stiffnesses"', lambda **v: Section("stiffnesses", **v)),
 }, "the cross-section", by="shape")
+# the keys of shape = "stiffnesses" and the element parameters they give, with what each is
+STIFFNESSES = {"EA": ("EA", "axial stiffness"), "EI": ("EI", "bending stiffness"), "GA": ("GAs", "shear stiffness"),
+               "rhoA": ("rhoA", "mass per length"), "rhoI": ("rhoI", "rotary inertia")}
+CONTINUUM_PARAMS = {"E", "H", "T"}  # a variant with these integrates its continuum over the section
 PLATE_SECTION = Table("section", (Key("thickness", NUMBER, "the plate's or shell's thickness", unit="m", low=0),),
                       "surface elements (plates, shells): the thickness alone", "no shape", record=PlateSection)
 FIX = Table("fix", (
@@ -714,7 +728,7 @@ class Scene:
     geometry: Geometry
     elements: int | tuple[int, int]  # along a line; (n_x, n_y) on a surface
     element: ElementChoice
-    material: Material
+    material: Material | None  # None: a section of stiffnesses (shape = "stiffnesses")
     section: Section | PlateSection
     fixes: tuple[Fix, ...] = ()
     supports: tuple[Support, ...] = ()
@@ -801,7 +815,8 @@ class Scene:
         self._validate_size(fail, info)
         checks = Checks(fail, info, self.n_nodes, tuple(b.name for b in self.bodies))
         self._validate_element(checks)
-        _check_record(fail, MATERIAL, self.material, "material")
+        if self.material is not None:
+            _check_record(fail, MATERIAL, self.material, "material")
         for i, fx in enumerate(self.fixes):
             checks.node(f"fix[{i}].node", fx.node)
             if not fx.coordinates and fx.kind is None:
@@ -905,10 +920,13 @@ class Scene:
                  f"(plates, shells); give shape = 'rectangle' (height, width) or 'circle' (diameter)")
         if isinstance(section, PlateSection):
             _check_record(fail, PLATE_SECTION, section, "section")
+            if self.material is None:
+                fail("material", "missing table")
         else:
             if section.shape not in SECTION.forms:
                 fail("section.shape", f"must be one of {alternatives(SECTION.forms)}, got {section.shape!r}")
             _check_record(fail, SECTION.forms[section.shape], section, "section")
+            self._validate_section_keys(fail, info, section)
             if "H" in info.params and section.shape != "rectangle" and \
                     section_rule(info.params, info.dim, section) != "circle":  # continuum beams: height, thickness
                 fail("section.shape", f"{info.name} needs a rectangular section (a circle: spatial continuum "
@@ -988,10 +1006,10 @@ class Scene:
         except OptionError as why:
             checks.fail(f"element.options.{why.key}", why.reason)
         try:
-            law = info.complete_law(self.material.law, chosen)
+            law = info.complete_law(self.material.law if self.material is not None else None, chosen)
         except OptionError as why:
             checks.fail("material.law", why.reason)
-        problem = material_problem(law, info.law_params, self.material)
+        problem = material_problem(law, info.law_params, self.material) if self.material is not None else None
         if problem:
             checks.fail(f"material.{problem[0]}", problem[1])
         flavor = info.flavor(chosen, law)
@@ -1084,7 +1102,7 @@ class Scene:
                 fail("solver", str(why).removeprefix("dynamics: "))
         if isinstance(s, EigenAnalysis):
             _check_record(fail, Table("solver", EIGEN_KEYS), s, "solver")
-        if kind != "static" and self.material.rho <= 0:
+        if kind != "static" and self.material is not None and self.material.rho <= 0:
             fail("material.rho", f"a {kind} analysis needs a mass: rho must be > 0, got {self.material.rho}")
         if self.joints and kind == "static":
             fail("joint", "joints are for dynamic and eigen analyses; hold coordinates of a static scene with "
@@ -1112,6 +1130,41 @@ class Scene:
                 fail("initial.angular_velocity", f"{info.name} is spatial: ω is a vector [ω_x, ω_y, ω_z] (rad/s), "
                      f"got {given}")
 
+
+    def _validate_section_keys(self, fail: Callable[[str, str], NoReturn], info: VariantInfo,
+                               section: Section) -> None:
+        """Every section key the variant reads, none it does not: a section of stiffnesses gives exactly the
+        variant's EA, EI, GAs, rhoA, rhoI (the masses for a dynamic or eigen analysis), without [material];
+        shear_factor only for a variant with a shear stiffness."""
+        params = set(info.params)
+        if section.shear_factor is not None and not params & {"GAs", "ks"}:
+            fail("section.shear_factor", f"{info.name} has no shear correction to take (its parameters: "
+                 f"{list(info.params)}): remove shear_factor" + (
+                     "; its shear is the continuum's over the plane section" if params & CONTINUUM_PARAMS else ""))
+        if section.shape != "stiffnesses":
+            if self.material is None:
+                fail("material", "missing table (only a section of shape = 'stiffnesses' needs none)")
+            return
+        if params & CONTINUUM_PARAMS:
+            fail("section.shape", f"{info.name} integrates its continuum over the section (parameters "
+                 f"{list(info.params)}): give shape = 'rectangle' (height, width) and [material]; stiffnesses are "
+                 "for variants whose energy is written in them")
+        if self.material is not None:
+            fail("material", "the section gives the stiffnesses (shape = 'stiffnesses'); this [material] would "
+                 "not be read: remove it")
+        if section.shear_factor is not None:
+            fail("section.shear_factor", "GA is the shear stiffness with the correction included; remove "
+                 "shear_factor")
+        for key, (param, what) in STIFFNESSES.items():
+            value, needed = getattr(section, key), param in params
+            if value is not None and not needed:
+                fail(f"section.{key}", f"{info.name} has no {what} (its parameters: {list(info.params)}): remove it")
+            mass = key in ("rhoA", "rhoI")
+            if value is None and needed and (not mass or self.kind != "static"):
+                fail(f"section.{key}", f"missing value: {info.name} needs its {what}" +
+                     (f" in a {self.kind} analysis" if mass else ""))
+            if value is not None and not value > 0:
+                fail(f"section.{key}", f"must be > 0, got {value}")
 
     def _validate_load_names(self, fail: Callable[[str, str], NoReturn]) -> None:
         """Load names unique; [initial] static names loads, released some of those; the static start holds
@@ -1261,7 +1314,7 @@ def _read(r: Reader, d: dict) -> Scene:
         geometry=_geometry(r, r.table(d, "geometry")),
         **_mesh(r, r.table(d, "mesh")),
         element=_element(r, r.table(d, "element")),
-        material=r.build(MATERIAL, r.table(d, "material"), "material"),
+        material=r.build(MATERIAL, r.table(d, "material"), "material") if "material" in d else None,
         section=_section(r, r.table(d, "section")),
         fixes=tuple(r.build(FIX, t, f"fix[{i}]") for i, t in enumerate(r.array(d, "fix"))),
         supports=tuple(r.build(SUPPORT, t, f"support[{i}]") for i, t in enumerate(r.array(d, "support"))),
