@@ -23,6 +23,7 @@ import numpy as np
 
 from ancfgen.model.mesh import Section
 from ancfgen.model.rigid import RigidBody2D
+from ancfgen.model.rotation import NodeRotation
 from ancfgen.model.surface import SurfaceMesh
 from ancfgen.post.modes import classify_modes
 from ancfgen.post.plots import plot_shapes
@@ -121,6 +122,10 @@ def bodies(model: Model, e: np.ndarray, v: np.ndarray) -> dict[str, Any]:
 def log_sensors(log: Log, sensors: dict[str, SensorReading]) -> None:
     """One line per sensor: what it reads, its value and displacement."""
     for name, s in sensors.items():
+        if s.get("quantity") == "rotation":
+            log(f"  {name}: rotation (node {s['node']}, {', '.join(s['components'])}) = "
+                f"{np.array2string(np.array(s['value']), precision=9)}")
+            continue
         if "body" in s:
             what = f"body {s['body']} (x, y, theta)"
         else:
@@ -198,7 +203,11 @@ def write_dynamic(model: Model, result: DynamicResult | None, series: TimeSeries
     sensors = model.sensors(e)
     labels = model.constraints.labels() if model.constraints is not None else []
     for name, read in model.sensor_maps.items():
-        sensors[name]["velocity"] = read(v).tolist()
+        if isinstance(read, NodeRotation):
+            sensors[name]["value"] = series.unwrapped(name, sensors[name]["value"])
+            sensors[name]["velocity"] = read.rate(e, v).tolist()
+        else:
+            sensors[name]["velocity"] = read(v).tolist()
     settings = {"setup_seconds": setup, "h": s.h, "rho_inf": s.rho_inf, "scheme": s.scheme, "newton": s.newton}
     statistics: dict[str, Any] = (dict(result.statistics()) if result is not None else
                                   {"converged": False, "t_end": last.t, "steps": series.steps})

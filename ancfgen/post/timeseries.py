@@ -34,6 +34,7 @@ import numpy as np
 
 from ancfgen.model.energy import COLUMNS as ENERGY_COLUMNS
 from ancfgen.model.energy import EnergyAccount
+from ancfgen.model.rotation import NodeRotation
 from ancfgen.model.surface import SurfaceMesh
 
 if TYPE_CHECKING:
@@ -159,9 +160,14 @@ class TimeSeries:
         self.surface = isinstance(mesh, SurfaceMesh)  # frames of quadrilaterals, no centre line
         self.ref_line = None if self.surface else centre_line(model, mesh.e_ref)
         self.columns = ["step", "t", "h", "iterations"]
-        for sn in model.scene.sensors:  # a body's (x, y, theta), or a vector's components (Model.sensor_maps)
+        for sn in model.scene.sensors:  # a body's (x, y, theta), a vector's components, or a node's rotation
+            read = model.sensor_maps[sn.name]
+            if isinstance(read, NodeRotation):
+                self.columns += [f"{sn.name}.{c}" for c in (*read.components, *read.rate_components)]
+                continue
             comps: Sequence[str] = ("x", "y", "theta") if sn.body is not None else mesh.element.components
             self.columns += [f"{sn.name}.{c}" for c in comps] + [f"{sn.name}.v{c}" for c in comps]
+        self.angles: dict[str, float] = {}  # the last planar rotation written, per sensor (unwrapped)
         self.columns += [*ENERGY_COLUMNS, "violation"]
         self.rows: list[list[float]] = []
         self.steps = 0
@@ -191,8 +197,11 @@ class TimeSeries:
 
     def _write(self, s: _Last) -> None:
         row = [self.steps, s.t, s.h, s.iterations]
-        for read in self.model.sensor_maps.values():
-            row += list(read(s.q)) + list(read(s.v))
+        for name, read in self.model.sensor_maps.items():
+            if isinstance(read, NodeRotation):
+                row += self.unwrapped(name, read(s.q).tolist(), keep=True) + list(read.rate(s.q, s.v))
+            else:
+                row += list(read(s.q)) + list(read(s.v))
         energies = self.account.energies(s.q, s.v, s.t)
         row += [*energies.values(), energies.violation]
         self.rows.append(row)
@@ -201,6 +210,19 @@ class TimeSeries:
         self.written_step = self.steps
         if self.vtu_every and (len(self.rows) - 1) % self.vtu_every == 0:
             self._frame(s)
+
+    def unwrapped(self, name: str, value: list[float], keep: bool = False) -> list[float]:
+        """A planar rotation sensor's angle continued from the last one written (the principal value plus the
+        whole turns that keep it within pi of it); ``keep``: remember it. A spatial rotation as it is."""
+        if len(value) != 1:
+            return value
+        angle = value[0]
+        if name in self.angles:
+            last = self.angles[name]
+            angle += 2 * np.pi * round((last - angle) / (2 * np.pi))
+        if keep:
+            self.angles[name] = angle
+        return [angle]
 
     def _frame(self, s: _Last) -> None:
         from ancfgen.post.plots import centre_line
@@ -266,6 +288,11 @@ class TimeSeries:
             curves = [self.ref_line, final]
         for i, sensor in enumerate(self.model.scene.sensors):
             name = sensor.name
+            read = self.model.sensor_maps[name]
+            if isinstance(read, NodeRotation):  # its angle (rad) with the other components
+                for c, style in zip(read.components, ("-", "--", ":")):
+                    bx.plot(t, self.column(f"{name}.{c}"), style, color=f"C{i}", label=f"{name}.{c} [rad]")
+                continue
             if sensor.vector == "r" and not self.surface:
                 path = np.stack([self.column(f"{name}.{c}") for c in comps], axis=1)
                 ax.plot(*path.T, "-", color=f"C{i}", lw=1, label=f"{name} path")

@@ -35,6 +35,7 @@ from ancfgen.model.mesh import (
     support_dofs,
 )
 from ancfgen.model.rigid import RigidBody2D
+from ancfgen.model.rotation import NodeRotation, node_rotation
 from ancfgen.model.surface import (
     SurfaceMesh,
     edge_dofs,
@@ -73,9 +74,11 @@ class SensorReading(TypedDict):
     vector: NotRequired[str]
     body: NotRequired[str]
     coordinates: NotRequired[list[str]]
+    quantity: NotRequired[str]  # "rotation": the node's rotation (``components``), no displacement
+    components: NotRequired[list[str]]
     value: list[float]
-    displacement: list[float]
-    velocity: NotRequired[list[float]]
+    displacement: NotRequired[list[float]]
+    velocity: NotRequired[list[float]]  # a rotation's: the angular velocity
 
 
 @dataclass(frozen=True)
@@ -106,7 +109,7 @@ class Model:
     joint_rows: list[list[int]] = field(default_factory=list)  # constraint rows of each joint
     v0: np.ndarray | None = None  # initial velocity (all DOFs)
     q0: np.ndarray | None = None  # initial coordinates (all DOFs; None: the reference, e_ref)
-    sensor_maps: dict[str, SensorMap] = field(default_factory=dict)  # by sensor name, in the scene's order
+    sensor_maps: dict[str, SensorMap | NodeRotation] = field(default_factory=dict)  # by name, in the scene's order
 
     @property
     def e_ref(self) -> np.ndarray:
@@ -166,9 +169,13 @@ class Model:
         assert isinstance(self.scene.geometry, Line | Arc | Helix)  # a line mesh's scene
         return self.scene.geometry.length
 
-    def _sensor_map(self, sn: Sensor) -> SensorMap:
+    def _sensor_map(self, sn: Sensor) -> SensorMap | NodeRotation:
         """The linear map of a [[sensor]]: a body's (x, y, theta), a nodal vector, or the vector interpolated at
-        a surface point (the derivative of r of the vector's order there: ancfgen.model.surface.point_weights)."""
+        a surface point (the derivative of r of the vector's order there: ancfgen.model.surface.point_weights);
+        or a node's rotation (ancfgen.model.rotation, not linear)."""
+        if sn.quantity == "rotation":
+            assert sn.node is not None  # (Scene.validate)
+            return node_rotation(self.mesh, self.scene.node_index(sn.node))
         if sn.body is not None:
             return SensorMap(np.array([self.body_dofs(sn.body)]), np.ones(1))
         el, mesh = self.element, self.mesh
@@ -266,6 +273,11 @@ class Model:
         e_ref = self.e_ref
         for sn in self.scene.sensors:
             read = self.sensor_maps[sn.name]
+            if isinstance(read, NodeRotation):
+                assert sn.node is not None  # (Scene.validate)
+                out[sn.name] = {"node": self.scene.node_index(sn.node), "quantity": "rotation",
+                                "components": list(read.components), "value": read(e).tolist()}
+                continue
             value, ref = read(e), read(e_ref)
             reading: SensorReading = {"value": value.tolist(), "displacement": (value - ref).tolist()}
             if sn.body is not None:

@@ -163,6 +163,7 @@ def render_scenes_page() -> str:
         + "\n\n".join(f"`{f.when}`: f(t) = {f.meaning}.\n\n{key_table(f)}" for f in LOAD_PROFILES.forms.values()),
         SURFACES_TEXT,
         _section("`[[sensor]]`", SENSOR_FORMS, "what a run reports (array of tables)"),
+        ROTATION_TEXT,
         _section("`[initial]`", INITIAL),
         _section("`[output]`", OUTPUT),
         "### Analyses: `[solver]`\n\n" + ANALYSES_TEXT.strip().format(
@@ -260,6 +261,18 @@ each acts at full value from t = 0 (dead loads; a moment follows its node's rota
 a profile that jumps inside a step (a step, a sine's start, a switch-off) is felt from the end of that step,
 an impulse error of at most |Δf| F h (first order in h; land the jump on a step time to avoid it). Gravity with
 a profile does work (booked in `W_loads`) instead of having a potential.
+"""
+
+ROTATION_TEXT = """
+A sensor with `quantity = "rotation"` reports a beam node's rotation from the reference, read off its nodal
+gradients (ancfgen.model.rotation): in a planar scene the angle (rad, counter-clockwise) from the reference
+slope r_x to r_x (r_y without r_x; the coordinate theta of a geometrically exact beam) and its rate ω; in a
+spatial one, for nodes with the fibres r_y and r_z, the rotation vector θ n of the polar factor of the node's
+frame against the reference frame and the angular velocity, and for a cable (r_x alone) the smallest rotation
+turning the tangent, without spin about it. Columns `<name>.angle`, `<name>.omega` (or `<name>.rot_x` ...
+`<name>.w_z`) in timeseries.csv, where the planar angle is continued through whole turns; results.json has
+`quantity`, `components`, `value` (and `velocity`). A static result gives the principal value of the planar
+angle, in (−π, π].
 """
 
 SURFACES_TEXT = """

@@ -27,6 +27,7 @@ from ancfgen.model.mesh import LINE_SUPPORTS, Material, Section, material_proble
 from ancfgen.model.profiles import LoadFactor, Ramp, Sine, SmoothStep, Step
 from ancfgen.model.profiles import Table as TableFactor
 from ancfgen.model.rigid import RigidBody2D
+from ancfgen.model.rotation import rotation_kind
 from ancfgen.model.strategies import STRATEGIES
 from ancfgen.model.surface import (
     EDGES,
@@ -335,6 +336,10 @@ class Sensor:
     vector: str = "r"
     body: str | None = None
     at: tuple[float, ...] | None = None
+    quantity: str = "vector"  # or "rotation": the node's rotation from the reference (ancfgen.model.rotation)
+
+
+SENSOR_QUANTITIES = ("vector", "rotation")
 
 
 @dataclass(frozen=True)
@@ -611,9 +616,13 @@ SENSOR_FORMS = (
     Table("sensor", (Key("name", STRING, "its name (unique)"), _NODE_OR_AT,
                      Key("vector", STRING, "the nodal vector reported", "r"),
                      _at("the surface point [u, v] (lengths along the mesh's x and y) where the vector is "
-                         "interpolated with the shape functions (a gradient: the derivative along x or y there)")),
-          "the value and displacement of a nodal vector (and its velocity in a dynamic analysis)",
-          "node = ... or at = ..."),
+                         "interpolated with the shape functions (a gradient: the derivative along x or y there)"),
+                     Key("quantity", STRING, "vector: the nodal vector's value and displacement; rotation: the "
+                                             "node's rotation from the reference, read off its gradients (planar: "
+                                             "the angle, rad; spatial: the rotation vector; see below)", "vector",
+                         choices=SENSOR_QUANTITIES)),
+          "the value and displacement of a nodal vector, or a beam node's rotation (and their rates in a dynamic "
+          "analysis)", "node = ... or at = ..."),
     Table("sensor", (Key("name", STRING, "its name (unique)"), Key("body", STRING, "the body's name")),
           "a rigid body's (x, y, theta)", "body = ..."),
 )
@@ -1079,6 +1088,20 @@ class Scene:
                 else:
                     checks.node(f"{key}.node", sn.node)
                 checks.vector(f"{key}.vector", sn.vector)
+            if sn.quantity not in SENSOR_QUANTITIES:
+                checks.fail(f"{key}.quantity", f"must be one of {alternatives(SENSOR_QUANTITIES)}, got "
+                            f"{sn.quantity!r}")
+            if sn.quantity == "rotation":
+                if sn.node is None or self.surface:
+                    checks.fail(f"{key}.quantity", "a rotation sensor reads a beam node's gradients: give node = "
+                                "... on a line mesh (a body sensor has theta already)")
+                if sn.vector != "r":
+                    checks.fail(f"{key}.vector", "a rotation sensor reads the node's frame, not one vector: "
+                                "remove vector")
+                try:
+                    rotation_kind(checks.info)
+                except ValueError as why:
+                    checks.fail(f"{key}.quantity", str(why))
             if sn.name in names:
                 checks.fail(f"{key}.name", f"duplicate sensor name {sn.name!r}")
             names.add(sn.name)
