@@ -4,6 +4,7 @@ Compiler flags: ancfgen/kernels/buildflags.py (-O3, -march=native unless ANCFGEN
 extensions are translated (Cython) and compiled (build_ext) one per core in parallel.
 """
 
+import json
 import os
 import runpy
 from pathlib import Path
@@ -14,7 +15,14 @@ from setuptools import Extension, setup
 HERE = Path(__file__).parent
 # one definition, shared with the on-demand kernels of ancfgen.kernels.cache (run by path: ancfgen is not
 # importable yet)
-flags = runpy.run_path(str(HERE / "ancfgen" / "kernels" / "buildflags.py"))["compile_flags"]()
+buildflags = runpy.run_path(str(HERE / "ancfgen" / "kernels" / "buildflags.py"))
+flags = buildflags["compile_flags"]()
+# generated/_built_for.json: the processor the prebuilt extensions are for; built for another one (a tree
+# moved, a shared filesystem), every extension is rebuilt, not kept as up to date (buildflags' docstring)
+stamp_path = HERE / "generated" / buildflags["STAMP"]
+stamp = buildflags["build_stamp"](flags)
+stale = stamp_path.exists() and buildflags["prebuilt_problem"](stamp_path.parent) is not None
+stamp_path.write_text(json.dumps(stamp) + "\n")
 
 extensions = [
     Extension(
@@ -32,4 +40,4 @@ extensions.append(Extension("ancfgen.solvers._stepper", sources=["ancfgen/solver
 
 cores = os.cpu_count() or 1
 setup(ext_modules=cythonize(extensions, language_level=3, quiet=True, nthreads=cores),
-      options={"build_ext": {"parallel": cores}})
+      options={"build_ext": {"parallel": cores, "force": stale}})

@@ -43,7 +43,6 @@ import importlib.util
 import json
 import logging
 import os
-import platform
 import shutil
 import socket
 import subprocess
@@ -61,7 +60,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from ancfgen.kernels.buildflags import compile_flags
+from ancfgen.kernels.buildflags import compile_flags, cpu_identity
 from ancfgen.kernels.specialize import Payload
 from ancfgen.kernels.variants import variant_info
 
@@ -128,16 +127,6 @@ def target_options(verbose: str) -> tuple[str, ...]:
     return ()
 
 
-def _cpu_flags() -> str:
-    """This CPU's identity without the compiler: /proc/cpuinfo's first "flags" line (Linux), else the
-    platform's processor name."""
-    try:
-        with open("/proc/cpuinfo") as f:
-            return next((line.split(":", 1)[1].strip() for line in f if line.startswith("flags")), "")
-    except OSError:
-        return platform.processor() or platform.machine()
-
-
 @cache
 def _target(cc: tuple[str, ...], flags: tuple[str, ...]) -> list[str]:
     """What ``flags`` (``-march=native``) resolve to on this CPU: ``target_options`` of ``cc flags -E -v -``
@@ -149,7 +138,7 @@ def _target(cc: tuple[str, ...], flags: tuple[str, ...]) -> list[str]:
         options = target_options(out.stderr)
     except (OSError, subprocess.SubprocessError):
         options = ()
-    return list(options) or [f"cpu: {_cpu_flags()}"]
+    return list(options) or [f"cpu: {cpu_identity()}"]
 
 
 def _sources(package: str, suffix: str) -> list[tuple[str, str]]:

@@ -16,14 +16,26 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import cache
 from math import prod
 from pathlib import Path
 from typing import cast
 
 import numpy as np
 
+from ancfgen.kernels.buildflags import prebuilt_problem
 from ancfgen.kernels.specialize import Specialization
 from ancfgen.kernels.variants import FlavorInfo, TermInfo, VariantInfo, variant_info
+
+
+@cache
+def _check_prebuilt() -> None:
+    """RuntimeError when the prebuilt kernels were built for another processor (ancfgen.kernels.buildflags)."""
+    import ancfgen.generated
+
+    problem = prebuilt_problem(Path(ancfgen.generated.__file__).parent)
+    if problem:
+        raise RuntimeError(problem)
 
 
 def gauss_rule(n: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
@@ -103,6 +115,7 @@ class ElementType:
             raise ValueError(f"element {variant}: options {self.options}{f' with law {self.law}' if self.law else ''} "
                              f"are not prebuilt in generated/")
         else:
+            _check_prebuilt()
             self.module = importlib.import_module(f"ancfgen.generated.{variant}_binding")
         self.info: VariantInfo = info
         self.flavor: FlavorInfo = flavor
