@@ -17,7 +17,7 @@ HERE = Path(__file__).parent
 # importable yet)
 buildflags = runpy.run_path(str(HERE / "ancfgen" / "kernels" / "buildflags.py"))
 flags = buildflags["compile_flags"]()
-# generated/_built_for.json: the processor the prebuilt extensions are for; built for another one (a tree
+# generated/_built_for.txt: the processor the prebuilt extensions are for; built for another one (a tree
 # moved, a shared filesystem), every extension is rebuilt, not kept as up to date (buildflags' docstring)
 stamp_path = HERE / "generated" / buildflags["STAMP"]
 stamp = buildflags["build_stamp"](flags)

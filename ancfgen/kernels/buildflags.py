@@ -7,7 +7,7 @@ force + tangent 23 instead of 41 us/el). ANCFGEN_MARCH sets another target (e.g.
 leaves -march out (portable builds, e.g. wheels).
 
 Code built with -march=native runs only on processors with the build machine's instruction set (elsewhere: an
-illegal instruction, no message). setup.py writes ``generated/_built_for.json`` (``build_stamp``: the flags
+illegal instruction, no message). setup.py writes ``generated/_built_for.txt`` (``build_stamp``: the flags
 and, for -march=native, this CPU's identity) and rebuilds every extension when the stamp is of another
 processor; ancfgen.model.element refuses prebuilt kernels whose stamp is not of this one
 (``prebuilt_problem``), naming the command that rebuilds them. The on-demand kernels carry the resolved target
@@ -23,7 +23,7 @@ import platform
 from collections.abc import Mapping
 from pathlib import Path
 
-STAMP = "_built_for.json"  # in generated/, next to the prebuilt extensions (not committed)
+STAMP = "_built_for.txt"  # in generated/ by the extensions: JSON, not committed, not named like a variant
 
 
 def compile_flags(environ: Mapping[str, str] | None = None) -> list[str]:
