@@ -68,7 +68,7 @@ class EnergyAccount:
         self.cs = constraints if constraints is not None and constraints.m else None
         self.M = assembly.mass_matrix()
         self.f_constant = loads.constant - loads.gravity  # constant forces other than gravity
-        self.variable = bool(loads.moments or loads.timed)
+        self.variable = bool(loads.moments or loads.spatial_moments or loads.timed)
         self.D = None
         if any(rayleigh):
             M = self.M[assembly.free][:, assembly.free]

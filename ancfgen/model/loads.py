@@ -6,7 +6,9 @@ nodal vector a, from the element's closed-form gravity kernel, and m g on the po
 rigid body's x and y); it is part of the constant load and kept apart too (``gravity``: its potential is
 -gravity . (e - e_0), ancfgen.model.energy). A moment M on a node does virtual work
 M delta theta, with theta the angle of the node's gradient vector (generated/loads.py, derived in
-ancfgen.symbolic.loads): it depends on the configuration and contributes to the tangent. On an element whose
+ancfgen.symbolic.loads): it depends on the configuration and contributes to the tangent. A spatial moment (a
+vector fixed in space) does virtual work M . delta phi through the virtual rotation of the node's frame of
+gradients (add_spatial_moment; Python step only). On an element whose
 nodes carry their rotation angle as a coordinate (component 'theta' of the geometrically exact beam) theta is
 that coordinate: the moment is the constant generalized force M on it. Forces and gravity act on the spatial
 components (the first dim) of a nodal vector.
@@ -77,6 +79,8 @@ class LoadSet:
     gravity: np.ndarray = field(init=False)  # the gravity part of constant
     timed: list[tuple[np.ndarray, Callable[[float], float]]] = field(default_factory=list)
     moments: list[tuple[np.ndarray, float, TimeFactor]] = field(default_factory=list)
+    # spatial moments: (the node frame's kind, its vectors' DOFs (k, 3), M (3,), time factor)
+    spatial_moments: list[tuple[str, np.ndarray, np.ndarray, TimeFactor]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         """Zero constant and gravity loads on all DOFs."""
@@ -134,12 +138,36 @@ class LoadSet:
                     values = np.append(values, mass * gi)
         self._add(dofs, values, factor, gravity=potential)
 
+    def add_spatial_moment(self, node: int, value, factor: TimeFactor = None) -> None:
+        """A spatial nodal moment M (3 components, fixed in space) at ``node``, times ``factor(t)`` when given:
+        M . delta phi with delta phi the virtual rotation of the node's frame of gradients (ancfgen.symbolic.loads:
+        r_x, r_y, r_z; r_y, r_z; or the tangent r_x alone, which takes no torque about itself: ValueError for a
+        moment with a part along the reference tangent)."""
+        from ancfgen.model.rotation import rotation_kind
+
+        el = self.mesh.element
+        M = np.asarray(value, float)
+        if el.dim != 3 or M.shape != (3,):
+            raise ValueError(f"spatial moment on node {node}: needs a spatial element and 3 components, got "
+                             f"{el.variant} and {M.tolist()}")
+        kind, vectors = rotation_kind(el.info)
+        dofs = np.array([[self.mesh.dof(node, v, i) for i in range(3)] for v in vectors])
+        if kind == "tangent":
+            t = self.mesh.e_ref[dofs[0]]
+            along = M @ t / np.linalg.norm(t)
+            if abs(along) > 1e-12 * np.linalg.norm(M):
+                raise ValueError(f"spatial moment on node {node}: {el.variant} has no torsion, so it takes no "
+                                 f"moment about its tangent (here {along:.6g} N m of {M.tolist()})")
+        frame = "tangent" if kind == "tangent" else f"frame{len(vectors)}"
+        self.spatial_moments.append((frame, dofs, M, factor))
+
     def add_moment(self, node: int, value: float, vector: str = "r_x", factor: TimeFactor = None) -> None:
         """A planar nodal moment ``value`` at ``node``, times ``factor(t)`` when given: M delta theta on the node's
         angle where it is a coordinate (geometrically exact beams), otherwise M delta phi with phi the angle of the
-        slope ``vector`` (a configuration-dependent generalized force: ancfgen.generated.loads)."""
+        slope ``vector`` (a configuration-dependent generalized force: ancfgen.generated.loads). Spatial
+        elements: add_spatial_moment."""
         if self.mesh.element.dim != 2:
-            raise ValueError("nodal moments are implemented for planar elements")
+            raise ValueError("add_moment is the planar moment; a spatial one is add_spatial_moment")
         rot = self.mesh.element.rotation_component
         if rot is not None:  # the node's angle is a coordinate: M delta theta, a constant generalized force
             holder = self.mesh.element.node_vectors[0]
@@ -164,11 +192,15 @@ class LoadSet:
         for dofs, M, f in self.moments:
             scale = 1.0 if f is None else f(t)
             F[dofs] += generated_loads.planar_moment_force(e[dofs[0]], e[dofs[1]], scale * M)
+        for frame, sdofs, Mv, f in self.spatial_moments:
+            scale = 1.0 if f is None else f(t)
+            force = getattr(generated_loads, f"spatial_moment_{frame}_force")
+            F[sdofs.ravel()] += force(*e[sdofs.ravel()], *(scale * Mv))
         return F
 
     def jacobian(self, e: np.ndarray, t: float = 0.0) -> sps.csr_matrix | None:
         """dF_ext/de on all DOFs (None when the loads do not depend on the configuration)."""
-        if not self.moments:
+        if not self.moments and not self.spatial_moments:
             return None
         rows, cols, vals = [], [], []
         for dofs, M, f in self.moments:
@@ -177,5 +209,12 @@ class LoadSet:
             rows += [dofs[0], dofs[0], dofs[1], dofs[1]]
             cols += [dofs[0], dofs[1], dofs[0], dofs[1]]
             vals += list(J)
+        for frame, sdofs, Mv, f in self.spatial_moments:
+            scale = 1.0 if f is None else f(t)
+            flat = sdofs.ravel()
+            jacobian = getattr(generated_loads, f"spatial_moment_{frame}_jacobian")
+            rows += list(np.repeat(flat, len(flat)))
+            cols += list(np.tile(flat, len(flat)))
+            vals += list(jacobian(*e[flat], *(scale * Mv)))
         n = len(self.constant)  # all DOFs (n_dof)
         return sps.csr_matrix((vals, (rows, cols)), shape=(n, n))

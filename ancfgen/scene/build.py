@@ -320,8 +320,15 @@ def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBod
         if isinstance(ld, Force):
             node = scene.node_index(ld.node) if ld.node is not None else _surface(mesh).node_at(*ld.at or ())
             out.add_force(node, ld.value, ld.vector, ld.profile)
-        elif isinstance(ld, Moment):
+        elif isinstance(ld, Moment) and not isinstance(ld.value, tuple):
             out.add_moment(scene.node_index(ld.node), ld.value, ld.vector, ld.profile)
+        elif isinstance(ld, Moment):  # spatial (Scene.validate)
+            try:
+                out.add_spatial_moment(scene.node_index(ld.node), ld.value, ld.profile)
+            except ValueError as why:  # a torque about a cable's tangent
+                index = next(i for i, o in enumerate(scene.loads)
+                             if isinstance(o, Moment) and (o.node, o.value) == (ld.node, ld.value))
+                raise SceneError(f"{scene.source}: [load[{index}].value] {why}") from None
         elif isinstance(ld, Gravity):  # on the mesh, and m g on each body's x and y
             out.add_gravity(ld.g, [(asm.body_dofs(k), body.mass) for k, body in enumerate(bodies)], ld.profile)
         elif isinstance(ld, Pressure):

@@ -359,6 +359,13 @@ generalized force M (-v_2, v_1) / |v|² on the two coordinates of v. It follows 
 moment of 2 pi EI / L rolls a cantilever into a full circle), is conservative (potential -M theta), and its
 Jacobian enters the Newton tangent. Both are derived in `symbolic/loads.py` and emitted to `generated/loads.py`.
 
+A spatial moment `value = [Mx, My, Mz]` (fixed in space) does virtual work M · δφ through the virtual rotation
+of the node's frame of gradients: ½ Σ (a_i × δa_i)/|a_i|² over r_x, r_y, r_z (beam3243); (I − n nᵀ/2) Σ
+(a_i × δa_i)/|a_i|² over r_y, r_z with n = r_y × r_z normalized (beam3333); (r_x × δr_x)/|r_x|² for a cable
+(cable3d), which has no torsion and refuses a moment with a part along its tangent. Each is exact for rigid
+rotations of an orthonormal frame. A moment fixed in space is not conservative under large rotations, so the
+Jacobian is not symmetric. It has no compiled kernel yet: a dynamic run with one takes the Python step.
+
 The geometrically exact beams (`geb2d`, `geb2d_quadratic`) do have one: their nodal vector `r` has the
 components x, y, theta. A moment is then the constant generalized force M on theta (give no `vector`, or
 `vector = "r"`); `[[fix]] coordinates = ["r"]` (or `kind = "clamp"`) clamps a node (x, y and theta),

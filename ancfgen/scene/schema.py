@@ -277,10 +277,11 @@ class LineLoad:
 
 @dataclass(frozen=True)
 class Moment:
-    """A planar nodal moment, counter-clockwise (ancfgen.model.loads.LoadSet.add_moment)."""
+    """A nodal moment: planar, a number, counter-clockwise (ancfgen.model.loads.LoadSet.add_moment); spatial, a
+    vector fixed in space (LoadSet.add_spatial_moment)."""
 
     node: int
-    value: float
+    value: float | tuple[float, ...]
     vector: str = "r_x"
     profile: LoadFactor | None = None
     name: str | None = None  # for [initial] static / released
@@ -574,10 +575,12 @@ LOAD = Choice("load", {
                             _at("the node nearest to the surface point [u, v] (lengths along the mesh's x "
                                 "and y; SurfaceMesh.node_at)"), _PROFILE, _LOAD_NAME),
                    "a nodal force", 'kind = "force"', Force),
-    "moment": Table("load", (_NODE, Key("value", NUMBER, "counter-clockwise", unit="N m"),
-                             Key("vector", STRING, "the gradient whose angle it turns (see below)", "r_x"),
+    "moment": Table("load", (_NODE, Key("value", NUMBER_OR_VECTOR, "planar: a number, counter-clockwise; "
+                                                              "spatial: [Mx, My, Mz], fixed in space", unit="N m",
+                                        size="1 (planar) or 3 (spatial) components"),
+                             Key("vector", STRING, "planar: the gradient whose angle it turns (see below)", "r_x"),
                              _PROFILE, _LOAD_NAME),
-                    "a planar nodal moment", 'kind = "moment"', Moment),
+                    "a nodal moment", 'kind = "moment"', Moment),
     "gravity": Table("load", (Key("g", VECTOR, "the acceleration of gravity", unit="m/s²", size=DIM), _PROFILE, _LOAD_NAME),
                      "closed-form element gravity vectors, and m g on each rigid body's x and y",
                      'kind = "gravity"', Gravity),
@@ -1267,11 +1270,23 @@ def _validate_nodal_load(checks: Checks, ld: Force | Moment, key: str) -> None:
             fail(f"{key}.vector", f"a moment on {info.name} acts on the rotation angle theta of {vectors[0]!r}; "
                  f"give vector = {vectors[0]!r} or none")
         return
+    if isinstance(ld, Moment) and info.dim == 3:
+        if not isinstance(ld.value, tuple) or len(ld.value) != 3:
+            fail(f"{key}.value", f"{info.name} is spatial: a moment is a vector [Mx, My, Mz] (N m), got {ld.value}")
+        if ld.vector != "r_x":
+            fail(f"{key}.vector", "a spatial moment turns the node's frame of gradients, not one vector: remove "
+                 "vector")
+        try:
+            rotation_kind(info)
+        except ValueError as why:
+            fail(f"{key}.kind", str(why))
+        return
     checks.vector(f"{key}.vector", ld.vector)
     if isinstance(ld, Force):
         checks.size(f"{key}.value", ld.value, info.dim)
-    if isinstance(ld, Moment) and info.dim != 2:
-        fail(f"{key}.kind", "nodal moments are planar; spatial elements take forces on gradients")
+    if isinstance(ld, Moment) and isinstance(ld.value, tuple):
+        fail(f"{key}.value", f"{info.name} is planar: a moment is one number (N m, counter-clockwise), got "
+             f"{list(ld.value)}")
     if isinstance(ld, Moment) and ld.vector == "r":
         fail(f"{key}.vector", "a moment acts through a gradient vector (r_x or r_y), not r")
 

@@ -713,7 +713,8 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     q0 = asm.e_ref if q0 is None else np.asarray(q0, float).copy()
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
-    use_compiled = s.compiled
+    spatial_moments = loads is not None and bool(loads.spatial_moments)  # no compiled kernel for them yet
+    use_compiled = s.compiled and not spatial_moments
     compiled = CompiledStepper(integ) if use_compiled else None
 
     def advance(st: State, h: float) -> tuple[State, int]:
@@ -731,9 +732,9 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         return new, iters
 
     st = integ.initial_state(q0, v0)
-    result = DynamicResult(False, "", st, compiled_step=use_compiled,
-                           python_step_reason="" if use_compiled else "compiled = false: the Python reference step "
-                                                                      "was asked for")
+    reason = ("" if use_compiled else "spatial nodal moments have no compiled kernel: the Python step"
+              if spatial_moments else "compiled = false: the Python reference step was asked for")
+    result = DynamicResult(False, "", st, compiled_step=use_compiled, python_step_reason=reason)
     monitor = None
     if s.energy_tolerance is not None or account is not None:
         if account is None:
