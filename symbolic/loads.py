@@ -54,13 +54,14 @@ SPATIAL_FRAMES = {"tangent": 1, "frame2": 2, "frame3": 3}
 
 
 def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
+    """a x b."""
     return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 def _spatial_moment(kind: str) -> tuple[list[sp.Symbol], list[sp.Expr], list[sp.Expr]]:
-    """(inputs, Q, dQ/da) of a spatial moment M on a node's gradient vectors a_i (module docstring of
-    ancfgen.model.loads): the virtual rotation of the node's frame, exact for rigid rotations of an orthonormal
-    one, is
+    """(inputs, Q, dQ/da) of a spatial moment M on a node's gradient vectors a_i (ancfgen.model.loads).
+
+    The virtual rotation of the node's frame, exact for rigid rotations of an orthonormal one, is
 
         tangent (r_x alone):  dphi = (t x dt) / |t|^2                       (no spin about t)
         frame3 (r_x, r_y, r_z): dphi = 1/2 sum_i (a_i x da_i) / |a_i|^2
