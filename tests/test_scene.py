@@ -465,7 +465,7 @@ def test_spatial_line_geometry_is_checked_against_the_element():
         Scene.from_dict(_with("geometry.start", [0.0, 0.0, 0.0, 0.0]))
     data = tomllib.loads((SCENES / "cantilever_3d.toml").read_text())
     data["load"] = [{"kind": "moment", "node": -1, "value": 1.0}]
-    with pytest.raises(SceneError, match=r"\[load\[0\].kind\] nodal moments are planar"):
+    with pytest.raises(SceneError, match=r"\[load\[0\].value\] cable3d is spatial: a moment is a vector"):
         Scene.from_dict(data)
 
 
