@@ -96,7 +96,8 @@ def test_released_the_tip_swings_through_and_keeps_its_energy():
      "a rigid rotation of a pre-stressed start"),
     (lambda d: d.update(fix=[], joint=[{"kind": "clamp", "node": 0}]), "initial.static",
      "the static start holds \\[\\[fix\\]\\] coordinates only"),
-    (lambda d: d.update(solver={"kind": "static"}), "initial", "an initial velocity needs a dynamic analysis"),
+    (lambda d: d.update(solver={"kind": "static"}), "initial",
+     r"an initial state \(a rigid motion, a pre-stressed start\) needs a dynamic analysis"),
 ])
 def test_bad_static_starts_name_the_key(change, key, why):
     data = copy.deepcopy(PLUCK)

@@ -1136,7 +1136,8 @@ class Scene:
         if self.joints and isinstance(s, EigenAnalysis) and s.about == "static":
             fail("joint", "the static solve of about = 'static' handles [[fix]] only, not joints")
         if self.initial is not None and kind != "dynamic":
-            fail("initial", f"an initial velocity needs a dynamic analysis, this one is {kind!r}")
+            fail("initial", f"an initial state (a rigid motion, a pre-stressed start) needs a dynamic analysis, "
+                 f"this one is {kind!r}")
         if self.output.vtu_every is not None and kind != "dynamic":
             fail("output.vtu_every", "only a dynamic analysis writes VTU frames")
         _check_record(fail, OUTPUT, self.output, "output")
