@@ -58,6 +58,25 @@ def repository_root() -> Path:
     raise SystemExit("ancfgen: run this from the ancfgen source tree (no symbolic/ and generated/ found)")
 
 
+class _Log:
+    """print, flushed; when stdout is a pipe that was closed (``ancfgen run ... | head``), the rest of the log
+    goes nowhere and the run goes on to write its results."""
+
+    def __init__(self) -> None:
+        """Printing."""
+        self.closed = False
+
+    def __call__(self, *args, **kwargs) -> None:
+        """One line of the log."""
+        if self.closed:
+            return
+        try:
+            print(*args, **kwargs, flush=True)
+        except BrokenPipeError:  # the reader is gone: fd 1 to os.devnull (the exit's flush then succeeds)
+            self.closed = True
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+
+
 def _run(args) -> int:
     """One scene (ancfgen.study.run.run_scene); the exit status of EXIT_CODES."""
     from ancfgen.scene import Scene, SceneError
@@ -68,7 +87,7 @@ def _run(args) -> int:
     try:
         scene = Scene.from_toml(args.scene)
         with _kernel_builds_shown():
-            _, result, _ = run_scene(scene, args.out, log=lambda *a, **k: print(*a, **k, flush=True))
+            _, result, _ = run_scene(scene, args.out, log=_Log())
     except (SceneError, OutputError) as err:
         print(f"ancfgen: {err}", file=sys.stderr)
         return 2
