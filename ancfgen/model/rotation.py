@@ -54,6 +54,11 @@ def nearest_rotation(F: np.ndarray) -> np.ndarray:
     return R
 
 
+def _frame(A: np.ndarray) -> np.ndarray:
+    """The frame's vectors as rows (3, 3): r_y x r_z put first when the node has r_y and r_z alone."""
+    return np.vstack([np.cross(A[0], A[1]), A]) if len(A) == 2 else A
+
+
 @dataclass(frozen=True)
 class NodeRotation:
     """The rotation sensor of one node: ``kind`` "slope" (planar: the angle of one gradient, r_x or r_y),
@@ -75,18 +80,6 @@ class NodeRotation:
         """The names of the rate's components."""
         return ("omega",) if self.kind in ("slope", "angle") else ("w_x", "w_y", "w_z")
 
-    def _frame(self, q: np.ndarray) -> np.ndarray:
-        A = np.asarray(q)[self.dofs]  # (k, dim)
-        if len(A) == 2:  # r_y, r_z: a_1 = r_y x r_z
-            A = np.vstack([np.cross(A[0], A[1]), A])
-        return A.T
-
-    def _ref_frame(self) -> np.ndarray:
-        A = self.ref
-        if len(A) == 2:
-            A = np.vstack([np.cross(A[0], A[1]), A])
-        return A.T
-
     def __call__(self, q: np.ndarray) -> np.ndarray:
         """The rotation from the reference at the coordinates q (module docstring)."""
         q = np.asarray(q)
@@ -101,7 +94,7 @@ class NodeRotation:
             s = np.linalg.norm(axis)
             angle = np.arctan2(s, a @ b)
             return axis * (angle / s) if s > 0 else np.zeros(3)
-        return rotation_vector(nearest_rotation(self._frame(q) @ np.linalg.inv(self._ref_frame())))
+        return rotation_vector(nearest_rotation(_frame(q[self.dofs]).T @ np.linalg.inv(_frame(self.ref).T)))
 
     def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The angular velocity at the coordinates q and velocities v (module docstring)."""
@@ -114,10 +107,9 @@ class NodeRotation:
         if self.kind == "tangent":
             a, b = q[self.dofs[0]], v[self.dofs[0]]
             return np.cross(a, b) / (a @ a)
-        A, Adot = q[self.dofs], v[self.dofs]
-        if len(A) == 2:
-            A = np.vstack([np.cross(A[0], A[1]), A])
-            Adot = np.vstack([np.cross(Adot[0], q[self.dofs[1]]) + np.cross(q[self.dofs[0]], Adot[1]), Adot])
+        A, Adot = _frame(q[self.dofs]), v[self.dofs]
+        if len(Adot) == 2:  # d(r_y x r_z) = rdot_y x r_z + r_y x rdot_z
+            Adot = np.vstack([np.cross(Adot[0], A[2]) + np.cross(A[1], Adot[1]), Adot])
         return 0.5 * np.sum([np.cross(a, ad) / (a @ a) for a, ad in zip(A, Adot)], axis=0)
 
 
