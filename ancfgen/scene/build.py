@@ -151,7 +151,8 @@ class Model:
                 raise SceneError(f"{scene.source}: [support[{i}]] {err}") from None
         asm = Assembly(mesh, fixed, bodies)
         released = set(scene.initial.released or ()) if scene.initial is not None else set()
-        loads = _load_set(scene, mesh, asm, bodies, [ld for ld in scene.loads if ld.name not in released])
+        loads = _load_set(scene, mesh, asm, bodies, [(i, ld) for i, ld in enumerate(scene.loads)
+                                                      if ld.name not in released])
         model = cls(scene, element, mesh, asm, loads)
         model.sensor_maps = {sn.name: model._sensor_map(sn) for sn in scene.sensors}
         model._add_joints()
@@ -218,9 +219,9 @@ class Model:
         ini = self.scene.initial
         if ini is None or not ini.static:
             return
-        named = [ld for ld in self.scene.loads if ld.name in ini.static]
         static = _load_set(self.scene, self.mesh, self.assembly, (),
-                           [dataclasses.replace(ld, profile=None) for ld in named])
+                           [(i, dataclasses.replace(ld, profile=None)) for i, ld in enumerate(self.scene.loads)
+                            if ld.name in ini.static])
         result = solve_static(self.assembly, static, StaticSettings(), length_scale=self.length_scale)
         if not result.converged:
             raise SceneError(f"{self.scene.source}: [initial.static] the static start under {list(ini.static)} "
@@ -311,12 +312,12 @@ class Model:
 
 
 
-def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBody2D], loads: Sequence[Load]
-              ) -> LoadSet:
-    """The LoadSet of ``loads`` (records of the scene) on the assembly's DOFs (``bodies``: the scene's, the
-    first of the assembly's)."""
+def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBody2D],
+              loads: Sequence[tuple[int, Load]]) -> LoadSet:
+    """The LoadSet of ``loads`` ((index in scene.loads, record)) on the assembly's DOFs (``bodies``: the
+    scene's, the first of the assembly's)."""
     out = LoadSet(mesh, asm.n_dof)
-    for ld in loads:
+    for index, ld in loads:
         if isinstance(ld, Force):
             node = scene.node_index(ld.node) if ld.node is not None else _surface(mesh).node_at(*ld.at or ())
             out.add_force(node, ld.value, ld.vector, ld.profile)
@@ -326,8 +327,6 @@ def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBod
             try:
                 out.add_spatial_moment(scene.node_index(ld.node), ld.value, ld.profile)
             except ValueError as why:  # a torque about a cable's tangent
-                index = next(i for i, o in enumerate(scene.loads)
-                             if isinstance(o, Moment) and (o.node, o.value) == (ld.node, ld.value))
                 raise SceneError(f"{scene.source}: [load[{index}].value] {why}") from None
         elif isinstance(ld, Gravity):  # on the mesh, and m g on each body's x and y
             out.add_gravity(ld.g, [(asm.body_dofs(k), body.mass) for k, body in enumerate(bodies)], ld.profile)
