@@ -109,6 +109,10 @@ class Section:
         return 6 * (1 + nu) / (7 + 6 * nu)
 
 
+# the keys of a section of shape "stiffnesses" and the kernel parameter each gives
+SECTION_STIFFNESSES = {"EA": "EA", "EI": "EI", "GA": "GAs", "rhoA": "rhoA", "rhoI": "rhoI"}
+
+
 def element_parameter(name: str, length: float, material: Material | None, section: Section, variant: str,
                       section_rule: str = "rectangle") -> float:
     """The value of a kernel parameter, by its name in the spec. H and T: the rectangle's height and width,
@@ -116,11 +120,12 @@ def element_parameter(name: str, length: float, material: Material | None, secti
     section of shape "stiffnesses" gives EA, EI, GAs (its GA), rhoA and rhoI itself (the masses 0 when not
     given: a static model), and ``material`` is not read (None)."""
     if section.shape == "stiffnesses":
-        given = {"EA": section.EA, "EI": section.EI, "GAs": section.GA, "rhoA": section.rhoA or 0.0,
-                 "rhoI": section.rhoI or 0.0}
         if name == "L":
             return length
-        value = given.get(name)
+        key = next((k for k, param in SECTION_STIFFNESSES.items() if param == name), None)
+        value = None if key is None else getattr(section, key)
+        if value is None and key in ("rhoA", "rhoI"):
+            value = 0.0  # a static model's masses
         if value is None:
             raise ValueError(f"element {variant}: the section of stiffnesses gives no {name!r}")
         return value

@@ -23,7 +23,14 @@ from typing import Any, NoReturn
 import numpy as np
 
 from ancfgen.kernels.variants import OptionError, VariantInfo, available_variants, variant_info
-from ancfgen.model.mesh import LINE_SUPPORTS, Material, Section, material_problem, section_rule
+from ancfgen.model.mesh import (
+    LINE_SUPPORTS,
+    SECTION_STIFFNESSES,
+    Material,
+    Section,
+    material_problem,
+    section_rule,
+)
 from ancfgen.model.profiles import LoadFactor, Ramp, Sine, SmoothStep, Step
 from ancfgen.model.profiles import Table as TableFactor
 from ancfgen.model.rigid import RigidBody2D
@@ -521,9 +528,9 @@ SECTION = Choice("section", {
         "exact beams; [material] is then absent): each key the variant has must be given, any other is an "
         "error", 'shape = "stiffnesses"', lambda **v: Section("stiffnesses", **v)),
 }, "the cross-section", by="shape")
-# the keys of shape = "stiffnesses" and the element parameters they give, with what each is
-STIFFNESSES = {"EA": ("EA", "axial stiffness"), "EI": ("EI", "bending stiffness"), "GA": ("GAs", "shear stiffness"),
-               "rhoA": ("rhoA", "mass per length"), "rhoI": ("rhoI", "rotary inertia")}
+# what each key of shape = "stiffnesses" is (the parameter it gives: ancfgen.model.mesh.SECTION_STIFFNESSES)
+STIFFNESSES = {"EA": "axial stiffness", "EI": "bending stiffness", "GA": "shear stiffness",
+               "rhoA": "mass per length", "rhoI": "rotary inertia"}
 CONTINUUM_PARAMS = {"E", "H", "T"}  # a variant with these integrates its continuum over the section
 PLATE_SECTION = Table("section", (Key("thickness", NUMBER, "the plate's or shell's thickness", unit="m", low=0),),
                       "surface elements (plates, shells): the thickness alone", "no shape", record=PlateSection)
@@ -1182,8 +1189,8 @@ class Scene:
         if section.shear_factor is not None:
             fail("section.shear_factor", "GA is the shear stiffness with the correction included; remove "
                  "shear_factor")
-        for key, (param, what) in STIFFNESSES.items():
-            value, needed = getattr(section, key), param in params
+        for key, what in STIFFNESSES.items():
+            value, needed = getattr(section, key), SECTION_STIFFNESSES[key] in params
             if value is not None and not needed:
                 fail(f"section.{key}", f"{info.name} has no {what} (its parameters: {list(info.params)}): remove it")
             mass = key in ("rhoA", "rhoI")
