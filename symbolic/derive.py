@@ -106,11 +106,24 @@ def shape_functions(spec: ElementSpec, sizes: dict[str, sp.Symbol] | None = None
     return ShapeFunctions(tuple(S), tuple(N), tuple(scale), tuple(labels), tuple(coefficients))
 
 
-def _integrate_domain(spec: ElementSpec, expr: sp.Expr) -> sp.Expr:
-    xi = parametric_coordinates(spec)
-    for c, (lo, hi) in zip(xi, spec.domain):
-        expr = sp.integrate(expr, (c, lo, hi))
-    return expr
+def _moments(spec: ElementSpec, degree: int) -> dict[tuple[int, ...], sp.Rational]:
+    """int xi^k dxi over the parametric domain for every multi-index k of at most ``degree`` per direction:
+    products of the 1D moments (hi^(k+1) - lo^(k+1)) / (k + 1), exact."""
+    one_d = [[(hi ** (k + 1) - lo ** (k + 1)) / (k + 1) for k in range(degree + 1)] for lo, hi in spec.domain]
+    return {k: sp.Mul(*[one_d[d][kd] for d, kd in enumerate(k)])
+            for k in itertools.product(range(degree + 1), repeat=len(spec.domain))}
+
+
+def _basis_integrals(spec: ElementSpec, shapes: ShapeFunctions) -> tuple[sp.Matrix, list[sp.Rational]]:
+    """(int N_a N_b dxi, int N_a dxi) from the exact basis coefficients N_a = sum_i C_ai m_i: C G C^T and C g with
+    the monomial moments G_ij = int m_i m_j, g_i = int m_i (_moments), instead of integrating n^2 products."""
+    degree = 2 * max(max(m) for m in spec.basis)
+    moments = _moments(spec, degree)
+    G = sp.Matrix(len(spec.basis), len(spec.basis),
+                  lambda i, j: moments[tuple(a + b for a, b in zip(spec.basis[i], spec.basis[j]))])
+    g = sp.Matrix([moments[m] for m in spec.basis])
+    C = sp.Matrix(shapes.coefficients)
+    return C * G * C.T, list(C * g)
 
 
 def _density_and_scales(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol], density_param: str):
@@ -120,19 +133,19 @@ def _density_and_scales(spec: ElementSpec, shapes: ShapeFunctions, params: dict[
 
 def _scalar_mass(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol], density_param: str):
     density, scale = _density_and_scales(spec, shapes, params, density_param)
-    N = shapes.parametric
-    n = len(N)
+    NN, _ = _basis_integrals(spec, shapes)
+    n = len(shapes.parametric)
     mass = [[None] * n for _ in range(n)]
     for a in range(n):
         for b in range(a, n):
-            val = sp.factor(density * scale[a] * scale[b] * _integrate_domain(spec, N[a] * N[b]))
-            mass[a][b] = mass[b][a] = val
+            mass[a][b] = mass[b][a] = sp.factor(density * scale[a] * scale[b] * NN[a, b])
     return mass
 
 
 def _gravity(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
     density, scale = _density_and_scales(spec, shapes, params, spec.density_param)
-    return [sp.factor(density * scale[a] * _integrate_domain(spec, N)) for a, N in enumerate(shapes.parametric)]
+    _, N = _basis_integrals(spec, shapes)
+    return [sp.factor(density * scale[a] * N[a]) for a in range(len(shapes.parametric))]
 
 
 def mass_blocks(spec: ElementSpec, shapes: ShapeFunctions, params: dict[str, sp.Symbol]):
@@ -510,5 +523,6 @@ def derive_element(spec: ElementSpec, option_sets: list[tuple[dict[str, str], st
         options=tuple((k, tuple(v)) for k, v in sorted(spec.options.items())),
         laws=spec.laws,
         law_conditions=spec.law_conditions(),
+        nodes=tuple(tuple(str(x) for x in node) for node in spec.nodes),
         law_params=spec.law_params(),
     )

@@ -258,6 +258,7 @@ def render_element(ir: ElementIR, rules: dict[str, dict] | None = None) -> dict[
         "n_dof": ir.n_dof,
         "directions": list(ir.directions),
         "domain": [list(d) for d in ir.domain],
+        "nodes": [list(node) for node in ir.nodes],
         "node_vectors": [[v, list(k)] for v, k in ir.node_vectors],
         "params": [p for p, _ in ir.params],
         "sizes": list(ir.sizes),

@@ -141,6 +141,7 @@ class ElementIR:
     # (option subset, the laws its flavors take): ElementSpec.quadratic_laws_only with the quadratic laws
     law_conditions: tuple[tuple[tuple[tuple[str, str], ...], tuple[str, ...]], ...] = ()
     law_params: tuple[tuple[str, tuple[str, ...]], ...] = ()  # (law, the parameters only it reads)
+    nodes: tuple[tuple[str, ...], ...] = ()  # parametric node positions, exact rationals as text
 
     @property
     def n_components(self) -> int:

@@ -13,7 +13,7 @@ import pytest
 import sympy as sp
 
 from ancfgen.kernels.variants import variant_info
-from ancfgen.model import surface
+from ancfgen.model import surface, volume
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, circular_arc, straight_line
@@ -31,9 +31,13 @@ def _ids(case):
 
 
 def _mesh(variant, options=None, n_el=3, arc=False, law=None):
-    """A line mesh (on an arc: curved), or for plates and shells a surface mesh in a tilted plane (curved: a
-    cylindrical patch)."""
+    """A line mesh (on an arc: curved), for plates and shells a surface mesh in a tilted plane (curved: a
+    cylindrical patch), for solids a tilted box (curved: a ring sector)."""
     el = ElementType(variant, options, law=law)
+    if volume.is_solid(el.info):
+        place = {"origin": (0.1, 0.2, -0.3), "axes": _rotation(0.4, 3)}
+        geometry = volume.ring_sector(1.1, 0.3, 0.2, 1.2, **place) if arc else volume.box(1.8, 0.3, 0.2, **place)
+        return volume.volume_mesh(el, geometry, n_el, 2 if n_el > 1 else 1, 1, MATERIAL)
     if tuple(el.info.sizes) == ("L", "W", "T"):
         place = {"origin": (0.1, 0.2, -0.3), "axes": _rotation(0.4, 3)}
         geometry = surface.cylinder(1.3, 1.1, 0.9, **place) if arc else surface.rectangle(1.8, 0.9, **place)
@@ -140,11 +144,11 @@ def test_mass_matrix_equals_independent_integration(variant):
     x = physical_coordinates(spec)
     sizes = {sp.Symbol(s, positive=True): sp.nsimplify(params[s]) for s in spec.sizes}
     S = [s.subs(sizes) for s in sf.physical]
-    # rho int S_a S_b dV over the physical element: x in [0, L], y in [-H/2, H/2], z in [-T/2, T/2]; the
-    # directions the element does not span enter through the density: rhoA (cables), rho T (planar beams)
-    size_of = {"L": (0, 1), "W": (0, 1), "H": (-0.5, 0.5), "T": (-0.5, 0.5)}
-    limits = [(xd, sp.nsimplify(size_of[s][0]) * sizes[sp.Symbol(s, positive=True)],
-               sp.nsimplify(size_of[s][1]) * sizes[sp.Symbol(s, positive=True)]) for xd, s in zip(x, spec.sizes)]
+    # rho int S_a S_b dV over the physical element: size times the parametric domain (e.g. x in [0, L], y in
+    # [-H/2, H/2]); the directions the element does not span enter through the density: rhoA (cables), rho T
+    # (planar beams)
+    limits = [(xd, lo * sizes[sp.Symbol(s, positive=True)], hi * sizes[sp.Symbol(s, positive=True)])
+              for xd, (lo, hi), s in zip(x, spec.domain, spec.sizes)]
     density = params["rhoA"] if "rhoA" in params else params["rho"]
     for s in ("H", "T"):
         if s in params and s not in spec.sizes:

@@ -16,6 +16,7 @@ import sympy as sp
 
 from ancfgen.kernels.variants import OptionError
 from ancfgen.model import surface
+from ancfgen.model import volume as solids
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Section, straight_line
@@ -88,11 +89,13 @@ STATES = {
     "shear": np.array([[1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
     "equibiaxial": np.diag([1.5, 1.5, 1.0]),
 }
-# (variant, options, law): a spatial beam, a plate and the planar beam in plane strain (F in the plane, F_33 = 1);
+# (variant, options, law): a spatial beam, a plate, the planar beam in plane strain (F in the plane, F_33 = 1) and
+# the solids;
 # the Biot law on the planar beam only (materials/biot.py)
 LAWS = ("neo_hookean", "mooney_rivlin")
 PLANE_STRAIN = {"hypothesis": "plane_strain"}
-CASES = [(v, o, law) for v, o in (("beam3243", {}), ("plate3443", {}), ("beam2d_full", PLANE_STRAIN)) for law in LAWS]
+CASES = [(v, o, law) for v, o in (("beam3243", {}), ("plate3443", {}), ("beam2d_full", PLANE_STRAIN),
+                                  ("brick8", {}), ("brick27", {}), ("brick3843", {})) for law in LAWS]
 CASES.append(("beam2d_full", PLANE_STRAIN, "biot"))
 IDS = [f"{v}-{law}" for v, _, law in CASES]
 
@@ -102,9 +105,14 @@ def _material(law: str) -> Material:
 
 
 def _one_element(variant: str, options: dict[str, str], law: str) -> tuple[Assembly, float]:
-    """One element of the variant on a straight (beams) or flat (plate) reference, and its volume."""
+    """One element of the variant on a straight (beams), flat (plate) or box (solid) reference, and its volume."""
     el = ElementType(variant, options, law=law, strategy="quadrature")
-    if el.info.sizes[1] == "W":  # a plate
+    if solids.is_solid(el.info):
+        # a stockier box than the beams' section: the random perturbation of the Taylor test (0.02) stays small
+        # against the 27-node brick's node spacing
+        m = solids.volume_mesh(el, solids.box(0.7, 0.4, 0.3), 1, 1, 1, _material(law))
+        volume = 0.7 * 0.4 * 0.3
+    elif el.info.sizes[1] == "W":  # a plate
         m = surface.surface_mesh(el, surface.rectangle(0.8, 0.5), 1, 1, 0.04, _material(law))
         volume = 0.8 * 0.5 * 0.04
     else:

@@ -13,6 +13,7 @@ the scene reader and the kernel cache all call it.
 from __future__ import annotations
 
 import json
+from fractions import Fraction
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
@@ -140,6 +141,7 @@ class VariantInfo:
     # (option subset, the laws its flavors take): flavors that need a law quadratic in the strain
     law_conditions: tuple[tuple[dict[str, str], tuple[str, ...]], ...] = ()
     law_params: dict[str, tuple[str, ...]] = field(default_factory=dict)  # law -> the parameters only it reads
+    node_positions: tuple[tuple[float, ...], ...] = ()  # parametric position of each node
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> VariantInfo:
@@ -159,7 +161,8 @@ class VariantInfo:
             options={k: tuple(v) for k, v in d["options"].items()}, laws=tuple(d.get("laws", ())),
             flavors=tuple(FlavorInfo.from_json(f) for f in d["flavors"]),
             law_conditions=tuple((dict(c["options"]), tuple(c["laws"])) for c in d.get("law_conditions", ())),
-            law_params={k: tuple(v) for k, v in d.get("law_params", {}).items()})
+            law_params={k: tuple(v) for k, v in d.get("law_params", {}).items()},
+            node_positions=tuple(tuple(float(Fraction(x)) for x in node) for node in d.get("nodes", ())))
 
     @property
     def n_components(self) -> int:
