@@ -13,8 +13,8 @@ the scene reader and the kernel cache all call it.
 from __future__ import annotations
 
 import json
-from fractions import Fraction
 from dataclasses import dataclass, field
+from fractions import Fraction
 from functools import cache
 from importlib import resources
 from typing import Any

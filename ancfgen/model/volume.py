@@ -305,7 +305,9 @@ def _axis(vector: np.ndarray, what: str) -> int:
 def face_dofs(mesh: VolumeMesh, face: str, kind: str) -> np.ndarray:
     """The global coordinates a support of ``kind`` holds on ``face``, at their reference values.
 
-    clamp     every coordinate of the face's nodes (r and, for the ANCF brick, all its gradients);
+    clamp     the face held in place: r of its nodes and, for the ANCF brick, the gradients along the face; the
+              gradient across the face is free, as the material next to a clamped face is (holding it too
+              would forbid the shear strain at the face: measured 11 % too stiff a thick cantilever at 4 x 1 x 1);
     symmetry  the face lies in a plane of symmetry: its reference normal m must be along a global axis; held are
               the component along m of r and of the in-face gradients (the face stays in the plane) and the
               other two components of the normal gradient (it stays normal to the plane);
@@ -314,11 +316,12 @@ def face_dofs(mesh: VolumeMesh, face: str, kind: str) -> np.ndarray:
         raise ValueError(f"volume support: unknown kind {kind!r} on face {face}; known: {list(SUPPORTS)}")
     nodes = mesh.face_nodes(face).ravel()
     el = mesh.element
+    normal_vector = "r_" + face[0]
     out: list[int] = []
     if kind == "clamp":
-        out = [mesh.dof(int(node), vector, i) for node in nodes for vector in el.node_vectors for i in range(3)]
+        out = [mesh.dof(int(node), vector, i) for node in nodes for vector in el.node_vectors
+               if vector != normal_vector for i in range(3)]
     elif kind == "symmetry":
-        normal_vector = "r_" + face[0]
         for node, m in zip(nodes, _face_normals(mesh, face).reshape(-1, 3)):
             im = _axis(m, f"the normal of face {face} (the symmetry plane's)")
             for vector in el.node_vectors:
