@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from ancfgen.model.surface import SurfaceMesh
+from ancfgen.model.volume import VolumeMesh
 from ancfgen.scene.build import Model
 
 
@@ -52,11 +53,17 @@ def true_scale(ax: Any, *curves: np.ndarray) -> None:
 
 def plot_shapes(model: Model, e: np.ndarray, path: Path, title: str) -> None:
     """shape.png: the reference (dashed) and deformed centre lines with the nodes, and the bodies; on 3D axes at
-    true scale for a spatial line mesh; of a surface, the 3D surface (ancfgen.post.surfaces.plot_surface)."""
+    true scale for a spatial line mesh; of a surface, the 3D surface (ancfgen.post.surfaces.plot_surface); of a
+    solid, its boundary (ancfgen.post.solids.plot_solid)."""
     if isinstance(model.mesh, SurfaceMesh):
         from ancfgen.post.surfaces import plot_surface
 
         plot_surface(model, e, path, title)
+        return
+    if isinstance(model.mesh, VolumeMesh):
+        from ancfgen.post.solids import plot_solid
+
+        plot_solid(model, e, path, title)
         return
     import matplotlib
 

@@ -25,10 +25,12 @@ from ancfgen.model.mesh import Section
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.rotation import NodeRotation
 from ancfgen.model.surface import SurfaceMesh
+from ancfgen.model.volume import VolumeMesh
 from ancfgen.post.modes import classify_modes
 from ancfgen.post.plots import plot_shapes
+from ancfgen.post.solids import vtu_arrays as solid_arrays
 from ancfgen.post.surfaces import vtu_arrays
-from ancfgen.post.timeseries import TimeSeries, plot_modes, write_vtu
+from ancfgen.post.timeseries import VTK_QUAD, TimeSeries, plot_modes, write_vtu
 from ancfgen.scene.build import Model, SensorReading
 from ancfgen.scene.schema import DynamicAnalysis, EigenAnalysis
 from ancfgen.solvers.dynamics import DynamicResult
@@ -139,7 +141,7 @@ def stresses(model: Model, e: np.ndarray) -> dict[str, Any] | None:
     for a variant without a recovery or a scene without elements."""
     from ancfgen.post.stresses import stress_summary
 
-    if model.mesh.n_elements == 0 or isinstance(model.mesh, SurfaceMesh):  # surfaces: strains in surface.vtu
+    if model.mesh.n_elements == 0 or isinstance(model.mesh, SurfaceMesh | VolumeMesh):  # strains in the .vtu
         return None
     section, material = model.scene.section, model.scene.material
     assert isinstance(section, Section)  # a beam's
@@ -175,6 +177,10 @@ def write_static(model: Model, result: StaticResult, record: Record, setup: floa
         points, quads, arrays = vtu_arrays(model, result.e)
         write_vtu(out_dir / "surface.vtu", points, arrays, quads)
         data["files"] = {"paraview": "surface.vtu"}
+    if isinstance(model.mesh, VolumeMesh):
+        points, hexahedra, kind, arrays = solid_arrays(model, result.e)
+        write_vtu(out_dir / "solid.vtu", points, arrays, hexahedra, kind)
+        data["files"] = {"paraview": "solid.vtu"}
     record.data |= data
     record.finish(result.converged, result.message)
     log(_summary(model, result.message, result.seconds))
@@ -259,7 +265,9 @@ def write_eigen(model: Model, result: EigenResult, record: Record, setup: float,
     if result.static is not None:
         data["static"] = result.static.statistics()
     m = result.modes
-    classes = classify_modes(model.assembly, m, result.e) if m is not None else []
+    # the classification measures a line's or a surface's deformations; a solid's modes go unlabelled
+    solid = isinstance(model.mesh, VolumeMesh)
+    classes = classify_modes(model.assembly, m, result.e) if m is not None and not solid else []
     if m is not None:
         data |= {
             "frequencies": m.frequencies.tolist(), "omegas": m.omegas.tolist(), "omega_max": m.omega_max,
@@ -270,21 +278,31 @@ def write_eigen(model: Model, result: EigenResult, record: Record, setup: float,
             "classification": [c.record() for c in classes],
         }
     data["coordinates"] = coordinates(model, result.e)
-    if m is not None and isinstance(model.mesh, SurfaceMesh):  # the modes' position parts at the nodes
-        points, quads, _ = vtu_arrays(model, result.e)
-        shapes = m.shapes[:, : model.mesh.n_dof].reshape(len(m.shapes), *model.mesh.nodes.shape)[:, :, 0]
-        write_vtu(out_dir / "modes.vtu", points, {f"mode_{j + 1}": phi for j, phi in enumerate(shapes)}, quads)
+    if m is not None and isinstance(model.mesh, SurfaceMesh | VolumeMesh):  # the modes' positions at the nodes
+        if solid:
+            points, cells, kind, _ = solid_arrays(model, result.e)
+        else:
+            (points, cells, _), kind = vtu_arrays(model, result.e), VTK_QUAD
+        position = model.element.vector_index("r")
+        shapes = m.shapes[:, : model.mesh.n_dof].reshape(len(m.shapes), *model.mesh.nodes.shape)[:, :, position]
+        write_vtu(out_dir / "modes.vtu", points, {f"mode_{j + 1}": phi for j, phi in enumerate(shapes)}, cells,
+                  kind)
         data["files"] = {"paraview": "modes.vtu"}
     record.data |= data
     record.finish(result.converged, result.message)
     log(_summary(model, result.message, result.seconds))
     if m is not None:
         log("  mode  frequency [Hz]  label           dominant fraction  spurious")
-        for j, (f, c) in enumerate(zip(m.frequencies, classes)):
+        for j, f in enumerate(m.frequencies):
+            if solid:
+                log(f"  {j + 1:4d}  {f:14.6g}")
+                continue
+            c = classes[j]
             log(f"  {j + 1:4d}  {f:14.6g}  {c.label:14s}  {max(c.fractions.values()):17.3f}  {c.spurious or ''}".rstrip())
         log(f"  omega_max = {m.omega_max:.6g} rad/s, spread omega_max / omega_1 = {m.spread:.6g}")
     if m is not None and scene.output.plot:
         record.phase = "writing the plots"
         plot_modes(model, m, result.e, out_dir / "modes.png", f"{scene.name}: {model.element.variant}, "
-                   f"{model.mesh.n_elements} elements, about the {s.about}", labels=[c.caption() for c in classes])
+                   f"{model.mesh.n_elements} elements, about the {s.about}",
+                   labels=[c.caption() for c in classes] if classes else None)
         record.plotted(["modes.png"])

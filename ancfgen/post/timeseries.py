@@ -7,7 +7,7 @@ Dynamic runs (formats in docs/scenes.md):
   gives its nodal vector and its velocity, a body sensor the body's (x, y, theta) and their rates;
 - ``timeseries.pvd`` + ``vtu/frame_NNNNNN.vtu``: the centre line as a VTK polyline with point data
   displacement and velocity (a surface: its elements as VTK quadrilaterals on the nodes, with the strains too,
-  ancfgen.post.surfaces), one frame every ``vtu_every`` rows; the .pvd collection is rewritten after every
+  ancfgen.post.surfaces; a solid: its hexahedra, ancfgen.post.solids), one frame every ``vtu_every`` rows; the .pvd collection is rewritten after every
   frame, so ParaView opens a partial run too;
 - at the end, ``trajectory.png`` (sensor paths and components over time; rigid bodies drawn as segments)
   and ``energy.png``.
@@ -15,7 +15,7 @@ Dynamic runs (formats in docs/scenes.md):
 The energy columns E_kin, E_strain, V_gravity, W_loads, W_joints, W_damping, E_total and the joints'
 violation come from ancfgen.model.energy (their formulas are there), fed every step.
 
-VTU is written here as plain XML (ASCII) rather than through meshio: one polyline or a set of quadrilaterals
+VTU is written here as plain XML (ASCII) rather than through meshio: one polyline or a set of cells
 per frame needs a dozen lines of XML, and the runtime keeps no dependency for it (the tests read the files back
 with meshio).
 """
@@ -36,6 +36,7 @@ from ancfgen.model.energy import COLUMNS as ENERGY_COLUMNS
 from ancfgen.model.energy import EnergyAccount
 from ancfgen.model.rotation import NodeRotation
 from ancfgen.model.surface import SurfaceMesh
+from ancfgen.model.volume import VolumeMesh
 
 if TYPE_CHECKING:
     from ancfgen.scene.build import Model
@@ -72,16 +73,18 @@ VTK_POLY_LINE, VTK_QUAD = 4, 9  # VTK cell types
 
 
 def write_vtu(path: Path, points: np.ndarray, point_data: dict[str, np.ndarray],
-              quads: np.ndarray | None = None) -> None:
-    """One polyline through ``points`` (n x 2 or n x 3), or the quadrilaterals ``quads`` (n_cells x 4 point
-    indices, counter-clockwise: VTK_QUAD), with point data: vectors (n x 2 or n x 3) or tensors (n x 3 x 3,
-    written as 9 components, row by row)."""
+              cells: np.ndarray | None = None, cell_type: int = VTK_QUAD) -> None:
+    """One polyline through ``points`` (n x 2 or n x 3), or the ``cells`` (n_cells x k point indices in VTK's
+    order for ``cell_type``: the quadrilaterals of a surface, counter-clockwise, VTK_QUAD; the hexahedra of a
+    solid, ancfgen.post.solids), with point data: vectors (n x 2 or n x 3) or tensors (n x 3 x 3, written as 9
+    components, row by row)."""
     pts = _as3d(points)
     n = len(pts)
-    if quads is None:
+    if cells is None:
         connectivity, offsets, types = np.arange(n), np.array([n]), [VTK_POLY_LINE]
     else:
-        connectivity, offsets, types = np.ravel(quads), 4 * np.arange(1, len(quads) + 1), [VTK_QUAD] * len(quads)
+        k = np.shape(cells)[1]
+        connectivity, offsets, types = np.ravel(cells), k * np.arange(1, len(cells) + 1), [cell_type] * len(cells)
     columns = {name: values.reshape(n, 9) if np.ndim(values) == 3 else _as3d(values)
                for name, values in point_data.items()}
     arrays = "\n".join(
@@ -157,7 +160,8 @@ class TimeSeries:
         self.model, self.account, self.out_dir, self.booked = model, account, Path(out_dir), booked
         self.every, self.vtu_every = output_every, vtu_every
         mesh = model.mesh
-        self.surface = isinstance(mesh, SurfaceMesh)  # frames of quadrilaterals, no centre line
+        self.solid = isinstance(mesh, VolumeMesh)  # frames of hexahedra, no centre line
+        self.surface = isinstance(mesh, SurfaceMesh) or self.solid  # frames of cells, no centre line
         self.ref_line = None if self.surface else centre_line(model, mesh.e_ref)
         self.columns = ["step", "t", "h", "iterations"]
         for sn in model.scene.sensors:  # a body's (x, y, theta), a vector's components, or a node's rotation
@@ -229,7 +233,12 @@ class TimeSeries:
         from ancfgen.post.surfaces import vtu_arrays
 
         name = f"vtu/frame_{len(self.frames):06d}.vtu"
-        if self.surface:
+        if self.solid:
+            from ancfgen.post.solids import vtu_arrays as solid_arrays
+
+            points, hexahedra, kind, data = solid_arrays(self.model, s.q, s.v)
+            write_vtu(self.out_dir / name, points, data, hexahedra, kind)
+        elif self.surface:
             points, quads, data = vtu_arrays(self.model, s.q, s.v)
             write_vtu(self.out_dir / name, points, data, quads)
         else:
@@ -356,6 +365,11 @@ def plot_modes(model: Model, modes: Modes, e: np.ndarray, path: Path, title: str
         from ancfgen.post.surfaces import plot_surface_modes
 
         plot_surface_modes(model, modes.shapes, modes.frequencies, e, path, title, count, labels)
+        return
+    if isinstance(model.mesh, VolumeMesh):
+        from ancfgen.post.solids import plot_solid_modes
+
+        plot_solid_modes(model, modes.shapes, modes.frequencies, e, path, title, count, labels)
         return
     import matplotlib
 

@@ -1,6 +1,7 @@
 """Scene -> model: the element, mesh, rigid bodies, fixed coordinates, joints, loads and initial velocity of a
 scene, built once. A surface scene (plates, shells) gets a surface mesh (ancfgen.model.surface) with its edges'
-supports, pressures and edge loads; its sensors may read a vector at a surface point. Rigid bodies ([[body]], ancfgen.model.rigid.RigidBody2D) follow the mesh's coordinates in the
+supports, pressures and edge loads; its sensors may read a vector at a surface point. A solid scene gets a volume
+mesh (ancfgen.model.volume) with its faces' supports and loads, its sensors points of the volume. Rigid bodies ([[body]], ancfgen.model.rigid.RigidBody2D) follow the mesh's coordinates in the
 global vector, (x, y, theta) each (Model.body_dofs); their joints are rigid_point_ground2d / rigid_point_node2d /
 rigid_slope2d / coordinate constraints.
 """
@@ -44,10 +45,13 @@ from ancfgen.model.surface import (
     pressure_load,
     surface_mesh,
 )
+from ancfgen.model.volume import VolumeMesh, face_dofs, face_load, volume_mesh
+from ancfgen.model.volume import point_weights as volume_point_weights
 from ancfgen.scene.keys import SceneError
 from ancfgen.scene.schema import (
     Arc,
     EdgeLoad,
+    FaceLoad,
     Force,
     Gravity,
     Helix,
@@ -143,11 +147,15 @@ class Model:
                 comps = range(element.n_components) if not comp else [element.components.index(comp)]
                 for i in comps:
                     fixed[mesh.dof(node, name, i)] = True
-        for i, sp in enumerate(scene.supports):
-            assert isinstance(mesh, SurfaceMesh)  # supports are a surface scene's (Scene.validate)
+        for i, sp in enumerate(scene.supports):  # a surface's edges or a solid's faces (Scene.validate)
             try:
-                fixed[edge_dofs(mesh, sp.edge, sp.kind)] = True
-            except ValueError as err:  # a component-wise support on an edge that is not along the axes
+                if isinstance(mesh, VolumeMesh):
+                    assert sp.face is not None
+                    fixed[face_dofs(mesh, sp.face, sp.kind)] = True
+                else:
+                    assert isinstance(mesh, SurfaceMesh) and sp.edge is not None
+                    fixed[edge_dofs(mesh, sp.edge, sp.kind)] = True
+            except ValueError as err:  # a component-wise support on an edge or face that is not along the axes
                 raise SceneError(f"{scene.source}: [support[{i}]] {err}") from None
         asm = Assembly(mesh, fixed, bodies)
         released = set(scene.initial.released or ()) if scene.initial is not None else set()
@@ -164,7 +172,9 @@ class Model:
     @property
     def length_scale(self) -> float:
         """The size of the positions that the solvers' tolerances scale with: the beam line's length, or the
-        longer side of a surface (max(a, b), its extents along x and y)."""
+        longer side of a surface (max(a, b), its extents along x and y), the longest side of a solid."""
+        if isinstance(self.mesh, VolumeMesh):
+            return max(self.mesh.geometry.sides)
         if isinstance(self.mesh, SurfaceMesh):
             return max(self.mesh.geometry.a, self.mesh.geometry.b)
         assert isinstance(self.scene.geometry, Line | Arc | Helix)  # a line mesh's scene
@@ -181,8 +191,13 @@ class Model:
             return SensorMap(np.array([self.body_dofs(sn.body)]), np.ones(1))
         el, mesh = self.element, self.mesh
         if sn.at is not None:
-            u, v = sn.at
-            k, w = point_weights(_surface(mesh), u, v, el.info.vector_orders()[el.vector_index(sn.vector)])
+            order = el.info.vector_orders()[el.vector_index(sn.vector)]
+            if isinstance(mesh, VolumeMesh):
+                u, v, w_ = sn.at
+                k, w = volume_point_weights(mesh, u, v, w_, order)
+            else:
+                u, v = sn.at
+                k, w = point_weights(_surface(mesh), u, v, order)
             return SensorMap(mesh.dofs[k].reshape(el.n_vectors, el.n_components), w)
         assert sn.node is not None  # a nodal sensor (Scene.validate)
         node = self.scene.node_index(sn.node)
@@ -319,7 +334,10 @@ def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBod
     out = LoadSet(mesh, asm.n_dof)
     for index, ld in loads:
         if isinstance(ld, Force):
-            node = scene.node_index(ld.node) if ld.node is not None else _surface(mesh).node_at(*ld.at or ())
+            if ld.node is not None:
+                node = scene.node_index(ld.node)
+            else:
+                node = mesh.node_at(*ld.at or ()) if isinstance(mesh, VolumeMesh) else _surface(mesh).node_at(*ld.at or ())
             out.add_force(node, ld.value, ld.vector, ld.profile)
         elif isinstance(ld, Moment) and not isinstance(ld.value, tuple):
             out.add_moment(scene.node_index(ld.node), ld.value, ld.vector, ld.profile)
@@ -336,6 +354,9 @@ def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBod
             out.add_vector(edge_load(_surface(mesh), ld.edge, ld.value), ld.profile)
         elif isinstance(ld, LineLoad):
             out.add_vector(line_load(mesh, ld.value, ld.elements), ld.profile)
+        elif isinstance(ld, FaceLoad):
+            assert isinstance(mesh, VolumeMesh)  # a solid's (Scene.validate)
+            out.add_vector(face_load(mesh, ld.face, ld.traction, ld.pressure), ld.profile)
     return out
 
 
@@ -343,12 +364,19 @@ def _element_and_mesh(scene: Scene) -> tuple[ElementType, Mesh]:
     """The element and its mesh, the element built once: a surface mesh of the scene's surface, or a line mesh
     whose section rule and specialization are decided first, from the scene."""
     ch, info = scene.element, variant_info(scene.element.variant)
+    if scene.solid:
+        assert scene.material is not None and isinstance(scene.elements, tuple)  # a solid's (Scene.validate)
+        element = ElementType(ch.variant, ch.options, ch.quadrature, strategy=ch.strategy, law=scene.material.law)
+        n_x, n_y, n_z = scene.elements
+        return element, volume_mesh(element, scene.geometry.volume(), n_x, n_y, n_z,  # type: ignore[union-attr]
+                                    scene.material)
     if scene.surface:
         assert isinstance(scene.section, PlateSection) and isinstance(scene.elements, tuple)  # Scene.validate
         assert scene.material is not None  # a surface's (Scene.validate)
         element = ElementType(ch.variant, ch.options, ch.quadrature, strategy=ch.strategy, law=scene.material.law)
         geometry = scene.geometry.surface()  # type: ignore[union-attr]  # a surface (scene.surface)
-        return element, surface_mesh(element, geometry, *scene.elements, scene.section.thickness, scene.material)
+        n_x, n_y = scene.elements
+        return element, surface_mesh(element, geometry, n_x, n_y, scene.section.thickness, scene.material)
     assert isinstance(scene.section, Section)  # a beam's (Scene.validate)
     line = _line(scene, info.n_nodes, info.dim)
     rule = section_rule(info.params, info.dim, scene.section)

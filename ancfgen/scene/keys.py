@@ -30,7 +30,7 @@ NUMBER, INTEGER, STRING, BOOL = "number", "integer", "string", "bool"
 VECTOR = "list of numbers"
 NUMBER_OR_VECTOR = "number or list of numbers"  # e.g. an angular velocity: planar a number, spatial a 3-vector
 MATRIX = "list of lists of numbers"  # ``size`` rows of ``size`` numbers each
-COUNTS = "integer or [n_x, n_y]"  # elements along a line, or along the two directions of a surface
+COUNTS = "integer, [n_x, n_y] or [n_x, n_y, n_z]"  # elements along a line, or per direction of a surface or solid
 STRINGS = "list of strings"
 TABLE = "table"
 NODES = "nodes"  # "all" or a non-empty list of indices (of nodes, or of elements)
@@ -251,9 +251,10 @@ class Reader:
             return tuple(tuple(float(x) for x in row) for row in v)
         elif key.type == COUNTS:
             counts = v if isinstance(v, list) else [v]
-            if not (len(counts) in (1, 2) and all(isinstance(n, int) and not isinstance(n, bool) for n in counts)
-                    and (isinstance(v, int) or len(counts) == 2)):
-                self.fail(where, f"must be an integer, or two integers [n_x, n_y] for a surface, got {v!r}")
+            if not (len(counts) in (1, 2, 3) and all(isinstance(n, int) and not isinstance(n, bool) for n in counts)
+                    and (isinstance(v, int) or len(counts) > 1)):
+                self.fail(where, f"must be an integer, two integers [n_x, n_y] for a surface or three [n_x, n_y, "
+                          f"n_z] for a solid, got {v!r}")
             for n in counts:
                 why = key.violation(n)
                 if why:

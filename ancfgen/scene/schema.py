@@ -46,6 +46,8 @@ from ancfgen.model.surface import (
     rectangle,
     sphere,
 )
+from ancfgen.model.volume import FACES, VolumeGeometry, box, is_solid, ring_sector
+from ancfgen.model.volume import SUPPORTS as FACE_SUPPORTS
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Joint, kinds
 from ancfgen.scene.keys import (
@@ -197,8 +199,42 @@ class Sphere:
                       self.origin, _rotation(self.axes))
 
 
+@dataclass(frozen=True)
+class Box:
+    """An a x b x c box, x along a, y along b, z along c (ancfgen.model.volume.box)."""
+
+    a: float
+    b: float
+    c: float
+    origin: tuple[float, ...] = (0.0, 0.0, 0.0)
+    axes: Axes = None
+
+    def volume(self) -> VolumeGeometry:
+        """The reference map of the volume mesh."""
+        return box(self.a, self.b, self.c, self.origin, _rotation(self.axes))
+
+
+@dataclass(frozen=True)
+class RingSector:
+    """A curved bar: an annular sector extruded along the local z axis, x along the inner rim, y along z, z along
+    the radius (ancfgen.model.volume.ring_sector)."""
+
+    inner: float
+    width: float
+    height: float
+    angle: float  # degrees
+    origin: tuple[float, ...] = (0.0, 0.0, 0.0)
+    axes: Axes = None
+
+    def volume(self) -> VolumeGeometry:
+        """The reference map of the volume mesh."""
+        return ring_sector(self.inner, self.width, self.height, math.radians(self.angle), self.origin,
+                           _rotation(self.axes))
+
+
 SURFACES = (Rectangle, Annulus, Cylinder, Sphere)
-Geometry = Line | Arc | Helix | Rectangle | Annulus | Cylinder | Sphere
+SOLIDS = (Box, RingSector)
+Geometry = Line | Arc | Helix | Rectangle | Annulus | Cylinder | Sphere | Box | RingSector
 
 
 @dataclass(frozen=True)
@@ -231,10 +267,12 @@ class Fix:
 
 @dataclass(frozen=True)
 class Support:
-    """[[support]]: an edge of a surface mesh held as ``kind`` says (ancfgen.model.surface.edge_dofs)."""
+    """[[support]]: an edge of a surface mesh (ancfgen.model.surface.edge_dofs) or a face of a volume mesh
+    (ancfgen.model.volume.face_dofs) held as ``kind`` says."""
 
-    edge: str
+    edge: str | None
     kind: str
+    face: str | None = None
 
 
 @dataclass(frozen=True)
@@ -272,6 +310,18 @@ class EdgeLoad:
 
 
 @dataclass(frozen=True)
+class FaceLoad:
+    """A dead load on a face of a volume mesh: a traction (force per reference area, fixed direction) and/or a
+    pressure against the face's reference outward normal (ancfgen.model.volume.face_load)."""
+
+    face: str
+    traction: tuple[float, ...] | None = None
+    pressure: float = 0.0
+    profile: LoadFactor | None = None
+    name: str | None = None  # for [initial] static / released
+
+
+@dataclass(frozen=True)
 class LineLoad:
     """A dead distributed load (force per reference length, fixed direction) along a line mesh, on all its
     elements or the listed ones (ancfgen.model.loads.line_load)."""
@@ -303,7 +353,7 @@ class Gravity:
     name: str | None = None  # for [initial] static / released
 
 
-Load = Force | Moment | Gravity | Pressure | EdgeLoad | LineLoad
+Load = Force | Moment | Gravity | Pressure | EdgeLoad | LineLoad | FaceLoad
 
 
 @dataclass(frozen=True)
@@ -397,8 +447,10 @@ _NODE_OR_AT = Key("node", INTEGER, "the node (as above), or give `at`", None)
 
 
 def _at(meaning: str) -> Key:
-    """The key ``at``: a point [u, v] of a surface (lengths along the mesh's x and y, in [0, a] x [0, b])."""
-    return Key("at", VECTOR, "surface elements: instead of `node`, " + meaning, None, "m", size=2)
+    """The key ``at``: a point [u, v] of a surface (lengths along the mesh's x and y, in [0, a] x [0, b]), or
+    [u, v, w] of a solid."""
+    return Key("at", VECTOR, "surface elements and solids: instead of `node`, " + meaning, None, "m",
+               size="2 (surface) or 3 (solid) components")
 
 
 _PLACEMENT = (Key("origin", VECTOR, "where the local origin goes", (0.0, 0.0, 0.0), "m", size=3),
@@ -470,11 +522,23 @@ GEOMETRY = Choice("geometry", {
         Key("end", NUMBER, "the colatitude where y ends (> polar_hole; 90: a hemisphere)", 90.0, unit="degrees",
             low=0, high=180),
         *_PLACEMENT), "surface elements: a spherical zone", 'kind = "sphere"', Sphere),
-}, "the beam line (x is the arc length along it), or the reference surface of plates and shells, with its "
+    "box": Table("geometry", (
+        Key("a", NUMBER, "the side along x", unit="m", low=0), Key("b", NUMBER, "the side along y", unit="m", low=0),
+        Key("c", NUMBER, "the side along z", unit="m", low=0), *_PLACEMENT),
+        "solids: a box along the local axes", 'kind = "box"', Box),
+    "ring_sector": Table("geometry", (
+        Key("inner", NUMBER, "the inner radius (x runs along the inner rim: u = inner phi)", unit="m", low=0),
+        Key("width", NUMBER, "the radial width (z runs along the radius from the inner rim)", unit="m", low=0),
+        Key("height", NUMBER, "along the local z axis (y)", unit="m", low=0),
+        Key("angle", NUMBER, "the sector's angle from the local x axis", unit="degrees", low=0, high=360),
+        *_PLACEMENT), "solids: a curved bar, an annular sector in the local x-y plane extruded along local z",
+        'kind = "ring_sector"', RingSector),
+}, "the beam line (x is the arc length along it), the reference surface of plates and shells, with its "
    "parameters u along x from 0 to its side a and v along y from 0 to b (the edges x0: u = 0, x1: u = a, "
-   "y0: v = 0, y1: v = b)")
+   "y0: v = 0, y1: v = b), or the reference volume of solids, with w along z from 0 to c (the faces x0, x1, "
+   "y0, y1, z0, z1)")
 MESH = Table("mesh", (Key("elements", COUNTS, "equal elements along the line; on a surface [n_x, n_y], along "
-                                              "x and y", low=1, closed=("low",)),
+                                              "x and y; in a solid [n_x, n_y, n_z]", low=1, closed=("low",)),
                       Key("max_memory", NUMBER, "the memory a model may take: a mesh whose estimate (Scene.memory: "
                                                 "the element coordinates and the tangent's storage) is larger is "
                                                 "refused before anything is allocated (default: the machine's "
@@ -545,13 +609,20 @@ FIX = Table("fix", (
             "coordinates held at their reference values (array of tables): `coordinates`, `kind` or both (their "
             "union)", record=Fix)
 SUPPORT = Table("support", (
-    Key("edge", STRING, "the edge of the surface (x0: u = 0, x1: u = a, y0: v = 0, y1: v = b)", choices=EDGES),
-    Key("kind", STRING, "clamp: every coordinate of the edge's nodes; simple: r and the gradient along the edge "
-                        "(an immovable hinge line); simple_hard: simple, and the fibre r_z does not tilt along the "
-                        "edge; symmetry: the plane through the edge and the normal is a plane of symmetry; free: "
-                        "nothing (ancfgen.model.surface.edge_dofs)", choices=SUPPORTS)),
-    "surface elements: an edge held at its reference values (array of tables); simple_hard and symmetry need "
-    "the edge's tangent (and normal) along global axes", record=Support)
+    Key("edge", STRING, "surface elements: the edge of the surface (x0: u = 0, x1: u = a, y0: v = 0, y1: v = b)",
+        None, choices=EDGES),
+    Key("kind", STRING, "surface edges -- clamp: every coordinate of the edge's nodes; simple: r and the gradient "
+                        "along the edge (an immovable hinge line); simple_hard: simple, and the fibre r_z does not "
+                        "tilt along the edge; symmetry: the plane through the edge and the normal is a plane of "
+                        "symmetry; free: nothing (ancfgen.model.surface.edge_dofs). Solid faces -- clamp: r of the "
+                        "face's nodes and the gradients along the face (the one across it is free); symmetry: the "
+                        "face's plane is a plane of symmetry; free (ancfgen.model.volume.face_dofs)",
+        choices=tuple(dict.fromkeys(SUPPORTS + FACE_SUPPORTS))),
+    Key("face", STRING, "solids: the face of the volume (x0: u = 0, x1: u = a, y0, y1, z0, z1)", None,
+        choices=FACES)),
+    "an edge of a surface mesh or a face of a volume mesh held at its reference values (array of tables); "
+    "simple_hard and symmetry need the edge's tangent (and normal), a face's symmetry its normal, along global "
+    "axes", record=Support)
 _START = Key("start", NUMBER, "the time the factor leaves 0", 0.0, "s")
 _OFF = Key("off", NUMBER, "the switch-off time: f = 0 from then on (after start, or the first time)", None, "s")
 LOAD_PROFILES = Choice("profile", {
@@ -580,7 +651,7 @@ LOAD = Choice("load", {
                             Key("vector", STRING, "the nodal vector it acts on (on a gradient: a generalized "
                                                   "force)", "r"),
                             _at("the node nearest to the surface point [u, v] (lengths along the mesh's x "
-                                "and y; SurfaceMesh.node_at)"), _PROFILE, _LOAD_NAME),
+                                "and y; SurfaceMesh.node_at), or to the solid's point [u, v, w]"), _PROFILE, _LOAD_NAME),
                    "a nodal force", 'kind = "force"', Force),
     "moment": Table("load", (_NODE, Key("value", NUMBER_OR_VECTOR, "planar: a number, counter-clockwise; "
                                                               "spatial: [Mx, My, Mz], fixed in space", unit="N m",
@@ -606,6 +677,12 @@ LOAD = Choice("load", {
         Key("edge", STRING, "the edge it acts along (as for [[support]])", choices=EDGES),
         Key("value", VECTOR, "[Fx, Fy, Fz] per length of the reference edge", unit="N/m", size=3), _PROFILE, _LOAD_NAME),
         "surface elements: a dead line load along an edge", 'kind = "edge"', EdgeLoad),
+    "face": Table("load", (
+        Key("face", STRING, "the face it acts on (as for [[support]])", choices=FACES),
+        Key("traction", VECTOR, "[tx, ty, tz] per reference area, fixed in direction", None, "Pa", size=3),
+        Key("pressure", NUMBER, "per reference area, against the face's reference outward normal (> 0 pushes "
+                                "in)", 0.0, "Pa"), _PROFILE, _LOAD_NAME),
+        "solids: a dead traction and/or pressure on a face", 'kind = "face"', FaceLoad),
 }, "loads (array of tables)")
 _POSITION = Key("position", VECTOR, "the centre of mass at t = 0", unit="m", size=2)
 _ANGLE = Key("angle", NUMBER, "the orientation of the body x axis at t = 0, counter-clockwise", 0.0, "degrees")
@@ -745,10 +822,10 @@ class Scene:
 
     name: str
     geometry: Geometry
-    elements: int | tuple[int, int]  # along a line; (n_x, n_y) on a surface
+    elements: int | tuple[int, ...]  # along a line; (n_x, n_y) on a surface; (n_x, n_y, n_z) in a solid
     element: ElementChoice
     material: Material | None  # None: a section of stiffnesses (shape = "stiffnesses")
-    section: Section | PlateSection
+    section: Section | PlateSection | None  # None: a solid's (its geometry is the whole body)
     fixes: tuple[Fix, ...] = ()
     supports: tuple[Support, ...] = ()
     bodies: tuple[Body, ...] = ()
@@ -768,9 +845,23 @@ class Scene:
         return isinstance(self.geometry, SURFACES)
 
     @property
+    def solid(self) -> bool:
+        """Whether the geometry is a volume (solids; Scene.validate pairs it with the element)."""
+        return isinstance(self.geometry, SOLIDS)
+
+    @property
     def n_nodes(self) -> int:
         """Nodes of the line mesh: elements (nodes per element - 1) + 1; of a surface mesh (n_x + 1) (n_y + 1),
-        or n_x (n_y + 1) when it is closed in x (ancfgen.model.surface)."""
+        or n_x (n_y + 1) when it is closed in x (ancfgen.model.surface); of a volume mesh the lattice's
+        (p n_x + 1) (p n_y + 1) (p n_z + 1), p = 2 for nodes at mid-edges (ancfgen.model.volume)."""
+        if self.solid:
+            try:
+                info = variant_info(self.element.variant)
+                p = 2 if any(x == 0.5 for node in info.node_positions for x in node) else 1
+            except KeyError:  # an unknown variant is reported by validate()
+                p = 1
+            assert isinstance(self.elements, tuple)  # a solid's (Scene.validate)
+            return math.prod([p * n + 1 for n in self.elements])
         if self.surface:
             n_x, n_y = self.elements  # type: ignore[misc]  # a surface's (Scene.validate)
             return (n_x + (0 if self.geometry.surface().closed_u else 1)) * (n_y + 1)  # type: ignore[union-attr]
@@ -843,9 +934,11 @@ class Scene:
                      "\"simple\") or both")
             if fx.kind is not None and fx.kind not in LINE_SUPPORTS:
                 fail(f"fix[{i}].kind", f"must be one of {alternatives(LINE_SUPPORTS)}, got {fx.kind!r}")
-            if fx.kind is not None and self.surface:
-                fail(f"fix[{i}].kind", f"{info.name} is a surface element: a support kind holds a node of a beam "
-                     "line; hold the edges of a surface with [[support]] (edge, kind), or give coordinates")
+            if fx.kind is not None and (self.surface or self.solid):
+                fail(f"fix[{i}].kind", f"{info.name} is a {'solid' if self.solid else 'surface element'}: a "
+                     "support kind holds a node of a beam line; hold the " +
+                     ("faces of a solid with [[support]] (face, kind)" if self.solid else
+                      "edges of a surface with [[support]] (edge, kind)") + ", or give coordinates")
             for c in fx.coordinates:
                 name, _, comp = c.partition(".")
                 checks.vector(f"fix[{i}].coordinates", name)
@@ -886,7 +979,7 @@ class Scene:
 
     @property
     def n_elements(self) -> int:
-        """The elements of the mesh: the count along a line, n_x n_y on a surface."""
+        """The elements of the mesh: the count along a line, n_x n_y on a surface, n_x n_y n_z in a solid."""
         return math.prod(self.elements) if isinstance(self.elements, tuple | list) else self.elements
 
     def memory(self) -> float:
@@ -914,23 +1007,32 @@ class Scene:
         """The geometry, mesh, section and supports against the element: a beam's line or arc, one count and a
         beam section; a surface element's surface, [n_x, n_y] and a thickness."""
         g, surface = self.geometry, is_surface(info)
-        what = "a surface element (plate, shell)" if surface else "a beam"
-        if surface != self.surface:
-            kinds = [k for k, form in GEOMETRY.forms.items() if (form.record in SURFACES) == surface
+        shape = "solid" if is_solid(info) else "surface" if surface else "line"
+        what = {"solid": "a solid", "surface": "a surface element (plate, shell)", "line": "a beam"}[shape]
+        if shape != _shape_of(g):
+            kinds = [k for k, form in GEOMETRY.forms.items() if _shape_of(form.record) == shape
                      and (form.record is not Helix or info.dim == 3)]  # a helix is spatial
             fail("geometry.kind", f"{info.name} is {what}: the geometry must be {alternatives(kinds)}, got "
                  f"{_geometry_kind(g)!r}")
         n = tuple(self.elements) if isinstance(self.elements, list) else self.elements  # a Python scene's list too
-        if surface and not (isinstance(n, tuple) and len(n) == 2):
-            fail("mesh.elements", f"{info.name} is {what}: give the elements along x and y, [n_x, n_y], got {n!r}")
-        if not surface and not isinstance(n, int):
+        directions = {"surface": ("x and y", "[n_x, n_y]"), "solid": ("x, y and z", "[n_x, n_y, n_z]")}.get(shape)
+        if directions and not (isinstance(n, tuple) and len(n) == len(directions[1].split(","))):
+            fail("mesh.elements", f"{info.name} is {what}: give the elements along {directions[0]}, "
+                 f"{directions[1]}, got {n!r}")
+        if not directions and not isinstance(n, int):
             fail("mesh.elements", f"{info.name} is {what}: give the number of elements along the line, got "
                  f"{list(n)}")
         for count in n if isinstance(n, tuple) else (n,):
             if isinstance(count, bool) or not isinstance(count, int):
-                fail("mesh.elements", f"must be an integer, or two integers [n_x, n_y] for a surface, got {n!r}")
+                fail("mesh.elements", f"must be an integer, or integers [n_x, n_y] for a surface ([n_x, n_y, n_z] "
+                     f"for a solid), got {n!r}")
             _check_record(fail, MESH, {"elements": count, "max_memory": self.max_memory}, "mesh")
         section = self.section
+        if shape == "solid":
+            self._validate_solid(fail, info)
+            return
+        if section is None:
+            fail("section", "missing table")
         if surface and not isinstance(section, PlateSection):
             fail("section.shape", f"{info.name} is {what}: its section is its thickness alone ([section] "
                  f"thickness = ..., no shape), not a {section.shape}")
@@ -995,7 +1097,41 @@ class Scene:
                  "elements")
         for i, sp in enumerate(self.supports):
             _check_record(fail, SUPPORT, sp, f"support[{i}]")
+            if sp.face is not None:
+                fail(f"support[{i}].face", f"faces are a solid's; {info.name} is a surface element: give edge")
+            if sp.edge is None:
+                fail(f"support[{i}].edge", "missing value: the edge of the surface it holds")
+            if sp.kind not in SUPPORTS:
+                fail(f"support[{i}].kind", f"an edge's support is one of {alternatives(SUPPORTS)}, got {sp.kind!r}")
             self._check_edge(fail, f"support[{i}].edge", sp.edge)
+
+    def _validate_solid(self, fail: Callable[[str, str], NoReturn], info: VariantInfo) -> None:
+        """A solid's scene: no [section] (the geometry is the body), a [material], its box or ring sector, no
+        specialized kernels, and its supports on faces."""
+        g = self.geometry
+        assert isinstance(g, Box | RingSector)  # a solid's (Scene._validate_shape)
+        if self.section is not None:
+            fail("section", f"{info.name} is a solid: its geometry is the whole body (no cross-section); remove "
+                 "[section]")
+        if self.material is None:
+            fail("material", "missing table")
+        _check_record(fail, GEOMETRY.forms[_geometry_kind(g)], g, "geometry")
+        _check_axes(fail, g.axes)
+        try:
+            g.volume()
+        except ValueError as err:
+            fail("geometry", str(err))
+        if self.element.specialize:
+            fail("element.specialize", "specialized kernels fold the parameters of a line mesh; not for solids")
+        for i, sp in enumerate(self.supports):
+            _check_record(fail, SUPPORT, sp, f"support[{i}]")
+            if sp.edge is not None:
+                fail(f"support[{i}].edge", f"edges are a surface's; {info.name} is a solid: give face")
+            if sp.face is None:
+                fail(f"support[{i}].face", "missing value: the face of the solid it holds")
+            if sp.kind not in FACE_SUPPORTS:
+                fail(f"support[{i}].kind", f"a face's support is one of {alternatives(FACE_SUPPORTS)}, got "
+                     f"{sp.kind!r}")
 
     def _check_edge(self, fail: Callable[[str, str], NoReturn], key: str, edge: str) -> None:
         """An edge the surface has (a surface closed in x has no x0 and x1)."""
@@ -1007,6 +1143,14 @@ class Scene:
                   info: VariantInfo) -> None:
         """A surface point [u, v] in [0, a] x [0, b] (a surface element's scene only)."""
         if at is None:
+            return
+        if self.solid:
+            if len(at) != 3:
+                fail(key, f"expected 3 components [u, v, w] (a point of the solid), got {len(at)}")
+            sides = self.geometry.volume().sides  # type: ignore[union-attr]  # a solid's
+            if not all(0 <= x <= side * (1 + 1e-12) for x, side in zip(at, sides)):
+                fail(key, f"the point {list(at)} is outside the solid: u, v, w in [0, {sides[0]:.6g}] x "
+                     f"[0, {sides[1]:.6g}] x [0, {sides[2]:.6g}] (the {_geometry_kind(self.geometry)}'s sides)")
             return
         if not self.surface:
             fail(key, f"at = [u, v] names a point of a surface; {info.name} is a beam: give node")
@@ -1102,7 +1246,7 @@ class Scene:
                 checks.fail(f"{key}.quantity", f"must be one of {alternatives(SENSOR_QUANTITIES)}, got "
                             f"{sn.quantity!r}")
             if sn.quantity == "rotation":
-                if sn.node is None or self.surface:
+                if sn.node is None or self.surface or self.solid:
                     checks.fail(f"{key}.quantity", "a rotation sensor reads a beam node's gradients: give node = "
                                 "... on a line mesh (a body sensor has theta already)")
                 if sn.vector != "r":
@@ -1236,7 +1380,18 @@ class Scene:
         if isinstance(ld, Gravity):
             checks.size(f"{key}.g", ld.g, info.dim)
             return
+        if isinstance(ld, FaceLoad):
+            if not self.solid:
+                fail(f"{key}.kind", f"a face load acts on a solid's face; {info.name} is not a solid")
+            _check_record(fail, LOAD.forms["face"], ld, key)
+            checks.size(f"{key}.traction", ld.traction, 3)
+            if ld.traction is None and ld.pressure == 0:
+                fail(key, "give a traction [tx, ty, tz] and/or a pressure")
+            return
         if isinstance(ld, LineLoad):
+            if self.solid:
+                fail(f"{key}.kind", f"a line load acts along a beam line; on the solid {info.name} use kind = "
+                     "\"face\" (a traction or pressure on a face)")
             if self.surface:
                 fail(f"{key}.kind", f"a line load acts along a beam line; on the surface element {info.name} use "
                      "kind = \"edge\" (along an edge) or \"pressure\"")
@@ -1247,6 +1402,9 @@ class Scene:
                          f"(0 to {self.n_elements - 1}, or negative from the end)")
             return
         if isinstance(ld, Pressure | EdgeLoad):
+            if self.solid:
+                fail(f"{key}.kind", f"{info.name} is a solid: a pressure or traction acts on one of its faces, "
+                     "kind = \"face\" (face, traction, pressure)")
             if not self.surface:
                 fail(f"{key}.kind", f"a {'pressure' if isinstance(ld, Pressure) else 'line load on an edge'} acts "
                      f"on surface elements (plates, shells), not on {info.name}")
@@ -1343,6 +1501,12 @@ def _check_axes(fail: Callable[[str, str], NoReturn], axes: Axes) -> None:
                  f"{[list(a) for a in axes]}")
 
 
+def _shape_of(g: Any) -> str:
+    """"solid", "surface" or "line": what a geometry record (or its class) is the reference of."""
+    cls = g if isinstance(g, type) else type(g)
+    return "solid" if cls in SOLIDS else "surface" if cls in SURFACES else "line"
+
+
 def _geometry_kind(g: Geometry) -> str:
     """The ``kind`` of [geometry] that reads into a record like ``g``."""
     return next(k for k, form in GEOMETRY.forms.items() if form.record is type(g))
@@ -1361,7 +1525,7 @@ def _read(r: Reader, d: dict) -> Scene:
         **_mesh(r, r.table(d, "mesh")),
         element=_element(r, r.table(d, "element")),
         material=r.build(MATERIAL, r.table(d, "material"), "material") if "material" in d else None,
-        section=_section(r, r.table(d, "section")),
+        section=_section(r, r.table(d, "section")) if "section" in d else None,
         fixes=tuple(r.build(FIX, t, f"fix[{i}]") for i, t in enumerate(r.array(d, "fix"))),
         supports=tuple(r.build(SUPPORT, t, f"support[{i}]") for i, t in enumerate(r.array(d, "support"))),
         bodies=tuple(_body(r, t, f"body[{i}]") for i, t in enumerate(r.array(d, "body"))),
