@@ -105,10 +105,10 @@ def main() -> None:
     lines = [
         "# Thick cantilever: solids against the fully-parameterized beams",
         "",
-        f"Written by `benchmarks/thick_cantilever.py` (its docstring is the set-up): L / h = {L / H:g}, nu = 0, "
-        f"P = 3 E I / L^2, St. Venant-Kirchhoff. Reference: {REFERENCE[0]} "
-        f"{'x'.join(map(str, REFERENCE[1]))}, tip ({ref[0]:.7f}, {ref[1]:.7f}) m. Times: median of "
-        f"{args.repeats} static solves on this machine, one run.",
+        (f"Written by `benchmarks/thick_cantilever.py` (its docstring is the set-up): L / h = {L / H:g}, nu = 0, "
+         f"P = 3 E I / L^2, St. Venant-Kirchhoff. Reference: {REFERENCE[0]} "
+         f"{'x'.join(map(str, REFERENCE[1]))}, tip ({ref[0]:.7f}, {ref[1]:.7f}) m. Times: median of "
+         f"{args.repeats} static solves on this machine, one run."),
         "",
         "| element | mesh | free DOFs | time [ms] | tip error / L | tip x [m] | tip z [m] |",
         "|---|---|---|---|---|---|---|",

@@ -292,7 +292,7 @@ def write_eigen(model: Model, result: EigenResult, record: Record, setup: float,
     record.finish(result.converged, result.message)
     log(_summary(model, result.message, result.seconds))
     if m is not None:
-        log("  mode  frequency [Hz]  label           dominant fraction  spurious")
+        log("  mode  frequency [Hz]" + ("" if solid else "  label           dominant fraction  spurious"))
         for j, f in enumerate(m.frequencies):
             if solid:
                 log(f"  {j + 1:4d}  {f:14.6g}")

@@ -98,8 +98,10 @@ def _draw(ax: Any, mesh: VolumeMesh, e: np.ndarray, base: np.ndarray) -> Any:
     points = np.concatenate([g.reshape(-1, 3) for pair in grids.values() for g in pair])
     extent = np.ptp(points, axis=0)
     ax.set_box_aspect(np.maximum(extent, 1e-3 * extent.max()))  # true scale
-    for axis, name in zip((ax.xaxis, ax.yaxis, ax.zaxis), "xyz"):
+    for axis, name, size in zip((ax.xaxis, ax.yaxis, ax.zaxis), "xyz", extent):
         axis.set_label_text(f"{name} [m]")
+        if size < 0.2 * extent.max():  # too thin for readable ticks: the colours show the displacement
+            axis.set_ticks([])
     return mapping
 
 

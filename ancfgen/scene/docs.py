@@ -13,6 +13,7 @@ from pathlib import Path
 from ancfgen.kernels.variants import available_variants, variant_info
 from ancfgen.model.mesh import LINE_SUPPORTS, frame_along_x, support_coordinates
 from ancfgen.model.surface import is_surface
+from ancfgen.model.volume import is_solid
 from ancfgen.scene.joints import PROFILES, kinds
 from ancfgen.scene.keys import NODES, REQUIRED, STRINGS, Choice, Key, Table, alternatives
 from ancfgen.scene.schema import (
@@ -121,7 +122,7 @@ def supports_table() -> str:
     lines = [f"| variant | {' | '.join(f'`{k}`' for k in LINE_SUPPORTS)} |", "|---|" + "---|" * len(LINE_SUPPORTS)]
     for name in available_variants():
         info = variant_info(name)
-        if is_surface(info):
+        if is_surface(info) or is_solid(info):
             continue
         cells = [", ".join(f"{v}.{info.components[i]}" for v, i in support_coordinates(info, frame_along_x(info), k))
                  for k in LINE_SUPPORTS]
@@ -162,6 +163,7 @@ def render_scenes_page() -> str:
         "#### Load profiles\n\n" + LOAD_PROFILES.meaning[0].upper() + LOAD_PROFILES.meaning[1:] + ".\n\n"
         + "\n\n".join(f"`{f.when}`: f(t) = {f.meaning}.\n\n{key_table(f)}" for f in LOAD_PROFILES.forms.values()),
         SURFACES_TEXT,
+        SOLIDS_TEXT,
         _section("`[[sensor]]`", SENSOR_FORMS, "what a run reports (array of tables)"),
         ROTATION_TEXT,
         _section("`[initial]`", INITIAL),
@@ -294,6 +296,25 @@ dead line load along an `edge`, and forces at nodes (chosen by index or `at`, th
 Example scenes: `scenes/plate_navier.toml` (Navier's simply supported square plate), `plate_strip.toml` (a
 clamped strip under an end line load), `cylinder_pressure.toml` (a pressurized cylindrical patch) and
 `plate_modes.toml` (the simply supported plate's modes).
+"""
+
+SOLIDS_TEXT = """
+### Solids
+
+A solid (`brick8`, `brick27`, `brick3843`) takes a volume `[geometry]` (`box`, or `ring_sector`: a curved bar),
+`[mesh] elements = [n_x, n_y, n_z]` and no `[section]` (its geometry is the whole body); mixing them with a
+beam's or a surface's is an error naming the key. The volume's parameters u, v, w (along the mesh's x, y, z) run
+from 0 to its sides: a box's a, b, c; a ring sector's inner arc `inner` × angle, its `height` and its `width`.
+Its faces are x0 (u = 0), x1 (u = a), y0, y1, z0 and z1. `[[support]]` holds a face: `clamp` holds r of its
+nodes and, on the ANCF brick, the gradients along the face (the one across it stays free, as the material next to
+a clamped face does); `symmetry` keeps the face in its plane (its normal must be along a global axis). Loads: a
+dead `kind = "face"` load (a traction per reference area and/or a pressure against the reference outward normal),
+gravity, and forces at nodes (by index or `at = [u, v, w]`, the nearest node); sensors read a vector at a point
+`at = [u, v, w]`, interpolated. Mass and loads are integrated over the interpolated reference
+(`ancfgen.model.volume`). The results hold `solid.vtu` (VTK hexahedra, triquadratic for `brick27`, with the
+displacement and the Green strain averaged at the nodes) and a plot of the deformed boundary; eigen analyses
+give the frequencies, `modes.vtu` and `modes.png` without mode labels (the classification measures lines and
+surfaces). Example: `scenes/solid_cantilever.toml` (a thick cantilever under a large tip shear).
 """
 
 ANALYSES_TEXT = """

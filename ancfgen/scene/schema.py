@@ -530,7 +530,8 @@ GEOMETRY = Choice("geometry", {
         Key("inner", NUMBER, "the inner radius (x runs along the inner rim: u = inner phi)", unit="m", low=0),
         Key("width", NUMBER, "the radial width (z runs along the radius from the inner rim)", unit="m", low=0),
         Key("height", NUMBER, "along the local z axis (y)", unit="m", low=0),
-        Key("angle", NUMBER, "the sector's angle from the local x axis", unit="degrees", low=0, high=360),
+        Key("angle", NUMBER, "the sector's angle from the local x axis (below 360: a closed ring is not meshed)",
+            unit="degrees", low=0, high=360),
         *_PLACEMENT), "solids: a curved bar, an annular sector in the local x-y plane extruded along local z",
         'kind = "ring_sector"', RingSector),
 }, "the beam line (x is the arc length along it), the reference surface of plates and shells, with its "
