@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from .ir import CseBlock, ElementIR, FlavorIR, OutputIR, TermIR
+from .materials import get_law
 from .spec import ElementSpec, EnergyTerm, PointOutput, flavor_id
 
 
@@ -403,13 +404,63 @@ def folding(spec: ElementSpec, constants: dict[str, float] | None) -> dict[sp.Sy
     return {params[name]: sp.Rational(float(value)) for name, value in (constants or {}).items()}
 
 
+PLASTIC = "plastic"  # the term a path-dependent law adds (plastic_term)
+
+
+class _PlasticPart:
+    """The law a plastic term's density sees: ``energy(E, c, name)`` is the law's plastic part phi(E, c, h) at
+    the point's state h (symbols h[k], the point parameters after the reference ones), and keeps E for the
+    return map."""
+
+    def __init__(self, law):
+        self.law, self.strain = law, None
+        self.h = {name: _sym(f"h[{k}]") for k, name in enumerate(law.history)}
+
+    def energy(self, E: sp.Matrix, c: dict, name=None) -> sp.Expr:
+        if self.strain is not None:
+            raise ValueError(f"law {self.law.name}: a plastic term's density evaluates the law once per point")
+        self.strain = E
+        return self.law.plastic(E, c, self.h, name) if name is not None else self.law.plastic(E, c, self.h)
+
+
+class _Unit:
+    """A law whose energy is 1: the density then gives the reference volume factor (det J0, ...)."""
+
+    @staticmethod
+    def energy(E: sp.Matrix, c: dict, name=None) -> sp.Expr:
+        return sp.Integer(1)
+
+
+def _volume_factor(spec: ElementSpec, term: EnergyTerm, options: dict[str, str], law: str | None) -> sp.Expr:
+    """The density of ``term`` with a unit energy: dV / (dx dy dz) at a point, in its reference parameters (the
+    same p[k] as the term's, which its density registers in the same order)."""
+    ctx = TermContext(spec, term, options, law)
+    ctx.law = _Unit()
+    return term.density(ctx)
+
+
+def plastic_term(spec: ElementSpec) -> EnergyTerm:
+    """The term "plastic" of a path-dependent law: the variant's ``history_term`` over its plastic cells."""
+    base = next(t for t in spec.terms if t.name == spec.history_term)
+    return EnergyTerm(PLASTIC, base.quantities, spec.plastic_cells, base.density,
+                      "plastic part of the step's incremental potential, over cells (symbolic/plasticity.py)")
+
+
 def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
                 constants: dict[str, float] | None = None, law: str | None = None) -> TermIR:
     """psi = density(ctx) * prod(size); gradient and Hessian w.r.t. the parametric quantities q. With
     ``constants``, the code blocks have those parameters substituted (``psi_expr`` stays symbolic: whether a
-    term is emitted does not depend on the folded values)."""
+    term is emitted does not depend on the folded values). The term PLASTIC of a path-dependent law evaluates
+    the law's plastic part at the point's state (_PlasticPart) and also gets the return map (``update``)."""
     ctx = TermContext(spec, term, options, law)
+    plastic = _PlasticPart(ctx.law) if term.name == PLASTIC else None
+    if plastic is not None:
+        ctx.law = plastic
     density = term.density(ctx)
+    if plastic is not None:  # the state: point parameters after the reference ones
+        slots = {h: _sym(f"p[{len(ctx.ref_exprs) + k}]") for k, h in enumerate(plastic.h.values())}
+        density = density.xreplace(slots)
+        ctx.intermediates = [(u, g.xreplace(slots)) for u, g in ctx.intermediates]
     symbolic_psi = density * ctx.measure
     fold = folding(spec, constants)
     psi = symbolic_psi.xreplace(fold)
@@ -425,6 +476,12 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
     if leaked:
         raise ValueError(f"{spec.name}.{term.name}: the density uses {leaked} directly; wrap reference "
                          f"quantities in ctx.ref() and use ctx.point() for the point coordinates")
+    update, names = None, ()
+    if plastic is not None:
+        new = plastic.law.update(ctx.expanded(plastic.strain), ctx.c, plastic.h)
+        new["volume"] = _volume_factor(spec, term, options, law) * ctx.measure  # dV per unit parametric weight
+        names = tuple(new)
+        update = cse_block([sp.sympify(v).xreplace(slots).xreplace(fold) for v in new.values()])
     return TermIR(
         name=term.name,
         description=term.description,
@@ -432,7 +489,11 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
         fixed=tuple((m, tuple(float(x) for x in pt)) for m, pt in term.fixed),
         default_quadrature=term.quadrature,
         n_q=len(q),
-        n_p=len(ctx.ref_exprs),
+        n_p=len(ctx.ref_exprs) + (len(plastic.h) if plastic is not None else 0),
+        n_history=len(plastic.h) if plastic is not None else 0,
+        update=update,
+        update_names=names,
+        rule="cells" if plastic is not None else "gauss",
         # a term with intermediates nests its reference parameters too: CSE without "basic" (plate3443_shear's
         # reference frame: 197 s with it, 2 s without, and 10 % more operations, not fewer)
         ref=cse_block([e.xreplace(fold) for e in ctx.ref_exprs], optimizations=None if inter else "basic"),
@@ -492,7 +553,9 @@ def derive_element(spec: ElementSpec, option_sets: list[tuple[dict[str, str], st
                                                                for o, law in option_sets]
     for opts, law in chosen:
         # a term whose density vanishes for this option set is not emitted
-        terms = tuple(t for t in (derive_term(spec, t, opts, constants, law) for t in spec.terms)
+        path_dependent = law is not None and bool(get_law(law).history)
+        spec_terms = spec.terms + ((plastic_term(spec),) if path_dependent else ())
+        terms = tuple(t for t in (derive_term(spec, t, opts, constants, law) for t in spec_terms)
                       if t.psi_expr != 0)
         outputs = tuple(derive_output(spec, o, opts, constants, law) for o in spec.outputs)
         flavors.append(FlavorIR(flavor_id(opts, law), tuple(sorted(opts.items())), law, terms, outputs))

@@ -51,6 +51,14 @@ class TermIR:
     hess: CseBlock  # outputs: psi, g[...], h upper triangle
     psi_expr: sp.Expr  # uncse'd density, for docs and the NumPy cross-check
     ref_exprs: tuple[sp.Expr, ...]
+    # a path-dependent law's term: the state at a point is the last n_history point parameters (after the
+    # reference ones, written by the runtime, not by ``ref``); ``update`` computes the state after the step's
+    # return and its plastic work, named ``update_names``, from (q, p, c); rule "cells": the points are the
+    # centres of equal cells (midpoint rule), "gauss" otherwise
+    n_history: int = 0
+    update: CseBlock | None = None
+    update_names: tuple[str, ...] = ()
+    rule: str = "gauss"
 
 
 @dataclass(frozen=True)

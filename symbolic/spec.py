@@ -91,6 +91,10 @@ class ElementSpec:
     # option subsets whose flavors need a law quadratic in E (materials.is_quadratic: a closed plane-stress
     # condensation, moduli read off the quadratic form); ({},): every flavor, so only those laws pair with it
     quadratic_laws_only: tuple[dict[str, str], ...] = ()
+    # the term whose law a path-dependent law (symbolic/plasticity.py) adds its plastic part to, as the term
+    # "plastic" over plastic_cells cells per direction (midpoint rule); "": the variant takes no such law
+    history_term: str = ""
+    plastic_cells: tuple[int, ...] = ()
 
     def __post_init__(self):
         """Default the components to the spatial ones; append its laws' own parameters; check the component
@@ -152,9 +156,10 @@ class ElementSpec:
     def laws(self) -> tuple[str, ...]:
         """The material laws of the measures it provides, the default first (none without measures); only the
         quadratic ones when every flavor needs one (``quadratic_laws_only`` holds {})."""
-        from .materials import is_quadratic, laws_for
+        from .materials import get_law, is_quadratic, laws_for
 
         names = laws_for(self.measures, self.default_law) if self.measures else ()
+        names = tuple(n for n in names if self.history_term or not get_law(n).history)
         return tuple(n for n in names if is_quadratic(n)) if {} in self.quadratic_laws_only else names
 
     def law_conditions(self) -> tuple[tuple[tuple[tuple[str, str], ...], tuple[str, ...]], ...]:
@@ -218,6 +223,8 @@ class ElementSpec:
             from .materials import get_law
 
             h.update(repr((self.measures, self.laws, self.quadratic_laws_only)).encode())
+            if self.history_term:
+                h.update(repr((self.history_term, self.plastic_cells)).encode())
             for name in self.laws:
                 h.update(inspect.getsource(inspect.getmodule(get_law(name).energy)).encode())
         for term in self.terms:

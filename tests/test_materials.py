@@ -24,13 +24,15 @@ E2 = sp.Matrix([[E11, E12], [E12, E22]])
 def test_every_law_is_found_once_and_every_continuum_variant_pairs_with_all_of_its_measure():
     """Every law of a variant's measures, except where each of its flavors needs a law quadratic in E (the thin
     shell's plane stress, beam2d_linear's moduli): there St. Venant-Kirchhoff and the diagonal law only; the
-    Biot law (measure biot) on the planar beam."""
-    assert set(laws()) >= {"svk", "diagonal", "neo_hookean", "mooney_rivlin", "biot"}
-    green = set(laws_for(("green",)))
+    Biot law (measure biot) on the planar beam; the path-dependent laws (J2) on the variants with a history
+    term only (beam3243 and the solids)."""
+    assert set(laws()) >= {"svk", "diagonal", "neo_hookean", "mooney_rivlin", "biot", "j2", "j2_thesis"}
+    green = set(laws_for(("green",))) - {"j2", "j2_thesis"}
     assert green == {"svk", "diagonal", "neo_hookean", "mooney_rivlin"}
-    expected = {"beam2d_full": green | {"biot"}, "beam2d_linear": {"svk", "diagonal"}, "beam3243": green,
+    plastic = green | {"j2", "j2_thesis"}
+    expected = {"beam2d_full": green | {"biot"}, "beam2d_linear": {"svk", "diagonal"}, "beam3243": plastic,
                 "beam3333": green, "plate3433": {"svk", "diagonal"}, "plate3443": green,
-                "plate3443_shear": green}
+                "plate3443_shear": green, "brick8": plastic, "brick27": plastic, "brick3843": plastic}
     for name in VARIANTS:
         spec = get_spec(name)
         assert set(spec.laws) == expected.get(name, set()), name
@@ -80,7 +82,7 @@ def test_a_variant_runs_with_each_law(variant):
 
 
 def test_bad_laws_are_errors_that_name_the_law():
-    with pytest.raises(OptionError, match=r"'rubber' is not one of \['svk', 'diagonal', 'mooney_rivlin', 'neo_hookean'\]") as info:
+    with pytest.raises(OptionError, match=r"'rubber' is not one of \['svk', 'diagonal', 'j2', 'j2_thesis', 'mooney_rivlin', 'neo_hookean'\]") as info:
         ElementType("beam3243", law="rubber")
     assert info.value.key == "law"
     with pytest.raises(OptionError, match="cable2d has no continuum strain measure"):

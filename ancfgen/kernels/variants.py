@@ -48,6 +48,10 @@ class TermInfo:
     flops_interp: int
     flops_force: int
     flops_tangent: int
+    rule: str = "gauss"  # "cells": the points are the centres of equal cells (a path-dependent law's plastic term)
+    n_history: int = 0  # the state per point: the last n_history point parameters
+    update: tuple[str, ...] = ()  # what the term's update kernel returns per point (the state, then extras)
+    iterate: bool = False  # the state is re-evaluated after every Newton iteration (the thesis's update)
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> TermInfo:
@@ -55,7 +59,8 @@ class TermInfo:
         return cls(d["name"], tuple(tuple(q) for q in d["quantities"]),
                    tuple((tuple(m), tuple(float(x) for x in at)) for m, at in d["fixed"]), d["n_m"], d["n_q"],
                    d["n_p"], tuple(d["default_quadrature"]), d["ops_psi"], d["ops_grad"], d["ops_hess"],
-                   d["flops_interp"], d["flops_force"], d["flops_tangent"])
+                   d["flops_interp"], d["flops_force"], d["flops_tangent"], d.get("rule", "gauss"),
+                   d.get("n_history", 0), tuple(d.get("update", ())), bool(d.get("iterate", False)))
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sps
 
+from ancfgen.model.history import History
 from ancfgen.model.mesh import Mesh
 from ancfgen.model.rigid import RigidBody2D, RigidBody3D, SlidingCoordinate
 
@@ -53,6 +54,8 @@ class Assembly:
         self.kmap = np.ascontiguousarray(kmap, dtype=np.int32)
         self.nnz = len(pattern)
         self.pp = self.element.setup(self.dofs, self.e_ref, mesh.params)
+        # a path-dependent law's state at its points, in pp (ancfgen.model.history); None: path-independent
+        self.history = History.of(self.element, self.dofs, mesh.params, self.pp)
 
     @property
     def e_ref(self) -> np.ndarray:

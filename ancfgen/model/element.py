@@ -46,6 +46,14 @@ def gauss_rule(n: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
     return lo + (x + 1) * (hi - lo) / 2, w * (hi - lo) / 2
 
 
+def cell_rule(n: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """The centres and widths of n equal cells of [lo, hi] (the composite midpoint rule)."""
+    if n < 1:
+        raise ValueError(f"plastic cells need at least one cell per direction, got {n}")
+    width = (hi - lo) / n
+    return lo + width * (np.arange(n) + 0.5), np.full(n, width)
+
+
 def disk_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
     """Points (m, 2) and weights of a polar product rule on the disk of radius 1/2 about the origin (the
     circle inscribed in the parametric section [-1/2, 1/2]^2): n Gauss-Legendre radii on [0, 1/2] with the
@@ -74,6 +82,9 @@ class Term:
     points: np.ndarray  # (n_points, n_directions)
     weights: np.ndarray  # (n_points,)
     table: np.ndarray  # (n_points, n_rows, n_vectors): d^m N_a / dxi^m at the points, then the fixed rows
+    n_history: int = 0  # a path-dependent law's term: the state per point (the last point parameters)
+    update: tuple[str, ...] = ()  # what ElementType.update returns per point: the state, then extras
+    iterate: bool = False  # the state re-evaluated after every Newton iteration (the thesis's update)
 
 
 class ElementType:
@@ -171,7 +182,12 @@ class ElementType:
         if len(order) != ndir or not all(isinstance(n, int) and n >= 1 for n in order):
             raise ValueError(f"element {self.variant}: quadrature of term {t.name} must be "
                              f"{ndir} positive integer(s), got {order}")
-        if self.section == "circle":  # Gauss along x times the disk rule of the same degree as the square's
+        if t.rule == "cells":  # the centres of order[d] equal cells per direction (plastic cells: midpoint rule)
+            rules = [cell_rule(n, *self.info.domain[d]) for d, n in enumerate(order)]
+            grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")
+            points = np.stack([g.ravel() for g in grids], axis=1)
+            weights = cast(np.ndarray, prod(np.meshgrid(*[r[1] for r in rules], indexing="ij"))).ravel()
+        elif self.section == "circle":  # Gauss along x times the disk rule of the same degree as the square's
             points, weights = self._disk_grid(order[0], max(order[1:]))
         else:
             rules = [gauss_rule(n, *self.info.domain[d]) for d, n in enumerate(order)]
@@ -183,7 +199,7 @@ class ElementType:
             rows.append(np.repeat(self.basis_derivatives(np.array([at], float), multi), len(points), 0))
         table = np.stack(rows, axis=1)
         return Term(t.name, t.quantities, np.ascontiguousarray(points), np.ascontiguousarray(weights),
-                    np.ascontiguousarray(table))
+                    np.ascontiguousarray(table), t.n_history, t.update, t.iterate)
 
     def _disk_grid(self, n_x: int, n_section: int) -> tuple[np.ndarray, np.ndarray]:
         x, wx = gauss_rule(n_x, *self.info.domain[0])
@@ -252,6 +268,12 @@ class ElementType:
         for term, p in zip(self.terms[: self._kernel_terms], pp):
             args += [term.table, term.weights, p]
         self._eval(dofs, e, c, *args, rdofs, Q, kmap, Kv, energy)
+
+    def update(self, k: int, dofs: np.ndarray, e: np.ndarray, c: np.ndarray, pp: np.ndarray) -> np.ndarray:
+        """(n_el, n_points, len(terms[k] update)): the returned state and extras (TermInfo.update) at the points of
+        term k, a path-dependent law's, at the coordinates e and with the committed state in pp's last slots."""
+        term = self.terms[k]
+        return getattr(self.module, f"update_{self.flavor.id}_{term.name}")(dofs, e, c, term.table, pp)
 
     @property
     def rotation_component(self) -> int | None:

@@ -30,6 +30,8 @@ class Material:
     rho: float = 0.0
     law: str | None = None
     c01: float = 0.0  # Mooney-Rivlin's second constant (law mooney_rivlin: c10 = mu/2 - c01), Pa
+    sigma_y: float = 0.0  # yield stress (laws j2, j2_thesis), Pa
+    H_iso: float = 0.0  # linear isotropic hardening modulus (laws j2, j2_thesis; 0: perfectly plastic), Pa
 
 
 def material_problem(law: str | None, law_params: dict[str, tuple[str, ...]], material: Material
@@ -47,10 +49,15 @@ def material_problem(law: str | None, law_params: dict[str, tuple[str, ...]], ma
                       f"E / (3 (1 - 2 nu)) is finite only for nu < 0.5)")
     if material.rho < 0:
         return "rho", f"rho = {material.rho} must be >= 0"
+    own = law_params.get(law, ())
     for other, names in law_params.items():
         for name in names:
-            if other != law and getattr(material, name) != 0:
+            if other != law and name not in own and getattr(material, name) != 0:
                 return name, f"{name} = {getattr(material, name)} is a constant of the law {other}, not of {law}"
+    if "sigma_y" in own and not material.sigma_y > 0:
+        return "sigma_y", f"sigma_y = {material.sigma_y} must be > 0: the law {law} needs a yield stress"
+    if "H_iso" in own and material.H_iso < 0:
+        return "H_iso", f"H_iso = {material.H_iso} must be >= 0 (a softening law has no unique return)"
     if "c01" in law_params.get(law, ()):
         mu = material.E / (2 * (1 + material.nu))
         if not 0 <= material.c01 <= mu / 2:
@@ -139,6 +146,8 @@ def element_parameter(name: str, length: float, material: Material | None, secti
         "nu": lambda: material.nu,
         "rho": lambda: material.rho,
         "c01": lambda: material.c01,
+        "sigma_y": lambda: material.sigma_y,
+        "H_iso": lambda: material.H_iso,
         # geometrically exact beam: shear stiffness k_s G A (k_s: Section.shear_correction, Cowper's by
         # default) and rotary inertia per length rho I
         "GAs": lambda: section.shear_correction(material.nu) * material.E / (2 * (1 + material.nu)) * section.area,

@@ -162,7 +162,8 @@ def volume_mesh(element: ElementType, geometry: VolumeGeometry, n_x: int, n_y: i
     at = base[:, None, :] + local[None]
     conn = grid[at[..., 2], at[..., 1], at[..., 0]]
     values = {"L": geometry.sides[0] / n_x, "W": geometry.sides[1] / n_y, "H": geometry.sides[2] / n_z,
-              "E": material.E, "nu": material.nu, "rho": material.rho, "c01": material.c01}
+              "E": material.E, "nu": material.nu, "rho": material.rho, "c01": material.c01,
+              "sigma_y": material.sigma_y, "H_iso": material.H_iso}
     unknown = [q for q in element.params if q not in values]
     if unknown:
         raise ValueError(f"element {element.variant}: no volume rule for the parameters {unknown}")

@@ -195,6 +195,8 @@ def _newton(asm: Assembly, band: BandedPattern | None, loads: LoadSet, e0: np.nd
         if not _finite(delta):
             raise _Diverged("non-finite increment")
         e[free] += delta
+        if asm.history is not None and asm.history.iterates:  # the thesis's update of the plastic strains
+            asm.history.iterate(e)
         inc = float(np.max(np.abs(delta) / sizes)) if len(delta) else 0.0
         scale = math.sqrt(max(F @ F, Qi @ Qi))
         floor = 100 * EPS * math.sqrt(float((m := absmul(e[free])) @ m))
@@ -224,10 +226,14 @@ def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None 
         try:
             e_new, iters, res, inc = _newton(asm, band, loads, e, target, s, length_scale)
         except _Unreachable as why:
+            if asm.history is not None:
+                asm.history.restore()
             result.message = (f"stopped at load factor {lam:.6g}: step to {target:.6g}: {why}; "
                               f"the result is the last converged state")
             break
         except _Diverged as why:
+            if asm.history is not None:  # the cut step's trial states are discarded
+                asm.history.restore()
             result.rejected_steps += 1
             step /= 2
             if step < s.min_step:
@@ -239,6 +245,8 @@ def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None 
             continue
         result.newton_iterations += iters
         lam, e = target, e_new
+        if asm.history is not None:  # a path-dependent law: the converged step's state is committed
+            asm.history.commit(e)
         result.steps.append(StepRecord(lam, iters, res, inc))
         result.e, result.load_factor = e.copy(), lam
         if progress:

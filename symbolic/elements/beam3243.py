@@ -43,5 +43,7 @@ SPEC = ElementSpec(
     terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (5, 3, 3), continuum, "Psi(E) det J0"),),
     measures=("green",),
     default_law="svk",
+    history_term="continuum",  # J2 plasticity over plastic cells (symbolic/plasticity.py)
+    plastic_cells=(4, 8, 8),
     prebuilt=({}, {"law": "diagonal"}),  # the other laws compile on demand
 )

@@ -31,5 +31,7 @@ SPEC = ElementSpec(
     terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (3, 3, 3), continuum, "Psi(E) det J0"),),
     measures=("green",),
     default_law="svk",
+    history_term="continuum",
+    plastic_cells=(3, 3, 3),
     prebuilt=({},),  # St. Venant-Kirchhoff; the other laws compile on demand
 )

@@ -36,5 +36,7 @@ SPEC = ElementSpec(
     terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (4, 4, 4), continuum, "Psi(E) det J0"),),
     measures=("green",),
     default_law="svk",
+    history_term="continuum",
+    plastic_cells=(4, 4, 4),
     prebuilt=({},),  # St. Venant-Kirchhoff; the other laws compile on demand
 )

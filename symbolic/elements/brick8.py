@@ -32,5 +32,7 @@ SPEC = ElementSpec(
     terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 2, 2), continuum, "Psi(E) det J0"),),
     measures=("green",),
     default_law="svk",
+    history_term="continuum",
+    plastic_cells=(2, 2, 2),
     prebuilt=({},),  # St. Venant-Kirchhoff; the other laws compile on demand
 )

@@ -12,6 +12,10 @@ Measures:
             green and form U themselves, in closed form for a planar strain only (E_13 = E_23 = 0, biot.py), so
             only beam2d_full provides it (in plane strain; beam2d_linear needs a law quadratic in E)
 
+A path-dependent law (``history``: J2 plasticity, symbolic/plasticity.py) gives the elastic energy of the total
+strain as ``energy`` and the plastic part of a step's incremental potential as ``plastic(E, c, h)``, with the
+state h at the point; only variants with a ``history_term`` pair with it (ElementSpec).
+
 A law's ``energy(E, c, name)`` returns Psi per reference volume from the 3 x 3 strain and the element
 parameters ``c`` (SymPy symbols by name; the law reads ``params`` of them); ``name(expr)`` returns a symbol
 standing for ``expr`` (an element passes ``ctx.intermediate``: derive differentiates each once, by the chain rule),
@@ -47,6 +51,14 @@ class MaterialLaw:
     energy: Callable[..., sp.Expr]  # Psi(E, c, name=same), E 3 x 3 (module docstring)
     notes: str = ""
     own_params: tuple[tuple[str, str], ...] = ()  # (name, meaning) of parameters only this law reads
+    # path-dependent laws (symbolic/plasticity.py): the state at each point, the plastic part phi(E, c, h) of the
+    # step's incremental potential (integrated over plastic cells), the return map update(E, c, h) -> {new
+    # state, "plastic_work"}, and whether the state is re-evaluated after each Newton iteration (iterate: the
+    # thesis's update with an elastic tangent) or fixed over a step (the consistent return)
+    history: tuple[str, ...] = ()
+    plastic: Callable[..., sp.Expr] | None = None
+    update: Callable[..., dict[str, sp.Expr]] | None = None
+    iterate: bool = False
 
     def __post_init__(self) -> None:
         """ValueError for a measure not in MEASURES."""
@@ -71,6 +83,8 @@ def is_quadratic(name: str) -> bool:
     """Whether the law's Psi is a polynomial of degree <= 2 in the strain components (St. Venant-Kirchhoff
     type: closed plane-stress condensation, moduli read off its quadratic form)."""
     law = get_law(name)
+    if law.history:  # its plastic part is not (a max(f, 0)^2 term)
+        return False
     e = sp.symbols("e11 e12 e13 e22 e23 e33", real=True)
     if law.measure == "biot":  # a planar strain (biot.py)
         e = (e[0], e[1], sp.Integer(0), e[3], sp.Integer(0), e[5])
