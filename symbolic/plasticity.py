@@ -18,17 +18,21 @@ dgamma. Its Hessian is the consistent (algorithmic) tangent, so the pipeline der
 energy's; psi_inc is C1 (the Hessian jumps where f = 0). At a converged, committed state f <= 0 and psi_inc is
 the stored energy psi_e(E - E^p).
 
-Plastic cells (Publication II, eq. 2.40): the elastic energy psi_e(E) of the total strain is integrated by
-Gauss quadrature, the plastic part
+Plastic cells (Publication II): equal sub-volumes of an element with E^p constant in each, sampled at the cell's
+centre (the composite midpoint rule). The thesis (eq. 2.40) integrates the elastic energy of the total strain
+psi_e(E) by Gauss quadrature and only the plastic part, for the plastic strains of the last iteration,
 
-    phi(E; h) = psi_inc(E; h) - psi_e(E) = -E^p : D : E + psi_e(E^p) - <f>^2 / (2 (2 mu + 2 H / 3))
+    phi(E; E^p) = psi_e(E - E^p) - psi_e(E) = -E^p : D : E + psi_e(E^p)        (law j2_thesis)
 
-over equal sub-volumes (cells) with E^p constant in each, sampled at the cell's centre.
+over the cells. The consistent return cannot be split so: its -<f>^2 / (2 (2 mu + 2 H / 3)) cancels the
+deviatoric part of psi_e where a point is plastic, and integrated by another rule than psi_e it leaves
+deformation modes of negative stiffness (measured: a 27-node brick in bending diverges or turns backwards as
+soon as it yields). So the law j2 integrates the whole psi_inc(E; h_n) over the cells, its Gauss term vanishes.
 
 ``ramp(x)`` = max(x, 0) and ``step(x)`` its derivative (0 at x = 0) are SymPy functions that the C printer writes
-as ``fmax`` and a comparison (symbolic/emit.py). The deviator's norm is taken as sqrt(s : s + TINY): at s = 0 (a
-virgin point) the norm's derivatives stay finite where <f> = 0 multiplies them (TINY = 1e-300 Pa^2 changes no
-stress above 1e-150 Pa).
+as ``fmax`` and a comparison (symbolic/emit.py). The deviator's norm is taken as sqrt(s : s + (TINY sigma_y)^2):
+at s = 0 (a virgin point) the norm's derivatives, up to the cube of its inverse in the Hessian, stay finite where
+<f> = 0 multiplies them (TINY = 1e-30: no effect on a deviator above 1e-15 sigma_y, in any units).
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ import sympy as sp
 from .materials import same
 from .mechanics import lame
 
-TINY = sp.Float(1e-300)
+TINY = sp.Float(1e-30)
 HISTORY = ("Ep_11", "Ep_22", "Ep_33", "Ep_12", "Ep_13", "Ep_23", "alpha")  # per point: E^p (symmetric), alpha
 
 
@@ -85,7 +89,7 @@ def trial(E: sp.Matrix, c: dict[str, sp.Expr], h: dict[str, sp.Expr]) -> tuple[s
     Ee = E - plastic_strain(h)
     S = lam * Ee.trace() * sp.eye(3) + 2 * mu * Ee
     s = S - S.trace() / 3 * sp.eye(3)
-    size = sp.sqrt(sum(s[i, j] ** 2 for i in range(3) for j in range(3)) + TINY)
+    size = sp.sqrt(sum(s[i, j] ** 2 for i in range(3) for j in range(3)) + (TINY * c["sigma_y"]) ** 2)
     return s, size, size - sp.sqrt(sp.Rational(2, 3)) * (c["sigma_y"] + c["H_iso"] * h["alpha"])
 
 
@@ -96,18 +100,18 @@ def modulus(c: dict[str, sp.Expr]) -> sp.Expr:
 
 def plastic_part(E: sp.Matrix, c: dict[str, sp.Expr], h: dict[str, sp.Expr], consistent: bool,
                  name: Callable[[sp.Expr], sp.Expr] = same) -> sp.Expr:
-    """phi(E; h) = psi_e(E - E^p) - psi_e(E) - [<f>^2 / (2 (2 mu + 2 H / 3)): the consistent return only].
+    """What the cells integrate (module docstring): the consistent return's psi_inc(E; h) = psi_e(E - E^p) -
+    <f>^2 / (2 (2 mu + 2 H / 3)), or the thesis's phi(E; E^p) = psi_e(E - E^p) - psi_e(E).
     ``name``: the strain's entries and the trial's norm and f as named intermediates (symbolic.materials), so
     that the kernels differentiate a function of a few scalars."""
     E = sp.Matrix(3, 3, lambda i, j: name(E[min(i, j), max(i, j)]) if i <= j else 0)
     E = E + E.T - sp.diag(*[E[i, i] for i in range(3)])
     Ep = plastic_strain(h)
-    phi = elastic_energy(E - Ep, c) - elastic_energy(E, c)
-    if consistent:
-        _, size, f = trial(E, c, h)
-        f = name(f.xreplace({size: name(size)}))
-        phi -= ramp(f) ** 2 / (2 * modulus(c))
-    return phi
+    if not consistent:
+        return elastic_energy(E - Ep, c) - elastic_energy(E, c)
+    _, size, f = trial(E, c, h)
+    f = name(f.xreplace({size: name(size)}))
+    return elastic_energy(E - Ep, c) - ramp(f) ** 2 / (2 * modulus(c))
 
 
 def returned(E: sp.Matrix, c: dict[str, sp.Expr], h: dict[str, sp.Expr]) -> dict[str, sp.Expr]:

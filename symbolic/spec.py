@@ -226,7 +226,10 @@ class ElementSpec:
             if self.history_term:
                 h.update(repr((self.history_term, self.plastic_cells)).encode())
             for name in self.laws:
-                h.update(inspect.getsource(inspect.getmodule(get_law(name).energy)).encode())
+                law = get_law(name)
+                for f in (law.energy, law.plastic, law.update):  # a path-dependent law's too (plasticity.py)
+                    if f is not None:
+                        h.update(inspect.getsource(inspect.getmodule(f)).encode())
         for term in self.terms:
             h.update(repr((term.name, term.quantities, term.fixed, term.quadrature)).encode())
             h.update(inspect.getsource(inspect.getmodule(term.density)).encode())

@@ -272,16 +272,24 @@ def _face(mesh: VolumeMesh, face: str, n: int) -> tuple[np.ndarray, np.ndarray, 
     return elements, S, dA, normal
 
 
-def face_load(mesh: VolumeMesh, face: str, traction: Sequence[float] | None = None, pressure: float = 0.0,
-              n: int = 4) -> np.ndarray:
-    """The global load vector of a dead load on ``face``: a traction (force per reference area, fixed direction)
-    and/or a pressure p (force per reference area against the reference outward normal: p > 0 pushes in),
-    f_a = int S_a (t - p n) dA over the interpolated reference face (n x n Gauss points per element face)."""
+def face_load(mesh: VolumeMesh, face: str, traction: Sequence[float] | Callable[[np.ndarray], np.ndarray] | None = None,
+              pressure: float = 0.0, n: int = 4) -> np.ndarray:
+    """The global load vector of a dead load on ``face``: a traction (force per reference area, fixed direction;
+    a vector, or a function of the reference positions (m, 3) -> (m, 3): a field, e.g. the linear stress of a
+    bending moment) and/or a pressure p (force per reference area against the reference outward normal: p > 0
+    pushes in), f_a = int S_a (t - p n) dA over the interpolated reference face (n x n Gauss points per element
+    face)."""
     elements, S, dA, normal = _face(mesh, face, n)
-    t = np.zeros(3) if traction is None else np.asarray(traction, float)
-    if t.shape != (3,):
-        raise ValueError(f"face load on {face}: a traction is [tx, ty, tz], got {traction!r}")
-    density = t[None, None, :] - pressure * normal  # (n_el, n^2, 3)
+    if callable(traction):
+        # the reference positions at the points: r = sum_a S_a e_a over every nodal vector (the kernels' scaling)
+        at = np.einsum("epa,eai->epi", S, mesh.e_ref[mesh.dofs[elements]].reshape(len(elements), -1, 3))
+        t = np.asarray(traction(at.reshape(-1, 3)), float).reshape(at.shape)
+    else:
+        t = np.zeros(3) if traction is None else np.asarray(traction, float)
+        if t.shape != (3,):
+            raise ValueError(f"face load on {face}: a traction is [tx, ty, tz], got {traction!r}")
+        t = np.broadcast_to(t, normal.shape)
+    density = t - pressure * normal  # (n_el, n^2, 3)
     fe = np.einsum("ep,epa,epi->eai", dA, S, density)
     f = np.zeros(mesh.n_dof)
     np.add.at(f, mesh.dofs[elements].ravel(), fe.reshape(-1))

@@ -93,10 +93,10 @@ class StaticStatistics(TypedDict):
 
 @dataclass
 class StaticResult:
-    """The last converged state of a load-stepped solve and its steps; ``converged``: load factor 1 reached."""
+    """The last converged state of a load-stepped solve and its steps; ``converged``: the end load factor reached."""
 
     e: np.ndarray  # last converged coordinates (all DOFs)
-    load_factor: float  # reached load factor (1.0 when converged)
+    load_factor: float  # reached load factor (the end factor, 1.0 by default, when converged)
     converged: bool
     message: str
     steps: list[StepRecord] = field(default_factory=list)
@@ -212,17 +212,23 @@ def _newton(asm: Assembly, band: BandedPattern | None, loads: LoadSet, e0: np.nd
 
 
 def solve_static(asm: Assembly, loads: LoadSet, settings: StaticSettings | None = None,
-                 e0: np.ndarray | None = None, length_scale: float = 1.0, progress=None) -> StaticResult:
-    """Load-stepped Newton from e0 (default: the reference configuration) to load factor 1."""
+                 e0: np.ndarray | None = None, length_scale: float = 1.0, progress=None,
+                 factors: tuple[float, float] = (0.0, 1.0)) -> StaticResult:
+    """Load-stepped Newton from e0 (default: the reference configuration), the load factor from ``factors[0]``
+    to ``factors[1]`` (default 0 to 1; e.g. (1, 0) unloads a path-dependent model from its loaded state e0)."""
     s = settings or StaticSettings()
     s.validate()
     t0 = time.perf_counter()
     e = (asm.e_ref if e0 is None else np.asarray(e0, float)).copy()
-    result = StaticResult(e.copy(), 0.0, False, "")
-    lam, step = 0.0, s.initial_step
+    start, end = (float(f) for f in factors)
+    if start == end:
+        raise ValueError(f"solve_static: the load factor must change, got factors = {factors}")
+    sign = 1.0 if end > start else -1.0
+    result = StaticResult(e.copy(), start, False, "")
+    lam, step = start, s.initial_step
     band = BandedPattern.of(asm.n_free, asm.indptr, asm.indices)  # the tangent's band storage, or None
-    while lam < 1.0:
-        target = min(1.0, lam + step)
+    while sign * (end - lam) > 0:
+        target = end if abs(end - lam) <= step else lam + sign * step
         try:
             e_new, iters, res, inc = _newton(asm, band, loads, e, target, s, length_scale)
         except _Unreachable as why:
