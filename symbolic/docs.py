@@ -21,7 +21,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from . import derive, elements
+from . import derive, elements, plasticity
 from .elements import VARIANTS, get_spec
 from .materials import get_law, is_quadratic
 from .mechanics import HYPOTHESES, embed, green_strain, norm, planar_energy
@@ -270,6 +270,42 @@ def _invariants(E: sp.Matrix) -> Callable[[sp.Expr], sp.Expr]:
     return lambda expr: known.get(sp.expand(expr), expr)
 
 
+def _plastic_law_lines(name: str, law, c: dict) -> list[str]:
+    """A path-dependent law (symbolic/plasticity.py): its Gauss-point energy of the total strain and what its
+    plastic cells integrate, written in Psi_svk and the trial's f, each checked against the law's own at
+    rational points (the yield function taken as a free symbol there)."""
+    E3 = _strain_symbols(3)[1]
+    h = {n: sp.Symbol(f"h_{k}") for k, n in enumerate(law.history)}
+    Ep = plasticity.plastic_strain(h)
+    f = sp.Symbol("f")
+    psi = lambda strain: plasticity.elastic_energy(strain, c)
+    cells = law.plastic(E3, c, h)
+    ramps = [r for r in cells.atoms(sp.Function) if isinstance(r, plasticity.ramp)]
+    cells = cells.xreplace({r: f for r in ramps})  # <f> as f: the ramp of the plastic branch
+    if ramps:  # the consistent return
+        shown = psi(E3 - Ep) - f**2 / (2 * plasticity.modulus(c))
+        text = (r"\Psi_{\mathrm{svk}}(\mathbf{E} - \mathbf{E}^p) - \frac{\langle f \rangle^2}"
+                r"{2 (2 \mu + \tfrac{2}{3} H_{iso})}")
+    else:  # the thesis's split
+        shown = psi(E3 - Ep) - psi(E3)
+        text = r"\Psi_{\mathrm{svk}}(\mathbf{E} - \mathbf{E}^p) - \Psi_{\mathrm{svk}}(\mathbf{E})"
+    _check_equal(cells, shown)
+    gauss = law.energy(E3, c)
+    _check_equal(gauss, gauss if gauss == 0 else psi(E3))
+    intro = (r"  Path-dependent, a state per plastic cell ($\mathbf{E}^p$, $\alpha$): the Gauss points integrate "
+             r"$\Psi$, the cells (term `plastic`) $\phi$, with the trial stress $S^{tr} = D : (\mathbf{E} - "
+             r"\mathbf{E}^p)$ and $f = \lVert \mathrm{dev}\, S^{tr} \rVert - \sqrt{2/3}\, (\sigma_y + H_{iso} "
+             r"\alpha)$, $\langle f \rangle = \max(f, 0)$ (`symbolic/plasticity.py`):")
+    gauss_text = r"0" if gauss == 0 else r"\Psi_{\mathrm{svk}}(\mathbf{E})"
+    return [intro, "", *_math(rf"\Psi_{{\mathrm{{{_tex_name(name)}}}}} &= {gauss_text}",
+                              rf"\phi_{{\mathrm{{{_tex_name(name)}}}}} &= {text}")]
+
+
+def _tex_name(name: str) -> str:
+    """A law's name inside mathrm (its underscores escaped)."""
+    return name.replace("_", r"\_")
+
+
 def _laws_section(spec: ElementSpec) -> list[str]:
     """Each law the variant pairs with (symbolic/materials), as the energy of its measure; for a planar
     variant under each hypothesis (mechanics.planar_energy; plane stress only for a law quadratic in E); a
@@ -283,7 +319,9 @@ def _laws_section(spec: ElementSpec) -> list[str]:
     for name in spec.laws:
         law = get_law(name)
         lines += [f"- `{name}`: {law.title} ({law.reference})", ""]
-        if spec.dim == 3:
+        if spec.dim == 3 and law.history:
+            lines += _plastic_law_lines(name, law, c)
+        elif spec.dim == 3:
             E3 = _strain_symbols(3)[1]
             lines += _math(rf"\Psi_{{\mathrm{{{name}}}}} &= {_tex(law.energy(E3, c, _invariants(E3)))}")
         else:

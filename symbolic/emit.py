@@ -280,6 +280,8 @@ def render_element(ir: ElementIR, rules: dict[str, dict] | None = None) -> dict[
         **({"law_conditions": [{"options": dict(sub), "laws": list(names)} for sub, names in ir.law_conditions]}
            if ir.law_conditions else {}),
         **({"law_params": {k: list(v) for k, v in ir.law_params}} if ir.law_params else {}),
+        **({"plastic_laws": [n for n in ir.laws if get_law(n).history]} if any(get_law(n).history for n in ir.laws)
+           else {}),
         "shape_coefficients": [[str(c) for c in row] for row in ir.shape_coefficients],
         "flavors": [
             {"id": f["id"], "options": f["options"], **({"law": fir.law} if fir.law else {}),

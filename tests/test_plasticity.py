@@ -15,20 +15,33 @@ here.
    -0.47 % at M = 1.4 M_e on 1 x 1 x 2, 1 x 1 x 4, 2 x 1 x 8 elements with 3 x 3 x 8 cells each).
 3. The consistent return converges quadratically, the thesis's per-iteration update linearly: Newton iterations.
 4. The tangent of a plastic state (fixed committed history) is the derivative of the forces (Taylor, slope 2).
+5. Scenes: the plastic cantilever yields at the clamp only and its state reads back (a restart); a dynamic run's
+   energy balance with the plastic work closes as the step falls.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import json
+import tempfile
+import tomllib
+from pathlib import Path
+
 import numpy as np
 import pytest
 
+from ancfgen.cli import main
 from ancfgen.kernels.variants import OptionError
 from ancfgen.model import volume
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material
+from ancfgen.scene import Scene
+from ancfgen.scene.build import Model
+from ancfgen.scene.schema import DynamicAnalysis, FaceLoad
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study.run import run_scene
 
 E_MOD, NU, SIGMA_Y = 2.0e11, 0.3, 2.5e8
 ONE_STEP = StaticSettings(initial_step=1.0, max_step=1.0)
@@ -178,3 +191,67 @@ def test_bad_plastic_input_is_an_error_naming_the_key():
     with pytest.raises(ValueError, match="sigma_y = 1.0 is a constant of the law j2"):
         volume.volume_mesh(ElementType("brick8"), volume.box(1.0, 1.0, 1.0), 1, 1, 1,
                            Material(E_MOD, NU, 1.0, sigma_y=1.0))
+
+
+SCENES = Path(__file__).resolve().parents[1] / "scenes"
+
+
+def test_the_plastic_cantilever_scene_yields_at_the_root_and_writes_its_state(tmp_path):
+    """scenes/plastic_cantilever.toml (P = 1.35 P_e): the plastic cells are in the elements near the clamp only,
+    and history.npz reads back into a fresh model (a restart) with the same state."""
+    assert main(["run", str(SCENES / "plastic_cantilever.toml"), "--out", str(tmp_path)]) == 0
+    result = json.loads((tmp_path / "results.json").read_text())
+    plastic = result["plasticity"]
+    assert plastic["plastic_points"] > 0 and plastic["plastic_work"] > 0
+    model = Model.from_scene(Scene.from_toml(SCENES / "plastic_cantilever.toml"))
+    history = model.assembly.history
+    history.load(tmp_path / "history.npz")
+    # the outer fibres yield where the moment P (L - x) exceeds M_e, x < L (1 - 1 / 1.35) = 0.26 L: in the
+    # elements at the clamp, none from x = 0.375 L on (elements of 0.125 L)
+    n_x = model.scene.elements[0]
+    column = np.arange(model.mesh.n_elements) % n_x
+    yielded = history.plastic_points().any(axis=1)
+    assert yielded[column == 0].all() and not yielded[column >= 3].any()
+    assert history.plastic_work == pytest.approx(plastic["plastic_work"], rel=1e-15)
+    with pytest.raises(ValueError, match="a saved state of"):
+        Model.from_scene(_with(SCENES / "plastic_cantilever.toml", {"mesh": {"elements": [4, 1, 2]}})
+                         ).assembly.history.load(tmp_path / "history.npz")
+
+
+def _with(path: Path, changes: dict) -> Scene:
+    data = tomllib.loads(path.read_text())
+    for table, values in changes.items():
+        data[table] = {**data.get(table, {}), **values}
+    return Scene.from_dict(data, source=str(path))
+
+
+def _dynamic(h: float, law: str = "j2") -> np.ndarray:
+    """A clamped bar of 27-node bricks under a suddenly applied tip traction of 1.15 P_e, 20 ms (the columns of
+    its timeseries.csv)."""
+    scene = _with(SCENES / "plastic_cantilever.toml", {
+        "mesh": {"elements": [4, 1, 1]}, "element": {"quadrature": {"plastic": [3, 3, 4]}},
+        "material": {"rho": 7800.0, "law": law}, "output": {"plot": False}})
+    data = dataclasses.replace(scene, loads=(FaceLoad("x1", (0.0, 0.0, 4.0e6)),), sensors=(),
+                               solver=DynamicAnalysis(t_end=0.02, h=h, rho_inf=1.0))
+    out = Path(tempfile.mkdtemp())
+    run_scene(data, out)
+    rows = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    return {name: rows[:, i] for i, name in enumerate(header)}
+
+
+def test_a_dynamic_plastic_run_closes_its_energy_balance_as_the_step_falls():
+    """E_kin + E_strain (stored) + D_plastic - W_loads: its largest change over the run, relative to the work
+    done, falls with h (measured 1.9e-4, 6.8e-5 at h = 1e-4, 5e-5 s) while the plastic work stays about a third
+    of it."""
+    errors = []
+    for h in (1e-4, 5e-5):
+        col = _dynamic(h)
+        errors.append(np.abs(col["E_total"] - col["E_total"][0]).max() / col["W_loads"][-1])
+        assert 0.2 < col["D_plastic"][-1] / col["W_loads"][-1] < 0.5
+    assert errors[1] < errors[0] / 2 and errors[1] < 1e-4, errors
+
+
+def test_the_thesis_update_is_refused_in_dynamics():
+    with pytest.raises(ValueError, match="j2_thesis"):
+        _dynamic(1e-4, law="j2_thesis")

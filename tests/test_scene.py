@@ -286,7 +286,7 @@ def test_dynamic_run_writes_time_series_paraview_and_plots(tmp_path):
     header, rows = _rows(out / "timeseries.csv")
     assert header == ["step", "t", "h", "iterations", "tip.x", "tip.y", "tip.vx", "tip.vy", "middle.x",
                       "middle.y", "middle.vx", "middle.vy", "E_kin", "E_strain", "V_gravity", "W_loads",
-                      "W_joints", "W_damping", "E_total", "violation"]
+                      "W_joints", "W_damping", "D_plastic", "E_total", "violation"]
     col = {name: rows[:, i] for i, name in enumerate(header)}
     np.testing.assert_array_equal(col["step"], [*range(0, 201, 10), 205])  # every 10 steps, and the last
     np.testing.assert_allclose(col["t"], col["step"] * 1e-3, rtol=1e-9)

@@ -147,6 +147,7 @@ class VariantInfo:
     law_conditions: tuple[tuple[dict[str, str], tuple[str, ...]], ...] = ()
     law_params: dict[str, tuple[str, ...]] = field(default_factory=dict)  # law -> the parameters only it reads
     node_positions: tuple[tuple[float, ...], ...] = ()  # parametric position of each node
+    plastic_laws: tuple[str, ...] = ()  # its laws with a state at points: their flavors add the term "plastic"
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> VariantInfo:
@@ -167,7 +168,8 @@ class VariantInfo:
             flavors=tuple(FlavorInfo.from_json(f) for f in d["flavors"]),
             law_conditions=tuple((dict(c["options"]), tuple(c["laws"])) for c in d.get("law_conditions", ())),
             law_params={k: tuple(v) for k, v in d.get("law_params", {}).items()},
-            node_positions=tuple(tuple(float(Fraction(x)) for x in node) for node in d.get("nodes", ())))
+            node_positions=tuple(tuple(float(Fraction(x)) for x in node) for node in d.get("nodes", ())),
+            plastic_laws=tuple(d.get("plastic_laws", ())))
 
     @property
     def n_components(self) -> int:
@@ -225,10 +227,12 @@ class VariantInfo:
         """The flavor of exactly these (completed) options and law in this module, or None (not prebuilt)."""
         return next((f for f in self.flavors if f.options == options and f.law == law), None)
 
-    def term_names(self) -> dict[str, int]:
+    def term_names(self, law: str | None = None) -> dict[str, int]:
         """Every term of the prebuilt flavors -> its number of quadrature directions (a flavor that is not
-        prebuilt has its terms among these: a term whose density vanishes is dropped, never added)."""
-        return {t.name: len(self.directions) for f in self.flavors for t in f.terms}
+        prebuilt has its terms among these: a term whose density vanishes is dropped; a path-dependent ``law``,
+        one of ``plastic_laws``, adds the term "plastic", its cells)."""
+        names = {t.name: len(self.directions) for f in self.flavors for t in f.terms}
+        return names | ({"plastic": len(self.directions)} if law in self.plastic_laws else {})
 
 
 def available_variants() -> list[str]:

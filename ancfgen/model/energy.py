@@ -8,7 +8,12 @@ written (``EnergyAccount.energies``).
     W_joints  = the work of the joints' reaction forces -G^T lambda (the power a rheonomic joint puts in; zero
                 for a fixed joint),
     W_damping = the work of the Rayleigh damping forces -D v (<= 0), D = alpha M + beta K_0,
-    E_total   = E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping
+    D_plastic = the plastic work of a path-dependent law's committed steps (ancfgen.model.history; 0 otherwise),
+    E_total   = E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping + D_plastic
+
+With a path-dependent law, E_strain is the step's incremental potential: at a committed state the stored
+energy, at a state not yet committed the stored energy plus the step's plastic work (symbolic/plasticity.py), so
+E_strain + D_plastic is the same either side of the commit.
 
 E_total is the kinetic plus strain energy minus the work of every force other than the elastic ones since
 t = 0: constant for the exact solution, so its change is the integrator's energy error. The work of the
@@ -32,7 +37,7 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import Constraints
 from ancfgen.model.loads import LoadSet
 
-COLUMNS = ("E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "E_total")
+COLUMNS = ("E_kin", "E_strain", "V_gravity", "W_loads", "W_joints", "W_damping", "D_plastic", "E_total")
 
 
 @dataclass(frozen=True)
@@ -46,11 +51,14 @@ class Energies:
     W_joints: float
     W_damping: float
     violation: float
+    D_plastic: float = 0.0
 
     @property
     def E_total(self) -> float:
-        """E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping (constant when the account balances)."""
-        return self.E_kin + self.E_strain + self.V_gravity - self.W_loads - self.W_joints - self.W_damping
+        """E_kin + E_strain + V_gravity - W_loads - W_joints - W_damping + D_plastic (constant when the account
+        balances)."""
+        return (self.E_kin + self.E_strain + self.V_gravity - self.W_loads - self.W_joints - self.W_damping
+                + self.D_plastic)
 
     def values(self) -> tuple[float, ...]:
         """In the order of COLUMNS."""
@@ -141,4 +149,5 @@ class EnergyAccount:
         return Energies(E_kin=0.5 * float(v @ (self.M @ v)), E_strain=self.assembly.strain_energy(q),
                         V_gravity=0.0 - float(self.loads.gravity @ dq),  # (0.0 -: no -0.0 in the file)
                         W_loads=float(self.f_constant @ dq) + w_variable, W_joints=w_joints,
-                        W_damping=w_damping, violation=g_max)
+                        W_damping=w_damping, violation=g_max,
+                        D_plastic=history.plastic_work if (history := self.assembly.history) is not None else 0.0)

@@ -11,11 +11,13 @@ committed h_n (its Hessian: the consistent tangent); the solver calls
   kernels then see the state returned from h_n at the current e, with the elastic tangent;
 - ``restore()`` when a step is cut: the kernels see h_n again.
 
-Nothing is written during a force evaluation. ``state`` and ``load`` save and read the committed state (results,
-restarts).
+Nothing is written during a force evaluation. ``save`` and ``load`` write and read the committed state (the
+results' history.npz; a restart).
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -79,16 +81,17 @@ class History:
         """(n_el, n_points) bool: the points whose committed equivalent plastic strain exceeds ``tol``."""
         return self.committed[..., self.names.index("alpha")] > tol
 
-    def state(self) -> dict[str, object]:
-        """The committed state for results.json: names, shape and values, and the plastic work so far."""
-        return {"names": list(self.names), "shape": list(self.committed.shape), "plastic_work": self.plastic_work,
-                "values": self.committed.ravel().tolist()}
+    def save(self, path: Path) -> None:
+        """The committed state (n_el, n_points, n) with its names and the plastic work so far, as .npz."""
+        np.savez(path, state=self.committed, names=np.array(self.names), plastic_work=self.plastic_work)
 
-    def load(self, saved: dict) -> None:
-        """Continue from a saved ``state`` (a restart); ValueError when it is not this history's."""
-        if list(saved.get("names", [])) != list(self.names) or list(saved.get("shape", [])) != list(self.committed.shape):
-            raise ValueError(f"history: saved state has names {saved.get('names')} and shape {saved.get('shape')}, "
-                             f"this model's {list(self.names)} and {list(self.committed.shape)}")
-        self.committed = np.asarray(saved["values"], float).reshape(self.committed.shape)
+    def load(self, path: Path) -> None:
+        """Continue from a ``save``d state (a restart); ValueError when it is not this history's."""
+        with np.load(path) as saved:
+            names, state = [str(n) for n in saved["names"]], saved["state"]
+            if names != list(self.names) or state.shape != self.committed.shape:
+                raise ValueError(f"{path}: a saved state of {names}, shape {list(state.shape)}; this model's is "
+                                 f"{list(self.names)}, shape {list(self.committed.shape)}")
+            self.committed = np.ascontiguousarray(state, dtype=float)
+            self.plastic_work = float(saved["plastic_work"])
         self.pp[..., -self.n:] = self.committed
-        self.plastic_work = float(saved.get("plastic_work", 0.0))

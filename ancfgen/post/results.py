@@ -104,6 +104,19 @@ def common(model: Model) -> dict[str, Any]:
     }
 
 
+def plasticity(model: Model, out_dir: Path) -> dict[str, Any] | None:
+    """results.json ``plasticity`` of a path-dependent law (ancfgen.model.history), with its committed state
+    written to history.npz; None otherwise."""
+    history = model.assembly.history
+    if history is None:
+        return None
+    history.save(out_dir / "history.npz")
+    plastic = history.plastic_points()
+    return {"plastic_work": history.plastic_work, "plastic_points": int(plastic.sum()), "points": plastic.size,
+            "plastic_elements": int(plastic.any(axis=1).sum()), "state": "history.npz",
+            "state_names": list(history.names)}
+
+
 def coordinates(model: Model, e: np.ndarray) -> dict[str, Any]:
     """Nodal values of a global vector, ``values[node][vector][component]``."""
     return {"layout": "(node, nodal vector, component)", "node_vectors": model.element.node_vectors,
@@ -143,6 +156,8 @@ def stresses(model: Model, e: np.ndarray) -> dict[str, Any] | None:
 
     if model.mesh.n_elements == 0 or isinstance(model.mesh, SurfaceMesh | VolumeMesh):  # strains in the .vtu
         return None
+    if model.assembly.history is not None:  # the recovery's stresses are elastic; a plastic state has its own
+        return None
     section, material = model.scene.section, model.scene.material
     assert isinstance(section, Section)  # a beam's
     if material is None:  # a section of stiffnesses: no depth, no modulus
@@ -173,6 +188,9 @@ def write_static(model: Model, result: StaticResult, record: Record, setup: floa
     largest = stresses(model, result.e)
     if largest is not None:
         data["stresses"] = largest
+    plastic = plasticity(model, out_dir)
+    if plastic is not None:
+        data["plasticity"] = plastic
     if isinstance(model.mesh, SurfaceMesh):
         points, quads, arrays = vtu_arrays(model, result.e)
         write_vtu(out_dir / "surface.vtu", points, arrays, quads)
@@ -231,6 +249,9 @@ def write_dynamic(model: Model, result: DynamicResult | None, series: TimeSeries
         "files": {"timeseries": "timeseries.csv", "rows": len(series.rows),
                   "paraview": "timeseries.pvd" if series.frames else None, "frames": len(series.frames)},
     }
+    plastic = plasticity(model, out_dir)
+    if plastic is not None:
+        data["plasticity"] = plastic
     record.data |= data
     if stopped is not None:
         record.stop(stopped)

@@ -476,7 +476,8 @@ step; each row is flushed when written. Columns (SI units):
 | `W_loads` | work of the other applied loads since t = 0 (J) |
 | `W_joints` | work of the joints' reaction forces −G^T λ since t = 0 (J): the energy a rheonomic joint puts in; about 0 for fixed joints |
 | `W_damping` | work of the Rayleigh damping forces −D v since t = 0 (J, <= 0; 0 without damping) |
-| `E_total` | E_kin + E_strain + V_gravity − W_loads − W_joints − W_damping: kinetic plus strain energy minus the work of all non-elastic forces; constant for the exact solution, so its change is the integrator's energy error (numerical dissipation for rho_inf < 1) |
+| `D_plastic` | plastic work of the committed steps of a plastic law (`j2`) since t = 0 (J; 0 for elastic laws); E_strain is then the stored energy |
+| `E_total` | E_kin + E_strain + V_gravity − W_loads − W_joints − W_damping + D_plastic: kinetic plus strain energy minus the work of all non-elastic forces; constant for the exact solution, so its change is the integrator's energy error (numerical dissipation for rho_inf < 1) |
 | `violation` | max \\|g(q, t)\\| over the joints' constraint rows (m for positions) |
 
 The energies are kept by `ancfgen.model.energy.EnergyAccount`. The work of constant forces is f · (q − q_0),

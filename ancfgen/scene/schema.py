@@ -568,6 +568,13 @@ MATERIAL = Table("material", (
         closed=("low",)),
     Key("c01", NUMBER, "Mooney-Rivlin's second constant (law `mooney_rivlin` only: c10 = mu/2 - c01, "
                        "mu = E / (2 (1 + nu)), 0 <= c01 <= mu/2)", 0.0, "Pa", low=0, closed=("low",)),
+    Key("sigma_y", NUMBER, "the yield stress of the plastic laws `j2` (radial return, consistent tangent) and "
+                           "`j2_thesis` (the thesis's update of the plastic strains after every Newton iteration; "
+                           "static only); J2 in the Green strain with St. Venant-Kirchhoff elasticity, over "
+                           "plastic cells: `[element] quadrature = { plastic = [n_x, n_y, n_z] }` cells per element",
+        0.0, "Pa", low=0, closed=("low",)),
+    Key("H_iso", NUMBER, "the linear isotropic hardening modulus of the plastic laws (0: perfectly plastic)", 0.0,
+        "Pa", low=0, closed=("low",)),
     Key("law", STRING, "the material law of a continuum variant (its `laws` below; docs/elements/<variant>.md "
                        "shows each): an energy density of the variant's strain measure", None),
 ), "the material: elastic constants, density and the law (continuum variants)", record=Material)
@@ -1179,7 +1186,7 @@ class Scene:
         flavor = info.flavor(chosen, law)
         # a flavor (options and law) that is not prebuilt is compiled on demand (ancfgen.kernels.cache) when the element is
         # made; its terms are among those of the prebuilt flavors (a term whose density vanishes is dropped)
-        terms = ({t.name: len(info.directions) for t in flavor.terms} if flavor is not None else info.term_names())
+        terms = ({t.name: len(info.directions) for t in flavor.terms} if flavor is not None else info.term_names(law))
         for key, value in ch.quadrature.items():
             if key not in terms:
                 checks.fail(f"element.quadrature.{key}", f"unknown term; terms of {info.name}: {list(terms)}")

@@ -283,9 +283,9 @@ class EnergyMonitor:
 
     @staticmethod
     def in_play(e: Energies) -> float:
-        """E_kin + E_strain + |V_gravity| + |W_loads| + |W_joints| + |W_damping| (J)."""
+        """E_kin + E_strain + |V_gravity| + |W_loads| + |W_joints| + |W_damping| + D_plastic (J)."""
         return (e.E_kin + abs(e.E_strain) + abs(e.V_gravity) + abs(e.W_loads) + abs(e.W_joints)
-                + abs(e.W_damping))
+                + abs(e.W_damping) + e.D_plastic)
 
     def start(self, st: State) -> None:
         """Book the initial state: H(0) and S(0)."""
@@ -714,7 +714,11 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
     spatial_moments = loads is not None and bool(loads.spatial_moments)  # no compiled kernel for them yet
-    use_compiled = s.compiled and not spatial_moments
+    history = asm.history  # a path-dependent law: its state committed after every accepted step
+    if history is not None and history.iterates:
+        raise ValueError("dynamics: the law's per-iteration update of the plastic strains (j2_thesis) is the static "
+                         "solver's; integrate with the consistent return (law j2)")
+    use_compiled = s.compiled and not spatial_moments and history is None
     compiled = CompiledStepper(integ) if use_compiled else None
 
     def advance(st: State, h: float) -> tuple[State, int]:
@@ -733,7 +737,8 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
 
     st = integ.initial_state(q0, v0)
     reason = ("" if use_compiled else "spatial nodal moments have no compiled kernel: the Python step"
-              if spatial_moments else "compiled = false: the Python reference step was asked for")
+              if spatial_moments else "a path-dependent law commits its state between steps: the Python step"
+              if history is not None else "compiled = false: the Python reference step was asked for")
     result = DynamicResult(False, "", st, compiled_step=use_compiled, python_step_reason=reason)
     monitor = None
     if s.energy_tolerance is not None or account is not None:
@@ -803,6 +808,8 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         integ.full_newton = False
         if abs(new.t - s.t_end) < 1e-9 * h_step:
             new.t = s.t_end
+        if history is not None:  # the accepted step's state (the kernels read it from the next step on)
+            history.commit(new.q)
         st = new
         if not control:
             h_smallest = min(h_smallest, h)  # the step h, not the last one shortened to land on t_end
