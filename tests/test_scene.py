@@ -480,6 +480,6 @@ def test_the_material_law_is_chosen_in_the_scene(tmp_path):
     for law in ("svk", "diagonal"):
         scene = Scene.from_dict(_with("material.law", law, data), source="s.toml")
         assert Model.from_scene(scene).element.law == law
-    with pytest.raises(SceneError, match=r"s.toml: \[material.law\] 'rubber' is not one of \['svk', 'diagonal', 'mooney_rivlin', "
-                                         r"'neo_hookean'\]"):
+    with pytest.raises(SceneError, match=r"s.toml: \[material.law\] 'rubber' is not one of \['svk', 'diagonal', 'j2', "
+                                         r"'j2_thesis', 'mooney_rivlin', 'neo_hookean'\]"):
         Scene.from_dict(_with("material.law", "rubber", data), source="s.toml")

@@ -238,7 +238,7 @@ ANNULUS = _with(_with(NAVIER, "geometry", {"kind": "annulus", "inner": 0.5, "out
     (NAVIER, "mesh.elements", [8], "[mesh.elements]", "two integers"),
     (NAVIER, "mesh.elements", [8, 0], "[mesh.elements]", ">= 1"),
     (NAVIER, "mesh.elements", [8, 2.5], "[mesh.elements]", "two integers"),
-    (NAVIER, "mesh.elements", [1, 2, 3], "[mesh.elements]", "two integers"),
+    (NAVIER, "mesh.elements", [1, 2, 3], "[mesh.elements]", "along x and y, [n_x, n_y]"),
     (CANTILEVER, "mesh.elements", [8, 2], "[mesh.elements]", "cable2d is a beam"),
     (_with(FULL_CYLINDER, "mesh.elements", [2, 2]), "load", [], "[mesh.elements]", "n_x >= 3"),
     (FULL_CYLINDER, "support", [{"edge": "x0", "kind": "clamp"}], "[support[0].edge]",
