@@ -37,7 +37,41 @@ def mid_edges() -> tuple[tuple[sp.Rational, ...], ...]:
     return tuple(tuple((a + b) / 2 for a, b in zip(CORNERS[i], CORNERS[j])) for i, j in EDGES)
 
 
+VOLUMETRIC = ("full", "reduced")  # option volumetric: the bulk part at the Gauss points, or one point fewer
+
+
+def _named(ctx):
+    """ctx.intermediate, once per expression: the law's energy and its volumetric part share their invariants
+    (so that their difference cancels exactly)."""
+    seen: dict = {}
+
+    def name(expr):
+        if expr not in seen:
+            seen[expr] = ctx.intermediate(expr)
+        return seen[expr]
+    return name
+
+
+def _split(ctx) -> bool:
+    """Whether this flavor integrates the law's volumetric part separately (option volumetric = reduced)."""
+    return ctx.options.get("volumetric") == "reduced" and getattr(ctx.law, "volumetric", None) is not None
+
+
 def continuum(ctx) -> sp.Expr:
-    """Psi(E) det J0 of the 3D continuum (module docstring)."""
+    """Psi(E) det J0 of the 3D continuum (module docstring); with volumetric = reduced, Psi less its volumetric
+    part (selective reduced integration: the part of the bulk modulus on one Gauss point fewer per direction,
+    term ``volumetric``)."""
     F, p_det = deformation_gradient(ctx, ("r_x", "r_y", "r_z"))
-    return ctx.law.energy(green_strain(F), ctx.c, ctx.intermediate) * p_det
+    E, name = green_strain(F), _named(ctx)
+    psi = ctx.law.energy(E, ctx.c, name)
+    if _split(ctx):
+        psi = psi - ctx.law.volumetric(E, ctx.c, name)
+    return psi * p_det
+
+
+def volumetric(ctx) -> sp.Expr:
+    """The law's volumetric part times det J0 (option volumetric = reduced; else 0: the term is not emitted)."""
+    if not _split(ctx):
+        return sp.Integer(0)
+    F, p_det = deformation_gradient(ctx, ("r_x", "r_y", "r_z"))
+    return ctx.law.volumetric(green_strain(F), ctx.c, _named(ctx)) * p_det

@@ -10,6 +10,8 @@
    measured: 0.56 of it at 8 x 1 x 1).
 3. Mass and loads over a curved reference (a ring sector): the volume and a rim pressure's resultant converge
    to the exact ones, and on a box the integrals equal the variants' closed forms.
+4. Near incompressibility (nu = 0.4999): full integration locks, the volumetric part at one Gauss point fewer
+   (option volumetric = reduced) does not.
 """
 
 from __future__ import annotations
@@ -163,3 +165,31 @@ def test_bad_volume_input_is_an_error_naming_it():
         volume.face_dofs(m, "x0", "pin")
     with pytest.raises(ValueError, match="outside"):
         volume.point_weights(m, 0.5, 0.5, 1.5)
+
+
+def _tip_ratio(variant: str, n: tuple[int, int, int], nu: float, volumetric: str) -> float:
+    """Tip deflection of the thick cantilever (L / h = 10, clamped, small tip shear) over Timoshenko's (Cowper's
+    k for nu), St. Venant-Kirchhoff with the volumetric part at full or reduced integration."""
+    L, h, E = 1.0, 0.1, 1.0e7
+    P = 1e-4 * 3 * E * h**4 / 12 / L**2
+    G, k = E / (2 * (1 + nu)), 10 * (1 + nu) / (12 + 11 * nu)
+    w = P * L**3 / (3 * E * h**4 / 12) + P * L / (k * G * h * h)
+    m = volume.volume_mesh(ElementType(variant, {"volumetric": volumetric}), volume.box(L, h, h), *n,
+                           Material(E, nu, 1.0))
+    loads = LoadSet(m)
+    loads.add_vector(volume.face_load(m, "x1", traction=[0.0, 0.0, P / h**2]))
+    e = _solve(m, [("x0", "clamp")], loads, L)
+    k_tip, weights = volume.point_weights(m, L, h / 2, h / 2)
+    return float((e[m.dofs[k_tip]].reshape(-1, 3) * weights[:, None]).sum(axis=0)[2] - h / 2) / w
+
+
+@pytest.mark.parametrize("variant, n, locked, freed", [("brick8", (16, 2, 2), 0.25, 0.97),
+                                                       ("brick27", (8, 1, 1), 0.92, 0.96)])
+def test_reduced_volumetric_integration_removes_the_volumetric_locking(variant, n, locked, freed):
+    """nu = 0.4999 against nu = 0.3 on the same mesh (the ratio removes what does not depend on nu: the trilinear
+    brick's shear locking, the clamp): full integration locks (measured 0.18 and 0.898 of the nu = 0.3 answer),
+    the volumetric part on one Gauss point fewer does not (0.986, 0.974; what is left is the incompressible
+    material at the clamp and Cowper's k against the solid's shear)."""
+    full = _tip_ratio(variant, n, 0.4999, "full") / _tip_ratio(variant, n, 0.3, "full")
+    reduced = _tip_ratio(variant, n, 0.4999, "reduced") / _tip_ratio(variant, n, 0.3, "reduced")
+    assert full < locked < freed < reduced

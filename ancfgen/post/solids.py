@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from ancfgen.model.volume import FACES, VolumeMesh, interpolate
+from ancfgen.post.plots import plot_body, plot_body_modes
 from ancfgen.scene.build import Model
 
 VTK_HEXAHEDRON, VTK_TRIQUADRATIC_HEXAHEDRON = 12, 29
@@ -108,49 +109,13 @@ def _draw(ax: Any, mesh: VolumeMesh, e: np.ndarray, base: np.ndarray) -> Any:
 def plot_solid(model: Model, e: np.ndarray, path: Path, title: str) -> None:
     """shape.png of a solid: the deformed boundary (true scale) coloured by |displacement|, the reference
     element edges faint."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    mesh = model.mesh
-    assert isinstance(mesh, VolumeMesh)  # a solid scene's
-    fig = plt.figure(figsize=(8, 6))
-    ax = fig.add_subplot(projection="3d")
-    mapping = _draw(ax, mesh, model.mesh_part(e), mesh.e_ref)
-    fig.colorbar(mapping, ax=ax, shrink=0.6, label="|displacement| [m]")
-    ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    assert isinstance(model.mesh, VolumeMesh)  # a solid scene's
+    plot_body(model, e, path, title, _draw)
 
 
 def plot_solid_modes(model: Model, shapes: np.ndarray, frequencies: np.ndarray, e: np.ndarray, path: Path,
                      title: str, count: int = 6, labels: Sequence[str | None] | None = None) -> None:
     """modes.png of a solid: the first ``count`` mode shapes drawn on ``e``, each scaled so that its largest
     nodal displacement is 10 % of the solid's longest side, titled by ancfgen.post.modes.mode_title."""
-    import matplotlib
-
-    from ancfgen.post.modes import mode_title
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    mesh = model.mesh
-    assert isinstance(mesh, VolumeMesh)  # a solid scene's
-    count = min(count, len(frequencies))
-    cols = min(count, 3)
-    rows = -(-count // cols)
-    fig = plt.figure(figsize=(4.5 * cols, 4.0 * rows))
-    base = model.mesh_part(e)
-    position = mesh.element.vector_index("r")
-    for j in range(count):
-        phi = shapes[j][: mesh.n_dof]
-        size = np.abs(mesh.node_values(phi)[:, position]).max()
-        ax = fig.add_subplot(rows, cols, j + 1, projection="3d")
-        _draw(ax, mesh, base + (0.1 * model.length_scale / size) * phi if size > 0 else base, base)
-        ax.set_title(mode_title(j, frequencies[j], labels[j] if labels is not None else None), fontsize=10)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    assert isinstance(model.mesh, VolumeMesh)  # a solid scene's
+    plot_body_modes(model, shapes, frequencies, e, path, title, _draw, count, labels)

@@ -29,6 +29,7 @@ import numpy as np
 
 from ancfgen.model.element import ElementType
 from ancfgen.model.surface import SurfaceMesh
+from ancfgen.post.plots import plot_body, plot_body_modes
 from ancfgen.scene.build import Model
 
 CORNERS = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
@@ -173,21 +174,8 @@ def _draw(ax: Any, mesh: SurfaceMesh, e: np.ndarray, base: np.ndarray) -> Any:
 def plot_surface(model: Model, e: np.ndarray, path: Path, title: str) -> None:
     """shape.png of a surface: the deformed surface (true scale) coloured by |displacement|, and the reference
     mesh, faint."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    mesh = model.mesh
-    assert isinstance(mesh, SurfaceMesh)  # a surface scene's
-    fig = plt.figure(figsize=(8, 6))
-    ax = fig.add_subplot(projection="3d")
-    mapping = _draw(ax, mesh, model.mesh_part(e), mesh.e_ref)
-    fig.colorbar(mapping, ax=ax, shrink=0.6, label="|displacement| [m]")
-    ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    assert isinstance(model.mesh, SurfaceMesh)  # a surface scene's
+    plot_body(model, e, path, title, _draw)
 
 
 def plot_surface_modes(model: Model, shapes: np.ndarray, frequencies: np.ndarray, e: np.ndarray, path: Path,
@@ -195,27 +183,5 @@ def plot_surface_modes(model: Model, shapes: np.ndarray, frequencies: np.ndarray
     """modes.png of a surface: the first ``count`` mode shapes drawn on ``e``, each scaled so that its largest
     nodal displacement is 10 % of the surface's longer side (Model.length_scale), coloured by its size, titled
     as ancfgen.post.modes.mode_title says (with ``labels[j]``, optional)."""
-    import matplotlib
-
-    from ancfgen.post.modes import mode_title
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    mesh = model.mesh
-    assert isinstance(mesh, SurfaceMesh)  # a surface scene's
-    count = min(count, len(frequencies))
-    cols = min(count, 3)
-    rows = -(-count // cols)
-    fig = plt.figure(figsize=(4.5 * cols, 4.0 * rows))
-    base = model.mesh_part(e)
-    for j in range(count):
-        phi = shapes[j][: mesh.n_dof]
-        size = np.abs(mesh.node_values(phi)[:, 0]).max()
-        ax = fig.add_subplot(rows, cols, j + 1, projection="3d")
-        _draw(ax, mesh, base + (0.1 * model.length_scale / size) * phi if size > 0 else base, base)
-        ax.set_title(mode_title(j, frequencies[j], labels[j] if labels is not None else None), fontsize=10)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    assert isinstance(model.mesh, SurfaceMesh)  # a surface scene's
+    plot_body_modes(model, shapes, frequencies, e, path, title, _draw, count, labels)

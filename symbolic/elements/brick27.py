@@ -10,7 +10,18 @@ from __future__ import annotations
 
 from itertools import product
 
-from ..solids import CENTRE, CORNERS, DOMAIN, FACE_CENTRES, PARAMS, SIZES, continuum, mid_edges
+from ..solids import (
+    CENTRE,
+    CORNERS,
+    DOMAIN,
+    FACE_CENTRES,
+    PARAMS,
+    SIZES,
+    VOLUMETRIC,
+    continuum,
+    mid_edges,
+    volumetric,
+)
 from ..spec import ElementSpec, EnergyTerm
 
 SPEC = ElementSpec(
@@ -28,7 +39,10 @@ SPEC = ElementSpec(
     params=PARAMS,
     density_param="rho",
     measure="L*W*H",
-    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (3, 3, 3), continuum, "Psi(E) det J0"),),
+    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (3, 3, 3), continuum, "Psi(E) det J0"),
+           EnergyTerm("volumetric", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 2, 2), volumetric,
+                      "Psi_vol(E) det J0 (option volumetric = reduced)")),
+    options={"volumetric": VOLUMETRIC},
     measures=("green",),
     default_law="svk",
     history_term="continuum",

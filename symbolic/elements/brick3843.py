@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from itertools import product
 
-from ..solids import CORNERS, DOMAIN, PARAMS, SIZES, continuum
+from ..solids import CORNERS, DOMAIN, PARAMS, SIZES, VOLUMETRIC, continuum, volumetric
 from ..spec import ElementSpec, EnergyTerm
 
 #: x^a y^b z^c, a, b, c <= 3, at most one exponent above 1
@@ -33,7 +33,10 @@ SPEC = ElementSpec(
     params=PARAMS,
     density_param="rho",
     measure="L*W*H",
-    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (4, 4, 4), continuum, "Psi(E) det J0"),),
+    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (4, 4, 4), continuum, "Psi(E) det J0"),
+           EnergyTerm("volumetric", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (3, 3, 3), volumetric,
+                      "Psi_vol(E) det J0 (option volumetric = reduced)")),
+    options={"volumetric": VOLUMETRIC},
     measures=("green",),
     default_law="svk",
     history_term="continuum",

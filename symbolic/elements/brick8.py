@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from itertools import product
 
-from ..solids import CORNERS, DOMAIN, PARAMS, SIZES, continuum
+from ..solids import CORNERS, DOMAIN, PARAMS, SIZES, VOLUMETRIC, continuum, volumetric
 from ..spec import ElementSpec, EnergyTerm
 
 SPEC = ElementSpec(
@@ -29,7 +29,10 @@ SPEC = ElementSpec(
     params=PARAMS,
     density_param="rho",
     measure="L*W*H",
-    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 2, 2), continuum, "Psi(E) det J0"),),
+    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 2, 2), continuum, "Psi(E) det J0"),
+           EnergyTerm("volumetric", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (1, 1, 1), volumetric,
+                      "Psi_vol(E) det J0 (option volumetric = reduced)")),
+    options={"volumetric": VOLUMETRIC},
     measures=("green",),
     default_law="svk",
     history_term="continuum",

@@ -55,6 +55,9 @@ class MaterialLaw:
     # step's incremental potential (integrated over plastic cells), the return map update(E, c, h) -> {new
     # state, "plastic_work"}, and whether the state is re-evaluated after each Newton iteration (iterate: the
     # thesis's update with an elastic tangent) or fixed over a step (the consistent return)
+    # the volumetric part of the energy (the terms of the bulk modulus) for selective reduced integration;
+    # None: no split
+    volumetric: Callable[..., sp.Expr] | None = None
     history: tuple[str, ...] = ()
     plastic: Callable[..., sp.Expr] | None = None
     update: Callable[..., dict[str, sp.Expr]] | None = None

@@ -31,5 +31,12 @@ def energy(E: sp.Matrix, c: dict[str, sp.Expr], name: Callable[[sp.Expr], sp.Exp
     return c10 * (i3 ** sp.Rational(-1, 3) * i1 - 3) + c01 * (i3 ** sp.Rational(-2, 3) * i2 - 3) + K / 2 * (J - 1) ** 2
 
 
+def volumetric(E: sp.Matrix, c: dict[str, sp.Expr], name: Callable[[sp.Expr], sp.Expr] = same) -> sp.Expr:
+    """K/2 (J - 1)^2: the decoupled volumetric response."""
+    K = c["E"] / (3 * (1 - 2 * c["nu"]))
+    return K / 2 * (sp.sqrt(name(det3(2 * E + sp.eye(3)))) - 1) ** 2
+
+
 LAW = MaterialLaw("mooney_rivlin", "compressible Mooney-Rivlin", "Holzapfel (2000) ch. 6; Abaqus MOONEY-RIVLIN", "green",
-                  ("E", "nu", "c01"), energy, own_params=(("c01", "Mooney-Rivlin constant c01 (c10 = mu/2 - c01)"),))
+                  ("E", "nu", "c01"), energy, own_params=(("c01", "Mooney-Rivlin constant c01 (c10 = mu/2 - c01)"),),
+                  volumetric=volumetric)

@@ -27,5 +27,10 @@ def energy(E: sp.Matrix, c: dict[str, sp.Expr], name: Callable[[sp.Expr], sp.Exp
     return mu / 2 * (i1 - 3) - mu * log_j + lam / 2 * log_j**2
 
 
+def volumetric(E: sp.Matrix, c: dict[str, sp.Expr], name: Callable[[sp.Expr], sp.Expr] = same) -> sp.Expr:
+    """lambda/2 (ln J)^2: the part that stiffens without bound as nu -> 1/2."""
+    return lame(c["E"], c["nu"])[0] / 2 * (sp.log(name(det3(2 * E + sp.eye(3)))) / 2) ** 2
+
+
 LAW = MaterialLaw("neo_hookean", "compressible neo-Hookean", "Bonet & Wood (2008) sec. 6.4.3", "green",
-                  ("E", "nu"), energy)
+                  ("E", "nu"), energy, volumetric=volumetric)

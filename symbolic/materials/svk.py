@@ -17,4 +17,10 @@ def energy(E: sp.Matrix, c: dict[str, sp.Expr], name: Callable[[sp.Expr], sp.Exp
     return lam / 2 * E.trace() ** 2 + mu * sum(E[i, j] ** 2 for i in range(E.shape[0]) for j in range(E.shape[1]))
 
 
-LAW = MaterialLaw("svk", "St. Venant-Kirchhoff", "Matikainen (2009) thesis eq. 2.19", "green", ("E", "nu"), energy)
+def volumetric(E: sp.Matrix, c: dict[str, sp.Expr], name: Callable[[sp.Expr], sp.Expr] = same) -> sp.Expr:
+    """lambda/2 (tr E)^2: the part that stiffens without bound as nu -> 1/2."""
+    return lame(c["E"], c["nu"])[0] / 2 * E.trace() ** 2
+
+
+LAW = MaterialLaw("svk", "St. Venant-Kirchhoff", "Matikainen (2009) thesis eq. 2.19", "green", ("E", "nu"), energy,
+                  volumetric=volumetric)
