@@ -37,7 +37,6 @@ class History:
         self.iterates = term.iterate
         self.committed = np.array(pp[..., -self.n:])  # the virgin state: zeros from the setup
         self.plastic_work = 0.0
-        self.last_work = 0.0  # the last committed step's
 
     @classmethod
     def of(cls, element: ElementType, dofs: np.ndarray, params: np.ndarray, pp: tuple[np.ndarray, ...]
@@ -66,8 +65,7 @@ class History:
         out = self.returned(e)
         self.committed = np.ascontiguousarray(out[..., : self.n])
         self.pp[..., -self.n:] = self.committed
-        self.last_work = self.work(out)
-        self.plastic_work += self.last_work
+        self.plastic_work += self.work(out)
 
     def iterate(self, e: np.ndarray) -> None:
         """The kernels see the state returned from the committed one at e (the thesis's update)."""

@@ -296,11 +296,6 @@ def face_load(mesh: VolumeMesh, face: str, traction: Sequence[float] | Callable[
     return f
 
 
-def face_area(mesh: VolumeMesh, face: str) -> float:
-    """The reference area of ``face`` (of its interpolated reference)."""
-    return float(_face(mesh, face, 4)[2].sum())
-
-
 def _axis(vector: np.ndarray, what: str) -> int:
     """The global axis a unit vector lies along."""
     k = int(np.argmax(np.abs(vector)))

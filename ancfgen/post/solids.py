@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from ancfgen.model.volume import FACES, VolumeMesh, interpolate
-from ancfgen.post.plots import plot_body, plot_body_modes
+from ancfgen.post.body_plots import plot_body, plot_body_modes
 from ancfgen.scene.build import Model
 
 VTK_HEXAHEDRON, VTK_TRIQUADRATIC_HEXAHEDRON = 12, 29

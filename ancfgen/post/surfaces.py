@@ -29,7 +29,7 @@ import numpy as np
 
 from ancfgen.model.element import ElementType
 from ancfgen.model.surface import SurfaceMesh
-from ancfgen.post.plots import plot_body, plot_body_modes
+from ancfgen.post.body_plots import plot_body, plot_body_modes
 from ancfgen.scene.build import Model
 
 CORNERS = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
