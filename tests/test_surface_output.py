@@ -15,7 +15,7 @@ from ancfgen.model import surface
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material
-from ancfgen.post.surfaces import CORNERS, interpolate, nodal_strains, strains, surface_grid, vtu_arrays
+from ancfgen.post.surfaces import CORNERS, nodal_strains, strains, surface_grid, vtu_arrays
 from ancfgen.post.timeseries import write_vtu
 from ancfgen.scene import Scene
 from ancfgen.scene.build import Model
@@ -57,7 +57,7 @@ def test_kirchhoff_love_strains_give_the_element_energy(kind):
     z = term.points[:, 2] * mesh.params[:, [el.params.index("T")]]  # (n_el, n_points)
     E_z = values["membrane_strain"] - z[..., None, None] * values["curvature"]
     lam_ps = 2 * MU * LAMBDA / (LAMBDA + 2 * MU)
-    rx, ry = (interpolate(mesh, mesh.e_ref, term.points * [1.0, 1.0, 0.0], m) for m in ((1, 0, 0), (0, 1, 0)))
+    rx, ry = (mesh.interpolate(mesh.e_ref, term.points * [1.0, 1.0, 0.0], m) for m in ((1, 0, 0), (0, 1, 0)))
     area = np.linalg.norm(np.cross(rx, ry), axis=-1)
     LWT = np.prod(mesh.params[:, [el.params.index(k) for k in ("L", "W", "T")]], axis=1)
     W = np.einsum("p,e,ep,ep->", term.weights, LWT, area, _svk(E_z, lam_ps))
@@ -72,7 +72,7 @@ def test_green_strain_gives_the_element_energy(kind):
     el = mesh.element
     term = el.terms[0]
     Eg = strains(mesh, e, term.points)["green_strain"]
-    G0 = np.stack([interpolate(mesh, mesh.e_ref, term.points, m) for m in ((1, 0, 0), (0, 1, 0), (0, 0, 1))], -1)
+    G0 = np.stack([mesh.interpolate(mesh.e_ref, term.points, m) for m in ((1, 0, 0), (0, 1, 0), (0, 0, 1))], -1)
     LWT = np.prod(mesh.params[:, [el.params.index(k) for k in ("L", "W", "T")]], axis=1)
     W = np.einsum("p,e,ep,ep->", term.weights, LWT, np.linalg.det(G0), _svk(Eg, LAMBDA))
     reference = Assembly(mesh, np.zeros(mesh.n_dof, bool)).strain_energy(e)

@@ -12,6 +12,7 @@ has nodes [2k, 2k + 1, 2k + 2]. ``Mesh.end_node`` is the last node (the tip of a
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -240,6 +241,34 @@ class Mesh:
     def node_values(self, e: np.ndarray) -> np.ndarray:
         """(n_nodes, n_node_vectors, dim) view of a global coordinate vector."""
         return e.reshape(self.nodes.shape)
+
+    def scales(self, elements: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(sizes (n_el, n_directions), s (n_el, n_vectors)) of the ``elements`` (default all): each element's
+        size parameters along its directions and s_a = prod(size^order_a), with which S_a = s_a N_a."""
+        el = self.element
+        rows = slice(None) if elements is None else np.asarray(elements)
+        size = self.params[rows][:, [el.params.index(s) for s in el.info.sizes]]
+        return size, np.prod(size[:, None, :] ** np.array(el.info.vector_orders())[None], axis=2)
+
+    def interpolate(self, e: np.ndarray, points: np.ndarray, multi: tuple[int, ...] | None = None,
+                    elements: np.ndarray | None = None) -> np.ndarray:
+        """(n_el, n_points, n_components): the physical derivative d^multi r / dx^multi (default r itself) at the
+        parametric ``points`` (n, n_directions) of the ``elements`` (default all), sum_a d^multi N_a s_a e_a /
+        prod(size^multi), as the kernels."""
+        el = self.element
+        multi = tuple(multi) if multi is not None else (0,) * len(el.info.directions)
+        rows = np.arange(self.n_elements) if elements is None else np.asarray(elements)
+        size, s = self.scales(rows)
+        e_el = np.asarray(e, float)[self.dofs[rows]].reshape(len(rows), el.n_vectors, el.n_components)
+        points = np.ascontiguousarray(points, float)
+        N = _basis(el, points.tobytes(), points.shape[1], multi)  # (n_points, n_vectors)
+        return np.einsum("pa,ea,eai->epi", N, s, e_el) / np.prod(size ** np.array(multi), axis=1)[:, None, None]
+
+
+@lru_cache(maxsize=64)
+def _basis(el: ElementType, points: bytes, n_directions: int, multi: tuple[int, ...]) -> np.ndarray:
+    """The element's basis derivatives at the points (their float64 bytes): the same for every frame of a run."""
+    return el.basis_derivatives(np.frombuffer(points).reshape(-1, n_directions), multi)
 
 
 def _frame_vectors(element: ElementType, position, tangent, up) -> np.ndarray:

@@ -121,13 +121,13 @@ class VolumeMesh(Mesh):
         return volume_integrals(self)[1]
 
 
-def lattice_step(element: ElementType) -> int:
+def lattice_step(info: VariantInfo) -> int:
     """p: the lattice points per element side of the variant's nodes (their parametric coordinates are
     multiples of 1 / p); ValueError for nodes off the unit cube's lattice of halves."""
-    coords = {Fraction(x).limit_denominator(64) for xi in element.info.node_positions for x in xi}
+    coords = {Fraction(x).limit_denominator(64) for xi in info.node_positions for x in xi}
     p = max(c.denominator for c in coords)
     if p > 2 or not all(0 <= c <= 1 for c in coords):
-        raise ValueError(f"element {element.variant}: its nodes are not on the unit cube's lattice of halves")
+        raise ValueError(f"element {info.name}: its nodes are not on the unit cube's lattice of halves")
     return p
 
 
@@ -140,7 +140,7 @@ def volume_mesh(element: ElementType, geometry: VolumeGeometry, n_x: int, n_y: i
     if min(n_x, n_y, n_z) < 1:
         raise ValueError(f"volume mesh: needs n_x, n_y, n_z >= 1, got {n_x} x {n_y} x {n_z}")
     check_material(element, material)
-    p = lattice_step(element)
+    p = lattice_step(element.info)
     counts = (p * n_x + 1, p * n_y + 1, p * n_z + 1)
     u, v, w = (np.linspace(0.0, s, n) for s, n in zip(geometry.sides, counts))
     W_, V_, U_ = np.meshgrid(w, v, u, indexing="ij")  # lattice (k, j, i)
@@ -173,22 +173,9 @@ def volume_mesh(element: ElementType, geometry: VolumeGeometry, n_x: int, n_y: i
     return mesh
 
 
-def interpolate(mesh: VolumeMesh, e: np.ndarray, points: np.ndarray, multi: tuple[int, ...] = (0, 0, 0),
-                elements: np.ndarray | None = None) -> np.ndarray:
-    """(n_el, n_points, 3): d^multi r / dx^multi at the parametric ``points`` (n, 3) of the ``elements`` (default
-    all), sum_a d^multi N_a s_a e_a / prod(size^multi) with s_a = prod(size^order_a), as the kernels."""
-    el = mesh.element
-    rows = np.arange(mesh.n_elements) if elements is None else np.asarray(elements)
-    size = mesh.params[rows][:, [el.params.index(s) for s in SIZES]]
-    s = np.prod(size[:, None, :] ** np.array(el.info.vector_orders())[None], axis=2)
-    e_el = np.asarray(e, float)[mesh.dofs[rows]].reshape(len(rows), el.n_vectors, el.n_components)
-    N = el.basis_derivatives(np.asarray(points, float), tuple(multi))
-    return np.einsum("pa,ea,eai->epi", N, s, e_el) / np.prod(size ** np.array(multi), axis=1)[:, None, None]
-
-
 def _reference_jacobian(mesh: VolumeMesh, points: np.ndarray, elements: np.ndarray | None = None) -> np.ndarray:
     """(n_el, n_points, 3, 3): [rbar_x rbar_y rbar_z] of the interpolated reference at parametric ``points``."""
-    cols = [interpolate(mesh, mesh.e_ref, points, m, elements) for m in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
+    cols = [mesh.interpolate(mesh.e_ref, points, m, elements) for m in ((1, 0, 0), (0, 1, 0), (0, 0, 1))]
     return np.stack(cols, axis=-1)
 
 
@@ -218,8 +205,7 @@ def volume_integrals(mesh: VolumeMesh, n: int = 5) -> tuple[np.ndarray, np.ndarr
     direction, where they give the closed forms back)."""
     el = mesh.element
     points, w = _cube_rule(n)
-    size = mesh.params[:, [el.params.index(s) for s in SIZES]]
-    s = np.prod(size[:, None, :] ** np.array(el.info.vector_orders())[None], axis=2)
+    size, s = mesh.scales()
     S = el.basis_derivatives(points, (0, 0, 0))[None] * s[:, None, :]  # (n_el, n_p, n_vectors)
     dV = np.linalg.det(_reference_jacobian(mesh, points)) * (np.prod(size, axis=1)[:, None] * w[None])
     dm = dV * mesh.params[:, el.params.index("rho"), None]
@@ -236,11 +222,9 @@ def point_weights(mesh: VolumeMesh, u: float, v: float, w: float, multi: tuple[i
     n = np.array(mesh.divisions)
     ijk = np.minimum((point / sides * n).astype(int), n - 1)
     k = int(ijk[0] + n[0] * (ijk[1] + n[1] * ijk[2]))
-    el = mesh.element
-    size = mesh.params[k, [el.params.index(s) for s in SIZES]]
+    (size,), (s,) = mesh.scales(np.array([k]))
     xi = (point / size - ijk)[None]
-    s = np.prod(size[None, :] ** np.array(el.info.vector_orders()), axis=1)
-    return k, el.basis_derivatives(xi, tuple(multi))[0] * s / np.prod(size ** np.array(multi))
+    return k, mesh.element.basis_derivatives(xi, tuple(multi))[0] * s / np.prod(size ** np.array(multi))
 
 
 def _face(mesh: VolumeMesh, face: str, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -259,11 +243,8 @@ def _face(mesh: VolumeMesh, face: str, n: int) -> tuple[np.ndarray, np.ndarray, 
     points[:, axis] = 1.0 if at_end else 0.0
     points[:, others[0]], points[:, others[1]] = A.ravel(), B.ravel()
     weights = np.outer(wt, wt).ravel()
-    el = mesh.element
-    p = mesh.params[elements]
-    size = p[:, [el.params.index(s) for s in SIZES]]
-    s = np.prod(size[:, None, :] ** np.array(el.info.vector_orders())[None], axis=2)
-    S = el.basis_derivatives(points, (0, 0, 0))[None] * s[:, None, :]
+    size, s = mesh.scales(elements)
+    S = mesh.element.basis_derivatives(points, (0, 0, 0))[None] * s[:, None, :]
     J = _reference_jacobian(mesh, points, elements)
     area = np.cross(J[..., others[0]], J[..., others[1]])  # (n_el, n^2, 3), along +axis for a right-handed J
     dA = np.linalg.norm(area, axis=-1)

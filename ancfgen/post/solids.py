@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from ancfgen.model.volume import FACES, VolumeMesh, interpolate
+from ancfgen.model.volume import FACES, VolumeMesh
 from ancfgen.post.body_plots import plot_body, plot_body_modes
 from ancfgen.scene.build import Model
 
@@ -27,8 +27,8 @@ PER_ELEMENT = 4  # the plots' sub-grid per element side
 def green_strain(mesh: VolumeMesh, e: np.ndarray, points: np.ndarray) -> np.ndarray:
     """(n_el, n_points, 3, 3): E at the parametric ``points`` of every element."""
     grads = [(1, 0, 0), (0, 1, 0), (0, 0, 1)]
-    F_cur = np.stack([interpolate(mesh, e, points, m) for m in grads], axis=-1)
-    F_ref = np.stack([interpolate(mesh, mesh.e_ref, points, m) for m in grads], axis=-1)
+    F_cur = np.stack([mesh.interpolate(e, points, m) for m in grads], axis=-1)
+    F_ref = np.stack([mesh.interpolate(mesh.e_ref, points, m) for m in grads], axis=-1)
     F = F_cur @ np.linalg.inv(F_ref)
     return 0.5 * (np.swapaxes(F, -1, -2) @ F - np.eye(3))
 
@@ -72,7 +72,7 @@ def face_grid(mesh: VolumeMesh, e: np.ndarray, face: str, per_element: int = PER
     points[:, axis], points[:, a], points[:, b] = end, A.ravel(), B.ravel()
     index = np.arange(mesh.n_elements).reshape(n[2], n[1], n[0])  # [k, j, i]
     layer = np.take(index, -1 if end else 0, axis=2 - axis)  # the face's elements: the axes left, (b, a) order
-    r = interpolate(mesh, e, points, elements=layer.ravel()).reshape(n[b], n[a], k + 1, k + 1, 3)
+    r = mesh.interpolate(e, points, elements=layer.ravel()).reshape(n[b], n[a], k + 1, k + 1, 3)
     r = r.transpose(0, 2, 1, 3, 4)  # (n_b, k + 1, n_a, k + 1, 3)
     grid = np.empty((n[b] * k + 1, n[a] * k + 1, 3))
     grid[:-1, :-1] = r[:, :k, :, :k].reshape(n[b] * k, n[a] * k, 3)

@@ -21,38 +21,17 @@ connectivity (ancfgen.model.surface).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ancfgen.model.element import ElementType
 from ancfgen.model.surface import SurfaceMesh
 from ancfgen.post.body_plots import plot_body, plot_body_modes
 from ancfgen.scene.build import Model
 
 CORNERS = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
 PER_ELEMENT = 6  # the plots' sub-grid per element and direction
-
-
-def interpolate(mesh: SurfaceMesh, e: np.ndarray, points: np.ndarray, multi: tuple[int, ...] = (0, 0, 0)
-                ) -> np.ndarray:
-    """(n_el, n_points, 3): the physical derivative d^multi r / dx^multi at the parametric ``points`` (n, 3) of
-    every element, sum_a d^multi N_a s_a e_a / prod(size^multi) (s_a = prod(size^order_a), as the kernels)."""
-    el = mesh.element
-    size = mesh.params[:, [el.params.index(s) for s in el.info.sizes]]  # (n_el, 3)
-    s = np.prod(size[:, None, :] ** np.array(el.info.vector_orders())[None], axis=2)  # (n_el, n_vectors)
-    e_el = np.asarray(e, float)[mesh.dofs].reshape(mesh.n_elements, el.n_vectors, el.n_components)
-    points = np.ascontiguousarray(points, float)
-    N = _basis(el, points.tobytes(), tuple(multi))  # (n_points, n_vectors)
-    return np.einsum("pa,ea,eai->epi", N, s, e_el) / np.prod(size ** np.array(multi), axis=1)[:, None, None]
-
-
-@lru_cache(maxsize=64)
-def _basis(el: ElementType, points: bytes, multi: tuple[int, ...]) -> np.ndarray:
-    """The element's basis derivatives at the points (their float64 bytes, n x 3): the same for every frame."""
-    return el.basis_derivatives(np.frombuffer(points).reshape(-1, 3), multi)
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -64,8 +43,8 @@ def _kirchhoff_love(mesh: SurfaceMesh, e: np.ndarray, points: np.ndarray) -> dic
     seconds = ((2, 0, 0), (1, 1, 0), (0, 2, 0))
 
     def metric_and_curvature(q):
-        rx, ry = (interpolate(mesh, q, points, m) for m in firsts)
-        rxx, rxy, ryy = (interpolate(mesh, q, points, m) for m in seconds)
+        rx, ry = (mesh.interpolate(q, points, m) for m in firsts)
+        rxx, rxy, ryy = (mesh.interpolate(q, points, m) for m in seconds)
         n = np.cross(rx, ry)
         n /= np.linalg.norm(n, axis=-1, keepdims=True)
         a = np.stack([np.stack([_dot(rx, rx), _dot(rx, ry)], -1), np.stack([_dot(rx, ry), _dot(ry, ry)], -1)], -2)
@@ -90,8 +69,8 @@ def _kirchhoff_love(mesh: SurfaceMesh, e: np.ndarray, points: np.ndarray) -> dic
 
 def _green(mesh: SurfaceMesh, e: np.ndarray, points: np.ndarray) -> dict[str, np.ndarray]:
     firsts = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
-    G = np.stack([interpolate(mesh, e, points, m) for m in firsts], axis=-1)
-    G0 = np.stack([interpolate(mesh, mesh.e_ref, points, m) for m in firsts], axis=-1)
+    G = np.stack([mesh.interpolate(e, points, m) for m in firsts], axis=-1)
+    G0 = np.stack([mesh.interpolate(mesh.e_ref, points, m) for m in firsts], axis=-1)
     F = G @ np.linalg.inv(G0)
     return {"green_strain": (np.swapaxes(F, -1, -2) @ F - np.eye(3)) / 2}
 
@@ -140,7 +119,7 @@ def surface_grid(mesh: SurfaceMesh, e: np.ndarray, per_element: int = PER_ELEMEN
     X, Y = np.meshgrid(t, t)  # [row a, column b] = (t_b, t_a)
     points = np.stack([X.ravel(), Y.ravel(), 0 * X.ravel()], axis=1)
     n_y, n_x = np.array(mesh.grid.shape) - 1
-    r = interpolate(mesh, np.asarray(e, float)[: mesh.n_dof], points).reshape(n_y, n_x, k + 1, k + 1, 3)
+    r = mesh.interpolate(np.asarray(e, float)[: mesh.n_dof], points).reshape(n_y, n_x, k + 1, k + 1, 3)
     r = r.transpose(0, 2, 1, 3, 4)  # (n_y, k + 1, n_x, k + 1, 3)
     grid = np.empty((n_y * k + 1, n_x * k + 1, 3))
     grid[:-1, :-1] = r[:, :k, :, :k].reshape(n_y * k, n_x * k, 3)

@@ -46,7 +46,7 @@ from ancfgen.model.surface import (
     rectangle,
     sphere,
 )
-from ancfgen.model.volume import FACES, VolumeGeometry, box, is_solid, ring_sector
+from ancfgen.model.volume import FACES, VolumeGeometry, box, is_solid, lattice_step, ring_sector
 from ancfgen.model.volume import SUPPORTS as FACE_SUPPORTS
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Joint, kinds
@@ -865,7 +865,7 @@ class Scene:
         if self.solid:
             try:
                 info = variant_info(self.element.variant)
-                p = 2 if any(x == 0.5 for node in info.node_positions for x in node) else 1
+                p = lattice_step(info)
             except KeyError:  # an unknown variant is reported by validate()
                 p = 1
             assert isinstance(self.elements, tuple)  # a solid's (Scene.validate)
