@@ -92,3 +92,13 @@ def deformation_gradient(ctx, gradients: tuple[str, ...], frame=None) -> tuple[s
     p_G = sp.Matrix(n, n, [ctx.ref(G[i, j]) for i in range(n) for j in range(n)])
     p_det = ctx.ref(det0)
     return sp.Matrix.hstack(*[ctx.r(g) for g in gradients]) * p_G, p_det
+
+
+def centreline_density(ctx, gradients: tuple[str, ...]) -> sp.Expr:
+    """The density of a beam's term ``section`` (one point across: the centre line): the law's ``centreline``
+    energy of the Green strain there times det J0 (materials, measure beam), 0 for a law without one."""
+    centreline = getattr(ctx.law, "centreline", None)
+    if centreline is None:
+        return sp.Integer(0)
+    F, p_det = deformation_gradient(ctx, gradients)
+    return centreline(green_strain(F), ctx.c, ctx.intermediate) * p_det

@@ -61,7 +61,10 @@ def disk_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
     polynomials in (y, z) of total degree <= 2n - 1, like the n x n Gauss rule on the square: an even degree
     k <= 2n - 2 has a radial integrand of degree k + 1 <= 2n - 1 and angular frequencies |m| <= k < 2n (the
     equally spaced rule is exact unless m is a non-zero multiple of 2n); odd degrees vanish by the rule's
-    symmetry (with an even number of angles, every point has its antipode). Weights sum to pi/4."""
+    symmetry (with an even number of angles, every point has its antipode). Weights sum to pi/4. n = 1 is the
+    centre with weight pi/4 (exact to degree 1 too): a term with one point across is a centre-line term."""
+    if n == 1:
+        return np.zeros((1, 2)), np.array([np.pi / 4])
     rho, w_rho = gauss_rule(n, 0.0, 0.5)
     theta = 2 * np.pi * (np.arange(2 * n) + 0.5) / (2 * n)
     R, TH = np.meshgrid(rho, theta, indexing="ij")

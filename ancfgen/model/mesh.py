@@ -52,8 +52,8 @@ def material_problem(law: str | None, law_params: dict[str, tuple[str, ...]], ma
         return "rho", f"rho = {material.rho} must be >= 0"
     own = law_params.get(law, ())
     for other, names in law_params.items():
-        for name in names:
-            if other != law and name not in own and getattr(material, name) != 0:
+        for name in names:  # a law's section parameters (timoshenko's ks, kt) are not the material's
+            if other != law and name not in own and getattr(material, name, 0) != 0:
                 return name, f"{name} = {getattr(material, name)} is a constant of the law {other}, not of {law}"
     if "sigma_y" in own and not material.sigma_y > 0:
         return "sigma_y", f"sigma_y = {material.sigma_y} must be > 0: the law {law} needs a yield stress"
@@ -89,6 +89,7 @@ class Section:
     width: float = 0.0
     diameter: float = 0.0
     shear_factor: float | None = None  # k_s; None: Cowper's (J. Appl. Mech. 33, 1966) for the material's nu
+    torsion_constant: float | None = None  # Saint-Venant's J (m^4); None: the rectangle's series, a circle's I_p
     EA: float | None = None  # shape "stiffnesses": axial stiffness (N)
     EI: float | None = None  # bending stiffness (N m^2)
     GA: float | None = None  # shear stiffness k_s G A (N)
@@ -107,6 +108,33 @@ class Section:
             return self.width * self.height**3 / 12
         return np.pi * self.diameter**4 / 64
 
+    @property
+    def polar_moment(self) -> float:
+        """I_p = int (y^2 + z^2) dA: H T (H^2 + T^2) / 12 (rectangle), pi d^4 / 32 (circle)."""
+        if self.shape == "rectangle":
+            return self.height * self.width * (self.height**2 + self.width**2) / 12
+        return np.pi * self.diameter**4 / 32
+
+    @property
+    def saint_venant_constant(self) -> float:
+        """Saint-Venant's torsion constant J: the given torsion_constant, else I_p for a circle and for the
+        rectangle of sides t <= w the series J = t^3 w / 3 (1 - 192 t / (pi^5 w) sum_{n odd} tanh(n pi w / (2 t))
+        / n^5) (Timoshenko & Goodier, Theory of Elasticity, 3rd ed. 1970, sec. 109), summed until its terms
+        fall below round-off (n^-5 tanh < 1e-17 by n = 2001)."""
+        if self.torsion_constant is not None:
+            return self.torsion_constant
+        if self.shape != "rectangle":
+            return self.polar_moment
+        t, w = sorted((self.height, self.width))
+        n = np.arange(1, 2002, 2, dtype=float)
+        series = np.sum(np.tanh(n * np.pi * w / (2 * t)) / n**5)
+        return t**3 * w / 3 * (1 - 192 * t / (np.pi**5 * w) * series)
+
+    def torsion_ratio(self, dim: int) -> float:
+        """k_t = J / I_p of the law timoshenko: the share of G I_p that twist carries; 1 for a planar element
+        (no twist: k_t then weighs only the section's own shear variation, as the continuum does)."""
+        return self.saint_venant_constant / self.polar_moment if dim == 3 else 1.0
+
     def shear_correction(self, nu: float) -> float:
         """k_s: the given shear_factor, else Cowper's 10 (1 + nu) / (12 + 11 nu) (rectangle),
         6 (1 + nu) / (7 + 6 nu) (circle)."""
@@ -122,7 +150,7 @@ SECTION_STIFFNESSES = {"EA": "EA", "EI": "EI", "GA": "GAs", "rhoA": "rhoA", "rho
 
 
 def element_parameter(name: str, length: float, material: Material | None, section: Section, variant: str,
-                      section_rule: str = "rectangle") -> float:
+                      section_rule: str = "rectangle", dim: int = 3) -> float:
     """The value of a kernel parameter, by its name in the spec. H and T: the rectangle's height and width,
     or the diameter of a circle for an element that integrates over the disk (``section_rule`` "circle"). A
     section of shape "stiffnesses" gives EA, EI, GAs (its GA), rhoA and rhoI itself (the masses 0 when not
@@ -154,6 +182,7 @@ def element_parameter(name: str, length: float, material: Material | None, secti
         "GAs": lambda: section.shear_correction(material.nu) * material.E / (2 * (1 + material.nu)) * section.area,
         "rhoI": lambda: material.rho * section.inertia,
         "ks": lambda: section.shear_correction(material.nu),
+        "kt": lambda: section.torsion_ratio(dim),  # law timoshenko: J / I_p
     }
     if name in ("H", "T"):
         if section.shape == "circle" and section_rule == "circle":
@@ -301,9 +330,9 @@ def section_rule(params, dim: int, section: Section) -> str:
 
 
 def element_parameters(variant: str, params, lengths, material: Material | None, section: Section,
-                       rule: str) -> np.ndarray:
+                       rule: str, dim: int = 3) -> np.ndarray:
     """(n_el, n_params): every element's kernel parameters, by name (element_parameter), one row per length."""
-    return np.ascontiguousarray([[element_parameter(n, L, material, section, variant, rule) for n in params]
+    return np.ascontiguousarray([[element_parameter(n, L, material, section, variant, rule, dim) for n in params]
                                  for L in lengths], dtype=float)
 
 
@@ -351,7 +380,7 @@ def line_mesh(element: ElementType, line: BeamLine, material: Material | None, s
     for i in range(element.dim, nodes.shape[2]):  # angles continuous along the line (arcs past +-pi)
         nodes[:, :, i] = np.unwrap(nodes[:, :, i], axis=0)
     conn = per * np.arange(n_el)[:, None] + np.arange(per + 1)[None, :]
-    params = element_parameters(element.variant, element.params, line.lengths, material, section, rule)
+    params = element_parameters(element.variant, element.params, line.lengths, material, section, rule, element.dim)
     return Mesh(element, nodes, conn, params)
 
 

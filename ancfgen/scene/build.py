@@ -383,7 +383,8 @@ def _element_and_mesh(scene: Scene) -> tuple[ElementType, Mesh]:
     specialization = None
     if ch.specialize:  # the rule and/or the parameters of the (uniform) mesh compiled in
         fold = next((f for f in ("all", "section") if f in ch.specialize), "none")
-        first = element_parameters(info.name, info.params, line.lengths[:1], scene.material, scene.section, rule)[0]
+        first = element_parameters(info.name, info.params, line.lengths[:1], scene.material, scene.section, rule,
+                                   info.dim)[0]
         specialization = Specialization.of(info.params, first, quadrature="quadrature" in ch.specialize, fold=fold)
     element = ElementType(ch.variant, ch.options, ch.quadrature, section=rule, specialize=specialization,
                           strategy=ch.strategy, law=scene.material.law if scene.material is not None else None)

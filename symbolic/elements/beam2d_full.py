@@ -16,6 +16,9 @@ Mooney-Rivlin laws, or the law of the Biot strain U - I) in its planar form, and
                          point across): the bending strains, linear in y, vanish there, so the linear transverse
                          field can no longer lock bending through Poisson's coupling. Bending then has the
                          stiffness E I: it is a plane-stress remedy (prebuilt with plane stress only).
+
+With the law timoshenko (measure beam) the shear correction k_s acts on the section's mean shear through the
+term section, on the centre line y = 0 (materials/timoshenko.py): Timoshenko's beam with E A, E I, k_s G A.
 """
 
 from __future__ import annotations
@@ -25,17 +28,22 @@ from collections.abc import Callable
 import sympy as sp
 
 from ..materials import same
-from ..mechanics import deformation_gradient, green_strain, planar_energy
+from ..mechanics import deformation_gradient, embed, green_strain, planar_energy
 from ..spec import ElementSpec, EnergyTerm
 
 
 def densities(law, Eg: sp.Matrix, c: dict[str, sp.Expr], options: dict[str, str],
               name: Callable[[sp.Expr], sp.Expr] = same) -> dict[str, sp.Expr]:
     """Psi per energy term as a function of the Green strain (terms missing here carry no energy; ``name``:
-    the law's invariants, materials)."""
+    the law's invariants, materials); a law of measure beam adds its centre-line energy (term section)."""
     full = planar_energy(law, Eg, c, options["hypothesis"], name)
+    centreline = getattr(law, "centreline", None)
+    section = {} if centreline is None else {"section": centreline(embed(Eg), c, name)}
     if options["poisson"] == "full":
-        return {"continuum": full}
+        return {"continuum": full, **section}
+    if section:
+        raise ValueError(f"beam2d_full: law {law.name} has no Poisson coupling for poisson = centerline to "
+                         f"remove; use poisson = full")
     poisson_free = planar_energy(law, Eg, c | {"nu": sp.Integer(0)}, options["hypothesis"], name)
     return {"continuum": poisson_free, "poisson": full - poisson_free}
 
@@ -52,6 +60,10 @@ def continuum(ctx) -> sp.Expr:
 
 def poisson(ctx) -> sp.Expr:
     return _density(ctx, "poisson")
+
+
+def section(ctx) -> sp.Expr:
+    return _density(ctx, "section")
 
 
 SPEC = ElementSpec(
@@ -71,9 +83,10 @@ SPEC = ElementSpec(
     density_param="rho",
     measure="L*H*T",
     terms=(EnergyTerm("continuum", ((1, 0), (0, 1)), (5, 3), continuum, "Psi(E) T det J0"),
-           EnergyTerm("poisson", ((1, 0), (0, 1)), (5, 1), poisson, "(Psi - Psi_nu=0) T det J0 at y = 0")),
+           EnergyTerm("poisson", ((1, 0), (0, 1)), (5, 1), poisson, "(Psi - Psi_nu=0) T det J0 at y = 0"),
+           EnergyTerm("section", ((1, 0), (0, 1)), (5, 1), section, "Psi_0(E) T det J0 at y = 0 (law timoshenko)")),
     options={"hypothesis": ("plane_stress", "plane_strain"), "poisson": ("full", "centerline")},
-    measures=("green", "biot"),  # biot: U = sqrt(C) is closed in the plane (materials/biot.py)
+    measures=("green", "biot", "beam"),  # biot: U = sqrt(C) is closed in the plane (materials/biot.py)
     default_law="svk",
     quadratic_laws_only=({"hypothesis": "plane_stress"},),  # the condensation S_33 = 0 in closed form
     prebuilt=(
@@ -81,5 +94,6 @@ SPEC = ElementSpec(
         {"hypothesis": "plane_strain", "poisson": "full", "law": "svk"},
         {"hypothesis": "plane_stress", "poisson": "centerline", "law": "svk"},
         {"hypothesis": "plane_stress", "poisson": "full", "law": "diagonal"},
+        {"hypothesis": "plane_stress", "poisson": "full", "law": "timoshenko"},
     ),
 )

@@ -28,13 +28,17 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import deformation_gradient, green_strain
+from ..mechanics import centreline_density, deformation_gradient, green_strain
 from ..spec import ElementSpec, EnergyTerm
 
 
 def continuum(ctx) -> sp.Expr:
     F, p_det = deformation_gradient(ctx, ("r_x", "r_y", "r_z"))
     return ctx.law.energy(green_strain(F), ctx.c, ctx.intermediate) * p_det
+
+
+def section(ctx) -> sp.Expr:
+    return centreline_density(ctx, ("r_x", "r_y", "r_z"))
 
 
 _0, _h, _1 = sp.Integer(0), sp.Rational(1, 2), sp.Integer(1)
@@ -56,8 +60,10 @@ SPEC = ElementSpec(
             ("E", "Young's modulus"), ("nu", "Poisson's ratio"), ("rho", "mass density")),
     density_param="rho",
     measure="L*H*T",
-    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 3, 3), continuum, "Psi(E) det J0"),),
-    measures=("green",),
+    terms=(EnergyTerm("continuum", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 3, 3), continuum, "Psi(E) det J0"),
+           EnergyTerm("section", ((1, 0, 0), (0, 1, 0), (0, 0, 1)), (2, 1, 1), section,
+                      "Psi_0(E) det J0 on the centre line (law timoshenko)")),
+    measures=("green", "beam"),
     default_law="svk",
-    prebuilt=({}, {"law": "diagonal"}),  # the other laws compile on demand
+    prebuilt=({}, {"law": "diagonal"}, {"law": "timoshenko"}),  # the other laws compile on demand
 )

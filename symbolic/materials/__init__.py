@@ -11,6 +11,10 @@ Measures:
     biot    the Biot strain U - I, U = sqrt(C) (C = 2 E + I): its laws are handed the Green strain like those of
             green and form U themselves, in closed form for a planar strain only (E_13 = E_23 = 0, biot.py), so
             only beam2d_full provides it (in plane strain; beam2d_linear needs a law quadratic in E)
+    beam    the Green strain of a continuum beam with a linear section, over the section and on its centre line
+            (the variants' term ``section``, one point across: there the strain is the section's mean value of
+            its linear parts); a law of it gives ``energy`` per volume over the section and ``centreline`` per
+            volume on the centre line, which the variant integrates with the section's area (timoshenko.py)
 
 A path-dependent law (``history``: J2 plasticity, symbolic/plasticity.py) gives the elastic energy of the total
 strain as ``energy`` and the plastic part of a step's incremental potential as ``plastic(E, c, h)``, with the
@@ -36,7 +40,7 @@ from functools import cache
 
 import sympy as sp
 
-MEASURES = ("green", "biot")
+MEASURES = ("green", "biot", "beam")
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,8 @@ class MaterialLaw:
     # the volumetric part of the energy (the terms of the bulk modulus) for selective reduced integration;
     # None: no split
     volumetric: Callable[..., sp.Expr] | None = None
+    # measure beam: the energy per volume on the centre line (the section's mean strain), None: none
+    centreline: Callable[..., sp.Expr] | None = None
     history: tuple[str, ...] = ()
     plastic: Callable[..., sp.Expr] | None = None
     update: Callable[..., dict[str, sp.Expr]] | None = None
@@ -92,9 +98,10 @@ def is_quadratic(name: str) -> bool:
     if law.measure == "biot":  # a planar strain (biot.py)
         e = (e[0], e[1], sp.Integer(0), e[3], sp.Integer(0), e[5])
     E = sp.Matrix([[e[0], e[1], e[2]], [e[1], e[3], e[4]], [e[2], e[4], e[5]]])
-    c = {p: sp.Symbol(p, positive=True) for p in law.params}
+    c = {p: sp.Symbol(p, positive=True) for p in (*law.params, *(q for q, _ in law.own_params))}
+    psi = law.energy(E, c) + (law.centreline(E, c) if law.centreline is not None else 0)
     try:
-        return sp.Poly(law.energy(E, c), *[x for x in e if x != 0]).total_degree() <= 2
+        return sp.Poly(psi, *[x for x in e if x != 0]).total_degree() <= 2
     except sp.PolynomialError:
         return False
 
