@@ -67,7 +67,7 @@ def scene_data(variant: str, fixes: list[dict], load_node: int, elements: int | 
             "mesh": {"elements": n}, "element": {"variant": variant},
             "material": {"E": E, "nu": NU, "rho": 7850.0},
             "section": {"shape": "rectangle", "height": H, "width": H,
-                        **({"shear_factor": KS} if {"GAs", "ks"} & set(variant_info(variant).params) else {})},
+                        **({"shear_factor": KS} if {"GAs", "ks"} & set(variant_info(variant).law_reads(None)) else {})},
             "fix": fixes, "load": [{"kind": "force", "node": load_node, "value": [0.0, -P] + [0.0] * (dim - 2)}],
             "sensor": [{"name": "at", "node": load_node}],
             "solver": {"kind": "static", "initial_step": 1.0, "max_step": 1.0}}

@@ -25,13 +25,15 @@ def test_every_law_is_found_once_and_every_continuum_variant_pairs_with_all_of_i
     """Every law of a variant's measures, except where each of its flavors needs a law quadratic in E (the thin
     shell's plane stress, beam2d_linear's moduli): there St. Venant-Kirchhoff and the diagonal law only; the
     Biot law (measure biot) on the planar beam; the path-dependent laws (J2) on the variants with a history
-    term only (beam3243 and the solids)."""
+    term only (beam3243 and the solids); the beam laws (measure beam: timoshenko) on the continuum beams with a
+    centre-line term (beam2d_full, beam3243, beam3333)."""
     assert set(laws()) >= {"svk", "diagonal", "neo_hookean", "mooney_rivlin", "biot", "j2", "j2_thesis"}
     green = set(laws_for(("green",))) - {"j2", "j2_thesis"}
     assert green == {"svk", "diagonal", "neo_hookean", "mooney_rivlin"}
     plastic = green | {"j2", "j2_thesis"}
-    expected = {"beam2d_full": green | {"biot"}, "beam2d_linear": {"svk", "diagonal"}, "beam3243": plastic,
-                "beam3333": green, "plate3433": {"svk", "diagonal"}, "plate3443": green,
+    assert set(laws_for(("beam",))) == {"timoshenko"}
+    expected = {"beam2d_full": green | {"biot", "timoshenko"}, "beam2d_linear": {"svk", "diagonal"},
+                "beam3243": plastic | {"timoshenko"}, "beam3333": green | {"timoshenko"}, "plate3433": {"svk", "diagonal"}, "plate3443": green,
                 "plate3443_shear": green, "brick8": plastic, "brick27": plastic, "brick3843": plastic}
     for name in VARIANTS:
         spec = get_spec(name)
@@ -82,7 +84,7 @@ def test_a_variant_runs_with_each_law(variant):
 
 
 def test_bad_laws_are_errors_that_name_the_law():
-    with pytest.raises(OptionError, match=r"'rubber' is not one of \['svk', 'diagonal', 'j2', 'j2_thesis', 'mooney_rivlin', 'neo_hookean'\]") as info:
+    with pytest.raises(OptionError, match=r"'rubber' is not one of \['svk', 'diagonal', 'j2', 'j2_thesis', 'mooney_rivlin', 'neo_hookean', 'timoshenko'\]") as info:
         ElementType("beam3243", law="rubber")
     assert info.value.key == "law"
     with pytest.raises(OptionError, match="cable2d has no continuum strain measure"):

@@ -481,5 +481,5 @@ def test_the_material_law_is_chosen_in_the_scene(tmp_path):
         scene = Scene.from_dict(_with("material.law", law, data), source="s.toml")
         assert Model.from_scene(scene).element.law == law
     with pytest.raises(SceneError, match=r"s.toml: \[material.law\] 'rubber' is not one of \['svk', 'diagonal', 'j2', "
-                                         r"'j2_thesis', 'mooney_rivlin', 'neo_hookean'\]"):
+                                         r"'j2_thesis', 'mooney_rivlin', 'neo_hookean', 'timoshenko'\]"):
         Scene.from_dict(_with("material.law", "rubber", data), source="s.toml")

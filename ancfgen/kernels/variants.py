@@ -223,6 +223,14 @@ class VariantInfo:
             raise OptionError(self.name, "law", f"{law!r} is not one of {list(self.laws)}")
         return law
 
+    def law_reads(self, law: str | None) -> tuple[str, ...]:
+        """The parameters a flavor of ``law`` (None: the default) reads: ``params`` without the other laws' own
+        (``law_params``)."""
+        law = law or (self.laws[0] if self.laws else None)
+        others = {p for other, names in self.law_params.items() if other != law for p in names}
+        own = set(self.law_params.get(law or "", ()))
+        return tuple(p for p in self.params if p not in others or p in own)
+
     def flavor(self, options: dict[str, str], law: str | None = None) -> FlavorInfo | None:
         """The flavor of exactly these (completed) options and law in this module, or None (not prebuilt)."""
         return next((f for f in self.flavors if f.options == options and f.law == law), None)

@@ -130,10 +130,21 @@ class Section:
         series = np.sum(np.tanh(n * np.pi * w / (2 * t)) / n**5)
         return t**3 * w / 3 * (1 - 192 * t / (np.pi**5 * w) * series)
 
-    def torsion_ratio(self, dim: int) -> float:
-        """k_t = J / I_p of the law timoshenko: the share of G I_p that twist carries; 1 for a planar element
-        (no twist: k_t then weighs only the section's own shear variation, as the continuum does)."""
-        return self.saint_venant_constant / self.polar_moment if dim == 3 else 1.0
+    def second_moments(self) -> tuple[float, float]:
+        """(int y^2 dA, int z^2 dA), y across the height (in the plane of bending), z across the width."""
+        if self.shape == "rectangle":
+            return self.width * self.height**3 / 12, self.height * self.width**3 / 12
+        return (np.pi * self.diameter**4 / 64,) * 2
+
+    def torsion_factors(self, dim: int) -> tuple[float, float]:
+        """(k_12, k_13) = (J / (2 int z^2 dA), J / (2 int y^2 dA)) of the law timoshenko: the factors on the
+        twist's two shear strains that give each half of G J (symbolic/materials/timoshenko.py); (1, 1) for a
+        planar element (no twist)."""
+        if dim != 3:
+            return 1.0, 1.0
+        yy, zz = self.second_moments()
+        J = self.saint_venant_constant
+        return J / (2 * zz), J / (2 * yy)
 
     def shear_correction(self, nu: float) -> float:
         """k_s: the given shear_factor, else Cowper's 10 (1 + nu) / (12 + 11 nu) (rectangle),
@@ -182,7 +193,8 @@ def element_parameter(name: str, length: float, material: Material | None, secti
         "GAs": lambda: section.shear_correction(material.nu) * material.E / (2 * (1 + material.nu)) * section.area,
         "rhoI": lambda: material.rho * section.inertia,
         "ks": lambda: section.shear_correction(material.nu),
-        "kt": lambda: section.torsion_ratio(dim),  # law timoshenko: J / I_p
+        "kt12": lambda: section.torsion_factors(dim)[0],  # law timoshenko
+        "kt13": lambda: section.torsion_factors(dim)[1],
     }
     if name in ("H", "T"):
         if section.shape == "circle" and section_rule == "circle":

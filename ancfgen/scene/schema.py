@@ -578,14 +578,17 @@ MATERIAL = Table("material", (
     Key("law", STRING, "the material law of a continuum variant (its `laws` below; docs/elements/<variant>.md "
                        "shows each): an energy density of the variant's strain measure", None),
 ), "the material: elastic constants, density and the law (continuum variants)", record=Material)
-_SHEAR = Key("shear_factor", NUMBER, "k_s of the shear-deformable variants (default: Cowper's for the "
-                                     "material's nu)", None, low=0)
+_SHEAR = Key("shear_factor", NUMBER, "k_s of the shear-deformable variants and of the continuum beams' law "
+                                     "`timoshenko` (default: Cowper's for the material's nu)", None, low=0)
+_TORSION = Key("torsion_constant", NUMBER, "Saint-Venant's torsion constant J of the spatial continuum beams' law "
+                                           "`timoshenko` (default: the rectangle's series, the circle's polar "
+                                           "moment)", None, "m⁴", low=0)
 SECTION = Choice("section", {
     "rectangle": Table("section", (
         Key("height", NUMBER, "in the plane of bending", unit="m", low=0),
-        Key("width", NUMBER, "out of the plane", unit="m", low=0), _SHEAR),
+        Key("width", NUMBER, "out of the plane", unit="m", low=0), _SHEAR, _TORSION),
         "rectangular cross-section", 'shape = "rectangle"', lambda **v: Section("rectangle", **v)),
-    "circle": Table("section", (Key("diameter", NUMBER, "its diameter", unit="m", low=0), _SHEAR),
+    "circle": Table("section", (Key("diameter", NUMBER, "its diameter", unit="m", low=0), _SHEAR, _TORSION),
                     "circular cross-section (cables and geometrically exact beams; in a scene the continuum beams, with "
                     "parameters H and T, need a rectangle)", 'shape = "circle"',
                     lambda **v: Section("circle", **v)),
@@ -1322,11 +1325,22 @@ class Scene:
         """Every section key the variant reads, none it does not: a section of stiffnesses gives exactly the
         variant's EA, EI, GAs, rhoA, rhoI (the masses for a dynamic or eigen analysis), without [material];
         shear_factor only for a variant with a shear stiffness."""
-        params = set(info.params)
+        try:
+            law = info.complete_law(self.material.law if self.material is not None else None)
+        except OptionError:  # _validate_element names it
+            law = None
+        params = set(info.law_reads(law))
         if section.shear_factor is not None and not params & {"GAs", "ks"}:
+            readers = [other for other, names in info.law_params.items() if "ks" in names]
             fail("section.shear_factor", f"{info.name} has no shear correction to take (its parameters: "
-                 f"{list(info.params)}): remove shear_factor" + (
-                     "; its shear is the continuum's over the plane section" if params & CONTINUUM_PARAMS else ""))
+                 f"{sorted(params)}): remove shear_factor" + (
+                     f"; with law {law} its shear is the continuum's over the plane section (k_s = 1): the law "
+                     f"{readers[0]} takes k_s" if readers else ""))
+        if section.torsion_constant is not None and ("kt12" not in params or info.dim != 3):
+            readers = [other for other, names in info.law_params.items() if "kt12" in names]
+            fail("section.torsion_constant", f"{info.name} with law {law} has no Saint-Venant torsion to take: "
+                 "remove torsion_constant" + (f" or use law {readers[0]}" if readers and info.dim == 3 else
+                                              (" (a planar element does not twist)" if readers else "")))
         if section.shape != "stiffnesses":
             if self.material is None:
                 fail("material", "missing table (only a section of shape = 'stiffnesses' needs none)")

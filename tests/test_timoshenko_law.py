@@ -1,0 +1,353 @@
+"""The continuum beams' law timoshenko (symbolic/materials/timoshenko.py) against Timoshenko's beam with Cowper's
+shear coefficient and Saint-Venant torsion; the plain continuum law (svk) beside it with its model error.
+
+References computed here, independent of the elements:
+- tip deflection of a cantilever P L^3 / (3 E I) + P L / (k_s G A), k_s Cowper's (J. Appl. Mech. 33 (1966)):
+  10 (1 + nu) / (12 + 11 nu) for the rectangle, 6 (1 + nu) / (7 + 6 nu) for the circle (study.models.cowper);
+- Saint-Venant's J of the rectangle from Prandtl's stress function, Laplacian phi = -2 in the section, phi = 0 on
+  its boundary, J = 2 int phi dA: the 5-point Laplacian on three grids and two Richardson extrapolations
+  (prandtl_constant; it checks Section.saint_venant_constant, the series, to 1e-6); the circle's pi d^4 / 32;
+- natural frequencies of the Timoshenko beam (rho A w_tt = k_s G A (w'' - psi'), rho I psi_tt = E I psi'' +
+  k_s G A (w' - psi)): Chebyshev collocation of the harmonic equations with the boundary rows replaced by the
+  supports (timoshenko_omegas), itself checked against the simply supported closed form;
+- the shearable elastica: Reissner's planar beam with E A, E I, k_s G A by scipy's solve_bvp
+  (ancfgen.study.elastica);
+- bending with torsion in space: Kirchhoff's rod (inextensible, unshearable) with G J, E int z^2 dA,
+  E int y^2 dA under a dead tip force and a dead tip moment, by shooting on m(0) with solve_ivp (kirchhoff_tip).
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
+from scipy.integrate import solve_ivp
+from scipy.optimize import fsolve
+
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import ElementType
+from ancfgen.model.loads import LoadSet
+from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.post.modes import classify_modes
+from ancfgen.solvers.eigen import natural_modes
+from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study.elastica import cantilever_tip
+from ancfgen.study.models import cowper
+
+L, E, NU, RHO = 1.0, 2.1e11, 0.3, 7850.0
+G = E / (2 * (1 + NU))
+COWPER_CIRCLE = 6 * (1 + NU) / (7 + 6 * NU)
+# converged meshes: beam3333 (quadratic, reduced along x) is exact for a tip load at any mesh; beam2d_full and
+# beam3243 (cubic r, linear section gradients) converge as 1 - 1/(4 n^2), the rate of the linear-rotation beams
+# (docs/studies/locking.md): 2.4e-4 at 32 elements
+ELEMENTS = {"beam2d_full": 32, "beam3243": 32, "beam3333": 4}
+# frequencies converge at order 2 (the cubic beams: the third mode 2.6e-3 off at 32 elements, 6.5e-4 at 64) and
+# order 4 (beam3333: 1.6e-3 at 8, 1e-4 at 16)
+MODAL_ELEMENTS = {"beam2d_full": 64, "beam3243": 64, "beam3333": 16}
+
+
+# ---- references --------------------------------------------------------------------------------------------
+def prandtl_constant(height: float, width: float) -> float:
+    """J = 2 int phi dA of Prandtl's stress function on the rectangle (finite differences, Richardson twice)."""
+    def on_grid(n: int) -> float:
+        h = min(height, width) / n
+        ny, nz = round(height / h), round(width / h)
+
+        def second(m):
+            return sps.diags([np.ones(m - 2), -2 * np.ones(m - 1), np.ones(m - 2)], [-1, 0, 1]) / h**2
+
+        phi = spla.spsolve(sps.kronsum(second(nz), second(ny)).tocsc(), -2 * np.ones((ny - 1) * (nz - 1)))
+        return 2 * phi.sum() * h * h  # the trapezoidal rule (phi = 0 on the boundary)
+
+    J = [on_grid(n) for n in (20, 40, 80)]
+    once = [(4 * J[1] - J[0]) / 3, (4 * J[2] - J[1]) / 3]
+    return (16 * once[1] - once[0]) / 15
+
+
+def _chebyshev(n: int, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Chebyshev points s in [0, length] (s_0 = 0, s_n = length) and the differentiation matrix d/ds."""
+    x = np.cos(np.pi * np.arange(n + 1) / n)
+    c = np.hstack([2.0, np.ones(n - 1), 2.0]) * (-1.0) ** np.arange(n + 1)
+    dx = x[:, None] - x[None, :]
+    D = np.outer(c, 1 / c) / (dx + np.eye(n + 1))
+    D -= np.diag(D.sum(axis=1))
+    return length * (1 - x) / 2, -2 / length * D
+
+
+def timoshenko_omegas(support: str, EI: float, kGA: float, rhoA: float, rhoI: float, count: int,
+                      n: int = 30) -> np.ndarray:
+    """The lowest circular frequencies of a Timoshenko beam on [0, L], clamped-free or simply supported:
+    collocation of k G A (w'' - psi') + rho A w^2 w = 0, E I psi'' + k G A (w' - psi) + rho I w^2 psi = 0."""
+    _, D = _chebyshev(n, L)
+    Id, Z = np.eye(n + 1), np.zeros((n + 1, n + 1))
+    D2 = D @ D
+    c = kGA / EI * L**2  # each equation divided by its own stiffness (the rows' scales apart: round-off)
+    K = -np.block([[D2, -D / L], [c * D * L, D2 - c / L**2 * Id]])
+    M = np.block([[rhoA / kGA * Id, Z], [Z, rhoI / EI * Id]])
+    w, psi = (lambda k: np.hstack([Id[k], np.zeros(n + 1)])), (lambda k: np.hstack([np.zeros(n + 1), Id[k]]))
+    dw, dpsi = (lambda k: np.hstack([D[k], np.zeros(n + 1)])), (lambda k: np.hstack([np.zeros(n + 1), D[k]]))
+    rows = {"cantilever": [(0, w(0)), (n, dw(n) - psi(n)), (n + 1, psi(0)), (2 * n + 1, dpsi(n))],
+            "simple": [(0, w(0)), (n, w(n)), (n + 1, dpsi(0)), (2 * n + 1, dpsi(n))]}[support]
+    for i, row in rows:
+        K[i], M[i] = row, 0.0
+    lam = sla.eig(K, M, right=False)
+    lam = np.sort(lam[np.isfinite(lam) & (np.abs(lam.imag) < 1e-8 * np.abs(lam)) & (lam.real > 0)].real)
+    return np.sqrt(lam[:count])
+
+
+def simply_supported_closed_form(m: int, EI: float, kGA: float, rhoA: float, rhoI: float) -> float:
+    """The bending root of (k G A q^2 - rho A w^2)(E I q^2 + k G A - rho I w^2) = (k G A q)^2, q = m pi / L."""
+    q = m * np.pi / L
+    a, b = rhoA * rhoI, -(rhoA * (EI * q**2 + kGA) + rhoI * kGA * q**2)
+    c = kGA * q**2 * (EI * q**2 + kGA) - (kGA * q) ** 2
+    return np.sqrt((-b - np.sqrt(b * b - 4 * a * c)) / (2 * a))
+
+
+def kirchhoff_tip(stiffness: np.ndarray, force: np.ndarray, moment: np.ndarray, steps: int = 8) -> np.ndarray:
+    """Tip position of Kirchhoff's rod clamped at s = 0 along x (body frame [x, y, z] there), under a dead tip
+    force and moment: r' = d_1, R' = R [kappa]x, kappa = C^-1 R^T m, m' = -r' x F, m(L) = moment; shooting
+    on m(0) with load continuation."""
+    def shoot(m0: np.ndarray, f: np.ndarray):
+        def rhs(_s, y):
+            R = y[3:12].reshape(3, 3)
+            k = (R.T @ y[12:]) / stiffness
+            K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+            return np.hstack([R[:, 0], (R @ K).ravel(), -np.cross(R[:, 0], f)])
+
+        y0 = np.hstack([np.zeros(3), np.eye(3).ravel(), m0])
+        return solve_ivp(rhs, (0, L), y0, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
+
+    m0 = np.zeros(3)
+    for lam in np.linspace(0, 1, steps + 1)[1:]:
+        m0, _, ok, msg = fsolve(lambda m: shoot(m, lam * force)[12:] - lam * moment, m0, full_output=True,
+                                xtol=1e-13)
+        assert ok == 1, msg
+    return shoot(m0, force)[:3]
+
+
+# ---- models ------------------------------------------------------------------------------------------------
+def _section(shape: str, h: float) -> Section:
+    """Height h L and width h L / 2 (so that bending in y, bending in z and torsion are apart), or a circle."""
+    return Section("rectangle", h * L, h * L / 2) if shape == "rectangle" else Section("circle", diameter=h * L)
+
+
+def _mesh(variant: str, law: str, n_el: int, section: Section):
+    rule = "circle" if section.shape == "circle" else "rectangle"
+    options = {"hypothesis": "plane_stress"} if variant == "beam2d_full" else {}
+    el = ElementType(variant, options, law=law, section=rule)
+    return straight_line(el, [0.0] * el.dim, [L] + [0.0] * (el.dim - 1), n_el, Material(E, NU, RHO, law=law),
+                         section)
+
+
+def _held(m, node: int, vectors, components=None) -> list[int]:
+    return [m.dof(node, v, i) for v in vectors for i in (components or range(m.element.dim))]
+
+
+def _static(m, fixed: list[int], add_loads) -> np.ndarray:
+    mask = np.zeros(m.n_dof, bool)
+    mask[fixed] = True
+    loads = LoadSet(m)
+    add_loads(loads)
+    r = solve_static(Assembly(m, mask), loads, StaticSettings(), length_scale=L)
+    assert r.converged, r.message
+    return m.node_values(r.e)
+
+
+def _clamp(m) -> list[int]:
+    """r and the section's gradients at the root; r_x stays free (the section turns, the axis may shear)."""
+    return _held(m, 0, [v for v in m.element.node_vectors if v != "r_x"])
+
+
+def tip_deflection_ratio(variant: str, law: str, h: float, shape: str = "rectangle") -> float:
+    """Tip deflection under a small tip force (Euler-Bernoulli part 1e-6 L) over Timoshenko's with Cowper's."""
+    section = _section(shape, h)
+    m = _mesh(variant, law, ELEMENTS[variant], section)
+    P = 1e-6 * 3 * E * section.inertia / L**3
+    values = _static(m, _clamp(m), lambda loads: loads.add_force(m.end_node, [0.0, P] + [0.0] * (m.element.dim - 2)))
+    k = cowper(NU) if shape == "rectangle" else COWPER_CIRCLE
+    return values[m.end_node, 0, 1] / (P * L**3 / (3 * E * section.inertia) + P * L / (k * G * section.area))
+
+
+# ---- the torsion constant ----------------------------------------------------------------------------------
+@pytest.mark.parametrize("aspect", [1.0, 2.0, 4.0])
+def test_the_rectangles_torsion_constant_is_prandtls(aspect):
+    """The series of Section.saint_venant_constant against the finite-difference J (measured 1.6e-7, 5e-8,
+    2e-8 apart: the extrapolation's error); either orientation of the rectangle."""
+    J = prandtl_constant(aspect, 1.0)
+    assert Section("rectangle", aspect, 1.0).saint_venant_constant == pytest.approx(J, rel=1e-6)
+    assert Section("rectangle", 1.0, aspect).saint_venant_constant == pytest.approx(J, rel=1e-6)
+
+
+# ---- thick cantilevers: deflection, twist ------------------------------------------------------------------
+@pytest.mark.parametrize("variant", ["beam2d_full", "beam3243", "beam3333"])
+@pytest.mark.parametrize("h", [0.05, 0.1, 0.25])
+def test_thick_cantilever_deflection_is_timoshenko_with_cowper(variant, h):
+    """Within 1e-3 (measured: beam3333 1 - 1e-9 .. at 4 elements, the cubic beams 1 - 2.4e-4 at 32); the plain
+    continuum law misses by its model error: k_s = 1 and, in 3D, Poisson's locking of the linear section
+    (measured 0.74 in 3D, 0.91 for the planar plane-stress beam)."""
+    ratio = tip_deflection_ratio(variant, "timoshenko", h)
+    plain = tip_deflection_ratio(variant, "svk", h)
+    assert abs(ratio - 1) < 1e-3, ratio
+    assert abs(plain - 1) > 5e-2, plain
+
+
+@pytest.mark.parametrize("variant", ["beam3243", "beam3333"])
+@pytest.mark.parametrize("h", [0.1, 0.25])
+def test_thick_circular_cantilever_is_timoshenko_with_cowper(variant, h):
+    assert abs(tip_deflection_ratio(variant, "timoshenko", h, "circle") - 1) < 1e-3
+
+
+def tip_twist(variant: str, law: str, section: Section, torque: float) -> tuple[float, float]:
+    """The angles of the tip's r_y and r_z about x under a spatial tip moment about x (equal halves on r_y and
+    r_z, ancfgen.symbolic.loads)."""
+    m = _mesh(variant, law, 4, section)
+    values = _static(m, _clamp(m), lambda loads: loads.add_spatial_moment(m.end_node, [torque, 0.0, 0.0]))
+    r_y = values[m.end_node, m.element.node_vectors.index("r_y")]
+    r_z = values[m.end_node, m.element.node_vectors.index("r_z")]
+    return np.arctan2(r_y[2], r_y[1]), np.arctan2(-r_z[1], r_z[2])
+
+
+@pytest.mark.parametrize("variant", ["beam3243", "beam3333"])
+@pytest.mark.parametrize("height, width", [(0.1, 0.1), (0.2, 0.1), (0.1, 0.4), (0.05, 0.25)])
+def test_tip_twist_is_saint_venants(variant, height, width):
+    """Twist M L / (G J) with J from Prandtl's stress function, to 1e-6 (measured 2e-9), r_y and r_z alike (the
+    section turns rigidly: the torque's halves on r_y and r_z meet the stiffness halves J / 2); the plain law is
+    stiffer by I_p / J (1.19 .. 3.1 here) and distorts the section (r_y and r_z turn apart)."""
+    section = Section("rectangle", height, width)
+    J = prandtl_constant(height, width)
+    torque = 1e-4 * G * J / L
+    linear = torque * L / (G * J)
+    twist_y, twist_z = tip_twist(variant, "timoshenko", section, torque)
+    assert twist_y / linear == pytest.approx(1, abs=1e-6) and twist_z / linear == pytest.approx(1, abs=1e-6)
+    ip = height * width * (height**2 + width**2) / 12
+    plain = np.mean(tip_twist(variant, "svk", section, torque)) / linear
+    assert abs(plain - 1) > 0.5 * (1 - J / ip), plain
+
+
+@pytest.mark.parametrize("variant", ["beam3243", "beam3333"])
+def test_the_circle_twists_with_its_polar_moment(variant):
+    section = Section("circle", diameter=0.1)
+    J = np.pi * 0.1**4 / 32
+    torque = 1e-4 * G * J / L
+    np.testing.assert_allclose(tip_twist(variant, "timoshenko", section, torque), torque * L / (G * J), rtol=1e-6)
+
+
+# ---- frequencies -------------------------------------------------------------------------------------------
+def test_the_collocated_timoshenko_frequencies_meet_the_closed_form():
+    """The reference's own check: collocation against the simply supported closed form (modes 1-4)."""
+    A, I = 0.02, 0.1 * 0.2**3 / 12
+    args = (E * I, cowper(NU) * G * A, RHO * A, RHO * I)
+    closed = [simply_supported_closed_form(m, *args) for m in (1, 2, 3, 4)]
+    np.testing.assert_allclose(timoshenko_omegas("simple", *args, count=4), closed, rtol=1e-10)
+
+
+def bending_omegas(variant: str, law: str, h: float, support: str, count: int = 3) -> np.ndarray:
+    """The lowest bending frequencies in the x-y plane (the modes labelled so by ancfgen.post.modes)."""
+    section = _section("rectangle", h)
+    m = _mesh(variant, law, MODAL_ELEMENTS[variant], section)
+    dim, end = m.element.dim, m.end_node
+    fixed = _clamp(m) if support == "cantilever" else (
+        _held(m, 0, ["r"]) + _held(m, end, ["r"], [1] + ([2] if dim == 3 else []))
+        + (_held(m, 0, ["r_y"], [2]) if dim == 3 else []))  # pins at both ends; the twist held at the root
+    mask = np.zeros(m.n_dof, bool)
+    mask[fixed] = True
+    asm = Assembly(m, mask)
+    modes = natural_modes(asm, k=5 * count + 1)
+    plane = "bending_y" if dim == 3 else "bending"
+    out = [w for w, c in zip(modes.omegas, classify_modes(asm, modes, m.e_ref)) if c.label == plane]
+    assert len(out) >= count, [c.label for c in classify_modes(asm, modes, m.e_ref)]
+    return np.array(out[:count])
+
+
+@pytest.mark.parametrize("variant", ["beam2d_full", "beam3243", "beam3333"])
+@pytest.mark.parametrize("support", ["cantilever", "simple"])
+@pytest.mark.parametrize("h", [0.1, 0.25])
+def test_bending_frequencies_are_timoshenkos(variant, support, h):
+    """The lowest three bending frequencies within 1e-3 of Timoshenko's with Cowper's k_s and rotary inertia
+    rho I (the continuum's mass matrix has it); the plain law is off by its model error."""
+    section = _section("rectangle", h)
+    A, I = section.area, section.inertia
+    ref = timoshenko_omegas(support, E * I, cowper(NU) * G * A, RHO * A, RHO * I, count=3)
+    err = np.abs(bending_omegas(variant, "timoshenko", h, support) / ref - 1)
+    assert err.max() < 1e-3, err
+    assert np.abs(bending_omegas(variant, "svk", h, support, 1) / ref[0] - 1).max() > 1e-2
+
+
+# ---- large deflections -------------------------------------------------------------------------------------
+def test_shearable_elastica():
+    """A slender cantilever (H / L = 0.01) with a small k_s, so that the shear matters (E I / (k_s G A L^2) =
+    0.005) while strains stay small, under P L^2 / E I = 3: beam2d_full with the law timoshenko against
+    Reissner's shearable elastica (solve_bvp). The two differ by the strain measure (Green's against Reissner's
+    engineering strains), of the order of the square of the largest strain (shear 3 x 0.005, bending 0.015)
+    times L: 2.3e-4 L (measured 7.2e-5 L at 64 elements, 1.1e-4 L converged at 128); the shear moves the tip by
+    7.2e-3 L."""
+    H, ratio, load = 0.01, 0.005, 3.0
+    EI, A = E * H**4 / 12, H * H
+    ks = EI / (ratio * G * A * L**2)
+    m = _mesh("beam2d_full", "timoshenko", 64, Section("rectangle", H, H, shear_factor=ks))
+    P = load * EI / L**2
+    tip = _static(m, _clamp(m), lambda loads: loads.add_force(m.end_node, [0.0, P]))[m.end_node, 0]
+    reference = np.array(cantilever_tip(L, EI, E * A, 0.0, P, GAs=ks * G * A))
+    unsheared = np.array(cantilever_tip(L, EI, E * A, 0.0, P))
+    assert np.linalg.norm(tip - reference) < (3 * ratio * load) ** 2 * L
+    assert np.linalg.norm(unsheared - reference) > 20 * np.linalg.norm(tip - reference)
+
+
+@cache
+def _bent_and_twisted(variant: str, law: str, n_el: int) -> np.ndarray:
+    section = Section("rectangle", 0.02, 0.01)
+    m = _mesh(variant, law, n_el, section)
+    yy = section.second_moments()[0]
+    force, moment = [0.0, E * yy / L**2, 0.0], [G * section.saint_venant_constant / L, 0.0, 0.0]
+
+    def loads(ls):
+        ls.add_force(m.end_node, force)
+        ls.add_spatial_moment(m.end_node, moment)
+
+    return _static(m, _clamp(m), loads)[m.end_node, 0]
+
+
+def test_bending_with_torsion_in_space_is_kirchhoffs_rod():
+    """A slender rectangular cantilever (H = 2 T = 0.02 L) under a tip force along y (P L^2 / E I_z = 1) and a
+    tip torque about x (M L / G J = 1, a radian of twist) fixed in space: the twist turns the strong axis,
+    so the bending couples into z. beam3333 (16, 32 elements) against Kirchhoff's rod with G J, E I_y, E I_z;
+    allowed: the continuum beam's strained-section difference of ~(H / L)^2 L (tests/test_3d_large_deflection.py)
+    plus the mesh's level difference (measured: 1.7e-4 L at 16, 1.8e-4 L at 32 and 64 elements; beam3243 1.3e-3
+    at 32, 5.5e-4 at 64, converging slowly). The plain law (G I_p, Poisson's locking) misses by 0.15 L."""
+    section = Section("rectangle", 0.02, 0.01)
+    yy, zz = section.second_moments()
+    stiffness = np.array([G * section.saint_venant_constant, E * zz, E * yy])
+    reference = kirchhoff_tip(stiffness, np.array([0.0, E * yy / L**2, 0.0]),
+                              np.array([G * section.saint_venant_constant / L, 0.0, 0.0]))
+    fine, coarse = _bent_and_twisted("beam3333", "timoshenko", 32), _bent_and_twisted("beam3333", "timoshenko", 16)
+    assert abs(reference[2]) > 0.05 * L  # out of the plane of the force
+    assert np.linalg.norm(fine - reference) < (0.02**2 + np.linalg.norm(fine - coarse)) * L
+    assert np.linalg.norm(_bent_and_twisted("beam3333", "svk", 32) - reference) > 1e-2 * L
+
+
+# ---- frame indifference ------------------------------------------------------------------------------------
+@pytest.mark.parametrize("variant", ["beam2d_full", "beam3243", "beam3333"])
+def test_rigid_rotation_of_a_deformed_state_keeps_its_energy(variant):
+    """Energy W(R e + c) = W(e) and Q(R e + c) = R Q(e) to round-off for a strained state e."""
+    m = _mesh(variant, "timoshenko", 3, _section("rectangle", 0.2))
+    asm = Assembly(m, np.zeros(m.n_dof, bool))
+    rng = np.random.default_rng(7)
+    e = m.e_ref + 0.02 * rng.standard_normal(m.n_dof)
+    dim = m.element.dim
+    if dim == 2:
+        a = 2.1
+        R = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    else:
+        R = sla.expm(np.array([[0, -0.8, 0.5], [0.8, 0, -1.9], [-0.5, 1.9, 0]]))
+    vectors = e.reshape(-1, dim)
+    turned = vectors @ R.T
+    positions = [m.dof(k, "r", 0) // dim for k in range(m.n_nodes)]
+    turned[positions] += np.arange(1, dim + 1) * 0.7
+    Q, _, W = asm.internal(e, energy=True)
+    Qr, _, Wr = asm.internal(turned.ravel(), energy=True)
+    assert W > 0 and Wr == pytest.approx(W, rel=1e-12)
+    np.testing.assert_allclose(Qr.reshape(-1, dim), Q.reshape(-1, dim) @ R.T, atol=1e-11 * np.abs(Q).max())
