@@ -316,6 +316,9 @@ def _laws_section(spec: ElementSpec) -> list[str]:
     lines = ["### Material laws", "",
              ("The energy density is the material law's, applied to the Green strain above "
               "(`symbolic/materials/`; the default first):"), ""]
+    if any(get_law(n).centreline is not None for n in spec.laws):
+        lines += [(r"A law of the measure beam has a second part, $\Psi^0$, of the strain on the centre line "
+                   "(term `section`, one point across the section, weighted with its area)."), ""]
     for name in spec.laws:
         law = get_law(name)
         lines += [f"- `{name}`: {law.title} ({law.reference})", ""]
@@ -323,14 +326,18 @@ def _laws_section(spec: ElementSpec) -> list[str]:
             lines += _plastic_law_lines(name, law, c)
         elif spec.dim == 3:
             E3 = _strain_symbols(3)[1]
-            lines += _math(rf"\Psi_{{\mathrm{{{name}}}}} &= {_tex(law.energy(E3, c, _invariants(E3)))}")
+            lines += _math(rf"\Psi_{{\mathrm{{{name}}}}} &= {_tex(law.energy(E3, c, _invariants(E3)))}",
+                           *([rf"\Psi^0_{{\mathrm{{{name}}}}} &= {_tex(sp.factor(law.centreline(E3, c)))}"]
+                             if law.centreline is not None else []))
         else:
             Es = _strain_symbols(2)[1]
             labels = {h: h.replace("_", r"\ ") for h in HYPOTHESES}  # plane\ stress: a space in \mathrm
             closed = [h for h in HYPOTHESES if h == "plane_strain" or is_quadratic(name)]
             lines += _math(*[rf"\Psi^{{\mathrm{{{labels[h]}}}}}_{{\mathrm{{{name}}}}} &= "
                              rf"{_tex(sp.factor(planar_energy(law, Es, c, h, _invariants(embed(Es)))))}"
-                             for h in closed])
+                             for h in closed],
+                           *([rf"\Psi^0_{{\mathrm{{{name}}}}} &= {_tex(sp.factor(law.centreline(embed(Es), c)))}"]
+                             if law.centreline is not None else []))
             if len(closed) < len(HYPOTHESES):
                 lines += ["  Plane stress: none in closed form (the law is not quadratic in $E_{33}$).", ""]
     if not all(is_quadratic(n) for n in spec.laws):
@@ -358,6 +365,9 @@ def _beam_measures(spec: ElementSpec, opts: dict[str, str], law: str | None) -> 
     else:  # the law's energy as a symbol: its formula is in the section above
         per_term, weight = {"continuum": ctx.law.energy(Es, ctx.c)}, det
         shown = {"continuum": sp.Symbol(rf"\Psi_{{\mathrm{{{law}}}}}(\mathbf{{E}})") * weight}
+        if getattr(ctx.law, "centreline", None) is not None:  # measure beam: on the centre line (term section)
+            per_term["section"] = ctx.law.centreline(Es, ctx.c)
+            shown["section"] = sp.Symbol(rf"\Psi^0_{{\mathrm{{{law}}}}}(\mathbf{{E}})") * weight
     lines = []
     for name, psi in per_term.items():
         term = _term(spec, name)
@@ -593,7 +603,8 @@ for _name in elements.VARIANTS:
     if any(t.density is solid_continuum for t in get_spec(_name).terms):
         _MEASURES[_name], _KINEMATICS[_name] = _beam_measures, _beam_kinematics
 # terms the measures above already show compactly
-_COMPACT = {"beam2d_full": {"continuum", "poisson"}, "beam3243": {"continuum"}, "beam3333": {"continuum"},
+_COMPACT = {"beam2d_full": {"continuum", "poisson", "section"}, "beam3243": {"continuum", "section"},
+            "beam3333": {"continuum", "section"},
             "plate3443": {"continuum"}, "plate3433": {"shell"}, "plate3443_shear": {"shear_plate"},
             "cable3d": {"bending"}, "beam2d_linear": {"axial", "transverse", "shear"},
             "beam2d_svq": {"axial", "bending", "shear", "shear_direct", "transverse"}, "cable2d_shear": {"elastic"}}

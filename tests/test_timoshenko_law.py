@@ -18,7 +18,11 @@ References computed here, independent of the elements:
 
 from __future__ import annotations
 
+import copy
+import re
+import tomllib
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -33,6 +37,9 @@ from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
 from ancfgen.post.modes import classify_modes
+from ancfgen.scene import Scene
+from ancfgen.scene.build import Model
+from ancfgen.scene.keys import SceneError
 from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.study.elastica import cantilever_tip
@@ -351,3 +358,54 @@ def test_rigid_rotation_of_a_deformed_state_keeps_its_energy(variant):
     Qr, _, Wr = asm.internal(turned.ravel(), energy=True)
     assert W > 0 and Wr == pytest.approx(W, rel=1e-12)
     np.testing.assert_allclose(Qr.reshape(-1, dim), Q.reshape(-1, dim) @ R.T, atol=1e-11 * np.abs(Q).max())
+
+
+# ---- scenes ------------------------------------------------------------------------------------------------
+SCENE = tomllib.loads((Path(__file__).resolve().parents[1] / "scenes" / "thick_beam_torsion.toml").read_text())
+
+
+def _tip_rotation(data: dict) -> np.ndarray:
+    model = Model.from_scene(Scene.from_dict(copy.deepcopy(data)))
+    result = model.solve()
+    assert result.converged, result.message
+    values = model.mesh.node_values(result.e)[model.mesh.end_node]
+    r_y = values[model.mesh.element.node_vectors.index("r_y")]
+    return np.arctan2(r_y[2], r_y[1])
+
+
+def test_the_scenes_torsion_constant_and_shear_factor_are_read():
+    """Halving J doubles the (small) twist; a given k_s replaces Cowper's in the deflection."""
+    data = copy.deepcopy(SCENE)
+    data["load"] = [{"kind": "moment", "node": -1, "value": [1e3, 0.0, 0.0]}]
+    J = Section("rectangle", 0.2, 0.1).saint_venant_constant
+    twist = _tip_rotation(data)
+    assert twist == pytest.approx(1e3 * L / (G * J), rel=1e-6)
+    data["section"]["torsion_constant"] = J / 2
+    assert _tip_rotation(data) == pytest.approx(2 * twist, rel=1e-6)
+    data = copy.deepcopy(SCENE)
+    P, A, I = 1e3, 0.02, 0.1 * 0.2**3 / 12
+    data["load"] = [{"kind": "force", "node": -1, "value": [0.0, P, 0.0]}]
+    data["section"]["shear_factor"] = 0.5
+    model = Model.from_scene(Scene.from_dict(data))
+    result = model.solve()
+    tip = model.mesh.node_values(result.e)[model.mesh.end_node, 0, 1]
+    assert tip == pytest.approx(P * L**3 / (3 * E * I) + P * L / (0.5 * G * A), rel=1e-6)
+
+
+@pytest.mark.parametrize("change, key, words", [
+    ({"section.torsion_constant": 1e-5, "material.law": "svk"}, "section.torsion_constant",
+     "beam3333 with law svk has no Saint-Venant torsion to take: remove torsion_constant or use law timoshenko"),
+    ({"section.shear_factor": 0.8, "material.law": "svk"}, "section.shear_factor",
+     "with law svk its shear is the continuum's over the plane section .* the law timoshenko takes k_s"),
+    ({"section.torsion_constant": -1e-5}, "section.torsion_constant", "must be > 0"),
+    ({"section.torsion_constant": 1e-5, "element.variant": "beam2d_full", "geometry.end": [1.0, 0.0],
+      "geometry.start": [0.0, 0.0]}, "section.torsion_constant", "a planar element does not twist"),
+])
+def test_section_keys_of_the_law_are_errors_elsewhere(change, key, words):
+    data = copy.deepcopy(SCENE)
+    data["load"], data["sensor"] = [], []
+    for path, value in change.items():
+        table, name = path.split(".")
+        data[table][name] = value
+    with pytest.raises(SceneError, match=rf"\[{re.escape(key)}\] .*{words}"):
+        Scene.from_dict(data)
