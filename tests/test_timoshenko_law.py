@@ -130,8 +130,8 @@ def kirchhoff_tip(stiffness: np.ndarray, force: np.ndarray, moment: np.ndarray, 
 
     m0 = np.zeros(3)
     for lam in np.linspace(0, 1, steps + 1)[1:]:
-        m0, _, ok, msg = fsolve(lambda m: shoot(m, lam * force)[12:] - lam * moment, m0, full_output=True,
-                                xtol=1e-13)
+        m0, _, ok, msg = fsolve(lambda m, lam=lam: shoot(m, lam * force)[12:] - lam * moment, m0,
+                                full_output=True, xtol=1e-13)
         assert ok == 1, msg
     return shoot(m0, force)[:3]
 
