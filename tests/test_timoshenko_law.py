@@ -1,19 +1,15 @@
 """The continuum beams' law timoshenko (symbolic/materials/timoshenko.py) against Timoshenko's beam with Cowper's
 shear coefficient and Saint-Venant torsion; the plain continuum law (svk) beside it with its model error.
 
-References computed here, independent of the elements:
+References, independent of the elements (ancfgen.study.beam_theory and ancfgen.study.elastica: numpy and scipy):
 - tip deflection of a cantilever P L^3 / (3 E I) + P L / (k_s G A), k_s Cowper's (J. Appl. Mech. 33 (1966)):
-  10 (1 + nu) / (12 + 11 nu) for the rectangle, 6 (1 + nu) / (7 + 6 nu) for the circle (study.models.cowper);
-- Saint-Venant's J of the rectangle from Prandtl's stress function, Laplacian phi = -2 in the section, phi = 0 on
-  its boundary, J = 2 int phi dA: the 5-point Laplacian on three grids and two Richardson extrapolations
-  (prandtl_constant; it checks Section.saint_venant_constant, the series, to 1e-6); the circle's pi d^4 / 32;
-- natural frequencies of the Timoshenko beam (rho A w_tt = k_s G A (w'' - psi'), rho I psi_tt = E I psi'' +
-  k_s G A (w' - psi)): Chebyshev collocation of the harmonic equations with the boundary rows replaced by the
-  supports (timoshenko_omegas), itself checked against the simply supported closed form;
-- the shearable elastica: Reissner's planar beam with E A, E I, k_s G A by scipy's solve_bvp
-  (ancfgen.study.elastica);
-- bending with torsion in space: Kirchhoff's rod (inextensible, unshearable) with G J, E int z^2 dA,
-  E int y^2 dA under a dead tip force and a dead tip moment, by shooting on m(0) with solve_ivp (kirchhoff_tip).
+  10 (1 + nu) / (12 + 11 nu) for the rectangle (study.models.cowper), 6 (1 + nu) / (7 + 6 nu) for the circle;
+- Saint-Venant's J of the rectangle from Prandtl's stress function by finite differences (it checks
+  Section.saint_venant_constant, the series, to 1e-6); the circle's pi d^4 / 32;
+- natural frequencies of the Timoshenko beam by Chebyshev collocation, itself checked here against the simply
+  supported closed form;
+- the shearable elastica: Reissner's planar beam with E A, E I, k_s G A by scipy's solve_bvp;
+- bending with torsion in space: Kirchhoff's rod with G J, E int z^2 dA, E int y^2 dA by shooting.
 """
 
 from __future__ import annotations
@@ -27,10 +23,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.linalg as sla
-import scipy.sparse as sps
-import scipy.sparse.linalg as spla
-from scipy.integrate import solve_ivp
-from scipy.optimize import fsolve
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
@@ -42,6 +34,12 @@ from ancfgen.scene.build import Model
 from ancfgen.scene.keys import SceneError
 from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
+from ancfgen.study.beam_theory import (
+    kirchhoff_tip,
+    prandtl_torsion_constant,
+    simply_supported_omega,
+    timoshenko_omegas,
+)
 from ancfgen.study.elastica import cantilever_tip
 from ancfgen.study.models import cowper
 
@@ -55,85 +53,6 @@ ELEMENTS = {"beam2d_full": 32, "beam3243": 32, "beam3333": 4}
 # frequencies converge at order 2 (the cubic beams: the third mode 2.6e-3 off at 32 elements, 6.5e-4 at 64) and
 # order 4 (beam3333: 1.6e-3 at 8, 1e-4 at 16)
 MODAL_ELEMENTS = {"beam2d_full": 64, "beam3243": 64, "beam3333": 16}
-
-
-# ---- references --------------------------------------------------------------------------------------------
-def prandtl_constant(height: float, width: float) -> float:
-    """J = 2 int phi dA of Prandtl's stress function on the rectangle (finite differences, Richardson twice)."""
-    def on_grid(n: int) -> float:
-        h = min(height, width) / n
-        ny, nz = round(height / h), round(width / h)
-
-        def second(m):
-            return sps.diags([np.ones(m - 2), -2 * np.ones(m - 1), np.ones(m - 2)], [-1, 0, 1]) / h**2
-
-        phi = spla.spsolve(sps.kronsum(second(nz), second(ny)).tocsc(), -2 * np.ones((ny - 1) * (nz - 1)))
-        return 2 * phi.sum() * h * h  # the trapezoidal rule (phi = 0 on the boundary)
-
-    J = [on_grid(n) for n in (20, 40, 80)]
-    once = [(4 * J[1] - J[0]) / 3, (4 * J[2] - J[1]) / 3]
-    return (16 * once[1] - once[0]) / 15
-
-
-def _chebyshev(n: int, length: float) -> tuple[np.ndarray, np.ndarray]:
-    """Chebyshev points s in [0, length] (s_0 = 0, s_n = length) and the differentiation matrix d/ds."""
-    x = np.cos(np.pi * np.arange(n + 1) / n)
-    c = np.hstack([2.0, np.ones(n - 1), 2.0]) * (-1.0) ** np.arange(n + 1)
-    dx = x[:, None] - x[None, :]
-    D = np.outer(c, 1 / c) / (dx + np.eye(n + 1))
-    D -= np.diag(D.sum(axis=1))
-    return length * (1 - x) / 2, -2 / length * D
-
-
-def timoshenko_omegas(support: str, EI: float, kGA: float, rhoA: float, rhoI: float, count: int,
-                      n: int = 30) -> np.ndarray:
-    """The lowest circular frequencies of a Timoshenko beam on [0, L], clamped-free or simply supported:
-    collocation of k G A (w'' - psi') + rho A w^2 w = 0, E I psi'' + k G A (w' - psi) + rho I w^2 psi = 0."""
-    _, D = _chebyshev(n, L)
-    Id, Z = np.eye(n + 1), np.zeros((n + 1, n + 1))
-    D2 = D @ D
-    c = kGA / EI * L**2  # each equation divided by its own stiffness (the rows' scales apart: round-off)
-    K = -np.block([[D2, -D / L], [c * D * L, D2 - c / L**2 * Id]])
-    M = np.block([[rhoA / kGA * Id, Z], [Z, rhoI / EI * Id]])
-    w, psi = (lambda k: np.hstack([Id[k], np.zeros(n + 1)])), (lambda k: np.hstack([np.zeros(n + 1), Id[k]]))
-    dw, dpsi = (lambda k: np.hstack([D[k], np.zeros(n + 1)])), (lambda k: np.hstack([np.zeros(n + 1), D[k]]))
-    rows = {"cantilever": [(0, w(0)), (n, dw(n) - psi(n)), (n + 1, psi(0)), (2 * n + 1, dpsi(n))],
-            "simple": [(0, w(0)), (n, w(n)), (n + 1, dpsi(0)), (2 * n + 1, dpsi(n))]}[support]
-    for i, row in rows:
-        K[i], M[i] = row, 0.0
-    lam = sla.eig(K, M, right=False)
-    lam = np.sort(lam[np.isfinite(lam) & (np.abs(lam.imag) < 1e-8 * np.abs(lam)) & (lam.real > 0)].real)
-    return np.sqrt(lam[:count])
-
-
-def simply_supported_closed_form(m: int, EI: float, kGA: float, rhoA: float, rhoI: float) -> float:
-    """The bending root of (k G A q^2 - rho A w^2)(E I q^2 + k G A - rho I w^2) = (k G A q)^2, q = m pi / L."""
-    q = m * np.pi / L
-    a, b = rhoA * rhoI, -(rhoA * (EI * q**2 + kGA) + rhoI * kGA * q**2)
-    c = kGA * q**2 * (EI * q**2 + kGA) - (kGA * q) ** 2
-    return np.sqrt((-b - np.sqrt(b * b - 4 * a * c)) / (2 * a))
-
-
-def kirchhoff_tip(stiffness: np.ndarray, force: np.ndarray, moment: np.ndarray, steps: int = 8) -> np.ndarray:
-    """Tip position of Kirchhoff's rod clamped at s = 0 along x (body frame [x, y, z] there), under a dead tip
-    force and moment: r' = d_1, R' = R [kappa]x, kappa = C^-1 R^T m, m' = -r' x F, m(L) = moment; shooting
-    on m(0) with load continuation."""
-    def shoot(m0: np.ndarray, f: np.ndarray):
-        def rhs(_s, y):
-            R = y[3:12].reshape(3, 3)
-            k = (R.T @ y[12:]) / stiffness
-            K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-            return np.hstack([R[:, 0], (R @ K).ravel(), -np.cross(R[:, 0], f)])
-
-        y0 = np.hstack([np.zeros(3), np.eye(3).ravel(), m0])
-        return solve_ivp(rhs, (0, L), y0, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
-
-    m0 = np.zeros(3)
-    for lam in np.linspace(0, 1, steps + 1)[1:]:
-        m0, _, ok, msg = fsolve(lambda m, lam=lam: shoot(m, lam * force)[12:] - lam * moment, m0,
-                                full_output=True, xtol=1e-13)
-        assert ok == 1, msg
-    return shoot(m0, force)[:3]
 
 
 # ---- models ------------------------------------------------------------------------------------------------
@@ -184,7 +103,7 @@ def tip_deflection_ratio(variant: str, law: str, h: float, shape: str = "rectang
 def test_the_rectangles_torsion_constant_is_prandtls(aspect):
     """The series of Section.saint_venant_constant against the finite-difference J (measured 1.6e-7, 5e-8,
     2e-8 apart: the extrapolation's error); either orientation of the rectangle."""
-    J = prandtl_constant(aspect, 1.0)
+    J = prandtl_torsion_constant(aspect, 1.0)
     assert Section("rectangle", aspect, 1.0).saint_venant_constant == pytest.approx(J, rel=1e-6)
     assert Section("rectangle", 1.0, aspect).saint_venant_constant == pytest.approx(J, rel=1e-6)
 
@@ -225,7 +144,7 @@ def test_tip_twist_is_saint_venants(variant, height, width):
     section turns rigidly: the torque's halves on r_y and r_z meet the stiffness halves J / 2); the plain law is
     stiffer by I_p / J (1.19 .. 3.1 here) and distorts the section (r_y and r_z turn apart)."""
     section = Section("rectangle", height, width)
-    J = prandtl_constant(height, width)
+    J = prandtl_torsion_constant(height, width)
     torque = 1e-4 * G * J / L
     linear = torque * L / (G * J)
     twist_y, twist_z = tip_twist(variant, "timoshenko", section, torque)
@@ -248,8 +167,8 @@ def test_the_collocated_timoshenko_frequencies_meet_the_closed_form():
     """The reference's own check: collocation against the simply supported closed form (modes 1-4)."""
     A, I = 0.02, 0.1 * 0.2**3 / 12
     args = (E * I, cowper(NU) * G * A, RHO * A, RHO * I)
-    closed = [simply_supported_closed_form(m, *args) for m in (1, 2, 3, 4)]
-    np.testing.assert_allclose(timoshenko_omegas("simple", *args, count=4), closed, rtol=1e-10)
+    closed = [simply_supported_omega(m, L, *args) for m in (1, 2, 3, 4)]
+    np.testing.assert_allclose(timoshenko_omegas("simple", L, *args, count=4), closed, rtol=1e-10)
 
 
 def bending_omegas(variant: str, law: str, h: float, support: str, count: int = 3) -> np.ndarray:
@@ -278,7 +197,7 @@ def test_bending_frequencies_are_timoshenkos(variant, support, h):
     rho I (the continuum's mass matrix has it); the plain law is off by its model error."""
     section = _section("rectangle", h)
     A, I = section.area, section.inertia
-    ref = timoshenko_omegas(support, E * I, cowper(NU) * G * A, RHO * A, RHO * I, count=3)
+    ref = timoshenko_omegas(support, L, E * I, cowper(NU) * G * A, RHO * A, RHO * I, count=3)
     err = np.abs(bending_omegas(variant, "timoshenko", h, support) / ref - 1)
     assert err.max() < 1e-3, err
     assert np.abs(bending_omegas(variant, "svk", h, support, 1) / ref[0] - 1).max() > 1e-2
@@ -328,8 +247,7 @@ def test_bending_with_torsion_in_space_is_kirchhoffs_rod():
     section = Section("rectangle", 0.02, 0.01)
     yy, zz = section.second_moments()
     stiffness = np.array([G * section.saint_venant_constant, E * zz, E * yy])
-    reference = kirchhoff_tip(stiffness, np.array([0.0, E * yy / L**2, 0.0]),
-                              np.array([G * section.saint_venant_constant / L, 0.0, 0.0]))
+    reference = kirchhoff_tip(L, stiffness, [0.0, E * yy / L**2, 0.0], [G * section.saint_venant_constant / L, 0.0, 0.0])
     fine, coarse = _bent_and_twisted("beam3333", "timoshenko", 32), _bent_and_twisted("beam3333", "timoshenko", 16)
     assert abs(reference[2]) > 0.05 * L  # out of the plane of the force
     assert np.linalg.norm(fine - reference) < (0.02**2 + np.linalg.norm(fine - coarse)) * L
