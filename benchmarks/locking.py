@@ -11,7 +11,8 @@ strain at the root). A transverse tip force P with an Euler-Bernoulli deflection
 Reference: Timoshenko, delta = P L^3 / (3 E I) + P L / (k_s G A) with Cowper's k_s = 10 (1 + nu) / (12 + 11 nu)
 (the elements that take k_s as a parameter use the same value). The continuum elements (beam2d_full,
 beam2d_linear) have plane sections across a linear field and converge to Timoshenko with k_s = 1 instead:
-their converged ratio for the thick beam is below 1 by that model difference, not by locking.
+their converged ratio for the thick beam is below 1 by that model difference, not by locking -- except
+beam2d_full with the law timoshenko, whose section's mean shear carries Cowper's k_s.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ CASES = (
     ("beam2d_full, SVK", "beam2d_full", {}, None),
     ("beam2d_full, Poisson remedy (Publication III)", "beam2d_full", {"poisson": "centerline"}, None),
     ("beam2d_full, diagonal D", "beam2d_full", {"law": "diagonal"}, None),
+    ("beam2d_full, law timoshenko (Cowper's k_s)", "beam2d_full", {"law": "timoshenko"}, None),
     ("beam2d_linear, selective reduced (Publication V)", "beam2d_linear", {}, None),
     ("beam2d_linear, fully integrated 2 x 2", "beam2d_linear", {},
      {"axial": [2, 2], "transverse": [2, 2], "shear": [2, 2]}),
@@ -176,6 +178,11 @@ FINDINGS = """
   field), so their limits, 0.9960 (nu = 0) and 0.9954 (nu = 0.3, remedy), sit below Cowper's answer by the
   shear share times (1 - k_s); fully integrated beam2d_linear at nu = 0.3 converges to 0.906, Poisson
   locking on top of the shear locking.
+- **beam2d_full, law timoshenko** (symbolic/materials/timoshenko.py: E on the axial strain without Poisson's
+  coupling, Cowper's k_s on the section's mean shear through its centre-line term) converges to Timoshenko
+  with Cowper's k_s itself, slender and thick, nu = 0 and 0.3, as 1 - 1/(4 n^2) like the other linear-angle
+  elements: the model error of the plain continuum is gone (docs/studies/thick_beams.md has the spatial beams,
+  the frequencies and the twist).
 """
 
 

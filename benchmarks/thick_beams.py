@@ -125,14 +125,16 @@ def report(results: dict) -> str:
 FINDINGS = """
 ## Findings
 
-- The plain continuum (svk) misses beam theory by a model error that no mesh removes: in 3D the linear
-  section locks in Poisson's effect (deflection 0.74), in the plane (plane stress) by 1 - nu^2 = 0.91; its shear
-  stiffness is G A (k_s = 1) and its torsional stiffness G I_p, 1.82 times G J for this 2 : 1 rectangle.
-- The diagonal law removes Poisson's coupling, so bending is E I; it keeps k_s = 1 (a thick beam's deflection
-  0.6 % short at h/L = 0.25, its frequencies a little high) and G I_p.
-- The law timoshenko meets all three: deflection and frequencies to the mesh's discretization error (the cubic
-  beams converge as 1 - 1/(4 n^2), beam3333 faster), twist to 1e-9 -- each half of the torque on r_y and r_z
-  meets half of G J, so the section turns without distorting.
+- The plain continuum (svk) misses beam theory by a model error that no mesh removes: in 3D the linear section
+  locks in Poisson's effect (deflection 0.743-0.748, first frequency 1.15-1.16), in the plane (plane stress)
+  by about 1 - nu^2 (0.907-0.910); its shear stiffness is G A (k_s = 1) and its torsional stiffness G I_p, so
+  the 2 : 1 rectangle twists 0.54-0.55 of Saint-Venant's angle (J / I_p = 0.549).
+- The diagonal law removes Poisson's coupling, so bending is E I; it keeps k_s = 1 -- the deflection 0.7 % short
+  and the third frequency 3.6 % high at h/L = 0.25 -- and G I_p (the same twist as svk).
+- The law timoshenko meets all three to the mesh's discretization error: deflection 1 - 6e-5 for the cubic
+  beams at 64 elements (they converge as 1 - 1/(4 n^2)) and 1 - 1e-9 for beam3333, frequencies within 7.5e-4,
+  twist 1 - 2e-9 -- each half of the torque on r_y and r_z meets half of G J, so the section turns without
+  distorting.
 """
 
 

@@ -13,19 +13,21 @@ and Kirchhoff's rod in space.
 - ``kirchhoff_tip``: Kirchhoff's rod (inextensible, unshearable), clamped at s = 0 along x with its body frame
   [x, y, z] there, under a dead tip force F and moment M: r' = d_1, R' = R [kappa]x, kappa = C^-1 R^T m,
   m' = -r' x F, m(L) = M, C = diag(G J, E int z^2 dA, E int y^2 dA); shooting on m(0) (solve_ivp DOP853 at
-  rtol 1e-12, fsolve) with load continuation.
+  rtol 1e-12, scipy.optimize.root) with load continuation.
 
 Only numpy and scipy are used: the references are independent of the finite-element code they check.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 from scipy.integrate import solve_ivp
-from scipy.optimize import fsolve
+from scipy.optimize import root
 
 __all__ = ["kirchhoff_tip", "prandtl_torsion_constant", "simply_supported_omega", "timoshenko_omegas"]
 
@@ -36,8 +38,8 @@ def prandtl_torsion_constant(height: float, width: float) -> float:
         h = min(height, width) / n
         ny, nz = round(height / h), round(width / h)
 
-        def second(m: int) -> sps.spmatrix:
-            return sps.diags([np.ones(m - 2), -2 * np.ones(m - 1), np.ones(m - 2)], [-1, 0, 1]) / h**2
+        def second(m: int) -> sps.csr_matrix:
+            return sps.csr_matrix(sps.eye(m - 1, k=-1) - 2 * sps.eye(m - 1) + sps.eye(m - 1, k=1)) * (1 / h**2)
 
         phi = spla.spsolve(sps.kronsum(second(nz), second(ny)).tocsc(), -2 * np.ones((ny - 1) * (nz - 1)))
         return float(2 * phi.sum() * h * h)  # the trapezoidal rule (phi = 0 on the boundary)
@@ -107,10 +109,13 @@ def kirchhoff_tip(L: float, stiffness, force, moment, steps: int = 8) -> np.ndar
         y0 = np.hstack([np.zeros(3), np.eye(3).ravel(), m0])
         return solve_ivp(rhs, (0, L), y0, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
 
+    def residual(lam: float) -> Callable[[np.ndarray], np.ndarray]:
+        return lambda m: shoot(m, lam * F)[12:] - lam * M
+
     m0 = np.zeros(3)
     for lam in np.linspace(0, 1, steps + 1)[1:]:
-        m0, _, ok, msg = fsolve(lambda m, lam=lam: shoot(m, lam * F)[12:] - lam * M, m0, full_output=True,
-                                xtol=1e-13)
-        if ok != 1:
-            raise RuntimeError(f"kirchhoff_tip: shooting failed at load factor {lam:.3g}: {msg}")
+        solution = root(residual(float(lam)), m0, tol=1e-13)
+        if not solution.success:
+            raise RuntimeError(f"kirchhoff_tip: shooting failed at load factor {lam:.3g}: {solution.message}")
+        m0 = solution.x
     return shoot(m0, F)[:3]
