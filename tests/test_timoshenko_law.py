@@ -29,6 +29,7 @@ from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
 from ancfgen.post.modes import classify_modes
+from ancfgen.post.stresses import recover
 from ancfgen.scene import Scene
 from ancfgen.scene.build import Model
 from ancfgen.scene.keys import SceneError
@@ -327,3 +328,54 @@ def test_section_keys_of_the_law_are_errors_elsewhere(change, key, words):
         data[table][name] = value
     with pytest.raises(SceneError, match=rf"\[{re.escape(key)}\] .*{words}"):
         Scene.from_dict(data)
+
+
+# ---- recovered stresses ------------------------------------------------------------------------------------
+def _solved(variant: str, section: Section, add_loads):
+    m = _mesh(variant, "timoshenko", 4, section)
+    mask = np.zeros(m.n_dof, bool)
+    mask[_clamp(m)] = True
+    loads = LoadSet(m)
+    add_loads(m, loads)
+    r = solve_static(Assembly(m, mask), loads, StaticSettings(), length_scale=L)
+    assert r.converged, r.message
+    return m, r.e
+
+
+def _section_integrals(m, e, element: int, at: float, section: Section):
+    """(int S dA, int y S dA, int z S dA) over the section at x/L_e = at (4 x 4 Gauss: exact for these fields)."""
+    g, w = np.polynomial.legendre.leggauss(4)
+    pts = np.array([[at, a / 2, b / 2] for a in g for b in g])
+    weights = np.outer(w, w).ravel() / 4 * section.area
+    S = recover(m, e, element, pts).S
+    y, z = pts[:, 1] * section.height, pts[:, 2] * section.width
+    return (np.einsum("n,nij->ij", weights, S), np.einsum("n,nij->ij", weights * y, S),
+            np.einsum("n,nij->ij", weights * z, S))
+
+
+# where each element's section forces are exact: beam3243's curvature is constant over an element (its section
+# gradients are linear in x), so its moment is exact at the middle; beam3333's shear strain is sampled at the
+# Barlow points of its reduced rule, and its shear force is exact there (measured: 0.74 P at the middle)
+EXACT_AT = {"beam3243": 0.5, "beam3333": 0.5 - 0.5 / np.sqrt(3)}
+
+
+@pytest.mark.parametrize("variant", ["beam3243", "beam3333"])
+def test_recovered_stresses_carry_the_section_forces(variant):
+    """Statics: under a tip force P along y the section's shear force is P and its moment P (L - x); under a tip
+    torque M the twist's shear stresses carry M, each half (int y S_13 dA and -int z S_12 dA) M / 2, as
+    Saint-Venant's do (recovery spreads the centre-line term over the section; evaluated at the point instead,
+    int y S_13 dA would be k_s / k_13 = 2.48 times its half and -int z S_12 dA k_s / k_12 = 0.62 times)."""
+    section = Section("rectangle", 0.2, 0.1)
+    P = 1e-6 * E * section.inertia / L**2
+    m, e = _solved(variant, section, lambda m, loads: loads.add_force(m.end_node, [0.0, P, 0.0]))
+    at = EXACT_AT[variant]
+    for element in (0, 2):
+        x = (element + at) * L / 4
+        force, y_moment, _ = _section_integrals(m, e, element, at, section)
+        assert force[0, 1] == pytest.approx(P, rel=1e-6)
+        assert -y_moment[0, 0] == pytest.approx(P * (L - x), rel=1e-6)
+    M = 1e-6 * G * section.saint_venant_constant / L
+    m, e = _solved(variant, section, lambda m, loads: loads.add_spatial_moment(m.end_node, [M, 0.0, 0.0]))
+    _, y_moment, z_moment = _section_integrals(m, e, 1, at, section)
+    assert y_moment[0, 2] == pytest.approx(M / 2, rel=1e-6)
+    assert -z_moment[0, 1] == pytest.approx(M / 2, rel=1e-6)

@@ -9,7 +9,8 @@ with the numbers of this run.
   and with -march=native (the compiler packs the chains into AVX-512 or AVX2 FMAs, whatever
   the CPU has). Measured, not derived from flags and clock. (A scalar variant with -fno-tree-vectorize keeps
   the chains in memory and measures store forwarding, not the FPU, so it is not reported.)
-- Kernels: every variant's default flavor with the quadrature-point kernels (the strategy whose operations the
+- Kernels: every variant's default flavor, and the flavors of EXTRA_FLAVORS (the section law timoshenko of the
+  continuum beams), with the quadrature-point kernels (the strategy whose operations the
   generated code counts; the St. Venant-Kirchhoff continuum variants default to pre-integrated tensors, with
   5-12x fewer flops per element: docs/benchmarks/strategies.md), the internal forces and forces + tangent of
   n_el elements per call
@@ -80,20 +81,29 @@ def compile_seconds(variant: str) -> float:
         return time.perf_counter() - t0
 
 
+# flavors measured besides each variant's default: (variant, options, law)
+EXTRA_FLAVORS: tuple[tuple[str, dict[str, str], str | None], ...] = (("beam2d_full", {"hypothesis": "plane_stress"}, "timoshenko"), ("beam3243", {}, "timoshenko"),
+                 ("beam3333", {}, "timoshenko"))
+
+
 def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:
-    """Per variant (quadrature kernels): ns per element of force and force + tangent, and their GFLOP/s
-    from the generated flop counts."""
+    """Per variant's default flavor and per EXTRA_FLAVORS (quadrature kernels): ns per element of force and
+    force + tangent, and their GFLOP/s from the generated flop counts."""
     rows = []
-    for variant in available_variants():
-        el = ElementType(variant, strategy="quadrature")  # the kernels whose flops the generated code counts
+    flavors: list[tuple[str, dict[str, str], str | None]] = [(v, {}, None) for v in available_variants()]
+    for extra in EXTRA_FLAVORS:
+        flavors.insert(max(i for i, f in enumerate(flavors) if f[0] == extra[0]) + 1, extra)
+    for variant, options, law in flavors:
+        # the kernels whose flops the generated code counts
+        el = ElementType(variant, options, strategy="quadrature", law=law)
         force, force_tangent = kernel_calls(el, n_el)
         t_force = median_call(force, repeats) / n_el
         t_tangent = median_call(force_tangent, repeats) / n_el
-        rows.append({"variant": variant, "flavor": el.flavor.id, "ndof": el.n_dof,
+        rows.append({"variant": variant, "flavor": el.flavor.id, "ndof": el.n_dof, "default": law is None,
                      "force_ns": t_force * 1e9, "tangent_ns": t_tangent * 1e9,
                      "force_flop": flops_per_element(el, tangent=False),
                      "tangent_flop": flops_per_element(el, tangent=True)})
-        print(f"  {variant}: {t_tangent * 1e9:.0f} ns/el force+tangent", flush=True)
+        print(f"  {variant} {el.flavor.id}: {t_tangent * 1e9:.0f} ns/el force+tangent", flush=True)
     return rows
 
 
@@ -105,12 +115,12 @@ def main(argv: list[str] | None = None) -> int:
     vector = fma_peak(["-march=native"])
     print(f"peak: baseline flags {baseline:.2f}, SIMD FMA {vector:.2f} GFLOP/s", flush=True)
     rows = kernel_rows(args.repeats)
-    compiles = {r["variant"]: compile_seconds(r["variant"]) for r in rows}
+    compiles = {v: compile_seconds(v) for v in dict.fromkeys(r["variant"] for r in rows)}
     generation = {}
     if not args.quick:
         from ancfgen.symbolic.emit import render_variant
 
-        generation = {r["variant"]: render_variant(r["variant"])[1] for r in rows}
+        generation = {v: render_variant(v)[1] for v in compiles}
     stamp = "> written by `ancfgen bench roofline` (ancfgen/bench/roofline.py) from the run's numbers — do not edit"
     lines = ["# Kernel roofline", "", stamp, "", f"- machine: {platform.processor() or platform.machine()}, Python {platform.python_version()}",
              (f"- measured peak of one core: baseline flags (SSE2) {baseline:.2f} GFLOP/s, SIMD FMA "
@@ -119,13 +129,14 @@ def main(argv: list[str] | None = None) -> int:
              "% SSE2 peak | % SIMD peak | compile s |" + (" generation s |" if generation else ""),
              "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
              + (" ---: |" if generation else "")]
-    for r in rows:
+    for r in rows:  # compile and generation are of the variant's module: on its default flavor's row
         gf = r["force_flop"] / r["force_ns"]
         gk = r["tangent_flop"] / r["tangent_ns"]
+        module = [f"{compiles[r['variant']]:.1f}"] + ([f"{generation[r['variant']]:.1f}"] if generation else [])
         lines.append(f"| {r['variant']} | {r['flavor']} | {r['ndof']} | {r['force_ns']:.0f} | {gf:.2f} | "
                      f"{r['tangent_ns']:.0f} | {r['tangent_flop']} | {gk:.2f} | {100 * gk / baseline:.0f} | "
-                     f"{100 * gk / vector:.0f} | {compiles[r['variant']]:.1f} |"
-                     + (f" {generation[r['variant']]:.1f} |" if generation else ""))
+                     f"{100 * gk / vector:.0f} | "
+                     + " | ".join(module if r["default"] else ["(above)"] * len(module)) + " |")
     return finish("\n".join(lines) + "\n", OUTPUT, args.no_doc)
 
 

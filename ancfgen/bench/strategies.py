@@ -50,13 +50,17 @@ CASES = [  # (variant, options, law)
     ("beam2d_full", {"hypothesis": "plane_strain", "poisson": "full"}, "svk"),
     ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "centerline"}, "svk"),
     ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "full"}, "diagonal"),
+    ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "full"}, "timoshenko"),
     ("beam2d_linear", {"hypothesis": "plane_stress"}, "svk"),
     ("beam2d_linear", {"hypothesis": "plane_strain"}, "svk"),
     ("beam3243", {}, "svk"),
     ("beam3243", {}, "diagonal"),
+    ("beam3243", {}, "timoshenko"),
     ("beam3333", {}, "svk"),
     ("beam3333", {}, "diagonal"),
+    ("beam3333", {}, "timoshenko"),
 ]
+QUICK = [CASES[0], ("beam3243", {}, "svk")]  # --quick: a planar and a spatial flavor
 
 
 def preint_flops(el: ElementType, tangent: bool) -> int:
@@ -154,7 +158,7 @@ def main(argv: list[str] | None = None) -> int:
     """``ancfgen bench strategies``: writes docs/benchmarks/strategies.md and strategy_defaults.json."""
     parser = report_parser("kernel strategies", repeats=30)
     args = parser.parse_args(argv)
-    cases = CASES[:1] + CASES[6:7] if args.quick else CASES
+    cases = QUICK if args.quick else CASES
     before = os.environ.get("ANCFGEN_CACHE")
     with tempfile.TemporaryDirectory() as cache:
         os.environ["ANCFGEN_CACHE"] = cache  # a fresh cache: generation and compile times of this run

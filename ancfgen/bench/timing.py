@@ -15,7 +15,8 @@ import numpy as np
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.mesh import Material, Mesh, Section, straight_line
-from ancfgen.model.surface import rectangle, surface_mesh
+from ancfgen.model.surface import is_surface, rectangle, surface_mesh
+from ancfgen.model.volume import box, is_solid, volume_mesh
 
 MATERIAL = Material(2.1e11, 0.3, 7850.0)  # the timing beam: steel, 0.1 m square section, 2 m long
 SECTION = Section("rectangle", 0.1, 0.1)
@@ -23,8 +24,11 @@ SECTION = Section("rectangle", 0.1, 0.1)
 
 def bench_mesh(el: ElementType, n_el: int) -> Mesh:
     """The timing beam along x with n_el elements; for a plate or shell variant, a flat 2 m x 2 m plate of the
-    beam's steel and thickness, n_el // n_y x n_y elements (n_y = isqrt(n_el): 16 x 16 for 256)."""
-    if tuple(el.info.sizes) == ("L", "W", "T"):
+    beam's steel and thickness, n_el // n_y x n_y elements (n_y = isqrt(n_el): 16 x 16 for 256); for a solid,
+    the beam as a 2 m x 0.1 m x 0.1 m box of n_el // 4 x 2 x 2 bricks."""
+    if is_solid(el.info):
+        return volume_mesh(el, box(2.0, SECTION.height, SECTION.width), max(1, n_el // 4), 2, 2, MATERIAL)
+    if is_surface(el.info):
         n_y = max(1, math.isqrt(n_el))
         return surface_mesh(el, rectangle(2.0, 2.0), max(1, n_el // n_y), n_y, SECTION.height, MATERIAL)
     return straight_line(el, [0.0] * el.dim, [2.0] + [0.0] * (el.dim - 1), n_el, MATERIAL, SECTION)

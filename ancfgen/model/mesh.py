@@ -52,7 +52,7 @@ def material_problem(law: str | None, law_params: dict[str, tuple[str, ...]], ma
         return "rho", f"rho = {material.rho} must be >= 0"
     own = law_params.get(law, ())
     for other, names in law_params.items():
-        for name in names:  # a law's section parameters (timoshenko's ks, kt) are not the material's
+        for name in names:  # a law's section parameters (timoshenko's ks, kt12, kt13) are not the material's
             if other != law and name not in own and getattr(material, name, 0) != 0:
                 return name, f"{name} = {getattr(material, name)} is a constant of the law {other}, not of {law}"
     if "sigma_y" in own and not material.sigma_y > 0:

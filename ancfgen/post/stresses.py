@@ -17,10 +17,13 @@ gradients q, from the same derivation as the element kernels) is evaluated at th
 Psi = sum_terms density / (t det J0) the energy per reference volume (t = measure / prod(sizes), the
 out-of-plane thickness of planar elements; the measure from the generated ``measure`` kernel), the first
 Piola-Kirchhoff stress is P = dPsi/dF = (dPsi/d[r_x r_y ...]) J0^T (J0 = [rbar_x rbar_y ...]), then
-S = F^-1 P and sigma = P F^T / J -- whatever material law, strain frame or split into terms the variant uses.
+S = F^-1 P and sigma = F S F^T / J -- whatever material law, strain frame or split into terms the variant uses.
 The terms are summed at the point: an integration remedy (beam2d_full poisson = centerline, beam2d_linear's
 selective reduced integration) changes where a term is sampled, not the pointwise law, so S here is that law
-(St. Venant-Kirchhoff under the variant's hypothesis, or the diagonal D). The elastic-line strains are the
+(St. Venant-Kirchhoff under the variant's hypothesis, or the diagonal D). A beam law's centre-line term
+(CENTRE_LINE_TERM, law timoshenko) is a resultant: its stress is evaluated on the centre line at the point's x
+and spread over the section, so that a twist's shear stresses carry J / I_p-type factors and the section's mean
+shear k_s. The elastic-line strains are the
 variant's ``line_strains`` output (symbolic/elements/cable2d.py, cable3d.py: the definitions of its axial and
 bending terms), emitted as ``output_<flavor>_line_strains``; tests/test_recovery.py checks that
 k eps^2 / 2 |rbar_x| reproduces each term's density.
@@ -158,15 +161,21 @@ def _kernel_inputs(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, quantities
     return np.ascontiguousarray(q), np.ascontiguousarray(qb), np.ascontiguousarray(xi), np.ascontiguousarray(c)
 
 
-def _density_gradient(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray) -> np.ndarray:
+CENTRE_LINE_TERM = "section"  # a beam law's energy of the centre-line strain (symbolic.mechanics.centreline_density)
+
+
+def _density_gradient(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, centre_line: bool = False) -> np.ndarray:
     """(n, D, ndir): d(sum of the terms' densities)/d(parametric gradient r_xi_d) at the points, from the
-    generated point kernels (psi = density * prod(size); terms with fixed points or higher derivatives refused)."""
+    generated point kernels (psi = density * prod(size); terms with fixed points or higher derivatives refused):
+    every term but CENTRE_LINE_TERM, or (``centre_line``) that term alone."""
     el = mesh.element
     ndir, D = len(el.info.directions), el.n_components
     firsts = _firsts(ndir)
     out = np.zeros((len(xi), D, ndir))
     sizes = mesh.params[k, [el.params.index(s) for s in el.info.sizes]]
     for term in el.flavor.terms:
+        if (term.name == CENTRE_LINE_TERM) != centre_line:
+            continue
         if term.fixed or not set(term.quantities) <= set(firsts):
             raise NotImplementedError(f"recovery: {el.variant}.{term.name} depends on more than the gradients at "
                                       f"the point (assumed strains or higher derivatives)")
@@ -245,21 +254,29 @@ def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
 
     d = el.dim
     firsts = _firsts(d)
-    G = np.stack([_slot_values(mesh, e, element, f, xi) / s for f, s in zip(firsts, sizes)], axis=2)
-    G0 = np.stack([_slot_values(mesh, e_ref, element, f, xi) / s for f, s in zip(firsts, sizes)], axis=2)
-    G0inv = np.linalg.inv(G0)
-    F = G @ G0inv
-    J = np.linalg.det(F)
-    Eg = (np.einsum("nki,nkj->nij", F, F) - np.eye(d)) / 2
-    # d(sum of densities)/d[r_x r_y ...], columns per direction: d/d(r_col) = size * d/dq
-    dW = _density_gradient(mesh, e, element, xi) * sizes[None, None, :]
     measure = np.zeros(1)
     el.module.measure(np.ascontiguousarray(mesh.params[element:element + 1]), measure)
     thickness = float(measure[0]) / prod(sizes)  # out of plane: measure / prod(sizes)
-    P = dW @ np.transpose(G0, (0, 2, 1)) / (thickness * np.linalg.det(G0))[:, None, None]
-    S = np.linalg.solve(F, P)
-    S = (S + np.transpose(S, (0, 2, 1))) / 2  # symmetric to round-off
-    sigma = P @ np.transpose(F, (0, 2, 1)) / J[:, None, None]
+
+    def second_piola(points: np.ndarray, centre_line: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(F, S, G0) at the points from the terms of _density_gradient(centre_line)."""
+        G = np.stack([_slot_values(mesh, e, element, f, points) / s for f, s in zip(firsts, sizes)], axis=2)
+        G0 = np.stack([_slot_values(mesh, e_ref, element, f, points) / s for f, s in zip(firsts, sizes)], axis=2)
+        F = G @ np.linalg.inv(G0)
+        # d(sum of densities)/d[r_x r_y ...], columns per direction: d/d(r_col) = size * d/dq
+        dW = _density_gradient(mesh, e, element, points, centre_line) * sizes[None, None, :]
+        P = dW @ np.transpose(G0, (0, 2, 1)) / (thickness * np.linalg.det(G0))[:, None, None]
+        S = np.linalg.solve(F, P)
+        return F, (S + np.transpose(S, (0, 2, 1))) / 2, G0  # S symmetric to round-off
+
+    F, S, G0 = second_piola(xi, False)
+    if any(t.name == CENTRE_LINE_TERM for t in el.flavor.terms):  # a beam law's part of the section's mean strain:
+        centre = xi.copy()  # its stress at the centre line, spread over the section (its resultant is the term's)
+        centre[:, 1:] = 0.0
+        S = S + second_piola(centre, True)[1]
+    J = np.linalg.det(F)
+    Eg = (np.einsum("nki,nkj->nij", F, F) - np.eye(d)) / 2
+    sigma = F @ S @ np.transpose(F, (0, 2, 1)) / J[:, None, None]
     return ContinuumPoints(element, xi, x, r, F, J, Eg, S, sigma, _frame(G0))
 
 

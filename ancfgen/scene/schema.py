@@ -1324,7 +1324,8 @@ class Scene:
                                section: Section) -> None:
         """Every section key the variant reads, none it does not: a section of stiffnesses gives exactly the
         variant's EA, EI, GAs, rhoA, rhoI (the masses for a dynamic or eigen analysis), without [material];
-        shear_factor only for a variant with a shear stiffness."""
+        shear_factor only for a flavor with a shear correction (GAs or ks: the law timoshenko's for the continuum
+        beams), torsion_constant only for a spatial flavor that reads it (the law timoshenko's kt12, kt13)."""
         try:
             law = info.complete_law(self.material.law if self.material is not None else None)
         except OptionError:  # _validate_element names it

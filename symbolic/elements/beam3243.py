@@ -8,6 +8,10 @@ Poisson locking by removing Poisson's effect altogether, or the large-strain neo
 laws):
 
 W = int Psi(E) det(drbar/dx) dx dy dz over the section.
+
+The linear section cannot warp: the continuum laws twist with G I_p and shear with k_s = 1. The law timoshenko
+(measure beam, symbolic/materials/timoshenko.py) gives Timoshenko's E A, E I, Cowper's k_s G A and
+Saint-Venant's G J, through a second term, section, on the centre line (one point across).
 """
 
 from __future__ import annotations

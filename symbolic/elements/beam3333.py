@@ -21,7 +21,9 @@ transverse shear strain r_x . r_y, whose r_x is linear and r_y quadratic along x
 bending and the element shear-locks; the 2-point rule samples it where the quadratic element's shear is
 exact (the Barlow points), and the assembled stiffness keeps its full rank (no spurious zero-energy mode,
 checked in tests/test_beam3333.py). The section is linear: it cannot warp (torsion = G I_p) and, with
-nu > 0 and St. Venant-Kirchhoff, locks in Poisson's effect like beam3243.
+nu > 0 and St. Venant-Kirchhoff, locks in Poisson's effect like beam3243. The law timoshenko (measure beam,
+symbolic/materials/timoshenko.py) gives Timoshenko's E A, E I, Cowper's k_s G A and Saint-Venant's G J through
+the term section on the centre line, integrated along x with the same reduced rule.
 """
 
 from __future__ import annotations
