@@ -589,8 +589,8 @@ SECTION = Choice("section", {
         Key("width", NUMBER, "out of the plane", unit="m", low=0), _SHEAR, _TORSION),
         "rectangular cross-section", 'shape = "rectangle"', lambda **v: Section("rectangle", **v)),
     "circle": Table("section", (Key("diameter", NUMBER, "its diameter", unit="m", low=0), _SHEAR, _TORSION),
-                    "circular cross-section (cables and geometrically exact beams; in a scene the continuum beams, with "
-                    "parameters H and T, need a rectangle)", 'shape = "circle"',
+                    "circular cross-section (cables, geometrically exact beams, and the spatial continuum beams with "
+                    "the disk rule across it; the planar continuum beams need a rectangle)", 'shape = "circle"',
                     lambda **v: Section("circle", **v)),
     "stiffnesses": Table("section", (
         Key("EA", NUMBER, "axial stiffness", None, "N", low=0),
