@@ -65,6 +65,7 @@ from ancfgen.scene.schema import (
     Sensor,
 )
 from ancfgen.solvers.dynamics import DynamicSettings
+from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticResult, StaticSettings, solve_static
 
 
@@ -243,20 +244,48 @@ class Model:
                              f"did not converge: {result.message}")
         self.q0 = result.e
 
+    def _modal_velocity(self, mode: int, speed: float) -> np.ndarray:
+        """The velocity field (all DOFs) of natural mode ``mode`` (1: the lowest) about the start state, held by
+        [[fix]] and the joints linearized there (as the eigen analysis finds it), scaled so that the largest
+        speed of a node's position is ``speed`` (the mode's largest entry positive: natural_modes)."""
+        e = self.e_ref if self.q0 is None else self.q0
+        G = None
+        if self.constraints is not None:
+            G = self.constraints.evaluate(e, 0.0)[1][:, self.assembly.free]
+        try:
+            modes = natural_modes(self.assembly, mode, e=e, G=G)
+        except (RuntimeError, ValueError) as err:
+            raise SceneError(f"{self.scene.source}: [initial.mode] the natural modes of the start state: {err}"
+                             ) from None
+        if len(modes.omegas) < mode:
+            raise SceneError(f"{self.scene.source}: [initial.mode] {mode} is more than the start state's "
+                             f"{len(modes.omegas)} modes")
+        shape = modes.shapes[mode - 1]
+        positions = self.mesh.node_values(shape[: self.mesh.n_dof])[:, self.element.vector_index("r"),
+                                                                    : self.element.dim]
+        largest = float(np.max(np.linalg.norm(positions, axis=1))) if positions.size else 0.0
+        if not largest > 0:
+            raise SceneError(f"{self.scene.source}: [initial.mode] mode {mode} does not move the nodes' positions "
+                             f"(f = {modes.frequencies[mode - 1]:.6g} Hz): no speed to scale it by")
+        return shape * (speed / largest)
+
     def _initial_velocity(self) -> None:
-        """v0 from [initial] (rigid motion; default at rest); it must leave [[fix]] coordinates at rest and
-        satisfy the joints at velocity level, G v0 + dg/dt = 0 at t = 0."""
+        """v0 from [initial] (rigid motion plus a natural mode's velocity field; default at rest); it must leave
+        [[fix]] coordinates at rest and satisfy the joints at velocity level, G v0 + dg/dt = 0 at t = 0."""
         scene, mesh = self.scene, self.mesh
         ini = scene.initial
         v0 = np.zeros(self.assembly.n_dof)
+        if ini is not None and ini.mode is not None:
+            assert ini.mode_speed is not None  # (Scene.validate)
+            v0 += self._modal_velocity(ini.mode, ini.mode_speed)
         if ini is not None:
-            v0[: mesh.n_dof] = rigid_velocity(mesh, ini.angular_velocity, ini.center, ini.velocity)
+            v0[: mesh.n_dof] += rigid_velocity(mesh, ini.angular_velocity, ini.center, ini.velocity)
             w = ini.angular_velocity or 0.0
             center, velocity = np.array(ini.center or (0.0, 0.0)), np.array(ini.velocity or (0.0, 0.0))
             for k, body in enumerate(self.assembly.bodies):  # v = v0 + w x (x - c), theta' = w
                 assert isinstance(body, RigidBody2D) and isinstance(w, float)  # a planar scene's [[body]]
                 rel = np.array(body.position) - center
-                v0[self.assembly.body_dofs(k)] = [velocity[0] - w * rel[1], velocity[1] + w * rel[0], w]
+                v0[self.assembly.body_dofs(k)] += [velocity[0] - w * rel[1], velocity[1] + w * rel[0], w]
         scale = max(float(np.max(np.abs(v0))), 1e-300)
         moving = np.abs(v0[self.assembly.fixed]) > 1e-12 * scale
         if np.any(moving):

@@ -411,6 +411,8 @@ class Initial:
     velocity: tuple[float, ...] | None = None
     static: tuple[str, ...] | None = None  # start from the static solution under these [[load]] names
     released: tuple[str, ...] | None = None  # of those, the loads that act in the static start only
+    mode: int | None = None  # add the velocity field of this natural mode (1: the lowest) of the start state
+    mode_speed: float | None = None  # the largest speed of a node's position in it (m/s)
 
 
 @dataclass(frozen=True)
@@ -733,10 +735,15 @@ INITIAL = Table("initial", (
     Key("static", STRINGS, "start displaced: from the static solution under the [[load]]s of these names (at "
                            "full value, profiles aside; [[fix]] held, no joints or bodies)", None),
     Key("released", STRINGS, "of the `static` loads, those that act in the static start only, not in the run "
-                             "(a pluck: released at t = 0)", None)),
+                             "(a pluck: released at t = 0)", None),
+    Key("mode", INTEGER, "add the velocity field of this natural mode (1: the lowest) of the start state, held "
+                         "by [[fix]] and the joints (as `kind = \"eigen\"` finds it), scaled by mode_speed", None,
+        low=1, closed=("low",)),
+    Key("mode_speed", NUMBER, "the largest speed of a node's position in the modal velocity field (its sign: "
+                              "the mode's largest entry moves forward)", None, "m/s")),
     "the initial state of a dynamic analysis: a rigid motion of the mesh and every body, v = velocity + ω × "
-    "(x − center) (examples: scenes/free_flight.toml, planar; scenes/spin_3d.toml, spatial), and a pre-stressed "
-    "start (scenes/pluck.toml)",
+    "(x − center) (examples: scenes/free_flight.toml, planar; scenes/spin_3d.toml, spatial), a pre-stressed "
+    "start (scenes/pluck.toml), and a natural mode's velocity field (scenes/modal_start.toml)",
     record=Initial)
 _STATIC_NOTES = {
     "initial_step": Key("", "", "the first load-factor increment"),
@@ -1394,6 +1401,9 @@ class Scene:
         if ini.static and ini.angular_velocity:
             fail("initial.angular_velocity", "a rigid rotation of a pre-stressed start is not supported (its "
                  "velocity field is of the reference positions); give velocity only")
+        if (ini.mode is None) != (ini.mode_speed is None):
+            fail("initial.mode" if ini.mode is None else "initial.mode_speed",
+                 "a modal start needs both mode (which) and mode_speed (how fast)")
 
     def _validate_load(self, checks: Checks, ld: Load, key: str) -> None:
         info, fail = checks.info, checks.fail
