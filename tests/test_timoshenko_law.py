@@ -379,3 +379,10 @@ def test_recovered_stresses_carry_the_section_forces(variant):
     _, y_moment, z_moment = _section_integrals(m, e, 1, at, section)
     assert y_moment[0, 2] == pytest.approx(M / 2, rel=1e-6)
     assert -z_moment[0, 1] == pytest.approx(M / 2, rel=1e-6)
+
+
+def test_the_centre_line_term_keeps_one_point_across():
+    with pytest.raises(ValueError, match=r"term section is the centre line .* one point across, got quadrature"):
+        ElementType("beam3243", law="timoshenko", quadrature={"section": [5, 2, 2]})
+    el = ElementType("beam3243", law="timoshenko", quadrature={"section": [7, 1, 1]})  # along x: any
+    assert len(next(t for t in el.terms if t.name == "section").weights) == 7

@@ -73,6 +73,8 @@ def disk_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 SECTIONS = ("rectangle", "circle")
+# a beam law's energy of the centre-line strain (symbolic.mechanics.centreline_density): one point across, always
+CENTRE_LINE_TERM = "section"
 
 
 @dataclass(frozen=True)
@@ -185,6 +187,9 @@ class ElementType:
         if len(order) != ndir or not all(isinstance(n, int) and n >= 1 for n in order):
             raise ValueError(f"element {self.variant}: quadrature of term {t.name} must be "
                              f"{ndir} positive integer(s), got {order}")
+        if t.name == CENTRE_LINE_TERM and any(n != 1 for n in order[1:]):
+            raise ValueError(f"element {self.variant}: term {t.name} is the centre line (the section's mean strain): "
+                             f"one point across, got quadrature {order}; choose the points along x only")
         if t.rule == "cells":  # the centres of order[d] equal cells per direction (plastic cells: midpoint rule)
             rules = [cell_rule(n, *self.info.domain[d]) for d, n in enumerate(order)]
             grids = np.meshgrid(*[r[0] for r in rules], indexing="ij")

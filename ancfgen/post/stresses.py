@@ -64,7 +64,7 @@ from typing import Any
 import numpy as np
 
 from ancfgen.generated import sections
-from ancfgen.model.element import ElementType
+from ancfgen.model.element import CENTRE_LINE_TERM, ElementType
 from ancfgen.model.mesh import Mesh
 
 CONTINUUM = "continuum"
@@ -159,9 +159,6 @@ def _kernel_inputs(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, quantities
     qb = np.concatenate([_slot_values(mesh, mesh.e_ref, k, m, xi) for m in quantities], axis=1)
     c = np.repeat(mesh.params[k:k + 1], len(xi), axis=0)
     return np.ascontiguousarray(q), np.ascontiguousarray(qb), np.ascontiguousarray(xi), np.ascontiguousarray(c)
-
-
-CENTRE_LINE_TERM = "section"  # a beam law's energy of the centre-line strain (symbolic.mechanics.centreline_density)
 
 
 def _density_gradient(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, centre_line: bool = False) -> np.ndarray:
