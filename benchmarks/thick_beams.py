@@ -30,12 +30,12 @@ import numpy as np
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
-from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.mesh import Material, Section
 from ancfgen.post.modes import classify_modes
 from ancfgen.solvers.eigen import natural_modes
 from ancfgen.solvers.static import StaticSettings, solve_static
 from ancfgen.study.beam_theory import timoshenko_omegas
-from ancfgen.study.models import cowper
+from ancfgen.study.models import cantilever, cowper
 
 ROOT = Path(__file__).resolve().parents[1]
 OUTPUT = ROOT / "docs" / "studies" / "thick_beams.md"
@@ -46,23 +46,19 @@ ELEMENTS = {"beam2d_full": 64, "beam3243": 64, "beam3333": 16}
 LAWS = ("svk", "diagonal", "timoshenko")
 
 
-def _mesh(variant: str, law: str, section: Section):
+def _cantilever(variant: str, law: str, section: Section):
+    """The beam and its assembly, clamped at the root: r and the section's gradients (r_x free: the axis may
+    shear)."""
     options = {"hypothesis": "plane_stress"} if variant == "beam2d_full" else {}
     el = ElementType(variant, options, law=law)
-    return straight_line(el, [0.0] * el.dim, [L] + [0.0] * (el.dim - 1), ELEMENTS[variant],
-                         Material(E, NU, RHO, law=law), section)
+    return cantilever(el, ELEMENTS[variant], L, Material(E, NU, RHO, law=law), section,
+                      vectors=[v for v in el.node_vectors if v != "r_x"])
 
 
-def _assembly(m) -> Assembly:
-    fixed = np.zeros(m.n_dof, bool)
-    fixed[[m.dof(0, v, i) for v in m.element.node_vectors if v != "r_x" for i in range(m.element.dim)]] = True
-    return Assembly(m, fixed)
-
-
-def _static(m, add) -> np.ndarray:
+def _static(m, asm: Assembly, add) -> np.ndarray:
     loads = LoadSet(m)
     add(loads)
-    r = solve_static(_assembly(m), loads, StaticSettings(), length_scale=L)
+    r = solve_static(asm, loads, StaticSettings(), length_scale=L)
     if not r.converged:
         raise RuntimeError(r.message)
     return m.node_values(r.e)[m.end_node]
@@ -71,12 +67,11 @@ def _static(m, add) -> np.ndarray:
 def entries(variant: str, law: str, h: float) -> dict[str, float]:
     section = Section("rectangle", h * L, h * L / 2)
     A, I = section.area, section.inertia
-    m = _mesh(variant, law, section)
+    m, asm = _cantilever(variant, law, section)
     dim = m.element.dim
     P = 1e-6 * 3 * E * I / L**3
-    tip = _static(m, lambda loads: loads.add_force(m.end_node, [0.0, P] + [0.0] * (dim - 2)))
+    tip = _static(m, asm, lambda loads: loads.add_force(m.end_node, [0.0, P] + [0.0] * (dim - 2)))
     out = {"deflection": tip[0, 1] / (P * L**3 / (3 * E * I) + P * L / (KS * G * A))}
-    asm = _assembly(m)
     modes = natural_modes(asm, k=16)
     plane = "bending_y" if dim == 3 else "bending"
     omegas = [w for w, c in zip(modes.omegas, classify_modes(asm, modes, m.e_ref)) if c.label == plane]
@@ -85,7 +80,7 @@ def entries(variant: str, law: str, h: float) -> dict[str, float]:
     if dim == 3:
         J = section.saint_venant_constant
         M = 1e-4 * G * J / L
-        tip = _static(m, lambda loads: loads.add_spatial_moment(m.end_node, [M, 0.0, 0.0]))
+        tip = _static(m, asm, lambda loads: loads.add_spatial_moment(m.end_node, [M, 0.0, 0.0]))
         r_y = tip[m.element.node_vectors.index("r_y")]
         out["twist"] = np.arctan2(r_y[2], r_y[1]) / (M * L / (G * J))
     return out

@@ -42,7 +42,7 @@ from ancfgen.study.beam_theory import (
     timoshenko_omegas,
 )
 from ancfgen.study.elastica import cantilever_tip
-from ancfgen.study.models import cowper
+from ancfgen.study.models import cowper, root_dofs
 
 L, E, NU, RHO = 1.0, 2.1e11, 0.3, 7850.0
 G = E / (2 * (1 + NU))
@@ -74,19 +74,24 @@ def _held(m, node: int, vectors, components=None) -> list[int]:
     return [m.dof(node, v, i) for v in vectors for i in (components or range(m.element.dim))]
 
 
-def _static(m, fixed: list[int], add_loads) -> np.ndarray:
+def _solve(m, fixed: list[int], add_loads) -> np.ndarray:
+    """The static solution (all coordinates) with ``fixed`` held under the loads ``add_loads(loads)`` adds."""
     mask = np.zeros(m.n_dof, bool)
     mask[fixed] = True
     loads = LoadSet(m)
     add_loads(loads)
     r = solve_static(Assembly(m, mask), loads, StaticSettings(), length_scale=L)
     assert r.converged, r.message
-    return m.node_values(r.e)
+    return r.e
+
+
+def _static(m, fixed: list[int], add_loads) -> np.ndarray:
+    return m.node_values(_solve(m, fixed, add_loads))
 
 
 def _clamp(m) -> list[int]:
     """r and the section's gradients at the root; r_x stays free (the section turns, the axis may shear)."""
-    return _held(m, 0, [v for v in m.element.node_vectors if v != "r_x"])
+    return root_dofs(m, [v for v in m.element.node_vectors if v != "r_x"])
 
 
 def tip_deflection_ratio(variant: str, law: str, h: float, shape: str = "rectangle") -> float:
@@ -333,13 +338,7 @@ def test_section_keys_of_the_law_are_errors_elsewhere(change, key, words):
 # ---- recovered stresses ------------------------------------------------------------------------------------
 def _solved(variant: str, section: Section, add_loads):
     m = _mesh(variant, "timoshenko", 4, section)
-    mask = np.zeros(m.n_dof, bool)
-    mask[_clamp(m)] = True
-    loads = LoadSet(m)
-    add_loads(m, loads)
-    r = solve_static(Assembly(m, mask), loads, StaticSettings(), length_scale=L)
-    assert r.converged, r.message
-    return m, r.e
+    return m, _solve(m, _clamp(m), lambda loads: add_loads(m, loads))
 
 
 def _section_integrals(m, e, element: int, at: float, section: Section):
