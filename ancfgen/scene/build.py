@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import NotRequired, TypedDict
 
 import numpy as np
+import scipy.sparse as sps
 
 from ancfgen.kernels.specialize import Specialization
 from ancfgen.kernels.variants import variant_info
@@ -244,16 +245,20 @@ class Model:
                              f"did not converge: {result.message}")
         self.q0 = result.e
 
+    def linearized_joints(self, e: np.ndarray) -> sps.csr_matrix | None:
+        """The joints' Jacobian G on the free coordinates at ``e`` and t = 0 (natural_modes' G), None without
+        joints."""
+        if self.constraints is None:
+            return None
+        return self.constraints.evaluate(e, 0.0)[1][:, self.assembly.free]
+
     def _modal_velocity(self, mode: int, speed: float) -> np.ndarray:
         """The velocity field (all DOFs) of natural mode ``mode`` (1: the lowest) about the start state, held by
         [[fix]] and the joints linearized there (as the eigen analysis finds it), scaled so that the largest
         speed of a node's position is ``speed`` (the mode's largest entry positive: natural_modes)."""
         e = self.e_ref if self.q0 is None else self.q0
-        G = None
-        if self.constraints is not None:
-            G = self.constraints.evaluate(e, 0.0)[1][:, self.assembly.free]
         try:
-            modes = natural_modes(self.assembly, mode, e=e, G=G)
+            modes = natural_modes(self.assembly, mode, e=e, G=self.linearized_joints(e))
         except (RuntimeError, ValueError) as err:
             raise SceneError(f"{self.scene.source}: [initial.mode] the natural modes of the start state: {err}"
                              ) from None

@@ -182,11 +182,8 @@ def _run_eigen(model: Model, record: Record, setup: float, log: Log) -> EigenRes
     if static is not None and not static.converged:
         result.message = f"the static solve failed: {static.message}"
     else:
-        G = None
-        if model.constraints is not None:
-            G = model.constraints.evaluate(e, 0.0)[1][:, model.assembly.free]
         try:
-            result.modes = natural_modes(model.assembly, s.modes, e=e, G=G)
+            result.modes = natural_modes(model.assembly, s.modes, e=e, G=model.linearized_joints(e))
             result.converged = True
             result.message = f"{len(result.modes.frequencies)} modes about the {s.about} configuration"
         except (RuntimeError, ValueError) as err:
