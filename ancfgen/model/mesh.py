@@ -110,10 +110,8 @@ class Section:
 
     @property
     def polar_moment(self) -> float:
-        """I_p = int (y^2 + z^2) dA: H T (H^2 + T^2) / 12 (rectangle), pi d^4 / 32 (circle)."""
-        if self.shape == "rectangle":
-            return self.height * self.width * (self.height**2 + self.width**2) / 12
-        return np.pi * self.diameter**4 / 32
+        """I_p = int (y^2 + z^2) dA (second_moments)."""
+        return sum(self.second_moments())
 
     @property
     def saint_venant_constant(self) -> float:
@@ -131,10 +129,9 @@ class Section:
         return t**3 * w / 3 * (1 - 192 * t / (np.pi**5 * w) * series)
 
     def second_moments(self) -> tuple[float, float]:
-        """(int y^2 dA, int z^2 dA), y across the height (in the plane of bending), z across the width."""
-        if self.shape == "rectangle":
-            return self.width * self.height**3 / 12, self.height * self.width**3 / 12
-        return (np.pi * self.diameter**4 / 64,) * 2
+        """(int y^2 dA, int z^2 dA): ``inertia`` (y across the height, in the plane of bending) and the same
+        about the other axis (z across the width)."""
+        return self.inertia, (self.height * self.width**3 / 12 if self.shape == "rectangle" else self.inertia)
 
     def torsion_factors(self, dim: int) -> tuple[float, float]:
         """(k_12, k_13) = (J / (2 int z^2 dA), J / (2 int y^2 dA)) of the law timoshenko: the factors on the
