@@ -64,11 +64,12 @@ class NodeRotation:
     """The rotation sensor of one node: ``kind`` "slope" (planar: the angle of one gradient, r_x or r_y),
     "angle" (planar: the coordinate theta), "frame" (spatial: r_y, r_z, with r_x when the node has it) or
     "tangent" (spatial: r_x alone); ``dofs`` (k, dim) the global coordinates of the k vectors it reads (for
-    "angle": theta's, in [0, 0]), ``ref`` their reference values."""
+    "angle": theta's, in [0, 0]), ``ref`` their reference values, ``vectors`` their names."""
 
     kind: str
     dofs: np.ndarray
     ref: np.ndarray
+    vectors: tuple[str, ...]
 
     @property
     def components(self) -> tuple[str, ...]:
@@ -95,6 +96,44 @@ class NodeRotation:
             angle = np.arctan2(s, a @ b)
             return axis * (angle / s) if s > 0 else np.zeros(3)
         return rotation_vector(nearest_rotation(_frame(q[self.dofs]).T @ np.linalg.inv(_frame(self.ref).T)))
+
+    def matrix(self, q: np.ndarray) -> np.ndarray:
+        """The rotation as a matrix, 2 x 2 in the plane, 3 x 3 in space: the one ``__call__`` gives as an angle
+        or a rotation vector (Rodrigues' formula for the cable's)."""
+        if self.kind in ("slope", "angle"):
+            (angle,) = self(q)
+            c, s = np.cos(angle), np.sin(angle)
+            return np.array([[c, -s], [s, c]])
+        if self.kind == "frame":
+            q = np.asarray(q)
+            return nearest_rotation(_frame(q[self.dofs]).T @ np.linalg.inv(_frame(self.ref).T))
+        w = self(q)
+        angle = float(np.linalg.norm(w))
+        if angle == 0.0:
+            return np.eye(3)
+        K = np.cross(np.eye(3), w / angle)  # [n]x
+        return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+    def reference_frame(self) -> np.ndarray:
+        """The node's reference beam frame, columns (tangent, section normal) in the plane, (t, n, t x n) in
+        space: the tangent from rbar_x (or thetabar; from the fibre rbar_y turned by -90 degrees, or
+        rbar_y x rbar_z, when the node has no r_x), n the section direction rbar_y made normal to it (in the
+        plane: t turned by +90 degrees; a cable in space: the global axis least aligned with t, made normal)."""
+        if self.kind == "angle":
+            t = np.array([np.cos(self.ref[0, 0]), np.sin(self.ref[0, 0])])
+        elif self.kind == "slope":
+            a = self.ref[0]
+            t = a if self.vectors[0] == "r_x" else np.array([a[1], -a[0]])
+        else:
+            A = _frame(self.ref) if self.kind == "frame" else self.ref
+            t = A[0]
+        t = t / np.linalg.norm(t)
+        if len(t) == 2:
+            return np.array([[t[0], -t[1]], [t[1], t[0]]])
+        a = _frame(self.ref)[1] if self.kind == "frame" else np.eye(3)[int(np.argmin(np.abs(t)))]
+        n = a - (a @ t) * t
+        n /= np.linalg.norm(n)
+        return np.stack([t, n, np.cross(t, n)], axis=1)
 
     def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The angular velocity at the coordinates q and velocities v (module docstring)."""
@@ -140,4 +179,4 @@ def node_rotation(mesh, node: int) -> NodeRotation:
         dofs = np.array([[mesh.dof(node, vectors[0], theta)]])
     else:
         dofs = np.array([[mesh.dof(node, v, i) for i in range(el.dim)] for v in vectors])
-    return NodeRotation(kind, dofs, mesh.e_ref[dofs])
+    return NodeRotation(kind, dofs, mesh.e_ref[dofs], vectors)

@@ -31,7 +31,7 @@ from ancfgen.post.plots import plot_shapes
 from ancfgen.post.solids import vtu_arrays as solid_arrays
 from ancfgen.post.surfaces import vtu_arrays
 from ancfgen.post.timeseries import VTK_QUAD, TimeSeries, plot_modes, write_vtu
-from ancfgen.scene.build import Model, SensorReading
+from ancfgen.scene.build import Model, SensorMap, SensorReading
 from ancfgen.scene.schema import DynamicAnalysis, EigenAnalysis
 from ancfgen.solvers.dynamics import DynamicResult
 from ancfgen.solvers.eigen import EigenResult
@@ -137,8 +137,9 @@ def bodies(model: Model, e: np.ndarray, v: np.ndarray) -> dict[str, Any]:
 def log_sensors(log: Log, sensors: dict[str, SensorReading]) -> None:
     """One line per sensor: what it reads, its value and displacement."""
     for name, s in sensors.items():
-        if s.get("quantity") == "rotation":
-            log(f"  {name}: rotation (node {s['node']}, {', '.join(s['components'])}) = "
+        if "quantity" in s:  # a readout
+            where = f"node {s['node']}" if "node" in s else f"at {s['at']}"
+            log(f"  {name}: {s['quantity']} ({where}, {', '.join(s['components'])}) = "
                 f"{np.array2string(np.array(s['value']), precision=9)}")
             continue
         if "body" in s:
@@ -227,11 +228,11 @@ def write_dynamic(model: Model, result: DynamicResult | None, series: TimeSeries
     sensors = model.sensors(e)
     labels = model.constraints.labels() if model.constraints is not None else []
     for name, read in model.sensor_maps.items():
-        if isinstance(read, NodeRotation):
+        if isinstance(read, SensorMap):
+            sensors[name]["velocity"] = read(v).tolist()
+        elif isinstance(read, NodeRotation):
             sensors[name]["value"] = series.unwrapped(name, sensors[name]["value"])
             sensors[name]["velocity"] = read.rate(e, v).tolist()
-        else:
-            sensors[name]["velocity"] = read(v).tolist()
     settings = {"setup_seconds": setup, "h": s.h, "rho_inf": s.rho_inf, "scheme": s.scheme, "newton": s.newton}
     statistics: dict[str, Any] = (dict(result.statistics()) if result is not None else
                                   {"converged": False, "t_end": last.t, "steps": series.steps})

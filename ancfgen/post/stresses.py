@@ -64,7 +64,8 @@ from typing import Any
 import numpy as np
 
 from ancfgen.generated import sections
-from ancfgen.model.element import CENTRE_LINE_TERM, ElementType
+from ancfgen.kernels.variants import VariantInfo
+from ancfgen.model.element import CENTRE_LINE_TERM
 from ancfgen.model.mesh import Mesh
 
 CONTINUUM = "continuum"
@@ -86,6 +87,8 @@ class ContinuumPoints:
     S: np.ndarray  # second Piola-Kirchhoff stress (reference axes)
     sigma: np.ndarray  # Cauchy stress (current axes)
     frame: np.ndarray  # (n, d, d) reference beam frame: columns t, n (, b)
+    G0: np.ndarray  # (n, d, d) reference gradients per physical length: columns rbar_x, rbar_y (, rbar_z)
+    thickness: float  # out of plane (a planar element's; 1 in 3D): P, S and sigma are per unit of it
 
     def local(self, tensor: np.ndarray) -> np.ndarray:
         """A material tensor (E or S) in the reference beam frame: R^T X R."""
@@ -139,13 +142,14 @@ class ImprovedStresses:
 
 
 # ---- the variant's definitions, as its kernels evaluate them ----------------------------------------------
-def _kind(el: ElementType) -> str:
-    info = el.info
+def recovery_kind(info: VariantInfo) -> str:
+    """CONTINUUM (a gradient per direction, as many components as directions), LINE (the elastic-line strains
+    are an output of its kernels), else NotImplementedError naming what the variant lacks."""
     if len(info.directions) == info.dim and info.n_components == info.dim:
         return CONTINUUM
-    if any(o.name == "line_strains" for o in el.flavor.outputs):  # the elastic-line strains of the kernels
+    if any(o.name == "line_strains" for f in info.flavors for o in f.outputs):
         return LINE
-    raise NotImplementedError(f"recovery: no strain definition for variant {el.variant} "
+    raise NotImplementedError(f"recovery: no strain definition for variant {info.name} "
                               f"(directions {info.directions}, components {info.components})")
 
 
@@ -233,7 +237,7 @@ def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
     r = _slot_values(mesh, e, element, zero, xi)
     x = _slot_values(mesh, e_ref, element, zero, xi)
     sizes = mesh.params[element, _size_indices(mesh)]
-    if _kind(el) == LINE:
+    if recovery_kind(el.info) == LINE:
         out = next(o for o in el.flavor.outputs if o.name == "line_strains")
         values = getattr(el.module, f"output_{el.flavor.id}_line_strains")(
             *_kernel_inputs(mesh, e, element, xi, out.quantities))
@@ -274,7 +278,7 @@ def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
     J = np.linalg.det(F)
     Eg = (np.einsum("nki,nkj->nij", F, F) - np.eye(d)) / 2
     sigma = F @ S @ np.transpose(F, (0, 2, 1)) / J[:, None, None]
-    return ContinuumPoints(element, xi, x, r, F, J, Eg, S, sigma, _frame(G0))
+    return ContinuumPoints(element, xi, x, r, F, J, Eg, S, sigma, _frame(G0), G0, thickness)
 
 
 # ---- Publication II -------------------------------------------------------------------------------------
@@ -340,7 +344,7 @@ def improved_stresses(mesh: Mesh, e: np.ndarray, element: int, xi, shear: str = 
     is G I_p, not G J: 'twist' then gives the St. Venant stress of the element's -- too small -- twist,
     'torque' the stress in equilibrium with the torque the element transmits; factor I_p / J)."""
     el = mesh.element
-    if el.dim != 3 or el.info.directions != ("x", "y", "z") or _kind(el) != CONTINUUM:
+    if el.dim != 3 or el.info.directions != ("x", "y", "z") or recovery_kind(el.info) != CONTINUUM:
         raise NotImplementedError(f"improved_stresses: spatial continuum beams only, not {el.variant}")
     if shear not in ("ends", "point") or torsion not in ("twist", "torque"):
         raise ValueError(f"improved_stresses: shear 'ends' or 'point', torsion 'twist' or 'torque'; "
@@ -423,7 +427,7 @@ def stress_summary(mesh: Mesh, e: np.ndarray, youngs_modulus: float | None = Non
     pts = np.array([[x, *c] for x in xs for c in across])
     best: dict[str, tuple[float, tuple[float, int, np.ndarray] | None]] = {"axial": (-1.0, None),
                                                                           "shear": (-1.0, None)}
-    kind = _kind(el)
+    kind = recovery_kind(el.info)
     if kind == LINE and (youngs_modulus is None or half_depth is None):
         raise ValueError("stress_summary: cables need Young's modulus and the section's half depth")
     for k in range(mesh.n_elements):

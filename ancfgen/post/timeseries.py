@@ -37,6 +37,8 @@ from ancfgen.model.energy import EnergyAccount
 from ancfgen.model.rotation import NodeRotation
 from ancfgen.model.surface import SurfaceMesh
 from ancfgen.model.volume import VolumeMesh
+from ancfgen.post.readouts import READOUT_QUANTITIES
+from ancfgen.scene.build import SensorMap
 
 if TYPE_CHECKING:
     from ancfgen.scene.build import Model
@@ -166,7 +168,7 @@ class TimeSeries:
         self.columns = ["step", "t", "h", "iterations"]
         for sn in model.scene.sensors:  # a body's (x, y, theta), a vector's components, or a node's rotation
             read = model.sensor_maps[sn.name]
-            if isinstance(read, NodeRotation):
+            if not isinstance(read, SensorMap):  # a readout: its components and their rates
                 self.columns += [f"{sn.name}.{c}" for c in (*read.components, *read.rate_components)]
                 continue
             comps: Sequence[str] = ("x", "y", "theta") if sn.body is not None else mesh.element.components
@@ -204,6 +206,8 @@ class TimeSeries:
         for name, read in self.model.sensor_maps.items():
             if isinstance(read, NodeRotation):
                 row += self.unwrapped(name, read(s.q).tolist(), keep=True) + list(read.rate(s.q, s.v))
+            elif not isinstance(read, SensorMap):
+                row += list(read(s.q)) + list(read.rate(s.q, s.v))
             else:
                 row += list(read(s.q)) + list(read(s.v))
         energies = self.account.energies(s.q, s.v, s.t)
@@ -257,6 +261,28 @@ class TimeSeries:
                 self._frame(self.last)
         self._file.close()
 
+    def _plot_readouts(self, plt, t: np.ndarray, title: str) -> list[str]:
+        """readouts.png: one panel per section, strain or stress sensor, its components over time."""
+        readouts = [sn for sn in self.model.scene.sensors if sn.quantity in READOUT_QUANTITIES]
+        if not readouts:
+            return []
+        fig, axes = plt.subplots(len(readouts), 1, figsize=(8, 2.8 * len(readouts) + 0.6), sharex=True,
+                                 squeeze=False)
+        units = {"section": "N, N m", "strain": "-", "stress": "Pa"}
+        for ax, sn in zip(axes[:, 0], readouts):
+            for c in self.model.sensor_maps[sn.name].components:
+                ax.plot(t, self.column(f"{sn.name}.{c}"), label=c)
+            ax.set_title(f"{sn.name}: {sn.quantity} at {list(sn.at or ())}", fontsize=10)
+            ax.set_ylabel(f"[{units[sn.quantity]}]")
+            ax.legend(fontsize=8, ncol=3)
+            ax.grid(alpha=0.3)
+        axes[-1, 0].set_xlabel("t [s]")
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(self.out_dir / "readouts.png", dpi=110)
+        plt.close(fig)
+        return ["readouts.png"]
+
     # -- summaries -----------------------------------------------------------------------------------------
     def column(self, name: str) -> np.ndarray:
         """One column of the rows written so far."""
@@ -302,6 +328,8 @@ class TimeSeries:
                 for c, style in zip(read.components, ("-", "--", ":")):
                     bx.plot(t, self.column(f"{name}.{c}"), style, color=f"C{i}", label=f"{name}.{c} [rad]")
                 continue
+            if not isinstance(read, SensorMap):  # section forces, strains, stresses: readouts.png
+                continue
             if sensor.vector == "r" and not self.surface:
                 path = np.stack([self.column(f"{name}.{c}") for c in comps], axis=1)
                 ax.plot(*path.T, "-", color=f"C{i}", lw=1, label=f"{name} path")
@@ -331,6 +359,7 @@ class TimeSeries:
         fig.savefig(self.out_dir / "trajectory.png", dpi=110)
         plt.close(fig)
         written.append("trajectory.png")
+        written += self._plot_readouts(plt, t, title)
 
         fig, (ax, bx) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, height_ratios=[3, 1])
         for name in ENERGY_COLUMNS:

@@ -37,7 +37,7 @@ from ancfgen.model.mesh import (
     support_dofs,
 )
 from ancfgen.model.rigid import RigidBody2D
-from ancfgen.model.rotation import NodeRotation, node_rotation
+from ancfgen.model.rotation import node_rotation
 from ancfgen.model.surface import (
     SurfaceMesh,
     edge_dofs,
@@ -48,6 +48,7 @@ from ancfgen.model.surface import (
 )
 from ancfgen.model.volume import VolumeMesh, face_dofs, face_load, volume_mesh
 from ancfgen.model.volume import point_weights as volume_point_weights
+from ancfgen.post.readouts import READOUT_QUANTITIES, NodeSectionForces, PointStress, Readout, SectionForces
 from ancfgen.scene.keys import SceneError
 from ancfgen.scene.schema import (
     Arc,
@@ -73,14 +74,15 @@ from ancfgen.solvers.static import StaticResult, StaticSettings, solve_static
 class SensorReading(TypedDict):
     """results.json ``sensors.<name>``: a nodal vector (``node``, ``vector``), a vector at a surface point (``at``,
     ``vector``) or a body's (x, y, theta) (``body``, ``coordinates``), its value and displacement (and, in a
-    dynamic run, its velocity)."""
+    dynamic run, its velocity); a readout's (``quantity``: at a ``node`` or a station ``at``) its ``components``
+    and value (and a rotation's rate as its velocity)."""
 
     node: NotRequired[int]
     at: NotRequired[list[float]]
     vector: NotRequired[str]
     body: NotRequired[str]
     coordinates: NotRequired[list[str]]
-    quantity: NotRequired[str]  # "rotation": the node's rotation (``components``), no displacement
+    quantity: NotRequired[str]  # a readout ("rotation", "section", ...): ``components``, no displacement
     components: NotRequired[list[str]]
     value: list[float]
     displacement: NotRequired[list[float]]
@@ -115,7 +117,7 @@ class Model:
     joint_rows: list[list[int]] = field(default_factory=list)  # constraint rows of each joint
     v0: np.ndarray | None = None  # initial velocity (all DOFs)
     q0: np.ndarray | None = None  # initial coordinates (all DOFs; None: the reference, e_ref)
-    sensor_maps: dict[str, SensorMap | NodeRotation] = field(default_factory=dict)  # by name, in the scene's order
+    sensor_maps: dict[str, SensorMap | Readout] = field(default_factory=dict)  # by name, in the scene's order
 
     @property
     def e_ref(self) -> np.ndarray:
@@ -164,7 +166,7 @@ class Model:
         loads = _load_set(scene, mesh, asm, bodies, [(i, ld) for i, ld in enumerate(scene.loads)
                                                       if ld.name not in released])
         model = cls(scene, element, mesh, asm, loads)
-        model.sensor_maps = {sn.name: model._sensor_map(sn) for sn in scene.sensors}
+        model.sensor_maps = {sn.name: model._sensor_map(i, sn) for i, sn in enumerate(scene.sensors)}
         model._add_joints()
         if scene.kind == "dynamic":
             model._initial_state()
@@ -182,10 +184,13 @@ class Model:
         assert isinstance(self.scene.geometry, Line | Arc | Helix)  # a line mesh's scene
         return self.scene.geometry.length
 
-    def _sensor_map(self, sn: Sensor) -> SensorMap | NodeRotation:
-        """The linear map of a [[sensor]]: a body's (x, y, theta), a nodal vector, or the vector interpolated at
+    def _sensor_map(self, i: int, sn: Sensor) -> SensorMap | Readout:
+        """The linear map of [[sensor]] i: a body's (x, y, theta), a nodal vector, or the vector interpolated at
         a surface point (the derivative of r of the vector's order there: ancfgen.model.surface.point_weights);
-        or a node's rotation (ancfgen.model.rotation, not linear)."""
+        or a readout, not linear: a node's rotation (ancfgen.model.rotation), a beam's section forces, strain or
+        stress (ancfgen.post.readouts; a SceneError naming the sensor when the variant or law gives none)."""
+        if sn.quantity in READOUT_QUANTITIES:
+            return self._readout(i, sn)
         if sn.quantity == "rotation":
             assert sn.node is not None  # (Scene.validate)
             return node_rotation(self.mesh, self.scene.node_index(sn.node))
@@ -204,6 +209,32 @@ class Model:
         assert sn.node is not None  # a nodal sensor (Scene.validate)
         node = self.scene.node_index(sn.node)
         return SensorMap(np.array([[mesh.dof(node, sn.vector, i) for i in range(el.n_components)]]), np.ones(1))
+
+    def _readout(self, i: int, sn: Sensor) -> Readout:
+        where = f"{self.scene.source}: [sensor[{i}].quantity] {sn.quantity!r}"
+        if sn.node is not None:  # section forces at a node, from the internal forces (Scene.validate)
+            try:
+                return NodeSectionForces(self.assembly, self.scene.node_index(sn.node))
+            except ValueError as why:
+                raise SceneError(f"{self.scene.source}: [sensor[{i}].node] {why}") from None
+        assert sn.at is not None  # a station (Scene.validate)
+        if self.assembly.history is not None:
+            raise SceneError(f"{where}: the law {self.element.law!r} is path-dependent; its stresses are the "
+                             f"state at its integration points, which the recovery does not read (give node = "
+                             f"... for the section forces at a node)")
+        readout: Readout
+        if sn.quantity == "section":
+            readout = SectionForces(self.mesh, sn.at[0])
+        else:
+            E = self.scene.material.E if self.scene.material is not None else None
+            readout = PointStress(self.mesh, sn.at[0], tuple(sn.at[1:]), sn.quantity, E)
+        try:
+            readout(self.mesh.e_ref)
+        except NotImplementedError as why:  # a variant whose energy is not a function of the point's gradients
+            raise SceneError(f"{where}: {self.element.variant} gives none at a station: {why}"
+                             + ("; give node = ... for the section forces at a node" if sn.quantity == "section"
+                                else "")) from None
+        return readout
 
     def _add_joints(self) -> None:
         """Build each [[joint]] (ancfgen.scene.joints); an impossible one (unknown vector, redundant with the
@@ -323,10 +354,14 @@ class Model:
         e_ref = self.e_ref
         for sn in self.scene.sensors:
             read = self.sensor_maps[sn.name]
-            if isinstance(read, NodeRotation):
-                assert sn.node is not None  # (Scene.validate)
-                out[sn.name] = {"node": self.scene.node_index(sn.node), "quantity": "rotation",
-                                "components": list(read.components), "value": read(e).tolist()}
+            if not isinstance(read, SensorMap):  # a readout: a rotation at a node, the others at a station
+                readout: SensorReading = {"quantity": sn.quantity, "components": list(read.components),
+                                          "value": read(e).tolist()}
+                if sn.node is not None:
+                    readout["node"] = self.scene.node_index(sn.node)
+                else:
+                    readout["at"] = list(sn.at or ())
+                out[sn.name] = readout
                 continue
             value, ref = read(e), read(e_ref)
             reading: SensorReading = {"value": value.tolist(), "displacement": (value - ref).tolist()}

@@ -48,6 +48,8 @@ from ancfgen.model.surface import (
 )
 from ancfgen.model.volume import FACES, VolumeGeometry, box, is_solid, lattice_step, ring_sector
 from ancfgen.model.volume import SUPPORTS as FACE_SUPPORTS
+from ancfgen.post.readouts import READOUT_QUANTITIES
+from ancfgen.post.stresses import LINE, recovery_kind
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Joint, kinds
 from ancfgen.scene.keys import (
@@ -394,10 +396,12 @@ class Sensor:
     vector: str = "r"
     body: str | None = None
     at: tuple[float, ...] | None = None
-    quantity: str = "vector"  # or "rotation": the node's rotation from the reference (ancfgen.model.rotation)
+    # or "rotation": the node's rotation from the reference (ancfgen.model.rotation); "section", "strain",
+    # "stress": a beam's readouts at the station at[0] (and the section point at[1:]; ancfgen.post.readouts)
+    quantity: str = "vector"
 
 
-SENSOR_QUANTITIES = ("vector", "rotation")
+SENSOR_QUANTITIES = ("vector", "rotation", *READOUT_QUANTITIES)
 
 
 @dataclass(frozen=True)
@@ -715,14 +719,21 @@ BODY_FORMS = (
 SENSOR_FORMS = (
     Table("sensor", (Key("name", STRING, "its name (unique)"), _NODE_OR_AT,
                      Key("vector", STRING, "the nodal vector reported", "r"),
-                     _at("the surface point [u, v] (lengths along the mesh's x and y) where the vector is "
-                         "interpolated with the shape functions (a gradient: the derivative along x or y there)"),
+                     Key("at", VECTOR, "instead of `node`: on a surface or a solid, the point [u, v] or [u, v, "
+                                       "w] (lengths along the mesh's x, y, z) where the vector is interpolated "
+                                       "with the shape functions (a gradient: the derivative along x or y "
+                                       "there); on a beam, the station [s] of a section sensor, [s, y] or [s, "
+                                       "y, z] of a strain or stress sensor (s along the reference centre line "
+                                       "from node 0, y and z across the section from it, along its height and "
+                                       "width)", None, "m", size="1 to 3 components (see the text)"),
                      Key("quantity", STRING, "vector: the nodal vector's value and displacement; rotation: the "
                                              "node's rotation from the reference, read off its gradients (planar: "
-                                             "the angle, rad; spatial: the rotation vector; see below)", "vector",
+                                             "the angle, rad; spatial: the rotation vector); section: the section "
+                                             "forces and moments at the station (N, m); strain, stress: the Green "
+                                             "strain or the Cauchy stress (Pa) at the point (see below)", "vector",
                          choices=SENSOR_QUANTITIES)),
-          "the value and displacement of a nodal vector, or a beam node's rotation (and their rates in a dynamic "
-          "analysis)", "node = ... or at = ..."),
+          "the value and displacement of a nodal vector, a beam node's rotation (and their rates in a dynamic "
+          "analysis), or a beam's section forces, strain or stress", "node = ... or at = ..."),
     Table("sensor", (Key("name", STRING, "its name (unique)"), Key("body", STRING, "the body's name")),
           "a rigid body's (x, y, theta)", "body = ..."),
 )
@@ -1254,7 +1265,7 @@ class Scene:
                 checks.body(f"{key}.body", sn.body)
                 if sn.vector != "r":
                     checks.fail(f"{key}.vector", "a body sensor reports the body's (x, y, theta); no vector")
-            else:
+            elif sn.quantity not in READOUT_QUANTITIES:  # a readout's `at` is a station (_check_readout)
                 if sn.at is not None:
                     self._check_at(checks.fail, f"{key}.at", sn.at, checks.info)
                 else:
@@ -1274,9 +1285,63 @@ class Scene:
                     rotation_kind(checks.info)
                 except ValueError as why:
                     checks.fail(f"{key}.quantity", str(why))
+            if sn.quantity in READOUT_QUANTITIES:
+                self._check_readout(checks, key, sn)
             if sn.name in names:
                 checks.fail(f"{key}.name", f"duplicate sensor name {sn.name!r}")
             names.add(sn.name)
+
+    def _check_readout(self, checks: Checks, key: str, sn: Sensor) -> None:
+        """A section, strain or stress sensor: a beam, at = [s] (section) or [s, y(, z)] inside the beam line
+        and its section, a variant with a recovery (ancfgen.post.stresses) and, for a cable's stress, E."""
+        fail, info, q = checks.fail, checks.info, sn.quantity
+        if self.surface or self.solid:
+            fail(f"{key}.quantity", f"a {q} sensor reads a beam's sections; on a surface or a solid the strains "
+                 f"are in the .vtu")
+        if sn.vector != "r":
+            fail(f"{key}.vector", f"a {q} sensor reads the section, not one vector: remove vector")
+        if q == "section" and sn.node is not None:  # at a node: from the internal forces, any line variant
+            checks.node(f"{key}.node", sn.node)
+            if info.n_nodes == 3 and self.node_index(sn.node) % 2:
+                fail(f"{key}.node", f"node {sn.node} is an element's mid node; section forces are read at "
+                     f"element ends (even nodes of {info.name})")
+            return
+        if sn.at is None:
+            fail(f"{key}.at", f"a {q} sensor is placed by at = [s{'' if q == 'section' else ', y, ...'}] (s along "
+                 f"the beam line from node 0){', or by node' if q == 'section' else ', not by node'}")
+        try:
+            kind = recovery_kind(info)
+        except NotImplementedError:
+            fail(f"{key}.quantity", f"{info.name} gives no {q} at a station: its strains are not recovered (the "
+                 f"continuum beams' and the cables' are){'; give node = ...' if q == 'section' else ''}")
+        cable = kind == LINE
+        if q != "section" and cable and info.dim == 3:
+            fail(f"{key}.quantity", f"cable3d gives no {q} at a fibre: its curvature is the change of |r_xx| "
+                 f"alone (no direction across the section); use quantity = \"section\" (N, M)")
+        n_at = 1 if q == "section" else (2 if cable else info.dim)
+        if len(sn.at) != n_at:
+            fail(f"{key}.at", f"expected {n_at} component(s) {['[s]', '[s, y]', '[s, y, z]'][n_at - 1]}, got "
+                 f"{len(sn.at)}")
+        length = self.geometry.length  # type: ignore[union-attr]  # a line's
+        if not 0 <= sn.at[0] <= length * (1 + 1e-12):
+            fail(f"{key}.at", f"the station s = {sn.at[0]:g} is outside the beam line: s in [0, {length:.6g}]")
+        if q == "section":
+            return
+        section = self.section
+        assert isinstance(section, Section)  # a line's (Scene.validate)
+        if section.shape == "stiffnesses":
+            fail(f"{key}.at", f"a {q} sensor needs the section's shape (a rectangle or a circle), not its "
+                 f"stiffnesses")
+        y = sn.at[1:]
+        if section.shape == "circle":
+            inside = float(np.hypot(*y, 0.0)) <= section.diameter / 2 * (1 + 1e-12)
+            extent = f"within the circle of diameter {section.diameter:g}"
+        else:
+            half = (section.height / 2, section.width / 2)
+            inside = all(abs(c) <= h * (1 + 1e-12) for c, h in zip(y, half))
+            extent = f"|y| <= {half[0]:g}" + ("" if len(y) == 1 else f", |z| <= {half[1]:g}")
+        if not inside:
+            fail(f"{key}.at", f"the section point {list(y)} is outside the section: {extent}")
 
     def _validate_analysis(self, checks: Checks) -> None:
         fail, kind, s = checks.fail, self.kind, self.solver
@@ -1634,7 +1699,8 @@ def _body(r: Reader, t: dict, key: str) -> Body:
 
 def _sensor(r: Reader, t: dict, key: str) -> Sensor:
     if not {"node", "at", "body"} & set(t):
-        r.fail(f"{key}.node", "missing value (or give at = [u, v] on a surface, or body)")
+        r.fail(f"{key}.node", "missing value (or give at: a point of a surface or a solid, a beam's station for "
+               "quantity = \"section\", \"strain\" or \"stress\"; or body)")
     return Sensor(**r.read(SENSOR_FORMS[1] if "body" in t else SENSOR_FORMS[0], t, key))
 
 

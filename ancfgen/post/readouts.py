@@ -1,0 +1,274 @@
+"""Sensors of a beam that are not linear in the coordinates: the section forces and moments at a station, and
+the strain or stress at a material point (``[[sensor]] quantity = "section" | "strain" | "stress"``). With
+ancfgen.model.rotation.NodeRotation they are the *readouts*: ``components`` (the names of the values),
+``rate_components`` (of the rates; none here), ``__call__(q)`` the values at the global coordinates q.
+
+Stations: s is the distance along the reference centre line from node 0, the element lengths L summed (arc
+lengths on arcs and helices), s in [0, sum L]. A station on the boundary of two elements reads the mean of
+the two (the recovered stresses jump there).
+
+Section forces (``SectionForces``), the force n and moment m that the part beyond the station (larger s)
+exerts on the part before it, about the centre line's point r_c:
+
+- continuum variants (beam2d_full, beam2d_linear, beam3243, beam3333): the stress resultants of the reference
+  cross-section, n = int P N dA0 and m = int (r - r_c) x P N dA0, with P the first Piola-Kirchhoff stress of
+  the recovery (ancfgen.post.stresses: the stress the kernels integrate, whatever the law) and the oriented
+  area N dA0 = (rbar_y x rbar_z) dy dz in space, t (rbar_y,y, -rbar_y,x) dy in the plane (t the out-of-plane
+  thickness). Gauss rules of SECTION_POINTS points per section direction (the disk rule on a circle): exact
+  for St. Venant-Kirchhoff on a straight reference (P N of degree 3 in y, z, the moment's integrand 4).
+- elastic-line variants (cable2d, cable3d): N = EA eps and M = EI kappa as their kernels define them (kappa
+  signed in the plane, the change of |curvature| in space).
+
+Components, in the current section frame d_i = Lambda e_i (e_i: the reference beam frame at the station,
+tangent, section normal and, in space, t x n; Lambda the rotation of the polar decomposition of F on the
+centre line): planar N = n.d_1 (tension positive), Q = n.d_2, M = m_z (counter-clockwise); spatial
+N, Q_y, Q_z = n.d_i and M_t, M_y, M_z = m.d_i. The cables: N, M.
+
+Points (``PointStrain``, ``PointStress``) at a station and a section point (y, z: lengths along the
+reference section axes from the centre line):
+
+- continuum: the Green strain in the reference beam frame, R^T E R (E_11 axial, E_12 the shear of x and y,
+  ...), and the Cauchy stress in the frame that turns with the material at the point, Lambda_p^T sigma
+  Lambda_p with Lambda_p = R_F R (R_F the rotation of F = R_F U there): S_11 the axial stress along the
+  deformed fibre;
+- planar cables: the fibre's axial strain eps - y kappa and stress E (eps - y kappa).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.element import disk_rule, gauss_rule
+from ancfgen.model.mesh import Mesh
+from ancfgen.model.rotation import nearest_rotation, node_rotation
+from ancfgen.post.stresses import LINE, ContinuumPoints, LinePoints, recover, recovery_kind
+
+SECTION_POINTS = 5  # Gauss points per section direction for the resultants
+READOUT_QUANTITIES = ("section", "strain", "stress")
+
+
+class Readout(Protocol):
+    """A sensor whose value is a function of the coordinates (module docstring)."""
+
+    @property
+    def components(self) -> tuple[str, ...]:
+        """The names of the values."""
+        ...
+
+    @property
+    def rate_components(self) -> tuple[str, ...]:
+        """The names of the rates (none: the readout has no rate)."""
+        ...
+
+    def __call__(self, q: np.ndarray) -> np.ndarray:
+        """The values at the global coordinates q."""
+        ...
+
+    def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """The rates at the coordinates q and velocities v."""
+        ...
+
+
+def stations(mesh: Mesh, s: float) -> list[tuple[int, float]]:
+    """The (element, x / L) pairs of the station s: one inside an element, two on a boundary between two
+    (a ValueError outside [0, sum L])."""
+    lengths = mesh.params[:, mesh.element.params.index(mesh.element.info.sizes[0])]
+    ends = np.concatenate([[0.0], np.cumsum(lengths)])
+    tol = 1e-12 * ends[-1]
+    if not -tol <= s <= ends[-1] + tol:
+        raise ValueError(f"station s = {s:g} is outside the beam line: s in [0, {ends[-1]:.6g}]")
+    out = []
+    for k in range(mesh.n_elements):
+        if ends[k] - tol <= s <= ends[k + 1] + tol:
+            out.append((k, float(np.clip((s - ends[k]) / lengths[k], 0.0, 1.0))))
+    return out[:2]
+
+
+def _components(dim: int, quantity: str, kind: str) -> tuple[str, ...]:
+    if kind == LINE:
+        return {"section": ("N", "M"), "strain": ("eps_xx",), "stress": ("sigma_xx",)}[quantity]
+    if quantity == "section":
+        return ("N", "Q", "M") if dim == 2 else ("N", "Q_y", "Q_z", "M_t", "M_y", "M_z")
+    pairs = ((0, 0), (1, 1), (0, 1)) if dim == 2 else ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+    letter = "E" if quantity == "strain" else "S"
+    return tuple(f"{letter}_{i + 1}{j + 1}" for i, j in pairs)
+
+
+def _tensor_components(T: np.ndarray) -> np.ndarray:
+    d = T.shape[0]
+    pairs = ((0, 0), (1, 1), (0, 1)) if d == 2 else ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+    return np.array([T[i, j] for i, j in pairs])
+
+
+def _section_rule(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """Section points (m, n_directions - 1) in the parametric section and their weights (parametric area)."""
+    el = mesh.element
+    if el.section == "circle":
+        return disk_rule(SECTION_POINTS)
+    rules = [gauss_rule(SECTION_POINTS, *el.info.domain[d]) for d in range(1, len(el.info.directions))]
+    if len(rules) == 1:
+        return rules[0][0][:, None], rules[0][1]
+    (y, wy), (z, wz) = rules
+    return (np.stack(np.meshgrid(y, z, indexing="ij"), axis=-1).reshape(-1, 2),
+            np.outer(wy, wz).ravel())
+
+
+class NodeSectionForces:
+    """The section forces and moments at ``node`` of a line mesh from the elements' generalized internal forces
+    (module docstring): f = Q_int of the element that ends at the node, at the node's coordinates (node 0:
+    minus that of the element that starts there)."""
+
+    def __init__(self, assembly: Assembly, node: int):
+        """The element on the node's side and the node's place in it; a ValueError for a mid node."""
+        mesh = assembly.mesh
+        conn = mesh.connectivity
+        ends = np.flatnonzero(conn[:, -1] == node)
+        k, place, self.sign = ((int(ends[0]), conn.shape[1] - 1, 1.0) if len(ends) else
+                               (int(np.flatnonzero(conn[:, 0] == node)[0]), 0, -1.0)
+                               if np.any(conn[:, 0] == node) else (-1, 0, 0.0))
+        if k < 0:
+            raise ValueError(f"node {node} is an element's mid node; section forces are read at element ends")
+        self.assembly, self.node, self.element = assembly, node, k
+        el = mesh.element
+        per_node = len(el.node_vectors) * el.n_components
+        self.block = slice(place * per_node, (place + 1) * per_node)
+        self.rotation = node_rotation(mesh, node)
+        self.frame = self.rotation.reference_frame()
+
+    @property
+    def components(self) -> tuple[str, ...]:
+        """N, Q, M (planar); N, Q_y, Q_z, M_t, M_y, M_z (spatial)."""
+        return ("N", "Q", "M") if self.assembly.element.dim == 2 else ("N", "Q_y", "Q_z", "M_t", "M_y", "M_z")
+
+    @property
+    def rate_components(self) -> tuple[str, ...]:
+        """None: the value alone is written."""
+        return ()
+
+    def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """No rates (rate_components)."""
+        return np.zeros(0)
+
+    def __call__(self, q: np.ndarray) -> np.ndarray:
+        """The components at the global coordinates q."""
+        asm, k = self.assembly, self.element
+        el, dim = asm.element, asm.element.dim
+        nd = asm.dofs.shape[1]
+        Q = np.zeros(nd)
+        el.evaluate(asm.dofs[k:k + 1], np.asarray(q, float), asm.mesh.params[k:k + 1],
+                    tuple(p[k:k + 1] for p in asm.pp), np.arange(nd, dtype=np.int32)[None], Q)
+        f = self.sign * Q[self.block].reshape(len(el.node_vectors), el.n_components)
+        values = np.asarray(q, float)[asm.mesh.dofs[k, self.block]].reshape(f.shape)
+        n = f[0, :dim]
+        theta = el.rotation_component
+        if theta is not None:  # the moment is the force on the angle
+            m = f[0, theta]
+        elif dim == 2:
+            m = float(np.sum(values[1:, 0] * f[1:, 1] - values[1:, 1] * f[1:, 0]))
+        else:
+            m = np.cross(values[1:], f[1:]).sum(axis=0)
+        d = self.rotation.matrix(q) @ self.frame
+        return np.concatenate([d.T @ n, np.atleast_1d(m) if dim == 2 else d.T @ m])
+
+
+@dataclass(frozen=True)
+class StationReadout:
+    """A readout at station ``s`` of a line mesh: the mean of its value in the elements the station is in."""
+
+    mesh: Mesh
+    s: float
+
+    @property
+    def kind(self) -> str:
+        """The variant's recovery (ancfgen.post.stresses.recovery_kind): CONTINUUM or LINE."""
+        return recovery_kind(self.mesh.element.info)
+
+    @property
+    def rate_components(self) -> tuple[str, ...]:
+        """None: the value alone is written."""
+        return ()
+
+    def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """No rates (rate_components)."""
+        return np.zeros(0)
+
+    def __call__(self, q: np.ndarray) -> np.ndarray:
+        """The values at the global coordinates q."""
+        return np.mean([self._at(q, k, x) for k, x in stations(self.mesh, self.s)], axis=0)
+
+    def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class SectionForces(StationReadout):
+    """The section forces and moments at station ``s`` of a line mesh (module docstring)."""
+
+    @property
+    def components(self) -> tuple[str, ...]:
+        """N, Q, M (planar), N, Q_y, Q_z, M_t, M_y, M_z (spatial); a cable's N, M."""
+        return _components(self.mesh.element.dim, "section", self.kind)
+
+    def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
+        mesh = self.mesh
+        if self.kind == LINE:
+            line = recover(mesh, q, k, [[x]])
+            assert isinstance(line, LinePoints)
+            return np.array([line.N[0], line.M[0]])
+        yz, w = _section_rule(mesh)
+        xi = np.concatenate([np.full((len(yz) + 1, 1), x), np.vstack([np.zeros(yz.shape[1]), yz])], axis=1)
+        pts = recover(mesh, q, k, xi)
+        assert isinstance(pts, ContinuumPoints)
+        sizes = mesh.params[k, [mesh.element.params.index(n) for n in mesh.element.info.sizes]]
+        G0 = pts.G0[1:]
+        if mesh.element.dim == 2:
+            area = np.stack([G0[:, 1, 1], -G0[:, 0, 1]], axis=1) * (pts.thickness * sizes[1])
+        else:
+            area = np.cross(G0[:, :, 1], G0[:, :, 2]) * (pts.thickness * sizes[1] * sizes[2])
+        traction = np.einsum("nij,njk,nk->ni", pts.F[1:], pts.S[1:], area) * w[:, None]  # P N dA0, P = F S
+        arm = pts.r[1:] - pts.r[0]
+        n = traction.sum(axis=0)
+        frame = nearest_rotation(pts.F[0]) @ pts.frame[0]
+        if mesh.element.dim == 2:
+            m = np.sum(arm[:, 0] * traction[:, 1] - arm[:, 1] * traction[:, 0])
+            return np.array([*(frame.T @ n), m])
+        m = np.cross(arm, traction).sum(axis=0)
+        return np.concatenate([frame.T @ n, frame.T @ m])
+
+
+@dataclass(frozen=True)
+class PointStress(StationReadout):
+    """The strain (``quantity`` "strain") or stress ("stress") at station ``s`` and section point ``yz``
+    (lengths) of a line mesh (module docstring); ``youngs_modulus`` for a cable's fibre stress."""
+
+    yz: tuple[float, ...] = ()
+    quantity: str = "stress"
+    youngs_modulus: float | None = None
+
+    @property
+    def components(self) -> tuple[str, ...]:
+        """The tensor's components in the frame (E_11, E_22, E_12, ... or S_11, ...); a cable's eps_xx or
+        sigma_xx."""
+        return _components(self.mesh.element.dim, self.quantity, self.kind)
+
+    def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
+        mesh = self.mesh
+        if self.kind == LINE:
+            line = recover(mesh, q, k, [[x]], fibre=[list(self.yz)], youngs_modulus=self.youngs_modulus)
+            assert isinstance(line, LinePoints) and line.fibre is not None
+            if self.quantity == "strain":
+                return np.array([line.eps[0] - line.fibre[0, 0] * line.kappa[0]])
+            if line.sigma_xx is None:
+                raise ValueError("a cable's fibre stress needs Young's modulus (the scene's [material])")
+            return np.array([line.sigma_xx[0]])
+        sizes = mesh.params[k, [mesh.element.params.index(n) for n in mesh.element.info.sizes]]
+        pts = recover(mesh, q, k, [[x, *(c / h for c, h in zip(self.yz, sizes[1:]))]])
+        assert isinstance(pts, ContinuumPoints)
+        if self.quantity == "strain":
+            return _tensor_components(pts.local(pts.E)[0])
+        frame = nearest_rotation(pts.F[0]) @ pts.frame[0]
+        return _tensor_components(frame.T @ pts.sigma[0] @ frame)
