@@ -135,7 +135,7 @@ def test_a_spinning_cable_turns_through_whole_turns_in_the_time_series(tmp_path)
 
 @pytest.mark.parametrize("sensor, why", [
     ({"name": "s", "node": 1, "quantity": "angle"},
-     r"\[sensor\[0\]\.quantity\] must be one of 'vector' or 'rotation', got 'angle'"),
+     r"\[sensor\[0\]\.quantity\] must be one of 'vector', 'rotation', 'section', 'strain' or 'stress', got 'angle'"),
     ({"name": "s", "node": 1, "quantity": "rotation", "vector": "r_x"},
      r"\[sensor\[0\]\.vector\] a rotation sensor reads the node's frame"),
 ])

@@ -32,12 +32,13 @@ from ancfgen.model.mesh import Mesh
 TimeFactor = Callable[[float], float] | None
 
 
-def line_load(mesh: Mesh, value: Sequence[float], elements: Sequence[int] | None = None, n: int = 5
-              ) -> np.ndarray:
-    """The load vector (mesh DOFs) of a dead distributed load ``value`` (force per reference length, fixed
-    direction) along the centre line of a line mesh, on ``elements`` (None: all): f_a = int S_a q ds over the
-    interpolated reference line, ds = |d rbar / d xi| d xi, S_a the element's shape functions on the centre line
-    (the derivation's exact coefficients, ElementType.basis_derivatives), n Gauss points per element."""
+def element_line_load(mesh: Mesh, value: Sequence[float], elements: Sequence[int] | None = None, n: int = 5
+                      ) -> np.ndarray:
+    """(n_el, n_dof per element): each element's load vector of a dead distributed load ``value`` (force per
+    reference length, fixed direction) along the centre line of a line mesh, on ``elements`` (None: all; the
+    others' rows are zero): f_a = int S_a q ds over the interpolated reference line, ds = |d rbar / d xi| d xi,
+    S_a the element's shape functions on the centre line (the derivation's exact coefficients,
+    ElementType.basis_derivatives), n Gauss points per element."""
     el = mesh.element
     q = np.asarray(value, float)
     if q.shape != (el.dim,):
@@ -60,10 +61,17 @@ def line_load(mesh: Mesh, value: Sequence[float], elements: Sequence[int] | None
     tangent = np.einsum("pa,ea,eai->epi", dN, s, e_el)  # d rbar / d xi (n_el, n, dim)
     ds = np.linalg.norm(tangent, axis=-1) * w[None]  # (n_el, n)
     fe = np.einsum("ep,pa,ea,i->eai", ds, N, s, q)  # (n_el, n_vectors, dim)
-    full = np.zeros((len(chosen), fe.shape[1], el.n_components))
-    full[..., :el.dim] = fe  # none on non-spatial components (a rotation angle)
+    out = np.zeros((mesh.n_elements, fe.shape[1], el.n_components))
+    out[chosen, :, :el.dim] = fe  # none on non-spatial components (a rotation angle)
+    return out.reshape(mesh.n_elements, -1)
+
+
+def line_load(mesh: Mesh, value: Sequence[float], elements: Sequence[int] | None = None, n: int = 5
+              ) -> np.ndarray:
+    """The load vector (mesh DOFs) of a dead distributed load along the centre line: element_line_load's
+    element vectors assembled."""
     f = np.zeros(mesh.n_dof)
-    np.add.at(f, mesh.dofs[chosen].ravel(), full.reshape(-1))
+    np.add.at(f, mesh.dofs.ravel(), element_line_load(mesh, value, elements, n).ravel())
     return f
 
 
@@ -81,6 +89,8 @@ class LoadSet:
     moments: list[tuple[np.ndarray, float, TimeFactor]] = field(default_factory=list)
     # spatial moments: (the node frame's kind, its vectors' DOFs (k, 3), M (3,), time factor)
     spatial_moments: list[tuple[str, np.ndarray, np.ndarray, TimeFactor]] = field(default_factory=list)
+    # the distributed loads (gravity, line loads) element by element: ((n_el, n_dof per element), time factor)
+    element_loads: list[tuple[np.ndarray, TimeFactor]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         """Zero constant and gravity loads on all DOFs."""
@@ -118,6 +128,23 @@ class LoadSet:
             raise ValueError(f"load vector: expected {self.mesh.n_dof} values (the mesh's DOFs), got {values.shape}")
         self._add(np.arange(self.mesh.n_dof), values, factor)
 
+    def add_element_vectors(self, values: np.ndarray, factor: TimeFactor = None, gravity: bool = False) -> None:
+        """A distributed load given element by element (n_el, n_dof per element, on mesh.dofs), times
+        ``factor(t)`` when given; kept per element too (``element_share``)."""
+        values = np.asarray(values, float)
+        if values.shape != self.mesh.dofs.shape:
+            raise ValueError(f"element load vectors: expected {self.mesh.dofs.shape}, got {values.shape}")
+        self._add(self.mesh.dofs.ravel(), values.ravel(), factor, gravity)
+        self.element_loads.append((values, factor))
+
+    def element_share(self, element: int, t: float = 0.0) -> np.ndarray:
+        """(n_dof per element): the distributed loads' vector of one element at time t (its share of them at
+        its nodes)."""
+        out = np.zeros(self.mesh.dofs.shape[1])
+        for values, f in self.element_loads:
+            out += (1.0 if f is None else f(t)) * values[element]
+        return out
+
     def add_gravity(self, g, point_masses: Sequence[tuple[Sequence[int], float]] = (),
                     factor: TimeFactor = None) -> None:
         """Gravity g on the mesh and on each point mass: (the global DOFs of its position, from x; its mass);
@@ -129,14 +156,13 @@ class LoadSet:
         fa = self.mesh.element_gravity()  # (n_el, n_vectors)
         full = np.concatenate([g, np.zeros(el.n_components - el.dim)])  # none on non-spatial components
         potential = factor is None  # a timed gravity does work; a constant one has a potential
-        values = (fa[:, :, None] * full[None, None, :]).reshape(-1)
-        dofs = list(self.mesh.dofs.ravel())
+        if self.mesh.n_elements:
+            self.add_element_vectors((fa[:, :, None] * full[None, None, :]).reshape(self.mesh.dofs.shape), factor,
+                                     gravity=potential)
         for body_dofs, mass in point_masses:
-            for dof, gi in zip(body_dofs, g):
-                if gi:
-                    dofs.append(dof)
-                    values = np.append(values, mass * gi)
-        self._add(dofs, values, factor, gravity=potential)
+            dofs = [dof for dof, gi in zip(body_dofs, g) if gi]
+            if dofs:
+                self._add(dofs, [mass * gi for gi in g if gi], factor, gravity=potential)
 
     def add_spatial_moment(self, node: int, value, factor: TimeFactor = None) -> None:
         """A spatial nodal moment M (3 components, fixed in space) at ``node``, times ``factor(t)`` when given:

@@ -43,6 +43,7 @@ import numpy as np
 
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import disk_rule, gauss_rule
+from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Mesh
 from ancfgen.model.rotation import nearest_rotation, node_rotation
 from ancfgen.post.stresses import LINE, ContinuumPoints, LinePoints, recover, recovery_kind
@@ -64,8 +65,8 @@ class Readout(Protocol):
         """The names of the rates (none: the readout has no rate)."""
         ...
 
-    def __call__(self, q: np.ndarray) -> np.ndarray:
-        """The values at the global coordinates q."""
+    def __call__(self, q: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """The values at the global coordinates q and the time t."""
         ...
 
     def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -118,11 +119,11 @@ def _section_rule(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
 
 
 class NodeSectionForces:
-    """The section forces and moments at ``node`` of a line mesh from the elements' generalized internal forces
-    (module docstring): f = Q_int of the element that ends at the node, at the node's coordinates (node 0:
-    minus that of the element that starts there)."""
+    """The section forces and moments at ``node`` of a line mesh from the elements' generalized forces (module
+    docstring): f = Q_int - F_distributed of the element that ends at the node, at the node's coordinates
+    (node 0: minus that of the element that starts there)."""
 
-    def __init__(self, assembly: Assembly, node: int):
+    def __init__(self, assembly: Assembly, loads: LoadSet, node: int):
         """The element on the node's side and the node's place in it; a ValueError for a mid node."""
         mesh = assembly.mesh
         conn = mesh.connectivity
@@ -132,7 +133,7 @@ class NodeSectionForces:
                                if np.any(conn[:, 0] == node) else (-1, 0, 0.0))
         if k < 0:
             raise ValueError(f"node {node} is an element's mid node; section forces are read at element ends")
-        self.assembly, self.node, self.element = assembly, node, k
+        self.assembly, self.loads, self.node, self.element = assembly, loads, node, k
         el = mesh.element
         per_node = len(el.node_vectors) * el.n_components
         self.block = slice(place * per_node, (place + 1) * per_node)
@@ -141,8 +142,9 @@ class NodeSectionForces:
 
     @property
     def components(self) -> tuple[str, ...]:
-        """N, Q, M (planar); N, Q_y, Q_z, M_t, M_y, M_z (spatial)."""
-        return ("N", "Q", "M") if self.assembly.element.dim == 2 else ("N", "Q_y", "Q_z", "M_t", "M_y", "M_z")
+        """N, Q, M (planar, and a spatial cable's magnitudes); N, Q_y, Q_z, M_t, M_y, M_z (spatial)."""
+        spatial = self.assembly.element.dim == 3 and self.rotation.kind != "tangent"
+        return ("N", "Q_y", "Q_z", "M_t", "M_y", "M_z") if spatial else ("N", "Q", "M")
 
     @property
     def rate_components(self) -> tuple[str, ...]:
@@ -153,14 +155,15 @@ class NodeSectionForces:
         """No rates (rate_components)."""
         return np.zeros(0)
 
-    def __call__(self, q: np.ndarray) -> np.ndarray:
-        """The components at the global coordinates q."""
+    def __call__(self, q: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """The components at the global coordinates q and the time t (of the distributed loads' factors)."""
         asm, k = self.assembly, self.element
         el, dim = asm.element, asm.element.dim
         nd = asm.dofs.shape[1]
         Q = np.zeros(nd)
         el.evaluate(asm.dofs[k:k + 1], np.asarray(q, float), asm.mesh.params[k:k + 1],
                     tuple(p[k:k + 1] for p in asm.pp), np.arange(nd, dtype=np.int32)[None], Q)
+        Q -= self.loads.element_share(k, t)
         f = self.sign * Q[self.block].reshape(len(el.node_vectors), el.n_components)
         values = np.asarray(q, float)[asm.mesh.dofs[k, self.block]].reshape(f.shape)
         n = f[0, :dim]
@@ -171,6 +174,9 @@ class NodeSectionForces:
             m = float(np.sum(values[1:, 0] * f[1:, 1] - values[1:, 1] * f[1:, 0]))
         else:
             m = np.cross(values[1:], f[1:]).sum(axis=0)
+        if self.rotation.kind == "tangent":  # a spatial cable: no section frame, no torsion
+            t = values[1] / np.linalg.norm(values[1])
+            return np.array([n @ t, np.linalg.norm(n - (n @ t) * t), np.linalg.norm(m)])
         d = self.rotation.matrix(q) @ self.frame
         return np.concatenate([d.T @ n, np.atleast_1d(m) if dim == 2 else d.T @ m])
 
@@ -196,8 +202,8 @@ class StationReadout:
         """No rates (rate_components)."""
         return np.zeros(0)
 
-    def __call__(self, q: np.ndarray) -> np.ndarray:
-        """The values at the global coordinates q."""
+    def __call__(self, q: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """The values at the global coordinates q (t: unused, the readouts' signature)."""
         return np.mean([self._at(q, k, x) for k, x in stations(self.mesh, self.s)], axis=0)
 
     def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:

@@ -207,7 +207,7 @@ class TimeSeries:
             if isinstance(read, NodeRotation):
                 row += self.unwrapped(name, read(s.q).tolist(), keep=True) + list(read.rate(s.q, s.v))
             elif not isinstance(read, SensorMap):
-                row += list(read(s.q)) + list(read.rate(s.q, s.v))
+                row += list(read(s.q, s.t)) + list(read.rate(s.q, s.v))
             else:
                 row += list(read(s.q)) + list(read(s.v))
         energies = self.account.energies(s.q, s.v, s.t)

@@ -23,7 +23,7 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints
 from ancfgen.model.element import ElementType
 from ancfgen.model.initial import rigid_velocity
-from ancfgen.model.loads import LoadSet, line_load
+from ancfgen.model.loads import LoadSet, element_line_load
 from ancfgen.model.mesh import (
     BeamLine,
     Mesh,
@@ -214,7 +214,7 @@ class Model:
         where = f"{self.scene.source}: [sensor[{i}].quantity] {sn.quantity!r}"
         if sn.node is not None:  # section forces at a node, from the internal forces (Scene.validate)
             try:
-                return NodeSectionForces(self.assembly, self.scene.node_index(sn.node))
+                return NodeSectionForces(self.assembly, self.loads, self.scene.node_index(sn.node))
             except ValueError as why:
                 raise SceneError(f"{self.scene.source}: [sensor[{i}].node] {why}") from None
         assert sn.at is not None  # a station (Scene.validate)
@@ -348,15 +348,16 @@ class Model:
                                  f"angular_velocity = the hub's rate, center = the hub)")
         self.v0 = v0
 
-    def sensors(self, e: np.ndarray) -> dict[str, SensorReading]:
-        """Each [[sensor]] at the global vector ``e``: its value and displacement from the reference."""
+    def sensors(self, e: np.ndarray, t: float = 0.0) -> dict[str, SensorReading]:
+        """Each [[sensor]] at the global vector ``e`` (and time t: the loads' factors, for the section forces at
+        nodes): its value and displacement from the reference."""
         out: dict[str, SensorReading] = {}
         e_ref = self.e_ref
         for sn in self.scene.sensors:
             read = self.sensor_maps[sn.name]
             if not isinstance(read, SensorMap):  # a readout: a rotation at a node, the others at a station
                 readout: SensorReading = {"quantity": sn.quantity, "components": list(read.components),
-                                          "value": read(e).tolist()}
+                                          "value": read(e, t).tolist()}
                 if sn.node is not None:
                     readout["node"] = self.scene.node_index(sn.node)
                 else:
@@ -422,7 +423,7 @@ def _load_set(scene: Scene, mesh: Mesh, asm: Assembly, bodies: Sequence[RigidBod
         elif isinstance(ld, EdgeLoad):
             out.add_vector(edge_load(_surface(mesh), ld.edge, ld.value), ld.profile)
         elif isinstance(ld, LineLoad):
-            out.add_vector(line_load(mesh, ld.value, ld.elements), ld.profile)
+            out.add_element_vectors(element_line_load(mesh, ld.value, ld.elements), ld.profile)
         elif isinstance(ld, FaceLoad):
             assert isinstance(mesh, VolumeMesh)  # a solid's (Scene.validate)
             out.add_vector(face_load(mesh, ld.face, ld.traction, ld.pressure), ld.profile)

@@ -1334,7 +1334,7 @@ class Scene:
                  f"stiffnesses")
         y = sn.at[1:]
         if section.shape == "circle":
-            inside = float(np.hypot(*y, 0.0)) <= section.diameter / 2 * (1 + 1e-12)
+            inside = math.hypot(*y) <= section.diameter / 2 * (1 + 1e-12)
             extent = f"within the circle of diameter {section.diameter:g}"
         else:
             half = (section.height / 2, section.width / 2)
