@@ -36,6 +36,7 @@ reference section axes from the centre line):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -181,9 +182,23 @@ class NodeSectionForces:
         return np.concatenate([d.T @ n, np.atleast_1d(m) if dim == 2 else d.T @ m])
 
 
+def _term_stations(mesh: Mesh) -> list[tuple[np.ndarray, frozenset[str]]]:
+    """The element's energy terms grouped by their quadrature stations along x: (the stations x / L, names)."""
+    groups: dict[tuple[float, ...], set[str]] = {}
+    for term in mesh.element.terms:
+        groups.setdefault(tuple(np.unique(np.round(term.points[:, 0], 14))), set()).add(term.name)
+    return [(np.array(xs), frozenset(names)) for xs, names in groups.items()]
+
+
+def _lagrange(stations: np.ndarray, x: float) -> np.ndarray:
+    """The weights of the Lagrange interpolation through ``stations`` at x (degree len(stations) - 1)."""
+    return np.array([np.prod([(x - b) / (a - b) for b in stations if b != a]) for a in stations])
+
+
 @dataclass(frozen=True)
 class StationReadout:
-    """A readout at station ``s`` of a line mesh: the mean of its value in the elements the station is in."""
+    """A readout at station ``s`` of a line mesh: the mean of its value in the elements the station is in. A
+    continuum stress is sampled as the kernels sample it (module docstring): ``_sampled``."""
 
     mesh: Mesh
     s: float
@@ -209,6 +224,17 @@ class StationReadout:
     def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
         raise NotImplementedError
 
+    def _sampled(self, value: Callable[[float, frozenset[str]], np.ndarray], x: float) -> np.ndarray:
+        """sum over the groups of terms of one quadrature along x: the Lagrange interpolation at x of
+        ``value(x_g, terms)`` (linear in the terms' stresses) through the group's stations x_g."""
+        return sum((_lagrange(xs, x) @ np.array([value(float(xg), names) for xg in xs])
+                    for xs, names in _term_stations(self.mesh)), np.zeros(len(self.components)))
+
+    @property
+    def components(self) -> tuple[str, ...]:
+        """The names of the values (the subclass's)."""
+        raise NotImplementedError
+
 
 @dataclass(frozen=True)
 class SectionForces(StationReadout):
@@ -220,14 +246,18 @@ class SectionForces(StationReadout):
         return _components(self.mesh.element.dim, "section", self.kind)
 
     def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
-        mesh = self.mesh
         if self.kind == LINE:
-            line = recover(mesh, q, k, [[x]])
+            line = recover(self.mesh, q, k, [[x]])
             assert isinstance(line, LinePoints)
             return np.array([line.N[0], line.M[0]])
+        return self._sampled(lambda xg, terms: self._resultants(q, k, xg, terms), x)
+
+    def _resultants(self, q: np.ndarray, k: int, x: float, terms: frozenset[str]) -> np.ndarray:
+        """The section-frame components at x / L of the stress of ``terms`` integrated over the section."""
+        mesh = self.mesh
         yz, w = _section_rule(mesh)
         xi = np.concatenate([np.full((len(yz) + 1, 1), x), np.vstack([np.zeros(yz.shape[1]), yz])], axis=1)
-        pts = recover(mesh, q, k, xi)
+        pts = recover(mesh, q, k, xi, terms=terms)
         assert isinstance(pts, ContinuumPoints)
         sizes = mesh.params[k, [mesh.element.params.index(n) for n in mesh.element.info.sizes]]
         G0 = pts.G0[1:]
@@ -271,10 +301,19 @@ class PointStress(StationReadout):
             if line.sigma_xx is None:
                 raise ValueError("a cable's fibre stress needs Young's modulus (the scene's [material])")
             return np.array([line.sigma_xx[0]])
-        sizes = mesh.params[k, [mesh.element.params.index(n) for n in mesh.element.info.sizes]]
-        pts = recover(mesh, q, k, [[x, *(c / h for c, h in zip(self.yz, sizes[1:]))]])
-        assert isinstance(pts, ContinuumPoints)
-        if self.quantity == "strain":
+        if self.quantity == "strain":  # the element's strain field at the point
+            pts = self._point(q, k, x)
             return _tensor_components(pts.local(pts.E)[0])
+        return self._sampled(lambda xg, terms: self._cauchy(q, k, xg, terms), x)
+
+    def _point(self, q: np.ndarray, k: int, x: float, terms: frozenset[str] | None = None) -> ContinuumPoints:
+        sizes = self.mesh.params[k, [self.mesh.element.params.index(n) for n in self.mesh.element.info.sizes]]
+        pts = recover(self.mesh, q, k, [[x, *(c / h for c, h in zip(self.yz, sizes[1:]))]], terms=terms)
+        assert isinstance(pts, ContinuumPoints)
+        return pts
+
+    def _cauchy(self, q: np.ndarray, k: int, x: float, terms: frozenset[str]) -> np.ndarray:
+        """The components of the Cauchy stress of ``terms`` in the material frame at the point (x / L, yz)."""
+        pts = self._point(q, k, x, terms)
         frame = nearest_rotation(pts.F[0]) @ pts.frame[0]
         return _tensor_components(frame.T @ pts.sigma[0] @ frame)

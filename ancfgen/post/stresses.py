@@ -56,7 +56,7 @@ writes it to a static scene's results.json (``stresses``).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from math import prod
 from typing import Any
@@ -165,17 +165,18 @@ def _kernel_inputs(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, quantities
     return np.ascontiguousarray(q), np.ascontiguousarray(qb), np.ascontiguousarray(xi), np.ascontiguousarray(c)
 
 
-def _density_gradient(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, centre_line: bool = False) -> np.ndarray:
+def _density_gradient(mesh: Mesh, e: np.ndarray, k: int, xi: np.ndarray, centre_line: bool = False,
+                      terms: Collection[str] | None = None) -> np.ndarray:
     """(n, D, ndir): d(sum of the terms' densities)/d(parametric gradient r_xi_d) at the points, from the
     generated point kernels (psi = density * prod(size); terms with fixed points or higher derivatives refused):
-    every term but CENTRE_LINE_TERM, or (``centre_line``) that term alone."""
+    every term (of ``terms``, default all) but CENTRE_LINE_TERM, or (``centre_line``) that term alone."""
     el = mesh.element
     ndir, D = len(el.info.directions), el.n_components
     firsts = _firsts(ndir)
     out = np.zeros((len(xi), D, ndir))
     sizes = mesh.params[k, [el.params.index(s) for s in el.info.sizes]]
     for term in el.flavor.terms:
-        if (term.name == CENTRE_LINE_TERM) != centre_line:
+        if (term.name == CENTRE_LINE_TERM) != centre_line or (terms is not None and term.name not in terms):
             continue
         if term.fixed or not set(term.quantities) <= set(firsts):
             raise NotImplementedError(f"recovery: {el.variant}.{term.name} depends on more than the gradients at "
@@ -224,11 +225,12 @@ def _frame(G0: np.ndarray) -> np.ndarray:
 
 # ---- recovery -------------------------------------------------------------------------------------------
 def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
-            youngs_modulus: float | None = None) -> ContinuumPoints | LinePoints:
+            youngs_modulus: float | None = None, terms: Collection[str] | None = None) -> ContinuumPoints | LinePoints:
     """Strains and stresses of ``element`` at parametric points ``xi`` (n x n_directions) for the coordinates
     ``e`` (the mesh's part of a global vector is used). Cables: ``fibre`` (n x 1 or n x 2, physical y[, z]
     across the section; y along the reference normal in 2D, along the principal normal -- towards the centre
-    of curvature -- in 3D) and ``youngs_modulus`` give sigma_xx = E (eps - y kappa)."""
+    of curvature -- in 3D) and ``youngs_modulus`` give sigma_xx = E (eps - y kappa). Continuum: the stress of
+    the energy terms named in ``terms`` (default all)."""
     el = mesh.element
     xi = _points(mesh, xi)
     e = np.asarray(e, float)[: mesh.n_dof]
@@ -265,13 +267,14 @@ def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
         G0 = np.stack([_slot_values(mesh, e_ref, element, f, points) / s for f, s in zip(firsts, sizes)], axis=2)
         F = G @ np.linalg.inv(G0)
         # d(sum of densities)/d[r_x r_y ...], columns per direction: d/d(r_col) = size * d/dq
-        dW = _density_gradient(mesh, e, element, points, centre_line) * sizes[None, None, :]
+        dW = _density_gradient(mesh, e, element, points, centre_line, terms) * sizes[None, None, :]
         P = dW @ np.transpose(G0, (0, 2, 1)) / (thickness * np.linalg.det(G0))[:, None, None]
         S = np.linalg.solve(F, P)
         return F, (S + np.transpose(S, (0, 2, 1))) / 2, G0  # S symmetric to round-off
 
     F, S, G0 = second_piola(xi, False)
-    if any(t.name == CENTRE_LINE_TERM for t in el.flavor.terms):  # a beam law's part of the section's mean strain:
+    centre_line = any(t.name == CENTRE_LINE_TERM for t in el.flavor.terms)
+    if centre_line and (terms is None or CENTRE_LINE_TERM in terms):  # a beam law's part of the mean strain:
         centre = xi.copy()  # its stress at the centre line, spread over the section (its resultant is the term's)
         centre[:, 1:] = 0.0
         S = S + second_piola(centre, True)[1]
