@@ -36,20 +36,18 @@ reference section axes from the centre line):
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 
 from ancfgen.model.assembly import Assembly
-from ancfgen.model.element import disk_rule, gauss_rule
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Mesh
 from ancfgen.model.rotation import nearest_rotation, node_rotation
 from ancfgen.post.stresses import LINE, ContinuumPoints, LinePoints, recover, recovery_kind
 
-SECTION_POINTS = 5  # Gauss points per section direction for the resultants
 READOUT_QUANTITIES = ("section", "strain", "stress")
 
 
@@ -104,19 +102,6 @@ def _tensor_components(T: np.ndarray) -> np.ndarray:
     d = T.shape[0]
     pairs = ((0, 0), (1, 1), (0, 1)) if d == 2 else ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
     return np.array([T[i, j] for i, j in pairs])
-
-
-def _section_rule(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
-    """Section points (m, n_directions - 1) in the parametric section and their weights (parametric area)."""
-    el = mesh.element
-    if el.section == "circle":
-        return disk_rule(SECTION_POINTS)
-    rules = [gauss_rule(SECTION_POINTS, *el.info.domain[d]) for d in range(1, len(el.info.directions))]
-    if len(rules) == 1:
-        return rules[0][0][:, None], rules[0][1]
-    (y, wy), (z, wz) = rules
-    return (np.stack(np.meshgrid(y, z, indexing="ij"), axis=-1).reshape(-1, 2),
-            np.outer(wy, wz).ravel())
 
 
 class NodeSectionForces:
@@ -182,12 +167,30 @@ class NodeSectionForces:
         return np.concatenate([d.T @ n, np.atleast_1d(m) if dim == 2 else d.T @ m])
 
 
-def _term_stations(mesh: Mesh) -> list[tuple[np.ndarray, frozenset[str]]]:
-    """The element's energy terms grouped by their quadrature stations along x: (the stations x / L, names)."""
-    groups: dict[tuple[float, ...], set[str]] = {}
+@dataclass(frozen=True)
+class TermStation:
+    """One station along x of an energy term's quadrature: x / L, and the term's points across the section
+    there (section coordinates (m, n_directions - 1), their weights: the parametric area they share)."""
+
+    term: str
+    x: float
+    section: np.ndarray
+    weights: np.ndarray
+
+
+def term_stations(mesh: Mesh) -> list[list[TermStation]]:
+    """Per energy term of the element, its stations along x (in the order of x), as the kernels sample it."""
+    out = []
     for term in mesh.element.terms:
-        groups.setdefault(tuple(np.unique(np.round(term.points[:, 0], 14))), set()).add(term.name)
-    return [(np.array(xs), frozenset(names)) for xs, names in groups.items()]
+        points, weights = term.points, term.weights  # weights sum to the section's parametric area (x: [0, 1])
+        xs = np.unique(np.round(points[:, 0], 14))
+        stations = []
+        for x in xs:
+            at = np.abs(points[:, 0] - x) < 1e-13
+            stations.append(TermStation(term.name, float(x), points[at, 1:],
+                                        weights[at] * (float(np.sum(weights)) / np.sum(weights[at]))))
+        out.append(stations)
+    return out
 
 
 def _lagrange(stations: np.ndarray, x: float) -> np.ndarray:
@@ -224,11 +227,14 @@ class StationReadout:
     def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
         raise NotImplementedError
 
-    def _sampled(self, value: Callable[[float, frozenset[str]], np.ndarray], x: float) -> np.ndarray:
-        """sum over the groups of terms of one quadrature along x: the Lagrange interpolation at x of
-        ``value(x_g, terms)`` (linear in the terms' stresses) through the group's stations x_g."""
-        return sum((_lagrange(xs, x) @ np.array([value(float(xg), names) for xg in xs])
-                    for xs, names in _term_stations(self.mesh)), np.zeros(len(self.components)))
+    def _sampled(self, value: Callable[[TermStation], np.ndarray], x: float) -> np.ndarray:
+        """sum over the energy terms: the Lagrange interpolation at x of ``value(station)`` (linear in the
+        term's stress) through the term's stations along x."""
+        total = np.zeros(len(self.components))
+        for stations in term_stations(self.mesh):
+            weights = _lagrange(np.array([st.x for st in stations]), x)
+            total += sum(w * value(st) for w, st in zip(weights, stations))
+        return total
 
     @property
     def components(self) -> tuple[str, ...]:
@@ -250,14 +256,15 @@ class SectionForces(StationReadout):
             line = recover(self.mesh, q, k, [[x]])
             assert isinstance(line, LinePoints)
             return np.array([line.N[0], line.M[0]])
-        return self._sampled(lambda xg, terms: self._resultants(q, k, xg, terms), x)
+        return self._sampled(lambda station: self._resultants(q, k, station), x)
 
-    def _resultants(self, q: np.ndarray, k: int, x: float, terms: frozenset[str]) -> np.ndarray:
-        """The section-frame components at x / L of the stress of ``terms`` integrated over the section."""
+    def _resultants(self, q: np.ndarray, k: int, station: TermStation) -> np.ndarray:
+        """The section-frame components of the stress of one term integrated over the section by the term's
+        rule at one of its stations."""
         mesh = self.mesh
-        yz, w = _section_rule(mesh)
-        xi = np.concatenate([np.full((len(yz) + 1, 1), x), np.vstack([np.zeros(yz.shape[1]), yz])], axis=1)
-        pts = recover(mesh, q, k, xi, terms=terms)
+        yz, w = station.section, station.weights
+        xi = np.concatenate([np.full((len(yz) + 1, 1), station.x), np.vstack([np.zeros(yz.shape[1]), yz])], axis=1)
+        pts = recover(mesh, q, k, xi, terms={station.term})
         assert isinstance(pts, ContinuumPoints)
         sizes = mesh.params[k, [mesh.element.params.index(n) for n in mesh.element.info.sizes]]
         G0 = pts.G0[1:]
@@ -304,16 +311,22 @@ class PointStress(StationReadout):
         if self.quantity == "strain":  # the element's strain field at the point
             pts = self._point(q, k, x)
             return _tensor_components(pts.local(pts.E)[0])
-        return self._sampled(lambda xg, terms: self._cauchy(q, k, xg, terms), x)
+        return self._sampled(lambda station: self._cauchy(q, k, station), x)
 
-    def _point(self, q: np.ndarray, k: int, x: float, terms: frozenset[str] | None = None) -> ContinuumPoints:
+    def _point(self, q: np.ndarray, k: int, x: float, terms: Collection[str] | None = None,
+               centre: bool = False) -> ContinuumPoints:
+        """The recovery at (x / L, yz), or (``centre``) at the centre line there."""
         sizes = self.mesh.params[k, [self.mesh.element.params.index(n) for n in self.mesh.element.info.sizes]]
-        pts = recover(self.mesh, q, k, [[x, *(c / h for c, h in zip(self.yz, sizes[1:]))]], terms=terms)
+        across = [0.0] * len(self.yz) if centre else [c / h for c, h in zip(self.yz, sizes[1:])]
+        pts = recover(self.mesh, q, k, [[x, *across]], terms=terms)
         assert isinstance(pts, ContinuumPoints)
         return pts
 
-    def _cauchy(self, q: np.ndarray, k: int, x: float, terms: frozenset[str]) -> np.ndarray:
-        """The components of the Cauchy stress of ``terms`` in the material frame at the point (x / L, yz)."""
-        pts = self._point(q, k, x, terms)
-        frame = nearest_rotation(pts.F[0]) @ pts.frame[0]
-        return _tensor_components(frame.T @ pts.sigma[0] @ frame)
+    def _cauchy(self, q: np.ndarray, k: int, station: TermStation) -> np.ndarray:
+        """The components of the Cauchy stress of one term at one of its stations, in the material frame at
+        the section point (a term with one point across: its stress on the centre line, spread)."""
+        pts = self._point(q, k, station.x, {station.term})
+        S = (self._point(q, k, station.x, {station.term}, centre=True) if len(station.weights) == 1 else pts).S[0]
+        F = pts.F[0]
+        frame = nearest_rotation(F) @ pts.frame[0]
+        return _tensor_components(frame.T @ (F @ S @ F.T / np.linalg.det(F)) @ frame)
