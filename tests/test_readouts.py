@@ -308,3 +308,23 @@ def test_a_plastic_law_reads_section_forces_at_nodes_only():
     data["sensor"] = [{"name": "s", "node": 0, "quantity": "section"}]
     model = Model.from_scene(Scene.from_dict(data))
     assert model.sensors(model.e_ref)["s"]["value"] == pytest.approx([0.0] * 6, abs=1e-12 * E * H * W)
+
+
+def test_the_section_forces_scene_reads_the_statics_of_its_header(tmp_path):
+    """scenes/section_forces.toml against the linear statics computed here: the root's nodal section forces
+    to 1e-6 (the tip deflects 1e-3 L: the geometric nonlinearity); mid-span's station Q to 1e-5 and M to
+    1e-3, the root's top-fibre stress to 5e-4 of Navier's and its strain E_11 = sigma / E (the station
+    readouts' h^2 error under the weight's quadratic moment, 7.5e-4 measured: docs/studies/section_forces.md)."""
+    scene = Scene.from_toml("scenes/section_forces.toml")
+    run_scene(scene, tmp_path, log=lambda *a: None)
+    sensors = json.loads((tmp_path / "results.json").read_text())["sensors"]
+    L, P, H_, W_ = 2.0, 1e4, 0.2, 0.1
+    q = 7850.0 * H_ * W_ * 9.81
+    root, mid = np.array(sensors["root"]["value"]), np.array(sensors["mid_span"]["value"])
+    assert sensors["root"]["components"] == ["N", "Q_y", "Q_z", "M_t", "M_y", "M_z"]
+    np.testing.assert_allclose(root[[1, 5]], [-(q * L + P), -(q * L**2 / 2 + P * L)], rtol=1e-6)
+    assert mid[1] == pytest.approx(-(q * L / 2 + P), rel=1e-5)
+    assert mid[5] == pytest.approx(-(q * L**2 / 8 + P * L / 2), rel=1e-3)
+    sigma = (q * L**2 / 2 + P * L) * (H_ / 2) / (W_ * H_**3 / 12)
+    assert sensors["root_top_stress"]["value"][0] == pytest.approx(sigma, rel=5e-4)
+    assert sensors["root_top_strain"]["value"][0] == pytest.approx(sigma / 2.1e11, rel=5e-4)

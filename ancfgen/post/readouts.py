@@ -1,37 +1,58 @@
-"""Sensors of a beam that are not linear in the coordinates: the section forces and moments at a station, and
-the strain or stress at a material point (``[[sensor]] quantity = "section" | "strain" | "stress"``). With
-ancfgen.model.rotation.NodeRotation they are the *readouts*: ``components`` (the names of the values),
-``rate_components`` (of the rates; none here), ``__call__(q)`` the values at the global coordinates q.
+"""Sensors of a beam that are not linear in the coordinates: the section forces and moments at a node or a
+station, and the strain or stress at a material point (``[[sensor]] quantity = "section" | "strain" |
+"stress"``). With ancfgen.model.rotation.NodeRotation they are the *readouts*: ``components`` (the names of
+the values), ``rate_components`` (of the rates; none here), ``__call__(q, t)`` the values at the global
+coordinates q and time t.
 
-Stations: s is the distance along the reference centre line from node 0, the element lengths L summed (arc
-lengths on arcs and helices), s in [0, sum L]. A station on the boundary of two elements reads the mean of
-the two (the recovered stresses jump there).
+Section forces are the force n and the moment m that the part beyond the section (larger s) exerts on the part
+before it, about the centre line's point r_c there. Two readouts (docs/studies/section_forces.md compares
+them on every line variant):
 
-Section forces (``SectionForces``), the force n and moment m that the part beyond the station (larger s)
-exerts on the part before it, about the centre line's point r_c:
+- at a node (``NodeSectionForces``, `node = k`, any line variant): from the generalized forces of the element
+  that ends at the node (node 0: of the one that starts there, with the sign turned), f = Q_int - F_dist at the
+  node's coordinates, F_dist the element's share of the distributed loads (gravity, line loads:
+  LoadSet.element_share). n = f_r, and m = sum_a a x f_a over the node's gradient vectors a (the moment
+  conjugate to a rigid virtual rotation of the node, da = dtheta x a; the geometrically exact beams' f_theta).
+  In statics this is the equilibrium of the part beyond, exact to round-off whatever the element's stress
+  field; the node's own point loads count beyond it. In a dynamic run the inertia of the element's share at
+  the node (its consistent mass times the accelerations) is not subtracted: an error of the order of the
+  element's mass times the acceleration. A spatial nodal moment's generalized forces (ancfgen.symbolic.loads)
+  carry exactly M on an orthonormal frame of gradients; on a strained one (stretch or shear epsilon) this m
+  reads M (1 + O(epsilon)).
+- at a station (``SectionForces``, `at = [s]`, the variants with a stress recovery): s the distance along the
+  reference centre line from node 0 (the element lengths L summed; arc lengths on arcs and helices), s in
+  [0, sum L]; on the boundary of two elements the mean of the two. Continuum variants (beam2d_full,
+  beam2d_linear, beam3243, beam3333): the stress resultants of the reference cross-section,
+  n = int P N dA0 and m = int (r - r_c) x P N dA0, P = F S the first Piola-Kirchhoff stress of the recovery
+  (ancfgen.post.stresses: each energy term's own stress, whatever the law), N dA0 = (rbar_y x rbar_z) dy dz in
+  space, t (rbar_y,y, -rbar_y,x) dy in the plane (t the out-of-plane thickness) -- sampled as the kernels
+  sample it: each term at its own Gauss stations along x, integrated over the section by its own rule there
+  (a term with one point across, such as the law timoshenko's `section` or beam2d_linear's transverse term,
+  on the centre line), and interpolated along x through its stations (Lagrange). Where the rule along x is
+  reduced (beam3333) these are the superconvergent values; where the element's field itself is poor (the
+  fully parameterized beams' shear force next to a clamp) the readout shows it. Elastic-line variants
+  (cable2d, cable3d): N = EA eps and M = EI kappa as their kernels define them (kappa signed in the plane,
+  the change of |curvature| in space).
 
-- continuum variants (beam2d_full, beam2d_linear, beam3243, beam3333): the stress resultants of the reference
-  cross-section, n = int P N dA0 and m = int (r - r_c) x P N dA0, with P the first Piola-Kirchhoff stress of
-  the recovery (ancfgen.post.stresses: the stress the kernels integrate, whatever the law) and the oriented
-  area N dA0 = (rbar_y x rbar_z) dy dz in space, t (rbar_y,y, -rbar_y,x) dy in the plane (t the out-of-plane
-  thickness). Gauss rules of SECTION_POINTS points per section direction (the disk rule on a circle): exact
-  for St. Venant-Kirchhoff on a straight reference (P N of degree 3 in y, z, the moment's integrand 4).
-- elastic-line variants (cable2d, cable3d): N = EA eps and M = EI kappa as their kernels define them (kappa
-  signed in the plane, the change of |curvature| in space).
+Components, in the current section frame d_i = Lambda e_i (e_i: the reference beam frame, tangent, section
+normal and, in space, t x n; Lambda: the node's rotation, ancfgen.model.rotation, or at a station the
+rotation of the polar decomposition of F on the centre line): planar N = n.d_1 (tension positive),
+Q = n.d_2, M = m_z (counter-clockwise); spatial N, Q_y, Q_z = n.d_i and M_t, M_y, M_z = m.d_i. A spatial
+cable has no section frame: N = n.t, Q = |n - N t| and M = |m| at a node; N and M at a station.
 
-Components, in the current section frame d_i = Lambda e_i (e_i: the reference beam frame at the station,
-tangent, section normal and, in space, t x n; Lambda the rotation of the polar decomposition of F on the
-centre line): planar N = n.d_1 (tension positive), Q = n.d_2, M = m_z (counter-clockwise); spatial
-N, Q_y, Q_z = n.d_i and M_t, M_y, M_z = m.d_i. The cables: N, M.
-
-Points (``PointStrain``, ``PointStress``) at a station and a section point (y, z: lengths along the
+Points (``PointStress``, `at = [s, y(, z)]`, quantity "strain" or "stress"; y, z lengths along the
 reference section axes from the centre line):
 
 - continuum: the Green strain in the reference beam frame, R^T E R (E_11 axial, E_12 the shear of x and y,
-  ...), and the Cauchy stress in the frame that turns with the material at the point, Lambda_p^T sigma
-  Lambda_p with Lambda_p = R_F R (R_F the rotation of F = R_F U there): S_11 the axial stress along the
-  deformed fibre;
+  ...), the element's strain field at the point; and the Cauchy stress in the frame that turns with the
+  material at the point, Lambda_p^T sigma Lambda_p with Lambda_p = R_F R (R_F the rotation of F = R_F U
+  there): S_11 the axial stress along the deformed fibre -- each term's second Piola-Kirchhoff stress sampled
+  as for the section forces (at the centre line for a term with one point across), pushed forward with the
+  point's F;
 - planar cables: the fibre's axial strain eps - y kappa and stress E (eps - y kappa).
+
+Path-dependent laws keep their stresses as the state at their integration points: stations and points are
+refused for them, nodes are read.
 """
 
 from __future__ import annotations

@@ -275,6 +275,24 @@ turning the tangent, without spin about it. Columns `<name>.angle`, `<name>.omeg
 `<name>.w_z`) in timeseries.csv, where the planar angle is continued through whole turns; results.json has
 `quantity`, `components`, `value` (and `velocity`). A static result gives the principal value of the planar
 angle, in (−π, π].
+
+A sensor with `quantity = "section"` reports a beam's section forces and moments (ancfgen.post.readouts): the
+force and moment that the part beyond the section exerts on the part before it, in the section's current
+frame -- planar `N` (tension positive), `Q`, `M` (counter-clockwise; N, N m); spatial `N`, `Q_y`, `Q_z`,
+`M_t`, `M_y`, `M_z` (a spatial cable: `N`, `Q`, `M`, magnitudes). At `node = k` (an element end, any line
+variant) they are the equilibrium of the element before the node: its generalized internal forces less its
+share of the distributed loads -- exact in statics (in a dynamic run the inertia of that share is left in).
+At `at = [s]` (s in m along the reference centre line from node 0; the continuum beams and the cables) they
+are the element's stresses integrated over the section, each energy term sampled at its own Gauss stations
+and interpolated between them; `docs/studies/section_forces.md` measures both on every line variant (the
+fully parameterized beams' stations show their own field: a moment constant per element, no shear force at a
+clamp -- read those at nodes). `quantity = "strain"` or `"stress"` at `at = [s, y]` (planar) or `[s, y, z]`
+(spatial; y, z in m across the section from the centre line, along its height and width) reports the Green
+strain in the reference beam frame (`E_11`, `E_22`, `E_12`, ...) or the Cauchy stress in the frame that
+turns with the material there (`S_11` along the deformed fibre, Pa); on a planar cable the fibre's `eps_xx`
+or `sigma_xx` = E (eps − y κ). Columns `<name>.<component>` in timeseries.csv (no rates) and `readouts.png`;
+results.json has `quantity`, `components`, `value`. Path-dependent laws (j2) read section forces at nodes
+only; `scenes/section_forces.toml` is an example.
 """
 
 SURFACES_TEXT = """
@@ -433,7 +451,7 @@ scene, source, analysis, status and reason alone. `ancfgen run` exits with statu
 | `elements`, `dofs` | number of elements; total (mesh and rigid bodies) and free DOFs, and constraint rows (joints) |
 | `solver` | `converged`, `message`, reached `load_factor`, accepted and rejected steps, Newton iterations, seconds, and per step: load factor, iterations, final residual norm and increment |
 | `strain_energy` | at the final state (J) |
-| `sensors` | per sensor: node (or `at`, a surface point), vector, `value` and `displacement` (value minus reference) |
+| `sensors` | per sensor: node (or `at`, a surface point), vector, `value` and `displacement` (value minus reference); a readout (rotation, section, strain, stress): node or `at`, `quantity`, `components` and `value` |
 | `coordinates` | final nodal coordinates, `values[node][vector][component]`, vectors named in `node_vectors` |
 | `stresses` | the largest `axial` and `shear` stress (`value`, `element`, parametric `xi`, deformed `position`), sampled at 3 Gauss points along each element and at the section's faces and centre (`ancfgen.post.stresses.stress_summary`): cables E (eps - y kappa) at y = ±half depth (no shear); planar continuum beams S_11 and \\|S_12\\| (2nd Piola-Kirchhoff, section frame); spatial beams Publication II's E E_xx and \\|(S_xy, S_xz)\\| (parabolic transverse shear plus torsion) |
 
@@ -470,6 +488,7 @@ step; each row is flushed when written. Columns (SI units):
 | `<sensor>.x`, `<sensor>.y` | the sensor's nodal vector (position for `r`, slope for `r_x`, ...) |
 | `<sensor>.vx`, `<sensor>.vy` | its time derivative |
 | `<sensor>.x`, `.y`, `.theta`, `.vx`, `.vy`, `.vtheta` | a body sensor: the body's coordinates (theta in rad) and their time derivatives |
+| `<sensor>.angle`, `.omega`, `<sensor>.N`, `.M`, `<sensor>.S_11`, ... | a readout's components (a rotation's with its rates) |
 | `E_kin` | kinetic energy v^T M v / 2 (J) |
 | `E_strain` | strain energy (J) |
 | `V_gravity` | potential of the gravity load, −f_g · (q − q_0) (J) |
@@ -508,15 +527,16 @@ At the end, `results.json`:
 | `solver` | `converged`, `message`, reached `t_end`, accepted and rejected steps, Newton iterations, factorizations, seconds; `compiled_step` (the Newton loop of each step ran in C; when false, `python_step_reason` says why); `h`, `rho_inf`, `scheme`, `newton`; `energy`: the monitor's `tolerance`, `initial` E_total (J), `growth` E_total − E_total(0) and `scale` S at the last state (J), `max_relative_growth` (the largest (E_total − E_total(0)) / S over the steps) and `t_max_growth` (when), and `exceeded` (the rejected step's numbers) when it stopped the run |
 | `t`, `energies` | the last time and its energy columns |
 | `max_violation` | largest `violation` over the rows |
-| `sensors` | per sensor: node, vector, `value`, `displacement`, `velocity` at the last time (a body sensor: `body`, and (x, y, theta) for each) |
+| `sensors` | per sensor: node, vector, `value`, `displacement`, `velocity` at the last time (a body sensor: `body`, and (x, y, theta) for each; a readout: `quantity`, `components`, `value`, and a rotation's `velocity`) |
 | `bodies` | per rigid body: `mass`, `inertia`, and its `value` (x, y, theta) and `velocity` at the last time |
 | `joints` | per joint: its constraint rows' labels and their multipliers λ at the last time |
 | `coordinates`, `velocities` | last nodal coordinates and velocities, layout as for static |
 | `files` | the time series file and its number of rows, the `.pvd` and its number of frames |
 
 and, unless `plot = false`: `shape.png` (reference and last shape), `trajectory.png` (the paths of the
-position sensors in the plane, and every sensor component over time; a surface: the components alone) and `energy.png` (the energy columns
-over time, and the relative change of `E_total`).
+position sensors in the plane, and every sensor component over time; a surface: the components alone),
+`readouts.png` (the section, strain and stress sensors over time, one panel each) and `energy.png` (the energy
+columns over time, and the relative change of `E_total`).
 
 `ancfgen run` exits with status 0 when the run reached `t_end`, 1 when it stopped early (the message says
 where and why), 2 for a scene error, 3 for an error during the run, 130 when interrupted. An interrupted or
