@@ -1,5 +1,5 @@
 """Section forces as sensors: how close each variant's two readouts come to the statics of a cantilever
-(issue 13, item 5; ancfgen.post.readouts).
+(issue 13, item 5; ancfgen.model.readouts).
 
 Run as ``python benchmarks/section_forces.py``. Writes ``docs/studies/section_forces.md`` from this run's
 numbers (nothing is timed: the output is the same on every machine).
@@ -13,7 +13,7 @@ is below the table's digits):
 
 Readouts: `node = k` at every element end (the element's generalized forces less its share of the
 distributed load: equilibrium), `at = [s]` at 41 equally spaced stations (the element's stresses integrated
-over the section, sampled as its kernels sample them; ancfgen.post.readouts). Entries: the largest error over
+over the section, sampled as its kernels sample them; ancfgen.model.readouts). Entries: the largest error over
 the stations of N and Q over P (or q L) and of M over P L (or q L^2).
 """
 

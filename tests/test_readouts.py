@@ -1,5 +1,5 @@
 """Section forces, strains and stresses as sensors (issue 13 item 5): `[[sensor]] quantity = "section" |
-"strain" | "stress"` (ancfgen.post.readouts).
+"strain" | "stress"` (ancfgen.model.readouts).
 
 References, each computed here by another route than the readout's:
 
@@ -328,3 +328,28 @@ def test_the_section_forces_scene_reads_the_statics_of_its_header(tmp_path):
     sigma = (q * L**2 / 2 + P * L) * (H_ / 2) / (W_ * H_**3 / 12)
     assert sensors["root_top_stress"]["value"][0] == pytest.approx(sigma, rel=5e-4)
     assert sensors["root_top_strain"]["value"][0] == pytest.approx(sigma / 2.1e11, rel=5e-4)
+
+
+def test_in_a_dynamic_run_the_two_sides_of_a_node_agree():
+    """scenes/pluck.toml (released from a static pull: every mode rings): at every recorded state, the section
+    forces at an interior node read from the element before it and from the element after it agree to 1e-7 of
+    the pull -- the node's equation of motion, M qdd + Q_int = F_ext -- because the readout adds the element's
+    inertia M_el qdd (6e-8 N measured); left out, the two sides differ by the node's inertia, 6 N here, more
+    than the pull (so the comparison can fail)."""
+    from ancfgen.model.readouts import NodeSectionForces
+    from ancfgen.solvers.dynamics import integrate
+
+    scene = Scene.from_toml("scenes/pluck.toml")
+    model = Model.from_scene(scene)
+    states = []
+    integrate(model.assembly, model.loads, model.constraints, scene.solver, q0=model.q0, v0=model.v0,
+              length_scale=model.length_scale, record=lambda st, info: states.append(st), every=5)
+    P = 5.175
+    worst, without = 0.0, 0.0
+    for node in (2, 4, 7):
+        before = NodeSectionForces(model.assembly, model.loads, node)
+        after = NodeSectionForces(model.assembly, model.loads, node, after=True)
+        for st in states:
+            worst = max(worst, np.max(np.abs(before(st.q, st.t, st.qdd) - after(st.q, st.t, st.qdd))))
+            without = max(without, np.max(np.abs(before(st.q, st.t) - after(st.q, st.t))))
+    assert len(states) > 100 and worst < 1e-7 * P and without > P, (worst, without)

@@ -1,4 +1,4 @@
-"""Strain and stress recovery (ancfgen.post.stresses) against independent references: Euler-Bernoulli bending
+"""Strain and stress recovery (ancfgen.model.recovery; the improved stresses and the summary: ancfgen.post.stresses) against independent references: Euler-Bernoulli bending
 stress, Timoshenko/Jourawski shear 3 Q / (2 A), the St. Venant torsion series of the rectangle (computed
 here), finite differences of the interpolated position field, rigid rotations, uniaxial stretch."""
 
@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ancfgen.model import recovery
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
@@ -56,7 +57,7 @@ def test_root_bending_stress_against_euler_bernoulli(variant):
         m, e = cantilever(variant, n_el, force)
         le = L / n_el
         pts = [_bending_point(variant, s, 0.5) for s in (0.0, 0.5)]
-        res = rc.recover(m, e, 0, pts, fibre=[[H / 2]], youngs_modulus=E)
+        res = recovery.recover(m, e, 0, pts, fibre=[[H / 2]], youngs_modulus=E)
         stress = res.sigma_xx if variant == "cable2d" else res.local(res.S)[:, 0, 0]
         exact = -P * (L - np.array([0.0, le / 2])) * (H / 2) / I_Y
         if variant == "cable2d":  # the axial part E eps: a membrane-strain ripple ~ w'^2 (measured 1.5e-4)
@@ -79,7 +80,7 @@ def test_improved_shear_is_parabolic_and_the_raw_shear_constant():
     ys = [-0.5, -0.25, 0.0, 0.25, 0.5]
     for k, s in ((0, 0.0), (1, 0.5), (3, 0.8)):
         pts = [[s, y, 0.0] for y in ys]
-        raw = rc.recover(m, e, k, pts)
+        raw = recovery.recover(m, e, k, pts)
         raw_xy = raw.local(raw.S)[:, 0, 1]
         assert np.ptp(raw_xy) < 0.01 * P / A and raw_xy[2] == pytest.approx(P / A, rel=1e-5)
         for shear in ("ends", "point"):
@@ -101,11 +102,11 @@ def test_poisson_locked_strain_gives_the_right_stress_through_the_continuum_law_
     exact = -P * (L - L / n_el / 2) * (H / 2) / I_Y
     pt = [[0.5, 0.5, 0.0]]
     m, e = cantilever("beam3243", n_el, [0.0, P, 0.0], nu=nu)
-    raw, imp = rc.recover(m, e, 0, pt), rc.improved_stresses(m, e, 0, pt)
+    raw, imp = recovery.recover(m, e, 0, pt), rc.improved_stresses(m, e, 0, pt)
     assert raw.local(raw.S)[0, 0, 0] / exact == pytest.approx(1.0, abs=2e-3)
     assert imp.S_xx[0] / exact == pytest.approx((1 + nu) * (1 - 2 * nu) / (1 - nu), rel=2e-3)
     m, e = cantilever("beam3243", n_el, [0.0, P, 0.0], nu=nu, law="diagonal")
-    raw, imp = rc.recover(m, e, 0, pt), rc.improved_stresses(m, e, 0, pt)
+    raw, imp = recovery.recover(m, e, 0, pt), rc.improved_stresses(m, e, 0, pt)
     assert raw.local(raw.S)[0, 0, 0] == pytest.approx(exact, rel=1e-3)
     assert imp.S_xx[0] == pytest.approx(exact, rel=1e-3)
 
@@ -200,7 +201,7 @@ def test_improved_torsional_shear_against_the_closed_form():
 
 # ---- (c) F, E, S: finite differences, rigid motion ------------------------------------------------------
 def _position(mesh, coords, k, pts):
-    return rc._slot_values(mesh, coords, k, (0,) * pts.shape[1], pts)
+    return recovery.slot_values(mesh, coords, k, (0,) * pts.shape[1], pts)
 
 
 def _deformed(variant, seed=0):
@@ -222,7 +223,7 @@ def test_deformation_gradient_by_finite_differences(variant):
     ndir = len(el.info.directions)
     rng = np.random.default_rng(3)
     pts = np.column_stack([rng.uniform(0.1, 0.9, 4)] + [rng.uniform(-0.4, 0.4, 4) for _ in range(ndir - 1)])
-    res = rc.recover(m, e, 1, pts)
+    res = recovery.recover(m, e, 1, pts)
     sizes = m.params[1, [el.params.index(s) for s in ("L", "H", "T")[:ndir]]]
     h = 1e-5
     for i, p in enumerate(pts):
@@ -270,8 +271,8 @@ def test_rigid_rotation(variant):
 
     ndir = len(m.element.info.directions)
     pts = np.array([[0.2] + [0.3] * (ndir - 1), [0.9] + [-0.5] * (ndir - 1)])
-    rigid = rc.recover(m, turn(m.e_ref), 0, pts, fibre=[[0.01]], youngs_modulus=E)
-    before, after = rc.recover(m, e, 0, pts), rc.recover(m, turn(e), 0, pts)
+    rigid = recovery.recover(m, turn(m.e_ref), 0, pts, fibre=[[0.01]], youngs_modulus=E)
+    before, after = recovery.recover(m, e, 0, pts), recovery.recover(m, turn(e), 0, pts)
     if variant.startswith("cable"):
         assert np.max(np.abs(rigid.eps)) < 1e-14 and np.max(np.abs(rigid.kappa)) < 1e-12
         assert np.max(np.abs(rigid.sigma_xx)) < 1e-2  # Pa, against E eps ~ 1e8
@@ -312,7 +313,7 @@ def test_uniaxial_stress_is_exact(variant, options, law):
     e = nodes.ravel()
     ndir = len(el.info.directions)
     pts = np.array([[0.3] + [0.4] * (ndir - 1), [0.8] + [-0.2] * (ndir - 1)])
-    res = rc.recover(m, e, 1, pts, fibre=[[0.005]], youngs_modulus=E)
+    res = recovery.recover(m, e, 1, pts, fibre=[[0.005]], youngs_modulus=E)
     if law in ("biot", "green"):
         eps = stretch - 1 if law == "biot" else Exx
         assert res.eps == pytest.approx(eps, rel=1e-12) and res.kappa == pytest.approx(0, abs=1e-12)

@@ -28,8 +28,8 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.model.element import ElementType
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Material, Section, straight_line
+from ancfgen.model.recovery import recover
 from ancfgen.post.modes import classify_modes
-from ancfgen.post.stresses import recover
 from ancfgen.scene import Scene
 from ancfgen.scene.build import Model
 from ancfgen.scene.keys import SceneError

@@ -81,9 +81,9 @@ class NodeRotation:
         """The names of the rate's components."""
         return ("omega",) if self.kind in ("slope", "angle") else ("w_x", "w_y", "w_z")
 
-    def __call__(self, q: np.ndarray, t: float = 0.0) -> np.ndarray:
-        """The rotation from the reference at the coordinates q (module docstring; t unused: the readouts'
-        signature, ancfgen.post.readouts)."""
+    def __call__(self, q: np.ndarray, t: float = 0.0, qdd: np.ndarray | None = None) -> np.ndarray:
+        """The rotation from the reference at the coordinates q (module docstring; t, qdd unused: the readouts'
+        signature, ancfgen.model.readouts)."""
         q = np.asarray(q)
         if self.kind == "angle":
             return np.array([q[self.dofs[0, 0]] - self.ref[0, 0]])

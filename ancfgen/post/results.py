@@ -225,7 +225,7 @@ def write_dynamic(model: Model, result: DynamicResult | None, series: TimeSeries
         record.stop(stopped)
         return
     e, v = last.q, last.v
-    sensors = model.sensors(e, last.t)
+    sensors = model.sensors(e, last.t, last.qdd)
     labels = model.constraints.labels() if model.constraints is not None else []
     for name, read in model.sensor_maps.items():
         if isinstance(read, SensorMap):

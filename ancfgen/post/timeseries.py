@@ -34,10 +34,10 @@ import numpy as np
 
 from ancfgen.model.energy import COLUMNS as ENERGY_COLUMNS
 from ancfgen.model.energy import EnergyAccount
+from ancfgen.model.readouts import READOUT_QUANTITIES
 from ancfgen.model.rotation import NodeRotation
 from ancfgen.model.surface import SurfaceMesh
 from ancfgen.model.volume import VolumeMesh
-from ancfgen.post.readouts import READOUT_QUANTITIES
 from ancfgen.scene.build import SensorMap
 
 if TYPE_CHECKING:
@@ -141,6 +141,7 @@ class _Last:
     t: float
     q: np.ndarray
     v: np.ndarray
+    qdd: np.ndarray
     lam: np.ndarray
     h: float
     iterations: int
@@ -197,7 +198,7 @@ class TimeSeries:
             self.steps += 1
         if not self.booked:
             self.account.step(q, v, st.t, lam)
-        self.last = _Last(st.t, q, v, lam, float(info["h"]), int(info["iterations"]))
+        self.last = _Last(st.t, q, v, np.array(st.qdd, float), lam, float(info["h"]), int(info["iterations"]))
         if self.steps % self.every == 0:
             self._write(self.last)
 
@@ -207,7 +208,7 @@ class TimeSeries:
             if isinstance(read, NodeRotation):
                 row += self.unwrapped(name, read(s.q).tolist(), keep=True) + list(read.rate(s.q, s.v))
             elif not isinstance(read, SensorMap):
-                row += list(read(s.q, s.t)) + list(read.rate(s.q, s.v))
+                row += list(read(s.q, s.t, s.qdd)) + list(read.rate(s.q, s.v))
             else:
                 row += list(read(s.q)) + list(read(s.v))
         energies = self.account.energies(s.q, s.v, s.t)
@@ -270,9 +271,14 @@ class TimeSeries:
                                  squeeze=False)
         units = {"section": "N, N m", "strain": "-", "stress": "Pa"}
         for ax, sn in zip(axes[:, 0], readouts):
-            for c in self.model.sensor_maps[sn.name].components:
+            read = self.model.sensor_maps[sn.name]
+            assert not isinstance(read, SensorMap)  # a readout (its quantity)
+            for c in read.components:
                 ax.plot(t, self.column(f"{sn.name}.{c}"), label=c)
-            ax.set_title(f"{sn.name}: {sn.quantity} at {list(sn.at or ())}", fontsize=10)
+            at = sn.at or ()
+            where = f"node {sn.node}" if sn.node is not None else f"s = {at[0]:g} m" + (
+                f", section point {list(at[1:])} m" if len(at) > 1 else "")
+            ax.set_title(f"{sn.name}: {sn.quantity} at {where}", fontsize=10)
             ax.set_ylabel(f"[{units[sn.quantity]}]")
             ax.legend(fontsize=8, ncol=3)
             ax.grid(alpha=0.3)

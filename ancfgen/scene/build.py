@@ -36,6 +36,7 @@ from ancfgen.model.mesh import (
     straight_stations,
     support_dofs,
 )
+from ancfgen.model.readouts import READOUT_QUANTITIES, NodeSectionForces, PointStress, Readout, SectionForces
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.rotation import node_rotation
 from ancfgen.model.surface import (
@@ -48,7 +49,6 @@ from ancfgen.model.surface import (
 )
 from ancfgen.model.volume import VolumeMesh, face_dofs, face_load, volume_mesh
 from ancfgen.model.volume import point_weights as volume_point_weights
-from ancfgen.post.readouts import READOUT_QUANTITIES, NodeSectionForces, PointStress, Readout, SectionForces
 from ancfgen.scene.keys import SceneError
 from ancfgen.scene.schema import (
     Arc,
@@ -188,7 +188,7 @@ class Model:
         """The linear map of [[sensor]] i: a body's (x, y, theta), a nodal vector, or the vector interpolated at
         a surface point (the derivative of r of the vector's order there: ancfgen.model.surface.point_weights);
         or a readout, not linear: a node's rotation (ancfgen.model.rotation), a beam's section forces, strain or
-        stress (ancfgen.post.readouts; a SceneError naming the sensor when the variant or law gives none)."""
+        stress (ancfgen.model.readouts; a SceneError naming the sensor when the variant or law gives none)."""
         if sn.quantity in READOUT_QUANTITIES:
             return self._readout(i, sn)
         if sn.quantity == "rotation":
@@ -348,16 +348,17 @@ class Model:
                                  f"angular_velocity = the hub's rate, center = the hub)")
         self.v0 = v0
 
-    def sensors(self, e: np.ndarray, t: float = 0.0) -> dict[str, SensorReading]:
-        """Each [[sensor]] at the global vector ``e`` (and time t: the loads' factors, for the section forces at
-        nodes): its value and displacement from the reference."""
+    def sensors(self, e: np.ndarray, t: float = 0.0, qdd: np.ndarray | None = None) -> dict[str, SensorReading]:
+        """Each [[sensor]] at the global vector ``e`` (and, for the section forces at nodes, the time t of the
+        loads' factors and the accelerations qdd; None: at rest): its value and displacement from the
+        reference."""
         out: dict[str, SensorReading] = {}
         e_ref = self.e_ref
         for sn in self.scene.sensors:
             read = self.sensor_maps[sn.name]
             if not isinstance(read, SensorMap):  # a readout: a rotation at a node, the others at a station
                 readout: SensorReading = {"quantity": sn.quantity, "components": list(read.components),
-                                          "value": read(e, t).tolist()}
+                                          "value": read(e, t, qdd).tolist()}
                 if sn.node is not None:
                     readout["node"] = self.scene.node_index(sn.node)
                 else:

@@ -276,12 +276,12 @@ turning the tangent, without spin about it. Columns `<name>.angle`, `<name>.omeg
 `quantity`, `components`, `value` (and `velocity`). A static result gives the principal value of the planar
 angle, in (−π, π].
 
-A sensor with `quantity = "section"` reports a beam's section forces and moments (ancfgen.post.readouts): the
+A sensor with `quantity = "section"` reports a beam's section forces and moments (ancfgen.model.readouts): the
 force and moment that the part beyond the section exerts on the part before it, in the section's current
 frame -- planar `N` (tension positive), `Q`, `M` (counter-clockwise; N, N m); spatial `N`, `Q_y`, `Q_z`,
 `M_t`, `M_y`, `M_z` (a spatial cable: `N`, `Q`, `M`, magnitudes). At `node = k` (an element end, any line
 variant) they are the equilibrium of the element before the node: its generalized internal forces less its
-share of the distributed loads -- exact in statics (in a dynamic run the inertia of that share is left in).
+share of the distributed loads, plus its inertia in a dynamic run -- exact, whatever the element's stresses.
 At `at = [s]` (s in m along the reference centre line from node 0; the continuum beams and the cables) they
 are the element's stresses integrated over the section, each energy term sampled at its own Gauss stations
 and interpolated between them; `docs/studies/section_forces.md` measures both on every line variant (the

@@ -33,6 +33,8 @@ from ancfgen.model.mesh import (
 )
 from ancfgen.model.profiles import LoadFactor, Ramp, Sine, SmoothStep, Step
 from ancfgen.model.profiles import Table as TableFactor
+from ancfgen.model.readouts import READOUT_QUANTITIES
+from ancfgen.model.recovery import LINE, recovery_kind
 from ancfgen.model.rigid import RigidBody2D
 from ancfgen.model.rotation import rotation_kind
 from ancfgen.model.strategies import STRATEGIES
@@ -48,8 +50,6 @@ from ancfgen.model.surface import (
 )
 from ancfgen.model.volume import FACES, VolumeGeometry, box, is_solid, lattice_step, ring_sector
 from ancfgen.model.volume import SUPPORTS as FACE_SUPPORTS
-from ancfgen.post.readouts import READOUT_QUANTITIES
-from ancfgen.post.stresses import LINE, recovery_kind
 from ancfgen.scene.checks import Checks
 from ancfgen.scene.joints import Joint, kinds
 from ancfgen.scene.keys import (
@@ -397,7 +397,7 @@ class Sensor:
     body: str | None = None
     at: tuple[float, ...] | None = None
     # or "rotation": the node's rotation from the reference (ancfgen.model.rotation); "section", "strain",
-    # "stress": a beam's readouts at the station at[0] (and the section point at[1:]; ancfgen.post.readouts)
+    # "stress": a beam's readouts at the station at[0] (and the section point at[1:]; ancfgen.model.readouts)
     quantity: str = "vector"
 
 
@@ -1293,7 +1293,7 @@ class Scene:
 
     def _check_readout(self, checks: Checks, key: str, sn: Sensor) -> None:
         """A section, strain or stress sensor: a beam, at = [s] (section) or [s, y(, z)] inside the beam line
-        and its section, a variant with a recovery (ancfgen.post.stresses) and, for a cable's stress, E."""
+        and its section, a variant with a recovery (ancfgen.model.recovery) and, for a cable's stress, E."""
         fail, info, q = checks.fail, checks.info, sn.quantity
         if self.surface or self.solid:
             fail(f"{key}.quantity", f"a {q} sensor reads a beam's sections; on a surface or a solid the strains "

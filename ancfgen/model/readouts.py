@@ -11,12 +11,10 @@ them on every line variant):
 - at a node (``NodeSectionForces``, `node = k`, any line variant): from the generalized forces of the element
   that ends at the node (node 0: of the one that starts there, with the sign turned), f = Q_int - F_dist at the
   node's coordinates, F_dist the element's share of the distributed loads (gravity, line loads:
-  LoadSet.element_share). n = f_r, and m = sum_a a x f_a over the node's gradient vectors a (the moment
+  LoadSet.element_share); in a dynamic run plus its inertia, M_el qdd (the consistent mass matrix). n = f_r, and m = sum_a a x f_a over the node's gradient vectors a (the moment
   conjugate to a rigid virtual rotation of the node, da = dtheta x a; the geometrically exact beams' f_theta).
-  In statics this is the equilibrium of the part beyond, exact to round-off whatever the element's stress
-  field; the node's own point loads count beyond it. In a dynamic run the inertia of the element's share at
-  the node (its consistent mass times the accelerations) is not subtracted: an error of the order of the
-  element's mass times the acceleration. A spatial nodal moment's generalized forces (ancfgen.symbolic.loads)
+  This is the equilibrium of the element -- the force through the node, exact to round-off whatever the
+  element's stress field; the node's own point loads count beyond it. A spatial nodal moment's generalized forces (ancfgen.symbolic.loads)
   carry exactly M on an orthonormal frame of gradients; on a strained one (stretch or shear epsilon) this m
   reads M (1 + O(epsilon)).
 - at a station (``SectionForces``, `at = [s]`, the variants with a stress recovery): s the distance along the
@@ -24,7 +22,7 @@ them on every line variant):
   [0, sum L]; on the boundary of two elements the mean of the two. Continuum variants (beam2d_full,
   beam2d_linear, beam3243, beam3333): the stress resultants of the reference cross-section,
   n = int P N dA0 and m = int (r - r_c) x P N dA0, P = F S the first Piola-Kirchhoff stress of the recovery
-  (ancfgen.post.stresses: each energy term's own stress, whatever the law), N dA0 = (rbar_y x rbar_z) dy dz in
+  (ancfgen.model.recovery: each energy term's own stress, whatever the law), N dA0 = (rbar_y x rbar_z) dy dz in
   space, t (rbar_y,y, -rbar_y,x) dy in the plane (t the out-of-plane thickness) -- sampled as the kernels
   sample it: each term at its own Gauss stations along x, integrated over the section by its own rule there
   (a term with one point across, such as the law timoshenko's `section` or beam2d_linear's transverse term,
@@ -66,8 +64,8 @@ import numpy as np
 from ancfgen.model.assembly import Assembly
 from ancfgen.model.loads import LoadSet
 from ancfgen.model.mesh import Mesh
+from ancfgen.model.recovery import LINE, ContinuumPoints, LinePoints, recover, recovery_kind
 from ancfgen.model.rotation import nearest_rotation, node_rotation
-from ancfgen.post.stresses import LINE, ContinuumPoints, LinePoints, recover, recovery_kind
 
 READOUT_QUANTITIES = ("section", "strain", "stress")
 
@@ -85,8 +83,8 @@ class Readout(Protocol):
         """The names of the rates (none: the readout has no rate)."""
         ...
 
-    def __call__(self, q: np.ndarray, t: float = 0.0) -> np.ndarray:
-        """The values at the global coordinates q and the time t."""
+    def __call__(self, q: np.ndarray, t: float = 0.0, qdd: np.ndarray | None = None) -> np.ndarray:
+        """The values at the global coordinates q, the time t and the accelerations qdd (None: at rest)."""
         ...
 
     def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -127,23 +125,26 @@ def _tensor_components(T: np.ndarray) -> np.ndarray:
 
 class NodeSectionForces:
     """The section forces and moments at ``node`` of a line mesh from the elements' generalized forces (module
-    docstring): f = Q_int - F_distributed of the element that ends at the node, at the node's coordinates
-    (node 0: minus that of the element that starts there)."""
+    docstring): f = Q_int - F_distributed + M_el qdd of the element that ends at the node, at the node's
+    coordinates (node 0: minus that of the element that starts there)."""
 
-    def __init__(self, assembly: Assembly, loads: LoadSet, node: int):
-        """The element on the node's side and the node's place in it; a ValueError for a mid node."""
+    def __init__(self, assembly: Assembly, loads: LoadSet, node: int, after: bool = False):
+        """The element on the node's side (``after``: the one that starts at the node, as at node 0) and the
+        node's place in it; a ValueError for a mid node. The two sides differ by the node's own loads."""
         mesh = assembly.mesh
         conn = mesh.connectivity
-        ends = np.flatnonzero(conn[:, -1] == node)
-        k, place, self.sign = ((int(ends[0]), conn.shape[1] - 1, 1.0) if len(ends) else
-                               (int(np.flatnonzero(conn[:, 0] == node)[0]), 0, -1.0)
-                               if np.any(conn[:, 0] == node) else (-1, 0, 0.0))
-        if k < 0:
+        ends, starts = np.flatnonzero(conn[:, -1] == node), np.flatnonzero(conn[:, 0] == node)
+        if not len(ends) and not len(starts):
             raise ValueError(f"node {node} is an element's mid node; section forces are read at element ends")
+        if len(ends) and not (after and len(starts)):
+            k, place, self.sign = int(ends[0]), conn.shape[1] - 1, 1.0
+        else:
+            k, place, self.sign = int(starts[0]), 0, -1.0
         self.assembly, self.loads, self.node, self.element = assembly, loads, node, k
         el = mesh.element
         per_node = len(el.node_vectors) * el.n_components
         self.block = slice(place * per_node, (place + 1) * per_node)
+        self.mass = el.element_mass(mesh.params[k:k + 1])[0]  # the element's consistent mass matrix
         self.rotation = node_rotation(mesh, node)
         self.frame = self.rotation.reference_frame()
 
@@ -162,8 +163,9 @@ class NodeSectionForces:
         """No rates (rate_components)."""
         return np.zeros(0)
 
-    def __call__(self, q: np.ndarray, t: float = 0.0) -> np.ndarray:
-        """The components at the global coordinates q and the time t (of the distributed loads' factors)."""
+    def __call__(self, q: np.ndarray, t: float = 0.0, qdd: np.ndarray | None = None) -> np.ndarray:
+        """The components at the global coordinates q, the time t (of the distributed loads' factors) and the
+        accelerations qdd (None: at rest)."""
         asm, k = self.assembly, self.element
         el, dim = asm.element, asm.element.dim
         nd = asm.dofs.shape[1]
@@ -171,6 +173,8 @@ class NodeSectionForces:
         el.evaluate(asm.dofs[k:k + 1], np.asarray(q, float), asm.mesh.params[k:k + 1],
                     tuple(p[k:k + 1] for p in asm.pp), np.arange(nd, dtype=np.int32)[None], Q)
         Q -= self.loads.element_share(k, t)
+        if qdd is not None:  # the element's inertia: M_el qdd_el
+            Q += self.mass @ np.asarray(qdd, float)[asm.dofs[k]]
         f = self.sign * Q[self.block].reshape(len(el.node_vectors), el.n_components)
         values = np.asarray(q, float)[asm.mesh.dofs[k, self.block]].reshape(f.shape)
         n = f[0, :dim]
@@ -229,7 +233,7 @@ class StationReadout:
 
     @property
     def kind(self) -> str:
-        """The variant's recovery (ancfgen.post.stresses.recovery_kind): CONTINUUM or LINE."""
+        """The variant's recovery (ancfgen.model.recovery.recovery_kind): CONTINUUM or LINE."""
         return recovery_kind(self.mesh.element.info)
 
     @property
@@ -241,8 +245,8 @@ class StationReadout:
         """No rates (rate_components)."""
         return np.zeros(0)
 
-    def __call__(self, q: np.ndarray, t: float = 0.0) -> np.ndarray:
-        """The values at the global coordinates q (t: unused, the readouts' signature)."""
+    def __call__(self, q: np.ndarray, t: float = 0.0, qdd: np.ndarray | None = None) -> np.ndarray:
+        """The values at the global coordinates q (t, qdd: unused, the readouts' signature)."""
         return np.mean([self._at(q, k, x) for k, x in stations(self.mesh, self.s)], axis=0)
 
     def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
