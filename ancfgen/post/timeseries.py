@@ -355,10 +355,11 @@ class TimeSeries:
         bx.set_xlabel("t [s]")
         bx.set_ylabel("sensor value")
         bx.set_title("sensor components")
-        if self.model.scene.sensors:
+        if bx.get_lines():
             bx.legend(fontsize=8)
         else:
-            bx.text(0.5, 0.5, "no [[sensor]] in the scene", ha="center", va="center", transform=bx.transAxes)
+            bx.text(0.5, 0.5, "no [[sensor]] of a vector or rotation in the scene" if self.model.scene.sensors
+                    else "no [[sensor]] in the scene", ha="center", va="center", transform=bx.transAxes)
         bx.grid(alpha=0.3)
         fig.suptitle(title)
         fig.tight_layout()
