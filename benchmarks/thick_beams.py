@@ -6,7 +6,8 @@ Run as ``python benchmarks/thick_beams.py``. Writes ``docs/studies/thick_beams.m
 
 Cantilever L = 1 m along x, rectangular section H = h L high (y, the plane of the force) and T = H / 2 wide
 (z), E = 2.1e11 Pa, nu = 0.3, rho = 7850 kg/m^3; clamp: r and the section's gradients of the root node (r_x
-free: the axis may shear). Entries, at converged meshes (beam2d_full and beam3243 64 elements, beam3333 16):
+free: the axis may shear). Entries, at converged meshes (beam2d_full and beam3243 64 elements, beam2d_linear 128,
+beam3333 16):
 
 - deflection: tip deflection under a small tip force along y over P L^3 / (3 E I) + P L / (k_s G A), k_s
   Cowper's 10 (1 + nu) / (12 + 11 nu);
@@ -17,7 +18,7 @@ free: the axis may shear). Entries, at converged meshes (beam2d_full and beam324
   tests/test_timoshenko_law.py).
 
 Laws: svk (the plain continuum, St. Venant-Kirchhoff), diagonal (Poisson's coupling dropped), timoshenko
-(symbolic/materials/timoshenko.py); beam2d_full in plane stress.
+(symbolic/materials/timoshenko.py); the planar beams in plane stress.
 """
 
 from __future__ import annotations
@@ -42,14 +43,14 @@ OUTPUT = ROOT / "docs" / "studies" / "thick_beams.md"
 L, E, NU, RHO = 1.0, 2.1e11, 0.3, 7850.0
 G, KS = E / (2 * (1 + NU)), cowper(NU)
 HEIGHTS = (0.05, 0.1, 0.25)
-ELEMENTS = {"beam2d_full": 64, "beam3243": 64, "beam3333": 16}
+ELEMENTS = {"beam2d_full": 64, "beam2d_linear": 128, "beam3243": 64, "beam3333": 16}
 LAWS = ("svk", "diagonal", "timoshenko")
 
 
 def _cantilever(variant: str, law: str, section: Section):
     """The beam and its assembly, clamped at the root: r and the section's gradients (r_x free: the axis may
     shear)."""
-    options = {"hypothesis": "plane_stress"} if variant == "beam2d_full" else {}
+    options = {"hypothesis": "plane_stress"} if variant in ("beam2d_full", "beam2d_linear") else {}
     el = ElementType(variant, options, law=law)
     return cantilever(el, ELEMENTS[variant], L, Material(E, NU, RHO, law=law), section,
                       vectors=[v for v in el.node_vectors if v != "r_x"])
@@ -100,7 +101,7 @@ def report(results: dict) -> str:
     lines = ["# Thick beams: the continuum laws against Timoshenko with Cowper's k_s and Saint-Venant's J", "",
              "> written by `python benchmarks/thick_beams.py` from the run's numbers — do not edit", "",
              ("Cantilever L = 1 m, rectangle H = h L (y) by T = H / 2 (z), E = 2.1e11 Pa, nu = 0.3; converged "
-              "meshes (beam2d_full and beam3243 64 elements, beam3333 16); ratios to beam theory (the "
+              "meshes (beam2d_full and beam3243 64 elements, beam2d_linear 128, beam3333 16); ratios to beam theory (the "
               "script's docstring says how each is obtained)."), ""]
     titles = {"deflection": "Tip deflection / Timoshenko with Cowper's k_s",
               "f1": "First bending frequency / Timoshenko's (Cowper's k_s, rotary inertia)",

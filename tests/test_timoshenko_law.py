@@ -50,10 +50,10 @@ COWPER_CIRCLE = 6 * (1 + NU) / (7 + 6 * NU)
 # converged meshes: beam3333 (quadratic, reduced along x) is exact for a tip load at any mesh; beam2d_full and
 # beam3243 (cubic r, linear section gradients) converge as 1 - 1/(4 n^2), the rate of the linear-rotation beams
 # (docs/studies/locking.md): 2.4e-4 at 32 elements
-ELEMENTS = {"beam2d_full": 32, "beam3243": 32, "beam3333": 4}
+ELEMENTS = {"beam2d_full": 32, "beam2d_linear": 32, "beam3243": 32, "beam3333": 4}
 # frequencies converge at order 2 (the cubic beams: the third mode 2.6e-3 off at 32 elements, 6.5e-4 at 64) and
 # order 4 (beam3333: 1.6e-3 at 8, 1e-4 at 16)
-MODAL_ELEMENTS = {"beam2d_full": 64, "beam3243": 64, "beam3333": 16}
+MODAL_ELEMENTS = {"beam2d_full": 64, "beam2d_linear": 128, "beam3243": 64, "beam3333": 16}
 
 
 # ---- models ------------------------------------------------------------------------------------------------
@@ -64,7 +64,7 @@ def _section(shape: str, h: float) -> Section:
 
 def _mesh(variant: str, law: str, n_el: int, section: Section):
     rule = "circle" if section.shape == "circle" else "rectangle"
-    options = {"hypothesis": "plane_stress"} if variant == "beam2d_full" else {}
+    options = {"hypothesis": "plane_stress"} if variant in ("beam2d_full", "beam2d_linear") else {}
     el = ElementType(variant, options, law=law, section=rule)
     return straight_line(el, [0.0] * el.dim, [L] + [0.0] * (el.dim - 1), n_el, Material(E, NU, RHO, law=law),
                          section)
@@ -94,13 +94,14 @@ def _clamp(m) -> list[int]:
     return root_dofs(m, [v for v in m.element.node_vectors if v != "r_x"])
 
 
-def tip_deflection_ratio(variant: str, law: str, h: float, shape: str = "rectangle") -> float:
-    """Tip deflection under a small tip force (Euler-Bernoulli part 1e-6 L) over Timoshenko's with Cowper's."""
+def tip_deflection_ratio(variant: str, law: str, h: float, shape: str = "rectangle", k: float | None = None) -> float:
+    """Tip deflection under a small tip force (Euler-Bernoulli part 1e-6 L) over Timoshenko's with Cowper's (or
+    with the shear factor ``k``)."""
     section = _section(shape, h)
     m = _mesh(variant, law, ELEMENTS[variant], section)
     P = 1e-6 * 3 * E * section.inertia / L**3
     values = _static(m, _clamp(m), lambda loads: loads.add_force(m.end_node, [0.0, P] + [0.0] * (m.element.dim - 2)))
-    k = cowper(NU) if shape == "rectangle" else COWPER_CIRCLE
+    k = k or (cowper(NU) if shape == "rectangle" else COWPER_CIRCLE)
     return values[m.end_node, 0, 1] / (P * L**3 / (3 * E * section.inertia) + P * L / (k * G * section.area))
 
 
@@ -125,6 +126,20 @@ def test_thick_cantilever_deflection_is_timoshenko_with_cowper(variant, h):
     plain = tip_deflection_ratio(variant, "svk", h)
     assert abs(ratio - 1) < 1e-3, ratio
     assert abs(plain - 1) > 5e-2, plain
+
+
+@pytest.mark.parametrize("h", [0.05, 0.1, 0.25])
+def test_the_linear_beam_is_timoshenkos_with_the_shear_factor_of_its_law(h):
+    """beam2d_linear (selective reduced integration, 32 elements: (l_e/L)^2 / 4 = 2.4e-4 of the bending part):
+    with the law timoshenko within 1e-3 of Timoshenko with Cowper's k_s; with svk within 1e-3 of Timoshenko
+    with k_s = 1 -- its model error is the shear factor alone (no Poisson locking: its transverse term sits on
+    the centre line), 1 / 0.85 - 1 of the shear part, 2 % of the deflection at h = 0.25 -- and the two differ
+    by more than the tolerance there."""
+    ratio = tip_deflection_ratio("beam2d_linear", "timoshenko", h)
+    plain = tip_deflection_ratio("beam2d_linear", "svk", h, k=1.0)
+    assert abs(ratio - 1) < 1e-3 and abs(plain - 1) < 1e-3, (ratio, plain)
+    if h == 0.25:
+        assert abs(tip_deflection_ratio("beam2d_linear", "svk", h) - 1) > 1e-2
 
 
 @pytest.mark.parametrize("variant", ["beam3243", "beam3333"])
@@ -195,17 +210,23 @@ def bending_omegas(variant: str, law: str, h: float, support: str, count: int = 
     return np.array(out[:count])
 
 
-@pytest.mark.parametrize("variant", ["beam2d_full", "beam3243", "beam3333"])
+@pytest.mark.parametrize("variant", ["beam2d_full", "beam2d_linear", "beam3243", "beam3333"])
 @pytest.mark.parametrize("support", ["cantilever", "simple"])
 @pytest.mark.parametrize("h", [0.1, 0.25])
 def test_bending_frequencies_are_timoshenkos(variant, support, h):
     """The lowest three bending frequencies within 1e-3 of Timoshenko's with Cowper's k_s and rotary inertia
-    rho I (the continuum's mass matrix has it); the plain law is off by its model error."""
+    rho I (the continuum's mass matrix has it); the plain law is off by its model error (beam2d_linear's, the
+    shear factor alone, shows in the third frequency: it is within 1e-3 of Timoshenko's with k_s = 1)."""
     section = _section("rectangle", h)
     A, I = section.area, section.inertia
     ref = timoshenko_omegas(support, L, E * I, cowper(NU) * G * A, RHO * A, RHO * I, count=3)
     err = np.abs(bending_omegas(variant, "timoshenko", h, support) / ref - 1)
     assert err.max() < 1e-3, err
+    if variant == "beam2d_linear":
+        plain = timoshenko_omegas(support, L, E * I, G * A, RHO * A, RHO * I, count=3)
+        assert np.abs(bending_omegas(variant, "svk", h, support) / plain - 1).max() < 1e-3
+        assert np.abs(plain[2] / ref[2] - 1) > 2e-3
+        return
     assert np.abs(bending_omegas(variant, "svk", h, support, 1) / ref[0] - 1).max() > 1e-2
 
 
@@ -261,7 +282,7 @@ def test_bending_with_torsion_in_space_is_kirchhoffs_rod():
 
 
 # ---- frame indifference ------------------------------------------------------------------------------------
-@pytest.mark.parametrize("variant", ["beam2d_full", "beam3243", "beam3333"])
+@pytest.mark.parametrize("variant", ["beam2d_full", "beam2d_linear", "beam3243", "beam3333"])
 def test_rigid_rotation_of_a_deformed_state_keeps_its_energy(variant):
     """Energy W(R e + c) = W(e) and Q(R e + c) = R Q(e) to round-off for a strained state e."""
     m = _mesh(variant, "timoshenko", 3, _section("rectangle", 0.2))

@@ -34,13 +34,19 @@ Selective reduced integration, and why (small strain, straight reference):
   E/2 E:E would keep shear in the fully integrated part and give plane strain E instead of E/(1 - nu^2).)
 No zero-energy mode: of the 5 deformation modes of a free element, axial stretch and bending are in the
 axial term, uniform and x-linear thickness stretch in the transverse term, shear in the shear term.
+
+With the law timoshenko (measure beam, materials/timoshenko.py) the quadratic form has no Poisson coupling
+(E* = C22 = E, nu* = 0: E A and E I in both hypotheses) and the term section adds the law's centre-line
+energy 2 mu (k_s - 1) E_12^2 at x = L/2, y = 0 (the shear term's station, one point across): the section's mean
+shear then carries k_s G A -- the linear Timoshenko beam with Cowper's coefficient, its tip deflection
+(1 - (l_e/L)^2/4) P L^3/(3 E I) + P L/(k_s G A).
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-from ..mechanics import deformation_gradient, green_strain, norm, planar_energy
+from ..mechanics import deformation_gradient, embed, green_strain, norm, planar_energy
 from ..spec import ElementSpec, EnergyTerm
 
 
@@ -66,8 +72,11 @@ def split(Eg: sp.Matrix, m: dict[str, sp.Expr]) -> dict[str, sp.Expr]:
 
 
 def densities(law, Eg: sp.Matrix, c: dict[str, sp.Expr], hypothesis: str) -> dict[str, sp.Expr]:
-    """Psi per energy term; their sum is the law's planar energy under the hypothesis."""
-    return split(Eg, moduli(law, c, hypothesis))
+    """Psi per energy term; their sum is the law's planar energy under the hypothesis (and a law of measure
+    beam's centre-line energy, term section)."""
+    centreline = getattr(law, "centreline", None)
+    section = {} if centreline is None else {"section": centreline(embed(Eg), c)}
+    return split(Eg, moduli(law, c, hypothesis)) | section
 
 
 def beam_frame(J0: sp.Matrix) -> sp.Matrix:
@@ -78,7 +87,7 @@ def beam_frame(J0: sp.Matrix) -> sp.Matrix:
 
 def _density(ctx, term: str) -> sp.Expr:
     F, p_det = deformation_gradient(ctx, ("r_x", "r_y"), beam_frame)
-    psi = densities(ctx.law, green_strain(F), ctx.c, ctx.options["hypothesis"])[term]
+    psi = densities(ctx.law, green_strain(F), ctx.c, ctx.options["hypothesis"]).get(term, sp.Integer(0))
     return psi * ctx.c["T"] * p_det
 
 
@@ -92,6 +101,10 @@ def transverse(ctx) -> sp.Expr:
 
 def shear(ctx) -> sp.Expr:
     return _density(ctx, "shear")
+
+
+def section(ctx) -> sp.Expr:
+    return _density(ctx, "section")
 
 
 QUANTITIES = ((1, 0), (0, 1))
@@ -115,10 +128,13 @@ SPEC = ElementSpec(
     terms=(EnergyTerm("axial", QUANTITIES, (2, 2), axial, "E* E_11^2 / 2 T det J0"),
            EnergyTerm("transverse", QUANTITIES, (2, 1), transverse,
                       "C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0"),
-           EnergyTerm("shear", QUANTITIES, (1, 2), shear, "2 mu E_12^2 T det J0 at x = L/2")),
+           EnergyTerm("shear", QUANTITIES, (1, 2), shear, "2 mu E_12^2 T det J0 at x = L/2"),
+           EnergyTerm("section", QUANTITIES, (1, 1), section,
+                      "Psi_0(E) T det J0 at x = L/2, y = 0 (law timoshenko)")),
     options={"hypothesis": ("plane_stress", "plane_strain")},
-    measures=("green",),
+    measures=("green", "beam"),
     default_law="svk",
     quadratic_laws_only=({},),  # its moduli are read off the quadratic form
-    prebuilt=({"hypothesis": "plane_stress"}, {"hypothesis": "plane_strain"}),
+    prebuilt=({"hypothesis": "plane_stress"}, {"hypothesis": "plane_strain"},
+              {"hypothesis": "plane_stress", "law": "timoshenko"}),
 )
