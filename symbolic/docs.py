@@ -397,6 +397,7 @@ def _linear_beam_kinematics(spec: ElementSpec) -> list[str]:
 
     ctx, J0, R, _ = _linear_beam_context(spec, spec.default_options())
     Fs, Es = _strain_symbols(2)
+    psi_0 = sp.Symbol(r"\Psi^0(\mathbf{E})")
     det = sp.Symbol(r"\det \bar{J}")
     t = _tex(sp.Symbol(r"\mathbf{t}"))
     frame = (rf"$R = [{t}\ \mathbf{{n}}]$ is the reference beam frame: ${t}$ along $\bar{{\mathbf{{r}}}}_x$, "
@@ -409,7 +410,9 @@ def _linear_beam_kinematics(spec: ElementSpec) -> list[str]:
                rf"F &= {_tex(sp.Matrix.hstack(ctx.r('r_x'), ctx.r('r_y')))} \bar{{J}}^{{-1}} R, \qquad "
                rf"\mathbf{{E}} = {_tex(Es)} = {_tex(green_strain(Fs))}",
                *[rf"{_tex(_density_symbol(_term(spec, name)))} &= {_tex(psi * ctx.c['T'] * det)}"
-                 for name, psi in split(Es, _LINEAR_MODULI).items()]),
+                 for name, psi in split(Es, _LINEAR_MODULI).items()],
+               rf"{_tex(_density_symbol(_term(spec, 'section')))} &= {_tex(psi_0 * ctx.c['T'] * det)} "
+               r"\quad \text{(a law of measure beam)}"),
         frame,
         "",
         *_math(rf"\mathbf{{E}} = {_tex(green_strain(sp.Matrix.hstack(ctx.r('r_x'), ctx.r('r_y'))))}"),
@@ -606,7 +609,7 @@ for _name in elements.VARIANTS:
 _COMPACT = {"beam2d_full": {"continuum", "poisson", "section"}, "beam3243": {"continuum", "section"},
             "beam3333": {"continuum", "section"},
             "plate3443": {"continuum"}, "plate3433": {"shell"}, "plate3443_shear": {"shear_plate"},
-            "cable3d": {"bending"}, "beam2d_linear": {"axial", "transverse", "shear"},
+            "cable3d": {"bending"}, "beam2d_linear": {"axial", "transverse", "shear", "section"},
             "beam2d_svq": {"axial", "bending", "shear", "shear_direct", "transverse"}, "cable2d_shear": {"elastic"}}
 
 

@@ -26,13 +26,13 @@ def test_every_law_is_found_once_and_every_continuum_variant_pairs_with_all_of_i
     shell's plane stress, beam2d_linear's moduli): there St. Venant-Kirchhoff and the diagonal law only; the
     Biot law (measure biot) on the planar beam; the path-dependent laws (J2) on the variants with a history
     term only (beam3243 and the solids); the beam laws (measure beam: timoshenko) on the continuum beams with a
-    centre-line term (beam2d_full, beam3243, beam3333)."""
+    centre-line term (beam2d_full, beam2d_linear, beam3243, beam3333)."""
     assert set(laws()) >= {"svk", "diagonal", "neo_hookean", "mooney_rivlin", "biot", "j2", "j2_thesis"}
     green = set(laws_for(("green",))) - {"j2", "j2_thesis"}
     assert green == {"svk", "diagonal", "neo_hookean", "mooney_rivlin"}
     plastic = green | {"j2", "j2_thesis"}
     assert set(laws_for(("beam",))) == {"timoshenko"}
-    expected = {"beam2d_full": green | {"biot", "timoshenko"}, "beam2d_linear": {"svk", "diagonal"},
+    expected = {"beam2d_full": green | {"biot", "timoshenko"}, "beam2d_linear": {"svk", "diagonal", "timoshenko"},
                 "beam3243": plastic | {"timoshenko"}, "beam3333": green | {"timoshenko"}, "plate3433": {"svk", "diagonal"}, "plate3443": green,
                 "plate3443_shear": green, "brick8": plastic, "brick27": plastic, "brick3843": plastic}
     for name in VARIANTS:

@@ -133,13 +133,13 @@ def test_the_linear_beam_is_timoshenkos_with_the_shear_factor_of_its_law(h):
     """beam2d_linear (selective reduced integration, 32 elements: (l_e/L)^2 / 4 = 2.4e-4 of the bending part):
     with the law timoshenko within 1e-3 of Timoshenko with Cowper's k_s; with svk within 1e-3 of Timoshenko
     with k_s = 1 -- its model error is the shear factor alone (no Poisson locking: its transverse term sits on
-    the centre line), 1 / 0.85 - 1 of the shear part, 2 % of the deflection at h = 0.25 -- and the two differ
-    by more than the tolerance there."""
+    the centre line), 1 / 0.85 - 1 of the shear part, 0.71 % of the deflection at h = 0.25 (measured) -- and
+    the two differ by more than the tolerance there."""
     ratio = tip_deflection_ratio("beam2d_linear", "timoshenko", h)
     plain = tip_deflection_ratio("beam2d_linear", "svk", h, k=1.0)
     assert abs(ratio - 1) < 1e-3 and abs(plain - 1) < 1e-3, (ratio, plain)
     if h == 0.25:
-        assert abs(tip_deflection_ratio("beam2d_linear", "svk", h) - 1) > 1e-2
+        assert abs(tip_deflection_ratio("beam2d_linear", "svk", h) - 1) > 5e-3
 
 
 @pytest.mark.parametrize("variant", ["beam3243", "beam3333"])
