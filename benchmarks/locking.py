@@ -11,8 +11,8 @@ strain at the root). A transverse tip force P with an Euler-Bernoulli deflection
 Reference: Timoshenko, delta = P L^3 / (3 E I) + P L / (k_s G A) with Cowper's k_s = 10 (1 + nu) / (12 + 11 nu)
 (the elements that take k_s as a parameter use the same value). The continuum elements (beam2d_full,
 beam2d_linear) have plane sections across a linear field and converge to Timoshenko with k_s = 1 instead:
-their converged ratio for the thick beam is below 1 by that model difference, not by locking -- except
-beam2d_full with the law timoshenko, whose section's mean shear carries Cowper's k_s.
+their converged ratio for the thick beam is below 1 by that model difference, not by locking -- except with
+the law timoshenko (beam2d_full, beam2d_linear), whose section's mean shear carries Cowper's k_s.
 """
 
 from __future__ import annotations
@@ -44,6 +44,7 @@ CASES = (
     ("beam2d_full, diagonal D", "beam2d_full", {"law": "diagonal"}, None),
     ("beam2d_full, law timoshenko (Cowper's k_s)", "beam2d_full", {"law": "timoshenko"}, None),
     ("beam2d_linear, selective reduced (Publication V)", "beam2d_linear", {}, None),
+    ("beam2d_linear, law timoshenko (Cowper's k_s)", "beam2d_linear", {"law": "timoshenko"}, None),
     ("beam2d_linear, fully integrated 2 x 2", "beam2d_linear", {},
      {"axial": [2, 2], "transverse": [2, 2], "shear": [2, 2]}),
     ("beam2d_svq, Gamma2 linear (Publication III)", "beam2d_svq", {"shear": "linear"}, None),
@@ -182,7 +183,9 @@ FINDINGS = """
   coupling, Cowper's k_s on the section's mean shear through its centre-line term) converges to Timoshenko
   with Cowper's k_s itself, slender and thick, nu = 0 and 0.3, as 1 - 1/(4 n^2) like the other linear-angle
   elements: the model error of the plain continuum is gone (docs/studies/thick_beams.md has the spatial beams,
-  the frequencies and the twist).
+  the frequencies and the twist). **beam2d_linear, law timoshenko** (the same law on the linear beam: no
+  Poisson coupling, k_s on the shear at its reduced point through the term section) does the same with the
+  selective reduced integration's 1 - 1/(4 n^2).
 """
 
 

@@ -127,10 +127,13 @@ FINDINGS = """
   the 2 : 1 rectangle twists 0.54-0.55 of Saint-Venant's angle (J / I_p = 0.549).
 - The diagonal law removes Poisson's coupling, so bending is E I; it keeps k_s = 1 -- the deflection 0.7 % short
   and the third frequency 3.6 % high at h/L = 0.25 -- and G I_p (the same twist as svk).
+- beam2d_linear's plain laws coincide (svk = diagonal: its Poisson coupling sits on the centre line, where
+  bending does not reach it) and miss only by k_s = 1: deflection 0.993 and third frequency 1.035 at
+  h/L = 0.25.
 - The law timoshenko meets all three to the mesh's discretization error: deflection 1 - 6e-5 for the cubic
-  beams at 64 elements (they converge as 1 - 1/(4 n^2)) and 1 - 1e-9 for beam3333, frequencies within 7.5e-4,
-  twist 1 - 2e-9 -- each half of the torque on r_y and r_z meets half of G J, so the section turns without
-  distorting.
+  beams at 64 elements (they converge as 1 - 1/(4 n^2)), 1 - 2e-5 for beam2d_linear at 128 and 1 - 1e-9 for
+  beam3333, frequencies within 7.5e-4, twist 1 - 2e-9 -- each half of the torque on r_y and r_z meets half of
+  G J, so the section turns without distorting.
 """
 
 

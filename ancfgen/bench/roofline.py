@@ -82,8 +82,10 @@ def compile_seconds(variant: str) -> float:
 
 
 # flavors measured besides each variant's default: (variant, options, law)
-EXTRA_FLAVORS: tuple[tuple[str, dict[str, str], str | None], ...] = (("beam2d_full", {"hypothesis": "plane_stress"}, "timoshenko"), ("beam3243", {}, "timoshenko"),
-                 ("beam3333", {}, "timoshenko"))
+EXTRA_FLAVORS: tuple[tuple[str, dict[str, str], str | None], ...] = (
+    ("beam2d_full", {"hypothesis": "plane_stress"}, "timoshenko"), ("beam2d_linear", {"hypothesis": "plane_stress"},
+                                                                     "timoshenko"),
+    ("beam3243", {}, "timoshenko"), ("beam3333", {}, "timoshenko"))
 
 
 def kernel_rows(repeats: int, n_el: int = 256) -> list[dict]:

@@ -53,6 +53,7 @@ CASES = [  # (variant, options, law)
     ("beam2d_full", {"hypothesis": "plane_stress", "poisson": "full"}, "timoshenko"),
     ("beam2d_linear", {"hypothesis": "plane_stress"}, "svk"),
     ("beam2d_linear", {"hypothesis": "plane_strain"}, "svk"),
+    ("beam2d_linear", {"hypothesis": "plane_stress"}, "timoshenko"),
     ("beam3243", {}, "svk"),
     ("beam3243", {}, "diagonal"),
     ("beam3243", {}, "timoshenko"),
