@@ -729,8 +729,9 @@ SENSOR_FORMS = (
                      Key("quantity", STRING, "vector: the nodal vector's value and displacement; rotation: the "
                                              "node's rotation from the reference, read off its gradients (planar: "
                                              "the angle, rad; spatial: the rotation vector); section: the section "
-                                             "forces and moments at the station (N, m); strain, stress: the Green "
-                                             "strain or the Cauchy stress (Pa) at the point (see below)", "vector",
+                                             "forces and moments at the node or station (N, N m); strain, stress: "
+                                             "the Green strain or the Cauchy stress (Pa) at the point (see below)",
+                         "vector",
                          choices=SENSOR_QUANTITIES)),
           "the value and displacement of a nodal vector, a beam node's rotation (and their rates in a dynamic "
           "analysis), or a beam's section forces, strain or stress", "node = ... or at = ..."),
