@@ -353,3 +353,33 @@ def test_in_a_dynamic_run_the_two_sides_of_a_node_agree():
             worst = max(worst, np.max(np.abs(before(st.q, st.t, st.qdd) - after(st.q, st.t, st.qdd))))
             without = max(without, np.max(np.abs(before(st.q, st.t) - after(st.q, st.t))))
     assert len(states) > 100 and worst < 1e-7 * P and without > P, (worst, without)
+
+
+@pytest.mark.parametrize("variant", ["cable2d", "beam2d_full", "beam3243", "beam3333"])
+def test_section_forces_at_nodes_of_a_curved_beam_balance_the_tip_load(variant):
+    """A quarter-circle cantilever (R = 1 m, clamped at its lower end) under a tip force out of its tangent
+    (and out of its plane in space), large deflection: at each element end |n| = |P| and |m| = |(r_tip - r) x P|
+    to 1e-9, and N = n . t along the node's current tangent in the plane (the reference frames turn along the
+    arc)."""
+    dim = variant_info(variant).dim
+    force = [0.3 * EI, -EI] if dim == 2 else [0.3 * EI, -EI, 0.5 * EI]
+    info = variant_info(variant)
+    ends = list(range(0, 6 * (info.n_nodes - 1) + 1, info.n_nodes - 1))
+    data = _cantilever(variant, [{"kind": "force", "node": -1, "value": force}],
+                       [{"name": f"n{k}", "node": k, "quantity": "section"} for k in ends])
+    data["geometry"] = {"kind": "arc", "center": [0.0] * dim, "radius": 1.0, "start_angle": -90.0, "end_angle": 0.0}
+    model, e = _solve(data)
+    values = model.sensors(e)
+    P = np.array(force)
+    tip = _vector(model, e, ends[-1], "r")
+    for k in ends:
+        value = np.array(values[f"n{k}"]["value"])
+        n, m = (value[:2], value[2:]) if dim == 2 else (value[:3], value[3:])
+        arm = np.pad(tip - _vector(model, e, k, "r"), (0, 3 - dim))
+        m_ref = np.cross(arm, np.pad(P, (0, 3 - dim)))
+        assert np.linalg.norm(n) == pytest.approx(np.linalg.norm(P), rel=1e-9)
+        assert np.linalg.norm(m) == pytest.approx(np.linalg.norm(m_ref), abs=1e-9 * EI)
+        if dim == 2:
+            t = _vector(model, e, k, "r_x")
+            assert n[0] == pytest.approx(P @ t / np.linalg.norm(t), abs=1e-9 * EI)
+            assert m[0] == pytest.approx(m_ref[2], abs=1e-9 * EI)
