@@ -17,7 +17,7 @@ from __future__ import annotations
 import sympy as sp
 
 from .derive import cse_block
-from .ir import LoadFunction, LoadKernelIR
+from .ir import CseBlock, LoadFunction, LoadKernelIR
 
 
 def _planar_moment() -> tuple[tuple[sp.Symbol, ...], list[sp.Expr], list[sp.Expr]]:
@@ -58,44 +58,65 @@ def _cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
     return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-def _spatial_moment(kind: str) -> tuple[list[sp.Symbol], list[sp.Expr], list[sp.Expr]]:
-    """(inputs, Q, dQ/da) of a spatial moment M on a node's gradient vectors a_i (ancfgen.model.loads).
+def _spatial_moment(kind: str) -> tuple[list[sp.Symbol], list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr], list[sp.Expr]]:
+    """(inputs, intermediates, Q, dQ/da) of a spatial moment M on a node's gradient vectors a_i
+    (ancfgen.model.loads); Q and dQ/da use the intermediates (assigned in order before them).
 
-    The virtual rotation of the node's frame, exact for rigid rotations of an orthonormal one, is
+    The virtual rotation of the node's frame is the least-squares fit of a rigid rotation to the frame's motion,
+    the dphi minimising sum_i |da_i - dphi x a_i|^2:
 
-        tangent (r_x alone):  dphi = (t x dt) / |t|^2                       (no spin about t)
-        frame3 (r_x, r_y, r_z): dphi = 1/2 sum_i (a_i x da_i) / |a_i|^2
-        frame2 (r_y, r_z):    dphi = (I - n n^T / 2) sum_i (a_i x da_i) / |a_i|^2,  n = a_1 x a_2 / |a_1 x a_2|
+        dphi = G^-1 sum_i a_i x da_i,   G = sum_i (|a_i|^2 I - a_i a_i^T)
 
-    and Q_a = d(M . dphi)/d(da), its Jacobian dQ/da (row-major); not conservative in general (a fixed axis)."""
+    exact for a rigid rotation of any frame (da_i = dtheta x a_i gives G dtheta); on an orthonormal frame it is
+    1/2 sum_i a_i x da_i (frame3: r_x, r_y, r_z) and (I - n n^T / 2) sum_i a_i x da_i (frame2: r_y, r_z, n their
+    normal). The generalized forces Q_a = d(M . dphi)/d(da) = (G^-1 M) x a_a then carry exactly M as the
+    moment of a rigid virtual rotation, sum_a a x Q_a = G G^-1 M, the section moment the sensors read
+    (ancfgen.model.readouts). The tangent (r_x alone) takes no spin about itself: dphi = (t x dt) / |t|^2, G's
+    inverse on the plane normal to t. Not conservative in general (an axis fixed in space); dQ/da row-major."""
     k = SPATIAL_FRAMES[kind]
     a = [sp.Matrix(sp.symbols(f"a{i}x a{i}y a{i}z", real=True)) for i in range(k)]
-    da = [sp.Matrix(sp.symbols(f"d{i}x d{i}y d{i}z", real=True)) for i in range(k)]
     M = sp.Matrix(sp.symbols("Mx My Mz", real=True))
-    terms = [_cross(ai, di) / (ai.T * ai)[0] for ai, di in zip(a, da)]
-    dphi = sum(terms[1:], terms[0])
-    if kind == "frame3":
-        dphi = dphi / 2
-    elif kind == "frame2":
-        n = _cross(a[0], a[1])
-        dphi = dphi - n * (n.T * dphi)[0] / (2 * (n.T * n)[0])
-    work = (M.T * dphi)[0]
-    Q = [sp.diff(work, d) for di in da for d in di]
     variables = [x for ai in a for x in ai]
-    J = [sp.diff(q, x) for q in Q for x in variables]
-    return [*variables, *M], Q, J
+    if kind == "tangent":
+        w = M / (a[0].T * a[0])[0]  # the part along t does no work: t x Q = 0
+        Q = [x for ai in a for x in _cross(w, ai)]
+        return [*variables, *M], [], Q, [sp.diff(q, x) for q in Q for x in variables]
+    # intermediates: G (symmetric), its inverse and w = G^-1 M, with dw/da = -G^-1 (dG/da) w
+    G = sp.zeros(3)
+    for ai in a:
+        G += (ai.T * ai)[0] * sp.eye(3) - ai * ai.T
+    g = sp.Matrix(3, 3, lambda i, j: sp.Symbol(f"G{min(i, j)}{max(i, j)}", real=True))
+    gi = sp.Matrix(3, 3, lambda i, j: sp.Symbol(f"Gi{min(i, j)}{max(i, j)}", real=True))
+    w = sp.Matrix(sp.symbols("w0 w1 w2", real=True))
+    inverse = g.adjugate() / g.det()
+    upper = [(i, j) for i in range(3) for j in range(i, 3)]
+    intermediates = ([(g[i, j], G[i, j]) for i, j in upper] + [(gi[i, j], inverse[i, j]) for i, j in upper]
+                     + [(w[i], (gi * M)[i]) for i in range(3)])
+    Q = [x for ai in a for x in _cross(w, ai)]
+    J = []
+    for q in Q:
+        for x in variables:
+            dw = -gi * G.diff(x) * w
+            J.append(sp.diff(q, x) + sum(sp.diff(q, w[m]) * dw[m] for m in range(3)))
+    return [*variables, *M], intermediates, Q, J
+
+
+def _after(intermediates: list[tuple[sp.Symbol, sp.Expr]], exprs: list[sp.Expr]) -> CseBlock:
+    """The common subexpressions of ``exprs``, after the assignments of the intermediates they use."""
+    code = cse_block(exprs)
+    return CseBlock(tuple(intermediates) + code.temporaries, code.outputs)
 
 
 def spatial_moment() -> list[LoadFunction]:
     """Q_a and dQ_a/da of the spatial moment on each kind of node frame (generated/loads.py)."""
     out = []
     for kind, k in SPATIAL_FRAMES.items():
-        inputs, Q, J = _spatial_moment(kind)
+        inputs, intermediates, Q, J = _spatial_moment(kind)
         names = tuple(str(x) for x in inputs)
         out += [LoadFunction(f"spatial_moment_{kind}_force", f"Q_a = d(M . dphi)/d(da) on {k} gradient vector(s)",
-                             names, tuple(f"Q{i}" for i in range(3 * k)), cse_block(Q)),
+                             names, tuple(f"Q{i}" for i in range(3 * k)), _after(intermediates, Q)),
                 LoadFunction(f"spatial_moment_{kind}_jacobian", f"dQ_a/da, row-major {3 * k} x {3 * k}", names,
-                             tuple(f"J{i}" for i in range(9 * k * k)), cse_block(J))]
+                             tuple(f"J{i}" for i in range(9 * k * k)), _after(intermediates, J))]
     return out
 
 

@@ -79,7 +79,8 @@ def _frame(model: Model, e: np.ndarray, node: int) -> np.ndarray:
 
 def _beyond(model: Model, e: np.ndarray, node: int, loads: list[dict]) -> tuple[np.ndarray, np.ndarray]:
     """The resultant (n, m about the node) of the nodal loads beyond ``node`` (its own loads count beyond it,
-    node 0's do not), at the solved positions."""
+    node 0's do not), at the solved positions; a spatial cable's moment without its part along the current
+    tangent (it takes none: ancfgen.model.loads)."""
     dim = model.mesh.element.dim
     r = np.pad(_vector(model, e, node, "r"), (0, 3 - dim))
     n, m = np.zeros(3), np.zeros(3)
@@ -91,12 +92,20 @@ def _beyond(model: Model, e: np.ndarray, node: int, loads: list[dict]) -> tuple[
             F = np.pad(np.array(ld["value"], float), (0, 3 - dim))
             n += F
             m += np.cross(np.pad(_vector(model, e, at, "r"), (0, 3 - dim)) - r, F)
+        elif dim == 2:
+            m += [0.0, 0.0, ld["value"]]
         else:
-            m += [0.0, 0.0, ld["value"]] if dim == 2 else np.array(ld["value"], float)
+            M = np.array(ld["value"], float)
+            if "r_y" not in model.mesh.element.node_vectors:  # a cable: the part along its tangent does no work
+                t = _vector(model, e, at, "r_x") / np.linalg.norm(_vector(model, e, at, "r_x"))
+                M -= (M @ t) * t
+            m += M
     return n[:dim], (m[2:] if dim == 2 else m)
 
 
-TIP_LOADS = {  # large deflection: tip forces of the order of EI / L^2, planar moments on the node's slope
+TIP_LOADS = {  # large deflection: tip forces of the order of EI / L^2, moments of the order of EI / L (planar: on the
+    # node's slope; spatial: on its frame of gradients, whose generalized forces carry exactly M as the moment of
+    # a rigid virtual rotation, ancfgen.symbolic.loads)
     "cable2d": [{"kind": "force", "node": -1, "value": [0.0, -2 * EI]}, {"kind": "moment", "node": -1, "value": EI}],
     "cable2d_shear": [{"kind": "force", "node": -1, "value": [0.0, -2 * EI]},
                       {"kind": "moment", "node": -1, "value": EI}],
@@ -109,10 +118,13 @@ TIP_LOADS = {  # large deflection: tip forces of the order of EI / L^2, planar m
     "geb2d": [{"kind": "force", "node": -1, "value": [0.3 * EI, -2 * EI]}, {"kind": "moment", "node": -1, "value": EI}],
     "geb2d_quadratic": [{"kind": "force", "node": -1, "value": [0.3 * EI, -2 * EI]},
                         {"kind": "moment", "node": -1, "value": EI}],
-    "cable3d": [{"kind": "force", "node": -1, "value": [0.0, -EI, EI]}],
+    "cable3d": [{"kind": "force", "node": -1, "value": [0.0, -EI, EI]},
+                {"kind": "moment", "node": -1, "value": [0.0, 0.3 * EI, 0.2 * EI]}],
     "beam3243": [{"kind": "force", "node": -1, "value": [0.2 * EI, -EI, EI]},
-                 {"kind": "force", "node": 2, "value": [0.0, 0.0, -EI]}],
-    "beam3333": [{"kind": "force", "node": -1, "value": [0.2 * EI, -EI, EI]}],
+                 {"kind": "force", "node": 2, "value": [0.0, 0.0, -EI]},
+                 {"kind": "moment", "node": -1, "value": [0.5 * EI, 0.2 * EI, 0.0]}],
+    "beam3333": [{"kind": "force", "node": -1, "value": [0.2 * EI, -EI, EI]},
+                 {"kind": "moment", "node": -1, "value": [0.5 * EI, 0.2 * EI, -0.3 * EI]}],
 }
 
 

@@ -11,12 +11,12 @@ them on every line variant):
 - at a node (``NodeSectionForces``, `node = k`, any line variant): from the generalized forces of the element
   that ends at the node (node 0: of the one that starts there, with the sign turned), f = Q_int - F_dist at the
   node's coordinates, F_dist the element's share of the distributed loads (gravity, line loads:
-  LoadSet.element_share); in a dynamic run plus its inertia, M_el qdd (the consistent mass matrix). n = f_r, and m = sum_a a x f_a over the node's gradient vectors a (the moment
-  conjugate to a rigid virtual rotation of the node, da = dtheta x a; the geometrically exact beams' f_theta).
+  LoadSet.element_share); in a dynamic run plus its inertia, M_el qdd (the consistent mass matrix).
+  n = f_r, and m = sum_a a x f_a over the node's gradient vectors a (the moment conjugate to a rigid virtual
+  rotation of the node, da = dtheta x a; the geometrically exact beams' f_theta).
   This is the equilibrium of the element -- the force through the node, exact to round-off whatever the
-  element's stress field; the node's own point loads count beyond it. A spatial nodal moment's generalized forces (ancfgen.symbolic.loads)
-  carry exactly M on an orthonormal frame of gradients; on a strained one (stretch or shear epsilon) this m
-  reads M (1 + O(epsilon)).
+  element's stress field; the node's own point loads count beyond it (a spatial nodal moment's generalized
+  forces carry exactly M as this m, on any frame of gradients: ancfgen.symbolic.loads).
 - at a station (``SectionForces``, `at = [s]`, the variants with a stress recovery): s the distance along the
   reference centre line from node 0 (the element lengths L summed; arc lengths on arcs and helices), s in
   [0, sum L]; on the boundary of two elements the mean of the two. Continuum variants (beam2d_full,

@@ -399,11 +399,13 @@ moment of 2 pi EI / L rolls a cantilever into a full circle), is conservative (p
 Jacobian enters the Newton tangent. Both are derived in `symbolic/loads.py` and emitted to `generated/loads.py`.
 
 A spatial moment `value = [Mx, My, Mz]` (fixed in space) does virtual work M · δφ through the virtual rotation
-of the node's frame of gradients: ½ Σ (a_i × δa_i)/|a_i|² over r_x, r_y, r_z (beam3243); (I − n nᵀ/2) Σ
-(a_i × δa_i)/|a_i|² over r_y, r_z with n = r_y × r_z normalized (beam3333); (r_x × δr_x)/|r_x|² for a cable
-(cable3d), which has no torsion and refuses a moment with a part along its tangent. Each is exact for rigid
-rotations of an orthonormal frame. A moment fixed in space is not conservative under large rotations, so the
-Jacobian is not symmetric. It has no compiled kernel yet: a dynamic run with one takes the Python step.
+of the node's frame of gradients a_i (r_x, r_y, r_z on beam3243; r_y, r_z on beam3333): the least-squares fit
+of a rigid rotation to the frame's motion, δφ = G⁻¹ Σ a_i × δa_i with G = Σ (|a_i|² I − a_i a_iᵀ), exact for
+rigid rotations of any frame, strained or not (½ Σ a_i × δa_i on an orthonormal one). Its generalized forces
+(G⁻¹ M) × a_i carry exactly M as the moment of a rigid virtual rotation, which is what a section sensor at
+the node reads. A cable (cable3d, r_x alone) takes δφ = (r_x × δr_x)/|r_x|²: it has no torsion and refuses a
+moment with a part along its tangent. A moment fixed in space is not conservative under large rotations, so
+the Jacobian is not symmetric. It has no compiled kernel yet: a dynamic run with one takes the Python step.
 
 The geometrically exact beams (`geb2d`, `geb2d_quadratic`) do have one: their nodal vector `r` has the
 components x, y, theta. A moment is then the constant generalized force M on theta (give no `vector`, or
