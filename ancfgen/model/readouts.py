@@ -68,6 +68,8 @@ from ancfgen.model.recovery import LINE, ContinuumPoints, LinePoints, recover, r
 from ancfgen.model.rotation import nearest_rotation, node_rotation
 
 READOUT_QUANTITIES = ("section", "strain", "stress")
+# the components of a symmetric tensor reported, by dimension: the diagonal, then the upper off-diagonal
+TENSOR_PAIRS = {2: ((0, 0), (1, 1), (0, 1)), 3: ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))}
 
 
 class Readout(Protocol):
@@ -112,15 +114,12 @@ def _components(dim: int, quantity: str, kind: str) -> tuple[str, ...]:
         return {"section": ("N", "M"), "strain": ("eps_xx",), "stress": ("sigma_xx",)}[quantity]
     if quantity == "section":
         return ("N", "Q", "M") if dim == 2 else ("N", "Q_y", "Q_z", "M_t", "M_y", "M_z")
-    pairs = ((0, 0), (1, 1), (0, 1)) if dim == 2 else ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
     letter = "E" if quantity == "strain" else "S"
-    return tuple(f"{letter}_{i + 1}{j + 1}" for i, j in pairs)
+    return tuple(f"{letter}_{i + 1}{j + 1}" for i, j in TENSOR_PAIRS[dim])
 
 
 def _tensor_components(T: np.ndarray) -> np.ndarray:
-    d = T.shape[0]
-    pairs = ((0, 0), (1, 1), (0, 1)) if d == 2 else ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
-    return np.array([T[i, j] for i, j in pairs])
+    return np.array([T[i, j] for i, j in TENSOR_PAIRS[T.shape[0]]])
 
 
 class NodeSectionForces:

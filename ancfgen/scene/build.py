@@ -356,7 +356,7 @@ class Model:
         e_ref = self.e_ref
         for sn in self.scene.sensors:
             read = self.sensor_maps[sn.name]
-            if not isinstance(read, SensorMap):  # a readout: a rotation at a node, the others at a station
+            if not isinstance(read, SensorMap):  # a readout: at a node (rotation, section) or at a station
                 readout: SensorReading = {"quantity": sn.quantity, "components": list(read.components),
                                           "value": read(e, t, qdd).tolist()}
                 if sn.node is not None:
