@@ -57,6 +57,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Collection
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -97,7 +98,7 @@ class Readout(Protocol):
 def stations(mesh: Mesh, s: float) -> list[tuple[int, float]]:
     """The (element, x / L) pairs of the station s: one inside an element, two on a boundary between two
     (a ValueError outside [0, sum L])."""
-    lengths = mesh.params[:, mesh.element.params.index(mesh.element.info.sizes[0])]
+    lengths = mesh.scales()[0][:, 0]
     ends = np.concatenate([[0.0], np.cumsum(lengths)])
     tol = 1e-12 * ends[-1]
     if not -tol <= s <= ends[-1] + tol:
@@ -122,7 +123,20 @@ def _tensor_components(T: np.ndarray) -> np.ndarray:
     return np.array([T[i, j] for i, j in TENSOR_PAIRS[T.shape[0]]])
 
 
-class NodeSectionForces:
+class Unrated:
+    """A readout without rates: its value alone is written."""
+
+    @property
+    def rate_components(self) -> tuple[str, ...]:
+        """None: the value alone is written."""
+        return ()
+
+    def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """No rates (rate_components)."""
+        return np.zeros(0)
+
+
+class NodeSectionForces(Unrated):
     """The section forces and moments at ``node`` of a line mesh from the elements' generalized forces (module
     docstring): f = Q_int - F_distributed + M_el qdd of the element that ends at the node, at the node's
     coordinates (node 0: minus that of the element that starts there)."""
@@ -152,15 +166,6 @@ class NodeSectionForces:
         """N, Q, M (planar, and a spatial cable's magnitudes); N, Q_y, Q_z, M_t, M_y, M_z (spatial)."""
         spatial = self.assembly.element.dim == 3 and self.rotation.kind != "tangent"
         return ("N", "Q_y", "Q_z", "M_t", "M_y", "M_z") if spatial else ("N", "Q", "M")
-
-    @property
-    def rate_components(self) -> tuple[str, ...]:
-        """None: the value alone is written."""
-        return ()
-
-    def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """No rates (rate_components)."""
-        return np.zeros(0)
 
     def __call__(self, q: np.ndarray, t: float = 0.0, qdd: np.ndarray | None = None) -> np.ndarray:
         """The components at the global coordinates q, the time t (of the distributed loads' factors) and the
@@ -223,7 +228,7 @@ def _lagrange(stations: np.ndarray, x: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class StationReadout:
+class StationReadout(Unrated):
     """A readout at station ``s`` of a line mesh: the mean of its value in the elements the station is in. A
     continuum stress is sampled as the kernels sample it (module docstring): ``_sampled``."""
 
@@ -235,18 +240,19 @@ class StationReadout:
         """The variant's recovery (ancfgen.model.recovery.recovery_kind): CONTINUUM or LINE."""
         return recovery_kind(self.mesh.element.info)
 
-    @property
-    def rate_components(self) -> tuple[str, ...]:
-        """None: the value alone is written."""
-        return ()
+    @cached_property
+    def _elements(self) -> list[tuple[int, float]]:
+        """(element, x / L) of the station (stations)."""
+        return stations(self.mesh, self.s)
 
-    def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """No rates (rate_components)."""
-        return np.zeros(0)
+    @cached_property
+    def _term_stations(self) -> list[list[TermStation]]:
+        """The element's term stations (term_stations)."""
+        return term_stations(self.mesh)
 
     def __call__(self, q: np.ndarray, t: float = 0.0, qdd: np.ndarray | None = None) -> np.ndarray:
         """The values at the global coordinates q (t, qdd: unused, the readouts' signature)."""
-        return np.mean([self._at(q, k, x) for k, x in stations(self.mesh, self.s)], axis=0)
+        return np.mean([self._at(q, k, x) for k, x in self._elements], axis=0)
 
     def _at(self, q: np.ndarray, k: int, x: float) -> np.ndarray:
         raise NotImplementedError
@@ -255,7 +261,7 @@ class StationReadout:
         """sum over the energy terms: the Lagrange interpolation at x of ``value(station)`` (linear in the
         term's stress) through the term's stations along x."""
         total = np.zeros(len(self.components))
-        for stations in term_stations(self.mesh):
+        for stations in self._term_stations:
             weights = _lagrange(np.array([st.x for st in stations]), x)
             total += sum(w * value(st) for w, st in zip(weights, stations))
         return total
@@ -290,7 +296,7 @@ class SectionForces(StationReadout):
         xi = np.concatenate([np.full((len(yz) + 1, 1), station.x), np.vstack([np.zeros(yz.shape[1]), yz])], axis=1)
         pts = recover(mesh, q, k, xi, terms={station.term})
         assert isinstance(pts, ContinuumPoints)
-        sizes = mesh.params[k, [mesh.element.params.index(n) for n in mesh.element.info.sizes]]
+        sizes = mesh.scales(np.array([k]))[0][0]
         G0 = pts.G0[1:]
         if mesh.element.dim == 2:
             area = np.stack([G0[:, 1, 1], -G0[:, 0, 1]], axis=1) * (pts.thickness * sizes[1])
@@ -340,7 +346,7 @@ class PointStress(StationReadout):
     def _point(self, q: np.ndarray, k: int, x: float, terms: Collection[str] | None = None,
                centre: bool = False) -> ContinuumPoints:
         """The recovery at (x / L, yz), or (``centre``) at the centre line there."""
-        sizes = self.mesh.params[k, [self.mesh.element.params.index(n) for n in self.mesh.element.info.sizes]]
+        sizes = self.mesh.scales(np.array([k]))[0][0]
         across = [0.0] * len(self.yz) if centre else [c / h for c, h in zip(self.yz, sizes[1:])]
         pts = recover(self.mesh, q, k, [[x, *across]], terms=terms)
         assert isinstance(pts, ContinuumPoints)

@@ -162,8 +162,9 @@ def parametric_points(mesh: Mesh, xi) -> np.ndarray:
     return xi
 
 
-def _frame(G0: np.ndarray) -> np.ndarray:
-    """Orthonormal frame (n, d, d) from the reference gradients' columns by Gram-Schmidt, 3D: b = t x n."""
+def beam_frame(G0: np.ndarray) -> np.ndarray:
+    """Orthonormal frames (n, d, d), columns (t, n(, t x n)), from the columns of G0 (n, d, >= 1 or 2): t along
+    the first, n the second made normal to t by Gram-Schmidt in 3D, t turned by +90 degrees in the plane."""
     t = G0[:, :, 0] / np.linalg.norm(G0[:, :, 0], axis=1)[:, None]
     if G0.shape[1] == 2:
         return np.stack([t, np.stack([-t[:, 1], t[:, 0]], axis=1)], axis=2)
@@ -230,4 +231,4 @@ def recover(mesh: Mesh, e: np.ndarray, element: int, xi, fibre=None,
     J = np.linalg.det(F)
     Eg = (np.einsum("nki,nkj->nij", F, F) - np.eye(d)) / 2
     sigma = F @ S @ np.transpose(F, (0, 2, 1)) / J[:, None, None]
-    return ContinuumPoints(element, xi, x, r, F, J, Eg, S, sigma, _frame(G0), G0, thickness)
+    return ContinuumPoints(element, xi, x, r, F, J, Eg, S, sigma, beam_frame(G0), G0, thickness)

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ancfgen.kernels.variants import VariantInfo
+from ancfgen.model.recovery import beam_frame
 
 
 def rotation_vector(R: np.ndarray) -> np.ndarray:
@@ -96,7 +97,7 @@ class NodeRotation:
             s = np.linalg.norm(axis)
             angle = np.arctan2(s, a @ b)
             return axis * (angle / s) if s > 0 else np.zeros(3)
-        return rotation_vector(nearest_rotation(_frame(q[self.dofs]).T @ np.linalg.inv(_frame(self.ref).T)))
+        return rotation_vector(self.matrix(q))
 
     def matrix(self, q: np.ndarray) -> np.ndarray:
         """The rotation as a matrix, 2 x 2 in the plane, 3 x 3 in space: the one ``__call__`` gives as an angle
@@ -126,15 +127,11 @@ class NodeRotation:
             a = self.ref[0]
             t = a if self.vectors[0] == "r_x" else np.array([a[1], -a[0]])
         else:
-            A = _frame(self.ref) if self.kind == "frame" else self.ref
-            t = A[0]
-        t = t / np.linalg.norm(t)
+            t = (_frame(self.ref) if self.kind == "frame" else self.ref)[0]
         if len(t) == 2:
-            return np.array([[t[0], -t[1]], [t[1], t[0]]])
+            return beam_frame(t[None, :, None])[0]
         a = _frame(self.ref)[1] if self.kind == "frame" else np.eye(3)[int(np.argmin(np.abs(t)))]
-        n = a - (a @ t) * t
-        n /= np.linalg.norm(n)
-        return np.stack([t, n, np.cross(t, n)], axis=1)
+        return beam_frame(np.stack([t, a], axis=1)[None])[0]
 
     def rate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The angular velocity at the coordinates q and velocities v (module docstring)."""
