@@ -323,6 +323,111 @@ static inline double plane_stress_svk_full_continuum_hess(const double* restrict
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/157/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_svk_full_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_svk_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (p[2]*p[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = t0*t1;
+    const double t3 = (1.0/(c[1]*c[1]));
+    const double t4 = (I[2]*I[2])*t3;
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = sqrt(I[0]);
+    const double t7 = (1.0/(c[0]));
+    const double t8 = t6*t7;
+    const double t9 = (1.0/(t6));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = I[1]*t10;
+    const double t12 = t11*t9;
+    const double t13 = p[0]*t8 + p[2]*t12;
+    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
+    const double t15 = (1.0/((c[4] + 1)));
+    const double t16 = c[3]*t15/(c[4] - 1);
+    const double t17 = (1.0/2.0)*t16;
+    const double t18 = (p[3]*p[3]);
+    const double t19 = t1*t5;
+    const double t20 = p[1]*t8 + p[3]*t12;
+    const double t21 = t18*t19 + (1.0/2.0)*(t20*t20) - 1.0/2.0;
+    const double t22 = p[2]*p[3];
+    const double t23 = (1.0/2.0)*t13*t20 + t19*t22;
+    const double t24 = t14*t16;
+    const double t25 = c[4]*t21;
+    const double t26 = c[0]*c[1]*c[2]*p[4];
+    const double t27 = t4/(I[0]*I[0]);
+    const double t28 = t0*t27;
+    const double t29 = t7*t9;
+    const double t30 = p[0]*t29;
+    const double t31 = t11/(I[0]*sqrt(I[0]));
+    const double t32 = p[2]*t31;
+    const double t33 = t13*(t30 - t32);
+    const double t34 = t18*t27;
+    const double t35 = p[1]*t29;
+    const double t36 = p[3]*t31;
+    const double t37 = t20*(t35 - t36);
+    const double t38 = t16*t25;
+    const double t39 = c[4]*t24;
+    const double t40 = t10*t9;
+    const double t41 = p[2]*t40;
+    const double t42 = t13*t41;
+    const double t43 = t16*t21;
+    const double t44 = p[3]*t40;
+    const double t45 = t20*t44;
+    const double t46 = I[2]*t3;
+    const double t47 = t2*t46;
+    const double t48 = t1*t18*t46;
+    const double psi = t26*(c[3]*t15*(t23*t23) - (t14*t14)*t17 - t17*(t21*t21) - t24*t25);
+    gI[0] = t26*(c[3]*t15*t23*(t13*((1.0/2.0)*t35 - 1.0/2.0*t36) + t20*((1.0/2.0)*t30 - 1.0/2.0*t32) - t22*t27) - t14*t17*(-t28 + t33) - t17*t21*(-t34 + t37) - t38*(-1.0/2.0*t28 + (1.0/2.0)*t33) - t39*(-1.0/2.0*t34 + (1.0/2.0)*t37));
+    gI[1] = t26*(c[3]*t15*t23*(t13*t44 + t20*t41) - t24*t42 - t38*t42 - t39*t45 - t43*t45);
+    gI[2] = t26*(2*I[2]*c[3]*p[2]*p[3]*t1*t15*t23*t3 - t24*t47 - t38*t47 - t39*t48 - t43*t48);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_svk_full_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_svk_full_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_svk_full_continuum_invariants(q0, I0);
+    plane_stress_svk_full_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_svk_full_continuum_psi_inv(I1, p, c, S) - plane_stress_svk_full_continuum_psi_inv(I0, p, c, S);
+    (void)plane_stress_svk_full_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_svk_full_continuum_apply(qm, S, g);
+}
+
 void beam2d_full_plane_stress_svk_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -409,6 +514,45 @@ void beam2d_full_plane_stress_svk_full_eval(int n_el, const int* restrict dofs, 
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_full_scales(c, s);
+        beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_plane_stress_svk_full_continuum, NQT = NQ_plane_stress_svk_full_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_svk_full_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_full_interpolate(NMT, T, et0, q0);
+            beam2d_full_interpolate(NMT, T, et1, q1);
+            plane_stress_svk_full_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -657,6 +801,111 @@ static inline double plane_strain_svk_full_continuum_hess(const double* restrict
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/144/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_strain_svk_full_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_strain_svk_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = (1.0/(c[0]));
+    const double t2 = t0*t1;
+    const double t3 = (1.0/(t0));
+    const double t4 = (1.0/(c[1]));
+    const double t5 = I[1]*t4;
+    const double t6 = t3*t5;
+    const double t7 = p[0]*t2 + p[2]*t6;
+    const double t8 = (p[2]*p[2]);
+    const double t9 = (1.0/(I[0]));
+    const double t10 = t8*t9;
+    const double t11 = (1.0/(c[1]*c[1]));
+    const double t12 = (I[2]*I[2])*t11;
+    const double t13 = (1.0/2.0)*t12;
+    const double t14 = t10*t13 + (1.0/2.0)*(t7*t7);
+    const double t15 = p[1]*t2 + p[3]*t6;
+    const double t16 = (p[3]*p[3]);
+    const double t17 = t16*t9;
+    const double t18 = t13*t17 + (1.0/2.0)*(t15*t15);
+    const double t19 = t14 + t18 - 1;
+    const double t20 = 2*c[4];
+    const double t21 = (1.0/2.0)*c[3]*c[4]/((1 - t20)*(c[4] + 1));
+    const double t22 = t14 - 1.0/2.0;
+    const double t23 = t18 - 1.0/2.0;
+    const double t24 = p[2]*p[3];
+    const double t25 = t24*t9;
+    const double t26 = t13*t25 + (1.0/2.0)*t15*t7;
+    const double t27 = c[3]/(t20 + 2);
+    const double t28 = c[0]*c[1]*c[2]*p[4];
+    const double t29 = t12/(I[0]*I[0]);
+    const double t30 = t1*t3;
+    const double t31 = p[0]*t30;
+    const double t32 = t5/(I[0]*sqrt(I[0]));
+    const double t33 = p[2]*t32;
+    const double t34 = -t29*t8 + t7*(t31 - t33);
+    const double t35 = p[1]*t30;
+    const double t36 = p[3]*t32;
+    const double t37 = t15*(t35 - t36) - t16*t29;
+    const double t38 = t19*t21;
+    const double t39 = 2*t26;
+    const double t40 = t3*t4;
+    const double t41 = p[2]*t40;
+    const double t42 = 2*t41*t7;
+    const double t43 = p[3]*t40;
+    const double t44 = 2*t15*t43;
+    const double t45 = I[2]*t11;
+    const double t46 = 2*t45;
+    const double t47 = t10*t46;
+    const double t48 = t17*t46;
+    const double psi = t28*((t19*t19)*t21 + t27*((t22*t22) + (t23*t23) + 2*(t26*t26)));
+    gI[0] = t28*(t27*(t22*t34 + t23*t37 + t39*(t15*((1.0/2.0)*t31 - 1.0/2.0*t33) - t24*t29 + t7*((1.0/2.0)*t35 - 1.0/2.0*t36))) + t38*(t34 + t37));
+    gI[1] = t28*(t27*(t22*t42 + t23*t44 + t39*(t15*t41 + t43*t7)) + t38*(t42 + t44));
+    gI[2] = t28*(t27*(t22*t47 + t23*t48 + 4*t25*t26*t45) + t38*(t47 + t48));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_strain_svk_full_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_strain_svk_full_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_strain_svk_full_continuum_invariants(q0, I0);
+    plane_strain_svk_full_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_strain_svk_full_continuum_psi_inv(I1, p, c, S) - plane_strain_svk_full_continuum_psi_inv(I0, p, c, S);
+    (void)plane_strain_svk_full_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_strain_svk_full_continuum_apply(qm, S, g);
+}
+
 void beam2d_full_plane_strain_svk_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -743,6 +992,45 @@ void beam2d_full_plane_strain_svk_full_eval(int n_el, const int* restrict dofs, 
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_full_scales(c, s);
+        beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_plane_strain_svk_full_continuum, NQT = NQ_plane_strain_svk_full_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_strain_svk_full_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_full_interpolate(NMT, T, et0, q0);
+            beam2d_full_interpolate(NMT, T, et1, q1);
+            plane_strain_svk_full_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -964,6 +1252,100 @@ static inline double plane_stress_svk_centerline_continuum_hess(const double* re
     h[11] = h[14] = t47*((1.0/2.0)*t27*t29 + t36*t44 + t37*t45);
     h[15] = t47*(t14*t45 + (1.0/2.0)*(t29*t29) + t44*t7 + t46);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/120/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_svk_centerline_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_svk_centerline_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (p[2]*p[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = t0*t1;
+    const double t3 = (1.0/(c[1]*c[1]));
+    const double t4 = (I[2]*I[2])*t3;
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = sqrt(I[0]);
+    const double t7 = (1.0/(c[0]));
+    const double t8 = t6*t7;
+    const double t9 = (1.0/(t6));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = I[1]*t10;
+    const double t12 = t11*t9;
+    const double t13 = p[0]*t8 + p[2]*t12;
+    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
+    const double t15 = (1.0/2.0)*c[3];
+    const double t16 = (p[3]*p[3]);
+    const double t17 = t1*t5;
+    const double t18 = p[1]*t8 + p[3]*t12;
+    const double t19 = t16*t17 + (1.0/2.0)*(t18*t18) - 1.0/2.0;
+    const double t20 = p[2]*p[3];
+    const double t21 = (1.0/2.0)*t13*t18 + t17*t20;
+    const double t22 = c[0]*c[1]*c[2]*p[4];
+    const double t23 = t4/(I[0]*I[0]);
+    const double t24 = t7*t9;
+    const double t25 = p[0]*t24;
+    const double t26 = t11/(I[0]*sqrt(I[0]));
+    const double t27 = p[2]*t26;
+    const double t28 = p[1]*t24;
+    const double t29 = p[3]*t26;
+    const double t30 = c[3]*t21;
+    const double t31 = t10*t9;
+    const double t32 = p[2]*t31;
+    const double t33 = c[3]*t14;
+    const double t34 = p[3]*t31;
+    const double t35 = c[3]*t19;
+    const double t36 = I[2]*t3;
+    const double t37 = t1*t36;
+    const double psi = t22*(c[3]*(t21*t21) + (t14*t14)*t15 + t15*(t19*t19));
+    gI[0] = t22*(t14*t15*(-t0*t23 + t13*(t25 - t27)) + t15*t19*(-t16*t23 + t18*(t28 - t29)) + t30*(t13*((1.0/2.0)*t28 - 1.0/2.0*t29) + t18*((1.0/2.0)*t25 - 1.0/2.0*t27) - t20*t23));
+    gI[1] = t22*(t13*t32*t33 + t18*t34*t35 + t30*(t13*t34 + t18*t32));
+    gI[2] = t22*(t16*t35*t37 + t2*t33*t36 + 2*t20*t30*t37);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_svk_centerline_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_svk_centerline_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_svk_centerline_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_svk_centerline_continuum_invariants(q0, I0);
+    plane_stress_svk_centerline_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_svk_centerline_continuum_psi_inv(I1, p, c, S) - plane_stress_svk_centerline_continuum_psi_inv(I0, p, c, S);
+    (void)plane_stress_svk_centerline_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_svk_centerline_continuum_apply(qm, S, g);
 }
 
 /* term poisson: (Psi - Psi_nu=0) T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -1220,6 +1602,123 @@ static inline double plane_stress_svk_centerline_poisson_hess(const double* rest
     return psi;
 }
 
+/* energy-momentum discrete gradient of term poisson (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/186/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_svk_centerline_poisson_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_svk_centerline_poisson_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (p[2]*p[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = t0*t1;
+    const double t3 = (1.0/(c[1]*c[1]));
+    const double t4 = (I[2]*I[2])*t3;
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = sqrt(I[0]);
+    const double t7 = (1.0/(c[0]));
+    const double t8 = t6*t7;
+    const double t9 = (1.0/(t6));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = I[1]*t10;
+    const double t12 = t11*t9;
+    const double t13 = p[0]*t8 + p[2]*t12;
+    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
+    const double t15 = (1.0/2.0)*c[3];
+    const double t16 = (t14*t14)*t15;
+    const double t17 = (p[3]*p[3]);
+    const double t18 = t1*t5;
+    const double t19 = p[1]*t8 + p[3]*t12;
+    const double t20 = t17*t18 + (1.0/2.0)*(t19*t19) - 1.0/2.0;
+    const double t21 = t15*(t20*t20);
+    const double t22 = (1.0/((c[4] + 1)));
+    const double t23 = t22/(c[4] - 1);
+    const double t24 = p[2]*p[3];
+    const double t25 = (1.0/2.0)*t13*t19 + t18*t24;
+    const double t26 = (t25*t25);
+    const double t27 = c[3]*t14;
+    const double t28 = t23*t27;
+    const double t29 = c[4]*t20;
+    const double t30 = c[0]*c[1]*c[2]*p[4];
+    const double t31 = t4/(I[0]*I[0]);
+    const double t32 = t0*t31;
+    const double t33 = t7*t9;
+    const double t34 = p[0]*t33;
+    const double t35 = t11/(I[0]*sqrt(I[0]));
+    const double t36 = p[2]*t35;
+    const double t37 = t13*(t34 - t36);
+    const double t38 = t14*t15*(-t32 + t37);
+    const double t39 = t17*t31;
+    const double t40 = p[1]*t33;
+    const double t41 = p[3]*t35;
+    const double t42 = t19*(t40 - t41);
+    const double t43 = t15*t20*(-t39 + t42);
+    const double t44 = c[3]*t23;
+    const double t45 = t29*t44;
+    const double t46 = c[4]*t28;
+    const double t47 = t13*((1.0/2.0)*t40 - 1.0/2.0*t41) + t19*((1.0/2.0)*t34 - 1.0/2.0*t36) - t24*t31;
+    const double t48 = c[3]*t25;
+    const double t49 = t10*t9;
+    const double t50 = p[2]*t49;
+    const double t51 = t13*t50;
+    const double t52 = c[3]*t20;
+    const double t53 = p[3]*t49;
+    const double t54 = t19*t53;
+    const double t55 = t20*t44;
+    const double t56 = t13*t53 + t19*t50;
+    const double t57 = I[2]*t3;
+    const double t58 = t2*t57;
+    const double t59 = t1*t57;
+    const double t60 = t17*t59;
+    const double psi = t30*(c[3]*t22*t26 - c[3]*t26 - t16*t23 - t16 - t21*t23 - t21 - t28*t29);
+    gI[0] = t30*(c[3]*t22*t25*t47 - t23*t38 - t23*t43 - t38 - t43 - t45*(-1.0/2.0*t32 + (1.0/2.0)*t37) - t46*(-1.0/2.0*t39 + (1.0/2.0)*t42) - t47*t48);
+    gI[1] = t30*(c[3]*t22*t25*t56 - t27*t51 - t28*t51 - t45*t51 - t46*t54 - t48*t56 - t52*t54 - t54*t55);
+    gI[2] = t30*(2*I[2]*c[3]*p[2]*p[3]*t1*t22*t25*t3 - 2*t24*t48*t59 - t27*t58 - t28*t58 - t45*t58 - t46*t60 - t52*t60 - t55*t60);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_svk_centerline_poisson_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_svk_centerline_poisson };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_svk_centerline_poisson_invariants(q0, I0);
+    plane_stress_svk_centerline_poisson_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_svk_centerline_poisson_psi_inv(I1, p, c, S) - plane_stress_svk_centerline_poisson_psi_inv(I0, p, c, S);
+    (void)plane_stress_svk_centerline_poisson_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_svk_centerline_poisson_apply(qm, S, g);
+}
+
 void beam2d_full_plane_stress_svk_centerline_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -1350,6 +1849,62 @@ void beam2d_full_plane_stress_svk_centerline_eval(int n_el, const int* restrict 
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               int np_poisson, const double* restrict tab_poisson,
+                               const double* restrict w_poisson, const double* restrict pp_poisson,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_full_scales(c, s);
+        beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_plane_stress_svk_centerline_continuum, NQT = NQ_plane_stress_svk_centerline_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_svk_centerline_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_full_interpolate(NMT, T, et0, q0);
+            beam2d_full_interpolate(NMT, T, et1, q1);
+            plane_stress_svk_centerline_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_poisson; ++ip) {
+            enum { NMT = NM_plane_stress_svk_centerline_poisson, NQT = NQ_plane_stress_svk_centerline_poisson };
+            const double* restrict T = tab_poisson + (long)ip * NMT * NV;
+            const double* restrict p = pp_poisson + ((long)el * np_poisson + ip) * NP_plane_stress_svk_centerline_poisson;
+            const double w = w_poisson[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_full_interpolate(NMT, T, et0, q0);
+            beam2d_full_interpolate(NMT, T, et1, q1);
+            plane_stress_svk_centerline_poisson_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -1661,6 +2216,101 @@ static inline double plane_stress_diagonal_full_continuum_hess(const double* res
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/122/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_diagonal_full_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_diagonal_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (p[2]*p[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = t0*t1;
+    const double t3 = (1.0/(c[1]*c[1]));
+    const double t4 = (I[2]*I[2])*t3;
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = sqrt(I[0]);
+    const double t7 = (1.0/(c[0]));
+    const double t8 = t6*t7;
+    const double t9 = (1.0/(t6));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = I[1]*t10;
+    const double t12 = t11*t9;
+    const double t13 = p[0]*t8 + p[2]*t12;
+    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
+    const double t15 = (1.0/2.0)*c[3];
+    const double t16 = (p[3]*p[3]);
+    const double t17 = t1*t5;
+    const double t18 = p[1]*t8 + p[3]*t12;
+    const double t19 = t16*t17 + (1.0/2.0)*(t18*t18) - 1.0/2.0;
+    const double t20 = p[2]*p[3];
+    const double t21 = (1.0/2.0)*t13*t18 + t17*t20;
+    const double t22 = c[3]/(c[4] + 1);
+    const double t23 = c[0]*c[1]*c[2]*p[4];
+    const double t24 = t4/(I[0]*I[0]);
+    const double t25 = t7*t9;
+    const double t26 = p[0]*t25;
+    const double t27 = t11/(I[0]*sqrt(I[0]));
+    const double t28 = p[2]*t27;
+    const double t29 = p[1]*t25;
+    const double t30 = p[3]*t27;
+    const double t31 = t21*t22;
+    const double t32 = t10*t9;
+    const double t33 = p[2]*t32;
+    const double t34 = c[3]*t14;
+    const double t35 = p[3]*t32;
+    const double t36 = c[3]*t19;
+    const double t37 = I[2]*t3;
+    const double t38 = t1*t37;
+    const double psi = t23*((t14*t14)*t15 + t15*(t19*t19) + (t21*t21)*t22);
+    gI[0] = t23*(t14*t15*(-t0*t24 + t13*(t26 - t28)) + t15*t19*(-t16*t24 + t18*(t29 - t30)) + t31*(t13*((1.0/2.0)*t29 - 1.0/2.0*t30) + t18*((1.0/2.0)*t26 - 1.0/2.0*t28) - t20*t24));
+    gI[1] = t23*(t13*t33*t34 + t18*t35*t36 + t31*(t13*t35 + t18*t33));
+    gI[2] = t23*(t16*t36*t38 + t2*t34*t37 + 2*t20*t31*t38);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_diagonal_full_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_diagonal_full_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_diagonal_full_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_diagonal_full_continuum_invariants(q0, I0);
+    plane_stress_diagonal_full_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_diagonal_full_continuum_psi_inv(I1, p, c, S) - plane_stress_diagonal_full_continuum_psi_inv(I0, p, c, S);
+    (void)plane_stress_diagonal_full_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_diagonal_full_continuum_apply(qm, S, g);
+}
+
 void beam2d_full_plane_stress_diagonal_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -1747,6 +2397,45 @@ void beam2d_full_plane_stress_diagonal_full_eval(int n_el, const int* restrict d
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_full_scales(c, s);
+        beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_plane_stress_diagonal_full_continuum, NQT = NQ_plane_stress_diagonal_full_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_diagonal_full_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_full_interpolate(NMT, T, et0, q0);
+            beam2d_full_interpolate(NMT, T, et1, q1);
+            plane_stress_diagonal_full_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -1969,6 +2658,101 @@ static inline double plane_stress_timoshenko_full_continuum_hess(const double* r
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/123/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_timoshenko_full_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_timoshenko_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (p[2]*p[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = t0*t1;
+    const double t3 = (1.0/(c[1]*c[1]));
+    const double t4 = (I[2]*I[2])*t3;
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = sqrt(I[0]);
+    const double t7 = (1.0/(c[0]));
+    const double t8 = t6*t7;
+    const double t9 = (1.0/(t6));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = I[1]*t10;
+    const double t12 = t11*t9;
+    const double t13 = p[0]*t8 + p[2]*t12;
+    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
+    const double t15 = (1.0/2.0)*c[3];
+    const double t16 = (p[3]*p[3]);
+    const double t17 = t1*t5;
+    const double t18 = p[1]*t8 + p[3]*t12;
+    const double t19 = t16*t17 + (1.0/2.0)*(t18*t18) - 1.0/2.0;
+    const double t20 = p[2]*p[3];
+    const double t21 = (1.0/2.0)*t13*t18 + t17*t20;
+    const double t22 = c[3]*c[8]/(c[4] + 1);
+    const double t23 = c[0]*c[1]*c[2]*p[4];
+    const double t24 = t4/(I[0]*I[0]);
+    const double t25 = t7*t9;
+    const double t26 = p[0]*t25;
+    const double t27 = t11/(I[0]*sqrt(I[0]));
+    const double t28 = p[2]*t27;
+    const double t29 = p[1]*t25;
+    const double t30 = p[3]*t27;
+    const double t31 = t21*t22;
+    const double t32 = t10*t9;
+    const double t33 = p[2]*t32;
+    const double t34 = c[3]*t14;
+    const double t35 = p[3]*t32;
+    const double t36 = c[3]*t19;
+    const double t37 = I[2]*t3;
+    const double t38 = t1*t37;
+    const double psi = t23*((t14*t14)*t15 + t15*(t19*t19) + (t21*t21)*t22);
+    gI[0] = t23*(t14*t15*(-t0*t24 + t13*(t26 - t28)) + t15*t19*(-t16*t24 + t18*(t29 - t30)) + t31*(t13*((1.0/2.0)*t29 - 1.0/2.0*t30) + t18*((1.0/2.0)*t26 - 1.0/2.0*t28) - t20*t24));
+    gI[1] = t23*(t13*t33*t34 + t18*t35*t36 + t31*(t13*t35 + t18*t33));
+    gI[2] = t23*(t16*t36*t38 + t2*t34*t37 + 2*t20*t31*t38);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_timoshenko_full_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_timoshenko_full_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_timoshenko_full_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_timoshenko_full_continuum_invariants(q0, I0);
+    plane_stress_timoshenko_full_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_timoshenko_full_continuum_psi_inv(I1, p, c, S) - plane_stress_timoshenko_full_continuum_psi_inv(I0, p, c, S);
+    (void)plane_stress_timoshenko_full_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_timoshenko_full_continuum_apply(qm, S, g);
+}
+
 /* term section: Psi_0(E) T det J0 at y = 0 (law timoshenko); quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_timoshenko_full_section 2
 #define NQ_plane_stress_timoshenko_full_section 4
@@ -2080,6 +2864,81 @@ static inline double plane_stress_timoshenko_full_section_hess(const double* res
     h[11] = h[14] = t20*t22*t27;
     h[15] = t28*((1.0/2.0)*(t22*t22) + t26);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term section (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/72/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_timoshenko_full_section_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_timoshenko_full_section_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (1.0/2.0)*p[3];
+    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = (1.0/(c[0]));
+    const double t5 = t3*t4;
+    const double t6 = (1.0/(t3));
+    const double t7 = (1.0/(c[1]));
+    const double t8 = t6*t7;
+    const double t9 = I[1]*t8;
+    const double t10 = p[0]*t5 + p[2]*t9;
+    const double t11 = p[1]*t5 + p[3]*t9;
+    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
+    const double t13 = c[0]*c[2]*c[3]*p[4]*(c[7] - c[8])/(2*c[4] + 2);
+    const double t14 = 2*c[1]*t13;
+    const double t15 = p[2]*p[3];
+    const double t16 = (1.0/2.0)*t4*t6;
+    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
+    const double t18 = t12*t14;
+    const double psi = (t12*t12)*t14;
+    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
+    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
+    gI[2] = 4*I[2]*t0*t12*t13*t15*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_timoshenko_full_section_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_timoshenko_full_section_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_timoshenko_full_section };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_timoshenko_full_section_invariants(q0, I0);
+    plane_stress_timoshenko_full_section_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_timoshenko_full_section_psi_inv(I1, p, c, S) - plane_stress_timoshenko_full_section_psi_inv(I0, p, c, S);
+    (void)plane_stress_timoshenko_full_section_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_timoshenko_full_section_apply(qm, S, g);
 }
 
 void beam2d_full_plane_stress_timoshenko_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2212,6 +3071,62 @@ void beam2d_full_plane_stress_timoshenko_full_eval(int n_el, const int* restrict
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               int np_section, const double* restrict tab_section,
+                               const double* restrict w_section, const double* restrict pp_section,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_full_scales(c, s);
+        beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_plane_stress_timoshenko_full_continuum, NQT = NQ_plane_stress_timoshenko_full_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_timoshenko_full_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_full_interpolate(NMT, T, et0, q0);
+            beam2d_full_interpolate(NMT, T, et1, q1);
+            plane_stress_timoshenko_full_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_section; ++ip) {
+            enum { NMT = NM_plane_stress_timoshenko_full_section, NQT = NQ_plane_stress_timoshenko_full_section };
+            const double* restrict T = tab_section + (long)ip * NMT * NV;
+            const double* restrict p = pp_section + ((long)el * np_section + ip) * NP_plane_stress_timoshenko_full_section;
+            const double w = w_section[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_full_interpolate(NMT, T, et0, q0);
+            beam2d_full_interpolate(NMT, T, et1, q1);
+            plane_stress_timoshenko_full_section_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

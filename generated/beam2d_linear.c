@@ -201,6 +201,76 @@ static inline double plane_stress_svk_axial_hess(const double* restrict q, const
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/49/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_svk_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_svk_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (p[2]*p[2]);
+    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = p[0]/c[0];
+    const double t5 = (1.0/(t3));
+    const double t6 = p[2]*t5;
+    const double t7 = (1.0/(c[1]));
+    const double t8 = I[1]*t7;
+    const double t9 = t3*t4 + t6*t8;
+    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
+    const double t11 = c[0]*c[2]*c[3]*p[4];
+    const double t12 = (1.0/2.0)*c[1]*t11;
+    const double t13 = t10*t11;
+    const double psi = (t10*t10)*t12;
+    gI[0] = t10*t12*(t9*(t4*t5 - p[2]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
+    gI[1] = t13*t6*t9;
+    gI[2] = I[2]*t0*t1*t13*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_svk_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_svk_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_svk_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_svk_axial_invariants(q0, I0);
+    plane_stress_svk_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_svk_axial_psi_inv(I1, p, c, S) - plane_stress_svk_axial_psi_inv(I0, p, c, S);
+    (void)plane_stress_svk_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_svk_axial_apply(qm, S, g);
+}
+
 /* term transverse: C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_svk_transverse 2
 #define NQ_plane_stress_svk_transverse 4
@@ -317,6 +387,88 @@ static inline double plane_stress_svk_transverse_hess(const double* restrict q, 
     return psi;
 }
 
+/* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/95/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_svk_transverse_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_svk_transverse_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (p[3]*p[3]);
+    const double t1 = (1.0/(c[1]*c[1]));
+    const double t2 = (I[2]*I[2])*t1;
+    const double t3 = t0*t2;
+    const double t4 = (1.0/(I[0]));
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = sqrt(I[0]);
+    const double t7 = (1.0/(c[0]));
+    const double t8 = t6*t7;
+    const double t9 = (1.0/(t6));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = I[1]*t10;
+    const double t12 = t11*t9;
+    const double t13 = p[1]*t8 + p[3]*t12;
+    const double t14 = (p[2]*p[2]);
+    const double t15 = t14*t2;
+    const double t16 = p[0]*t8 + p[2]*t12;
+    const double t17 = c[4]*(t15*t5 + (1.0/2.0)*(t16*t16) - 1.0/2.0) + (1.0/2.0)*(t13*t13) + t3*t5 - 1.0/2.0;
+    const double t18 = (1.0/2.0)*c[0]*c[1]*c[2]*c[3]*p[4]/((c[4] - 1)*(c[4] + 1));
+    const double t19 = (1.0/(I[0]*I[0]));
+    const double t20 = t7*t9;
+    const double t21 = t11/(I[0]*sqrt(I[0]));
+    const double t22 = 2*c[4];
+    const double t23 = t17*t18;
+    const double t24 = t10*t9;
+    const double t25 = I[2]*t1*t4;
+    const double psi = -(t17*t17)*t18;
+    gI[0] = -t23*(t13*(p[1]*t20 - p[3]*t21) - t19*t3 + t22*(-1.0/2.0*t15*t19 + (1.0/2.0)*t16*(p[0]*t20 - p[2]*t21)));
+    gI[1] = -t23*(p[2]*t16*t22*t24 + 2*p[3]*t13*t24);
+    gI[2] = -t23*(2*t0*t25 + t14*t22*t25);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_svk_transverse_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_svk_transverse_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_svk_transverse };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_svk_transverse_invariants(q0, I0);
+    plane_stress_svk_transverse_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_svk_transverse_psi_inv(I1, p, c, S) - plane_stress_svk_transverse_psi_inv(I0, p, c, S);
+    (void)plane_stress_svk_transverse_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_svk_transverse_apply(qm, S, g);
+}
+
 /* term shear: 2 mu E_12^2 T det J0 at x = L/2; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_svk_shear 2
 #define NQ_plane_stress_svk_shear 4
@@ -427,6 +579,81 @@ static inline double plane_stress_svk_shear_hess(const double* restrict q, const
     h[11] = h[14] = t20*t22*t27;
     h[15] = t28*((1.0/2.0)*(t22*t22) + t26);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/68/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_svk_shear_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_svk_shear_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (1.0/2.0)*p[3];
+    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = (1.0/(c[0]));
+    const double t5 = t3*t4;
+    const double t6 = (1.0/(t3));
+    const double t7 = (1.0/(c[1]));
+    const double t8 = t6*t7;
+    const double t9 = I[1]*t8;
+    const double t10 = p[0]*t5 + p[2]*t9;
+    const double t11 = p[1]*t5 + p[3]*t9;
+    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
+    const double t13 = c[0]*c[2]*c[3]*p[4]/(c[4] + 1);
+    const double t14 = c[1]*t13;
+    const double t15 = p[2]*p[3];
+    const double t16 = (1.0/2.0)*t4*t6;
+    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
+    const double t18 = t12*t14;
+    const double psi = (t12*t12)*t14;
+    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
+    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
+    gI[2] = 2*I[2]*t0*t12*t13*t15*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_svk_shear_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_svk_shear_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_svk_shear };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_svk_shear_invariants(q0, I0);
+    plane_stress_svk_shear_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_svk_shear_psi_inv(I1, p, c, S) - plane_stress_svk_shear_psi_inv(I0, p, c, S);
+    (void)plane_stress_svk_shear_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_svk_shear_apply(qm, S, g);
 }
 
 void beam2d_linear_plane_stress_svk_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -603,6 +830,79 @@ void beam2d_linear_plane_stress_svk_eval(int n_el, const int* restrict dofs, con
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_linear_plane_stress_svk_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_transverse, const double* restrict tab_transverse,
+                               const double* restrict w_transverse, const double* restrict pp_transverse,
+                               int np_shear, const double* restrict tab_shear,
+                               const double* restrict w_shear, const double* restrict pp_shear,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_linear_scales(c, s);
+        beam2d_linear_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_linear_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_plane_stress_svk_axial, NQT = NQ_plane_stress_svk_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_plane_stress_svk_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_stress_svk_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_transverse; ++ip) {
+            enum { NMT = NM_plane_stress_svk_transverse, NQT = NQ_plane_stress_svk_transverse };
+            const double* restrict T = tab_transverse + (long)ip * NMT * NV;
+            const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_plane_stress_svk_transverse;
+            const double w = w_transverse[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_stress_svk_transverse_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_shear; ++ip) {
+            enum { NMT = NM_plane_stress_svk_shear, NQT = NQ_plane_stress_svk_shear };
+            const double* restrict T = tab_shear + (long)ip * NMT * NV;
+            const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_plane_stress_svk_shear;
+            const double w = w_shear[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_stress_svk_shear_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -880,6 +1180,76 @@ static inline double plane_strain_svk_axial_hess(const double* restrict q, const
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/57/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_strain_svk_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_strain_svk_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (p[2]*p[2]);
+    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = p[0]/c[0];
+    const double t5 = (1.0/(t3));
+    const double t6 = p[2]*t5;
+    const double t7 = (1.0/(c[1]));
+    const double t8 = I[1]*t7;
+    const double t9 = t3*t4 + t6*t8;
+    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
+    const double t11 = c[0]*c[2]*c[3]*p[4]/((c[4] - 1)*(c[4] + 1));
+    const double t12 = (1.0/2.0)*c[1]*t11;
+    const double t13 = t10*t11;
+    const double psi = -(t10*t10)*t12;
+    gI[0] = -t10*t12*(t9*(t4*t5 - p[2]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
+    gI[1] = -t13*t6*t9;
+    gI[2] = -I[2]*t0*t1*t13*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_strain_svk_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_strain_svk_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_strain_svk_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_strain_svk_axial_invariants(q0, I0);
+    plane_strain_svk_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_strain_svk_axial_psi_inv(I1, p, c, S) - plane_strain_svk_axial_psi_inv(I0, p, c, S);
+    (void)plane_strain_svk_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_strain_svk_axial_apply(qm, S, g);
+}
+
 /* term transverse: C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_strain_svk_transverse 2
 #define NQ_plane_strain_svk_transverse 4
@@ -1001,6 +1371,88 @@ static inline double plane_strain_svk_transverse_hess(const double* restrict q, 
     return psi;
 }
 
+/* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/102/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_strain_svk_transverse_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_strain_svk_transverse_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (I[2]*I[2]);
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = (p[3]*p[3]);
+    const double t4 = sqrt(I[0]);
+    const double t5 = (1.0/(c[0]));
+    const double t6 = t4*t5;
+    const double t7 = (1.0/(t4));
+    const double t8 = (1.0/(c[1]));
+    const double t9 = I[1]*t8;
+    const double t10 = t7*t9;
+    const double t11 = p[1]*t6 + p[3]*t10;
+    const double t12 = c[4] - 1;
+    const double t13 = (1.0/(t12));
+    const double t14 = (p[2]*p[2]);
+    const double t15 = t1*t2;
+    const double t16 = t14*t15;
+    const double t17 = p[0]*t6 + p[2]*t10;
+    const double t18 = -c[4]*t13*((1.0/2.0)*t0*t16 + (1.0/2.0)*(t17*t17) - 1.0/2.0) + (1.0/2.0)*t0*t1*t2*t3 + (1.0/2.0)*(t11*t11) - 1.0/2.0;
+    const double t19 = 2*c[4];
+    const double t20 = (1.0/2.0)*c[0]*c[1]*c[2]*c[3]*p[4]*t12/((c[4] + 1)*(t19 - 1));
+    const double t21 = (1.0/(I[0]*I[0]));
+    const double t22 = t5*t7;
+    const double t23 = t9/(I[0]*sqrt(I[0]));
+    const double t24 = t13*t19;
+    const double t25 = t18*t20;
+    const double psi = (t18*t18)*t20;
+    gI[0] = t25*(t11*(p[1]*t22 - p[3]*t23) - t15*t21*t3 - t24*(-1.0/2.0*t16*t21 + (1.0/2.0)*t17*(p[0]*t22 - p[2]*t23)));
+    gI[1] = t25*(-p[2]*t17*t24*t7*t8 + 2*p[3]*t11*t7*t8);
+    gI[2] = t25*(-I[2]*t0*t14*t2*t24 + 2*I[2]*t0*t2*t3);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_strain_svk_transverse_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_strain_svk_transverse_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_strain_svk_transverse };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_strain_svk_transverse_invariants(q0, I0);
+    plane_strain_svk_transverse_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_strain_svk_transverse_psi_inv(I1, p, c, S) - plane_strain_svk_transverse_psi_inv(I0, p, c, S);
+    (void)plane_strain_svk_transverse_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_strain_svk_transverse_apply(qm, S, g);
+}
+
 /* term shear: 2 mu E_12^2 T det J0 at x = L/2; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_strain_svk_shear 2
 #define NQ_plane_strain_svk_shear 4
@@ -1111,6 +1563,81 @@ static inline double plane_strain_svk_shear_hess(const double* restrict q, const
     h[11] = h[14] = t20*t22*t27;
     h[15] = t28*((1.0/2.0)*(t22*t22) + t26);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/68/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_strain_svk_shear_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_strain_svk_shear_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (1.0/2.0)*p[3];
+    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = (1.0/(c[0]));
+    const double t5 = t3*t4;
+    const double t6 = (1.0/(t3));
+    const double t7 = (1.0/(c[1]));
+    const double t8 = t6*t7;
+    const double t9 = I[1]*t8;
+    const double t10 = p[0]*t5 + p[2]*t9;
+    const double t11 = p[1]*t5 + p[3]*t9;
+    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
+    const double t13 = c[0]*c[2]*c[3]*p[4]/(c[4] + 1);
+    const double t14 = c[1]*t13;
+    const double t15 = p[2]*p[3];
+    const double t16 = (1.0/2.0)*t4*t6;
+    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
+    const double t18 = t12*t14;
+    const double psi = (t12*t12)*t14;
+    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
+    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
+    gI[2] = 2*I[2]*t0*t12*t13*t15*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_strain_svk_shear_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_strain_svk_shear_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_strain_svk_shear };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_strain_svk_shear_invariants(q0, I0);
+    plane_strain_svk_shear_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_strain_svk_shear_psi_inv(I1, p, c, S) - plane_strain_svk_shear_psi_inv(I0, p, c, S);
+    (void)plane_strain_svk_shear_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_strain_svk_shear_apply(qm, S, g);
 }
 
 void beam2d_linear_plane_strain_svk_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1287,6 +1814,79 @@ void beam2d_linear_plane_strain_svk_eval(int n_el, const int* restrict dofs, con
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_linear_plane_strain_svk_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_transverse, const double* restrict tab_transverse,
+                               const double* restrict w_transverse, const double* restrict pp_transverse,
+                               int np_shear, const double* restrict tab_shear,
+                               const double* restrict w_shear, const double* restrict pp_shear,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_linear_scales(c, s);
+        beam2d_linear_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_linear_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_plane_strain_svk_axial, NQT = NQ_plane_strain_svk_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_plane_strain_svk_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_strain_svk_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_transverse; ++ip) {
+            enum { NMT = NM_plane_strain_svk_transverse, NQT = NQ_plane_strain_svk_transverse };
+            const double* restrict T = tab_transverse + (long)ip * NMT * NV;
+            const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_plane_strain_svk_transverse;
+            const double w = w_transverse[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_strain_svk_transverse_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_shear; ++ip) {
+            enum { NMT = NM_plane_strain_svk_shear, NQT = NQ_plane_strain_svk_shear };
+            const double* restrict T = tab_shear + (long)ip * NMT * NV;
+            const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_plane_strain_svk_shear;
+            const double w = w_shear[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_strain_svk_shear_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -1561,6 +2161,76 @@ static inline double plane_stress_timoshenko_axial_hess(const double* restrict q
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/49/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_timoshenko_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_timoshenko_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (p[2]*p[2]);
+    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = p[0]/c[0];
+    const double t5 = (1.0/(t3));
+    const double t6 = p[2]*t5;
+    const double t7 = (1.0/(c[1]));
+    const double t8 = I[1]*t7;
+    const double t9 = t3*t4 + t6*t8;
+    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
+    const double t11 = c[0]*c[2]*c[3]*p[4];
+    const double t12 = (1.0/2.0)*c[1]*t11;
+    const double t13 = t10*t11;
+    const double psi = (t10*t10)*t12;
+    gI[0] = t10*t12*(t9*(t4*t5 - p[2]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
+    gI[1] = t13*t6*t9;
+    gI[2] = I[2]*t0*t1*t13*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_timoshenko_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_timoshenko_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_timoshenko_axial_invariants(q0, I0);
+    plane_stress_timoshenko_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_timoshenko_axial_psi_inv(I1, p, c, S) - plane_stress_timoshenko_axial_psi_inv(I0, p, c, S);
+    (void)plane_stress_timoshenko_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_timoshenko_axial_apply(qm, S, g);
+}
+
 /* term transverse: C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_timoshenko_transverse 2
 #define NQ_plane_stress_timoshenko_transverse 4
@@ -1660,6 +2330,76 @@ static inline double plane_stress_timoshenko_transverse_hess(const double* restr
     h[11] = h[14] = c[0]*t25*t4*t6;
     h[15] = t24*t26;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/49/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_timoshenko_transverse_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_timoshenko_transverse_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (p[3]*p[3]);
+    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = p[1]/c[0];
+    const double t5 = (1.0/(t3));
+    const double t6 = p[3]*t5;
+    const double t7 = (1.0/(c[1]));
+    const double t8 = I[1]*t7;
+    const double t9 = t3*t4 + t6*t8;
+    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
+    const double t11 = c[0]*c[2]*c[3]*p[4];
+    const double t12 = (1.0/2.0)*c[1]*t11;
+    const double t13 = t10*t11;
+    const double psi = (t10*t10)*t12;
+    gI[0] = t10*t12*(t9*(t4*t5 - p[3]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
+    gI[1] = t13*t6*t9;
+    gI[2] = I[2]*t0*t1*t13*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_timoshenko_transverse_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_timoshenko_transverse_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_timoshenko_transverse };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_timoshenko_transverse_invariants(q0, I0);
+    plane_stress_timoshenko_transverse_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_timoshenko_transverse_psi_inv(I1, p, c, S) - plane_stress_timoshenko_transverse_psi_inv(I0, p, c, S);
+    (void)plane_stress_timoshenko_transverse_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_timoshenko_transverse_apply(qm, S, g);
 }
 
 /* term shear: 2 mu E_12^2 T det J0 at x = L/2; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -1774,6 +2514,81 @@ static inline double plane_stress_timoshenko_shear_hess(const double* restrict q
     return psi;
 }
 
+/* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/69/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_timoshenko_shear_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_timoshenko_shear_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (1.0/2.0)*p[3];
+    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = (1.0/(c[0]));
+    const double t5 = t3*t4;
+    const double t6 = (1.0/(t3));
+    const double t7 = (1.0/(c[1]));
+    const double t8 = t6*t7;
+    const double t9 = I[1]*t8;
+    const double t10 = p[0]*t5 + p[2]*t9;
+    const double t11 = p[1]*t5 + p[3]*t9;
+    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
+    const double t13 = c[0]*c[2]*c[3]*c[7]*p[4]/(c[4] + 1);
+    const double t14 = c[1]*t13;
+    const double t15 = p[2]*p[3];
+    const double t16 = (1.0/2.0)*t4*t6;
+    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
+    const double t18 = t12*t14;
+    const double psi = (t12*t12)*t14;
+    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
+    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
+    gI[2] = 2*I[2]*t0*t12*t13*t15*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_timoshenko_shear_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_timoshenko_shear };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_timoshenko_shear_invariants(q0, I0);
+    plane_stress_timoshenko_shear_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_timoshenko_shear_psi_inv(I1, p, c, S) - plane_stress_timoshenko_shear_psi_inv(I0, p, c, S);
+    (void)plane_stress_timoshenko_shear_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_timoshenko_shear_apply(qm, S, g);
+}
+
 /* term section: Psi_0(E) T det J0 at x = L/2, y = 0 (law timoshenko); quantities [[1, 0], [0, 1]]; 4 q, 5 p */
 #define NM_plane_stress_timoshenko_section 2
 #define NQ_plane_stress_timoshenko_section 4
@@ -1885,6 +2700,81 @@ static inline double plane_stress_timoshenko_section_hess(const double* restrict
     h[11] = h[14] = t20*t22*t27;
     h[15] = t28*((1.0/2.0)*(t22*t22) + t26);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term section (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/72/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void plane_stress_timoshenko_section_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double plane_stress_timoshenko_section_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (1.0/2.0)*p[3];
+    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
+    const double t3 = sqrt(I[0]);
+    const double t4 = (1.0/(c[0]));
+    const double t5 = t3*t4;
+    const double t6 = (1.0/(t3));
+    const double t7 = (1.0/(c[1]));
+    const double t8 = t6*t7;
+    const double t9 = I[1]*t8;
+    const double t10 = p[0]*t5 + p[2]*t9;
+    const double t11 = p[1]*t5 + p[3]*t9;
+    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
+    const double t13 = c[0]*c[2]*c[3]*p[4]*(c[6] - c[7])/(2*c[4] + 2);
+    const double t14 = 2*c[1]*t13;
+    const double t15 = p[2]*p[3];
+    const double t16 = (1.0/2.0)*t4*t6;
+    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
+    const double t18 = t12*t14;
+    const double psi = (t12*t12)*t14;
+    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
+    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
+    gI[2] = 4*I[2]*t0*t12*t13*t15*t7;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void plane_stress_timoshenko_section_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void plane_stress_timoshenko_section_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_plane_stress_timoshenko_section };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    plane_stress_timoshenko_section_invariants(q0, I0);
+    plane_stress_timoshenko_section_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = plane_stress_timoshenko_section_psi_inv(I1, p, c, S) - plane_stress_timoshenko_section_psi_inv(I0, p, c, S);
+    (void)plane_stress_timoshenko_section_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    plane_stress_timoshenko_section_apply(qm, S, g);
 }
 
 void beam2d_linear_plane_stress_timoshenko_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2105,6 +2995,96 @@ void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* restrict do
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_transverse, const double* restrict tab_transverse,
+                               const double* restrict w_transverse, const double* restrict pp_transverse,
+                               int np_shear, const double* restrict tab_shear,
+                               const double* restrict w_shear, const double* restrict pp_shear,
+                               int np_section, const double* restrict tab_section,
+                               const double* restrict w_section, const double* restrict pp_section,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_linear_scales(c, s);
+        beam2d_linear_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_linear_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_plane_stress_timoshenko_axial, NQT = NQ_plane_stress_timoshenko_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_plane_stress_timoshenko_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_stress_timoshenko_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_transverse; ++ip) {
+            enum { NMT = NM_plane_stress_timoshenko_transverse, NQT = NQ_plane_stress_timoshenko_transverse };
+            const double* restrict T = tab_transverse + (long)ip * NMT * NV;
+            const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_plane_stress_timoshenko_transverse;
+            const double w = w_transverse[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_stress_timoshenko_transverse_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_shear; ++ip) {
+            enum { NMT = NM_plane_stress_timoshenko_shear, NQT = NQ_plane_stress_timoshenko_shear };
+            const double* restrict T = tab_shear + (long)ip * NMT * NV;
+            const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_plane_stress_timoshenko_shear;
+            const double w = w_shear[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_stress_timoshenko_shear_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_section; ++ip) {
+            enum { NMT = NM_plane_stress_timoshenko_section, NQT = NQ_plane_stress_timoshenko_section };
+            const double* restrict T = tab_section + (long)ip * NMT * NV;
+            const double* restrict p = pp_section + ((long)el * np_section + ip) * NP_plane_stress_timoshenko_section;
+            const double w = w_section[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_linear_interpolate(NMT, T, et0, q0);
+            beam2d_linear_interpolate(NMT, T, et1, q1);
+            plane_stress_timoshenko_section_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

@@ -30,6 +30,13 @@ void beam2d_linear_plane_stress_svk_eval(int n_el, const int* dofs, const double
                                  const double* pp_shear,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_linear_plane_stress_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_linear_plane_stress_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
+                               int np_axial, const double* tab_axial, const double* w_axial,
+                               const double* pp_axial,
+                               int np_transverse, const double* tab_transverse, const double* w_transverse,
+                               const double* pp_transverse,
+                               int np_shear, const double* tab_shear, const double* w_shear,
+                               const double* pp_shear, const int* rdofs, double* Q);
 void beam2d_linear_plane_stress_svk_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_linear_plane_stress_svk_transverse_points(int n, const double* q, const double* qb, const double* xi,
@@ -55,6 +62,13 @@ void beam2d_linear_plane_strain_svk_eval(int n_el, const int* dofs, const double
                                  const double* pp_shear,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_linear_plane_strain_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_linear_plane_strain_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
+                               int np_axial, const double* tab_axial, const double* w_axial,
+                               const double* pp_axial,
+                               int np_transverse, const double* tab_transverse, const double* w_transverse,
+                               const double* pp_transverse,
+                               int np_shear, const double* tab_shear, const double* w_shear,
+                               const double* pp_shear, const int* rdofs, double* Q);
 void beam2d_linear_plane_strain_svk_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_linear_plane_strain_svk_transverse_points(int n, const double* q, const double* qb, const double* xi,
@@ -84,6 +98,15 @@ void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* dofs, const
                                  const double* pp_section,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void beam2d_linear_plane_stress_timoshenko_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
+                               int np_axial, const double* tab_axial, const double* w_axial,
+                               const double* pp_axial,
+                               int np_transverse, const double* tab_transverse, const double* w_transverse,
+                               const double* pp_transverse,
+                               int np_shear, const double* tab_shear, const double* w_shear,
+                               const double* pp_shear,
+                               int np_section, const double* tab_section, const double* w_section,
+                               const double* pp_section, const int* rdofs, double* Q);
 void beam2d_linear_plane_stress_timoshenko_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_linear_plane_stress_timoshenko_transverse_points(int n, const double* q, const double* qb, const double* xi,

@@ -227,6 +227,77 @@ static inline double linear_energy_axial_hess(const double* restrict q, const do
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/53/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void linear_energy_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double linear_energy_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(c[0]));
+    const double t1 = (1.0/(c[1]));
+    const double t2 = (I[1]*I[1]);
+    const double t3 = (1.0/(I[0]));
+    const double t4 = (1.0/(c[1]*c[1]));
+    const double t5 = t3*t4;
+    const double t6 = (I[2]*I[2]);
+    const double t7 = t2*t5 + t5*t6;
+    const double t8 = (1.0/sqrt(t7));
+    const double t9 = I[2]*t0*t1*t8 - p[0] - 1;
+    const double t10 = c[2]*c[3];
+    const double t11 = (1.0/2.0)*c[0]*c[1]*t10;
+    const double t12 = (1.0/2.0)*t4/(I[0]*I[0]);
+    const double t13 = (1.0/(t7*sqrt(t7)));
+    const double t14 = I[2]*t10*t13*t9;
+    const double psi = t11*(t9*t9);
+    gI[0] = t14*(t12*t2 + t12*t6);
+    gI[1] = -I[1]*t14*t5;
+    gI[2] = t11*t9*(2*t0*t1*t8 - 2*t0*t13*t3*t6/(c[1]*c[1]*c[1]));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void linear_energy_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void linear_energy_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_linear_energy_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    linear_energy_axial_invariants(q0, I0);
+    linear_energy_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = linear_energy_axial_psi_inv(I1, p, c, S) - linear_energy_axial_psi_inv(I0, p, c, S);
+    (void)linear_energy_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    linear_energy_axial_apply(qm, S, g);
+}
+
 /* term bending: EI/2 K^2, K = d theta / dx; quantities [[0, 1], [1, 1]]; 4 q, 1 p */
 #define NM_linear_energy_bending 2
 #define NQ_linear_energy_bending 4
@@ -310,6 +381,66 @@ static inline double linear_energy_bending_hess(const double* restrict q, const 
     h[11] = h[14] = -t22*t25;
     h[15] = t1*t25;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/18/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void linear_energy_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double linear_energy_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = I[2]*t0/c[0] - p[0];
+    const double t2 = (c[1]*c[1]*c[1])*c[2]*c[3];
+    const double t3 = (1.0/12.0)*t1*t2;
+    const double psi = (1.0/24.0)*c[0]*(t1*t1)*t2;
+    gI[0] = -I[2]*t3/(I[0]*I[0]);
+    gI[1] = 0;
+    gI[2] = t0*t3;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void linear_energy_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void linear_energy_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_linear_energy_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    linear_energy_bending_invariants(q0, I0);
+    linear_energy_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = linear_energy_bending_psi_inv(I1, p, c, S) - linear_energy_bending_psi_inv(I0, p, c, S);
+    (void)linear_energy_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    linear_energy_bending_apply(qm, S, g);
 }
 
 /* term shear: k_s G A/2 Gamma2^2, Gamma2 linear between two tying points; quantities []; 8 q, 3 p */
@@ -510,6 +641,116 @@ static inline double linear_energy_shear_hess(const double* restrict q, const do
     return psi;
 }
 
+/* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
+   7 invariants I (quadratic in q); ops 21/141/45 (invariants / psi~ and dpsi~/dI / map) */
+static inline void linear_energy_shear_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+    I[3] = q[0]*q[4] + q[1]*q[5];
+    I[4] = q[0]*q[5] - q[1]*q[4];
+    I[5] = q[0]*q[6] + q[1]*q[7];
+    I[6] = q[0]*q[7] - q[1]*q[6];
+}
+
+static inline double linear_energy_shear_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/6.0)*sqrt(3);
+    const double t1 = -p[0] + t0 + 1.0/2.0;
+    const double t2 = (I[1]*I[1]);
+    const double t3 = (1.0/(I[0]));
+    const double t4 = (1.0/(c[1]*c[1]));
+    const double t5 = t3*t4;
+    const double t6 = (I[2]*I[2]);
+    const double t7 = t2*t5 + t5*t6;
+    const double t8 = (1.0/(c[0]));
+    const double t9 = (1.0/(c[1]));
+    const double t10 = t8*t9;
+    const double t11 = t10/sqrt(t7);
+    const double t12 = p[0] + t0 - 1.0/2.0;
+    const double t13 = (I[5]*I[5]);
+    const double t14 = (I[6]*I[6]);
+    const double t15 = t13*t5 + t14*t5;
+    const double t16 = (1.0/sqrt(t15));
+    const double t17 = t10*t16;
+    const double t18 = t17*t3;
+    const double t19 = t1*(I[1]*t11 - p[1]) + t12*(I[3]*I[5]*t18 + I[4]*I[6]*t18 - p[2]);
+    const double t20 = c[2]*c[3]*c[5]/(2*c[4] + 2);
+    const double t21 = c[0]*c[1]*t20;
+    const double t22 = (3.0/2.0)*t21;
+    const double t23 = (1.0/(I[0]*I[0]));
+    const double t24 = (1.0/2.0)*t4;
+    const double t25 = t23*t24;
+    const double t26 = (1.0/(t7*sqrt(t7)));
+    const double t27 = I[1]*t1*t26;
+    const double t28 = t17*t23;
+    const double t29 = I[3]*I[5];
+    const double t30 = I[4]*I[6];
+    const double t31 = (1.0/(t15*sqrt(t15)));
+    const double t32 = t13*t23;
+    const double t33 = t10*t3*t31*(t14*t25 + t24*t32);
+    const double t34 = t8/(c[1]*c[1]*c[1]);
+    const double t35 = 3*t19;
+    const double t36 = t21*t35;
+    const double t37 = t20*t35;
+    const double t38 = t12*t16*t3*t37;
+    const double t39 = t31*t34;
+    const double t40 = t23*t39;
+    const double t41 = t12*t36;
+    const double psi = (t19*t19)*t22;
+    gI[0] = t19*t22*(2*t10*t27*(t2*t25 + t25*t6) + 2*t12*(-t28*t29 - t28*t30 + t29*t33 + t30*t33));
+    gI[1] = t1*t36*(t11 - t2*t26*t3*t34);
+    gI[2] = -I[2]*t27*t37*t5;
+    gI[3] = I[5]*t38;
+    gI[4] = I[6]*t38;
+    gI[5] = t41*(I[3]*t16*t3*t8*t9 - I[3]*t32*t39 - I[5]*t30*t40);
+    gI[6] = t41*(-I[4]*t14*t40 + I[4]*t16*t3*t8*t9 - I[6]*t29*t40);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void linear_energy_shear_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + S[3]*q[4] + S[4]*q[5] + S[5]*q[6] + S[6]*q[7] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + S[3]*q[5] - S[4]*q[4] + S[5]*q[7] - S[6]*q[6] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+    g[4] = S[3]*q[0] - S[4]*q[1];
+    g[5] = S[3]*q[1] + S[4]*q[0];
+    g[6] = S[5]*q[0] - S[6]*q[1];
+    g[7] = S[5]*q[1] + S[6]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void linear_energy_shear_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 7, NQT = NQ_linear_energy_shear };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    linear_energy_shear_invariants(q0, I0);
+    linear_energy_shear_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = linear_energy_shear_psi_inv(I1, p, c, S) - linear_energy_shear_psi_inv(I0, p, c, S);
+    (void)linear_energy_shear_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    linear_energy_shear_apply(qm, S, g);
+}
+
 /* term transverse: EA/2 (|r_y| - 1)^2; quantities [[0, 1]]; 2 q, 1 p */
 #define NM_linear_energy_transverse 1
 #define NQ_linear_energy_transverse 2
@@ -569,6 +810,60 @@ static inline double linear_energy_transverse_hess(const double* restrict q, con
     h[1] = h[2] = q[0]*q[1]*t9*(t11 + t13);
     h[3] = t9*(t1*t11 + t1*t13 + t12);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+static inline void linear_energy_transverse_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+}
+
+static inline double linear_energy_transverse_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = (1.0/(p[0]));
+    const double t2 = -1 + t0*t1/c[1];
+    const double t3 = (1.0/2.0)*c[0]*c[2]*c[3];
+    const double psi = c[1]*(t2*t2)*t3;
+    gI[0] = t1*t2*t3/t0;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void linear_energy_transverse_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void linear_energy_transverse_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_linear_energy_transverse };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    linear_energy_transverse_invariants(q0, I0);
+    linear_energy_transverse_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = linear_energy_transverse_psi_inv(I1, p, c, S) - linear_energy_transverse_psi_inv(I0, p, c, S);
+    (void)linear_energy_transverse_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    linear_energy_transverse_apply(qm, S, g);
 }
 
 void beam2d_svq_linear_energy_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -792,6 +1087,96 @@ void beam2d_svq_linear_energy_eval(int n_el, const int* restrict dofs, const dou
     }
 }
 
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_svq_linear_energy_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               int np_shear, const double* restrict tab_shear,
+                               const double* restrict w_shear, const double* restrict pp_shear,
+                               int np_transverse, const double* restrict tab_transverse,
+                               const double* restrict w_transverse, const double* restrict pp_transverse,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_svq_scales(c, s);
+        beam2d_svq_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_svq_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_linear_energy_axial, NQT = NQ_linear_energy_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_linear_energy_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            linear_energy_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_linear_energy_bending, NQT = NQ_linear_energy_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_linear_energy_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            linear_energy_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_shear; ++ip) {
+            enum { NMT = NM_linear_energy_shear, NQT = NQ_linear_energy_shear };
+            const double* restrict T = tab_shear + (long)ip * NMT * NV;
+            const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_linear_energy_shear;
+            const double w = w_shear[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            linear_energy_shear_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_transverse; ++ip) {
+            enum { NMT = NM_linear_energy_transverse, NQT = NQ_linear_energy_transverse };
+            const double* restrict T = tab_transverse + (long)ip * NMT * NV;
+            const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_linear_energy_transverse;
+            const double w = w_transverse[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            linear_energy_transverse_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    }
+}
+
 void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     beam2d_svq_linear_energy_eval(b->n_el, b->dofs, e, b->c,
@@ -957,6 +1342,77 @@ static inline double linear_none_axial_hess(const double* restrict q, const doub
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/53/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void linear_none_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double linear_none_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(c[0]));
+    const double t1 = (1.0/(c[1]));
+    const double t2 = (I[1]*I[1]);
+    const double t3 = (1.0/(I[0]));
+    const double t4 = (1.0/(c[1]*c[1]));
+    const double t5 = t3*t4;
+    const double t6 = (I[2]*I[2]);
+    const double t7 = t2*t5 + t5*t6;
+    const double t8 = (1.0/sqrt(t7));
+    const double t9 = I[2]*t0*t1*t8 - p[0] - 1;
+    const double t10 = c[2]*c[3];
+    const double t11 = (1.0/2.0)*c[0]*c[1]*t10;
+    const double t12 = (1.0/2.0)*t4/(I[0]*I[0]);
+    const double t13 = (1.0/(t7*sqrt(t7)));
+    const double t14 = I[2]*t10*t13*t9;
+    const double psi = t11*(t9*t9);
+    gI[0] = t14*(t12*t2 + t12*t6);
+    gI[1] = -I[1]*t14*t5;
+    gI[2] = t11*t9*(2*t0*t1*t8 - 2*t0*t13*t3*t6/(c[1]*c[1]*c[1]));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void linear_none_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void linear_none_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_linear_none_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    linear_none_axial_invariants(q0, I0);
+    linear_none_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = linear_none_axial_psi_inv(I1, p, c, S) - linear_none_axial_psi_inv(I0, p, c, S);
+    (void)linear_none_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    linear_none_axial_apply(qm, S, g);
+}
+
 /* term bending: EI/2 K^2, K = d theta / dx; quantities [[0, 1], [1, 1]]; 4 q, 1 p */
 #define NM_linear_none_bending 2
 #define NQ_linear_none_bending 4
@@ -1040,6 +1496,66 @@ static inline double linear_none_bending_hess(const double* restrict q, const do
     h[11] = h[14] = -t22*t25;
     h[15] = t1*t25;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/18/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void linear_none_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double linear_none_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = I[2]*t0/c[0] - p[0];
+    const double t2 = (c[1]*c[1]*c[1])*c[2]*c[3];
+    const double t3 = (1.0/12.0)*t1*t2;
+    const double psi = (1.0/24.0)*c[0]*(t1*t1)*t2;
+    gI[0] = -I[2]*t3/(I[0]*I[0]);
+    gI[1] = 0;
+    gI[2] = t0*t3;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void linear_none_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void linear_none_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_linear_none_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    linear_none_bending_invariants(q0, I0);
+    linear_none_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = linear_none_bending_psi_inv(I1, p, c, S) - linear_none_bending_psi_inv(I0, p, c, S);
+    (void)linear_none_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    linear_none_bending_apply(qm, S, g);
 }
 
 /* term shear: k_s G A/2 Gamma2^2, Gamma2 linear between two tying points; quantities []; 8 q, 3 p */
@@ -1240,6 +1756,116 @@ static inline double linear_none_shear_hess(const double* restrict q, const doub
     return psi;
 }
 
+/* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
+   7 invariants I (quadratic in q); ops 21/141/45 (invariants / psi~ and dpsi~/dI / map) */
+static inline void linear_none_shear_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+    I[3] = q[0]*q[4] + q[1]*q[5];
+    I[4] = q[0]*q[5] - q[1]*q[4];
+    I[5] = q[0]*q[6] + q[1]*q[7];
+    I[6] = q[0]*q[7] - q[1]*q[6];
+}
+
+static inline double linear_none_shear_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/6.0)*sqrt(3);
+    const double t1 = -p[0] + t0 + 1.0/2.0;
+    const double t2 = (I[1]*I[1]);
+    const double t3 = (1.0/(I[0]));
+    const double t4 = (1.0/(c[1]*c[1]));
+    const double t5 = t3*t4;
+    const double t6 = (I[2]*I[2]);
+    const double t7 = t2*t5 + t5*t6;
+    const double t8 = (1.0/(c[0]));
+    const double t9 = (1.0/(c[1]));
+    const double t10 = t8*t9;
+    const double t11 = t10/sqrt(t7);
+    const double t12 = p[0] + t0 - 1.0/2.0;
+    const double t13 = (I[5]*I[5]);
+    const double t14 = (I[6]*I[6]);
+    const double t15 = t13*t5 + t14*t5;
+    const double t16 = (1.0/sqrt(t15));
+    const double t17 = t10*t16;
+    const double t18 = t17*t3;
+    const double t19 = t1*(I[1]*t11 - p[1]) + t12*(I[3]*I[5]*t18 + I[4]*I[6]*t18 - p[2]);
+    const double t20 = c[2]*c[3]*c[5]/(2*c[4] + 2);
+    const double t21 = c[0]*c[1]*t20;
+    const double t22 = (3.0/2.0)*t21;
+    const double t23 = (1.0/(I[0]*I[0]));
+    const double t24 = (1.0/2.0)*t4;
+    const double t25 = t23*t24;
+    const double t26 = (1.0/(t7*sqrt(t7)));
+    const double t27 = I[1]*t1*t26;
+    const double t28 = t17*t23;
+    const double t29 = I[3]*I[5];
+    const double t30 = I[4]*I[6];
+    const double t31 = (1.0/(t15*sqrt(t15)));
+    const double t32 = t13*t23;
+    const double t33 = t10*t3*t31*(t14*t25 + t24*t32);
+    const double t34 = t8/(c[1]*c[1]*c[1]);
+    const double t35 = 3*t19;
+    const double t36 = t21*t35;
+    const double t37 = t20*t35;
+    const double t38 = t12*t16*t3*t37;
+    const double t39 = t31*t34;
+    const double t40 = t23*t39;
+    const double t41 = t12*t36;
+    const double psi = (t19*t19)*t22;
+    gI[0] = t19*t22*(2*t10*t27*(t2*t25 + t25*t6) + 2*t12*(-t28*t29 - t28*t30 + t29*t33 + t30*t33));
+    gI[1] = t1*t36*(t11 - t2*t26*t3*t34);
+    gI[2] = -I[2]*t27*t37*t5;
+    gI[3] = I[5]*t38;
+    gI[4] = I[6]*t38;
+    gI[5] = t41*(I[3]*t16*t3*t8*t9 - I[3]*t32*t39 - I[5]*t30*t40);
+    gI[6] = t41*(-I[4]*t14*t40 + I[4]*t16*t3*t8*t9 - I[6]*t29*t40);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void linear_none_shear_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + S[3]*q[4] + S[4]*q[5] + S[5]*q[6] + S[6]*q[7] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + S[3]*q[5] - S[4]*q[4] + S[5]*q[7] - S[6]*q[6] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+    g[4] = S[3]*q[0] - S[4]*q[1];
+    g[5] = S[3]*q[1] + S[4]*q[0];
+    g[6] = S[5]*q[0] - S[6]*q[1];
+    g[7] = S[5]*q[1] + S[6]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void linear_none_shear_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 7, NQT = NQ_linear_none_shear };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    linear_none_shear_invariants(q0, I0);
+    linear_none_shear_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = linear_none_shear_psi_inv(I1, p, c, S) - linear_none_shear_psi_inv(I0, p, c, S);
+    (void)linear_none_shear_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    linear_none_shear_apply(qm, S, g);
+}
+
 void beam2d_svq_linear_none_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_axial, const double* restrict tab_axial,
@@ -1417,6 +2043,79 @@ void beam2d_svq_linear_none_eval(int n_el, const int* restrict dofs, const doubl
     }
 }
 
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_svq_linear_none_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               int np_shear, const double* restrict tab_shear,
+                               const double* restrict w_shear, const double* restrict pp_shear,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_svq_scales(c, s);
+        beam2d_svq_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_svq_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_linear_none_axial, NQT = NQ_linear_none_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_linear_none_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            linear_none_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_linear_none_bending, NQT = NQ_linear_none_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_linear_none_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            linear_none_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_shear; ++ip) {
+            enum { NMT = NM_linear_none_shear, NQT = NQ_linear_none_shear };
+            const double* restrict T = tab_shear + (long)ip * NMT * NV;
+            const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_linear_none_shear;
+            const double w = w_shear[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            linear_none_shear_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    }
+}
+
 void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     beam2d_svq_linear_none_eval(b->n_el, b->dofs, e, b->c,
@@ -1566,6 +2265,77 @@ static inline double direct_energy_axial_hess(const double* restrict q, const do
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/53/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void direct_energy_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double direct_energy_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(c[0]));
+    const double t1 = (1.0/(c[1]));
+    const double t2 = (I[1]*I[1]);
+    const double t3 = (1.0/(I[0]));
+    const double t4 = (1.0/(c[1]*c[1]));
+    const double t5 = t3*t4;
+    const double t6 = (I[2]*I[2]);
+    const double t7 = t2*t5 + t5*t6;
+    const double t8 = (1.0/sqrt(t7));
+    const double t9 = I[2]*t0*t1*t8 - p[0] - 1;
+    const double t10 = c[2]*c[3];
+    const double t11 = (1.0/2.0)*c[0]*c[1]*t10;
+    const double t12 = (1.0/2.0)*t4/(I[0]*I[0]);
+    const double t13 = (1.0/(t7*sqrt(t7)));
+    const double t14 = I[2]*t10*t13*t9;
+    const double psi = t11*(t9*t9);
+    gI[0] = t14*(t12*t2 + t12*t6);
+    gI[1] = -I[1]*t14*t5;
+    gI[2] = t11*t9*(2*t0*t1*t8 - 2*t0*t13*t3*t6/(c[1]*c[1]*c[1]));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void direct_energy_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void direct_energy_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_direct_energy_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    direct_energy_axial_invariants(q0, I0);
+    direct_energy_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = direct_energy_axial_psi_inv(I1, p, c, S) - direct_energy_axial_psi_inv(I0, p, c, S);
+    (void)direct_energy_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    direct_energy_axial_apply(qm, S, g);
+}
+
 /* term bending: EI/2 K^2, K = d theta / dx; quantities [[0, 1], [1, 1]]; 4 q, 1 p */
 #define NM_direct_energy_bending 2
 #define NQ_direct_energy_bending 4
@@ -1649,6 +2419,66 @@ static inline double direct_energy_bending_hess(const double* restrict q, const 
     h[11] = h[14] = -t22*t25;
     h[15] = t1*t25;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/18/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void direct_energy_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double direct_energy_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = I[2]*t0/c[0] - p[0];
+    const double t2 = (c[1]*c[1]*c[1])*c[2]*c[3];
+    const double t3 = (1.0/12.0)*t1*t2;
+    const double psi = (1.0/24.0)*c[0]*(t1*t1)*t2;
+    gI[0] = -I[2]*t3/(I[0]*I[0]);
+    gI[1] = 0;
+    gI[2] = t0*t3;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void direct_energy_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void direct_energy_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_direct_energy_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    direct_energy_bending_invariants(q0, I0);
+    direct_energy_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = direct_energy_bending_psi_inv(I1, p, c, S) - direct_energy_bending_psi_inv(I0, p, c, S);
+    (void)direct_energy_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    direct_energy_bending_apply(qm, S, g);
 }
 
 /* term shear_direct: k_s G A/2 Gamma2^2 at the points; quantities [[1, 0], [0, 1]]; 4 q, 1 p */
@@ -1747,6 +2577,76 @@ static inline double direct_energy_shear_direct_hess(const double* restrict q, c
     return psi;
 }
 
+/* energy-momentum discrete gradient of term shear_direct (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/52/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void direct_energy_shear_direct_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double direct_energy_shear_direct_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(c[0]));
+    const double t1 = (I[1]*I[1]);
+    const double t2 = (1.0/(I[0]));
+    const double t3 = (1.0/(c[1]*c[1]));
+    const double t4 = t2*t3;
+    const double t5 = (I[2]*I[2]);
+    const double t6 = t1*t4 + t4*t5;
+    const double t7 = t0/(c[1]*sqrt(t6));
+    const double t8 = I[1]*t7 - p[0];
+    const double t9 = c[2]*c[3]*c[5]/(2*c[4] + 2);
+    const double t10 = (1.0/2.0)*c[0]*c[1]*t9;
+    const double t11 = (1.0/2.0)*t3/(I[0]*I[0]);
+    const double t12 = (1.0/(t6*sqrt(t6)));
+    const double t13 = I[1]*t12*t8*t9;
+    const double psi = t10*(t8*t8);
+    gI[0] = t13*(t1*t11 + t11*t5);
+    gI[1] = t10*t8*(2*t7 - 2*t0*t1*t12*t2/(c[1]*c[1]*c[1]));
+    gI[2] = -I[2]*t13*t4;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void direct_energy_shear_direct_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void direct_energy_shear_direct_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_direct_energy_shear_direct };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    direct_energy_shear_direct_invariants(q0, I0);
+    direct_energy_shear_direct_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = direct_energy_shear_direct_psi_inv(I1, p, c, S) - direct_energy_shear_direct_psi_inv(I0, p, c, S);
+    (void)direct_energy_shear_direct_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    direct_energy_shear_direct_apply(qm, S, g);
+}
+
 /* term transverse: EA/2 (|r_y| - 1)^2; quantities [[0, 1]]; 2 q, 1 p */
 #define NM_direct_energy_transverse 1
 #define NQ_direct_energy_transverse 2
@@ -1806,6 +2706,60 @@ static inline double direct_energy_transverse_hess(const double* restrict q, con
     h[1] = h[2] = q[0]*q[1]*t9*(t11 + t13);
     h[3] = t9*(t1*t11 + t1*t13 + t12);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+static inline void direct_energy_transverse_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+}
+
+static inline double direct_energy_transverse_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = (1.0/(p[0]));
+    const double t2 = -1 + t0*t1/c[1];
+    const double t3 = (1.0/2.0)*c[0]*c[2]*c[3];
+    const double psi = c[1]*(t2*t2)*t3;
+    gI[0] = t1*t2*t3/t0;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void direct_energy_transverse_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void direct_energy_transverse_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_direct_energy_transverse };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    direct_energy_transverse_invariants(q0, I0);
+    direct_energy_transverse_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = direct_energy_transverse_psi_inv(I1, p, c, S) - direct_energy_transverse_psi_inv(I0, p, c, S);
+    (void)direct_energy_transverse_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    direct_energy_transverse_apply(qm, S, g);
 }
 
 void beam2d_svq_direct_energy_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2026,6 +2980,96 @@ void beam2d_svq_direct_energy_eval(int n_el, const int* restrict dofs, const dou
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam2d_svq_direct_energy_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               int np_shear_direct, const double* restrict tab_shear_direct,
+                               const double* restrict w_shear_direct, const double* restrict pp_shear_direct,
+                               int np_transverse, const double* restrict tab_transverse,
+                               const double* restrict w_transverse, const double* restrict pp_transverse,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam2d_svq_scales(c, s);
+        beam2d_svq_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam2d_svq_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_direct_energy_axial, NQT = NQ_direct_energy_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_direct_energy_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            direct_energy_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_direct_energy_bending, NQT = NQ_direct_energy_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_direct_energy_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            direct_energy_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_shear_direct; ++ip) {
+            enum { NMT = NM_direct_energy_shear_direct, NQT = NQ_direct_energy_shear_direct };
+            const double* restrict T = tab_shear_direct + (long)ip * NMT * NV;
+            const double* restrict p = pp_shear_direct + ((long)el * np_shear_direct + ip) * NP_direct_energy_shear_direct;
+            const double w = w_shear_direct[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            direct_energy_shear_direct_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_transverse; ++ip) {
+            enum { NMT = NM_direct_energy_transverse, NQT = NQ_direct_energy_transverse };
+            const double* restrict T = tab_transverse + (long)ip * NMT * NV;
+            const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_direct_energy_transverse;
+            const double w = w_transverse[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam2d_svq_interpolate(NMT, T, et0, q0);
+            beam2d_svq_interpolate(NMT, T, et1, q1);
+            direct_energy_transverse_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

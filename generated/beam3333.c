@@ -578,6 +578,224 @@ static inline double svk_continuum_hess(const double* restrict q, const double* 
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   6 invariants I (quadratic in q); ops 30/659/48 (invariants / psi~ and dpsi~/dI / map) */
+static inline void svk_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+    I[3] = q[0]*q[6] + q[1]*q[7] + q[2]*q[8];
+    I[4] = q[3]*q[6] + q[4]*q[7] + q[5]*q[8];
+    I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
+}
+
+static inline double svk_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(c[1]));
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (I[1]*I[1]);
+    const double t3 = I[2] - t1*t2;
+    const double t4 = sqrt(t3);
+    const double t5 = t0*t4;
+    const double t6 = (1.0/(c[2]));
+    const double t7 = p[6]*t6;
+    const double t8 = (1.0/(t4));
+    const double t9 = I[3]*t1;
+    const double t10 = I[1]*t9;
+    const double t11 = I[4] - t10;
+    const double t12 = t11*t8;
+    const double t13 = p[3]*t5 + t12*t7;
+    const double t14 = sqrt(I[0]);
+    const double t15 = (1.0/(c[0]));
+    const double t16 = t14*t15;
+    const double t17 = (1.0/(t14));
+    const double t18 = I[1]*t0;
+    const double t19 = t17*t18;
+    const double t20 = I[3]*t17;
+    const double t21 = p[0]*t16 + p[3]*t19 + t20*t7;
+    const double t22 = (1.0/(c[2]*c[2]));
+    const double t23 = (p[6]*p[6])*t22;
+    const double t24 = (I[3]*I[3]);
+    const double t25 = (t11*t11);
+    const double t26 = (1.0/(t3));
+    const double t27 = (1.0/2.0)*I[5] - 1.0/2.0*t1*t24 - 1.0/2.0*t25*t26;
+    const double t28 = (1.0/2.0)*(t13*t13) + (1.0/2.0)*(t21*t21) + t23*t27;
+    const double t29 = p[7]*t6;
+    const double t30 = p[4]*t5 + t12*t29;
+    const double t31 = p[1]*t16 + p[4]*t19 + t20*t29;
+    const double t32 = (p[7]*p[7])*t22;
+    const double t33 = t27*t32 + (1.0/2.0)*(t30*t30) + (1.0/2.0)*(t31*t31);
+    const double t34 = p[8]*t6;
+    const double t35 = p[5]*t5 + t12*t34;
+    const double t36 = p[2]*t16 + p[5]*t19 + t20*t34;
+    const double t37 = (p[8]*p[8])*t22;
+    const double t38 = t27*t37 + (1.0/2.0)*(t35*t35) + (1.0/2.0)*(t36*t36);
+    const double t39 = t28 + t33 + t38 - 3.0/2.0;
+    const double t40 = 2*c[4];
+    const double t41 = (1.0/2.0)*c[3]*c[4]/((1 - t40)*(c[4] + 1));
+    const double t42 = t28 - 1.0/2.0;
+    const double t43 = t33 - 1.0/2.0;
+    const double t44 = t38 - 1.0/2.0;
+    const double t45 = p[6]*t22;
+    const double t46 = t27*t45;
+    const double t47 = (1.0/2.0)*t21;
+    const double t48 = (1.0/2.0)*t13;
+    const double t49 = p[7]*t46 + t30*t48 + t31*t47;
+    const double t50 = p[8]*t46 + t35*t48 + t36*t47;
+    const double t51 = p[7]*p[8]*t22;
+    const double t52 = t27*t51 + (1.0/2.0)*t30*t35 + (1.0/2.0)*t31*t36;
+    const double t53 = c[3]/(t40 + 2);
+    const double t54 = c[0]*c[1]*c[2]*p[9];
+    const double t55 = (1.0/(I[0]*sqrt(I[0])));
+    const double t56 = t18*t55;
+    const double t57 = p[3]*t56;
+    const double t58 = I[3]*t55;
+    const double t59 = t58*t7;
+    const double t60 = (1.0/(I[0]*I[0]));
+    const double t61 = t11*t26;
+    const double t62 = I[1]*I[3]*t60;
+    const double t63 = t25/(t3*t3);
+    const double t64 = t2*t60;
+    const double t65 = t24*t60 - 2*t61*t62 + t63*t64;
+    const double t66 = t0*t8;
+    const double t67 = p[3]*t66;
+    const double t68 = t7*t8;
+    const double t69 = 2*t68;
+    const double t70 = (1.0/(t3*sqrt(t3)));
+    const double t71 = t11*t70;
+    const double t72 = t7*t71;
+    const double t73 = t13*(t62*t69 + t64*t67 - t64*t72) + t21*(p[0]*t15*t17 - t57 - t59) + t23*t65;
+    const double t74 = p[4]*t56;
+    const double t75 = t29*t58;
+    const double t76 = p[4]*t66;
+    const double t77 = t29*t8;
+    const double t78 = 2*t77;
+    const double t79 = t29*t71;
+    const double t80 = t30*(t62*t78 + t64*t76 - t64*t79) + t31*(p[1]*t15*t17 - t74 - t75) + t32*t65;
+    const double t81 = p[5]*t56;
+    const double t82 = t34*t58;
+    const double t83 = p[5]*t66;
+    const double t84 = t34*t8;
+    const double t85 = 2*t84;
+    const double t86 = t34*t71;
+    const double t87 = t35*(t62*t85 + t64*t83 - t64*t86) + t36*(p[2]*t15*t17 - t81 - t82) + t37*t65;
+    const double t88 = t39*t41;
+    const double t89 = (1.0/2.0)*p[0]*t15*t17 - 1.0/2.0*t57 - 1.0/2.0*t59;
+    const double t90 = (1.0/2.0)*p[1]*t15*t17 - 1.0/2.0*t74 - 1.0/2.0*t75;
+    const double t91 = t45*t65;
+    const double t92 = (1.0/2.0)*t79;
+    const double t93 = t62*t77 + (1.0/2.0)*t64*t76 - t64*t92;
+    const double t94 = (1.0/2.0)*t72;
+    const double t95 = t62*t68 + (1.0/2.0)*t64*t67 - t64*t94;
+    const double t96 = 2*t49;
+    const double t97 = (1.0/2.0)*p[2]*t15*t17 - 1.0/2.0*t81 - 1.0/2.0*t82;
+    const double t98 = (1.0/2.0)*t86;
+    const double t99 = t62*t84 + (1.0/2.0)*t64*t83 - t64*t98;
+    const double t100 = 2*t50;
+    const double t101 = 2*t52;
+    const double t102 = t0*t17;
+    const double t103 = p[3]*t102;
+    const double t104 = 2*t21;
+    const double t105 = I[1]*t1;
+    const double t106 = 2*t105;
+    const double t107 = 2*I[3]*t1*t11*t26 - t106*t63;
+    const double t108 = 2*t9;
+    const double t109 = t103*t104 + t107*t23 + t13*(2*I[1]*p[6]*t1*t11*t6*t70 - t106*t67 - t108*t68);
+    const double t110 = p[4]*t102;
+    const double t111 = 2*t31;
+    const double t112 = t107*t32 + t110*t111 + t30*(2*I[1]*p[7]*t1*t11*t6*t70 - t106*t76 - t108*t77);
+    const double t113 = p[5]*t102;
+    const double t114 = 2*t36;
+    const double t115 = t107*t37 + t113*t114 + t35*(2*I[1]*p[8]*t1*t11*t6*t70 - t106*t83 - t108*t84);
+    const double t116 = t102*t21;
+    const double t117 = t107*t45;
+    const double t118 = I[1]*p[7]*t1*t11*t6*t70 - t105*t76 - t77*t9;
+    const double t119 = I[1]*p[6]*t1*t11*t6*t70 - t105*t67 - t68*t9;
+    const double t120 = I[1]*p[8]*t1*t11*t6*t70 - t105*t83 - t84*t9;
+    const double t121 = t13*(p[3]*t0*t8 - t72) + t23*t63;
+    const double t122 = t30*(p[4]*t0*t8 - t79) + t32*t63;
+    const double t123 = t35*(p[5]*t0*t8 - t86) + t37*t63;
+    const double t124 = t45*t63;
+    const double t125 = (1.0/2.0)*p[3]*t0*t8 - t94;
+    const double t126 = (1.0/2.0)*p[4]*t0*t8 - t92;
+    const double t127 = (1.0/2.0)*p[5]*t0*t8 - t98;
+    const double t128 = t17*t7;
+    const double t129 = t106*t61 - t108;
+    const double t130 = t104*t128 - t106*t13*t68 + t129*t23;
+    const double t131 = t17*t29;
+    const double t132 = -t106*t30*t77 + t111*t131 + t129*t32;
+    const double t133 = t17*t34;
+    const double t134 = -t106*t35*t84 + t114*t133 + t129*t37;
+    const double t135 = t17*t21;
+    const double t136 = t129*t45;
+    const double t137 = t30*t68;
+    const double t138 = t13*t8;
+    const double t139 = t138*t29;
+    const double t140 = t35*t68;
+    const double t141 = t138*t34;
+    const double t142 = t35*t77;
+    const double t143 = t30*t84;
+    const double t144 = t26*(2*I[4] - 2*t10);
+    const double t145 = t13*t69 - t144*t23;
+    const double t146 = -t144*t32 + t30*t78;
+    const double t147 = -t144*t37 + t35*t85;
+    const double t148 = t144*t45;
+    const double psi = t54*((t39*t39)*t41 + t53*((t42*t42) + (t43*t43) + (t44*t44) + 2*(t49*t49) + 2*(t50*t50) + 2*(t52*t52)));
+    gI[0] = t54*(t53*(t100*(p[8]*t91 + t13*t99 + t21*t97 + t35*t95 + t36*t89) + t101*(t30*t99 + t31*t97 + t35*t93 + t36*t90 + t51*t65) + t42*t73 + t43*t80 + t44*t87 + t96*(p[7]*t91 + t13*t93 + t21*t90 + t30*t95 + t31*t89)) + t88*(t73 + t80 + t87));
+    gI[1] = t54*(t53*(t100*(p[5]*t116 + p[8]*t117 + t103*t36 + t119*t35 + t120*t13) + t101*(t107*t51 + t110*t36 + t113*t31 + t118*t35 + t120*t30) + t109*t42 + t112*t43 + t115*t44 + t96*(p[4]*t116 + p[7]*t117 + t103*t31 + t118*t13 + t119*t30)) + t88*(t109 + t112 + t115));
+    gI[2] = t54*(t53*(t100*(p[8]*t124 + t125*t35 + t127*t13) + t101*(t126*t35 + t127*t30 + t51*t63) + t121*t42 + t122*t43 + t123*t44 + t96*(p[7]*t124 + t125*t30 + t126*t13)) + t88*(t121 + t122 + t123));
+    gI[3] = t54*(t53*(t100*(p[8]*t136 - t105*t140 - t105*t141 + t128*t36 + t135*t34) + t101*(-t105*t142 - t105*t143 + t129*t51 + t131*t36 + t133*t31) + t130*t42 + t132*t43 + t134*t44 + t96*(p[7]*t136 - t105*t137 - t105*t139 + t128*t31 + t135*t29)) + t88*(t130 + t132 + t134));
+    gI[4] = t54*(t53*(t100*(-p[8]*t148 + t140 + t141) + t101*(t142 + t143 - t144*t51) + t145*t42 + t146*t43 + t147*t44 + t96*(-p[7]*t148 + t137 + t139)) + t88*(t145 + t146 + t147));
+    gI[5] = t54*(t53*(p[7]*t45*t96 + p[8]*t100*t45 + t101*t51 + t23*t42 + t32*t43 + t37*t44) + t88*(t23 + t32 + t37));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void svk_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    const double t2 = 2*S[5];
+    g[0] = S[1]*q[3] + S[3]*q[6] + q[0]*t0;
+    g[1] = S[1]*q[4] + S[3]*q[7] + q[1]*t0;
+    g[2] = S[1]*q[5] + S[3]*q[8] + q[2]*t0;
+    g[3] = S[1]*q[0] + S[4]*q[6] + q[3]*t1;
+    g[4] = S[1]*q[1] + S[4]*q[7] + q[4]*t1;
+    g[5] = S[1]*q[2] + S[4]*q[8] + q[5]*t1;
+    g[6] = S[3]*q[0] + S[4]*q[3] + q[6]*t2;
+    g[7] = S[3]*q[1] + S[4]*q[4] + q[7]*t2;
+    g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void svk_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 6, NQT = NQ_svk_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    svk_continuum_invariants(q0, I0);
+    svk_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = svk_continuum_psi_inv(I1, p, c, S) - svk_continuum_psi_inv(I0, p, c, S);
+    (void)svk_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    svk_continuum_apply(qm, S, g);
+}
+
 void beam3333_svk_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -664,6 +882,45 @@ void beam3333_svk_eval(int n_el, const int* restrict dofs, const double* restric
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam3333_svk_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam3333_scales(c, s);
+        beam3333_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam3333_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_svk_continuum, NQT = NQ_svk_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_svk_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam3333_interpolate(NMT, T, et0, q0);
+            beam3333_interpolate(NMT, T, et1, q1);
+            svk_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -1232,6 +1489,203 @@ static inline double diagonal_continuum_hess(const double* restrict q, const dou
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   6 invariants I (quadratic in q); ops 30/624/48 (invariants / psi~ and dpsi~/dI / map) */
+static inline void diagonal_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+    I[3] = q[0]*q[6] + q[1]*q[7] + q[2]*q[8];
+    I[4] = q[3]*q[6] + q[4]*q[7] + q[5]*q[8];
+    I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
+}
+
+static inline double diagonal_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = (1.0/(c[0]));
+    const double t2 = t0*t1;
+    const double t3 = (1.0/(t0));
+    const double t4 = (1.0/(c[1]));
+    const double t5 = I[1]*t4;
+    const double t6 = t3*t5;
+    const double t7 = (1.0/(c[2]));
+    const double t8 = p[6]*t7;
+    const double t9 = I[3]*t3;
+    const double t10 = p[0]*t2 + p[3]*t6 + t8*t9;
+    const double t11 = (p[6]*p[6]);
+    const double t12 = (1.0/(c[2]*c[2]));
+    const double t13 = t11*t12;
+    const double t14 = (1.0/(I[0]));
+    const double t15 = (I[3]*I[3]);
+    const double t16 = I[3]*t14;
+    const double t17 = I[1]*t16;
+    const double t18 = I[4] - t17;
+    const double t19 = (t18*t18);
+    const double t20 = (I[1]*I[1]);
+    const double t21 = I[2] - t14*t20;
+    const double t22 = (1.0/(t21));
+    const double t23 = (1.0/2.0)*I[5] - 1.0/2.0*t14*t15 - 1.0/2.0*t19*t22;
+    const double t24 = sqrt(t21);
+    const double t25 = t24*t4;
+    const double t26 = (1.0/(t24));
+    const double t27 = t18*t26;
+    const double t28 = p[3]*t25 + t27*t8;
+    const double t29 = (1.0/2.0)*(t10*t10) + t13*t23 + (1.0/2.0)*(t28*t28) - 1.0/2.0;
+    const double t30 = p[7]*t7;
+    const double t31 = p[1]*t2 + p[4]*t6 + t30*t9;
+    const double t32 = (p[7]*p[7]);
+    const double t33 = t12*t32;
+    const double t34 = p[4]*t25 + t27*t30;
+    const double t35 = t23*t33 + (1.0/2.0)*(t31*t31) + (1.0/2.0)*(t34*t34) - 1.0/2.0;
+    const double t36 = p[8]*t7;
+    const double t37 = p[2]*t2 + p[5]*t6 + t36*t9;
+    const double t38 = (p[8]*p[8]);
+    const double t39 = t12*t38;
+    const double t40 = p[5]*t25 + t27*t36;
+    const double t41 = t23*t39 + (1.0/2.0)*(t37*t37) + (1.0/2.0)*(t40*t40) - 1.0/2.0;
+    const double t42 = (1.0/2.0)*c[3];
+    const double t43 = p[6]*t12;
+    const double t44 = p[7]*t43;
+    const double t45 = (1.0/2.0)*t10;
+    const double t46 = (1.0/2.0)*t28;
+    const double t47 = t23*t44 + t31*t45 + t34*t46;
+    const double t48 = p[8]*t43;
+    const double t49 = t23*t48 + t37*t45 + t40*t46;
+    const double t50 = p[7]*p[8];
+    const double t51 = t12*t50;
+    const double t52 = t23*t51 + (1.0/2.0)*t31*t37 + (1.0/2.0)*t34*t40;
+    const double t53 = 2*c[3]/(2*c[4] + 2);
+    const double t54 = c[0]*c[1]*c[2]*p[9];
+    const double t55 = (1.0/(I[0]*sqrt(I[0])));
+    const double t56 = t5*t55;
+    const double t57 = p[3]*t56;
+    const double t58 = I[3]*t55;
+    const double t59 = t58*t8;
+    const double t60 = (1.0/(I[0]*I[0]));
+    const double t61 = t18*t22;
+    const double t62 = I[1]*I[3]*t60;
+    const double t63 = t19/(t21*t21);
+    const double t64 = t20*t60;
+    const double t65 = t12*(t15*t60 - 2*t61*t62 + t63*t64);
+    const double t66 = t26*t4;
+    const double t67 = p[3]*t66;
+    const double t68 = t26*t8;
+    const double t69 = 2*t68;
+    const double t70 = (1.0/(t21*sqrt(t21)));
+    const double t71 = t18*t70;
+    const double t72 = t71*t8;
+    const double t73 = p[4]*t56;
+    const double t74 = t30*t58;
+    const double t75 = p[4]*t66;
+    const double t76 = t26*t30;
+    const double t77 = 2*t76;
+    const double t78 = t30*t71;
+    const double t79 = p[5]*t56;
+    const double t80 = t36*t58;
+    const double t81 = p[5]*t66;
+    const double t82 = t26*t36;
+    const double t83 = 2*t82;
+    const double t84 = t36*t71;
+    const double t85 = (1.0/2.0)*p[0]*t1*t3 - 1.0/2.0*t57 - 1.0/2.0*t59;
+    const double t86 = (1.0/2.0)*p[1]*t1*t3 - 1.0/2.0*t73 - 1.0/2.0*t74;
+    const double t87 = p[6]*t65;
+    const double t88 = (1.0/2.0)*t78;
+    const double t89 = t62*t76 + (1.0/2.0)*t64*t75 - t64*t88;
+    const double t90 = (1.0/2.0)*t72;
+    const double t91 = t62*t68 + (1.0/2.0)*t64*t67 - t64*t90;
+    const double t92 = (1.0/2.0)*p[2]*t1*t3 - 1.0/2.0*t79 - 1.0/2.0*t80;
+    const double t93 = (1.0/2.0)*t84;
+    const double t94 = t62*t82 + (1.0/2.0)*t64*t81 - t64*t93;
+    const double t95 = t3*t4;
+    const double t96 = p[3]*t95;
+    const double t97 = 2*t10;
+    const double t98 = I[1]*t14;
+    const double t99 = 2*t98;
+    const double t100 = t12*(2*I[3]*t14*t18*t22 - t63*t99);
+    const double t101 = 2*t16;
+    const double t102 = p[4]*t95;
+    const double t103 = 2*t31;
+    const double t104 = p[5]*t95;
+    const double t105 = 2*t37;
+    const double t106 = t10*t95;
+    const double t107 = p[6]*t100;
+    const double t108 = I[1]*p[7]*t14*t18*t7*t70 - t16*t76 - t75*t98;
+    const double t109 = I[1]*p[6]*t14*t18*t7*t70 - t16*t68 - t67*t98;
+    const double t110 = I[1]*p[8]*t14*t18*t7*t70 - t16*t82 - t81*t98;
+    const double t111 = (1.0/2.0)*p[3]*t26*t4 - t90;
+    const double t112 = (1.0/2.0)*p[4]*t26*t4 - t88;
+    const double t113 = (1.0/2.0)*p[5]*t26*t4 - t93;
+    const double t114 = t3*t8;
+    const double t115 = t12*(-t101 + t61*t99);
+    const double t116 = t3*t30;
+    const double t117 = t3*t36;
+    const double t118 = t10*t3;
+    const double t119 = p[6]*t115;
+    const double t120 = t34*t68;
+    const double t121 = t26*t28;
+    const double t122 = t121*t30;
+    const double t123 = t40*t68;
+    const double t124 = t121*t36;
+    const double t125 = t40*t76;
+    const double t126 = t34*t82;
+    const double t127 = t22*(2*I[4] - 2*t17);
+    const double psi = t54*(t42*((t29*t29) + (t35*t35) + (t41*t41)) + t53*((t47*t47) + (t49*t49) + (t52*t52)));
+    gI[0] = t54*(t42*(t29*(t10*(p[0]*t1*t3 - t57 - t59) + t11*t65 + t28*(t62*t69 + t64*t67 - t64*t72)) + t35*(t31*(p[1]*t1*t3 - t73 - t74) + t32*t65 + t34*(t62*t77 + t64*t75 - t64*t78)) + t41*(t37*(p[2]*t1*t3 - t79 - t80) + t38*t65 + t40*(t62*t83 + t64*t81 - t64*t84))) + t53*(t47*(p[7]*t87 + t10*t86 + t28*t89 + t31*t85 + t34*t91) + t49*(p[8]*t87 + t10*t92 + t28*t94 + t37*t85 + t40*t91) + t52*(t31*t92 + t34*t94 + t37*t86 + t40*t89 + t50*t65)));
+    gI[1] = t54*(t42*(t29*(t100*t11 + t28*(2*I[1]*p[6]*t14*t18*t7*t70 - t101*t68 - t67*t99) + t96*t97) + t35*(t100*t32 + t102*t103 + t34*(2*I[1]*p[7]*t14*t18*t7*t70 - t101*t76 - t75*t99)) + t41*(t100*t38 + t104*t105 + t40*(2*I[1]*p[8]*t14*t18*t7*t70 - t101*t82 - t81*t99))) + t53*(t47*(p[4]*t106 + p[7]*t107 + t108*t28 + t109*t34 + t31*t96) + t49*(p[5]*t106 + p[8]*t107 + t109*t40 + t110*t28 + t37*t96) + t52*(t100*t50 + t102*t37 + t104*t31 + t108*t40 + t110*t34)));
+    gI[2] = t54*(t42*(t29*(t13*t63 + t28*(p[3]*t26*t4 - t72)) + t35*(t33*t63 + t34*(p[4]*t26*t4 - t78)) + t41*(t39*t63 + t40*(p[5]*t26*t4 - t84))) + t53*(t47*(t111*t34 + t112*t28 + t44*t63) + t49*(t111*t40 + t113*t28 + t48*t63) + t52*(t112*t40 + t113*t34 + t51*t63)));
+    gI[3] = t54*(t42*(t29*(t11*t115 + t114*t97 - t28*t68*t99) + t35*(t103*t116 + t115*t32 - t34*t76*t99) + t41*(t105*t117 + t115*t38 - t40*t82*t99)) + t53*(t47*(p[7]*t119 + t114*t31 + t118*t30 - t120*t98 - t122*t98) + t49*(p[8]*t119 + t114*t37 + t118*t36 - t123*t98 - t124*t98) + t52*(t115*t50 + t116*t37 + t117*t31 - t125*t98 - t126*t98)));
+    gI[4] = t54*(t42*(t29*(-t127*t13 + t28*t69) + t35*(-t127*t33 + t34*t77) + t41*(-t127*t39 + t40*t83)) + t53*(t47*(t120 + t122 - t127*t44) + t49*(t123 + t124 - t127*t48) + t52*(t125 + t126 - t127*t51)));
+    gI[5] = t54*(t42*(t13*t29 + t33*t35 + t39*t41) + t53*(t44*t47 + t48*t49 + t51*t52));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void diagonal_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    const double t2 = 2*S[5];
+    g[0] = S[1]*q[3] + S[3]*q[6] + q[0]*t0;
+    g[1] = S[1]*q[4] + S[3]*q[7] + q[1]*t0;
+    g[2] = S[1]*q[5] + S[3]*q[8] + q[2]*t0;
+    g[3] = S[1]*q[0] + S[4]*q[6] + q[3]*t1;
+    g[4] = S[1]*q[1] + S[4]*q[7] + q[4]*t1;
+    g[5] = S[1]*q[2] + S[4]*q[8] + q[5]*t1;
+    g[6] = S[3]*q[0] + S[4]*q[3] + q[6]*t2;
+    g[7] = S[3]*q[1] + S[4]*q[4] + q[7]*t2;
+    g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void diagonal_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 6, NQT = NQ_diagonal_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    diagonal_continuum_invariants(q0, I0);
+    diagonal_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = diagonal_continuum_psi_inv(I1, p, c, S) - diagonal_continuum_psi_inv(I0, p, c, S);
+    (void)diagonal_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    diagonal_continuum_apply(qm, S, g);
+}
+
 void beam3333_diagonal_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -1318,6 +1772,45 @@ void beam3333_diagonal_eval(int n_el, const int* restrict dofs, const double* re
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam3333_diagonal_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam3333_scales(c, s);
+        beam3333_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam3333_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_diagonal_continuum, NQT = NQ_diagonal_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_diagonal_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam3333_interpolate(NMT, T, et0, q0);
+            beam3333_interpolate(NMT, T, et1, q1);
+            diagonal_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -1883,6 +2376,209 @@ static inline double timoshenko_continuum_hess(const double* restrict q, const d
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   6 invariants I (quadratic in q); ops 30/636/48 (invariants / psi~ and dpsi~/dI / map) */
+static inline void timoshenko_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+    I[3] = q[0]*q[6] + q[1]*q[7] + q[2]*q[8];
+    I[4] = q[3]*q[6] + q[4]*q[7] + q[5]*q[8];
+    I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
+}
+
+static inline double timoshenko_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = p[7]*p[8];
+    const double t1 = (1.0/(c[2]*c[2]));
+    const double t2 = (1.0/(I[0]));
+    const double t3 = (I[3]*I[3]);
+    const double t4 = I[3]*t2;
+    const double t5 = I[1]*t4;
+    const double t6 = I[4] - t5;
+    const double t7 = (t6*t6);
+    const double t8 = (I[1]*I[1]);
+    const double t9 = I[2] - t2*t8;
+    const double t10 = (1.0/(t9));
+    const double t11 = (1.0/2.0)*I[5] - 1.0/2.0*t10*t7 - 1.0/2.0*t2*t3;
+    const double t12 = t1*t11;
+    const double t13 = sqrt(I[0]);
+    const double t14 = (1.0/(c[0]));
+    const double t15 = t13*t14;
+    const double t16 = (1.0/(t13));
+    const double t17 = (1.0/(c[1]));
+    const double t18 = I[1]*t17;
+    const double t19 = t16*t18;
+    const double t20 = I[3]*t16;
+    const double t21 = (1.0/(c[2]));
+    const double t22 = p[8]*t21;
+    const double t23 = p[2]*t15 + p[5]*t19 + t20*t22;
+    const double t24 = p[7]*t21;
+    const double t25 = p[1]*t15 + p[4]*t19 + t20*t24;
+    const double t26 = (1.0/2.0)*t25;
+    const double t27 = sqrt(t9);
+    const double t28 = t17*t27;
+    const double t29 = (1.0/(t27));
+    const double t30 = t29*t6;
+    const double t31 = p[5]*t28 + t22*t30;
+    const double t32 = p[4]*t28 + t24*t30;
+    const double t33 = (1.0/2.0)*t32;
+    const double t34 = t0*t12 + t23*t26 + t31*t33;
+    const double t35 = 2*c[3]/(2*c[4] + 2);
+    const double t36 = p[6]*t21;
+    const double t37 = p[0]*t15 + p[3]*t19 + t20*t36;
+    const double t38 = (p[6]*p[6]);
+    const double t39 = t1*t38;
+    const double t40 = p[3]*t28 + t30*t36;
+    const double t41 = t11*t39 + (1.0/2.0)*(t37*t37) + (1.0/2.0)*(t40*t40) - 1.0/2.0;
+    const double t42 = (p[7]*p[7]);
+    const double t43 = t1*t42;
+    const double t44 = t11*t43 + (1.0/2.0)*(t25*t25) + (1.0/2.0)*(t32*t32) - 1.0/2.0;
+    const double t45 = (p[8]*p[8]);
+    const double t46 = t1*t45;
+    const double t47 = t11*t46 + (1.0/2.0)*(t23*t23) + (1.0/2.0)*(t31*t31) - 1.0/2.0;
+    const double t48 = (1.0/2.0)*c[3];
+    const double t49 = p[6]*t12;
+    const double t50 = p[7]*t49 + t26*t37 + t33*t40;
+    const double t51 = p[8]*t49 + (1.0/2.0)*t23*t37 + (1.0/2.0)*t31*t40;
+    const double t52 = c[0]*c[1]*c[2]*p[9];
+    const double t53 = (1.0/(I[0]*sqrt(I[0])));
+    const double t54 = t18*t53;
+    const double t55 = p[4]*t54;
+    const double t56 = I[3]*t53;
+    const double t57 = t24*t56;
+    const double t58 = (1.0/2.0)*p[1]*t14*t16 - 1.0/2.0*t55 - 1.0/2.0*t57;
+    const double t59 = p[5]*t54;
+    const double t60 = t22*t56;
+    const double t61 = (1.0/2.0)*p[2]*t14*t16 - 1.0/2.0*t59 - 1.0/2.0*t60;
+    const double t62 = (1.0/(I[0]*I[0]));
+    const double t63 = t10*t6;
+    const double t64 = I[1]*I[3]*t62;
+    const double t65 = t7/(t9*t9);
+    const double t66 = t62*t8;
+    const double t67 = t1*(t3*t62 - 2*t63*t64 + t65*t66);
+    const double t68 = t22*t29;
+    const double t69 = t17*t29;
+    const double t70 = p[5]*t69;
+    const double t71 = (1.0/(t9*sqrt(t9)));
+    const double t72 = t6*t71;
+    const double t73 = t22*t72;
+    const double t74 = (1.0/2.0)*t73;
+    const double t75 = t64*t68 + (1.0/2.0)*t66*t70 - t66*t74;
+    const double t76 = t24*t29;
+    const double t77 = p[4]*t69;
+    const double t78 = t24*t72;
+    const double t79 = (1.0/2.0)*t78;
+    const double t80 = t64*t76 + (1.0/2.0)*t66*t77 - t66*t79;
+    const double t81 = t34*t35;
+    const double t82 = p[3]*t54;
+    const double t83 = t36*t56;
+    const double t84 = p[3]*t69;
+    const double t85 = t29*t36;
+    const double t86 = 2*t85;
+    const double t87 = t36*t72;
+    const double t88 = 2*t76;
+    const double t89 = 2*t68;
+    const double t90 = (1.0/2.0)*p[0]*t14*t16 - 1.0/2.0*t82 - 1.0/2.0*t83;
+    const double t91 = p[6]*t67;
+    const double t92 = (1.0/2.0)*t87;
+    const double t93 = t64*t85 + (1.0/2.0)*t66*t84 - t66*t92;
+    const double t94 = c[8]*t50;
+    const double t95 = c[9]*t51;
+    const double t96 = t16*t17;
+    const double t97 = p[4]*t96;
+    const double t98 = p[5]*t96;
+    const double t99 = I[1]*t2;
+    const double t100 = 2*t99;
+    const double t101 = t1*(2*I[3]*t10*t2*t6 - t100*t65);
+    const double t102 = I[1]*p[8]*t2*t21*t6*t71 - t4*t68 - t70*t99;
+    const double t103 = I[1]*p[7]*t2*t21*t6*t71 - t4*t76 - t77*t99;
+    const double t104 = p[3]*t96;
+    const double t105 = 2*t37;
+    const double t106 = 2*t4;
+    const double t107 = 2*t25;
+    const double t108 = 2*t23;
+    const double t109 = t37*t96;
+    const double t110 = p[6]*t101;
+    const double t111 = I[1]*p[6]*t2*t21*t6*t71 - t4*t85 - t84*t99;
+    const double t112 = t1*t65;
+    const double t113 = (1.0/2.0)*p[4]*t17*t29 - t79;
+    const double t114 = (1.0/2.0)*p[5]*t17*t29 - t74;
+    const double t115 = p[6]*t112;
+    const double t116 = (1.0/2.0)*p[3]*t17*t29 - t92;
+    const double t117 = t16*t24;
+    const double t118 = t16*t22;
+    const double t119 = t1*(t100*t63 - t106);
+    const double t120 = t31*t76;
+    const double t121 = t32*t68;
+    const double t122 = t16*t36;
+    const double t123 = t16*t37;
+    const double t124 = p[6]*t119;
+    const double t125 = t32*t85;
+    const double t126 = t29*t40;
+    const double t127 = t126*t24;
+    const double t128 = t31*t85;
+    const double t129 = t126*t22;
+    const double t130 = t10*(2*I[4] - 2*t5);
+    const double t131 = t1*t130;
+    const double t132 = p[6]*t131;
+    const double t133 = p[6]*t1;
+    const double psi = t52*((t34*t34)*t35 + t35*(c[8]*(t50*t50) + c[9]*(t51*t51)) + t48*((t41*t41) + (t44*t44) + (t47*t47)));
+    gI[0] = t52*(t35*(t94*(p[7]*t91 + t25*t90 + t32*t93 + t37*t58 + t40*t80) + t95*(p[8]*t91 + t23*t90 + t31*t93 + t37*t61 + t40*t75)) + t48*(t41*(t37*(p[0]*t14*t16 - t82 - t83) + t38*t67 + t40*(t64*t86 + t66*t84 - t66*t87)) + t44*(t25*(p[1]*t14*t16 - t55 - t57) + t32*(t64*t88 + t66*t77 - t66*t78) + t42*t67) + t47*(t23*(p[2]*t14*t16 - t59 - t60) + t31*(t64*t89 + t66*t70 - t66*t73) + t45*t67)) + t81*(t0*t67 + t23*t58 + t25*t61 + t31*t80 + t32*t75));
+    gI[1] = t52*(t35*(t94*(p[4]*t109 + p[7]*t110 + t103*t40 + t104*t25 + t111*t32) + t95*(p[5]*t109 + p[8]*t110 + t102*t40 + t104*t23 + t111*t31)) + t48*(t41*(t101*t38 + t104*t105 + t40*(2*I[1]*p[6]*t2*t21*t6*t71 - t100*t84 - t106*t85)) + t44*(t101*t42 + t107*t97 + t32*(2*I[1]*p[7]*t2*t21*t6*t71 - t100*t77 - t106*t76)) + t47*(t101*t45 + t108*t98 + t31*(2*I[1]*p[8]*t2*t21*t6*t71 - t100*t70 - t106*t68))) + t81*(t0*t101 + t102*t32 + t103*t31 + t23*t97 + t25*t98));
+    gI[2] = t52*(t35*(t94*(p[7]*t115 + t113*t40 + t116*t32) + t95*(p[8]*t115 + t114*t40 + t116*t31)) + t48*(t41*(t39*t65 + t40*(p[3]*t17*t29 - t87)) + t44*(t32*(p[4]*t17*t29 - t78) + t43*t65) + t47*(t31*(p[5]*t17*t29 - t73) + t46*t65)) + t81*(t0*t112 + t113*t31 + t114*t32));
+    gI[3] = t52*(t35*(t94*(p[7]*t124 + t122*t25 + t123*t24 - t125*t99 - t127*t99) + t95*(p[8]*t124 + t122*t23 + t123*t22 - t128*t99 - t129*t99)) + t48*(t41*(-t100*t40*t85 + t105*t122 + t119*t38) + t44*(-t100*t32*t76 + t107*t117 + t119*t42) + t47*(-t100*t31*t68 + t108*t118 + t119*t45)) + t81*(t0*t119 + t117*t23 + t118*t25 - t120*t99 - t121*t99));
+    gI[4] = t52*(t35*(t94*(-p[7]*t132 + t125 + t127) + t95*(-p[8]*t132 + t128 + t129)) + t48*(t41*(-t130*t39 + t40*t86) + t44*(-t130*t43 + t32*t88) + t47*(-t130*t46 + t31*t89)) + t81*(-t0*t131 + t120 + t121));
+    gI[5] = t52*(t0*t1*t81 + t35*(p[7]*t133*t94 + p[8]*t133*t95) + t48*(t39*t41 + t43*t44 + t46*t47));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void timoshenko_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    const double t2 = 2*S[5];
+    g[0] = S[1]*q[3] + S[3]*q[6] + q[0]*t0;
+    g[1] = S[1]*q[4] + S[3]*q[7] + q[1]*t0;
+    g[2] = S[1]*q[5] + S[3]*q[8] + q[2]*t0;
+    g[3] = S[1]*q[0] + S[4]*q[6] + q[3]*t1;
+    g[4] = S[1]*q[1] + S[4]*q[7] + q[4]*t1;
+    g[5] = S[1]*q[2] + S[4]*q[8] + q[5]*t1;
+    g[6] = S[3]*q[0] + S[4]*q[3] + q[6]*t2;
+    g[7] = S[3]*q[1] + S[4]*q[4] + q[7]*t2;
+    g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void timoshenko_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 6, NQT = NQ_timoshenko_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    timoshenko_continuum_invariants(q0, I0);
+    timoshenko_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = timoshenko_continuum_psi_inv(I1, p, c, S) - timoshenko_continuum_psi_inv(I0, p, c, S);
+    (void)timoshenko_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    timoshenko_continuum_apply(qm, S, g);
+}
+
 /* term section: Psi_0(E) det J0 on the centre line (law timoshenko); quantities [[1, 0, 0], [0, 1, 0], [0, 0, 1]]; 9 q, 10 p */
 #define NM_timoshenko_section 3
 #define NQ_timoshenko_section 9
@@ -2132,6 +2828,164 @@ static inline double timoshenko_section_hess(const double* restrict q, const dou
     return psi;
 }
 
+/* energy-momentum discrete gradient of term section (symbolic/discrete_gradient.py): its density psi~ in the
+   6 invariants I (quadratic in q); ops 30/334/48 (invariants / psi~ and dpsi~/dI / map) */
+static inline void timoshenko_section_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+    I[3] = q[0]*q[6] + q[1]*q[7] + q[2]*q[8];
+    I[4] = q[3]*q[6] + q[4]*q[7] + q[5]*q[8];
+    I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
+}
+
+static inline double timoshenko_section_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = c[7] - c[8];
+    const double t1 = p[6]/(c[2]*c[2]);
+    const double t2 = p[7]*t1;
+    const double t3 = (1.0/(I[0]));
+    const double t4 = (I[3]*I[3]);
+    const double t5 = I[3]*t3;
+    const double t6 = I[1]*t5;
+    const double t7 = I[4] - t6;
+    const double t8 = (t7*t7);
+    const double t9 = (I[1]*I[1]);
+    const double t10 = I[2] - t3*t9;
+    const double t11 = (1.0/(t10));
+    const double t12 = (1.0/2.0)*I[5] - 1.0/2.0*t11*t8 - 1.0/2.0*t3*t4;
+    const double t13 = sqrt(I[0]);
+    const double t14 = (1.0/(c[0]));
+    const double t15 = t13*t14;
+    const double t16 = (1.0/(c[1]));
+    const double t17 = (1.0/(t13));
+    const double t18 = t16*t17;
+    const double t19 = I[1]*t18;
+    const double t20 = (1.0/(c[2]));
+    const double t21 = p[7]*t20;
+    const double t22 = I[3]*t17;
+    const double t23 = p[1]*t15 + p[4]*t19 + t21*t22;
+    const double t24 = p[6]*t20;
+    const double t25 = p[0]*t15 + p[3]*t19 + t22*t24;
+    const double t26 = (1.0/2.0)*t25;
+    const double t27 = sqrt(t10);
+    const double t28 = t16*t27;
+    const double t29 = (1.0/(t27));
+    const double t30 = t29*t7;
+    const double t31 = p[4]*t28 + t21*t30;
+    const double t32 = p[3]*t28 + t24*t30;
+    const double t33 = (1.0/2.0)*t32;
+    const double t34 = t12*t2 + t23*t26 + t31*t33;
+    const double t35 = c[7] - c[9];
+    const double t36 = p[8]*t1;
+    const double t37 = p[8]*t20;
+    const double t38 = p[2]*t15 + p[5]*t19 + t22*t37;
+    const double t39 = p[5]*t28 + t30*t37;
+    const double t40 = t12*t36 + t26*t38 + t33*t39;
+    const double t41 = 2*c[0]*c[1]*c[2]*c[3]*p[9]/(2*c[4] + 2);
+    const double t42 = (1.0/(I[0]*sqrt(I[0])));
+    const double t43 = (1.0/2.0)*t16;
+    const double t44 = t42*t43;
+    const double t45 = I[1]*t44;
+    const double t46 = I[3]*t42;
+    const double t47 = (1.0/2.0)*t46;
+    const double t48 = (1.0/2.0)*p[0]*t14*t17 - p[3]*t45 - t24*t47;
+    const double t49 = I[1]*p[4];
+    const double t50 = (1.0/2.0)*t21;
+    const double t51 = (1.0/(I[0]*I[0]));
+    const double t52 = 2*I[1];
+    const double t53 = t11*t7;
+    const double t54 = I[3]*t51;
+    const double t55 = t8/(t10*t10);
+    const double t56 = t51*t9;
+    const double t57 = t1*(t4*t51 - t52*t53*t54 + t55*t56);
+    const double t58 = t29*t54;
+    const double t59 = t29*t43;
+    const double t60 = (1.0/(t10*sqrt(t10)));
+    const double t61 = t60*t7;
+    const double t62 = t50*t61;
+    const double t63 = t24*t29;
+    const double t64 = (1.0/2.0)*t61;
+    const double t65 = t24*t64;
+    const double t66 = I[1]*t54*t63 + p[3]*t56*t59 - t56*t65;
+    const double t67 = t0*t34;
+    const double t68 = t37*t64;
+    const double t69 = t35*t40;
+    const double t70 = p[3]*t18;
+    const double t71 = t18*t25;
+    const double t72 = t3*t52;
+    const double t73 = t1*(2*I[3]*t11*t3*t7 - t55*t72);
+    const double t74 = t16*t29*t3;
+    const double t75 = t29*t5;
+    const double t76 = I[1]*t74;
+    const double t77 = I[1]*p[6]*t20*t3*t60*t7 - p[3]*t76 - t5*t63;
+    const double t78 = (1.0/2.0)*p[3]*t16*t29 - t65;
+    const double t79 = t17*t24;
+    const double t80 = t17*t25;
+    const double t81 = t1*(-2*t5 + t53*t72);
+    const double t82 = t31*t63;
+    const double t83 = I[1]*t3;
+    const double t84 = t29*t32;
+    const double t85 = t21*t84;
+    const double t86 = t39*t63;
+    const double t87 = t37*t84;
+    const double t88 = t11*(2*I[4] - 2*t6);
+    const double psi = t41*(t0*(t34*t34) + t35*(t40*t40));
+    gI[0] = t41*(t67*(p[7]*t57 + t23*t48 + t25*((1.0/2.0)*p[1]*t14*t17 - t44*t49 - t46*t50) + t31*t66 + t32*(I[1]*t21*t58 + p[4]*t56*t59 - t56*t62)) + t69*(p[8]*t57 + t25*((1.0/2.0)*p[2]*t14*t17 - p[5]*t45 - t37*t47) + t32*(I[1]*t37*t58 + p[5]*t56*t59 - t56*t68) + t38*t48 + t39*t66));
+    gI[1] = t41*(t67*(p[4]*t71 + p[7]*t73 + t23*t70 + t31*t77 + t32*(I[1]*p[7]*t20*t3*t60*t7 - t21*t75 - t49*t74)) + t69*(p[5]*t71 + p[8]*t73 + t32*(I[1]*p[8]*t20*t3*t60*t7 - p[5]*t76 - t37*t75) + t38*t70 + t39*t77));
+    gI[2] = t41*(t67*(t2*t55 + t31*t78 + t32*((1.0/2.0)*p[4]*t16*t29 - t62)) + t69*(t32*((1.0/2.0)*p[5]*t16*t29 - t68) + t36*t55 + t39*t78));
+    gI[3] = t41*(t67*(p[7]*t81 + t21*t80 + t23*t79 - t82*t83 - t83*t85) + t69*(p[8]*t81 + t37*t80 + t38*t79 - t83*t86 - t83*t87));
+    gI[4] = t41*(t67*(-t2*t88 + t82 + t85) + t69*(-t36*t88 + t86 + t87));
+    gI[5] = t41*(t2*t67 + t36*t69);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void timoshenko_section_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    const double t2 = 2*S[5];
+    g[0] = S[1]*q[3] + S[3]*q[6] + q[0]*t0;
+    g[1] = S[1]*q[4] + S[3]*q[7] + q[1]*t0;
+    g[2] = S[1]*q[5] + S[3]*q[8] + q[2]*t0;
+    g[3] = S[1]*q[0] + S[4]*q[6] + q[3]*t1;
+    g[4] = S[1]*q[1] + S[4]*q[7] + q[4]*t1;
+    g[5] = S[1]*q[2] + S[4]*q[8] + q[5]*t1;
+    g[6] = S[3]*q[0] + S[4]*q[3] + q[6]*t2;
+    g[7] = S[3]*q[1] + S[4]*q[4] + q[7]*t2;
+    g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void timoshenko_section_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 6, NQT = NQ_timoshenko_section };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    timoshenko_section_invariants(q0, I0);
+    timoshenko_section_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = timoshenko_section_psi_inv(I1, p, c, S) - timoshenko_section_psi_inv(I0, p, c, S);
+    (void)timoshenko_section_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    timoshenko_section_apply(qm, S, g);
+}
+
 void beam3333_timoshenko_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -2262,6 +3116,62 @@ void beam3333_timoshenko_eval(int n_el, const int* restrict dofs, const double* 
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void beam3333_timoshenko_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               int np_section, const double* restrict tab_section,
+                               const double* restrict w_section, const double* restrict pp_section,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        beam3333_scales(c, s);
+        beam3333_gather(dofs + (long)el * NDOF, e0, s, et0);
+        beam3333_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_timoshenko_continuum, NQT = NQ_timoshenko_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_timoshenko_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam3333_interpolate(NMT, T, et0, q0);
+            beam3333_interpolate(NMT, T, et1, q1);
+            timoshenko_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_section; ++ip) {
+            enum { NMT = NM_timoshenko_section, NQT = NQ_timoshenko_section };
+            const double* restrict T = tab_section + (long)ip * NMT * NV;
+            const double* restrict p = pp_section + ((long)el * np_section + ip) * NP_timoshenko_section;
+            const double w = w_section[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            beam3333_interpolate(NMT, T, et0, q0);
+            beam3333_interpolate(NMT, T, et1, q1);
+            timoshenko_section_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

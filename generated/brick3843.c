@@ -1679,6 +1679,224 @@ static inline double svk_full_continuum_hess(const double* restrict q, const dou
     return psi;
 }
 
+/* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
+   6 invariants I (quadratic in q); ops 30/659/48 (invariants / psi~ and dpsi~/dI / map) */
+static inline void svk_full_continuum_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+    I[3] = q[0]*q[6] + q[1]*q[7] + q[2]*q[8];
+    I[4] = q[3]*q[6] + q[4]*q[7] + q[5]*q[8];
+    I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
+}
+
+static inline double svk_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(c[1]));
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (I[1]*I[1]);
+    const double t3 = I[2] - t1*t2;
+    const double t4 = sqrt(t3);
+    const double t5 = t0*t4;
+    const double t6 = (1.0/(c[2]));
+    const double t7 = p[6]*t6;
+    const double t8 = (1.0/(t4));
+    const double t9 = I[3]*t1;
+    const double t10 = I[1]*t9;
+    const double t11 = I[4] - t10;
+    const double t12 = t11*t8;
+    const double t13 = p[3]*t5 + t12*t7;
+    const double t14 = sqrt(I[0]);
+    const double t15 = (1.0/(c[0]));
+    const double t16 = t14*t15;
+    const double t17 = (1.0/(t14));
+    const double t18 = I[1]*t0;
+    const double t19 = t17*t18;
+    const double t20 = I[3]*t17;
+    const double t21 = p[0]*t16 + p[3]*t19 + t20*t7;
+    const double t22 = (1.0/(c[2]*c[2]));
+    const double t23 = (p[6]*p[6])*t22;
+    const double t24 = (I[3]*I[3]);
+    const double t25 = (t11*t11);
+    const double t26 = (1.0/(t3));
+    const double t27 = (1.0/2.0)*I[5] - 1.0/2.0*t1*t24 - 1.0/2.0*t25*t26;
+    const double t28 = (1.0/2.0)*(t13*t13) + (1.0/2.0)*(t21*t21) + t23*t27;
+    const double t29 = p[7]*t6;
+    const double t30 = p[4]*t5 + t12*t29;
+    const double t31 = p[1]*t16 + p[4]*t19 + t20*t29;
+    const double t32 = (p[7]*p[7])*t22;
+    const double t33 = t27*t32 + (1.0/2.0)*(t30*t30) + (1.0/2.0)*(t31*t31);
+    const double t34 = p[8]*t6;
+    const double t35 = p[5]*t5 + t12*t34;
+    const double t36 = p[2]*t16 + p[5]*t19 + t20*t34;
+    const double t37 = (p[8]*p[8])*t22;
+    const double t38 = t27*t37 + (1.0/2.0)*(t35*t35) + (1.0/2.0)*(t36*t36);
+    const double t39 = t28 + t33 + t38 - 3.0/2.0;
+    const double t40 = 2*c[4];
+    const double t41 = (1.0/2.0)*c[3]*c[4]/((1 - t40)*(c[4] + 1));
+    const double t42 = t28 - 1.0/2.0;
+    const double t43 = t33 - 1.0/2.0;
+    const double t44 = t38 - 1.0/2.0;
+    const double t45 = p[6]*t22;
+    const double t46 = t27*t45;
+    const double t47 = (1.0/2.0)*t21;
+    const double t48 = (1.0/2.0)*t13;
+    const double t49 = p[7]*t46 + t30*t48 + t31*t47;
+    const double t50 = p[8]*t46 + t35*t48 + t36*t47;
+    const double t51 = p[7]*p[8]*t22;
+    const double t52 = t27*t51 + (1.0/2.0)*t30*t35 + (1.0/2.0)*t31*t36;
+    const double t53 = c[3]/(t40 + 2);
+    const double t54 = c[0]*c[1]*c[2]*p[9];
+    const double t55 = (1.0/(I[0]*sqrt(I[0])));
+    const double t56 = t18*t55;
+    const double t57 = p[3]*t56;
+    const double t58 = I[3]*t55;
+    const double t59 = t58*t7;
+    const double t60 = (1.0/(I[0]*I[0]));
+    const double t61 = t11*t26;
+    const double t62 = I[1]*I[3]*t60;
+    const double t63 = t25/(t3*t3);
+    const double t64 = t2*t60;
+    const double t65 = t24*t60 - 2*t61*t62 + t63*t64;
+    const double t66 = t0*t8;
+    const double t67 = p[3]*t66;
+    const double t68 = t7*t8;
+    const double t69 = 2*t68;
+    const double t70 = (1.0/(t3*sqrt(t3)));
+    const double t71 = t11*t70;
+    const double t72 = t7*t71;
+    const double t73 = t13*(t62*t69 + t64*t67 - t64*t72) + t21*(p[0]*t15*t17 - t57 - t59) + t23*t65;
+    const double t74 = p[4]*t56;
+    const double t75 = t29*t58;
+    const double t76 = p[4]*t66;
+    const double t77 = t29*t8;
+    const double t78 = 2*t77;
+    const double t79 = t29*t71;
+    const double t80 = t30*(t62*t78 + t64*t76 - t64*t79) + t31*(p[1]*t15*t17 - t74 - t75) + t32*t65;
+    const double t81 = p[5]*t56;
+    const double t82 = t34*t58;
+    const double t83 = p[5]*t66;
+    const double t84 = t34*t8;
+    const double t85 = 2*t84;
+    const double t86 = t34*t71;
+    const double t87 = t35*(t62*t85 + t64*t83 - t64*t86) + t36*(p[2]*t15*t17 - t81 - t82) + t37*t65;
+    const double t88 = t39*t41;
+    const double t89 = (1.0/2.0)*p[0]*t15*t17 - 1.0/2.0*t57 - 1.0/2.0*t59;
+    const double t90 = (1.0/2.0)*p[1]*t15*t17 - 1.0/2.0*t74 - 1.0/2.0*t75;
+    const double t91 = t45*t65;
+    const double t92 = (1.0/2.0)*t79;
+    const double t93 = t62*t77 + (1.0/2.0)*t64*t76 - t64*t92;
+    const double t94 = (1.0/2.0)*t72;
+    const double t95 = t62*t68 + (1.0/2.0)*t64*t67 - t64*t94;
+    const double t96 = 2*t49;
+    const double t97 = (1.0/2.0)*p[2]*t15*t17 - 1.0/2.0*t81 - 1.0/2.0*t82;
+    const double t98 = (1.0/2.0)*t86;
+    const double t99 = t62*t84 + (1.0/2.0)*t64*t83 - t64*t98;
+    const double t100 = 2*t50;
+    const double t101 = 2*t52;
+    const double t102 = t0*t17;
+    const double t103 = p[3]*t102;
+    const double t104 = 2*t21;
+    const double t105 = I[1]*t1;
+    const double t106 = 2*t105;
+    const double t107 = 2*I[3]*t1*t11*t26 - t106*t63;
+    const double t108 = 2*t9;
+    const double t109 = t103*t104 + t107*t23 + t13*(2*I[1]*p[6]*t1*t11*t6*t70 - t106*t67 - t108*t68);
+    const double t110 = p[4]*t102;
+    const double t111 = 2*t31;
+    const double t112 = t107*t32 + t110*t111 + t30*(2*I[1]*p[7]*t1*t11*t6*t70 - t106*t76 - t108*t77);
+    const double t113 = p[5]*t102;
+    const double t114 = 2*t36;
+    const double t115 = t107*t37 + t113*t114 + t35*(2*I[1]*p[8]*t1*t11*t6*t70 - t106*t83 - t108*t84);
+    const double t116 = t102*t21;
+    const double t117 = t107*t45;
+    const double t118 = I[1]*p[7]*t1*t11*t6*t70 - t105*t76 - t77*t9;
+    const double t119 = I[1]*p[6]*t1*t11*t6*t70 - t105*t67 - t68*t9;
+    const double t120 = I[1]*p[8]*t1*t11*t6*t70 - t105*t83 - t84*t9;
+    const double t121 = t13*(p[3]*t0*t8 - t72) + t23*t63;
+    const double t122 = t30*(p[4]*t0*t8 - t79) + t32*t63;
+    const double t123 = t35*(p[5]*t0*t8 - t86) + t37*t63;
+    const double t124 = t45*t63;
+    const double t125 = (1.0/2.0)*p[3]*t0*t8 - t94;
+    const double t126 = (1.0/2.0)*p[4]*t0*t8 - t92;
+    const double t127 = (1.0/2.0)*p[5]*t0*t8 - t98;
+    const double t128 = t17*t7;
+    const double t129 = t106*t61 - t108;
+    const double t130 = t104*t128 - t106*t13*t68 + t129*t23;
+    const double t131 = t17*t29;
+    const double t132 = -t106*t30*t77 + t111*t131 + t129*t32;
+    const double t133 = t17*t34;
+    const double t134 = -t106*t35*t84 + t114*t133 + t129*t37;
+    const double t135 = t17*t21;
+    const double t136 = t129*t45;
+    const double t137 = t30*t68;
+    const double t138 = t13*t8;
+    const double t139 = t138*t29;
+    const double t140 = t35*t68;
+    const double t141 = t138*t34;
+    const double t142 = t35*t77;
+    const double t143 = t30*t84;
+    const double t144 = t26*(2*I[4] - 2*t10);
+    const double t145 = t13*t69 - t144*t23;
+    const double t146 = -t144*t32 + t30*t78;
+    const double t147 = -t144*t37 + t35*t85;
+    const double t148 = t144*t45;
+    const double psi = t54*((t39*t39)*t41 + t53*((t42*t42) + (t43*t43) + (t44*t44) + 2*(t49*t49) + 2*(t50*t50) + 2*(t52*t52)));
+    gI[0] = t54*(t53*(t100*(p[8]*t91 + t13*t99 + t21*t97 + t35*t95 + t36*t89) + t101*(t30*t99 + t31*t97 + t35*t93 + t36*t90 + t51*t65) + t42*t73 + t43*t80 + t44*t87 + t96*(p[7]*t91 + t13*t93 + t21*t90 + t30*t95 + t31*t89)) + t88*(t73 + t80 + t87));
+    gI[1] = t54*(t53*(t100*(p[5]*t116 + p[8]*t117 + t103*t36 + t119*t35 + t120*t13) + t101*(t107*t51 + t110*t36 + t113*t31 + t118*t35 + t120*t30) + t109*t42 + t112*t43 + t115*t44 + t96*(p[4]*t116 + p[7]*t117 + t103*t31 + t118*t13 + t119*t30)) + t88*(t109 + t112 + t115));
+    gI[2] = t54*(t53*(t100*(p[8]*t124 + t125*t35 + t127*t13) + t101*(t126*t35 + t127*t30 + t51*t63) + t121*t42 + t122*t43 + t123*t44 + t96*(p[7]*t124 + t125*t30 + t126*t13)) + t88*(t121 + t122 + t123));
+    gI[3] = t54*(t53*(t100*(p[8]*t136 - t105*t140 - t105*t141 + t128*t36 + t135*t34) + t101*(-t105*t142 - t105*t143 + t129*t51 + t131*t36 + t133*t31) + t130*t42 + t132*t43 + t134*t44 + t96*(p[7]*t136 - t105*t137 - t105*t139 + t128*t31 + t135*t29)) + t88*(t130 + t132 + t134));
+    gI[4] = t54*(t53*(t100*(-p[8]*t148 + t140 + t141) + t101*(t142 + t143 - t144*t51) + t145*t42 + t146*t43 + t147*t44 + t96*(-p[7]*t148 + t137 + t139)) + t88*(t145 + t146 + t147));
+    gI[5] = t54*(t53*(p[7]*t45*t96 + p[8]*t100*t45 + t101*t51 + t23*t42 + t32*t43 + t37*t44) + t88*(t23 + t32 + t37));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void svk_full_continuum_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    const double t2 = 2*S[5];
+    g[0] = S[1]*q[3] + S[3]*q[6] + q[0]*t0;
+    g[1] = S[1]*q[4] + S[3]*q[7] + q[1]*t0;
+    g[2] = S[1]*q[5] + S[3]*q[8] + q[2]*t0;
+    g[3] = S[1]*q[0] + S[4]*q[6] + q[3]*t1;
+    g[4] = S[1]*q[1] + S[4]*q[7] + q[4]*t1;
+    g[5] = S[1]*q[2] + S[4]*q[8] + q[5]*t1;
+    g[6] = S[3]*q[0] + S[4]*q[3] + q[6]*t2;
+    g[7] = S[3]*q[1] + S[4]*q[4] + q[7]*t2;
+    g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 6, NQT = NQ_svk_full_continuum };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    svk_full_continuum_invariants(q0, I0);
+    svk_full_continuum_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = svk_full_continuum_psi_inv(I1, p, c, S) - svk_full_continuum_psi_inv(I0, p, c, S);
+    (void)svk_full_continuum_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    svk_full_continuum_apply(qm, S, g);
+}
+
 void brick3843_svk_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_continuum, const double* restrict tab_continuum,
@@ -1765,6 +1983,45 @@ void brick3843_svk_full_eval(int n_el, const int* restrict dofs, const double* r
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void brick3843_svk_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_continuum, const double* restrict tab_continuum,
+                               const double* restrict w_continuum, const double* restrict pp_continuum,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        brick3843_scales(c, s);
+        brick3843_gather(dofs + (long)el * NDOF, e0, s, et0);
+        brick3843_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_continuum; ++ip) {
+            enum { NMT = NM_svk_full_continuum, NQT = NQ_svk_full_continuum };
+            const double* restrict T = tab_continuum + (long)ip * NMT * NV;
+            const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_svk_full_continuum;
+            const double w = w_continuum[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            brick3843_interpolate(NMT, T, et0, q0);
+            brick3843_interpolate(NMT, T, et1, q1);
+            svk_full_continuum_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

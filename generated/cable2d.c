@@ -161,6 +161,59 @@ static inline double biot_material_axial_hess(const double* restrict q, const do
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 3/12/3 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_material_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+}
+
+static inline double biot_material_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = -1 + t0/(c[0]*p[0]);
+    const double t2 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t1*t1)*t2;
+    gI[0] = t1*t2/t0;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_material_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_material_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_biot_material_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_material_axial_invariants(q0, I0);
+    biot_material_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_material_axial_psi_inv(I1, p, c, S) - biot_material_axial_psi_inv(I0, p, c, S);
+    (void)biot_material_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_material_axial_apply(qm, S, g);
+}
+
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
 #define NM_biot_material_bending 2
 #define NQ_biot_material_bending 4
@@ -243,6 +296,65 @@ static inline double biot_material_bending_hess(const double* restrict q, const 
     h[11] = h[14] = -q[0]*t2*t21;
     h[15] = t23*t3;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/16/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_material_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double biot_material_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = I[2]*t0/(c[0]*p[0]) - p[1];
+    const double t2 = c[2]*t1;
+    const double psi = (1.0/2.0)*c[0]*c[2]*p[0]*(t1*t1);
+    gI[0] = -I[2]*t2/(I[0]*I[0]);
+    gI[1] = 0;
+    gI[2] = t0*t2;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_material_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_material_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_biot_material_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_material_bending_invariants(q0, I0);
+    biot_material_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_material_bending_psi_inv(I1, p, c, S) - biot_material_bending_psi_inv(I0, p, c, S);
+    (void)biot_material_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_material_bending_apply(qm, S, g);
 }
 
 void cable2d_biot_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -378,6 +490,62 @@ void cable2d_biot_material_eval(int n_el, const int* restrict dofs, const double
     }
 }
 
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable2d_biot_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable2d_scales(c, s);
+        cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_biot_material_axial, NQT = NQ_biot_material_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_material_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            biot_material_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_biot_material_bending, NQT = NQ_biot_material_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_material_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            biot_material_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    }
+}
+
 void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     cable2d_biot_material_eval(b->n_el, b->dofs, e, b->c,
@@ -506,6 +674,59 @@ static inline double biot_cubed_axial_hess(const double* restrict q, const doubl
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 3/12/3 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_cubed_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+}
+
+static inline double biot_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = -1 + t0/(c[0]*p[0]);
+    const double t2 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t1*t1)*t2;
+    gI[0] = t1*t2/t0;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_cubed_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_biot_cubed_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_cubed_axial_invariants(q0, I0);
+    biot_cubed_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_cubed_axial_psi_inv(I1, p, c, S) - biot_cubed_axial_psi_inv(I0, p, c, S);
+    (void)biot_cubed_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_cubed_axial_apply(qm, S, g);
+}
+
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
 #define NM_biot_cubed_bending 2
 #define NQ_biot_cubed_bending 4
@@ -590,6 +811,66 @@ static inline double biot_cubed_bending_hess(const double* restrict q, const dou
     h[11] = h[14] = -t21*t23;
     h[15] = t23*t3;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/19/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_cubed_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double biot_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]*sqrt(I[0])));
+    const double t1 = I[2]*t0 - p[1];
+    const double t2 = c[0]*c[2]*p[0];
+    const double t3 = t1*t2;
+    const double psi = (1.0/2.0)*(t1*t1)*t2;
+    gI[0] = -3.0/2.0*I[2]*t3/(I[0]*I[0]*sqrt(I[0]));
+    gI[1] = 0;
+    gI[2] = t0*t3;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_cubed_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_biot_cubed_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_cubed_bending_invariants(q0, I0);
+    biot_cubed_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_cubed_bending_psi_inv(I1, p, c, S) - biot_cubed_bending_psi_inv(I0, p, c, S);
+    (void)biot_cubed_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_cubed_bending_apply(qm, S, g);
 }
 
 void cable2d_biot_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -725,6 +1006,62 @@ void cable2d_biot_cubed_eval(int n_el, const int* restrict dofs, const double* r
     }
 }
 
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable2d_biot_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable2d_scales(c, s);
+        cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_biot_cubed_axial, NQT = NQ_biot_cubed_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_cubed_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            biot_cubed_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_biot_cubed_bending, NQT = NQ_biot_cubed_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_cubed_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            biot_cubed_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    }
+}
+
 void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     cable2d_biot_cubed_eval(b->n_el, b->dofs, e, b->c,
@@ -847,6 +1184,58 @@ static inline double green_material_axial_hess(const double* restrict q, const d
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_material_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+}
+
+static inline double green_material_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
+    const double t1 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t0*t0)*t1;
+    gI[0] = t0*t1/(c[0]*p[0]);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_material_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_material_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_green_material_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_material_axial_invariants(q0, I0);
+    green_material_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_material_axial_psi_inv(I1, p, c, S) - green_material_axial_psi_inv(I0, p, c, S);
+    (void)green_material_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_material_axial_apply(qm, S, g);
+}
+
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
 #define NM_green_material_bending 2
 #define NQ_green_material_bending 4
@@ -929,6 +1318,65 @@ static inline double green_material_bending_hess(const double* restrict q, const
     h[11] = h[14] = -q[0]*t2*t21;
     h[15] = t23*t3;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/16/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_material_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double green_material_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = I[2]*t0/(c[0]*p[0]) - p[1];
+    const double t2 = c[2]*t1;
+    const double psi = (1.0/2.0)*c[0]*c[2]*p[0]*(t1*t1);
+    gI[0] = -I[2]*t2/(I[0]*I[0]);
+    gI[1] = 0;
+    gI[2] = t0*t2;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_material_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_material_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_green_material_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_material_bending_invariants(q0, I0);
+    green_material_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_material_bending_psi_inv(I1, p, c, S) - green_material_bending_psi_inv(I0, p, c, S);
+    (void)green_material_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_material_bending_apply(qm, S, g);
 }
 
 void cable2d_green_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1064,6 +1512,62 @@ void cable2d_green_material_eval(int n_el, const int* restrict dofs, const doubl
     }
 }
 
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable2d_green_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable2d_scales(c, s);
+        cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_green_material_axial, NQT = NQ_green_material_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_material_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            green_material_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_green_material_bending, NQT = NQ_green_material_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_material_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            green_material_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    }
+}
+
 void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     cable2d_green_material_eval(b->n_el, b->dofs, e, b->c,
@@ -1186,6 +1690,58 @@ static inline double green_cubed_axial_hess(const double* restrict q, const doub
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_cubed_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+}
+
+static inline double green_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
+    const double t1 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t0*t0)*t1;
+    gI[0] = t0*t1/(c[0]*p[0]);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_cubed_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_green_cubed_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_cubed_axial_invariants(q0, I0);
+    green_cubed_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_cubed_axial_psi_inv(I1, p, c, S) - green_cubed_axial_psi_inv(I0, p, c, S);
+    (void)green_cubed_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_cubed_axial_apply(qm, S, g);
+}
+
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
 #define NM_green_cubed_bending 2
 #define NQ_green_cubed_bending 4
@@ -1270,6 +1826,66 @@ static inline double green_cubed_bending_hess(const double* restrict q, const do
     h[11] = h[14] = -t21*t23;
     h[15] = t23*t3;
     return psi;
+}
+
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 9/19/17 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_cubed_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+}
+
+static inline double green_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]*sqrt(I[0])));
+    const double t1 = I[2]*t0 - p[1];
+    const double t2 = c[0]*c[2]*p[0];
+    const double t3 = t1*t2;
+    const double psi = (1.0/2.0)*(t1*t1)*t2;
+    gI[0] = -3.0/2.0*I[2]*t3/(I[0]*I[0]*sqrt(I[0]));
+    gI[1] = 0;
+    gI[2] = t0*t3;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_cubed_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_green_cubed_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_cubed_bending_invariants(q0, I0);
+    green_cubed_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_cubed_bending_psi_inv(I1, p, c, S) - green_cubed_bending_psi_inv(I0, p, c, S);
+    (void)green_cubed_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_cubed_bending_apply(qm, S, g);
 }
 
 void cable2d_green_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1402,6 +2018,62 @@ void cable2d_green_cubed_eval(int n_el, const int* restrict dofs, const double* 
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable2d_green_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable2d_scales(c, s);
+        cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_green_cubed_axial, NQT = NQ_green_cubed_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_cubed_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            green_cubed_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_green_cubed_bending, NQT = NQ_green_cubed_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_cubed_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_interpolate(NMT, T, et0, q0);
+            cable2d_interpolate(NMT, T, et1, q1);
+            green_cubed_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

@@ -26,6 +26,11 @@ void cable2d_biot_material_eval(int n_el, const int* dofs, const double* e, cons
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void cable2d_biot_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
+                               int np_axial, const double* tab_axial, const double* w_axial,
+                               const double* pp_axial,
+                               int np_bending, const double* tab_bending, const double* w_bending,
+                               const double* pp_bending, const int* rdofs, double* Q);
 void cable2d_biot_material_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_biot_material_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -44,6 +49,11 @@ void cable2d_biot_cubed_eval(int n_el, const int* dofs, const double* e, const d
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void cable2d_biot_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
+                               int np_axial, const double* tab_axial, const double* w_axial,
+                               const double* pp_axial,
+                               int np_bending, const double* tab_bending, const double* w_bending,
+                               const double* pp_bending, const int* rdofs, double* Q);
 void cable2d_biot_cubed_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_biot_cubed_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -62,6 +72,11 @@ void cable2d_green_material_eval(int n_el, const int* dofs, const double* e, con
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void cable2d_green_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
+                               int np_axial, const double* tab_axial, const double* w_axial,
+                               const double* pp_axial,
+                               int np_bending, const double* tab_bending, const double* w_bending,
+                               const double* pp_bending, const int* rdofs, double* Q);
 void cable2d_green_material_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_green_material_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -80,6 +95,11 @@ void cable2d_green_cubed_eval(int n_el, const int* dofs, const double* e, const 
                                  const double* pp_bending,
                                  const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy);
 void cable2d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+void cable2d_green_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
+                               int np_axial, const double* tab_axial, const double* w_axial,
+                               const double* pp_axial,
+                               int np_bending, const double* tab_bending, const double* w_bending,
+                               const double* pp_bending, const int* rdofs, double* Q);
 void cable2d_green_cubed_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_green_cubed_bending_points(int n, const double* q, const double* qb, const double* xi,

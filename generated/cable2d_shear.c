@@ -597,6 +597,213 @@ static inline double default_elastic_hess(const double* restrict q, const double
     return psi;
 }
 
+/* energy-momentum discrete gradient of term elastic (symbolic/discrete_gradient.py): its density psi~ in the
+   9 invariants I (quadratic in q); ops 27/262/59 (invariants / psi~ and dpsi~/dI / map) */
+static inline void default_elastic_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]);
+    I[1] = q[0]*q[2] + q[1]*q[3];
+    I[2] = q[0]*q[3] - q[1]*q[2];
+    I[3] = q[0]*q[4] + q[1]*q[5];
+    I[4] = q[0]*q[5] - q[1]*q[4];
+    I[5] = q[0]*q[6] + q[1]*q[7];
+    I[6] = q[0]*q[7] - q[1]*q[6];
+    I[7] = q[0]*q[8] + q[1]*q[9];
+    I[8] = q[0]*q[9] - q[1]*q[8];
+}
+
+static inline double default_elastic_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double s0 = sqrt(I[0]);
+    const double s1 = (1.0/(s0));
+    const double s2 = (1.0/(c[0]));
+    const double s10 = (1.0/(c[0]*c[0]*c[0]));
+    const double s14 = c[2]/c[3];
+    const double s15 = (1.0/(c[0]*c[0]));
+    const double s16 = 6*s15;
+    const double s20 = 3*(p[0]*p[0]);
+    const double s21 = -2*p[0] + s20;
+    const double s22 = -4*p[0] + s20 + 1;
+    const double s25 = 6*p[0];
+    const double s26 = s15*(s25 - 4);
+    const double s27 = s15*(s25 - 2);
+    const double s38 = (1.0/(c[0]*c[0]*c[0]*c[0]));
+    const double s44 = (1.0/2.0)/(I[0]*sqrt(I[0]));
+    const double w0 = s0;
+    const double w1 = 0;
+    const double w2 = I[1]*s1;
+    const double w3 = I[2]*s1;
+    const double w4 = I[3]*s1;
+    const double s40 = -s38*w4;
+    const double w5 = I[4]*s1;
+    const double s39 = s38*w5;
+    const double w6 = I[5]*s1;
+    const double s3 = s2*w6;
+    const double w7 = I[6]*s1;
+    const double s6 = s2*w7;
+    const double w8 = I[7]*s1;
+    const double s4 = s2*w8;
+    const double s5 = s3 + s4;
+    const double s11 = s10*s5;
+    const double s24 = s21*s4 + s22*s3;
+    const double s29 = s26*w6 + s27*w8;
+    const double w9 = I[8]*s1;
+    const double s7 = s2*w9;
+    const double s8 = s6 + s7;
+    const double s9 = sqrt((s5*s5) + (s8*s8));
+    const double s12 = -s10*s8;
+    const double s23 = -s21*s7 - s22*s6;
+    const double s28 = -s26*w7 - s27*w9;
+    const double s41 = s2/s9;
+    const double s42 = s41*s5;
+    const double s43 = s41*s8;
+    const double u0 = s9;
+    const double s13 = (1.0/(u0));
+    const double s17 = s14*s16*u0 + 1;
+    const double s18 = s14/s17;
+    const double s19 = s13*s18;
+    const double u1 = s11*w5 + s12*w4;
+    const double u2 = -s19*u1;
+    const double s33 = s26*u2;
+    const double s34 = s27*u2;
+    const double s35 = s2*u2;
+    const double s36 = s22*s35;
+    const double s37 = s21*s35;
+    const double u3 = s2*w0 + s23*u2;
+    const double u4 = s2*w1 + s24*u2;
+    const double u5 = s15*w2 + s28*u2;
+    const double u6 = s15*w3 + s29*u2;
+    const double u7 = (u3*u3) + (u4*u4);
+    const double s30 = sqrt(u7);
+    const double s31 = (1.0/(u7));
+    const double u8 = u3*u6 - u4*u5;
+    const double s32 = c[2]*(-p[2] + s31*u8);
+    const double f_21 = (1.0/2.0)*c[0]*c[3]*(-2*p[3] + 2*u2);
+    const double f_26 = c[0]*((1.0/2.0)*c[1]*(-p[1] + s30 - 1)/s30 - s32*u8/(u7*u7));
+    const double f_27 = c[0]*s31*s32;
+    const double u8d_23 = -u5;
+    const double u8d_24 = -u4;
+    const double u7d_22 = 2*u3;
+    const double u7d_23 = 2*u4;
+    const double u6d_12 = s15;
+    const double u6d_15 = s33;
+    const double u6d_17 = s34;
+    const double u6d_21 = s29;
+    const double u5d_11 = s15;
+    const double u5d_16 = -s33;
+    const double u5d_18 = -s34;
+    const double u5d_21 = s28;
+    const double u4d_10 = s2;
+    const double u4d_15 = s36;
+    const double u4d_17 = s37;
+    const double u4d_21 = s24;
+    const double u3d_9 = s2;
+    const double u3d_16 = -s36;
+    const double u3d_18 = -s37;
+    const double u3d_21 = s23;
+    const double u2d_19 = (c[2]*c[2])*s13*s16*u1/((c[3]*c[3])*(s17*s17)) + s18*u1/(u0*u0);
+    const double u2d_20 = -s19;
+    const double u1d_13 = s12;
+    const double u1d_14 = s11;
+    const double u1d_15 = s39;
+    const double u1d_16 = s40;
+    const double u1d_17 = s39;
+    const double u1d_18 = s40;
+    const double u0d_15 = s42;
+    const double u0d_16 = s43;
+    const double u0d_17 = s42;
+    const double u0d_18 = s43;
+    const double w9d_0 = -I[8]*s44;
+    const double w9d_8 = s1;
+    const double w8d_0 = -I[7]*s44;
+    const double w8d_7 = s1;
+    const double w7d_0 = -I[6]*s44;
+    const double w7d_6 = s1;
+    const double w6d_0 = -I[5]*s44;
+    const double w6d_5 = s1;
+    const double w5d_0 = -I[4]*s44;
+    const double w5d_4 = s1;
+    const double w4d_0 = -I[3]*s44;
+    const double w4d_3 = s1;
+    const double w3d_0 = -I[2]*s44;
+    const double w3d_2 = s1;
+    const double w2d_0 = -I[1]*s44;
+    const double w2d_1 = s1;
+    const double w0d_0 = (1.0/2.0)*s1;
+    const double a_u6 = f_27*u3;
+    const double a_u5 = f_27*u8d_24;
+    const double a_u4 = f_26*u7d_23 + f_27*u8d_23;
+    const double a_u3 = f_26*u7d_22 + f_27*u6;
+    const double a_u2 = a_u3*u3d_21 + a_u4*u4d_21 + a_u5*u5d_21 + a_u6*u6d_21 + f_21;
+    const double a_u1 = a_u2*u2d_20;
+    const double a_u0 = a_u2*u2d_19;
+    const double a_w9 = a_u0*u0d_18 + a_u1*u1d_18 + a_u3*u3d_18 + a_u5*u5d_18;
+    const double a_w8 = a_u0*u0d_17 + a_u1*u1d_17 + a_u4*u4d_17 + a_u6*u6d_17;
+    const double a_w7 = a_u0*u0d_16 + a_u1*u1d_16 + a_u3*u3d_16 + a_u5*u5d_16;
+    const double a_w6 = a_u0*u0d_15 + a_u1*u1d_15 + a_u4*u4d_15 + a_u6*u6d_15;
+    const double a_w5 = a_u1*u1d_14;
+    const double a_w4 = a_u1*u1d_13;
+    const double a_w3 = a_u6*u6d_12;
+    const double a_w2 = a_u5*u5d_11;
+    const double a_w1 = a_u4*u4d_10;
+    const double a_w0 = a_u3*u3d_9;
+    const double psi = c[0]*((1.0/2.0)*c[1]*((-p[1] + sqrt(u7) - 1)*(-p[1] + sqrt(u7) - 1)) + (1.0/2.0)*c[2]*((-p[2] + u8/u7)*(-p[2] + u8/u7)) + (1.0/2.0)*c[3]*((-p[3] + u2)*(-p[3] + u2)));
+    gI[0] = a_w0*w0d_0 + a_w2*w2d_0 + a_w3*w3d_0 + a_w4*w4d_0 + a_w5*w5d_0 + a_w6*w6d_0 + a_w7*w7d_0 + a_w8*w8d_0 + a_w9*w9d_0;
+    gI[1] = a_w2*w2d_1;
+    gI[2] = a_w3*w3d_2;
+    gI[3] = a_w4*w4d_3;
+    gI[4] = a_w5*w5d_4;
+    gI[5] = a_w6*w6d_5;
+    gI[6] = a_w7*w7d_6;
+    gI[7] = a_w8*w8d_7;
+    gI[8] = a_w9*w9d_8;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void default_elastic_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = S[1]*q[2] + S[2]*q[3] + S[3]*q[4] + S[4]*q[5] + S[5]*q[6] + S[6]*q[7] + S[7]*q[8] + S[8]*q[9] + q[0]*t0;
+    g[1] = S[1]*q[3] - S[2]*q[2] + S[3]*q[5] - S[4]*q[4] + S[5]*q[7] - S[6]*q[6] + S[7]*q[9] - S[8]*q[8] + q[1]*t0;
+    g[2] = S[1]*q[0] - S[2]*q[1];
+    g[3] = S[1]*q[1] + S[2]*q[0];
+    g[4] = S[3]*q[0] - S[4]*q[1];
+    g[5] = S[3]*q[1] + S[4]*q[0];
+    g[6] = S[5]*q[0] - S[6]*q[1];
+    g[7] = S[5]*q[1] + S[6]*q[0];
+    g[8] = S[7]*q[0] - S[8]*q[1];
+    g[9] = S[7]*q[1] + S[8]*q[0];
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void default_elastic_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 9, NQT = NQ_default_elastic };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    default_elastic_invariants(q0, I0);
+    default_elastic_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = default_elastic_psi_inv(I1, p, c, S) - default_elastic_psi_inv(I0, p, c, S);
+    (void)default_elastic_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    default_elastic_apply(qm, S, g);
+}
+
 void cable2d_shear_default_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_elastic, const double* restrict tab_elastic,
@@ -683,6 +890,45 @@ void cable2d_shear_default_eval(int n_el, const int* restrict dofs, const double
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable2d_shear_default_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_elastic, const double* restrict tab_elastic,
+                               const double* restrict w_elastic, const double* restrict pp_elastic,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable2d_shear_scales(c, s);
+        cable2d_shear_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable2d_shear_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_elastic; ++ip) {
+            enum { NMT = NM_default_elastic, NQT = NQ_default_elastic };
+            const double* restrict T = tab_elastic + (long)ip * NMT * NV;
+            const double* restrict p = pp_elastic + ((long)el * np_elastic + ip) * NP_default_elastic;
+            const double w = w_elastic[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable2d_shear_interpolate(NMT, T, et0, q0);
+            cable2d_shear_interpolate(NMT, T, et1, q1);
+            default_elastic_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

@@ -169,6 +169,60 @@ static inline double biot_cubed_axial_hess(const double* restrict q, const doubl
     return psi;
 }
 
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 5/12/4 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_cubed_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+}
+
+static inline double biot_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = -1 + t0/(c[0]*p[0]);
+    const double t2 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t1*t1)*t2;
+    gI[0] = t1*t2/t0;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_cubed_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+    g[2] = q[2]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_biot_cubed_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_cubed_axial_invariants(q0, I0);
+    biot_cubed_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_cubed_axial_psi_inv(I1, p, c, S) - biot_cubed_axial_psi_inv(I0, p, c, S);
+    (void)biot_cubed_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_cubed_axial_apply(qm, S, g);
+}
+
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
 #define NM_biot_cubed_bending 2
 #define NQ_biot_cubed_bending 6
@@ -575,6 +629,99 @@ static inline double biot_cubed_bending_hess(const double* restrict q, const dou
     return psi;
 }
 
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 15/59/20 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_cubed_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+}
+
+static inline double biot_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]*I[0]));
+    const double t1 = (I[1]*I[1]);
+    const double t2 = I[2] - t1/I[0];
+    const double t3 = t0*t2;
+    const double t4 = c[0]*p[1] < 1.0000000000000001e-9;
+    const double t5 = sqrt(I[0]*t2);
+    const double t6 = p[1]*t5;
+    const double t7 = t6/(I[0]*sqrt(I[0]));
+    const double t8 = (1.0/2.0)*c[0]*c[2]*p[0];
+    const double t9 = 2/(I[0]*I[0]*I[0]);
+    const double t10 = t2*t9 - t1/(I[0]*I[0]*I[0]*I[0]);
+    const double t11 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t12 = (1.0/(t2));
+    const double t13 = I[1]*t9;
+    const double psi = t8*((t4) ? (
+   t3
+)
+: (
+   (p[1]*p[1]) + t3 - 2*t7
+));
+    gI[0] = t8*((t4) ? (
+   -t10
+)
+: (
+   -I[2]*t11*t12*t6 + 3*p[1]*t11*t5 - t10
+));
+    gI[1] = t8*((t4) ? (
+   -t13
+)
+: (
+   2*I[1]*p[1]*t11*t12*t5 - t13
+));
+    gI[2] = t8*((t4) ? (
+   t0
+)
+: (
+   t0 - t12*t7
+));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_cubed_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    g[0] = S[1]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[4] + q[1]*t0;
+    g[2] = S[1]*q[5] + q[2]*t0;
+    g[3] = S[1]*q[0] + q[3]*t1;
+    g[4] = S[1]*q[1] + q[4]*t1;
+    g[5] = S[1]*q[2] + q[5]*t1;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_biot_cubed_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_cubed_bending_invariants(q0, I0);
+    biot_cubed_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_cubed_bending_psi_inv(I1, p, c, S) - biot_cubed_bending_psi_inv(I0, p, c, S);
+    (void)biot_cubed_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_cubed_bending_apply(qm, S, g);
+}
+
 void cable3d_biot_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_axial, const double* restrict tab_axial,
@@ -705,6 +852,62 @@ void cable3d_biot_cubed_eval(int n_el, const int* restrict dofs, const double* r
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable3d_biot_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable3d_scales(c, s);
+        cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_biot_cubed_axial, NQT = NQ_biot_cubed_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_cubed_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            biot_cubed_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_biot_cubed_bending, NQT = NQ_biot_cubed_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_cubed_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            biot_cubed_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -847,6 +1050,60 @@ static inline double biot_material_axial_hess(const double* restrict q, const do
     h[5] = h[7] = c[1]*q[1]*q[2]*t12;
     h[8] = c[1]*(t10 + t11*t2 + t2*t9);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 5/12/4 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_material_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+}
+
+static inline double biot_material_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = sqrt(I[0]);
+    const double t1 = -1 + t0/(c[0]*p[0]);
+    const double t2 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t1*t1)*t2;
+    gI[0] = t1*t2/t0;
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_material_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+    g[2] = q[2]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_material_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_biot_material_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_material_axial_invariants(q0, I0);
+    biot_material_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_material_axial_psi_inv(I1, p, c, S) - biot_material_axial_psi_inv(I0, p, c, S);
+    (void)biot_material_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_material_axial_apply(qm, S, g);
 }
 
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
@@ -1266,6 +1523,105 @@ static inline double biot_material_bending_hess(const double* restrict q, const 
     return psi;
 }
 
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 15/68/20 (invariants / psi~ and dpsi~/dI / map) */
+static inline void biot_material_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+}
+
+static inline double biot_material_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (I[1]*I[1]);
+    const double t2 = I[2] - t0*t1;
+    const double t3 = (1.0/(p[0]*p[0]));
+    const double t4 = (1.0/(c[0]*c[0]));
+    const double t5 = t0*t3*t4;
+    const double t6 = t2*t5;
+    const double t7 = c[0]*p[1] < 1.0000000000000001e-9;
+    const double t8 = (1.0/(c[0]));
+    const double t9 = sqrt(I[0]*t2);
+    const double t10 = t3/(I[0]*I[0]);
+    const double t11 = sqrt(t10);
+    const double t12 = p[1]*t11*t8*t9;
+    const double t13 = 2*t12;
+    const double t14 = (1.0/2.0)*c[0]*c[2]*p[0];
+    const double t15 = t10*t4;
+    const double t16 = t15*t2 - t1*t3*t4/(I[0]*I[0]*I[0]);
+    const double t17 = (1.0/(t2));
+    const double t18 = t12*t17;
+    const double t19 = -2*I[1]*t15;
+    const double psi = t14*((t7) ? (
+   t6
+)
+: (
+   (p[1]*p[1]) - t13 + t6
+));
+    gI[0] = t14*((t7) ? (
+   -t16
+)
+: (
+   -I[2]*t0*t18 + 2*p[1]*t0*t11*t8*t9 - t16
+));
+    gI[1] = t14*((t7) ? (
+   t19
+)
+: (
+   I[1]*t0*t13*t17 + t19
+));
+    gI[2] = t14*((t7) ? (
+   t5
+)
+: (
+   t0*t3*t4 - t18
+));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void biot_material_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    g[0] = S[1]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[4] + q[1]*t0;
+    g[2] = S[1]*q[5] + q[2]*t0;
+    g[3] = S[1]*q[0] + q[3]*t1;
+    g[4] = S[1]*q[1] + q[4]*t1;
+    g[5] = S[1]*q[2] + q[5]*t1;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void biot_material_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_biot_material_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    biot_material_bending_invariants(q0, I0);
+    biot_material_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = biot_material_bending_psi_inv(I1, p, c, S) - biot_material_bending_psi_inv(I0, p, c, S);
+    (void)biot_material_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    biot_material_bending_apply(qm, S, g);
+}
+
 void cable3d_biot_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_axial, const double* restrict tab_axial,
@@ -1396,6 +1752,62 @@ void cable3d_biot_material_eval(int n_el, const int* restrict dofs, const double
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable3d_biot_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable3d_scales(c, s);
+        cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_biot_material_axial, NQT = NQ_biot_material_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_material_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            biot_material_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_biot_material_bending, NQT = NQ_biot_material_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_material_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            biot_material_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -1536,6 +1948,59 @@ static inline double green_cubed_axial_hess(const double* restrict q, const doub
     h[5] = h[7] = c[1]*q[1]*q[2]*t10*t9;
     h[8] = t6*(t2*t3 + t8);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 5/15/4 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_cubed_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+}
+
+static inline double green_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
+    const double t1 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t0*t0)*t1;
+    gI[0] = t0*t1/(c[0]*p[0]);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_cubed_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+    g[2] = q[2]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_green_cubed_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_cubed_axial_invariants(q0, I0);
+    green_cubed_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_cubed_axial_psi_inv(I1, p, c, S) - green_cubed_axial_psi_inv(I0, p, c, S);
+    (void)green_cubed_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_cubed_axial_apply(qm, S, g);
 }
 
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
@@ -1944,6 +2409,99 @@ static inline double green_cubed_bending_hess(const double* restrict q, const do
     return psi;
 }
 
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 15/59/20 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_cubed_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+}
+
+static inline double green_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]*I[0]));
+    const double t1 = (I[1]*I[1]);
+    const double t2 = I[2] - t1/I[0];
+    const double t3 = t0*t2;
+    const double t4 = c[0]*p[1] < 1.0000000000000001e-9;
+    const double t5 = sqrt(I[0]*t2);
+    const double t6 = p[1]*t5;
+    const double t7 = t6/(I[0]*sqrt(I[0]));
+    const double t8 = (1.0/2.0)*c[0]*c[2]*p[0];
+    const double t9 = 2/(I[0]*I[0]*I[0]);
+    const double t10 = t2*t9 - t1/(I[0]*I[0]*I[0]*I[0]);
+    const double t11 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t12 = (1.0/(t2));
+    const double t13 = I[1]*t9;
+    const double psi = t8*((t4) ? (
+   t3
+)
+: (
+   (p[1]*p[1]) + t3 - 2*t7
+));
+    gI[0] = t8*((t4) ? (
+   -t10
+)
+: (
+   -I[2]*t11*t12*t6 + 3*p[1]*t11*t5 - t10
+));
+    gI[1] = t8*((t4) ? (
+   -t13
+)
+: (
+   2*I[1]*p[1]*t11*t12*t5 - t13
+));
+    gI[2] = t8*((t4) ? (
+   t0
+)
+: (
+   t0 - t12*t7
+));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_cubed_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    g[0] = S[1]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[4] + q[1]*t0;
+    g[2] = S[1]*q[5] + q[2]*t0;
+    g[3] = S[1]*q[0] + q[3]*t1;
+    g[4] = S[1]*q[1] + q[4]*t1;
+    g[5] = S[1]*q[2] + q[5]*t1;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_green_cubed_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_cubed_bending_invariants(q0, I0);
+    green_cubed_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_cubed_bending_psi_inv(I1, p, c, S) - green_cubed_bending_psi_inv(I0, p, c, S);
+    (void)green_cubed_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_cubed_bending_apply(qm, S, g);
+}
+
 void cable3d_green_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_axial, const double* restrict tab_axial,
@@ -2074,6 +2632,62 @@ void cable3d_green_cubed_eval(int n_el, const int* restrict dofs, const double* 
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable3d_green_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable3d_scales(c, s);
+        cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_green_cubed_axial, NQT = NQ_green_cubed_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_cubed_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            green_cubed_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_green_cubed_bending, NQT = NQ_green_cubed_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_cubed_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            green_cubed_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 
@@ -2213,6 +2827,59 @@ static inline double green_material_axial_hess(const double* restrict q, const d
     h[5] = h[7] = c[1]*q[1]*q[2]*t10*t9;
     h[8] = t6*(t2*t3 + t8);
     return psi;
+}
+
+/* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
+   1 invariants I (quadratic in q); ops 5/15/4 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_material_axial_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+}
+
+static inline double green_material_axial_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
+    const double t1 = (1.0/2.0)*c[1];
+    const double psi = c[0]*p[0]*(t0*t0)*t1;
+    gI[0] = t0*t1/(c[0]*p[0]);
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_material_axial_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    g[0] = q[0]*t0;
+    g[1] = q[1]*t0;
+    g[2] = q[2]*t0;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_material_axial_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 1, NQT = NQ_green_material_axial };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_material_axial_invariants(q0, I0);
+    green_material_axial_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_material_axial_psi_inv(I1, p, c, S) - green_material_axial_psi_inv(I0, p, c, S);
+    (void)green_material_axial_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_material_axial_apply(qm, S, g);
 }
 
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
@@ -2632,6 +3299,105 @@ static inline double green_material_bending_hess(const double* restrict q, const
     return psi;
 }
 
+/* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
+   3 invariants I (quadratic in q); ops 15/68/20 (invariants / psi~ and dpsi~/dI / map) */
+static inline void green_material_bending_invariants(const double* restrict q, double* restrict I)
+{
+    I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
+    I[1] = q[0]*q[3] + q[1]*q[4] + q[2]*q[5];
+    I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
+}
+
+static inline double green_material_bending_psi_inv(const double* restrict I, const double* restrict p,
+                                                      const double* restrict c, double* restrict gI)
+{
+    const double t0 = (1.0/(I[0]));
+    const double t1 = (I[1]*I[1]);
+    const double t2 = I[2] - t0*t1;
+    const double t3 = (1.0/(p[0]*p[0]));
+    const double t4 = (1.0/(c[0]*c[0]));
+    const double t5 = t0*t3*t4;
+    const double t6 = t2*t5;
+    const double t7 = c[0]*p[1] < 1.0000000000000001e-9;
+    const double t8 = (1.0/(c[0]));
+    const double t9 = sqrt(I[0]*t2);
+    const double t10 = t3/(I[0]*I[0]);
+    const double t11 = sqrt(t10);
+    const double t12 = p[1]*t11*t8*t9;
+    const double t13 = 2*t12;
+    const double t14 = (1.0/2.0)*c[0]*c[2]*p[0];
+    const double t15 = t10*t4;
+    const double t16 = t15*t2 - t1*t3*t4/(I[0]*I[0]*I[0]);
+    const double t17 = (1.0/(t2));
+    const double t18 = t12*t17;
+    const double t19 = -2*I[1]*t15;
+    const double psi = t14*((t7) ? (
+   t6
+)
+: (
+   (p[1]*p[1]) - t13 + t6
+));
+    gI[0] = t14*((t7) ? (
+   -t16
+)
+: (
+   -I[2]*t0*t18 + 2*p[1]*t0*t11*t8*t9 - t16
+));
+    gI[1] = t14*((t7) ? (
+   t19
+)
+: (
+   I[1]*t0*t13*t17 + t19
+));
+    gI[2] = t14*((t7) ? (
+   t5
+)
+: (
+   t0*t3*t4 - t18
+));
+    return psi;
+}
+
+/* g[k] = sum_j S[j] dI_j/dq_k at q */
+static inline void green_material_bending_apply(const double* restrict q, const double* restrict S,
+                                                  double* restrict g)
+{
+    const double t0 = 2*S[0];
+    const double t1 = 2*S[2];
+    g[0] = S[1]*q[3] + q[0]*t0;
+    g[1] = S[1]*q[4] + q[1]*t0;
+    g[2] = S[1]*q[5] + q[2]*t0;
+    g[3] = S[1]*q[0] + q[3]*t1;
+    g[4] = S[1]*q[1] + q[4]*t1;
+    g[5] = S[1]*q[2] + q[5]*t1;
+}
+
+/* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+static inline void green_material_bending_dg(const double* restrict q0, const double* restrict q1,
+                                               const double* restrict p, const double* restrict c,
+                                               double* restrict g)
+{
+    enum { NI = 3, NQT = NQ_green_material_bending };
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    green_material_bending_invariants(q0, I0);
+    green_material_bending_invariants(q1, I1);
+    double dd = 0.0, size = 0.0;
+    for (int k = 0; k < NI; ++k) {
+        Im[k] = 0.5 * (I0[k] + I1[k]);
+        dI[k] = I1[k] - I0[k];
+        dd += dI[k] * dI[k];
+        size += Im[k] * Im[k];
+    }
+    double defect = green_material_bending_psi_inv(I1, p, c, S) - green_material_bending_psi_inv(I0, p, c, S);
+    (void)green_material_bending_psi_inv(Im, p, c, gI);
+    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
+    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
+    for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
+    green_material_bending_apply(qm, S, g);
+}
+
 void cable3d_green_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
                                   const double* restrict c_all,
                                   int np_axial, const double* restrict tab_axial,
@@ -2762,6 +3528,62 @@ void cable3d_green_material_eval(int n_el, const int* restrict dofs, const doubl
                             if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
                         }
         }
+    }
+}
+
+/* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
+   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+void cable3d_green_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
+                               const double* restrict e1, const double* restrict c_all,
+                               int np_axial, const double* restrict tab_axial,
+                               const double* restrict w_axial, const double* restrict pp_axial,
+                               int np_bending, const double* restrict tab_bending,
+                               const double* restrict w_bending, const double* restrict pp_bending,
+                               const int* restrict rdofs, double* restrict Q)
+{
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    for (int el = 0; el < n_el; ++el) {
+        const double* restrict c = c_all + (long)el * NC;
+        cable3d_scales(c, s);
+        cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
+        cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
+        memset(Qe, 0, sizeof Qe);
+        for (int ip = 0; ip < np_axial; ++ip) {
+            enum { NMT = NM_green_material_axial, NQT = NQ_green_material_axial };
+            const double* restrict T = tab_axial + (long)ip * NMT * NV;
+            const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_material_axial;
+            const double w = w_axial[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            green_material_axial_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        for (int ip = 0; ip < np_bending; ++ip) {
+            enum { NMT = NM_green_material_bending, NQT = NQ_green_material_bending };
+            const double* restrict T = tab_bending + (long)ip * NMT * NV;
+            const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_material_bending;
+            const double w = w_bending[ip];
+            double q0[NQT], q1[NQT], g[NQT];
+            cable3d_interpolate(NMT, T, et0, q0);
+            cable3d_interpolate(NMT, T, et1, q1);
+            green_material_bending_dg(q0, q1, p, c, g);
+            for (int a = 0; a < NV; ++a)
+                for (int m = 0; m < NMT; ++m) {
+                    const double tw = w * T[m * NV + a];
+                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+                }
+        }
+        const int* restrict rd = rdofs + (long)el * NDOF;
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
     }
 }
 

@@ -300,13 +300,23 @@ def derivative_blocks(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Sym
         hess = [sp.diff(grad[i], q[j]) for i in range(n) for j in range(i, n)]
         return cse_block([psi]), cse_block([psi, *grad]), cse_block([psi, *grad, *hess])
     first = cse_block([psi], optimizations=None)
-    blocks = [CseBlock((*_head(list(inter)).temporaries, *first.temporaries), first.outputs)]
-    for hessian in (False, True):
-        partials, pushes, grad, hess = _reverse(psi, q, inter, hessian)
-        rest = cse_block([psi, *grad, *hess], optimizations=None)
-        blocks.append(CseBlock((*_head([*inter, *partials]).temporaries, *pushes, *rest.temporaries),
-                               rest.outputs))
-    return blocks[0], blocks[1], blocks[2]
+    return (CseBlock((*_head(list(inter)).temporaries, *first.temporaries), first.outputs),
+            _reverse_block(psi, q, inter, False), _reverse_block(psi, q, inter, True))
+
+
+def _reverse_block(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol, sp.Expr]], hessian: bool
+                   ) -> CseBlock:
+    """[psi, g] (and with ``hessian`` h) by the reverse accumulation of ``_reverse`` (derivative_blocks)."""
+    partials, pushes, grad, hess = _reverse(psi, q, inter, hessian)
+    rest = cse_block([psi, *grad, *hess], optimizations=None)
+    return CseBlock((*_head([*inter, *partials]).temporaries, *pushes, *rest.temporaries), rest.outputs)
+
+
+def gradient_block(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol, sp.Expr]]) -> CseBlock:
+    """[psi, dpsi/dq] alone: derivative_blocks' second block, without deriving the Hessian."""
+    if not inter:
+        return cse_block([psi, *[sp.diff(psi, v) for v in q]], optimizations=None)
+    return _reverse_block(psi, q, inter, False)
 
 
 class TermContext:
@@ -476,6 +486,11 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
     if leaked:
         raise ValueError(f"{spec.name}.{term.name}: the density uses {leaked} directly; wrap reference "
                          f"quantities in ctx.ref() and use ctx.point() for the point coordinates")
+    dg, dg_refused = None, "a path-dependent law: the scheme needs an elastic energy"
+    if plastic is None and not (ctx.law is not None and getattr(ctx.law, "history", ())):
+        from .discrete_gradient import derive_discrete_gradient  # (it builds on this module's blocks)
+
+        dg, dg_refused = derive_discrete_gradient(ctx, psi, inter)
     update, names = None, ()
     if plastic is not None:
         new = plastic.law.update(ctx.expanded(plastic.strain), ctx.c, plastic.h)
@@ -502,6 +517,8 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
         hess=blocks[2],
         psi_expr=symbolic_psi,
         ref_exprs=tuple(ctx.ref_exprs),
+        discrete_gradient=dg,
+        discrete_gradient_refused=dg_refused,
     )
 
 

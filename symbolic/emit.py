@@ -152,7 +152,29 @@ def _term_context(t: TermIR, n_vectors: int, dim: int, prefix: str = "", rule: d
         "flops_force": 2 * n_vectors * n_m * dim,
         "flops_tangent": 2 * n_vectors * dim * t.n_q * n_m + 2 * n_vectors * n_vectors * dim * dim * n_m,
         **_fixed_rule(prefix, t, n_m, n_vectors, rule),
+        "dg": _discrete_gradient_context(t),
     }
+
+
+def _discrete_gradient_context(t: TermIR) -> dict | None:
+    """The point functions of the term's discrete gradient (symbolic.discrete_gradient), or None."""
+    dg = t.discrete_gradient
+    if dg is None:
+        return None
+    return {"n_inv": dg.n_inv,
+            "invariants_code": c_lines(dg.invariants, [f"I[{k}]" for k in range(dg.n_inv)]),
+            "energy_code": c_lines(dg.energy, ["const double psi", *[f"gI[{k}]" for k in range(dg.n_inv)]])
+            + ["return psi;"],
+            "apply_code": c_lines(dg.apply, [f"g[{k}]" for k in range(t.n_q)]),
+            "ops": f"{dg.invariants.op_count()}/{dg.energy.op_count()}/{dg.apply.op_count()}"}
+
+
+def discrete_gradient_refusal(f: FlavorIR) -> str | None:
+    """Why a flavor has no energy-momentum discrete gradient (its first term without one), or None."""
+    for t in f.terms:
+        if t.discrete_gradient is None:
+            return f"term {t.name}: {t.discrete_gradient_refused}"
+    return None
 
 
 def _environment() -> jinja2.Environment:
@@ -210,7 +232,8 @@ def _flavor_context(f: FlavorIR, ir: ElementIR, rules: dict[str, dict]) -> dict:
                       for t in f.terms],
             "outputs": [_output_context(o) for o in f.outputs],
             "gram": [_gram_context(g) for g in f.preint] if f.preint else [],
-            "closed_form": _closed_form_context(f.closed_form, ir.n_dof) if f.closed_form else None}
+            "closed_form": _closed_form_context(f.closed_form, ir.n_dof) if f.closed_form else None,
+            "dg": discrete_gradient_refusal(f) is None}
 
 
 def render_element(ir: ElementIR, rules: dict[str, dict] | None = None) -> dict[str, str]:
@@ -301,7 +324,10 @@ def render_element(ir: ElementIR, rules: dict[str, dict] | None = None) -> dict[
              "closed_form": fir.closed_form is not None,
              **({"closed_form_ops": {"grad": fir.closed_form.grad.op_count(), "hess": fir.closed_form.hess.op_count()}}
                 if fir.closed_form else {}),
-             "closed_form_refused": strategies.closed_form_refusal(ir.name, dict(fir.options), fir.law)}
+             "closed_form_refused": strategies.closed_form_refusal(ir.name, dict(fir.options), fir.law),
+             # the energy-momentum scheme's discrete gradient (symbolic.discrete_gradient), or why there is none
+             "discrete_gradient": f["dg"],
+             "discrete_gradient_refused": discrete_gradient_refusal(fir)}
             for f, fir in zip(flavors, ir.flavors)
         ],
     }

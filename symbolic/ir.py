@@ -59,6 +59,21 @@ class TermIR:
     update: CseBlock | None = None
     update_names: tuple[str, ...] = ()
     rule: str = "gauss"
+    # the energy-momentum discrete gradient of the density (symbolic.discrete_gradient), or None with the reason
+    discrete_gradient: DiscreteGradientIR | None = None
+    discrete_gradient_refused: str = "not derived"
+
+
+@dataclass(frozen=True)
+class DiscreteGradientIR:
+    """A term's density as a function of quadratic invariants of its point vectors, psi(q) = psi~(I(q))
+    (symbolic.discrete_gradient): ``invariants`` (outputs I[0..n_inv-1], in q[k]), ``energy`` (outputs psi~ and
+    dpsi~/dI, in I[k], p[k], c[k]) and ``apply`` (outputs g_k = sum_j S[j] dI_j/dq_k, in q[k] and S[j])."""
+
+    n_inv: int
+    invariants: CseBlock
+    energy: CseBlock
+    apply: CseBlock
 
 
 @dataclass(frozen=True)

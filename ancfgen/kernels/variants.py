@@ -106,6 +106,8 @@ class FlavorInfo:
     preint_refused: str | None = None
     closed_form: bool = False
     closed_form_refused: str | None = None
+    discrete_gradient: bool = False  # the energy-momentum scheme's kernel dg_<id> (symbolic/discrete_gradient.py)
+    discrete_gradient_refused: str | None = None
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> FlavorInfo:
@@ -116,7 +118,8 @@ class FlavorInfo:
                          for o in d.get("outputs", [])),
                    PreintInfo(tuple(GramTermInfo(g["name"], g["n_m"], g["n_A"], g["n_B"]) for g in pre["terms"]),
                               pre["n_pack"]) if pre else None,
-                   d.get("preint_refused"), bool(d.get("closed_form", False)), d.get("closed_form_refused"))
+                   d.get("preint_refused"), bool(d.get("closed_form", False)), d.get("closed_form_refused"),
+                   bool(d.get("discrete_gradient", False)), d.get("discrete_gradient_refused"))
 
 
 @dataclass(frozen=True)

@@ -56,6 +56,7 @@ class Assembly:
         self.pp = self.element.setup(self.dofs, self.e_ref, mesh.params)
         # a path-dependent law's state at its points, in pp (ancfgen.model.history); None: path-independent
         self.history = History.of(self.element, self.dofs, mesh.params, self.pp)
+        self._dg_pp: tuple[np.ndarray, ...] | None = None  # the discrete gradient's point parameters, when asked for
 
     @property
     def e_ref(self) -> np.ndarray:
@@ -110,6 +111,16 @@ class Assembly:
         """Q_int on all DOFs (at fixed DOFs: the reactions' negatives in equilibrium)."""
         Q = np.zeros(self.n_dof)
         self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, self.dofs, Q)
+        return Q
+
+    def discrete_gradient(self, e0: np.ndarray, e1: np.ndarray) -> np.ndarray:
+        """The discrete gradient of the strain energy between e0 and e1 on the free DOFs (the energy-momentum
+        scheme, ancfgen.solvers.energy_momentum): (e1 - e0)_free . Q = W(e1) - W(e0) when the fixed coordinates
+        do not move."""
+        if self._dg_pp is None:
+            self._dg_pp = self.element.quadrature_setup(self.dofs, self.e_ref, self.mesh.params)
+        Q = np.zeros(self.n_free)
+        self.element.discrete_gradient(self.dofs, e0, e1, self.mesh.params, self._dg_pp, self.rdofs, Q)
         return Q
 
     def strain_energy(self, e: np.ndarray) -> float:

@@ -163,6 +163,10 @@ class ElementType:
             self.module, self.cache_path = kernels.module, kernels.path
         self.set_kernels(self.module, self.flavor.id, getattr(self.module, f"eval_{self.flavor.id}"),
                          getattr(self.module, f"setup_{self.flavor.id}"), n_terms=len(self.terms))
+        # the energy-momentum discrete gradient (symbolic/discrete_gradient.py) reads the quadrature kernels' point
+        # parameters whatever the strategy
+        self._dg = getattr(self.module, f"dg_{self.flavor.id}", None)
+        self._quadrature_setup = self._setup
         from ancfgen.model.strategies import (
             apply,  # quadrature, preint or closed_form (None: the measured default)
         )
@@ -276,6 +280,31 @@ class ElementType:
         for term, p in zip(self.terms[: self._kernel_terms], pp):
             args += [term.table, term.weights, p]
         self._eval(dofs, e, c, *args, rdofs, Q, kmap, Kv, energy)
+
+    @property
+    def discrete_gradient_refused(self) -> str | None:
+        """Why this element has no energy-momentum discrete gradient, or None when it has one."""
+        if self._dg is not None:
+            return None
+        return self.flavor.discrete_gradient_refused or "its kernels were generated without one"
+
+    def quadrature_setup(self, dofs: np.ndarray, e_ref: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The point parameters of the quadrature kernels (``setup``'s, whatever the strategy)."""
+        args = []
+        for term in self.terms:
+            args += [term.table, term.points]
+        return self._quadrature_setup(dofs, e_ref, c, *args)
+
+    def discrete_gradient(self, dofs: np.ndarray, e0: np.ndarray, e1: np.ndarray, c: np.ndarray,
+                          pp: tuple[np.ndarray, ...], rdofs: np.ndarray, Q: np.ndarray) -> None:
+        """Add the discrete gradient of the strain energy between e0 and e1 into Q[rdofs]: (e1 - e0) . Q_dg =
+        W(e1) - W(e0) (symbolic/discrete_gradient.py); ``pp`` from ``quadrature_setup``."""
+        if self._dg is None:
+            raise ValueError(f"element {self.variant}: no discrete gradient ({self.discrete_gradient_refused})")
+        args = []
+        for term, p in zip(self.terms, pp):
+            args += [term.table, term.weights, p]
+        self._dg(dofs, e0, e1, c, *args, rdofs, Q)
 
     def update(self, k: int, dofs: np.ndarray, e: np.ndarray, c: np.ndarray, pp: np.ndarray) -> np.ndarray:
         """(n_el, n_points, len(terms[k] update)): the returned state and extras (TermInfo.update) at the points of
