@@ -412,17 +412,25 @@ static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0,
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     plane_stress_svk_full_continuum_invariants(q0, I0);
     plane_stress_svk_full_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = plane_stress_svk_full_continuum_psi_inv(I1, p, c, S) - plane_stress_svk_full_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = plane_stress_svk_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_full_continuum_psi_inv(I0, p, c, S);
     (void)plane_stress_svk_full_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_full_continuum_apply(qm, S, g);
@@ -554,6 +562,13 @@ void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* restrict dofs, co
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_full_plane_stress_svk_full_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->rdofs, Q);
 }
 
 void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -890,17 +905,25 @@ static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0,
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     plane_strain_svk_full_continuum_invariants(q0, I0);
     plane_strain_svk_full_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = plane_strain_svk_full_continuum_psi_inv(I1, p, c, S) - plane_strain_svk_full_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = plane_strain_svk_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_strain_svk_full_continuum_psi_inv(I0, p, c, S);
     (void)plane_strain_svk_full_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_full_continuum_apply(qm, S, g);
@@ -1032,6 +1055,13 @@ void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* restrict dofs, co
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_full_plane_strain_svk_full_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->rdofs, Q);
 }
 
 void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1332,17 +1362,25 @@ static inline void plane_stress_svk_centerline_continuum_dg(const double* restri
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     plane_stress_svk_centerline_continuum_invariants(q0, I0);
     plane_stress_svk_centerline_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = plane_stress_svk_centerline_continuum_psi_inv(I1, p, c, S) - plane_stress_svk_centerline_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = plane_stress_svk_centerline_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_centerline_continuum_psi_inv(I0, p, c, S);
     (void)plane_stress_svk_centerline_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_centerline_continuum_apply(qm, S, g);
@@ -1703,17 +1741,25 @@ static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     plane_stress_svk_centerline_poisson_invariants(q0, I0);
     plane_stress_svk_centerline_poisson_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = plane_stress_svk_centerline_poisson_psi_inv(I1, p, c, S) - plane_stress_svk_centerline_poisson_psi_inv(I0, p, c, S);
+    const double psi1 = plane_stress_svk_centerline_poisson_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_centerline_poisson_psi_inv(I0, p, c, S);
     (void)plane_stress_svk_centerline_poisson_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_centerline_poisson_apply(qm, S, g);
@@ -1906,6 +1952,14 @@ void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* restrict do
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_full_plane_stress_svk_centerline_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->rdofs, Q);
 }
 
 void beam2d_full_plane_stress_svk_centerline_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2295,17 +2349,25 @@ static inline void plane_stress_diagonal_full_continuum_dg(const double* restric
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     plane_stress_diagonal_full_continuum_invariants(q0, I0);
     plane_stress_diagonal_full_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = plane_stress_diagonal_full_continuum_psi_inv(I1, p, c, S) - plane_stress_diagonal_full_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = plane_stress_diagonal_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_diagonal_full_continuum_psi_inv(I0, p, c, S);
     (void)plane_stress_diagonal_full_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_diagonal_full_continuum_apply(qm, S, g);
@@ -2437,6 +2499,13 @@ void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* restrict dof
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_full_plane_stress_diagonal_full_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->rdofs, Q);
 }
 
 void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2737,17 +2806,25 @@ static inline void plane_stress_timoshenko_full_continuum_dg(const double* restr
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     plane_stress_timoshenko_full_continuum_invariants(q0, I0);
     plane_stress_timoshenko_full_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = plane_stress_timoshenko_full_continuum_psi_inv(I1, p, c, S) - plane_stress_timoshenko_full_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = plane_stress_timoshenko_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_full_continuum_psi_inv(I0, p, c, S);
     (void)plane_stress_timoshenko_full_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_full_continuum_apply(qm, S, g);
@@ -2925,17 +3002,25 @@ static inline void plane_stress_timoshenko_full_section_dg(const double* restric
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     plane_stress_timoshenko_full_section_invariants(q0, I0);
     plane_stress_timoshenko_full_section_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = plane_stress_timoshenko_full_section_psi_inv(I1, p, c, S) - plane_stress_timoshenko_full_section_psi_inv(I0, p, c, S);
+    const double psi1 = plane_stress_timoshenko_full_section_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_full_section_psi_inv(I0, p, c, S);
     (void)plane_stress_timoshenko_full_section_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_full_section_apply(qm, S, g);
@@ -3128,6 +3213,14 @@ void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* restrict d
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_full_plane_stress_timoshenko_full_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->rdofs, Q);
 }
 
 void beam2d_full_plane_stress_timoshenko_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

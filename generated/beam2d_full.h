@@ -25,6 +25,7 @@ void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const 
 void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
                                const double* pp_continuum, const int* rdofs, double* Q);
+void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -39,6 +40,7 @@ void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const 
 void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
                                const double* pp_continuum, const int* rdofs, double* Q);
+void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -59,6 +61,7 @@ void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* dofs, const
                                const double* pp_continuum,
                                int np_poisson, const double* tab_poisson, const double* w_poisson,
                                const double* pp_poisson, const int* rdofs, double* Q);
+void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void beam2d_full_plane_stress_svk_centerline_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double* q, const double* qb, const double* xi,
@@ -76,6 +79,7 @@ void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, c
 void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
                                const double* pp_continuum, const int* rdofs, double* Q);
+void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -96,6 +100,7 @@ void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* dofs, cons
                                const double* pp_continuum,
                                int np_section, const double* tab_section, const double* w_section,
                                const double* pp_section, const int* rdofs, double* Q);
+void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void beam2d_full_plane_stress_timoshenko_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_timoshenko_full_section_points(int n, const double* q, const double* qb, const double* xi,

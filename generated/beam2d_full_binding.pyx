@@ -35,24 +35,29 @@ cdef extern from "beam2d_full.h" nogil:
     void beam2d_full_plane_stress_timoshenko_full_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
+    void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
+    void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_svk_centerline_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_poisson, const double* tab_poisson, const double* w_poisson, const double* pp_poisson, const int* rdofs, double* Q)
+    void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_full_plane_stress_svk_centerline_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_svk_centerline_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_svk_centerline_poisson_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
+    void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_timoshenko_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q)
+    void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_full_plane_stress_timoshenko_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_timoshenko_full_section_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_timoshenko_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
@@ -79,6 +84,22 @@ def batch_address(str kernel):
     if kernel == "preint":
         return <size_t>&beam2d_full_preint_eval_batch
     raise KeyError(f"unknown kernel {kernel!r}")
+
+
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    if kernel == "plane_stress_svk_full":
+        return <size_t>&beam2d_full_plane_stress_svk_full_dg_batch
+    if kernel == "plane_strain_svk_full":
+        return <size_t>&beam2d_full_plane_strain_svk_full_dg_batch
+    if kernel == "plane_stress_svk_centerline":
+        return <size_t>&beam2d_full_plane_stress_svk_centerline_dg_batch
+    if kernel == "plane_stress_diagonal_full":
+        return <size_t>&beam2d_full_plane_stress_diagonal_full_dg_batch
+    if kernel == "plane_stress_timoshenko_full":
+        return <size_t>&beam2d_full_plane_stress_timoshenko_full_dg_batch
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

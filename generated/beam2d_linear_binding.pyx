@@ -31,6 +31,7 @@ cdef extern from "beam2d_linear.h" nogil:
     void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_linear_plane_stress_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_linear_plane_stress_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q)
+    void beam2d_linear_plane_stress_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_linear_plane_stress_svk_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_svk_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_svk_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -39,6 +40,7 @@ cdef extern from "beam2d_linear.h" nogil:
     void beam2d_linear_plane_stress_svk_shear_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_linear_plane_strain_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_linear_plane_strain_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q)
+    void beam2d_linear_plane_strain_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_linear_plane_strain_svk_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_strain_svk_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_strain_svk_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -47,6 +49,7 @@ cdef extern from "beam2d_linear.h" nogil:
     void beam2d_linear_plane_strain_svk_shear_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_linear_plane_stress_timoshenko_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q)
+    void beam2d_linear_plane_stress_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_linear_plane_stress_timoshenko_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_timoshenko_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_timoshenko_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -73,6 +76,18 @@ def batch_address(str kernel):
     if kernel == "preint":
         return <size_t>&beam2d_linear_preint_eval_batch
     raise KeyError(f"unknown kernel {kernel!r}")
+
+
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    if kernel == "plane_stress_svk":
+        return <size_t>&beam2d_linear_plane_stress_svk_dg_batch
+    if kernel == "plane_strain_svk":
+        return <size_t>&beam2d_linear_plane_strain_svk_dg_batch
+    if kernel == "plane_stress_timoshenko":
+        return <size_t>&beam2d_linear_plane_stress_timoshenko_dg_batch
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

@@ -282,17 +282,25 @@ static inline void linear_energy_axial_dg(const double* restrict q0, const doubl
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     linear_energy_axial_invariants(q0, I0);
     linear_energy_axial_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = linear_energy_axial_psi_inv(I1, p, c, S) - linear_energy_axial_psi_inv(I0, p, c, S);
+    const double psi1 = linear_energy_axial_psi_inv(I1, p, c, S), psi0 = linear_energy_axial_psi_inv(I0, p, c, S);
     (void)linear_energy_axial_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_axial_apply(qm, S, g);
@@ -427,17 +435,25 @@ static inline void linear_energy_bending_dg(const double* restrict q0, const dou
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     linear_energy_bending_invariants(q0, I0);
     linear_energy_bending_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = linear_energy_bending_psi_inv(I1, p, c, S) - linear_energy_bending_psi_inv(I0, p, c, S);
+    const double psi1 = linear_energy_bending_psi_inv(I1, p, c, S), psi0 = linear_energy_bending_psi_inv(I0, p, c, S);
     (void)linear_energy_bending_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_bending_apply(qm, S, g);
@@ -735,17 +751,25 @@ static inline void linear_energy_shear_dg(const double* restrict q0, const doubl
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     linear_energy_shear_invariants(q0, I0);
     linear_energy_shear_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = linear_energy_shear_psi_inv(I1, p, c, S) - linear_energy_shear_psi_inv(I0, p, c, S);
+    const double psi1 = linear_energy_shear_psi_inv(I1, p, c, S), psi0 = linear_energy_shear_psi_inv(I0, p, c, S);
     (void)linear_energy_shear_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_shear_apply(qm, S, g);
@@ -850,17 +874,25 @@ static inline void linear_energy_transverse_dg(const double* restrict q0, const 
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     linear_energy_transverse_invariants(q0, I0);
     linear_energy_transverse_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = linear_energy_transverse_psi_inv(I1, p, c, S) - linear_energy_transverse_psi_inv(I0, p, c, S);
+    const double psi1 = linear_energy_transverse_psi_inv(I1, p, c, S), psi0 = linear_energy_transverse_psi_inv(I0, p, c, S);
     (void)linear_energy_transverse_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_transverse_apply(qm, S, g);
@@ -1177,6 +1209,16 @@ void beam2d_svq_linear_energy_dg(int n_el, const int* restrict dofs, const doubl
     }
 }
 
+void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_svq_linear_energy_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->np[2], b->tab[2], b->w[2], b->pp[2],
+                              b->np[3], b->tab[3], b->w[3], b->pp[3],
+                              b->rdofs, Q);
+}
+
 void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     beam2d_svq_linear_energy_eval(b->n_el, b->dofs, e, b->c,
@@ -1397,17 +1439,25 @@ static inline void linear_none_axial_dg(const double* restrict q0, const double*
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     linear_none_axial_invariants(q0, I0);
     linear_none_axial_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = linear_none_axial_psi_inv(I1, p, c, S) - linear_none_axial_psi_inv(I0, p, c, S);
+    const double psi1 = linear_none_axial_psi_inv(I1, p, c, S), psi0 = linear_none_axial_psi_inv(I0, p, c, S);
     (void)linear_none_axial_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_axial_apply(qm, S, g);
@@ -1542,17 +1592,25 @@ static inline void linear_none_bending_dg(const double* restrict q0, const doubl
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     linear_none_bending_invariants(q0, I0);
     linear_none_bending_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = linear_none_bending_psi_inv(I1, p, c, S) - linear_none_bending_psi_inv(I0, p, c, S);
+    const double psi1 = linear_none_bending_psi_inv(I1, p, c, S), psi0 = linear_none_bending_psi_inv(I0, p, c, S);
     (void)linear_none_bending_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_bending_apply(qm, S, g);
@@ -1850,17 +1908,25 @@ static inline void linear_none_shear_dg(const double* restrict q0, const double*
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     linear_none_shear_invariants(q0, I0);
     linear_none_shear_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = linear_none_shear_psi_inv(I1, p, c, S) - linear_none_shear_psi_inv(I0, p, c, S);
+    const double psi1 = linear_none_shear_psi_inv(I1, p, c, S), psi0 = linear_none_shear_psi_inv(I0, p, c, S);
     (void)linear_none_shear_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_shear_apply(qm, S, g);
@@ -2116,6 +2182,15 @@ void beam2d_svq_linear_none_dg(int n_el, const int* restrict dofs, const double*
     }
 }
 
+void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_svq_linear_none_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->np[2], b->tab[2], b->w[2], b->pp[2],
+                              b->rdofs, Q);
+}
+
 void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     beam2d_svq_linear_none_eval(b->n_el, b->dofs, e, b->c,
@@ -2320,17 +2395,25 @@ static inline void direct_energy_axial_dg(const double* restrict q0, const doubl
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     direct_energy_axial_invariants(q0, I0);
     direct_energy_axial_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = direct_energy_axial_psi_inv(I1, p, c, S) - direct_energy_axial_psi_inv(I0, p, c, S);
+    const double psi1 = direct_energy_axial_psi_inv(I1, p, c, S), psi0 = direct_energy_axial_psi_inv(I0, p, c, S);
     (void)direct_energy_axial_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_axial_apply(qm, S, g);
@@ -2465,17 +2548,25 @@ static inline void direct_energy_bending_dg(const double* restrict q0, const dou
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     direct_energy_bending_invariants(q0, I0);
     direct_energy_bending_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = direct_energy_bending_psi_inv(I1, p, c, S) - direct_energy_bending_psi_inv(I0, p, c, S);
+    const double psi1 = direct_energy_bending_psi_inv(I1, p, c, S), psi0 = direct_energy_bending_psi_inv(I0, p, c, S);
     (void)direct_energy_bending_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_bending_apply(qm, S, g);
@@ -2631,17 +2722,25 @@ static inline void direct_energy_shear_direct_dg(const double* restrict q0, cons
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     direct_energy_shear_direct_invariants(q0, I0);
     direct_energy_shear_direct_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = direct_energy_shear_direct_psi_inv(I1, p, c, S) - direct_energy_shear_direct_psi_inv(I0, p, c, S);
+    const double psi1 = direct_energy_shear_direct_psi_inv(I1, p, c, S), psi0 = direct_energy_shear_direct_psi_inv(I0, p, c, S);
     (void)direct_energy_shear_direct_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_shear_direct_apply(qm, S, g);
@@ -2746,17 +2845,25 @@ static inline void direct_energy_transverse_dg(const double* restrict q0, const 
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     direct_energy_transverse_invariants(q0, I0);
     direct_energy_transverse_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = direct_energy_transverse_psi_inv(I1, p, c, S) - direct_energy_transverse_psi_inv(I0, p, c, S);
+    const double psi1 = direct_energy_transverse_psi_inv(I1, p, c, S), psi0 = direct_energy_transverse_psi_inv(I0, p, c, S);
     (void)direct_energy_transverse_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_transverse_apply(qm, S, g);
@@ -3071,6 +3178,16 @@ void beam2d_svq_direct_energy_dg(int n_el, const int* restrict dofs, const doubl
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam2d_svq_direct_energy_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->np[2], b->tab[2], b->w[2], b->pp[2],
+                              b->np[3], b->tab[3], b->w[3], b->pp[3],
+                              b->rdofs, Q);
 }
 
 void beam2d_svq_direct_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -31,17 +31,20 @@ cdef extern from "beam2d_svq.h" nogil:
     void beam2d_svq_direct_energy_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* w_shear_direct, const double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_svq_linear_energy_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q)
+    void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_svq_linear_energy_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_energy_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_energy_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_energy_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_svq_linear_none_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q)
+    void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_svq_linear_none_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_none_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_none_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_direct_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam2d_svq_direct_energy_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* w_shear_direct, const double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q)
+    void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam2d_svq_direct_energy_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_direct_energy_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_direct_energy_shear_direct_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -60,6 +63,18 @@ def batch_address(str kernel):
     if kernel == "direct_energy":
         return <size_t>&beam2d_svq_direct_energy_eval_batch
     raise KeyError(f"unknown kernel {kernel!r}")
+
+
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    if kernel == "linear_energy":
+        return <size_t>&beam2d_svq_linear_energy_dg_batch
+    if kernel == "linear_none":
+        return <size_t>&beam2d_svq_linear_none_dg_batch
+    if kernel == "direct_energy":
+        return <size_t>&beam2d_svq_direct_energy_dg_batch
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

@@ -780,17 +780,25 @@ static inline void svk_continuum_dg(const double* restrict q0, const double* res
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     svk_continuum_invariants(q0, I0);
     svk_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = svk_continuum_psi_inv(I1, p, c, S) - svk_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = svk_continuum_psi_inv(I1, p, c, S), psi0 = svk_continuum_psi_inv(I0, p, c, S);
     (void)svk_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     svk_continuum_apply(qm, S, g);
@@ -922,6 +930,13 @@ void beam3333_svk_dg(int n_el, const int* restrict dofs, const double* restrict 
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam3333_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam3333_svk_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->rdofs, Q);
 }
 
 void beam3333_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1670,17 +1685,25 @@ static inline void diagonal_continuum_dg(const double* restrict q0, const double
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     diagonal_continuum_invariants(q0, I0);
     diagonal_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = diagonal_continuum_psi_inv(I1, p, c, S) - diagonal_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = diagonal_continuum_psi_inv(I1, p, c, S), psi0 = diagonal_continuum_psi_inv(I0, p, c, S);
     (void)diagonal_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     diagonal_continuum_apply(qm, S, g);
@@ -1812,6 +1835,13 @@ void beam3333_diagonal_dg(int n_el, const int* restrict dofs, const double* rest
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam3333_diagonal_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam3333_diagonal_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->rdofs, Q);
 }
 
 void beam3333_diagonal_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2563,17 +2593,25 @@ static inline void timoshenko_continuum_dg(const double* restrict q0, const doub
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     timoshenko_continuum_invariants(q0, I0);
     timoshenko_continuum_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = timoshenko_continuum_psi_inv(I1, p, c, S) - timoshenko_continuum_psi_inv(I0, p, c, S);
+    const double psi1 = timoshenko_continuum_psi_inv(I1, p, c, S), psi0 = timoshenko_continuum_psi_inv(I0, p, c, S);
     (void)timoshenko_continuum_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     timoshenko_continuum_apply(qm, S, g);
@@ -2970,17 +3008,25 @@ static inline void timoshenko_section_dg(const double* restrict q0, const double
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     timoshenko_section_invariants(q0, I0);
     timoshenko_section_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = timoshenko_section_psi_inv(I1, p, c, S) - timoshenko_section_psi_inv(I0, p, c, S);
+    const double psi1 = timoshenko_section_psi_inv(I1, p, c, S), psi0 = timoshenko_section_psi_inv(I0, p, c, S);
     (void)timoshenko_section_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     timoshenko_section_apply(qm, S, g);
@@ -3173,6 +3219,14 @@ void beam3333_timoshenko_dg(int n_el, const int* restrict dofs, const double* re
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void beam3333_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    beam3333_timoshenko_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->rdofs, Q);
 }
 
 void beam3333_timoshenko_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -31,14 +31,17 @@ cdef extern from "beam3333.h" nogil:
     void beam3333_timoshenko_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam3333_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam3333_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
+    void beam3333_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam3333_svk_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam3333_svk_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam3333_diagonal_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam3333_diagonal_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
+    void beam3333_diagonal_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam3333_diagonal_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam3333_diagonal_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam3333_timoshenko_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void beam3333_timoshenko_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q)
+    void beam3333_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void beam3333_timoshenko_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam3333_timoshenko_section_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam3333_timoshenko_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
@@ -61,6 +64,18 @@ def batch_address(str kernel):
     if kernel == "preint":
         return <size_t>&beam3333_preint_eval_batch
     raise KeyError(f"unknown kernel {kernel!r}")
+
+
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    if kernel == "svk":
+        return <size_t>&beam3333_svk_dg_batch
+    if kernel == "diagonal":
+        return <size_t>&beam3333_diagonal_dg_batch
+    if kernel == "timoshenko":
+        return <size_t>&beam3333_timoshenko_dg_batch
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

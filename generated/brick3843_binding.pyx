@@ -27,6 +27,7 @@ cdef extern from "brick3843.h" nogil:
     void brick3843_svk_full_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void brick3843_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void brick3843_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
+    void brick3843_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void brick3843_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void brick3843_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void brick3843_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint, const double* tab_preint, const double* w_preint, const double* pp_preint, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
@@ -43,6 +44,14 @@ def batch_address(str kernel):
     if kernel == "preint":
         return <size_t>&brick3843_preint_eval_batch
     raise KeyError(f"unknown kernel {kernel!r}")
+
+
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    if kernel == "svk_full":
+        return <size_t>&brick3843_svk_full_dg_batch
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

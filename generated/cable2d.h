@@ -31,6 +31,7 @@ void cable2d_biot_material_dg(int n_el, const int* dofs, const double* e0, const
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
                                const double* pp_bending, const int* rdofs, double* Q);
+void cable2d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void cable2d_biot_material_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_biot_material_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -54,6 +55,7 @@ void cable2d_biot_cubed_dg(int n_el, const int* dofs, const double* e0, const do
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
                                const double* pp_bending, const int* rdofs, double* Q);
+void cable2d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void cable2d_biot_cubed_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_biot_cubed_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -77,6 +79,7 @@ void cable2d_green_material_dg(int n_el, const int* dofs, const double* e0, cons
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
                                const double* pp_bending, const int* rdofs, double* Q);
+void cable2d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void cable2d_green_material_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_green_material_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -100,6 +103,7 @@ void cable2d_green_cubed_dg(int n_el, const int* dofs, const double* e0, const d
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
                                const double* pp_bending, const int* rdofs, double* Q);
+void cable2d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 void cable2d_green_cubed_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable2d_green_cubed_bending_points(int n, const double* q, const double* qb, const double* xi,

@@ -33,21 +33,25 @@ cdef extern from "cable2d.h" nogil:
     void cable2d_green_cubed_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void cable2d_biot_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
+    void cable2d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void cable2d_biot_material_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_material_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_material_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
     void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void cable2d_biot_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
+    void cable2d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void cable2d_biot_cubed_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_cubed_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_cubed_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
     void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void cable2d_green_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
+    void cable2d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void cable2d_green_material_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_material_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_material_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
     void cable2d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void cable2d_green_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
+    void cable2d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void cable2d_green_cubed_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_cubed_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_cubed_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
@@ -67,6 +71,20 @@ def batch_address(str kernel):
     if kernel == "green_cubed":
         return <size_t>&cable2d_green_cubed_eval_batch
     raise KeyError(f"unknown kernel {kernel!r}")
+
+
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    if kernel == "biot_material":
+        return <size_t>&cable2d_biot_material_dg_batch
+    if kernel == "biot_cubed":
+        return <size_t>&cable2d_biot_cubed_dg_batch
+    if kernel == "green_material":
+        return <size_t>&cable2d_green_material_dg_batch
+    if kernel == "green_cubed":
+        return <size_t>&cable2d_green_cubed_dg_batch
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

@@ -598,7 +598,7 @@ static inline double default_elastic_hess(const double* restrict q, const double
 }
 
 /* energy-momentum discrete gradient of term elastic (symbolic/discrete_gradient.py): its density psi~ in the
-   9 invariants I (quadratic in q); ops 27/262/59 (invariants / psi~ and dpsi~/dI / map) */
+   9 invariants I (quadratic in q); ops 27/259/59 (invariants / psi~ and dpsi~/dI / map) */
 static inline void default_elastic_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -631,7 +631,6 @@ static inline double default_elastic_psi_inv(const double* restrict I, const dou
     const double s38 = (1.0/(c[0]*c[0]*c[0]*c[0]));
     const double s44 = (1.0/2.0)/(I[0]*sqrt(I[0]));
     const double w0 = s0;
-    const double w1 = 0;
     const double w2 = I[1]*s1;
     const double w3 = I[2]*s1;
     const double w4 = I[3]*s1;
@@ -671,7 +670,7 @@ static inline double default_elastic_psi_inv(const double* restrict I, const dou
     const double s36 = s22*s35;
     const double s37 = s21*s35;
     const double u3 = s2*w0 + s23*u2;
-    const double u4 = s2*w1 + s24*u2;
+    const double u4 = s24*u2;
     const double u5 = s15*w2 + s28*u2;
     const double u6 = s15*w3 + s29*u2;
     const double u7 = (u3*u3) + (u4*u4);
@@ -679,41 +678,40 @@ static inline double default_elastic_psi_inv(const double* restrict I, const dou
     const double s31 = (1.0/(u7));
     const double u8 = u3*u6 - u4*u5;
     const double s32 = c[2]*(-p[2] + s31*u8);
-    const double f_21 = (1.0/2.0)*c[0]*c[3]*(-2*p[3] + 2*u2);
-    const double f_26 = c[0]*((1.0/2.0)*c[1]*(-p[1] + s30 - 1)/s30 - s32*u8/(u7*u7));
-    const double f_27 = c[0]*s31*s32;
-    const double u8d_23 = -u5;
-    const double u8d_24 = -u4;
-    const double u7d_22 = 2*u3;
-    const double u7d_23 = 2*u4;
-    const double u6d_12 = s15;
-    const double u6d_15 = s33;
-    const double u6d_17 = s34;
-    const double u6d_21 = s29;
-    const double u5d_11 = s15;
-    const double u5d_16 = -s33;
-    const double u5d_18 = -s34;
-    const double u5d_21 = s28;
-    const double u4d_10 = s2;
-    const double u4d_15 = s36;
-    const double u4d_17 = s37;
-    const double u4d_21 = s24;
+    const double f_20 = (1.0/2.0)*c[0]*c[3]*(-2*p[3] + 2*u2);
+    const double f_25 = c[0]*((1.0/2.0)*c[1]*(-p[1] + s30 - 1)/s30 - s32*u8/(u7*u7));
+    const double f_26 = c[0]*s31*s32;
+    const double u8d_22 = -u5;
+    const double u8d_23 = -u4;
+    const double u7d_21 = 2*u3;
+    const double u7d_22 = 2*u4;
+    const double u6d_11 = s15;
+    const double u6d_14 = s33;
+    const double u6d_16 = s34;
+    const double u6d_20 = s29;
+    const double u5d_10 = s15;
+    const double u5d_15 = -s33;
+    const double u5d_17 = -s34;
+    const double u5d_20 = s28;
+    const double u4d_14 = s36;
+    const double u4d_16 = s37;
+    const double u4d_20 = s24;
     const double u3d_9 = s2;
-    const double u3d_16 = -s36;
-    const double u3d_18 = -s37;
-    const double u3d_21 = s23;
-    const double u2d_19 = (c[2]*c[2])*s13*s16*u1/((c[3]*c[3])*(s17*s17)) + s18*u1/(u0*u0);
-    const double u2d_20 = -s19;
-    const double u1d_13 = s12;
-    const double u1d_14 = s11;
-    const double u1d_15 = s39;
-    const double u1d_16 = s40;
-    const double u1d_17 = s39;
-    const double u1d_18 = s40;
-    const double u0d_15 = s42;
-    const double u0d_16 = s43;
-    const double u0d_17 = s42;
-    const double u0d_18 = s43;
+    const double u3d_15 = -s36;
+    const double u3d_17 = -s37;
+    const double u3d_20 = s23;
+    const double u2d_18 = (c[2]*c[2])*s13*s16*u1/((c[3]*c[3])*(s17*s17)) + s18*u1/(u0*u0);
+    const double u2d_19 = -s19;
+    const double u1d_12 = s12;
+    const double u1d_13 = s11;
+    const double u1d_14 = s39;
+    const double u1d_15 = s40;
+    const double u1d_16 = s39;
+    const double u1d_17 = s40;
+    const double u0d_14 = s42;
+    const double u0d_15 = s43;
+    const double u0d_16 = s42;
+    const double u0d_17 = s43;
     const double w9d_0 = -I[8]*s44;
     const double w9d_8 = s1;
     const double w8d_0 = -I[7]*s44;
@@ -731,22 +729,21 @@ static inline double default_elastic_psi_inv(const double* restrict I, const dou
     const double w2d_0 = -I[1]*s44;
     const double w2d_1 = s1;
     const double w0d_0 = (1.0/2.0)*s1;
-    const double a_u6 = f_27*u3;
-    const double a_u5 = f_27*u8d_24;
-    const double a_u4 = f_26*u7d_23 + f_27*u8d_23;
-    const double a_u3 = f_26*u7d_22 + f_27*u6;
-    const double a_u2 = a_u3*u3d_21 + a_u4*u4d_21 + a_u5*u5d_21 + a_u6*u6d_21 + f_21;
-    const double a_u1 = a_u2*u2d_20;
-    const double a_u0 = a_u2*u2d_19;
-    const double a_w9 = a_u0*u0d_18 + a_u1*u1d_18 + a_u3*u3d_18 + a_u5*u5d_18;
-    const double a_w8 = a_u0*u0d_17 + a_u1*u1d_17 + a_u4*u4d_17 + a_u6*u6d_17;
-    const double a_w7 = a_u0*u0d_16 + a_u1*u1d_16 + a_u3*u3d_16 + a_u5*u5d_16;
-    const double a_w6 = a_u0*u0d_15 + a_u1*u1d_15 + a_u4*u4d_15 + a_u6*u6d_15;
-    const double a_w5 = a_u1*u1d_14;
-    const double a_w4 = a_u1*u1d_13;
-    const double a_w3 = a_u6*u6d_12;
-    const double a_w2 = a_u5*u5d_11;
-    const double a_w1 = a_u4*u4d_10;
+    const double a_u6 = f_26*u3;
+    const double a_u5 = f_26*u8d_23;
+    const double a_u4 = f_25*u7d_22 + f_26*u8d_22;
+    const double a_u3 = f_25*u7d_21 + f_26*u6;
+    const double a_u2 = a_u3*u3d_20 + a_u4*u4d_20 + a_u5*u5d_20 + a_u6*u6d_20 + f_20;
+    const double a_u1 = a_u2*u2d_19;
+    const double a_u0 = a_u2*u2d_18;
+    const double a_w9 = a_u0*u0d_17 + a_u1*u1d_17 + a_u3*u3d_17 + a_u5*u5d_17;
+    const double a_w8 = a_u0*u0d_16 + a_u1*u1d_16 + a_u4*u4d_16 + a_u6*u6d_16;
+    const double a_w7 = a_u0*u0d_15 + a_u1*u1d_15 + a_u3*u3d_15 + a_u5*u5d_15;
+    const double a_w6 = a_u0*u0d_14 + a_u1*u1d_14 + a_u4*u4d_14 + a_u6*u6d_14;
+    const double a_w5 = a_u1*u1d_13;
+    const double a_w4 = a_u1*u1d_12;
+    const double a_w3 = a_u6*u6d_11;
+    const double a_w2 = a_u5*u5d_10;
     const double a_w0 = a_u3*u3d_9;
     const double psi = c[0]*((1.0/2.0)*c[1]*((-p[1] + sqrt(u7) - 1)*(-p[1] + sqrt(u7) - 1)) + (1.0/2.0)*c[2]*((-p[2] + u8/u7)*(-p[2] + u8/u7)) + (1.0/2.0)*c[3]*((-p[3] + u2)*(-p[3] + u2)));
     gI[0] = a_w0*w0d_0 + a_w2*w2d_0 + a_w3*w3d_0 + a_w4*w4d_0 + a_w5*w5d_0 + a_w6*w6d_0 + a_w7*w7d_0 + a_w8*w8d_0 + a_w9*w9d_0;
@@ -788,17 +785,25 @@ static inline void default_elastic_dg(const double* restrict q0, const double* r
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     default_elastic_invariants(q0, I0);
     default_elastic_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = default_elastic_psi_inv(I1, p, c, S) - default_elastic_psi_inv(I0, p, c, S);
+    const double psi1 = default_elastic_psi_inv(I1, p, c, S), psi0 = default_elastic_psi_inv(I0, p, c, S);
     (void)default_elastic_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     default_elastic_apply(qm, S, g);
@@ -930,6 +935,13 @@ void cable2d_shear_default_dg(int n_el, const int* restrict dofs, const double* 
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    cable2d_shear_default_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->rdofs, Q);
 }
 
 void cable2d_shear_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -27,6 +27,7 @@ cdef extern from "cable2d_shear.h" nogil:
     void cable2d_shear_default_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_elastic, const double* tab_elastic, const double* w_elastic, const double* pp_elastic, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void cable2d_shear_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
     void cable2d_shear_default_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_elastic, const double* tab_elastic, const double* w_elastic, const double* pp_elastic, const int* rdofs, double* Q)
+    void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
     void cable2d_shear_default_elastic_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
 
 TERMS = {'default': ('elastic',)}
@@ -38,6 +39,14 @@ def batch_address(str kernel):
     if kernel == "default":
         return <size_t>&cable2d_shear_default_eval_batch
     raise KeyError(f"unknown kernel {kernel!r}")
+
+
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    if kernel == "default":
+        return <size_t>&cable2d_shear_default_dg_batch
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
 
 
 def mass(const double[:, ::1] c, double[:, ::1] out):

@@ -207,17 +207,25 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     biot_cubed_axial_invariants(q0, I0);
     biot_cubed_axial_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = biot_cubed_axial_psi_inv(I1, p, c, S) - biot_cubed_axial_psi_inv(I0, p, c, S);
+    const double psi1 = biot_cubed_axial_psi_inv(I1, p, c, S), psi0 = biot_cubed_axial_psi_inv(I0, p, c, S);
     (void)biot_cubed_axial_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_axial_apply(qm, S, g);
@@ -706,17 +714,25 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     biot_cubed_bending_invariants(q0, I0);
     biot_cubed_bending_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = biot_cubed_bending_psi_inv(I1, p, c, S) - biot_cubed_bending_psi_inv(I0, p, c, S);
+    const double psi1 = biot_cubed_bending_psi_inv(I1, p, c, S), psi0 = biot_cubed_bending_psi_inv(I0, p, c, S);
     (void)biot_cubed_bending_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_bending_apply(qm, S, g);
@@ -911,6 +927,14 @@ void cable3d_biot_cubed_dg(int n_el, const int* restrict dofs, const double* res
     }
 }
 
+void cable3d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    cable3d_biot_cubed_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->rdofs, Q);
+}
+
 void cable3d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     cable3d_biot_cubed_eval(b->n_el, b->dofs, e, b->c,
@@ -1090,17 +1114,25 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     biot_material_axial_invariants(q0, I0);
     biot_material_axial_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = biot_material_axial_psi_inv(I1, p, c, S) - biot_material_axial_psi_inv(I0, p, c, S);
+    const double psi1 = biot_material_axial_psi_inv(I1, p, c, S), psi0 = biot_material_axial_psi_inv(I0, p, c, S);
     (void)biot_material_axial_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_axial_apply(qm, S, g);
@@ -1606,17 +1638,25 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     biot_material_bending_invariants(q0, I0);
     biot_material_bending_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = biot_material_bending_psi_inv(I1, p, c, S) - biot_material_bending_psi_inv(I0, p, c, S);
+    const double psi1 = biot_material_bending_psi_inv(I1, p, c, S), psi0 = biot_material_bending_psi_inv(I0, p, c, S);
     (void)biot_material_bending_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_bending_apply(qm, S, g);
@@ -1811,6 +1851,14 @@ void cable3d_biot_material_dg(int n_el, const int* restrict dofs, const double* 
     }
 }
 
+void cable3d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    cable3d_biot_material_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->rdofs, Q);
+}
+
 void cable3d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     cable3d_biot_material_eval(b->n_el, b->dofs, e, b->c,
@@ -1987,17 +2035,25 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     green_cubed_axial_invariants(q0, I0);
     green_cubed_axial_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = green_cubed_axial_psi_inv(I1, p, c, S) - green_cubed_axial_psi_inv(I0, p, c, S);
+    const double psi1 = green_cubed_axial_psi_inv(I1, p, c, S), psi0 = green_cubed_axial_psi_inv(I0, p, c, S);
     (void)green_cubed_axial_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_axial_apply(qm, S, g);
@@ -2486,17 +2542,25 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     green_cubed_bending_invariants(q0, I0);
     green_cubed_bending_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = green_cubed_bending_psi_inv(I1, p, c, S) - green_cubed_bending_psi_inv(I0, p, c, S);
+    const double psi1 = green_cubed_bending_psi_inv(I1, p, c, S), psi0 = green_cubed_bending_psi_inv(I0, p, c, S);
     (void)green_cubed_bending_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_bending_apply(qm, S, g);
@@ -2691,6 +2755,14 @@ void cable3d_green_cubed_dg(int n_el, const int* restrict dofs, const double* re
     }
 }
 
+void cable3d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    cable3d_green_cubed_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->rdofs, Q);
+}
+
 void cable3d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
 {
     cable3d_green_cubed_eval(b->n_el, b->dofs, e, b->c,
@@ -2866,17 +2938,25 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     green_material_axial_invariants(q0, I0);
     green_material_axial_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = green_material_axial_psi_inv(I1, p, c, S) - green_material_axial_psi_inv(I0, p, c, S);
+    const double psi1 = green_material_axial_psi_inv(I1, p, c, S), psi0 = green_material_axial_psi_inv(I0, p, c, S);
     (void)green_material_axial_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_axial_apply(qm, S, g);
@@ -3382,17 +3462,25 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
     double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
     green_material_bending_invariants(q0, I0);
     green_material_bending_invariants(q1, I1);
-    double dd = 0.0, size = 0.0;
+    double dd = 0.0;
     for (int k = 0; k < NI; ++k) {
         Im[k] = 0.5 * (I0[k] + I1[k]);
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
-        size += Im[k] * Im[k];
     }
-    double defect = green_material_bending_psi_inv(I1, p, c, S) - green_material_bending_psi_inv(I0, p, c, S);
+    const double psi1 = green_material_bending_psi_inv(I1, p, c, S), psi0 = green_material_bending_psi_inv(I0, p, c, S);
     (void)green_material_bending_psi_inv(Im, p, c, gI);
-    for (int k = 0; k < NI; ++k) defect -= gI[k] * dI[k];
-    const double f = dd > 1e-28 * size ? defect / dd : 0.0;  /* dI -> 0: the defect is O(|dI|^3) */
+    /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
+       (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
+       the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
+    double defect = psi1 - psi0, size = fabs(psi1) + fabs(psi0);
+    for (int k = 0; k < NI; ++k) {
+        defect -= gI[k] * dI[k];
+        size += fabs(gI[k]) * (2.0 * fabs(Im[k]) + fabs(dI[k]));
+    }
+    const double resolved = fabs(defect) / (2.220446049250313e-16 * size + 1e-300);
+    const double blend = resolved <= 16.0 ? 0.0 : resolved >= 256.0 ? 1.0 : (resolved - 16.0) / 240.0;
+    const double f = blend > 0.0 ? blend * defect / dd : 0.0;
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_bending_apply(qm, S, g);
@@ -3585,6 +3673,14 @@ void cable3d_green_material_dg(int n_el, const int* restrict dofs, const double*
                 if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
             }
     }
+}
+
+void cable3d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+{
+    cable3d_green_material_dg(b->n_el, b->dofs, e0, e1, b->c,
+                              b->np[0], b->tab[0], b->w[0], b->pp[0],
+                              b->np[1], b->tab[1], b->w[1], b->pp[1],
+                              b->rdofs, Q);
 }
 
 void cable3d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

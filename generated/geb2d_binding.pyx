@@ -40,6 +40,12 @@ def batch_address(str kernel):
     raise KeyError(f"unknown kernel {kernel!r}")
 
 
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
+
+
 def mass(const double[:, ::1] c, double[:, ::1] out):
     """out[el, k*NV*NV + a*NV + b] = scalar mass matrix M_s^k of element el, k = 0..1: density rhoA, rhoI."""
     if out.shape[0] != c.shape[0] or out.shape[1] != 8 or c.shape[1] != 6:

@@ -39,6 +39,12 @@ def batch_address(str kernel):
     raise KeyError(f"unknown kernel {kernel!r}")
 
 
+def dg_address(str kernel):
+    """Address of a flavor's discrete-gradient batch entry point (ancfgen_batch_dg), for the compiled
+    energy-momentum step; KeyError for a flavor without one."""
+    raise KeyError(f"no discrete gradient for kernel {kernel!r}")
+
+
 def mass(const double[:, ::1] c, double[:, ::1] out):
     """out[el, a*NV + b] = scalar mass matrix M_s of element el."""
     if out.shape[0] != c.shape[0] or out.shape[1] != 256 or c.shape[1] != 7:

@@ -149,10 +149,12 @@ def derive_discrete_gradient(ctx, psi: sp.Expr, inter: list[tuple[sp.Symbol, sp.
     components = [e for cv in canonical(I, S, D) for e in cv]
     if inter:  # the canonical vectors as the first intermediates w_k: reverse mode then differentiates psi by them
         # once (its gradient in q, at the canonical vectors) and chains to I through their definitions
-        w = [sp.Symbol(f"w{k}", real=True) for k in range(len(ctx.q_symbols))]
-        to_w = dict(zip(ctx.q_symbols, w))
+        # (the zero components of the canonical frame are substituted, not named)
+        to_w = {s: (sp.Symbol(f"w{k}", real=True) if e != 0 else e)
+                for k, (s, e) in enumerate(zip(ctx.q_symbols, components))}
         psi_t = psi.xreplace(to_w)
-        inter_t = [*zip(w, components), *((u, g.xreplace(to_w)) for u, g in inter)]
+        inter_t = [*((to_w[s], e) for s, e in zip(ctx.q_symbols, components) if e != 0),
+                   *((u, g.xreplace(to_w)) for u, g in inter)]
     else:  # substituted: SymPy's automatic simplification (sqrt(I_0)^2 = I_0) keeps psi~ as short as psi
         psi_t, inter_t = psi.xreplace(dict(zip(ctx.q_symbols, components))), []
     reason = _check(ctx, psi, psi_t, inter, inter_t, inv, I)

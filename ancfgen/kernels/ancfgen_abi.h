@@ -12,6 +12,10 @@
  * Q, Kv and energy may be NULL: a kernel adds the internal forces into Q and the tangent into Kv and writes the
  * strain energy per element.
  *
+ * ancfgen_batch_dg: the energy-momentum discrete gradient of the strain energy between the coordinates e0 and e1
+ * (symbolic/discrete_gradient.py), added into Q[rdofs]: (e1 - e0) . Q = W(e1) - W(e0); the batch's terms are the
+ * quadrature kernels' (kmap is not read).
+ *
  * ancfgen_constraint: n instances of one constraint type; dofs (n x n_q), parameters c (n x n_c), multipliers
  * lam (n x n_g, or NULL) -> residuals g (n x n_g), Jacobians G (n x n_g x n_q, or NULL), and with lam the
  * Hessian term H = d(G^T lam)/de (n x n_q x n_q, or NULL).
@@ -32,6 +36,8 @@ typedef struct {
 } ancfgen_batch;
 
 typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
+
+typedef void (*ancfgen_batch_dg)(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
 
 typedef void (*ancfgen_constraint)(int n, const int* dofs, const double* e, const double* c, const double* lam,
                                    double* g, double* G, double* H);

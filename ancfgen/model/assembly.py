@@ -117,11 +117,15 @@ class Assembly:
         """The discrete gradient of the strain energy between e0 and e1 on the free DOFs (the energy-momentum
         scheme, ancfgen.solvers.energy_momentum): (e1 - e0)_free . Q = W(e1) - W(e0) when the fixed coordinates
         do not move."""
+        Q = np.zeros(self.n_free)
+        self.element.discrete_gradient(self.dofs, e0, e1, self.mesh.params, self.discrete_gradient_pp(), self.rdofs, Q)
+        return Q
+
+    def discrete_gradient_pp(self) -> tuple[np.ndarray, ...]:
+        """The point parameters the discrete gradient reads (the quadrature kernels', built when first asked for)."""
         if self._dg_pp is None:
             self._dg_pp = self.element.quadrature_setup(self.dofs, self.e_ref, self.mesh.params)
-        Q = np.zeros(self.n_free)
-        self.element.discrete_gradient(self.dofs, e0, e1, self.mesh.params, self._dg_pp, self.rdofs, Q)
-        return Q
+        return self._dg_pp
 
     def strain_energy(self, e: np.ndarray) -> float:
         """The total strain energy at ``e`` (all DOFs)."""

@@ -166,7 +166,7 @@ class ElementType:
         # the energy-momentum discrete gradient (symbolic/discrete_gradient.py) reads the quadrature kernels' point
         # parameters whatever the strategy
         self._dg = getattr(self.module, f"dg_{self.flavor.id}", None)
-        self._quadrature_setup = self._setup
+        self._dg_module, self._quadrature_setup = self.module, self._setup
         from ancfgen.model.strategies import (
             apply,  # quadrature, preint or closed_form (None: the measured default)
         )
@@ -287,6 +287,12 @@ class ElementType:
         if self._dg is not None:
             return None
         return self.flavor.discrete_gradient_refused or "its kernels were generated without one"
+
+    def dg_address(self) -> int:
+        """The address of the discrete gradient's batch entry point (ancfgen_abi.h), for the compiled step."""
+        if self._dg is None:
+            raise ValueError(f"element {self.variant}: no discrete gradient ({self.discrete_gradient_refused})")
+        return self._dg_module.dg_address(self.flavor.id)
 
     def quadrature_setup(self, dofs: np.ndarray, e_ref: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
         """The point parameters of the quadrature kernels (``setup``'s, whatever the strategy)."""

@@ -775,8 +775,10 @@ _DYNAMIC_NOTES = {
     "h": Key("", "", "the time step (<= t_end)", unit="s", low=0),
     "rho_inf": Key("", "", "spectral radius at infinite frequency (1: no numerical dissipation)", low=0, high=1,
                    closed=("low", "high")),
-    "scheme": Key("", "", "generalized-α, Newmark's average acceleration, or HHT-α (α from rho_inf)",
-                  choices=("generalized_alpha", "newmark", "hht")),
+    "scheme": Key("", "", "generalized-α, Newmark's average acceleration, HHT-α (α from rho_inf), or the "
+                          "energy-momentum midpoint rule with discrete gradients (conserves energy and momenta; no "
+                          "rho_inf, no error control; ancfgen.solvers.energy_momentum)",
+                  choices=("generalized_alpha", "newmark", "hht", "energy_momentum")),
     "newton": Key("", "", "full: a fresh tangent every iteration; modified: kept while Newton contracts",
                   choices=("full", "modified")),
     "max_iterations": Key("", "", "Newton iterations per step before it is cut", low=1, closed=("low",)),

@@ -116,7 +116,8 @@ class DynamicSettings:
     t_end: float
     h: float
     rho_inf: float = 0.8
-    scheme: str = "generalized_alpha"  # or "newmark" (average acceleration), "hht" (alpha from rho_inf)
+    scheme: str = "generalized_alpha"  # or "newmark" (average acceleration), "hht" (alpha from rho_inf),
+    # "energy_momentum" (the midpoint rule with discrete gradients: ancfgen.solvers.energy_momentum)
     newton: str = "full"  # or "modified"
     max_iterations: int = 12
     tol_increment: float = 1e-10  # |dq_i| <= tol_increment * size_i (length_scale for positions, 1 for slopes)
@@ -144,6 +145,8 @@ class DynamicSettings:
             am, af = 0.0, 0.0
         elif self.scheme == "hht":
             am, af = 0.0, (1 - r) / (1 + r)
+        elif self.scheme == "energy_momentum":  # the midpoint rule (ancfgen.solvers.energy_momentum): no rho_inf;
+            return 0.0, 0.0, 0.25, 0.5  # the average-acceleration values, its linear equivalent
         else:
             raise ValueError(f"dynamics: unknown scheme {self.scheme!r}")
         gamma = 0.5 + af - am
@@ -342,6 +345,17 @@ class ElementBatch(TypedDict):
     params: np.ndarray
     rdofs: np.ndarray
     kmap: np.ndarray
+    dg: NotRequired[DiscreteGradientBatch]  # the mesh's discrete gradient (energy-momentum scheme)
+
+
+class DiscreteGradientBatch(TypedDict):
+    """The discrete gradient's entry point (ancfgen_batch_dg) with the quadrature kernels' terms, for the same
+    elements as the batch it belongs to."""
+
+    address: int
+    tables: list[np.ndarray]
+    weights: list[np.ndarray]
+    pp: list[np.ndarray]
 
 
 class ConstraintBatch(TypedDict):
@@ -360,6 +374,8 @@ class ConstraintBatch(TypedDict):
     G: np.ndarray
     H: np.ndarray
     lam: np.ndarray
+    g0: np.ndarray  # energy-momentum: g at the step's start
+    Gm: np.ndarray  # energy-momentum: G at the midpoint, then the discrete gradient of g
 
 
 class StepperParameters(TypedDict):
@@ -392,6 +408,8 @@ class StepperParameters(TypedDict):
     singular_pivot: float
     elements: list[ElementBatch]
     constraints: list[ConstraintBatch]
+    energy_momentum: int  # the energy-momentum scheme's step (ancfgen.solvers.energy_momentum) instead
+    n_all: int  # all DOFs (the coordinates the step reads and writes)
 
 
 class CompiledStepper:
@@ -471,7 +489,12 @@ class CompiledStepper:
                                        rdofs=asm.rdofs, kmap=asm.kmap)] if asm.mesh.n_elements else [])
             + self._moment_group(integ, reduced),
             "constraints": [],
+            "energy_momentum": int(s.scheme == "energy_momentum"), "n_all": asm.n_dof,
         }
+        if s.scheme == "energy_momentum" and asm.mesh.n_elements:
+            p["elements"][0]["dg"] = DiscreteGradientBatch(
+                address=el.dg_address(), tables=[t.table for t in el.terms], weights=[t.weights for t in el.terms],
+                pp=list(asm.discrete_gradient_pp()))
         self.params: list[tuple[Any, np.ndarray]] = []  # (constraint group, its parameter array)
         for kind, grp, dofs, rows, qf, gi, gj, ok, hi, hj, hok in groups:
             n_q, n_g, _ = CONSTRAINT_SIZES[kind]
@@ -488,7 +511,8 @@ class CompiledStepper:
                 "qfree": qf.astype(np.int32), "gband": gband.reshape(len(dofs), -1),
                 "gtband": gtband.reshape(len(dofs), -1), "hband": hband.reshape(len(dofs), -1),
                 "g": np.zeros((len(dofs), n_g)), "G": np.zeros((len(dofs), n_g * n_q)),
-                "H": np.zeros((len(dofs), n_q * n_q)), "lam": np.zeros((len(dofs), n_g))})
+                "H": np.zeros((len(dofs), n_q * n_q)), "lam": np.zeros((len(dofs), n_g)),
+                "g0": np.zeros((len(dofs), n_g)), "Gm": np.zeros((len(dofs), n_g * n_q))})
         self.cs = cs
         self.F = F
         if integ.loads is not None:
@@ -530,13 +554,15 @@ class CompiledStepper:
         for k, (_, M, factor) in enumerate(self.moments):
             self.moment_c[k, 0] = M * (1.0 if factor is None else factor(t))
 
-    def set_time(self, t: float) -> None:
-        """Refresh the external forces, the moments' time factors and the parameters of rheonomic constraints at
-        t (in place: the stepper holds the arrays)."""
+    def set_time(self, t: float, forces_at: float | None = None) -> None:
+        """Refresh the external forces and the moments' time factors at ``forces_at`` (default t; the
+        energy-momentum step takes them at the midpoint) and the parameters of rheonomic constraints at t (in
+        place: the stepper holds the arrays)."""
+        t_f = t if forces_at is None else forces_at
         if self.timed_loads and self.loads is not None:
-            self.F[...] = self.loads.configuration_independent(t)[self.free]
+            self.F[...] = self.loads.configuration_independent(t_f)[self.free]
         if self.moments:
-            self._moment_params(t)
+            self._moment_params(t_f)
         for grp, c in self.rheonomic:
             c[...] = self.cs.parameters(grp, t)
 
@@ -709,7 +735,13 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     s = settings
     if s.h <= 0 or s.t_end <= 0:
         raise ValueError("dynamics: need h > 0 and t_end > 0")
-    integ = Integrator(asm, loads, constraints, s, length_scale)
+    energy_momentum = s.scheme == "energy_momentum"
+    if energy_momentum:
+        from ancfgen.solvers.energy_momentum import EnergyMomentum  # (it builds on this module's Integrator)
+
+        integ: Integrator = EnergyMomentum(asm, loads, constraints, s, length_scale)
+    else:
+        integ = Integrator(asm, loads, constraints, s, length_scale)
     q0 = asm.e_ref if q0 is None else np.asarray(q0, float).copy()
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
@@ -725,7 +757,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         if compiled is None:
             return integ.step(st, h)
         compiled.stepper.set_modified(s.newton == "modified" and not integ.full_newton)
-        compiled.set_time(st.t + h)
+        compiled.set_time(st.t + h, forces_at=st.t + h / 2 if energy_momentum else None)
         new = State(st.t + h, np.empty_like(st.q), np.empty_like(st.q), np.empty_like(st.q),
                     np.empty_like(st.q), st.lam.copy())
         iters = compiled.stepper.step(h, new.q, new.v, new.qdd, new.a, new.lam, st.q, st.v, st.qdd, st.a)
