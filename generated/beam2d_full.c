@@ -132,6 +132,56 @@ static inline void beam2d_full_interpolate(int nm, const double* restrict T, con
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void beam2d_full_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void beam2d_full_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor plane_stress_svk_full: {'hypothesis': 'plane_stress', 'poisson': 'full', 'law': 'svk'} */
 
 /* term continuum: Psi(E) T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -324,7 +374,7 @@ static inline double plane_stress_svk_full_continuum_hess(const double* restrict
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/157/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/457/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_svk_full_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -332,62 +382,132 @@ static inline void plane_stress_svk_full_continuum_invariants(const double* rest
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_svk_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (p[2]*p[2]);
     const double t1 = (1.0/(I[0]));
     const double t2 = t0*t1;
-    const double t3 = (1.0/(c[1]*c[1]));
-    const double t4 = (I[2]*I[2])*t3;
-    const double t5 = (1.0/2.0)*t4;
-    const double t6 = sqrt(I[0]);
-    const double t7 = (1.0/(c[0]));
-    const double t8 = t6*t7;
-    const double t9 = (1.0/(t6));
-    const double t10 = (1.0/(c[1]));
-    const double t11 = I[1]*t10;
-    const double t12 = t11*t9;
-    const double t13 = p[0]*t8 + p[2]*t12;
-    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
-    const double t15 = (1.0/((c[4] + 1)));
-    const double t16 = c[3]*t15/(c[4] - 1);
-    const double t17 = (1.0/2.0)*t16;
-    const double t18 = (p[3]*p[3]);
-    const double t19 = t1*t5;
-    const double t20 = p[1]*t8 + p[3]*t12;
-    const double t21 = t18*t19 + (1.0/2.0)*(t20*t20) - 1.0/2.0;
-    const double t22 = p[2]*p[3];
-    const double t23 = (1.0/2.0)*t13*t20 + t19*t22;
-    const double t24 = t14*t16;
-    const double t25 = c[4]*t21;
-    const double t26 = c[0]*c[1]*c[2]*p[4];
-    const double t27 = t4/(I[0]*I[0]);
-    const double t28 = t0*t27;
-    const double t29 = t7*t9;
-    const double t30 = p[0]*t29;
-    const double t31 = t11/(I[0]*sqrt(I[0]));
-    const double t32 = p[2]*t31;
-    const double t33 = t13*(t30 - t32);
-    const double t34 = t18*t27;
-    const double t35 = p[1]*t29;
-    const double t36 = p[3]*t31;
-    const double t37 = t20*(t35 - t36);
-    const double t38 = t16*t25;
-    const double t39 = c[4]*t24;
-    const double t40 = t10*t9;
-    const double t41 = p[2]*t40;
-    const double t42 = t13*t41;
-    const double t43 = t16*t21;
-    const double t44 = p[3]*t40;
-    const double t45 = t20*t44;
-    const double t46 = I[2]*t3;
-    const double t47 = t2*t46;
-    const double t48 = t1*t18*t46;
-    const double psi = t26*(c[3]*t15*(t23*t23) - (t14*t14)*t17 - t17*(t21*t21) - t24*t25);
-    gI[0] = t26*(c[3]*t15*t23*(t13*((1.0/2.0)*t35 - 1.0/2.0*t36) + t20*((1.0/2.0)*t30 - 1.0/2.0*t32) - t22*t27) - t14*t17*(-t28 + t33) - t17*t21*(-t34 + t37) - t38*(-1.0/2.0*t28 + (1.0/2.0)*t33) - t39*(-1.0/2.0*t34 + (1.0/2.0)*t37));
-    gI[1] = t26*(c[3]*t15*t23*(t13*t44 + t20*t41) - t24*t42 - t38*t42 - t39*t45 - t43*t45);
-    gI[2] = t26*(2*I[2]*c[3]*p[2]*p[3]*t1*t15*t23*t3 - t24*t47 - t38*t47 - t39*t48 - t43*t48);
+    const double t3 = (I[2]*I[2]);
+    const double t4 = (1.0/(c[1]*c[1]));
+    const double t5 = t3*t4;
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = (1.0/(c[0]));
+    const double t9 = t7*t8;
+    const double t10 = (1.0/(t7));
+    const double t11 = (1.0/(c[1]));
+    const double t12 = I[1]*t11;
+    const double t13 = t10*t12;
+    const double t14 = p[0]*t9 + p[2]*t13;
+    const double t15 = (t14*t14);
+    const double t16 = (1.0/2.0)*t15 + t2*t6 - 1.0/2.0;
+    const double t17 = (1.0/((c[4] - 1)));
+    const double t18 = (1.0/((c[4] + 1)));
+    const double t19 = c[3]*t18;
+    const double t20 = t17*t19;
+    const double t21 = (1.0/2.0)*t20;
+    const double t22 = (p[3]*p[3]);
+    const double t23 = t1*t6;
+    const double t24 = p[1]*t9 + p[3]*t13;
+    const double t25 = (t24*t24);
+    const double t26 = t22*t23 + (1.0/2.0)*t25 - 1.0/2.0;
+    const double t27 = p[2]*p[3];
+    const double t28 = (1.0/2.0)*t24;
+    const double t29 = t14*t28 + t23*t27;
+    const double t30 = c[4]*t20;
+    const double t31 = t26*t30;
+    const double t32 = c[0]*c[1]*c[2]*p[4];
+    const double t33 = (1.0/(I[0]*I[0]));
+    const double t34 = t33*t5;
+    const double t35 = t0*t34;
+    const double t36 = t10*t8;
+    const double t37 = p[0]*t36;
+    const double t38 = (1.0/(I[0]*sqrt(I[0])));
+    const double t39 = t12*t38;
+    const double t40 = p[2]*t39;
+    const double t41 = t37 - t40;
+    const double t42 = t14*t41;
+    const double t43 = t21*(-t35 + t42);
+    const double t44 = t22*t34;
+    const double t45 = p[1]*t36;
+    const double t46 = p[3]*t39;
+    const double t47 = t45 - t46;
+    const double t48 = t24*t47;
+    const double t49 = -t44 + t48;
+    const double t50 = t21*t49;
+    const double t51 = -1.0/2.0*t35 + (1.0/2.0)*t42;
+    const double t52 = -1.0/2.0*t44 + (1.0/2.0)*t48;
+    const double t53 = t16*t30;
+    const double t54 = t27*t34;
+    const double t55 = (1.0/2.0)*t37 - 1.0/2.0*t40;
+    const double t56 = t24*t55;
+    const double t57 = (1.0/2.0)*t45 - 1.0/2.0*t46;
+    const double t58 = t14*t57;
+    const double t59 = -t54 + t56 + t58;
+    const double t60 = t10*t11;
+    const double t61 = p[2]*t60;
+    const double t62 = t14*t20;
+    const double t63 = p[3]*t60;
+    const double t64 = t20*t24;
+    const double t65 = t14*t61;
+    const double t66 = t24*t63;
+    const double t67 = p[2]*t24;
+    const double t68 = t14*t63;
+    const double t69 = t60*t67 + t68;
+    const double t70 = t20*t4;
+    const double t71 = t2*t70;
+    const double t72 = t16*t71;
+    const double t73 = t1*t22*t70;
+    const double t74 = t26*t73;
+    const double t75 = t2*t4;
+    const double t76 = t31*t75;
+    const double t77 = t1*t4;
+    const double t78 = I[2]*t77;
+    const double t79 = t22*t53;
+    const double t80 = t30*t52;
+    const double t81 = t5/(I[0]*I[0]*I[0]);
+    const double t82 = t0*t81;
+    const double t83 = t38*t8;
+    const double t84 = (1.0/2.0)*t83;
+    const double t85 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t86 = t14*((3.0/2.0)*I[1]*p[2]*t11*t85 - p[0]*t84);
+    const double t87 = t41*t55;
+    const double t88 = t16*t21;
+    const double t89 = t22*t81;
+    const double t90 = t24*((3.0/2.0)*I[1]*p[3]*t11*t85 - p[1]*t84);
+    const double t91 = t47*t57;
+    const double t92 = t21*t26;
+    const double t93 = 2*t27;
+    const double t94 = (1.0/4.0)*t83;
+    const double t95 = t30*t51;
+    const double t96 = t11*t38;
+    const double t97 = p[2]*t96;
+    const double t98 = t14*t97;
+    const double t99 = t41*t61;
+    const double t100 = p[3]*t96;
+    const double t101 = t47*t63;
+    const double t102 = t28*t61 + (1.0/2.0)*t68;
+    const double t103 = I[2]*t75;
+    const double t104 = t22*t78;
+    const double t105 = -2*c[3]*p[2]*p[3]*t1*t18*t29*t4 + t72 + t74 + t76 + t77*t79;
+    const double t106 = I[2]*t38/(c[1]*c[1]*c[1]);
+    const double t107 = t106*t30;
+    const double t108 = (1.0/(c[1]*c[1]*c[1]*c[1]));
+    const double t109 = t108*t3*t33;
+    const double t110 = t109*t20;
+    const double psi = t32*(c[3]*t18*(t29*t29) - (t16*t16)*t21 - t16*t31 - t21*(t26*t26));
+    gI[0] = t32*(c[3]*t18*t29*t59 - t16*t43 - t26*t50 - t31*t51 - t52*t53);
+    gI[1] = t32*(c[3]*t18*t29*t69 - t16*t61*t62 - t26*t63*t64 - t31*t65 - t53*t66);
+    gI[2] = t32*(2*I[2]*c[3]*p[2]*p[3]*t1*t18*t29*t4 - I[2]*t72 - I[2]*t74 - I[2]*t76 - t78*t79);
+    HI[0] = t32*(c[3]*t18*t29*(t14*((3.0/4.0)*I[1]*p[3]*t11*t85 - p[1]*t94) + t24*((3.0/4.0)*I[1]*p[2]*t11*t85 - p[0]*t94) + 2*t55*t57 + t81*t93) + c[3]*t18*t59*(-1.0/2.0*t54 + (1.0/2.0)*t56 + (1.0/2.0)*t58) - t31*(t82 + (1.0/2.0)*t86 + (1.0/2.0)*t87) - t43*t51 - t50*t52 - 2*t51*t80 - t53*(t89 + (1.0/2.0)*t90 + (1.0/2.0)*t91) - t88*(2*t82 + t86 + t87) - t92*(2*t89 + t90 + t91));
+    HI[1] = HI[3] = t32*(c[3]*t102*t18*t59 + c[3]*t18*t29*(-1.0/2.0*t100*t14 - t28*t97 + t55*t63 + t57*t61) - t20*t28*t49*t63 - t31*(-1.0/2.0*t98 + (1.0/2.0)*t99) - t43*t65 - t53*(-t100*t28 + (1.0/2.0)*t101) - t65*t80 - t66*t95 - t88*(-t98 + t99) - t92*(-t100*t24 + t101));
+    HI[2] = HI[6] = t32*(I[2]*c[3]*c[4]*t0*t17*t18*t26*t33*t4 + I[2]*c[3]*c[4]*t16*t17*t18*t22*t33*t4 + I[2]*c[3]*p[2]*p[3]*t1*t18*t4*t59 + I[2]*c[3]*t0*t16*t17*t18*t33*t4 + I[2]*c[3]*t17*t18*t22*t26*t33*t4 - I[2]*t19*t29*t33*t4*t93 - t103*t43 - t103*t80 - t104*t50 - t104*t95);
+    HI[4] = t32*(c[3]*t102*t18*t69 - 2*p[3]*t14*t30*t67*t77 - t105 - t15*t71 - t25*t73);
+    HI[5] = HI[7] = t32*(I[2]*c[3]*p[2]*p[3]*t1*t18*t4*t69 - (p[2]*p[2]*p[2])*t106*t62 - p[2]*t107*t14*t22 - (p[3]*p[3]*p[3])*t106*t64 - p[3]*t0*t107*t24);
+    HI[8] = t32*(2*c[3]*t0*t108*t18*t22*t3*t33 - (p[2]*p[2]*p[2]*p[2])*t110 - (p[3]*p[3]*p[3]*p[3])*t110 - 2*t0*t109*t22*t30 - t105);
     return psi;
 }
 
@@ -402,14 +522,31 @@ static inline void plane_stress_svk_full_continuum_apply(const double* restrict 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_svk_full_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_svk_full_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_svk_full_continuum_invariants(q0, I0);
     plane_stress_svk_full_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -418,8 +555,9 @@ static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0,
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_full_continuum_psi_inv(I0, p, c, S);
-    (void)plane_stress_svk_full_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_svk_full_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_svk_full_continuum_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_svk_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -434,6 +572,27 @@ static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0,
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_full_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_svk_full_continuum_apply(qm, unit, Am + j * NQT);
+        plane_stress_svk_full_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_svk_full_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_full_plane_stress_svk_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -479,96 +638,52 @@ void beam2d_full_plane_stress_svk_full_eval(int n_el, const int* restrict dofs, 
             if (Kv) w_el += w * plane_stress_svk_full_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_svk_full_continuum_grad(q, p, c, g);
             else { w_el += w * plane_stress_svk_full_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_full_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_full_scales(c, s);
         beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_plane_stress_svk_full_continuum, NQT = NQ_plane_stress_svk_full_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_svk_full_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_full_interpolate(NMT, T, et0, q0);
             beam2d_full_interpolate(NMT, T, et1, q1);
-            plane_stress_svk_full_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_svk_full_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_full_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_full_plane_stress_svk_full_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -817,7 +932,7 @@ static inline double plane_strain_svk_full_continuum_hess(const double* restrict
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/144/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/358/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_strain_svk_full_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -825,8 +940,10 @@ static inline void plane_strain_svk_full_continuum_invariants(const double* rest
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_strain_svk_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
     const double t1 = (1.0/(c[0]));
@@ -836,51 +953,119 @@ static inline double plane_strain_svk_full_continuum_psi_inv(const double* restr
     const double t5 = I[1]*t4;
     const double t6 = t3*t5;
     const double t7 = p[0]*t2 + p[2]*t6;
-    const double t8 = (p[2]*p[2]);
-    const double t9 = (1.0/(I[0]));
-    const double t10 = t8*t9;
+    const double t8 = (t7*t7);
+    const double t9 = (I[2]*I[2]);
+    const double t10 = (p[2]*p[2]);
     const double t11 = (1.0/(c[1]*c[1]));
-    const double t12 = (I[2]*I[2])*t11;
-    const double t13 = (1.0/2.0)*t12;
-    const double t14 = t10*t13 + (1.0/2.0)*(t7*t7);
-    const double t15 = p[1]*t2 + p[3]*t6;
-    const double t16 = (p[3]*p[3]);
-    const double t17 = t16*t9;
-    const double t18 = t13*t17 + (1.0/2.0)*(t15*t15);
-    const double t19 = t14 + t18 - 1;
-    const double t20 = 2*c[4];
-    const double t21 = (1.0/2.0)*c[3]*c[4]/((1 - t20)*(c[4] + 1));
-    const double t22 = t14 - 1.0/2.0;
-    const double t23 = t18 - 1.0/2.0;
-    const double t24 = p[2]*p[3];
-    const double t25 = t24*t9;
-    const double t26 = t13*t25 + (1.0/2.0)*t15*t7;
-    const double t27 = c[3]/(t20 + 2);
-    const double t28 = c[0]*c[1]*c[2]*p[4];
-    const double t29 = t12/(I[0]*I[0]);
-    const double t30 = t1*t3;
-    const double t31 = p[0]*t30;
-    const double t32 = t5/(I[0]*sqrt(I[0]));
-    const double t33 = p[2]*t32;
-    const double t34 = -t29*t8 + t7*(t31 - t33);
-    const double t35 = p[1]*t30;
-    const double t36 = p[3]*t32;
-    const double t37 = t15*(t35 - t36) - t16*t29;
-    const double t38 = t19*t21;
-    const double t39 = 2*t26;
-    const double t40 = t3*t4;
+    const double t12 = t10*t11;
+    const double t13 = t12*t9;
+    const double t14 = (1.0/(I[0]));
+    const double t15 = (1.0/2.0)*t14;
+    const double t16 = t13*t15 + (1.0/2.0)*t8;
+    const double t17 = p[1]*t2 + p[3]*t6;
+    const double t18 = (t17*t17);
+    const double t19 = (p[3]*p[3]);
+    const double t20 = t11*t19;
+    const double t21 = t20*t9;
+    const double t22 = t15*t21 + (1.0/2.0)*t18;
+    const double t23 = t16 + t22 - 1;
+    const double t24 = 2*c[4];
+    const double t25 = (1.0/2.0)*c[3]*c[4]/((1 - t24)*(c[4] + 1));
+    const double t26 = t16 - 1.0/2.0;
+    const double t27 = t22 - 1.0/2.0;
+    const double t28 = p[2]*p[3]*t11;
+    const double t29 = t28*t9;
+    const double t30 = (1.0/2.0)*t17;
+    const double t31 = t15*t29 + t30*t7;
+    const double t32 = c[3]/(t24 + 2);
+    const double t33 = c[0]*c[1]*c[2]*p[4];
+    const double t34 = (1.0/(I[0]*I[0]));
+    const double t35 = t34*t9;
+    const double t36 = t12*t35;
+    const double t37 = t1*t3;
+    const double t38 = p[0]*t37;
+    const double t39 = (1.0/(I[0]*sqrt(I[0])));
+    const double t40 = t39*t5;
     const double t41 = p[2]*t40;
-    const double t42 = 2*t41*t7;
-    const double t43 = p[3]*t40;
-    const double t44 = 2*t15*t43;
-    const double t45 = I[2]*t11;
-    const double t46 = 2*t45;
-    const double t47 = t10*t46;
-    const double t48 = t17*t46;
-    const double psi = t28*((t19*t19)*t21 + t27*((t22*t22) + (t23*t23) + 2*(t26*t26)));
-    gI[0] = t28*(t27*(t22*t34 + t23*t37 + t39*(t15*((1.0/2.0)*t31 - 1.0/2.0*t33) - t24*t29 + t7*((1.0/2.0)*t35 - 1.0/2.0*t36))) + t38*(t34 + t37));
-    gI[1] = t28*(t27*(t22*t42 + t23*t44 + t39*(t15*t41 + t43*t7)) + t38*(t42 + t44));
-    gI[2] = t28*(t27*(t22*t47 + t23*t48 + 4*t25*t26*t45) + t38*(t47 + t48));
+    const double t42 = t38 - t41;
+    const double t43 = t42*t7;
+    const double t44 = -t36 + t43;
+    const double t45 = t20*t35;
+    const double t46 = p[1]*t37;
+    const double t47 = p[3]*t40;
+    const double t48 = t46 - t47;
+    const double t49 = t17*t48;
+    const double t50 = -t45 + t49;
+    const double t51 = t44 + t50;
+    const double t52 = t23*t25;
+    const double t53 = t28*t35;
+    const double t54 = (1.0/2.0)*t38 - 1.0/2.0*t41;
+    const double t55 = t17*t54;
+    const double t56 = (1.0/2.0)*t46 - 1.0/2.0*t47;
+    const double t57 = t56*t7;
+    const double t58 = -t53 + t55 + t57;
+    const double t59 = 2*t31;
+    const double t60 = t3*t4;
+    const double t61 = p[2]*t60;
+    const double t62 = t61*t7;
+    const double t63 = 2*t62;
+    const double t64 = p[3]*t60;
+    const double t65 = t17*t64;
+    const double t66 = 2*t65;
+    const double t67 = t63 + t66;
+    const double t68 = t64*t7;
+    const double t69 = t17*t61 + t68;
+    const double t70 = I[2]*t14;
+    const double t71 = t12*t70;
+    const double t72 = 2*t71;
+    const double t73 = t20*t70;
+    const double t74 = 2*t73;
+    const double t75 = t72 + t74;
+    const double t76 = 4*t28*t31;
+    const double t77 = -1.0/2.0*t36 + (1.0/2.0)*t43;
+    const double t78 = -1.0/2.0*t45 + (1.0/2.0)*t49;
+    const double t79 = t25*t51;
+    const double t80 = 2/(I[0]*I[0]*I[0]);
+    const double t81 = t1*t39;
+    const double t82 = (1.0/2.0)*t81;
+    const double t83 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t84 = t13*t80 + t42*t54 + t7*((3.0/2.0)*I[1]*p[2]*t4*t83 - p[0]*t82);
+    const double t85 = t17*((3.0/2.0)*I[1]*p[3]*t4*t83 - p[1]*t82) + t21*t80 + t48*t56;
+    const double t86 = (1.0/4.0)*t81;
+    const double t87 = 2*t58;
+    const double t88 = t62 + t65;
+    const double t89 = t39*t4;
+    const double t90 = p[2]*t89;
+    const double t91 = t42*t61 - t7*t90;
+    const double t92 = p[3]*t89;
+    const double t93 = -t17*t92 + t48*t64;
+    const double t94 = t30*t61 + (1.0/2.0)*t68;
+    const double t95 = 2*I[2];
+    const double t96 = t34*t95;
+    const double t97 = t12*t96;
+    const double t98 = t20*t96;
+    const double t99 = t71 + t73;
+    const double t100 = t28*t70;
+    const double t101 = 2*t14;
+    const double t102 = t101*t12;
+    const double t103 = t101*t20;
+    const double t104 = t52*(t102 + t103);
+    const double t105 = t25*t67;
+    const double t106 = 2*t69;
+    const double t107 = t102*t26 + t103*t27 + t14*t76;
+    const double t108 = t39*t95/(c[1]*c[1]*c[1]);
+    const double t109 = t35/(c[1]*c[1]*c[1]*c[1]);
+    const double t110 = 2*t109;
+    const double psi = t33*((t23*t23)*t25 + t32*((t26*t26) + (t27*t27) + 2*(t31*t31)));
+    gI[0] = t33*(t32*(t26*t44 + t27*t50 + t58*t59) + t51*t52);
+    gI[1] = t33*(t32*(t26*t63 + t27*t66 + t59*t69) + t52*t67);
+    gI[2] = t33*(t32*(t26*t72 + t27*t74 + t70*t76) + t52*t75);
+    HI[0] = t33*(t32*(t26*t84 + t27*t85 + t44*t77 + t50*t78 + t59*(t17*((3.0/4.0)*I[1]*p[2]*t4*t83 - p[0]*t86) + t29*t80 + 2*t54*t56 + t7*((3.0/4.0)*I[1]*p[3]*t4*t83 - p[1]*t86)) + t87*(-1.0/2.0*t53 + (1.0/2.0)*t55 + (1.0/2.0)*t57)) + t52*(t84 + t85) + t79*(t77 + t78));
+    HI[1] = HI[3] = t33*(t32*(t26*t91 + t27*t93 + t44*t62 + t50*t65 + t59*(-t30*t90 + t54*t64 + t56*t61 - 1.0/2.0*t7*t92) + t87*t94) + t52*(t91 + t93) + t79*t88);
+    HI[2] = HI[6] = t33*(t32*(-I[2]*t34*t76 + t100*t87 - t26*t97 - t27*t98 + t44*t71 + t50*t73) + t52*(-t97 - t98) + t79*t99);
+    HI[4] = t33*(t104 + t105*t88 + t32*(t102*t8 + t103*t18 + t106*t94 + t107));
+    HI[5] = HI[7] = t33*(t105*t99 + t32*((p[2]*p[2]*p[2])*t108*t7 + (p[3]*p[3]*p[3])*t108*t17 + t100*t106));
+    HI[8] = t33*(t104 + t25*t75*t99 + t32*((p[2]*p[2]*p[2]*p[2])*t110 + (p[3]*p[3]*p[3]*p[3])*t110 + 4*t10*t109*t19 + t107));
     return psi;
 }
 
@@ -895,14 +1080,31 @@ static inline void plane_strain_svk_full_continuum_apply(const double* restrict 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_strain_svk_full_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_strain_svk_full_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_strain_svk_full_continuum_invariants(q0, I0);
     plane_strain_svk_full_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -911,8 +1113,9 @@ static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0,
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_strain_svk_full_continuum_psi_inv(I0, p, c, S);
-    (void)plane_strain_svk_full_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_strain_svk_full_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_strain_svk_full_continuum_psi_inv(I0, p, c, S, HI);
+    (void)plane_strain_svk_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -927,6 +1130,27 @@ static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0,
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_full_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_strain_svk_full_continuum_apply(qm, unit, Am + j * NQT);
+        plane_strain_svk_full_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_strain_svk_full_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_full_plane_strain_svk_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -972,96 +1196,52 @@ void beam2d_full_plane_strain_svk_full_eval(int n_el, const int* restrict dofs, 
             if (Kv) w_el += w * plane_strain_svk_full_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_strain_svk_full_continuum_grad(q, p, c, g);
             else { w_el += w * plane_strain_svk_full_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_full_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_full_scales(c, s);
         beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_plane_strain_svk_full_continuum, NQT = NQ_plane_strain_svk_full_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_strain_svk_full_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_full_interpolate(NMT, T, et0, q0);
             beam2d_full_interpolate(NMT, T, et1, q1);
-            plane_strain_svk_full_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_strain_svk_full_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_full_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_full_plane_strain_svk_full_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1285,7 +1465,7 @@ static inline double plane_stress_svk_centerline_continuum_hess(const double* re
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/120/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/303/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_svk_centerline_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1293,51 +1473,110 @@ static inline void plane_stress_svk_centerline_continuum_invariants(const double
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_svk_centerline_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (p[2]*p[2]);
-    const double t1 = (1.0/(I[0]));
-    const double t2 = t0*t1;
-    const double t3 = (1.0/(c[1]*c[1]));
-    const double t4 = (I[2]*I[2])*t3;
-    const double t5 = (1.0/2.0)*t4;
-    const double t6 = sqrt(I[0]);
-    const double t7 = (1.0/(c[0]));
-    const double t8 = t6*t7;
-    const double t9 = (1.0/(t6));
-    const double t10 = (1.0/(c[1]));
-    const double t11 = I[1]*t10;
-    const double t12 = t11*t9;
-    const double t13 = p[0]*t8 + p[2]*t12;
-    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
-    const double t15 = (1.0/2.0)*c[3];
-    const double t16 = (p[3]*p[3]);
-    const double t17 = t1*t5;
-    const double t18 = p[1]*t8 + p[3]*t12;
-    const double t19 = t16*t17 + (1.0/2.0)*(t18*t18) - 1.0/2.0;
-    const double t20 = p[2]*p[3];
-    const double t21 = (1.0/2.0)*t13*t18 + t17*t20;
-    const double t22 = c[0]*c[1]*c[2]*p[4];
-    const double t23 = t4/(I[0]*I[0]);
-    const double t24 = t7*t9;
-    const double t25 = p[0]*t24;
-    const double t26 = t11/(I[0]*sqrt(I[0]));
-    const double t27 = p[2]*t26;
-    const double t28 = p[1]*t24;
-    const double t29 = p[3]*t26;
-    const double t30 = c[3]*t21;
-    const double t31 = t10*t9;
-    const double t32 = p[2]*t31;
-    const double t33 = c[3]*t14;
-    const double t34 = p[3]*t31;
-    const double t35 = c[3]*t19;
-    const double t36 = I[2]*t3;
-    const double t37 = t1*t36;
-    const double psi = t22*(c[3]*(t21*t21) + (t14*t14)*t15 + t15*(t19*t19));
-    gI[0] = t22*(t14*t15*(-t0*t23 + t13*(t25 - t27)) + t15*t19*(-t16*t23 + t18*(t28 - t29)) + t30*(t13*((1.0/2.0)*t28 - 1.0/2.0*t29) + t18*((1.0/2.0)*t25 - 1.0/2.0*t27) - t20*t23));
-    gI[1] = t22*(t13*t32*t33 + t18*t34*t35 + t30*(t13*t34 + t18*t32));
-    gI[2] = t22*(t16*t35*t37 + t2*t33*t36 + 2*t20*t30*t37);
+    const double t1 = (I[2]*I[2]);
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
+    const double t5 = (1.0/(I[0]));
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = (1.0/(c[0]));
+    const double t9 = t7*t8;
+    const double t10 = (1.0/(t7));
+    const double t11 = (1.0/(c[1]));
+    const double t12 = I[1]*t11;
+    const double t13 = t10*t12;
+    const double t14 = p[0]*t9 + p[2]*t13;
+    const double t15 = (t14*t14);
+    const double t16 = (1.0/2.0)*t15 + t4*t6 - 1.0/2.0;
+    const double t17 = (1.0/2.0)*c[3];
+    const double t18 = (p[3]*p[3]);
+    const double t19 = t18*t3;
+    const double t20 = p[1]*t9 + p[3]*t13;
+    const double t21 = (t20*t20);
+    const double t22 = t19*t6 + (1.0/2.0)*t21 - 1.0/2.0;
+    const double t23 = p[2]*p[3];
+    const double t24 = t23*t3;
+    const double t25 = (1.0/2.0)*t20;
+    const double t26 = t14*t25 + t24*t6;
+    const double t27 = c[0]*c[1]*c[2]*p[4];
+    const double t28 = (1.0/(I[0]*I[0]));
+    const double t29 = t28*t3;
+    const double t30 = t0*t29;
+    const double t31 = t10*t8;
+    const double t32 = p[0]*t31;
+    const double t33 = (1.0/(I[0]*sqrt(I[0])));
+    const double t34 = t12*t33;
+    const double t35 = p[2]*t34;
+    const double t36 = t32 - t35;
+    const double t37 = t14*t36;
+    const double t38 = t17*(-t30 + t37);
+    const double t39 = t18*t29;
+    const double t40 = p[1]*t31;
+    const double t41 = p[3]*t34;
+    const double t42 = t40 - t41;
+    const double t43 = t20*t42;
+    const double t44 = -t39 + t43;
+    const double t45 = t17*t44;
+    const double t46 = t23*t29;
+    const double t47 = (1.0/2.0)*t32 - 1.0/2.0*t35;
+    const double t48 = t20*t47;
+    const double t49 = (1.0/2.0)*t40 - 1.0/2.0*t41;
+    const double t50 = t14*t49;
+    const double t51 = -t46 + t48 + t50;
+    const double t52 = c[3]*t26;
+    const double t53 = t10*t11;
+    const double t54 = p[2]*t53;
+    const double t55 = c[3]*t14;
+    const double t56 = p[3]*t53;
+    const double t57 = c[3]*t20;
+    const double t58 = t14*t56;
+    const double t59 = t20*t54 + t58;
+    const double t60 = c[3]*t2;
+    const double t61 = t5*t60;
+    const double t62 = t0*t61;
+    const double t63 = t16*t62;
+    const double t64 = t18*t61;
+    const double t65 = t22*t64;
+    const double t66 = t2*t5;
+    const double t67 = t23*t66;
+    const double t68 = I[2]*t67;
+    const double t69 = 2*t52;
+    const double t70 = 2/(I[0]*I[0]*I[0]);
+    const double t71 = t33*t8;
+    const double t72 = (1.0/2.0)*t71;
+    const double t73 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t74 = t16*t17;
+    const double t75 = t17*t22;
+    const double t76 = (1.0/4.0)*t71;
+    const double t77 = c[3]*t51;
+    const double t78 = t11*t33;
+    const double t79 = p[2]*t78;
+    const double t80 = p[3]*t78;
+    const double t81 = t25*t54 + (1.0/2.0)*t58;
+    const double t82 = I[2]*t0;
+    const double t83 = t28*t60;
+    const double t84 = I[2]*t18;
+    const double t85 = c[3]*t59;
+    const double t86 = t63 + t65 + t67*t69;
+    const double t87 = I[2]*t33/(c[1]*c[1]*c[1]);
+    const double t88 = c[3]*t1*t28/(c[1]*c[1]*c[1]*c[1]);
+    const double psi = t27*(c[3]*(t26*t26) + (t16*t16)*t17 + t17*(t22*t22));
+    gI[0] = t27*(t16*t38 + t22*t45 + t51*t52);
+    gI[1] = t27*(t16*t54*t55 + t22*t56*t57 + t52*t59);
+    gI[2] = t27*(I[2]*t63 + I[2]*t65 + t68*t69);
+    HI[0] = t27*(t38*(-1.0/2.0*t30 + (1.0/2.0)*t37) + t45*(-1.0/2.0*t39 + (1.0/2.0)*t43) + t52*(t14*((3.0/4.0)*I[1]*p[3]*t11*t73 - p[1]*t76) + t20*((3.0/4.0)*I[1]*p[2]*t11*t73 - p[0]*t76) + t24*t70 + 2*t47*t49) + t74*(t14*((3.0/2.0)*I[1]*p[2]*t11*t73 - p[0]*t72) + t36*t47 + t4*t70) + t75*(t19*t70 + t20*((3.0/2.0)*I[1]*p[3]*t11*t73 - p[1]*t72) + t42*t49) + t77*(-1.0/2.0*t46 + (1.0/2.0)*t48 + (1.0/2.0)*t50));
+    HI[1] = HI[3] = t27*(c[3]*t25*t44*t56 + t14*t38*t54 + t52*(-1.0/2.0*t14*t80 - t25*t79 + t47*t56 + t49*t54) + t74*(-t14*t79 + t36*t54) + t75*(-t20*t80 + t42*t56) + t77*t81);
+    HI[2] = HI[6] = t27*(-I[2]*t2*t23*t28*t69 - t16*t82*t83 - t22*t83*t84 + t38*t66*t82 + t45*t66*t84 + t68*t77);
+    HI[4] = t27*(t15*t62 + t21*t64 + t81*t85 + t86);
+    HI[5] = HI[7] = t27*((p[2]*p[2]*p[2])*t55*t87 + (p[3]*p[3]*p[3])*t57*t87 + t68*t85);
+    HI[8] = t27*((p[2]*p[2]*p[2]*p[2])*t88 + (p[3]*p[3]*p[3]*p[3])*t88 + 2*t0*t18*t88 + t86);
     return psi;
 }
 
@@ -1352,14 +1591,31 @@ static inline void plane_stress_svk_centerline_continuum_apply(const double* res
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_svk_centerline_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_centerline_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_svk_centerline_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_svk_centerline_continuum_invariants(q0, I0);
     plane_stress_svk_centerline_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -1368,8 +1624,9 @@ static inline void plane_stress_svk_centerline_continuum_dg(const double* restri
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_centerline_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_centerline_continuum_psi_inv(I0, p, c, S);
-    (void)plane_stress_svk_centerline_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_svk_centerline_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_svk_centerline_continuum_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_svk_centerline_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1384,6 +1641,27 @@ static inline void plane_stress_svk_centerline_continuum_dg(const double* restri
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_centerline_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_svk_centerline_continuum_apply(qm, unit, Am + j * NQT);
+        plane_stress_svk_centerline_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_svk_centerline_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term poisson: (Psi - Psi_nu=0) T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -1641,7 +1919,7 @@ static inline double plane_stress_svk_centerline_poisson_hess(const double* rest
 }
 
 /* energy-momentum discrete gradient of term poisson (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/186/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/563/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_svk_centerline_poisson_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1649,74 +1927,164 @@ static inline void plane_stress_svk_centerline_poisson_invariants(const double* 
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_svk_centerline_poisson_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (p[2]*p[2]);
     const double t1 = (1.0/(I[0]));
     const double t2 = t0*t1;
-    const double t3 = (1.0/(c[1]*c[1]));
-    const double t4 = (I[2]*I[2])*t3;
-    const double t5 = (1.0/2.0)*t4;
-    const double t6 = sqrt(I[0]);
-    const double t7 = (1.0/(c[0]));
-    const double t8 = t6*t7;
-    const double t9 = (1.0/(t6));
-    const double t10 = (1.0/(c[1]));
-    const double t11 = I[1]*t10;
-    const double t12 = t11*t9;
-    const double t13 = p[0]*t8 + p[2]*t12;
-    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
-    const double t15 = (1.0/2.0)*c[3];
-    const double t16 = (t14*t14)*t15;
-    const double t17 = (p[3]*p[3]);
-    const double t18 = t1*t5;
-    const double t19 = p[1]*t8 + p[3]*t12;
-    const double t20 = t17*t18 + (1.0/2.0)*(t19*t19) - 1.0/2.0;
-    const double t21 = t15*(t20*t20);
-    const double t22 = (1.0/((c[4] + 1)));
-    const double t23 = t22/(c[4] - 1);
-    const double t24 = p[2]*p[3];
-    const double t25 = (1.0/2.0)*t13*t19 + t18*t24;
-    const double t26 = (t25*t25);
-    const double t27 = c[3]*t14;
-    const double t28 = t23*t27;
-    const double t29 = c[4]*t20;
-    const double t30 = c[0]*c[1]*c[2]*p[4];
-    const double t31 = t4/(I[0]*I[0]);
-    const double t32 = t0*t31;
-    const double t33 = t7*t9;
-    const double t34 = p[0]*t33;
-    const double t35 = t11/(I[0]*sqrt(I[0]));
-    const double t36 = p[2]*t35;
-    const double t37 = t13*(t34 - t36);
-    const double t38 = t14*t15*(-t32 + t37);
-    const double t39 = t17*t31;
-    const double t40 = p[1]*t33;
-    const double t41 = p[3]*t35;
-    const double t42 = t19*(t40 - t41);
-    const double t43 = t15*t20*(-t39 + t42);
-    const double t44 = c[3]*t23;
-    const double t45 = t29*t44;
-    const double t46 = c[4]*t28;
-    const double t47 = t13*((1.0/2.0)*t40 - 1.0/2.0*t41) + t19*((1.0/2.0)*t34 - 1.0/2.0*t36) - t24*t31;
-    const double t48 = c[3]*t25;
-    const double t49 = t10*t9;
-    const double t50 = p[2]*t49;
-    const double t51 = t13*t50;
-    const double t52 = c[3]*t20;
-    const double t53 = p[3]*t49;
-    const double t54 = t19*t53;
-    const double t55 = t20*t44;
-    const double t56 = t13*t53 + t19*t50;
-    const double t57 = I[2]*t3;
-    const double t58 = t2*t57;
-    const double t59 = t1*t57;
-    const double t60 = t17*t59;
-    const double psi = t30*(c[3]*t22*t26 - c[3]*t26 - t16*t23 - t16 - t21*t23 - t21 - t28*t29);
-    gI[0] = t30*(c[3]*t22*t25*t47 - t23*t38 - t23*t43 - t38 - t43 - t45*(-1.0/2.0*t32 + (1.0/2.0)*t37) - t46*(-1.0/2.0*t39 + (1.0/2.0)*t42) - t47*t48);
-    gI[1] = t30*(c[3]*t22*t25*t56 - t27*t51 - t28*t51 - t45*t51 - t46*t54 - t48*t56 - t52*t54 - t54*t55);
-    gI[2] = t30*(2*I[2]*c[3]*p[2]*p[3]*t1*t22*t25*t3 - 2*t24*t48*t59 - t27*t58 - t28*t58 - t45*t58 - t46*t60 - t52*t60 - t55*t60);
+    const double t3 = (I[2]*I[2]);
+    const double t4 = (1.0/(c[1]*c[1]));
+    const double t5 = t3*t4;
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = (1.0/(c[0]));
+    const double t9 = t7*t8;
+    const double t10 = (1.0/(t7));
+    const double t11 = (1.0/(c[1]));
+    const double t12 = I[1]*t11;
+    const double t13 = t10*t12;
+    const double t14 = p[0]*t9 + p[2]*t13;
+    const double t15 = (t14*t14);
+    const double t16 = (1.0/2.0)*t15 + t2*t6 - 1.0/2.0;
+    const double t17 = (1.0/2.0)*c[3];
+    const double t18 = (t16*t16)*t17;
+    const double t19 = (p[3]*p[3]);
+    const double t20 = t1*t19;
+    const double t21 = p[1]*t9 + p[3]*t13;
+    const double t22 = (t21*t21);
+    const double t23 = t20*t6 + (1.0/2.0)*t22 - 1.0/2.0;
+    const double t24 = t17*(t23*t23);
+    const double t25 = (1.0/((c[4] + 1)));
+    const double t26 = (1.0/((c[4] - 1)));
+    const double t27 = t25*t26;
+    const double t28 = p[2]*p[3];
+    const double t29 = t1*t28;
+    const double t30 = (1.0/2.0)*t21;
+    const double t31 = t14*t30 + t29*t6;
+    const double t32 = (t31*t31);
+    const double t33 = c[3]*t16;
+    const double t34 = t23*t27;
+    const double t35 = c[4]*t34;
+    const double t36 = c[0]*c[1]*c[2]*p[4];
+    const double t37 = (1.0/(I[0]*I[0]));
+    const double t38 = t37*t5;
+    const double t39 = t0*t38;
+    const double t40 = t10*t8;
+    const double t41 = p[0]*t40;
+    const double t42 = (1.0/(I[0]*sqrt(I[0])));
+    const double t43 = t12*t42;
+    const double t44 = p[2]*t43;
+    const double t45 = t41 - t44;
+    const double t46 = t14*t45;
+    const double t47 = t17*(-t39 + t46);
+    const double t48 = t16*t47;
+    const double t49 = t19*t38;
+    const double t50 = p[1]*t40;
+    const double t51 = p[3]*t43;
+    const double t52 = t50 - t51;
+    const double t53 = t21*t52;
+    const double t54 = -t49 + t53;
+    const double t55 = t17*t54;
+    const double t56 = t23*t55;
+    const double t57 = -1.0/2.0*t39 + (1.0/2.0)*t46;
+    const double t58 = c[3]*t35;
+    const double t59 = -1.0/2.0*t49 + (1.0/2.0)*t53;
+    const double t60 = t27*t33;
+    const double t61 = c[4]*t60;
+    const double t62 = t28*t38;
+    const double t63 = (1.0/2.0)*t41 - 1.0/2.0*t44;
+    const double t64 = t21*t63;
+    const double t65 = (1.0/2.0)*t50 - 1.0/2.0*t51;
+    const double t66 = t14*t65;
+    const double t67 = -t62 + t64 + t66;
+    const double t68 = c[3]*t31;
+    const double t69 = t10*t11;
+    const double t70 = p[2]*t69;
+    const double t71 = t14*t70;
+    const double t72 = p[3]*t69;
+    const double t73 = c[3]*t21;
+    const double t74 = t72*t73;
+    const double t75 = p[2]*t21;
+    const double t76 = t14*t72;
+    const double t77 = t69*t75 + t76;
+    const double t78 = c[3]*t4;
+    const double t79 = t2*t78;
+    const double t80 = t16*t79;
+    const double t81 = I[2]*t80;
+    const double t82 = t20*t78;
+    const double t83 = t23*t82;
+    const double t84 = I[2]*t83;
+    const double t85 = t35*t79;
+    const double t86 = c[4]*t27;
+    const double t87 = t16*t82*t86;
+    const double t88 = I[2]*t4;
+    const double t89 = t29*t88;
+    const double t90 = 2*t68;
+    const double t91 = t47*t57;
+    const double t92 = t55*t59;
+    const double t93 = t57*t86;
+    const double t94 = c[3]*t59;
+    const double t95 = t5/(I[0]*I[0]*I[0]);
+    const double t96 = t0*t95;
+    const double t97 = t42*t8;
+    const double t98 = (1.0/2.0)*t97;
+    const double t99 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t100 = t14*((3.0/2.0)*I[1]*p[2]*t11*t99 - p[0]*t98);
+    const double t101 = t45*t63;
+    const double t102 = t16*t17;
+    const double t103 = t102*(t100 + t101 + 2*t96);
+    const double t104 = t19*t95;
+    const double t105 = t21*((3.0/2.0)*I[1]*p[3]*t11*t99 - p[1]*t98);
+    const double t106 = t52*t65;
+    const double t107 = t17*t23;
+    const double t108 = t107*(2*t104 + t105 + t106);
+    const double t109 = 2*t28;
+    const double t110 = (1.0/4.0)*t97;
+    const double t111 = t109*t95 + t14*((3.0/4.0)*I[1]*p[3]*t11*t99 - p[1]*t110) + t21*((3.0/4.0)*I[1]*p[2]*t11*t99 - p[0]*t110) + 2*t63*t65;
+    const double t112 = -1.0/2.0*t62 + (1.0/2.0)*t64 + (1.0/2.0)*t66;
+    const double t113 = c[3]*t67;
+    const double t114 = t47*t71;
+    const double t115 = c[3]*t30*t54*t72;
+    const double t116 = t11*t42;
+    const double t117 = p[2]*t116;
+    const double t118 = t117*t14;
+    const double t119 = t45*t70;
+    const double t120 = t102*(-t118 + t119);
+    const double t121 = p[3]*t116;
+    const double t122 = t52*t72;
+    const double t123 = t107*(-t121*t21 + t122);
+    const double t124 = t30*t70 + (1.0/2.0)*t76;
+    const double t125 = -t117*t30 - 1.0/2.0*t121*t14 + t63*t72 + t65*t70;
+    const double t126 = t2*t47*t88;
+    const double t127 = t20*t55*t88;
+    const double t128 = c[3]*t77;
+    const double t129 = t15*t79;
+    const double t130 = t22*t82;
+    const double t131 = p[3]*t86;
+    const double t132 = -2*c[3]*p[2]*p[3]*t1*t25*t31*t4 + t27*t80 + t27*t83 + t29*t4*t90 + t80 + t83 + t85 + t87;
+    const double t133 = I[2]*t42/(c[1]*c[1]*c[1]);
+    const double t134 = c[3]*t133*t14;
+    const double t135 = (p[2]*p[2]*p[2])*t134;
+    const double t136 = t133*t73;
+    const double t137 = (p[3]*p[3]*p[3])*t136;
+    const double t138 = (1.0/(c[1]*c[1]*c[1]*c[1]));
+    const double t139 = c[3]*t138*t3*t37;
+    const double t140 = (p[2]*p[2]*p[2]*p[2])*t139;
+    const double t141 = (p[3]*p[3]*p[3]*p[3])*t139;
+    const double t142 = 2*t0*t139*t19;
+    const double psi = t36*(c[3]*t25*t32 - c[3]*t32 - t18*t27 - t18 - t24*t27 - t24 - t33*t35);
+    gI[0] = t36*(c[3]*t25*t31*t67 - t27*t48 - t27*t56 - t48 - t56 - t57*t58 - t59*t61 - t67*t68);
+    gI[1] = t36*(c[3]*t25*t31*t77 - t21*t61*t72 - t23*t74 - t33*t71 - t34*t74 - t58*t71 - t60*t71 - t68*t77);
+    gI[2] = t36*(2*I[2]*c[3]*p[2]*p[3]*t1*t25*t31*t4 - I[2]*t85 - I[2]*t87 - t27*t81 - t27*t84 - t81 - t84 - t89*t90);
+    HI[0] = t36*(c[3]*t111*t25*t31 + c[3]*t112*t25*t67 - t103*t27 - t103 - t108*t27 - t108 - t111*t68 - t112*t113 - t27*t91 - t27*t92 - t58*((1.0/2.0)*t100 + (1.0/2.0)*t101 + t96) - t61*(t104 + (1.0/2.0)*t105 + (1.0/2.0)*t106) - t91 - t92 - 2*t93*t94);
+    HI[1] = HI[3] = t36*(c[3]*t124*t25*t67 + c[3]*t125*t25*t31 - t113*t124 - t114*t27 - t114 - t115*t27 - t115 - t120*t27 - t120 - t123*t27 - t123 - t125*t68 - t58*(-1.0/2.0*t118 + (1.0/2.0)*t119) - t61*(-t121*t30 + (1.0/2.0)*t122) - t71*t86*t94 - t74*t93);
+    HI[2] = HI[6] = t36*(I[2]*c[3]*c[4]*t0*t23*t25*t26*t37*t4 + I[2]*c[3]*c[4]*t16*t19*t25*t26*t37*t4 + I[2]*c[3]*p[2]*p[3]*t1*t25*t4*t67 + 2*I[2]*c[3]*p[2]*p[3]*t31*t37*t4 + I[2]*c[3]*t0*t16*t25*t26*t37*t4 + I[2]*c[3]*t0*t16*t37*t4 + I[2]*c[3]*t19*t23*t25*t26*t37*t4 + I[2]*c[3]*t19*t23*t37*t4 - I[2]*t109*t25*t37*t4*t68 - I[2]*t59*t79*t86 - I[2]*t82*t93 - t113*t89 - t126*t27 - t126 - t127*t27 - t127);
+    HI[4] = t36*(c[3]*t124*t25*t77 - 2*t1*t131*t14*t75*t78 - t124*t128 - t129*t27 - t129 - t130*t27 - t130 - t132);
+    HI[5] = HI[7] = t36*(I[2]*c[3]*p[2]*p[3]*t1*t25*t4*t77 - p[2]*t134*t19*t86 - t0*t131*t136 - t128*t89 - t135*t27 - t135 - t137*t27 - t137);
+    HI[8] = t36*(2*c[3]*t0*t138*t19*t25*t3*t37 - t132 - t140*t27 - t140 - t141*t27 - t141 - t142*t86 - t142);
     return psi;
 }
 
@@ -1731,14 +2099,31 @@ static inline void plane_stress_svk_centerline_poisson_apply(const double* restr
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_svk_centerline_poisson_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_svk_centerline_poisson };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_svk_centerline_poisson_invariants(q0, I0);
     plane_stress_svk_centerline_poisson_invariants(q1, I1);
     double dd = 0.0;
@@ -1747,8 +2132,9 @@ static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_centerline_poisson_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_centerline_poisson_psi_inv(I0, p, c, S);
-    (void)plane_stress_svk_centerline_poisson_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_svk_centerline_poisson_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_svk_centerline_poisson_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_svk_centerline_poisson_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1763,6 +2149,27 @@ static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_centerline_poisson_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_svk_centerline_poisson_apply(qm, unit, Am + j * NQT);
+        plane_stress_svk_centerline_poisson_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_svk_centerline_poisson_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_full_plane_stress_svk_centerline_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1817,30 +2224,7 @@ void beam2d_full_plane_stress_svk_centerline_eval(int n_el, const int* restrict 
             if (Kv) w_el += w * plane_stress_svk_centerline_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_svk_centerline_continuum_grad(q, p, c, g);
             else { w_el += w * plane_stress_svk_centerline_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_poisson; ++ip) {
             enum { NMT = NM_plane_stress_svk_centerline_poisson, NQT = NQ_plane_stress_svk_centerline_poisson };
@@ -1852,114 +2236,66 @@ void beam2d_full_plane_stress_svk_centerline_eval(int n_el, const int* restrict 
             if (Kv) w_el += w * plane_stress_svk_centerline_poisson_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_svk_centerline_poisson_grad(q, p, c, g);
             else { w_el += w * plane_stress_svk_centerline_poisson_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_full_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
                                int np_poisson, const double* restrict tab_poisson,
                                const double* restrict w_poisson, const double* restrict pp_poisson,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_full_scales(c, s);
         beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_plane_stress_svk_centerline_continuum, NQT = NQ_plane_stress_svk_centerline_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_svk_centerline_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_full_interpolate(NMT, T, et0, q0);
             beam2d_full_interpolate(NMT, T, et1, q1);
-            plane_stress_svk_centerline_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_svk_centerline_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_poisson; ++ip) {
             enum { NMT = NM_plane_stress_svk_centerline_poisson, NQT = NQ_plane_stress_svk_centerline_poisson };
             const double* restrict T = tab_poisson + (long)ip * NMT * NV;
             const double* restrict p = pp_poisson + ((long)el * np_poisson + ip) * NP_plane_stress_svk_centerline_poisson;
             const double w = w_poisson[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_full_interpolate(NMT, T, et0, q0);
             beam2d_full_interpolate(NMT, T, et1, q1);
-            plane_stress_svk_centerline_poisson_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_svk_centerline_poisson_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_full_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_full_plane_stress_svk_centerline_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_full_plane_stress_svk_centerline_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2271,7 +2607,7 @@ static inline double plane_stress_diagonal_full_continuum_hess(const double* res
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/122/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/305/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_diagonal_full_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2279,52 +2615,111 @@ static inline void plane_stress_diagonal_full_continuum_invariants(const double*
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_diagonal_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (p[2]*p[2]);
-    const double t1 = (1.0/(I[0]));
-    const double t2 = t0*t1;
-    const double t3 = (1.0/(c[1]*c[1]));
-    const double t4 = (I[2]*I[2])*t3;
-    const double t5 = (1.0/2.0)*t4;
-    const double t6 = sqrt(I[0]);
-    const double t7 = (1.0/(c[0]));
-    const double t8 = t6*t7;
-    const double t9 = (1.0/(t6));
-    const double t10 = (1.0/(c[1]));
-    const double t11 = I[1]*t10;
-    const double t12 = t11*t9;
-    const double t13 = p[0]*t8 + p[2]*t12;
-    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
-    const double t15 = (1.0/2.0)*c[3];
-    const double t16 = (p[3]*p[3]);
-    const double t17 = t1*t5;
-    const double t18 = p[1]*t8 + p[3]*t12;
-    const double t19 = t16*t17 + (1.0/2.0)*(t18*t18) - 1.0/2.0;
-    const double t20 = p[2]*p[3];
-    const double t21 = (1.0/2.0)*t13*t18 + t17*t20;
-    const double t22 = c[3]/(c[4] + 1);
-    const double t23 = c[0]*c[1]*c[2]*p[4];
-    const double t24 = t4/(I[0]*I[0]);
-    const double t25 = t7*t9;
-    const double t26 = p[0]*t25;
-    const double t27 = t11/(I[0]*sqrt(I[0]));
-    const double t28 = p[2]*t27;
-    const double t29 = p[1]*t25;
-    const double t30 = p[3]*t27;
-    const double t31 = t21*t22;
-    const double t32 = t10*t9;
-    const double t33 = p[2]*t32;
-    const double t34 = c[3]*t14;
-    const double t35 = p[3]*t32;
-    const double t36 = c[3]*t19;
-    const double t37 = I[2]*t3;
-    const double t38 = t1*t37;
-    const double psi = t23*((t14*t14)*t15 + t15*(t19*t19) + (t21*t21)*t22);
-    gI[0] = t23*(t14*t15*(-t0*t24 + t13*(t26 - t28)) + t15*t19*(-t16*t24 + t18*(t29 - t30)) + t31*(t13*((1.0/2.0)*t29 - 1.0/2.0*t30) + t18*((1.0/2.0)*t26 - 1.0/2.0*t28) - t20*t24));
-    gI[1] = t23*(t13*t33*t34 + t18*t35*t36 + t31*(t13*t35 + t18*t33));
-    gI[2] = t23*(t16*t36*t38 + t2*t34*t37 + 2*t20*t31*t38);
+    const double t1 = (I[2]*I[2]);
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
+    const double t5 = (1.0/(I[0]));
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = (1.0/(c[0]));
+    const double t9 = t7*t8;
+    const double t10 = (1.0/(t7));
+    const double t11 = (1.0/(c[1]));
+    const double t12 = I[1]*t11;
+    const double t13 = t10*t12;
+    const double t14 = p[0]*t9 + p[2]*t13;
+    const double t15 = (t14*t14);
+    const double t16 = (1.0/2.0)*t15 + t4*t6 - 1.0/2.0;
+    const double t17 = (1.0/2.0)*c[3];
+    const double t18 = (p[3]*p[3]);
+    const double t19 = t18*t3;
+    const double t20 = p[1]*t9 + p[3]*t13;
+    const double t21 = (t20*t20);
+    const double t22 = t19*t6 + (1.0/2.0)*t21 - 1.0/2.0;
+    const double t23 = p[2]*p[3];
+    const double t24 = t23*t3;
+    const double t25 = (1.0/2.0)*t20;
+    const double t26 = t14*t25 + t24*t6;
+    const double t27 = c[3]/(c[4] + 1);
+    const double t28 = c[0]*c[1]*c[2]*p[4];
+    const double t29 = (1.0/(I[0]*I[0]));
+    const double t30 = t29*t3;
+    const double t31 = t0*t30;
+    const double t32 = t10*t8;
+    const double t33 = p[0]*t32;
+    const double t34 = (1.0/(I[0]*sqrt(I[0])));
+    const double t35 = t12*t34;
+    const double t36 = p[2]*t35;
+    const double t37 = t33 - t36;
+    const double t38 = t14*t37;
+    const double t39 = t17*(-t31 + t38);
+    const double t40 = t18*t30;
+    const double t41 = p[1]*t32;
+    const double t42 = p[3]*t35;
+    const double t43 = t41 - t42;
+    const double t44 = t20*t43;
+    const double t45 = t17*(-t40 + t44);
+    const double t46 = t23*t30;
+    const double t47 = (1.0/2.0)*t33 - 1.0/2.0*t36;
+    const double t48 = t20*t47;
+    const double t49 = (1.0/2.0)*t41 - 1.0/2.0*t42;
+    const double t50 = t14*t49;
+    const double t51 = -t46 + t48 + t50;
+    const double t52 = t26*t27;
+    const double t53 = t10*t11;
+    const double t54 = p[2]*t53;
+    const double t55 = c[3]*t14;
+    const double t56 = p[3]*t53;
+    const double t57 = c[3]*t20;
+    const double t58 = t14*t56;
+    const double t59 = t20*t54 + t58;
+    const double t60 = c[3]*t2;
+    const double t61 = t5*t60;
+    const double t62 = t0*t61;
+    const double t63 = t16*t62;
+    const double t64 = t18*t61;
+    const double t65 = t22*t64;
+    const double t66 = t2*t5;
+    const double t67 = t23*t66;
+    const double t68 = I[2]*t67;
+    const double t69 = 2*t52;
+    const double t70 = 2/(I[0]*I[0]*I[0]);
+    const double t71 = t34*t8;
+    const double t72 = (1.0/2.0)*t71;
+    const double t73 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t74 = t16*t17;
+    const double t75 = t17*t22;
+    const double t76 = (1.0/4.0)*t71;
+    const double t77 = t27*t51;
+    const double t78 = t11*t34;
+    const double t79 = p[2]*t78;
+    const double t80 = p[3]*t78;
+    const double t81 = t25*t54 + (1.0/2.0)*t58;
+    const double t82 = I[2]*t0;
+    const double t83 = t29*t60;
+    const double t84 = I[2]*t18;
+    const double t85 = t27*t59;
+    const double t86 = t63 + t65 + t67*t69;
+    const double t87 = I[2]*t34/(c[1]*c[1]*c[1]);
+    const double t88 = t1*t29/(c[1]*c[1]*c[1]*c[1]);
+    const double t89 = c[3]*t88;
+    const double psi = t28*((t16*t16)*t17 + t17*(t22*t22) + (t26*t26)*t27);
+    gI[0] = t28*(t16*t39 + t22*t45 + t51*t52);
+    gI[1] = t28*(t16*t54*t55 + t22*t56*t57 + t52*t59);
+    gI[2] = t28*(I[2]*t63 + I[2]*t65 + t68*t69);
+    HI[0] = t28*(t39*(-1.0/2.0*t31 + (1.0/2.0)*t38) + t45*(-1.0/2.0*t40 + (1.0/2.0)*t44) + t52*(t14*((3.0/4.0)*I[1]*p[3]*t11*t73 - p[1]*t76) + t20*((3.0/4.0)*I[1]*p[2]*t11*t73 - p[0]*t76) + t24*t70 + 2*t47*t49) + t74*(t14*((3.0/2.0)*I[1]*p[2]*t11*t73 - p[0]*t72) + t37*t47 + t4*t70) + t75*(t19*t70 + t20*((3.0/2.0)*I[1]*p[3]*t11*t73 - p[1]*t72) + t43*t49) + t77*(-1.0/2.0*t46 + (1.0/2.0)*t48 + (1.0/2.0)*t50));
+    HI[1] = HI[3] = t28*(t14*t39*t54 + t20*t45*t56 + t52*(-1.0/2.0*t14*t80 - t25*t79 + t47*t56 + t49*t54) + t74*(-t14*t79 + t37*t54) + t75*(-t20*t80 + t43*t56) + t77*t81);
+    HI[2] = HI[6] = t28*(-I[2]*t2*t23*t29*t69 - t16*t82*t83 - t22*t83*t84 + t39*t66*t82 + t45*t66*t84 + t68*t77);
+    HI[4] = t28*(t15*t62 + t21*t64 + t81*t85 + t86);
+    HI[5] = HI[7] = t28*((p[2]*p[2]*p[2])*t55*t87 + (p[3]*p[3]*p[3])*t57*t87 + t68*t85);
+    HI[8] = t28*((p[2]*p[2]*p[2]*p[2])*t89 + (p[3]*p[3]*p[3]*p[3])*t89 + 2*t0*t18*t27*t88 + t86);
     return psi;
 }
 
@@ -2339,14 +2734,31 @@ static inline void plane_stress_diagonal_full_continuum_apply(const double* rest
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_diagonal_full_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_diagonal_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_diagonal_full_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_diagonal_full_continuum_invariants(q0, I0);
     plane_stress_diagonal_full_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -2355,8 +2767,9 @@ static inline void plane_stress_diagonal_full_continuum_dg(const double* restric
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_diagonal_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_diagonal_full_continuum_psi_inv(I0, p, c, S);
-    (void)plane_stress_diagonal_full_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_diagonal_full_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_diagonal_full_continuum_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_diagonal_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2371,6 +2784,27 @@ static inline void plane_stress_diagonal_full_continuum_dg(const double* restric
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_diagonal_full_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_diagonal_full_continuum_apply(qm, unit, Am + j * NQT);
+        plane_stress_diagonal_full_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_diagonal_full_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_full_plane_stress_diagonal_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2416,96 +2850,52 @@ void beam2d_full_plane_stress_diagonal_full_eval(int n_el, const int* restrict d
             if (Kv) w_el += w * plane_stress_diagonal_full_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_diagonal_full_continuum_grad(q, p, c, g);
             else { w_el += w * plane_stress_diagonal_full_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_full_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_full_scales(c, s);
         beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_plane_stress_diagonal_full_continuum, NQT = NQ_plane_stress_diagonal_full_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_diagonal_full_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_full_interpolate(NMT, T, et0, q0);
             beam2d_full_interpolate(NMT, T, et1, q1);
-            plane_stress_diagonal_full_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_diagonal_full_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_full_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_full_plane_stress_diagonal_full_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2728,7 +3118,7 @@ static inline double plane_stress_timoshenko_full_continuum_hess(const double* r
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/123/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/306/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_timoshenko_full_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2736,52 +3126,111 @@ static inline void plane_stress_timoshenko_full_continuum_invariants(const doubl
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_timoshenko_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (p[2]*p[2]);
-    const double t1 = (1.0/(I[0]));
-    const double t2 = t0*t1;
-    const double t3 = (1.0/(c[1]*c[1]));
-    const double t4 = (I[2]*I[2])*t3;
-    const double t5 = (1.0/2.0)*t4;
-    const double t6 = sqrt(I[0]);
-    const double t7 = (1.0/(c[0]));
-    const double t8 = t6*t7;
-    const double t9 = (1.0/(t6));
-    const double t10 = (1.0/(c[1]));
-    const double t11 = I[1]*t10;
-    const double t12 = t11*t9;
-    const double t13 = p[0]*t8 + p[2]*t12;
-    const double t14 = (1.0/2.0)*(t13*t13) + t2*t5 - 1.0/2.0;
-    const double t15 = (1.0/2.0)*c[3];
-    const double t16 = (p[3]*p[3]);
-    const double t17 = t1*t5;
-    const double t18 = p[1]*t8 + p[3]*t12;
-    const double t19 = t16*t17 + (1.0/2.0)*(t18*t18) - 1.0/2.0;
-    const double t20 = p[2]*p[3];
-    const double t21 = (1.0/2.0)*t13*t18 + t17*t20;
-    const double t22 = c[3]*c[8]/(c[4] + 1);
-    const double t23 = c[0]*c[1]*c[2]*p[4];
-    const double t24 = t4/(I[0]*I[0]);
-    const double t25 = t7*t9;
-    const double t26 = p[0]*t25;
-    const double t27 = t11/(I[0]*sqrt(I[0]));
-    const double t28 = p[2]*t27;
-    const double t29 = p[1]*t25;
-    const double t30 = p[3]*t27;
-    const double t31 = t21*t22;
-    const double t32 = t10*t9;
-    const double t33 = p[2]*t32;
-    const double t34 = c[3]*t14;
-    const double t35 = p[3]*t32;
-    const double t36 = c[3]*t19;
-    const double t37 = I[2]*t3;
-    const double t38 = t1*t37;
-    const double psi = t23*((t14*t14)*t15 + t15*(t19*t19) + (t21*t21)*t22);
-    gI[0] = t23*(t14*t15*(-t0*t24 + t13*(t26 - t28)) + t15*t19*(-t16*t24 + t18*(t29 - t30)) + t31*(t13*((1.0/2.0)*t29 - 1.0/2.0*t30) + t18*((1.0/2.0)*t26 - 1.0/2.0*t28) - t20*t24));
-    gI[1] = t23*(t13*t33*t34 + t18*t35*t36 + t31*(t13*t35 + t18*t33));
-    gI[2] = t23*(t16*t36*t38 + t2*t34*t37 + 2*t20*t31*t38);
+    const double t1 = (I[2]*I[2]);
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
+    const double t5 = (1.0/(I[0]));
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = (1.0/(c[0]));
+    const double t9 = t7*t8;
+    const double t10 = (1.0/(t7));
+    const double t11 = (1.0/(c[1]));
+    const double t12 = I[1]*t11;
+    const double t13 = t10*t12;
+    const double t14 = p[0]*t9 + p[2]*t13;
+    const double t15 = (t14*t14);
+    const double t16 = (1.0/2.0)*t15 + t4*t6 - 1.0/2.0;
+    const double t17 = (1.0/2.0)*c[3];
+    const double t18 = (p[3]*p[3]);
+    const double t19 = t18*t3;
+    const double t20 = p[1]*t9 + p[3]*t13;
+    const double t21 = (t20*t20);
+    const double t22 = t19*t6 + (1.0/2.0)*t21 - 1.0/2.0;
+    const double t23 = p[2]*p[3];
+    const double t24 = t23*t3;
+    const double t25 = (1.0/2.0)*t20;
+    const double t26 = t14*t25 + t24*t6;
+    const double t27 = c[3]*c[8]/(c[4] + 1);
+    const double t28 = c[0]*c[1]*c[2]*p[4];
+    const double t29 = (1.0/(I[0]*I[0]));
+    const double t30 = t29*t3;
+    const double t31 = t0*t30;
+    const double t32 = t10*t8;
+    const double t33 = p[0]*t32;
+    const double t34 = (1.0/(I[0]*sqrt(I[0])));
+    const double t35 = t12*t34;
+    const double t36 = p[2]*t35;
+    const double t37 = t33 - t36;
+    const double t38 = t14*t37;
+    const double t39 = t17*(-t31 + t38);
+    const double t40 = t18*t30;
+    const double t41 = p[1]*t32;
+    const double t42 = p[3]*t35;
+    const double t43 = t41 - t42;
+    const double t44 = t20*t43;
+    const double t45 = t17*(-t40 + t44);
+    const double t46 = t23*t30;
+    const double t47 = (1.0/2.0)*t33 - 1.0/2.0*t36;
+    const double t48 = t20*t47;
+    const double t49 = (1.0/2.0)*t41 - 1.0/2.0*t42;
+    const double t50 = t14*t49;
+    const double t51 = -t46 + t48 + t50;
+    const double t52 = t26*t27;
+    const double t53 = t10*t11;
+    const double t54 = p[2]*t53;
+    const double t55 = c[3]*t14;
+    const double t56 = p[3]*t53;
+    const double t57 = c[3]*t20;
+    const double t58 = t14*t56;
+    const double t59 = t20*t54 + t58;
+    const double t60 = c[3]*t2;
+    const double t61 = t5*t60;
+    const double t62 = t0*t61;
+    const double t63 = t16*t62;
+    const double t64 = t18*t61;
+    const double t65 = t22*t64;
+    const double t66 = t2*t5;
+    const double t67 = t23*t66;
+    const double t68 = I[2]*t67;
+    const double t69 = 2*t52;
+    const double t70 = 2/(I[0]*I[0]*I[0]);
+    const double t71 = t34*t8;
+    const double t72 = (1.0/2.0)*t71;
+    const double t73 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t74 = t16*t17;
+    const double t75 = t17*t22;
+    const double t76 = (1.0/4.0)*t71;
+    const double t77 = t27*t51;
+    const double t78 = t11*t34;
+    const double t79 = p[2]*t78;
+    const double t80 = p[3]*t78;
+    const double t81 = t25*t54 + (1.0/2.0)*t58;
+    const double t82 = I[2]*t0;
+    const double t83 = t29*t60;
+    const double t84 = I[2]*t18;
+    const double t85 = t27*t59;
+    const double t86 = t63 + t65 + t67*t69;
+    const double t87 = I[2]*t34/(c[1]*c[1]*c[1]);
+    const double t88 = t1*t29/(c[1]*c[1]*c[1]*c[1]);
+    const double t89 = c[3]*t88;
+    const double psi = t28*((t16*t16)*t17 + t17*(t22*t22) + (t26*t26)*t27);
+    gI[0] = t28*(t16*t39 + t22*t45 + t51*t52);
+    gI[1] = t28*(t16*t54*t55 + t22*t56*t57 + t52*t59);
+    gI[2] = t28*(I[2]*t63 + I[2]*t65 + t68*t69);
+    HI[0] = t28*(t39*(-1.0/2.0*t31 + (1.0/2.0)*t38) + t45*(-1.0/2.0*t40 + (1.0/2.0)*t44) + t52*(t14*((3.0/4.0)*I[1]*p[3]*t11*t73 - p[1]*t76) + t20*((3.0/4.0)*I[1]*p[2]*t11*t73 - p[0]*t76) + t24*t70 + 2*t47*t49) + t74*(t14*((3.0/2.0)*I[1]*p[2]*t11*t73 - p[0]*t72) + t37*t47 + t4*t70) + t75*(t19*t70 + t20*((3.0/2.0)*I[1]*p[3]*t11*t73 - p[1]*t72) + t43*t49) + t77*(-1.0/2.0*t46 + (1.0/2.0)*t48 + (1.0/2.0)*t50));
+    HI[1] = HI[3] = t28*(t14*t39*t54 + t20*t45*t56 + t52*(-1.0/2.0*t14*t80 - t25*t79 + t47*t56 + t49*t54) + t74*(-t14*t79 + t37*t54) + t75*(-t20*t80 + t43*t56) + t77*t81);
+    HI[2] = HI[6] = t28*(-I[2]*t2*t23*t29*t69 - t16*t82*t83 - t22*t83*t84 + t39*t66*t82 + t45*t66*t84 + t68*t77);
+    HI[4] = t28*(t15*t62 + t21*t64 + t81*t85 + t86);
+    HI[5] = HI[7] = t28*((p[2]*p[2]*p[2])*t55*t87 + (p[3]*p[3]*p[3])*t57*t87 + t68*t85);
+    HI[8] = t28*((p[2]*p[2]*p[2]*p[2])*t89 + (p[3]*p[3]*p[3]*p[3])*t89 + 2*t0*t18*t27*t88 + t86);
     return psi;
 }
 
@@ -2796,14 +3245,31 @@ static inline void plane_stress_timoshenko_full_continuum_apply(const double* re
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_timoshenko_full_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_timoshenko_full_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_timoshenko_full_continuum_invariants(q0, I0);
     plane_stress_timoshenko_full_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -2812,8 +3278,9 @@ static inline void plane_stress_timoshenko_full_continuum_dg(const double* restr
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_full_continuum_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_full_continuum_psi_inv(I0, p, c, S);
-    (void)plane_stress_timoshenko_full_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_timoshenko_full_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_timoshenko_full_continuum_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_timoshenko_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2828,6 +3295,27 @@ static inline void plane_stress_timoshenko_full_continuum_dg(const double* restr
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_full_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_timoshenko_full_continuum_apply(qm, unit, Am + j * NQT);
+        plane_stress_timoshenko_full_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_timoshenko_full_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term section: Psi_0(E) T det J0 at y = 0 (law timoshenko); quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -2944,7 +3432,7 @@ static inline double plane_stress_timoshenko_full_section_hess(const double* res
 }
 
 /* energy-momentum discrete gradient of term section (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/72/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/151/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_timoshenko_full_section_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2952,32 +3440,69 @@ static inline void plane_stress_timoshenko_full_section_invariants(const double*
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_timoshenko_full_section_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
-    const double t1 = (1.0/2.0)*p[3];
-    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = (1.0/(c[0]));
-    const double t5 = t3*t4;
-    const double t6 = (1.0/(t3));
-    const double t7 = (1.0/(c[1]));
-    const double t8 = t6*t7;
-    const double t9 = I[1]*t8;
-    const double t10 = p[0]*t5 + p[2]*t9;
-    const double t11 = p[1]*t5 + p[3]*t9;
-    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
-    const double t13 = c[0]*c[2]*c[3]*p[4]*(c[7] - c[8])/(2*c[4] + 2);
-    const double t14 = 2*c[1]*t13;
-    const double t15 = p[2]*p[3];
-    const double t16 = (1.0/2.0)*t4*t6;
-    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
-    const double t18 = t12*t14;
-    const double psi = (t12*t12)*t14;
-    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
-    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
-    gI[2] = 4*I[2]*t0*t12*t13*t15*t7;
+    const double t0 = (I[2]*I[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = (1.0/2.0)*p[3];
+    const double t4 = p[2]*t2*t3;
+    const double t5 = sqrt(I[0]);
+    const double t6 = (1.0/(c[0]));
+    const double t7 = t5*t6;
+    const double t8 = (1.0/(t5));
+    const double t9 = (1.0/(c[1]));
+    const double t10 = t8*t9;
+    const double t11 = I[1]*t10;
+    const double t12 = p[0]*t7 + p[2]*t11;
+    const double t13 = p[1]*t7 + p[3]*t11;
+    const double t14 = (1.0/2.0)*t13;
+    const double t15 = t0*t1*t4 + t12*t14;
+    const double t16 = c[0]*c[2]*c[3]*p[4]*(c[7] - c[8])/(2*c[4] + 2);
+    const double t17 = 2*t16;
+    const double t18 = c[1]*t17;
+    const double t19 = (1.0/(I[0]*I[0]));
+    const double t20 = t0*t19;
+    const double t21 = p[2]*p[3];
+    const double t22 = t2*t21;
+    const double t23 = (1.0/2.0)*t8;
+    const double t24 = p[0]*t6;
+    const double t25 = (1.0/(I[0]*sqrt(I[0])));
+    const double t26 = I[1]*t25*t9;
+    const double t27 = -1.0/2.0*p[2]*t26 + t23*t24;
+    const double t28 = t13*t27;
+    const double t29 = p[1]*t6;
+    const double t30 = t23*t29 - t26*t3;
+    const double t31 = t12*t30;
+    const double t32 = -t20*t22 + t28 + t31;
+    const double t33 = t15*t18;
+    const double t34 = p[2]*t10;
+    const double t35 = p[3]*t10;
+    const double t36 = t12*t35;
+    const double t37 = t13*t34 + t36;
+    const double t38 = t1*t21*t9;
+    const double t39 = 4*t16;
+    const double t40 = t15*t39;
+    const double t41 = t38*t40;
+    const double t42 = (1.0/4.0)*t25;
+    const double t43 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t44 = t18*t32;
+    const double t45 = t14*t34 + (1.0/2.0)*t36;
+    const double t46 = t25*t9;
+    const double t47 = I[2]*t17*t38;
+    const double psi = (t15*t15)*t18;
+    gI[0] = t32*t33;
+    gI[1] = t33*t37;
+    gI[2] = I[2]*t41;
+    HI[0] = t33*(t12*((3.0/4.0)*I[1]*p[3]*t43*t9 - t29*t42) + t13*((3.0/4.0)*I[1]*p[2]*t43*t9 - t24*t42) + 2*t27*t30 + 2*t0*t22/(I[0]*I[0]*I[0])) + t44*(-t20*t4 + (1.0/2.0)*t28 + (1.0/2.0)*t31);
+    HI[1] = HI[3] = t33*(-p[2]*t14*t46 - t12*t3*t46 + t27*t35 + t30*t34) + t44*t45;
+    HI[2] = HI[6] = -I[2]*t19*t21*t40*t9 + t32*t47;
+    HI[4] = t18*t37*t45 + t41;
+    HI[5] = HI[7] = t37*t47;
+    HI[8] = t41 + (p[2]*p[2])*(p[3]*p[3])*t20*t39/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -2992,14 +3517,31 @@ static inline void plane_stress_timoshenko_full_section_apply(const double* rest
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_timoshenko_full_section_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_full_section_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_timoshenko_full_section };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_timoshenko_full_section_invariants(q0, I0);
     plane_stress_timoshenko_full_section_invariants(q1, I1);
     double dd = 0.0;
@@ -3008,8 +3550,9 @@ static inline void plane_stress_timoshenko_full_section_dg(const double* restric
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_full_section_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_full_section_psi_inv(I0, p, c, S);
-    (void)plane_stress_timoshenko_full_section_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_timoshenko_full_section_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_timoshenko_full_section_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_timoshenko_full_section_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -3024,6 +3567,27 @@ static inline void plane_stress_timoshenko_full_section_dg(const double* restric
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_full_section_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_timoshenko_full_section_apply(qm, unit, Am + j * NQT);
+        plane_stress_timoshenko_full_section_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_timoshenko_full_section_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_full_plane_stress_timoshenko_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -3078,30 +3642,7 @@ void beam2d_full_plane_stress_timoshenko_full_eval(int n_el, const int* restrict
             if (Kv) w_el += w * plane_stress_timoshenko_full_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_timoshenko_full_continuum_grad(q, p, c, g);
             else { w_el += w * plane_stress_timoshenko_full_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_section; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_full_section, NQT = NQ_plane_stress_timoshenko_full_section };
@@ -3113,114 +3654,66 @@ void beam2d_full_plane_stress_timoshenko_full_eval(int n_el, const int* restrict
             if (Kv) w_el += w * plane_stress_timoshenko_full_section_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_timoshenko_full_section_grad(q, p, c, g);
             else { w_el += w * plane_stress_timoshenko_full_section_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_full_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
                                int np_section, const double* restrict tab_section,
                                const double* restrict w_section, const double* restrict pp_section,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_full_scales(c, s);
         beam2d_full_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_full_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_full_continuum, NQT = NQ_plane_stress_timoshenko_full_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_plane_stress_timoshenko_full_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_full_interpolate(NMT, T, et0, q0);
             beam2d_full_interpolate(NMT, T, et1, q1);
-            plane_stress_timoshenko_full_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_timoshenko_full_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_section; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_full_section, NQT = NQ_plane_stress_timoshenko_full_section };
             const double* restrict T = tab_section + (long)ip * NMT * NV;
             const double* restrict p = pp_section + ((long)el * np_section + ip) * NP_plane_stress_timoshenko_full_section;
             const double w = w_section[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_full_interpolate(NMT, T, et0, q0);
             beam2d_full_interpolate(NMT, T, et1, q1);
-            plane_stress_timoshenko_full_section_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_timoshenko_full_section_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_full_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_full_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_full_plane_stress_timoshenko_full_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_full_plane_stress_timoshenko_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -24,8 +24,9 @@ void beam2d_full_plane_stress_svk_full_eval(int n_el, const int* dofs, const dou
 void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
-                               const double* pp_continuum, const int* rdofs, double* Q);
-void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_continuum, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -39,8 +40,9 @@ void beam2d_full_plane_strain_svk_full_eval(int n_el, const int* dofs, const dou
 void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
-                               const double* pp_continuum, const int* rdofs, double* Q);
-void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_continuum, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -60,8 +62,9 @@ void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* dofs, const
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
                                const double* pp_continuum,
                                int np_poisson, const double* tab_poisson, const double* w_poisson,
-                               const double* pp_poisson, const int* rdofs, double* Q);
-void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_poisson, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_full_plane_stress_svk_centerline_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double* q, const double* qb, const double* xi,
@@ -78,8 +81,9 @@ void beam2d_full_plane_stress_diagonal_full_eval(int n_el, const int* dofs, cons
 void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
-                               const double* pp_continuum, const int* rdofs, double* Q);
-void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_continuum, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -99,8 +103,9 @@ void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* dofs, cons
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
                                const double* pp_continuum,
                                int np_section, const double* tab_section, const double* w_section,
-                               const double* pp_section, const int* rdofs, double* Q);
-void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_section, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_full_plane_stress_timoshenko_full_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_full_plane_stress_timoshenko_full_section_points(int n, const double* q, const double* qb, const double* xi,

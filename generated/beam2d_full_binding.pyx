@@ -34,30 +34,30 @@ cdef extern from "beam2d_full.h" nogil:
     void beam2d_full_plane_stress_timoshenko_full_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* pts_continuum, double* pp_continuum, int np_section, const double* tab_section, const double* pts_section, double* pp_section)
     void beam2d_full_plane_stress_timoshenko_full_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_full_plane_stress_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
-    void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_full_plane_stress_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_full_plane_stress_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_full_plane_stress_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_strain_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
-    void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_full_plane_strain_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_full_plane_strain_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_full_plane_strain_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_strain_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_svk_centerline_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_poisson, const double* tab_poisson, const double* w_poisson, const double* pp_poisson, const int* rdofs, double* Q)
-    void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_full_plane_stress_svk_centerline_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_poisson, const double* tab_poisson, const double* w_poisson, const double* pp_poisson, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_full_plane_stress_svk_centerline_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_full_plane_stress_svk_centerline_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_svk_centerline_poisson_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_svk_centerline_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_svk_centerline_poisson_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_diagonal_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
-    void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_full_plane_stress_diagonal_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_full_plane_stress_diagonal_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_full_plane_stress_diagonal_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_diagonal_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_full_plane_stress_timoshenko_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q)
-    void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_full_plane_stress_timoshenko_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_full_plane_stress_timoshenko_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_full_plane_stress_timoshenko_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_timoshenko_full_section_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_full_plane_stress_timoshenko_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
@@ -267,20 +267,25 @@ def eval_plane_stress_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
 def dg_plane_stress_svk_full(const int[:, ::1] dofs, const double[::1] e0, const double[::1] e1, const double[:, ::1] c,
         const double[:, :, ::1] tab_continuum, const double[::1] w_continuum,
         const double[:, :, ::1] pp_continuum,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_full_plane_stress_svk_full_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_stress_svk_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -356,20 +361,25 @@ def eval_plane_strain_svk_full(const int[:, ::1] dofs, const double[::1] e, cons
 def dg_plane_strain_svk_full(const int[:, ::1] dofs, const double[::1] e0, const double[::1] e1, const double[:, ::1] c,
         const double[:, :, ::1] tab_continuum, const double[::1] w_continuum,
         const double[:, :, ::1] pp_continuum,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_full_plane_strain_svk_full_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_strain_svk_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -457,22 +467,27 @@ def dg_plane_stress_svk_centerline(const int[:, ::1] dofs, const double[::1] e0,
         const double[:, :, ::1] pp_continuum,
         const double[:, :, ::1] tab_poisson, const double[::1] w_poisson,
         const double[:, :, ::1] pp_poisson,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
     _check_term("poisson", 2, 5, n_el, tab_poisson, w_poisson, pp_poisson)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_full_plane_stress_svk_centerline_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             tab_poisson.shape[0], &tab_poisson[0, 0, 0], &w_poisson[0], &pp_poisson[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_stress_svk_centerline_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -573,20 +588,25 @@ def eval_plane_stress_diagonal_full(const int[:, ::1] dofs, const double[::1] e,
 def dg_plane_stress_diagonal_full(const int[:, ::1] dofs, const double[::1] e0, const double[::1] e1, const double[:, ::1] c,
         const double[:, :, ::1] tab_continuum, const double[::1] w_continuum,
         const double[:, :, ::1] pp_continuum,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_full_plane_stress_diagonal_full_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_stress_diagonal_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -674,22 +694,27 @@ def dg_plane_stress_timoshenko_full(const int[:, ::1] dofs, const double[::1] e0
         const double[:, :, ::1] pp_continuum,
         const double[:, :, ::1] tab_section, const double[::1] w_section,
         const double[:, :, ::1] pp_section,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("continuum", 2, 5, n_el, tab_continuum, w_continuum, pp_continuum)
     _check_term("section", 2, 5, n_el, tab_section, w_section, pp_section)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_full_plane_stress_timoshenko_full_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
             tab_section.shape[0], &tab_section[0, 0, 0], &w_section[0], &pp_section[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_stress_timoshenko_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,

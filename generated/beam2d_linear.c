@@ -98,6 +98,56 @@ static inline void beam2d_linear_interpolate(int nm, const double* restrict T, c
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void beam2d_linear_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void beam2d_linear_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor plane_stress_svk: {'hypothesis': 'plane_stress', 'law': 'svk'} */
 
 /* term axial: E* E_11^2 / 2 T det J0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -202,7 +252,7 @@ static inline double plane_stress_svk_axial_hess(const double* restrict q, const
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/49/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/110/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_svk_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -210,27 +260,58 @@ static inline void plane_stress_svk_axial_invariants(const double* restrict q, d
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_svk_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
+    const double t0 = (I[2]*I[2]);
     const double t1 = (p[2]*p[2]);
-    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = p[0]/c[0];
-    const double t5 = (1.0/(t3));
-    const double t6 = p[2]*t5;
-    const double t7 = (1.0/(c[1]));
-    const double t8 = I[1]*t7;
-    const double t9 = t3*t4 + t6*t8;
-    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
-    const double t11 = c[0]*c[2]*c[3]*p[4];
-    const double t12 = (1.0/2.0)*c[1]*t11;
-    const double t13 = t10*t11;
-    const double psi = (t10*t10)*t12;
-    gI[0] = t10*t12*(t9*(t4*t5 - p[2]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
-    gI[1] = t13*t6*t9;
-    gI[2] = I[2]*t0*t1*t13*t7;
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
+    const double t5 = (1.0/(I[0]));
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = p[0]/c[0];
+    const double t9 = (1.0/(t7));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = p[2]*t10;
+    const double t12 = I[1]*t11;
+    const double t13 = t12*t9 + t7*t8;
+    const double t14 = (t13*t13);
+    const double t15 = (1.0/2.0)*t14 + t4*t6 - 1.0/2.0;
+    const double t16 = c[0]*c[2]*c[3]*p[4];
+    const double t17 = (1.0/2.0)*t16;
+    const double t18 = c[1]*t17;
+    const double t19 = (1.0/(I[0]*I[0]));
+    const double t20 = t0*t19;
+    const double t21 = t20*t3;
+    const double t22 = t8*t9;
+    const double t23 = (1.0/(I[0]*sqrt(I[0])));
+    const double t24 = t12*t23;
+    const double t25 = t22 - t24;
+    const double t26 = t13*t25;
+    const double t27 = -t21 + t26;
+    const double t28 = t18*t27;
+    const double t29 = t15*t16;
+    const double t30 = p[2]*t13*t9;
+    const double t31 = t1*t10;
+    const double t32 = t31*t5;
+    const double t33 = t29*t32;
+    const double t34 = t15*t18;
+    const double t35 = t13*t23;
+    const double t36 = I[2]*t31;
+    const double psi = (t15*t15)*t18;
+    gI[0] = t15*t28;
+    gI[1] = t29*t30;
+    gI[2] = I[2]*t33;
+    HI[0] = t28*(-1.0/2.0*t21 + (1.0/2.0)*t26) + t34*(t13*(-1.0/2.0*t23*t8 + (3.0/2.0)*I[1]*p[2]*t10/(I[0]*I[0]*sqrt(I[0]))) + t25*((1.0/2.0)*t22 - 1.0/2.0*t24) + 2*t4/(I[0]*I[0]*I[0]));
+    HI[1] = HI[3] = t17*t27*t30 + t34*(t11*t25*t9 - t11*t35);
+    HI[2] = HI[6] = t16*t27*t36*t6 - t19*t29*t36;
+    HI[4] = t14*t16*t32 + t33;
+    HI[5] = HI[7] = I[2]*(p[2]*p[2]*p[2])*t16*t2*t35;
+    HI[8] = t33 + (p[2]*p[2]*p[2]*p[2])*t16*t20/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -245,14 +326,31 @@ static inline void plane_stress_svk_axial_apply(const double* restrict q, const 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_svk_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_svk_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_svk_axial_invariants(q0, I0);
     plane_stress_svk_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -261,8 +359,9 @@ static inline void plane_stress_svk_axial_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_axial_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_axial_psi_inv(I0, p, c, S);
-    (void)plane_stress_svk_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_svk_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_svk_axial_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_svk_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -277,6 +376,27 @@ static inline void plane_stress_svk_axial_dg(const double* restrict q0, const do
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_svk_axial_apply(qm, unit, Am + j * NQT);
+        plane_stress_svk_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_svk_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term transverse: C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -396,7 +516,7 @@ static inline double plane_stress_svk_transverse_hess(const double* restrict q, 
 }
 
 /* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/95/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/193/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_svk_transverse_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -404,8 +524,10 @@ static inline void plane_stress_svk_transverse_invariants(const double* restrict
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_svk_transverse_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (p[3]*p[3]);
     const double t1 = (1.0/(c[1]*c[1]));
@@ -427,16 +549,55 @@ static inline double plane_stress_svk_transverse_psi_inv(const double* restrict 
     const double t17 = c[4]*(t15*t5 + (1.0/2.0)*(t16*t16) - 1.0/2.0) + (1.0/2.0)*(t13*t13) + t3*t5 - 1.0/2.0;
     const double t18 = (1.0/2.0)*c[0]*c[1]*c[2]*c[3]*p[4]/((c[4] - 1)*(c[4] + 1));
     const double t19 = (1.0/(I[0]*I[0]));
-    const double t20 = t7*t9;
-    const double t21 = t11/(I[0]*sqrt(I[0]));
-    const double t22 = 2*c[4];
-    const double t23 = t17*t18;
-    const double t24 = t10*t9;
-    const double t25 = I[2]*t1*t4;
+    const double t20 = t19*t3;
+    const double t21 = t7*t9;
+    const double t22 = p[1]*t21;
+    const double t23 = (1.0/(I[0]*sqrt(I[0])));
+    const double t24 = t11*t23;
+    const double t25 = p[3]*t24;
+    const double t26 = t22 - t25;
+    const double t27 = t13*t26;
+    const double t28 = p[0]*t21;
+    const double t29 = p[2]*t24;
+    const double t30 = t28 - t29;
+    const double t31 = (1.0/2.0)*t16;
+    const double t32 = c[4]*(-1.0/2.0*t15*t19 + t30*t31);
+    const double t33 = -t20 + t27 + 2*t32;
+    const double t34 = t17*t18;
+    const double t35 = t10*t9;
+    const double t36 = p[3]*t35;
+    const double t37 = t13*t36;
+    const double t38 = 2*c[4];
+    const double t39 = p[2]*t35;
+    const double t40 = t16*t39;
+    const double t41 = 2*t37 + t38*t40;
+    const double t42 = t1*t4;
+    const double t43 = t0*t42;
+    const double t44 = I[2]*t43;
+    const double t45 = t14*t42;
+    const double t46 = I[2]*t45;
+    const double t47 = t38*t46 + 2*t44;
+    const double t48 = t18*t33;
+    const double t49 = (1.0/(I[0]*I[0]*I[0]));
+    const double t50 = (1.0/2.0)*t23*t7;
+    const double t51 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t52 = (1.0/2.0)*t30;
+    const double t53 = c[4]*t40 + t37;
+    const double t54 = t10*t23;
+    const double t55 = I[2]*t1*t19;
+    const double t56 = c[4]*t46 + t44;
+    const double t57 = t34*(t38*t45 + 2*t43);
+    const double t58 = t18*t41;
     const double psi = -(t17*t17)*t18;
-    gI[0] = -t23*(t13*(p[1]*t20 - p[3]*t21) - t19*t3 + t22*(-1.0/2.0*t15*t19 + (1.0/2.0)*t16*(p[0]*t20 - p[2]*t21)));
-    gI[1] = -t23*(p[2]*t16*t22*t24 + 2*p[3]*t13*t24);
-    gI[2] = -t23*(2*t0*t25 + t14*t22*t25);
+    gI[0] = -t33*t34;
+    gI[1] = -t34*t41;
+    gI[2] = -t34*t47;
+    HI[0] = -t34*(t13*((3.0/2.0)*I[1]*p[3]*t10*t51 - p[1]*t50) + t26*((1.0/2.0)*t22 - 1.0/2.0*t25) + 2*t3*t49 + t38*(t15*t49 + t31*((3.0/2.0)*I[1]*p[2]*t10*t51 - p[0]*t50) + t52*((1.0/2.0)*t28 - 1.0/2.0*t29))) - t48*(-1.0/2.0*t20 + (1.0/2.0)*t27 + t32);
+    HI[1] = HI[3] = -t34*(-p[3]*t13*t54 + t26*t36 + t38*(-p[2]*t31*t54 + t39*t52)) - t48*t53;
+    HI[2] = HI[6] = -t34*(-2*t0*t55 - t14*t38*t55) - t48*t56;
+    HI[4] = -t53*t58 - t57;
+    HI[5] = HI[7] = -t56*t58;
+    HI[8] = -t18*t47*t56 - t57;
     return psi;
 }
 
@@ -451,14 +612,31 @@ static inline void plane_stress_svk_transverse_apply(const double* restrict q, c
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_svk_transverse_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_svk_transverse };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_svk_transverse_invariants(q0, I0);
     plane_stress_svk_transverse_invariants(q1, I1);
     double dd = 0.0;
@@ -467,8 +645,9 @@ static inline void plane_stress_svk_transverse_dg(const double* restrict q0, con
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_transverse_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_transverse_psi_inv(I0, p, c, S);
-    (void)plane_stress_svk_transverse_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_svk_transverse_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_svk_transverse_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_svk_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -483,6 +662,27 @@ static inline void plane_stress_svk_transverse_dg(const double* restrict q0, con
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_transverse_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_svk_transverse_apply(qm, unit, Am + j * NQT);
+        plane_stress_svk_transverse_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_svk_transverse_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term shear: 2 mu E_12^2 T det J0 at x = L/2; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -598,7 +798,7 @@ static inline double plane_stress_svk_shear_hess(const double* restrict q, const
 }
 
 /* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/68/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/148/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_svk_shear_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -606,32 +806,67 @@ static inline void plane_stress_svk_shear_invariants(const double* restrict q, d
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_svk_shear_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
-    const double t1 = (1.0/2.0)*p[3];
-    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = (1.0/(c[0]));
-    const double t5 = t3*t4;
-    const double t6 = (1.0/(t3));
-    const double t7 = (1.0/(c[1]));
-    const double t8 = t6*t7;
-    const double t9 = I[1]*t8;
-    const double t10 = p[0]*t5 + p[2]*t9;
-    const double t11 = p[1]*t5 + p[3]*t9;
-    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
-    const double t13 = c[0]*c[2]*c[3]*p[4]/(c[4] + 1);
-    const double t14 = c[1]*t13;
-    const double t15 = p[2]*p[3];
-    const double t16 = (1.0/2.0)*t4*t6;
-    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
-    const double t18 = t12*t14;
-    const double psi = (t12*t12)*t14;
-    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
-    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
-    gI[2] = 2*I[2]*t0*t12*t13*t15*t7;
+    const double t0 = (I[2]*I[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = (1.0/2.0)*p[3];
+    const double t4 = p[2]*t2*t3;
+    const double t5 = sqrt(I[0]);
+    const double t6 = (1.0/(c[0]));
+    const double t7 = t5*t6;
+    const double t8 = (1.0/(t5));
+    const double t9 = (1.0/(c[1]));
+    const double t10 = t8*t9;
+    const double t11 = I[1]*t10;
+    const double t12 = p[0]*t7 + p[2]*t11;
+    const double t13 = p[1]*t7 + p[3]*t11;
+    const double t14 = (1.0/2.0)*t13;
+    const double t15 = t0*t1*t4 + t12*t14;
+    const double t16 = c[0]*c[2]*c[3]*p[4]/(c[4] + 1);
+    const double t17 = c[1]*t16;
+    const double t18 = (1.0/(I[0]*I[0]));
+    const double t19 = t0*t18;
+    const double t20 = p[2]*p[3];
+    const double t21 = t2*t20;
+    const double t22 = (1.0/2.0)*t8;
+    const double t23 = p[0]*t6;
+    const double t24 = (1.0/(I[0]*sqrt(I[0])));
+    const double t25 = I[1]*t24*t9;
+    const double t26 = -1.0/2.0*p[2]*t25 + t22*t23;
+    const double t27 = t13*t26;
+    const double t28 = p[1]*t6;
+    const double t29 = t22*t28 - t25*t3;
+    const double t30 = t12*t29;
+    const double t31 = -t19*t21 + t27 + t30;
+    const double t32 = t15*t17;
+    const double t33 = p[2]*t10;
+    const double t34 = p[3]*t10;
+    const double t35 = t12*t34;
+    const double t36 = t13*t33 + t35;
+    const double t37 = t1*t16*t20*t9;
+    const double t38 = I[2]*t37;
+    const double t39 = 2*t15;
+    const double t40 = (1.0/4.0)*t24;
+    const double t41 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t42 = t17*t31;
+    const double t43 = t14*t33 + (1.0/2.0)*t35;
+    const double t44 = t24*t9;
+    const double t45 = t37*t39;
+    const double psi = (t15*t15)*t17;
+    gI[0] = t31*t32;
+    gI[1] = t32*t36;
+    gI[2] = t38*t39;
+    HI[0] = t32*(t12*((3.0/4.0)*I[1]*p[3]*t41*t9 - t28*t40) + t13*((3.0/4.0)*I[1]*p[2]*t41*t9 - t23*t40) + 2*t26*t29 + 2*t0*t21/(I[0]*I[0]*I[0])) + t42*(-t19*t4 + (1.0/2.0)*t27 + (1.0/2.0)*t30);
+    HI[1] = HI[3] = t32*(-p[2]*t14*t44 - t12*t3*t44 + t26*t34 + t29*t33) + t42*t43;
+    HI[2] = HI[6] = -I[2]*t16*t18*t20*t39*t9 + t31*t38;
+    HI[4] = t17*t36*t43 + t45;
+    HI[5] = HI[7] = t36*t38;
+    HI[8] = t45 + 2*(p[2]*p[2])*(p[3]*p[3])*t16*t19/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -646,14 +881,31 @@ static inline void plane_stress_svk_shear_apply(const double* restrict q, const 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_svk_shear_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_svk_shear };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_svk_shear_invariants(q0, I0);
     plane_stress_svk_shear_invariants(q1, I1);
     double dd = 0.0;
@@ -662,8 +914,9 @@ static inline void plane_stress_svk_shear_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_shear_psi_inv(I1, p, c, S), psi0 = plane_stress_svk_shear_psi_inv(I0, p, c, S);
-    (void)plane_stress_svk_shear_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_svk_shear_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_svk_shear_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_svk_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -678,6 +931,27 @@ static inline void plane_stress_svk_shear_dg(const double* restrict q0, const do
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_shear_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_svk_shear_apply(qm, unit, Am + j * NQT);
+        plane_stress_svk_shear_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_svk_shear_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_linear_plane_stress_svk_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -741,30 +1015,7 @@ void beam2d_linear_plane_stress_svk_eval(int n_el, const int* restrict dofs, con
             if (Kv) w_el += w * plane_stress_svk_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_svk_axial_grad(q, p, c, g);
             else { w_el += w * plane_stress_svk_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_plane_stress_svk_transverse, NQT = NQ_plane_stress_svk_transverse };
@@ -776,30 +1027,7 @@ void beam2d_linear_plane_stress_svk_eval(int n_el, const int* restrict dofs, con
             if (Kv) w_el += w * plane_stress_svk_transverse_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_svk_transverse_grad(q, p, c, g);
             else { w_el += w * plane_stress_svk_transverse_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_plane_stress_svk_shear, NQT = NQ_plane_stress_svk_shear };
@@ -811,54 +1039,17 @@ void beam2d_linear_plane_stress_svk_eval(int n_el, const int* restrict dofs, con
             if (Kv) w_el += w * plane_stress_svk_shear_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_svk_shear_grad(q, p, c, g);
             else { w_el += w * plane_stress_svk_shear_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_linear_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_linear_plane_stress_svk_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
@@ -867,76 +1058,61 @@ void beam2d_linear_plane_stress_svk_dg(int n_el, const int* restrict dofs, const
                                const double* restrict w_transverse, const double* restrict pp_transverse,
                                int np_shear, const double* restrict tab_shear,
                                const double* restrict w_shear, const double* restrict pp_shear,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_linear_scales(c, s);
         beam2d_linear_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_linear_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_plane_stress_svk_axial, NQT = NQ_plane_stress_svk_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_plane_stress_svk_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_stress_svk_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_svk_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_plane_stress_svk_transverse, NQT = NQ_plane_stress_svk_transverse };
             const double* restrict T = tab_transverse + (long)ip * NMT * NV;
             const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_plane_stress_svk_transverse;
             const double w = w_transverse[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_stress_svk_transverse_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_svk_transverse_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_plane_stress_svk_shear, NQT = NQ_plane_stress_svk_shear };
             const double* restrict T = tab_shear + (long)ip * NMT * NV;
             const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_plane_stress_svk_shear;
             const double w = w_shear[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_stress_svk_shear_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_svk_shear_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_linear_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_linear_plane_stress_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_linear_plane_stress_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_linear_plane_stress_svk_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
                               b->np[2], b->tab[2], b->w[2], b->pp[2],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_linear_plane_stress_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1214,7 +1390,7 @@ static inline double plane_strain_svk_axial_hess(const double* restrict q, const
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/57/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/133/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_strain_svk_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1222,27 +1398,59 @@ static inline void plane_strain_svk_axial_invariants(const double* restrict q, d
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_strain_svk_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
+    const double t0 = (I[2]*I[2]);
     const double t1 = (p[2]*p[2]);
-    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = p[0]/c[0];
-    const double t5 = (1.0/(t3));
-    const double t6 = p[2]*t5;
-    const double t7 = (1.0/(c[1]));
-    const double t8 = I[1]*t7;
-    const double t9 = t3*t4 + t6*t8;
-    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
-    const double t11 = c[0]*c[2]*c[3]*p[4]/((c[4] - 1)*(c[4] + 1));
-    const double t12 = (1.0/2.0)*c[1]*t11;
-    const double t13 = t10*t11;
-    const double psi = -(t10*t10)*t12;
-    gI[0] = -t10*t12*(t9*(t4*t5 - p[2]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
-    gI[1] = -t13*t6*t9;
-    gI[2] = -I[2]*t0*t1*t13*t7;
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
+    const double t5 = (1.0/(I[0]));
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = p[0]/c[0];
+    const double t9 = (1.0/(t7));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = p[2]*t10;
+    const double t12 = I[1]*t11;
+    const double t13 = t12*t9 + t7*t8;
+    const double t14 = (t13*t13);
+    const double t15 = (1.0/2.0)*t14 + t4*t6 - 1.0/2.0;
+    const double t16 = (1.0/((c[4] + 1)));
+    const double t17 = (1.0/((c[4] - 1)));
+    const double t18 = c[0]*c[2]*c[3]*p[4]*t16*t17;
+    const double t19 = (1.0/2.0)*t18;
+    const double t20 = c[1]*t19;
+    const double t21 = (1.0/(I[0]*I[0]));
+    const double t22 = t0*t21;
+    const double t23 = t22*t3;
+    const double t24 = t8*t9;
+    const double t25 = (1.0/(I[0]*sqrt(I[0])));
+    const double t26 = t12*t25;
+    const double t27 = t24 - t26;
+    const double t28 = t13*t27;
+    const double t29 = -t23 + t28;
+    const double t30 = t20*t29;
+    const double t31 = t15*t18;
+    const double t32 = p[2]*t13*t9;
+    const double t33 = t1*t10;
+    const double t34 = t33*t5;
+    const double t35 = t31*t34;
+    const double t36 = t15*t20;
+    const double t37 = t13*t25;
+    const double psi = -(t15*t15)*t20;
+    gI[0] = -t15*t30;
+    gI[1] = -t31*t32;
+    gI[2] = -I[2]*t35;
+    HI[0] = -t30*(-1.0/2.0*t23 + (1.0/2.0)*t28) - t36*(t13*(-1.0/2.0*t25*t8 + (3.0/2.0)*I[1]*p[2]*t10/(I[0]*I[0]*sqrt(I[0]))) + t27*((1.0/2.0)*t24 - 1.0/2.0*t26) + 2*t4/(I[0]*I[0]*I[0]));
+    HI[1] = HI[3] = -t19*t29*t32 - t36*(t11*t27*t9 - t11*t37);
+    HI[2] = HI[6] = I[2]*c[0]*c[2]*c[3]*p[4]*t1*t10*t15*t16*t17*t21 - I[2]*t18*t29*t33*t6;
+    HI[4] = -t14*t18*t34 - t35;
+    HI[5] = HI[7] = -I[2]*(p[2]*p[2]*p[2])*t18*t2*t37;
+    HI[8] = -t35 - (p[2]*p[2]*p[2]*p[2])*t18*t22/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -1257,14 +1465,31 @@ static inline void plane_strain_svk_axial_apply(const double* restrict q, const 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_strain_svk_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_strain_svk_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_strain_svk_axial_invariants(q0, I0);
     plane_strain_svk_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -1273,8 +1498,9 @@ static inline void plane_strain_svk_axial_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_axial_psi_inv(I1, p, c, S), psi0 = plane_strain_svk_axial_psi_inv(I0, p, c, S);
-    (void)plane_strain_svk_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_strain_svk_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_strain_svk_axial_psi_inv(I0, p, c, S, HI);
+    (void)plane_strain_svk_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1289,6 +1515,27 @@ static inline void plane_strain_svk_axial_dg(const double* restrict q0, const do
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_strain_svk_axial_apply(qm, unit, Am + j * NQT);
+        plane_strain_svk_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_strain_svk_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term transverse: C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -1413,7 +1660,7 @@ static inline double plane_strain_svk_transverse_hess(const double* restrict q, 
 }
 
 /* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/102/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/203/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_strain_svk_transverse_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1421,8 +1668,10 @@ static inline void plane_strain_svk_transverse_invariants(const double* restrict
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_strain_svk_transverse_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
     const double t1 = (I[2]*I[2]);
@@ -1436,24 +1685,60 @@ static inline double plane_strain_svk_transverse_psi_inv(const double* restrict 
     const double t9 = I[1]*t8;
     const double t10 = t7*t9;
     const double t11 = p[1]*t6 + p[3]*t10;
-    const double t12 = c[4] - 1;
-    const double t13 = (1.0/(t12));
-    const double t14 = (p[2]*p[2]);
-    const double t15 = t1*t2;
-    const double t16 = t14*t15;
-    const double t17 = p[0]*t6 + p[2]*t10;
-    const double t18 = -c[4]*t13*((1.0/2.0)*t0*t16 + (1.0/2.0)*(t17*t17) - 1.0/2.0) + (1.0/2.0)*t0*t1*t2*t3 + (1.0/2.0)*(t11*t11) - 1.0/2.0;
-    const double t19 = 2*c[4];
-    const double t20 = (1.0/2.0)*c[0]*c[1]*c[2]*c[3]*p[4]*t12/((c[4] + 1)*(t19 - 1));
-    const double t21 = (1.0/(I[0]*I[0]));
-    const double t22 = t5*t7;
-    const double t23 = t9/(I[0]*sqrt(I[0]));
-    const double t24 = t13*t19;
-    const double t25 = t18*t20;
-    const double psi = (t18*t18)*t20;
-    gI[0] = t25*(t11*(p[1]*t22 - p[3]*t23) - t15*t21*t3 - t24*(-1.0/2.0*t16*t21 + (1.0/2.0)*t17*(p[0]*t22 - p[2]*t23)));
-    gI[1] = t25*(-p[2]*t17*t24*t7*t8 + 2*p[3]*t11*t7*t8);
-    gI[2] = t25*(-I[2]*t0*t14*t2*t24 + 2*I[2]*t0*t2*t3);
+    const double t12 = (p[2]*p[2]);
+    const double t13 = t1*t2;
+    const double t14 = t12*t13;
+    const double t15 = p[0]*t6 + p[2]*t10;
+    const double t16 = c[4] - 1;
+    const double t17 = (1.0/(t16));
+    const double t18 = c[4]*t17;
+    const double t19 = (1.0/2.0)*t0*t1*t2*t3 + (1.0/2.0)*(t11*t11) - t18*((1.0/2.0)*t0*t14 + (1.0/2.0)*(t15*t15) - 1.0/2.0) - 1.0/2.0;
+    const double t20 = 2*c[4];
+    const double t21 = (1.0/2.0)*c[0]*c[1]*c[2]*c[3]*p[4]*t16/((c[4] + 1)*(t20 - 1));
+    const double t22 = (1.0/(I[0]*I[0]));
+    const double t23 = t13*t3;
+    const double t24 = t22*t23;
+    const double t25 = t5*t7;
+    const double t26 = p[1]*t25;
+    const double t27 = (1.0/(I[0]*sqrt(I[0])));
+    const double t28 = t27*t9;
+    const double t29 = p[3]*t28;
+    const double t30 = t26 - t29;
+    const double t31 = p[0]*t25;
+    const double t32 = p[2]*t28;
+    const double t33 = t31 - t32;
+    const double t34 = (1.0/2.0)*t15;
+    const double t35 = -1.0/2.0*t14*t22 + t33*t34;
+    const double t36 = t17*t20;
+    const double t37 = t11*t30 - t24 - t35*t36;
+    const double t38 = t19*t21;
+    const double t39 = p[2]*t7*t8;
+    const double t40 = t15*t39;
+    const double t41 = 2*p[3]*t11*t7*t8 - t36*t40;
+    const double t42 = t0*t12*t2;
+    const double t43 = I[2]*t42;
+    const double t44 = 2*I[2]*t0*t2*t3 - t36*t43;
+    const double t45 = t21*t37;
+    const double t46 = (1.0/(I[0]*I[0]*I[0]));
+    const double t47 = (1.0/2.0)*t27*t5;
+    const double t48 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t49 = (1.0/2.0)*t33;
+    const double t50 = p[3]*t11*t7*t8 - t18*t40;
+    const double t51 = t27*t8;
+    const double t52 = I[2]*t2*t22;
+    const double t53 = I[2]*t0*t2*t3 - t18*t43;
+    const double t54 = t38*(2*t0*t2*t3 - t36*t42);
+    const double t55 = t21*t41;
+    const double psi = (t19*t19)*t21;
+    gI[0] = t37*t38;
+    gI[1] = t38*t41;
+    gI[2] = t38*t44;
+    HI[0] = t38*(t11*((3.0/2.0)*I[1]*p[3]*t48*t8 - p[1]*t47) + 2*t23*t46 + t30*((1.0/2.0)*t26 - 1.0/2.0*t29) - t36*(t14*t46 + t34*((3.0/2.0)*I[1]*p[2]*t48*t8 - p[0]*t47) + t49*((1.0/2.0)*t31 - 1.0/2.0*t32))) + t45*((1.0/2.0)*t11*t30 - t18*t35 - 1.0/2.0*t24);
+    HI[1] = HI[3] = t38*(-p[3]*t11*t51 + p[3]*t30*t7*t8 - t36*(-p[2]*t34*t51 + t39*t49)) + t45*t50;
+    HI[2] = HI[6] = t38*(t12*t36*t52 - 2*t3*t52) + t45*t53;
+    HI[4] = t50*t55 + t54;
+    HI[5] = HI[7] = t53*t55;
+    HI[8] = t21*t44*t53 + t54;
     return psi;
 }
 
@@ -1468,14 +1753,31 @@ static inline void plane_strain_svk_transverse_apply(const double* restrict q, c
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_strain_svk_transverse_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_strain_svk_transverse };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_strain_svk_transverse_invariants(q0, I0);
     plane_strain_svk_transverse_invariants(q1, I1);
     double dd = 0.0;
@@ -1484,8 +1786,9 @@ static inline void plane_strain_svk_transverse_dg(const double* restrict q0, con
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_transverse_psi_inv(I1, p, c, S), psi0 = plane_strain_svk_transverse_psi_inv(I0, p, c, S);
-    (void)plane_strain_svk_transverse_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_strain_svk_transverse_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_strain_svk_transverse_psi_inv(I0, p, c, S, HI);
+    (void)plane_strain_svk_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1500,6 +1803,27 @@ static inline void plane_strain_svk_transverse_dg(const double* restrict q0, con
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_transverse_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_strain_svk_transverse_apply(qm, unit, Am + j * NQT);
+        plane_strain_svk_transverse_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_strain_svk_transverse_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term shear: 2 mu E_12^2 T det J0 at x = L/2; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -1615,7 +1939,7 @@ static inline double plane_strain_svk_shear_hess(const double* restrict q, const
 }
 
 /* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/68/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/148/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_strain_svk_shear_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1623,32 +1947,67 @@ static inline void plane_strain_svk_shear_invariants(const double* restrict q, d
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_strain_svk_shear_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
-    const double t1 = (1.0/2.0)*p[3];
-    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = (1.0/(c[0]));
-    const double t5 = t3*t4;
-    const double t6 = (1.0/(t3));
-    const double t7 = (1.0/(c[1]));
-    const double t8 = t6*t7;
-    const double t9 = I[1]*t8;
-    const double t10 = p[0]*t5 + p[2]*t9;
-    const double t11 = p[1]*t5 + p[3]*t9;
-    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
-    const double t13 = c[0]*c[2]*c[3]*p[4]/(c[4] + 1);
-    const double t14 = c[1]*t13;
-    const double t15 = p[2]*p[3];
-    const double t16 = (1.0/2.0)*t4*t6;
-    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
-    const double t18 = t12*t14;
-    const double psi = (t12*t12)*t14;
-    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
-    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
-    gI[2] = 2*I[2]*t0*t12*t13*t15*t7;
+    const double t0 = (I[2]*I[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = (1.0/2.0)*p[3];
+    const double t4 = p[2]*t2*t3;
+    const double t5 = sqrt(I[0]);
+    const double t6 = (1.0/(c[0]));
+    const double t7 = t5*t6;
+    const double t8 = (1.0/(t5));
+    const double t9 = (1.0/(c[1]));
+    const double t10 = t8*t9;
+    const double t11 = I[1]*t10;
+    const double t12 = p[0]*t7 + p[2]*t11;
+    const double t13 = p[1]*t7 + p[3]*t11;
+    const double t14 = (1.0/2.0)*t13;
+    const double t15 = t0*t1*t4 + t12*t14;
+    const double t16 = c[0]*c[2]*c[3]*p[4]/(c[4] + 1);
+    const double t17 = c[1]*t16;
+    const double t18 = (1.0/(I[0]*I[0]));
+    const double t19 = t0*t18;
+    const double t20 = p[2]*p[3];
+    const double t21 = t2*t20;
+    const double t22 = (1.0/2.0)*t8;
+    const double t23 = p[0]*t6;
+    const double t24 = (1.0/(I[0]*sqrt(I[0])));
+    const double t25 = I[1]*t24*t9;
+    const double t26 = -1.0/2.0*p[2]*t25 + t22*t23;
+    const double t27 = t13*t26;
+    const double t28 = p[1]*t6;
+    const double t29 = t22*t28 - t25*t3;
+    const double t30 = t12*t29;
+    const double t31 = -t19*t21 + t27 + t30;
+    const double t32 = t15*t17;
+    const double t33 = p[2]*t10;
+    const double t34 = p[3]*t10;
+    const double t35 = t12*t34;
+    const double t36 = t13*t33 + t35;
+    const double t37 = t1*t16*t20*t9;
+    const double t38 = I[2]*t37;
+    const double t39 = 2*t15;
+    const double t40 = (1.0/4.0)*t24;
+    const double t41 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t42 = t17*t31;
+    const double t43 = t14*t33 + (1.0/2.0)*t35;
+    const double t44 = t24*t9;
+    const double t45 = t37*t39;
+    const double psi = (t15*t15)*t17;
+    gI[0] = t31*t32;
+    gI[1] = t32*t36;
+    gI[2] = t38*t39;
+    HI[0] = t32*(t12*((3.0/4.0)*I[1]*p[3]*t41*t9 - t28*t40) + t13*((3.0/4.0)*I[1]*p[2]*t41*t9 - t23*t40) + 2*t26*t29 + 2*t0*t21/(I[0]*I[0]*I[0])) + t42*(-t19*t4 + (1.0/2.0)*t27 + (1.0/2.0)*t30);
+    HI[1] = HI[3] = t32*(-p[2]*t14*t44 - t12*t3*t44 + t26*t34 + t29*t33) + t42*t43;
+    HI[2] = HI[6] = -I[2]*t16*t18*t20*t39*t9 + t31*t38;
+    HI[4] = t17*t36*t43 + t45;
+    HI[5] = HI[7] = t36*t38;
+    HI[8] = t45 + 2*(p[2]*p[2])*(p[3]*p[3])*t16*t19/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -1663,14 +2022,31 @@ static inline void plane_strain_svk_shear_apply(const double* restrict q, const 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_strain_svk_shear_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_strain_svk_shear };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_strain_svk_shear_invariants(q0, I0);
     plane_strain_svk_shear_invariants(q1, I1);
     double dd = 0.0;
@@ -1679,8 +2055,9 @@ static inline void plane_strain_svk_shear_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_shear_psi_inv(I1, p, c, S), psi0 = plane_strain_svk_shear_psi_inv(I0, p, c, S);
-    (void)plane_strain_svk_shear_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_strain_svk_shear_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_strain_svk_shear_psi_inv(I0, p, c, S, HI);
+    (void)plane_strain_svk_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1695,6 +2072,27 @@ static inline void plane_strain_svk_shear_dg(const double* restrict q0, const do
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_shear_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_strain_svk_shear_apply(qm, unit, Am + j * NQT);
+        plane_strain_svk_shear_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_strain_svk_shear_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_linear_plane_strain_svk_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1758,30 +2156,7 @@ void beam2d_linear_plane_strain_svk_eval(int n_el, const int* restrict dofs, con
             if (Kv) w_el += w * plane_strain_svk_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_strain_svk_axial_grad(q, p, c, g);
             else { w_el += w * plane_strain_svk_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_plane_strain_svk_transverse, NQT = NQ_plane_strain_svk_transverse };
@@ -1793,30 +2168,7 @@ void beam2d_linear_plane_strain_svk_eval(int n_el, const int* restrict dofs, con
             if (Kv) w_el += w * plane_strain_svk_transverse_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_strain_svk_transverse_grad(q, p, c, g);
             else { w_el += w * plane_strain_svk_transverse_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_plane_strain_svk_shear, NQT = NQ_plane_strain_svk_shear };
@@ -1828,54 +2180,17 @@ void beam2d_linear_plane_strain_svk_eval(int n_el, const int* restrict dofs, con
             if (Kv) w_el += w * plane_strain_svk_shear_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_strain_svk_shear_grad(q, p, c, g);
             else { w_el += w * plane_strain_svk_shear_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_linear_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_linear_plane_strain_svk_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
@@ -1884,76 +2199,61 @@ void beam2d_linear_plane_strain_svk_dg(int n_el, const int* restrict dofs, const
                                const double* restrict w_transverse, const double* restrict pp_transverse,
                                int np_shear, const double* restrict tab_shear,
                                const double* restrict w_shear, const double* restrict pp_shear,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_linear_scales(c, s);
         beam2d_linear_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_linear_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_plane_strain_svk_axial, NQT = NQ_plane_strain_svk_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_plane_strain_svk_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_strain_svk_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_strain_svk_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_plane_strain_svk_transverse, NQT = NQ_plane_strain_svk_transverse };
             const double* restrict T = tab_transverse + (long)ip * NMT * NV;
             const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_plane_strain_svk_transverse;
             const double w = w_transverse[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_strain_svk_transverse_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_strain_svk_transverse_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_plane_strain_svk_shear, NQT = NQ_plane_strain_svk_shear };
             const double* restrict T = tab_shear + (long)ip * NMT * NV;
             const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_plane_strain_svk_shear;
             const double w = w_shear[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_strain_svk_shear_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_strain_svk_shear_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_linear_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_linear_plane_strain_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_linear_plane_strain_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_linear_plane_strain_svk_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
                               b->np[2], b->tab[2], b->w[2], b->pp[2],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_linear_plane_strain_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2228,7 +2528,7 @@ static inline double plane_stress_timoshenko_axial_hess(const double* restrict q
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/49/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/110/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_timoshenko_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2236,27 +2536,58 @@ static inline void plane_stress_timoshenko_axial_invariants(const double* restri
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_timoshenko_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
+    const double t0 = (I[2]*I[2]);
     const double t1 = (p[2]*p[2]);
-    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = p[0]/c[0];
-    const double t5 = (1.0/(t3));
-    const double t6 = p[2]*t5;
-    const double t7 = (1.0/(c[1]));
-    const double t8 = I[1]*t7;
-    const double t9 = t3*t4 + t6*t8;
-    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
-    const double t11 = c[0]*c[2]*c[3]*p[4];
-    const double t12 = (1.0/2.0)*c[1]*t11;
-    const double t13 = t10*t11;
-    const double psi = (t10*t10)*t12;
-    gI[0] = t10*t12*(t9*(t4*t5 - p[2]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
-    gI[1] = t13*t6*t9;
-    gI[2] = I[2]*t0*t1*t13*t7;
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
+    const double t5 = (1.0/(I[0]));
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = p[0]/c[0];
+    const double t9 = (1.0/(t7));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = p[2]*t10;
+    const double t12 = I[1]*t11;
+    const double t13 = t12*t9 + t7*t8;
+    const double t14 = (t13*t13);
+    const double t15 = (1.0/2.0)*t14 + t4*t6 - 1.0/2.0;
+    const double t16 = c[0]*c[2]*c[3]*p[4];
+    const double t17 = (1.0/2.0)*t16;
+    const double t18 = c[1]*t17;
+    const double t19 = (1.0/(I[0]*I[0]));
+    const double t20 = t0*t19;
+    const double t21 = t20*t3;
+    const double t22 = t8*t9;
+    const double t23 = (1.0/(I[0]*sqrt(I[0])));
+    const double t24 = t12*t23;
+    const double t25 = t22 - t24;
+    const double t26 = t13*t25;
+    const double t27 = -t21 + t26;
+    const double t28 = t18*t27;
+    const double t29 = t15*t16;
+    const double t30 = p[2]*t13*t9;
+    const double t31 = t1*t10;
+    const double t32 = t31*t5;
+    const double t33 = t29*t32;
+    const double t34 = t15*t18;
+    const double t35 = t13*t23;
+    const double t36 = I[2]*t31;
+    const double psi = (t15*t15)*t18;
+    gI[0] = t15*t28;
+    gI[1] = t29*t30;
+    gI[2] = I[2]*t33;
+    HI[0] = t28*(-1.0/2.0*t21 + (1.0/2.0)*t26) + t34*(t13*(-1.0/2.0*t23*t8 + (3.0/2.0)*I[1]*p[2]*t10/(I[0]*I[0]*sqrt(I[0]))) + t25*((1.0/2.0)*t22 - 1.0/2.0*t24) + 2*t4/(I[0]*I[0]*I[0]));
+    HI[1] = HI[3] = t17*t27*t30 + t34*(t11*t25*t9 - t11*t35);
+    HI[2] = HI[6] = t16*t27*t36*t6 - t19*t29*t36;
+    HI[4] = t14*t16*t32 + t33;
+    HI[5] = HI[7] = I[2]*(p[2]*p[2]*p[2])*t16*t2*t35;
+    HI[8] = t33 + (p[2]*p[2]*p[2]*p[2])*t16*t20/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -2271,14 +2602,31 @@ static inline void plane_stress_timoshenko_axial_apply(const double* restrict q,
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_timoshenko_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_timoshenko_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_timoshenko_axial_invariants(q0, I0);
     plane_stress_timoshenko_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -2287,8 +2635,9 @@ static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, c
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_axial_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_axial_psi_inv(I0, p, c, S);
-    (void)plane_stress_timoshenko_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_timoshenko_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_timoshenko_axial_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_timoshenko_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2303,6 +2652,27 @@ static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, c
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_timoshenko_axial_apply(qm, unit, Am + j * NQT);
+        plane_stress_timoshenko_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_timoshenko_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term transverse: C22 (E_22 + nu* E_11)^2 / 2 T det J0 at y = 0; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -2407,7 +2777,7 @@ static inline double plane_stress_timoshenko_transverse_hess(const double* restr
 }
 
 /* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/49/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/110/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_timoshenko_transverse_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2415,27 +2785,58 @@ static inline void plane_stress_timoshenko_transverse_invariants(const double* r
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_timoshenko_transverse_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
+    const double t0 = (I[2]*I[2]);
     const double t1 = (p[3]*p[3]);
-    const double t2 = (I[2]*I[2])*t1/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = p[1]/c[0];
-    const double t5 = (1.0/(t3));
-    const double t6 = p[3]*t5;
-    const double t7 = (1.0/(c[1]));
-    const double t8 = I[1]*t7;
-    const double t9 = t3*t4 + t6*t8;
-    const double t10 = (1.0/2.0)*t0*t2 + (1.0/2.0)*(t9*t9) - 1.0/2.0;
-    const double t11 = c[0]*c[2]*c[3]*p[4];
-    const double t12 = (1.0/2.0)*c[1]*t11;
-    const double t13 = t10*t11;
-    const double psi = (t10*t10)*t12;
-    gI[0] = t10*t12*(t9*(t4*t5 - p[3]*t8/(I[0]*sqrt(I[0]))) - t2/(I[0]*I[0]));
-    gI[1] = t13*t6*t9;
-    gI[2] = I[2]*t0*t1*t13*t7;
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
+    const double t5 = (1.0/(I[0]));
+    const double t6 = (1.0/2.0)*t5;
+    const double t7 = sqrt(I[0]);
+    const double t8 = p[1]/c[0];
+    const double t9 = (1.0/(t7));
+    const double t10 = (1.0/(c[1]));
+    const double t11 = p[3]*t10;
+    const double t12 = I[1]*t11;
+    const double t13 = t12*t9 + t7*t8;
+    const double t14 = (t13*t13);
+    const double t15 = (1.0/2.0)*t14 + t4*t6 - 1.0/2.0;
+    const double t16 = c[0]*c[2]*c[3]*p[4];
+    const double t17 = (1.0/2.0)*t16;
+    const double t18 = c[1]*t17;
+    const double t19 = (1.0/(I[0]*I[0]));
+    const double t20 = t0*t19;
+    const double t21 = t20*t3;
+    const double t22 = t8*t9;
+    const double t23 = (1.0/(I[0]*sqrt(I[0])));
+    const double t24 = t12*t23;
+    const double t25 = t22 - t24;
+    const double t26 = t13*t25;
+    const double t27 = -t21 + t26;
+    const double t28 = t18*t27;
+    const double t29 = t15*t16;
+    const double t30 = p[3]*t13*t9;
+    const double t31 = t1*t10;
+    const double t32 = t31*t5;
+    const double t33 = t29*t32;
+    const double t34 = t15*t18;
+    const double t35 = t13*t23;
+    const double t36 = I[2]*t31;
+    const double psi = (t15*t15)*t18;
+    gI[0] = t15*t28;
+    gI[1] = t29*t30;
+    gI[2] = I[2]*t33;
+    HI[0] = t28*(-1.0/2.0*t21 + (1.0/2.0)*t26) + t34*(t13*(-1.0/2.0*t23*t8 + (3.0/2.0)*I[1]*p[3]*t10/(I[0]*I[0]*sqrt(I[0]))) + t25*((1.0/2.0)*t22 - 1.0/2.0*t24) + 2*t4/(I[0]*I[0]*I[0]));
+    HI[1] = HI[3] = t17*t27*t30 + t34*(t11*t25*t9 - t11*t35);
+    HI[2] = HI[6] = t16*t27*t36*t6 - t19*t29*t36;
+    HI[4] = t14*t16*t32 + t33;
+    HI[5] = HI[7] = I[2]*(p[3]*p[3]*p[3])*t16*t2*t35;
+    HI[8] = t33 + (p[3]*p[3]*p[3]*p[3])*t16*t20/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -2450,14 +2851,31 @@ static inline void plane_stress_timoshenko_transverse_apply(const double* restri
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_timoshenko_transverse_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_timoshenko_transverse };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_timoshenko_transverse_invariants(q0, I0);
     plane_stress_timoshenko_transverse_invariants(q1, I1);
     double dd = 0.0;
@@ -2466,8 +2884,9 @@ static inline void plane_stress_timoshenko_transverse_dg(const double* restrict 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_transverse_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_transverse_psi_inv(I0, p, c, S);
-    (void)plane_stress_timoshenko_transverse_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_timoshenko_transverse_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_timoshenko_transverse_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_timoshenko_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2482,6 +2901,27 @@ static inline void plane_stress_timoshenko_transverse_dg(const double* restrict 
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_transverse_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_timoshenko_transverse_apply(qm, unit, Am + j * NQT);
+        plane_stress_timoshenko_transverse_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_timoshenko_transverse_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term shear: 2 mu E_12^2 T det J0 at x = L/2; quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -2597,7 +3037,7 @@ static inline double plane_stress_timoshenko_shear_hess(const double* restrict q
 }
 
 /* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/69/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/149/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_timoshenko_shear_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2605,32 +3045,67 @@ static inline void plane_stress_timoshenko_shear_invariants(const double* restri
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_timoshenko_shear_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
-    const double t1 = (1.0/2.0)*p[3];
-    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = (1.0/(c[0]));
-    const double t5 = t3*t4;
-    const double t6 = (1.0/(t3));
-    const double t7 = (1.0/(c[1]));
-    const double t8 = t6*t7;
-    const double t9 = I[1]*t8;
-    const double t10 = p[0]*t5 + p[2]*t9;
-    const double t11 = p[1]*t5 + p[3]*t9;
-    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
-    const double t13 = c[0]*c[2]*c[3]*c[7]*p[4]/(c[4] + 1);
-    const double t14 = c[1]*t13;
-    const double t15 = p[2]*p[3];
-    const double t16 = (1.0/2.0)*t4*t6;
-    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
-    const double t18 = t12*t14;
-    const double psi = (t12*t12)*t14;
-    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
-    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
-    gI[2] = 2*I[2]*t0*t12*t13*t15*t7;
+    const double t0 = (I[2]*I[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = (1.0/2.0)*p[3];
+    const double t4 = p[2]*t2*t3;
+    const double t5 = sqrt(I[0]);
+    const double t6 = (1.0/(c[0]));
+    const double t7 = t5*t6;
+    const double t8 = (1.0/(t5));
+    const double t9 = (1.0/(c[1]));
+    const double t10 = t8*t9;
+    const double t11 = I[1]*t10;
+    const double t12 = p[0]*t7 + p[2]*t11;
+    const double t13 = p[1]*t7 + p[3]*t11;
+    const double t14 = (1.0/2.0)*t13;
+    const double t15 = t0*t1*t4 + t12*t14;
+    const double t16 = c[0]*c[2]*c[3]*c[7]*p[4]/(c[4] + 1);
+    const double t17 = c[1]*t16;
+    const double t18 = (1.0/(I[0]*I[0]));
+    const double t19 = t0*t18;
+    const double t20 = p[2]*p[3];
+    const double t21 = t2*t20;
+    const double t22 = (1.0/2.0)*t8;
+    const double t23 = p[0]*t6;
+    const double t24 = (1.0/(I[0]*sqrt(I[0])));
+    const double t25 = I[1]*t24*t9;
+    const double t26 = -1.0/2.0*p[2]*t25 + t22*t23;
+    const double t27 = t13*t26;
+    const double t28 = p[1]*t6;
+    const double t29 = t22*t28 - t25*t3;
+    const double t30 = t12*t29;
+    const double t31 = -t19*t21 + t27 + t30;
+    const double t32 = t15*t17;
+    const double t33 = p[2]*t10;
+    const double t34 = p[3]*t10;
+    const double t35 = t12*t34;
+    const double t36 = t13*t33 + t35;
+    const double t37 = t1*t16*t20*t9;
+    const double t38 = I[2]*t37;
+    const double t39 = 2*t15;
+    const double t40 = (1.0/4.0)*t24;
+    const double t41 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t42 = t17*t31;
+    const double t43 = t14*t33 + (1.0/2.0)*t35;
+    const double t44 = t24*t9;
+    const double t45 = t37*t39;
+    const double psi = (t15*t15)*t17;
+    gI[0] = t31*t32;
+    gI[1] = t32*t36;
+    gI[2] = t38*t39;
+    HI[0] = t32*(t12*((3.0/4.0)*I[1]*p[3]*t41*t9 - t28*t40) + t13*((3.0/4.0)*I[1]*p[2]*t41*t9 - t23*t40) + 2*t26*t29 + 2*t0*t21/(I[0]*I[0]*I[0])) + t42*(-t19*t4 + (1.0/2.0)*t27 + (1.0/2.0)*t30);
+    HI[1] = HI[3] = t32*(-p[2]*t14*t44 - t12*t3*t44 + t26*t34 + t29*t33) + t42*t43;
+    HI[2] = HI[6] = -I[2]*t16*t18*t20*t39*t9 + t31*t38;
+    HI[4] = t17*t36*t43 + t45;
+    HI[5] = HI[7] = t36*t38;
+    HI[8] = t45 + 2*(p[2]*p[2])*(p[3]*p[3])*t16*t19/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -2645,14 +3120,31 @@ static inline void plane_stress_timoshenko_shear_apply(const double* restrict q,
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_timoshenko_shear_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_timoshenko_shear };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_timoshenko_shear_invariants(q0, I0);
     plane_stress_timoshenko_shear_invariants(q1, I1);
     double dd = 0.0;
@@ -2661,8 +3153,9 @@ static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, c
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_shear_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_shear_psi_inv(I0, p, c, S);
-    (void)plane_stress_timoshenko_shear_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_timoshenko_shear_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_timoshenko_shear_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_timoshenko_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2677,6 +3170,27 @@ static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, c
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_shear_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_timoshenko_shear_apply(qm, unit, Am + j * NQT);
+        plane_stress_timoshenko_shear_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_timoshenko_shear_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term section: Psi_0(E) T det J0 at x = L/2, y = 0 (law timoshenko); quantities [[1, 0], [0, 1]]; 4 q, 5 p */
@@ -2793,7 +3307,7 @@ static inline double plane_stress_timoshenko_section_hess(const double* restrict
 }
 
 /* energy-momentum discrete gradient of term section (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/72/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/151/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void plane_stress_timoshenko_section_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2801,32 +3315,69 @@ static inline void plane_stress_timoshenko_section_invariants(const double* rest
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double plane_stress_timoshenko_section_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(I[0]));
-    const double t1 = (1.0/2.0)*p[3];
-    const double t2 = (I[2]*I[2])/(c[1]*c[1]);
-    const double t3 = sqrt(I[0]);
-    const double t4 = (1.0/(c[0]));
-    const double t5 = t3*t4;
-    const double t6 = (1.0/(t3));
-    const double t7 = (1.0/(c[1]));
-    const double t8 = t6*t7;
-    const double t9 = I[1]*t8;
-    const double t10 = p[0]*t5 + p[2]*t9;
-    const double t11 = p[1]*t5 + p[3]*t9;
-    const double t12 = p[2]*t0*t1*t2 + (1.0/2.0)*t10*t11;
-    const double t13 = c[0]*c[2]*c[3]*p[4]*(c[6] - c[7])/(2*c[4] + 2);
-    const double t14 = 2*c[1]*t13;
-    const double t15 = p[2]*p[3];
-    const double t16 = (1.0/2.0)*t4*t6;
-    const double t17 = I[1]*t7/(I[0]*sqrt(I[0]));
-    const double t18 = t12*t14;
-    const double psi = (t12*t12)*t14;
-    gI[0] = t18*(t10*(p[1]*t16 - t1*t17) + t11*(p[0]*t16 - 1.0/2.0*p[2]*t17) - t15*t2/(I[0]*I[0]));
-    gI[1] = t18*(p[2]*t11*t8 + p[3]*t10*t8);
-    gI[2] = 4*I[2]*t0*t12*t13*t15*t7;
+    const double t0 = (I[2]*I[2]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = (1.0/2.0)*p[3];
+    const double t4 = p[2]*t2*t3;
+    const double t5 = sqrt(I[0]);
+    const double t6 = (1.0/(c[0]));
+    const double t7 = t5*t6;
+    const double t8 = (1.0/(t5));
+    const double t9 = (1.0/(c[1]));
+    const double t10 = t8*t9;
+    const double t11 = I[1]*t10;
+    const double t12 = p[0]*t7 + p[2]*t11;
+    const double t13 = p[1]*t7 + p[3]*t11;
+    const double t14 = (1.0/2.0)*t13;
+    const double t15 = t0*t1*t4 + t12*t14;
+    const double t16 = c[0]*c[2]*c[3]*p[4]*(c[6] - c[7])/(2*c[4] + 2);
+    const double t17 = 2*t16;
+    const double t18 = c[1]*t17;
+    const double t19 = (1.0/(I[0]*I[0]));
+    const double t20 = t0*t19;
+    const double t21 = p[2]*p[3];
+    const double t22 = t2*t21;
+    const double t23 = (1.0/2.0)*t8;
+    const double t24 = p[0]*t6;
+    const double t25 = (1.0/(I[0]*sqrt(I[0])));
+    const double t26 = I[1]*t25*t9;
+    const double t27 = -1.0/2.0*p[2]*t26 + t23*t24;
+    const double t28 = t13*t27;
+    const double t29 = p[1]*t6;
+    const double t30 = t23*t29 - t26*t3;
+    const double t31 = t12*t30;
+    const double t32 = -t20*t22 + t28 + t31;
+    const double t33 = t15*t18;
+    const double t34 = p[2]*t10;
+    const double t35 = p[3]*t10;
+    const double t36 = t12*t35;
+    const double t37 = t13*t34 + t36;
+    const double t38 = t1*t21*t9;
+    const double t39 = 4*t16;
+    const double t40 = t15*t39;
+    const double t41 = t38*t40;
+    const double t42 = (1.0/4.0)*t25;
+    const double t43 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t44 = t18*t32;
+    const double t45 = t14*t34 + (1.0/2.0)*t36;
+    const double t46 = t25*t9;
+    const double t47 = I[2]*t17*t38;
+    const double psi = (t15*t15)*t18;
+    gI[0] = t32*t33;
+    gI[1] = t33*t37;
+    gI[2] = I[2]*t41;
+    HI[0] = t33*(t12*((3.0/4.0)*I[1]*p[3]*t43*t9 - t29*t42) + t13*((3.0/4.0)*I[1]*p[2]*t43*t9 - t24*t42) + 2*t27*t30 + 2*t0*t22/(I[0]*I[0]*I[0])) + t44*(-t20*t4 + (1.0/2.0)*t28 + (1.0/2.0)*t31);
+    HI[1] = HI[3] = t33*(-p[2]*t14*t46 - t12*t3*t46 + t27*t35 + t30*t34) + t44*t45;
+    HI[2] = HI[6] = -I[2]*t19*t21*t40*t9 + t32*t47;
+    HI[4] = t18*t37*t45 + t41;
+    HI[5] = HI[7] = t37*t47;
+    HI[8] = t41 + (p[2]*p[2])*(p[3]*p[3])*t20*t39/(c[1]*c[1]*c[1]);
     return psi;
 }
 
@@ -2841,14 +3392,31 @@ static inline void plane_stress_timoshenko_section_apply(const double* restrict 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void plane_stress_timoshenko_section_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_section_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_plane_stress_timoshenko_section };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     plane_stress_timoshenko_section_invariants(q0, I0);
     plane_stress_timoshenko_section_invariants(q1, I1);
     double dd = 0.0;
@@ -2857,8 +3425,9 @@ static inline void plane_stress_timoshenko_section_dg(const double* restrict q0,
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_section_psi_inv(I1, p, c, S), psi0 = plane_stress_timoshenko_section_psi_inv(I0, p, c, S);
-    (void)plane_stress_timoshenko_section_psi_inv(Im, p, c, gI);
+    const double psi1 = plane_stress_timoshenko_section_psi_inv(I1, p, c, S, HI);
+    const double psi0 = plane_stress_timoshenko_section_psi_inv(I0, p, c, S, HI);
+    (void)plane_stress_timoshenko_section_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2873,6 +3442,27 @@ static inline void plane_stress_timoshenko_section_dg(const double* restrict q0,
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_section_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        plane_stress_timoshenko_section_apply(qm, unit, Am + j * NQT);
+        plane_stress_timoshenko_section_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    plane_stress_timoshenko_section_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_linear_plane_stress_timoshenko_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2945,30 +3535,7 @@ void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* restrict do
             if (Kv) w_el += w * plane_stress_timoshenko_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_timoshenko_axial_grad(q, p, c, g);
             else { w_el += w * plane_stress_timoshenko_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_transverse, NQT = NQ_plane_stress_timoshenko_transverse };
@@ -2980,30 +3547,7 @@ void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* restrict do
             if (Kv) w_el += w * plane_stress_timoshenko_transverse_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_timoshenko_transverse_grad(q, p, c, g);
             else { w_el += w * plane_stress_timoshenko_transverse_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_shear, NQT = NQ_plane_stress_timoshenko_shear };
@@ -3015,30 +3559,7 @@ void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* restrict do
             if (Kv) w_el += w * plane_stress_timoshenko_shear_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_timoshenko_shear_grad(q, p, c, g);
             else { w_el += w * plane_stress_timoshenko_shear_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_section; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_section, NQT = NQ_plane_stress_timoshenko_section };
@@ -3050,54 +3571,17 @@ void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* restrict do
             if (Kv) w_el += w * plane_stress_timoshenko_section_hess(q, p, c, g, h);
             else if (Q) w_el += w * plane_stress_timoshenko_section_grad(q, p, c, g);
             else { w_el += w * plane_stress_timoshenko_section_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_linear_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
@@ -3108,92 +3592,73 @@ void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* restrict dofs
                                const double* restrict w_shear, const double* restrict pp_shear,
                                int np_section, const double* restrict tab_section,
                                const double* restrict w_section, const double* restrict pp_section,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_linear_scales(c, s);
         beam2d_linear_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_linear_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_axial, NQT = NQ_plane_stress_timoshenko_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_plane_stress_timoshenko_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_stress_timoshenko_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_timoshenko_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_transverse, NQT = NQ_plane_stress_timoshenko_transverse };
             const double* restrict T = tab_transverse + (long)ip * NMT * NV;
             const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_plane_stress_timoshenko_transverse;
             const double w = w_transverse[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_stress_timoshenko_transverse_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_timoshenko_transverse_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_shear, NQT = NQ_plane_stress_timoshenko_shear };
             const double* restrict T = tab_shear + (long)ip * NMT * NV;
             const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_plane_stress_timoshenko_shear;
             const double w = w_shear[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_stress_timoshenko_shear_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_timoshenko_shear_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_section; ++ip) {
             enum { NMT = NM_plane_stress_timoshenko_section, NQT = NQ_plane_stress_timoshenko_section };
             const double* restrict T = tab_section + (long)ip * NMT * NV;
             const double* restrict p = pp_section + ((long)el * np_section + ip) * NP_plane_stress_timoshenko_section;
             const double w = w_section[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_linear_interpolate(NMT, T, et0, q0);
             beam2d_linear_interpolate(NMT, T, et1, q1);
-            plane_stress_timoshenko_section_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            plane_stress_timoshenko_section_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_linear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_linear_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_linear_plane_stress_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_linear_plane_stress_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_linear_plane_stress_timoshenko_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
                               b->np[2], b->tab[2], b->w[2], b->pp[2],
                               b->np[3], b->tab[3], b->w[3], b->pp[3],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_linear_plane_stress_timoshenko_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -36,8 +36,9 @@ void beam2d_linear_plane_stress_svk_dg(int n_el, const int* dofs, const double* 
                                int np_transverse, const double* tab_transverse, const double* w_transverse,
                                const double* pp_transverse,
                                int np_shear, const double* tab_shear, const double* w_shear,
-                               const double* pp_shear, const int* rdofs, double* Q);
-void beam2d_linear_plane_stress_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_shear, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_linear_plane_stress_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_linear_plane_stress_svk_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_linear_plane_stress_svk_transverse_points(int n, const double* q, const double* qb, const double* xi,
@@ -69,8 +70,9 @@ void beam2d_linear_plane_strain_svk_dg(int n_el, const int* dofs, const double* 
                                int np_transverse, const double* tab_transverse, const double* w_transverse,
                                const double* pp_transverse,
                                int np_shear, const double* tab_shear, const double* w_shear,
-                               const double* pp_shear, const int* rdofs, double* Q);
-void beam2d_linear_plane_strain_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_shear, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_linear_plane_strain_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_linear_plane_strain_svk_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_linear_plane_strain_svk_transverse_points(int n, const double* q, const double* qb, const double* xi,
@@ -108,8 +110,9 @@ void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* dofs, const d
                                int np_shear, const double* tab_shear, const double* w_shear,
                                const double* pp_shear,
                                int np_section, const double* tab_section, const double* w_section,
-                               const double* pp_section, const int* rdofs, double* Q);
-void beam2d_linear_plane_stress_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_section, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_linear_plane_stress_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_linear_plane_stress_timoshenko_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_linear_plane_stress_timoshenko_transverse_points(int n, const double* q, const double* qb, const double* xi,

@@ -30,8 +30,8 @@ cdef extern from "beam2d_linear.h" nogil:
     void beam2d_linear_plane_stress_timoshenko_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_transverse, const double* tab_transverse, const double* pts_transverse, double* pp_transverse, int np_shear, const double* tab_shear, const double* pts_shear, double* pp_shear, int np_section, const double* tab_section, const double* pts_section, double* pp_section)
     void beam2d_linear_plane_stress_timoshenko_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_linear_plane_stress_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_linear_plane_stress_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q)
-    void beam2d_linear_plane_stress_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_linear_plane_stress_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_linear_plane_stress_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_linear_plane_stress_svk_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_svk_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_svk_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -39,8 +39,8 @@ cdef extern from "beam2d_linear.h" nogil:
     void beam2d_linear_plane_stress_svk_transverse_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_linear_plane_stress_svk_shear_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_linear_plane_strain_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_linear_plane_strain_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q)
-    void beam2d_linear_plane_strain_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_linear_plane_strain_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_linear_plane_strain_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_linear_plane_strain_svk_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_strain_svk_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_strain_svk_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -48,8 +48,8 @@ cdef extern from "beam2d_linear.h" nogil:
     void beam2d_linear_plane_strain_svk_transverse_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_linear_plane_strain_svk_shear_gram_points(int n, const double* p, const double* c_all, double* out)
     void beam2d_linear_plane_stress_timoshenko_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q)
-    void beam2d_linear_plane_stress_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_linear_plane_stress_timoshenko_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_section, const double* tab_section, const double* w_section, const double* pp_section, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_linear_plane_stress_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_linear_plane_stress_timoshenko_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_timoshenko_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_linear_plane_stress_timoshenko_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -279,24 +279,29 @@ def dg_plane_stress_svk(const int[:, ::1] dofs, const double[::1] e0, const doub
         const double[:, :, ::1] pp_transverse,
         const double[:, :, ::1] tab_shear, const double[::1] w_shear,
         const double[:, :, ::1] pp_shear,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("axial", 2, 5, n_el, tab_axial, w_axial, pp_axial)
     _check_term("transverse", 2, 5, n_el, tab_transverse, w_transverse, pp_transverse)
     _check_term("shear", 2, 5, n_el, tab_shear, w_shear, pp_shear)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_linear_plane_stress_svk_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_stress_svk_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -446,24 +451,29 @@ def dg_plane_strain_svk(const int[:, ::1] dofs, const double[::1] e0, const doub
         const double[:, :, ::1] pp_transverse,
         const double[:, :, ::1] tab_shear, const double[::1] w_shear,
         const double[:, :, ::1] pp_shear,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("axial", 2, 5, n_el, tab_axial, w_axial, pp_axial)
     _check_term("transverse", 2, 5, n_el, tab_transverse, w_transverse, pp_transverse)
     _check_term("shear", 2, 5, n_el, tab_shear, w_shear, pp_shear)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_linear_plane_strain_svk_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_strain_svk_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -625,9 +635,10 @@ def dg_plane_stress_timoshenko(const int[:, ::1] dofs, const double[::1] e0, con
         const double[:, :, ::1] pp_shear,
         const double[:, :, ::1] tab_section, const double[::1] w_section,
         const double[:, :, ::1] pp_section,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
@@ -635,16 +646,20 @@ def dg_plane_stress_timoshenko(const int[:, ::1] dofs, const double[::1] e0, con
     _check_term("transverse", 2, 5, n_el, tab_transverse, w_transverse, pp_transverse)
     _check_term("shear", 2, 5, n_el, tab_shear, w_shear, pp_shear)
     _check_term("section", 2, 5, n_el, tab_section, w_section, pp_section)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_linear_plane_stress_timoshenko_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
             tab_section.shape[0], &tab_section[0, 0, 0], &w_section[0], &pp_section[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_plane_stress_timoshenko_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,

@@ -132,6 +132,56 @@ static inline void beam2d_svq_interpolate(int nm, const double* restrict T, cons
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void beam2d_svq_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void beam2d_svq_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor linear_energy: {'shear': 'linear', 'transverse': 'energy'} */
 
 /* term axial: EA/2 Gamma1^2 on the centre line; quantities [[1, 0], [0, 1]]; 4 q, 1 p */
@@ -228,7 +278,7 @@ static inline double linear_energy_axial_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/53/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/152/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void linear_energy_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -236,8 +286,10 @@ static inline void linear_energy_axial_invariants(const double* restrict q, doub
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double linear_energy_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(c[0]));
     const double t1 = (1.0/(c[1]));
@@ -246,18 +298,55 @@ static inline double linear_energy_axial_psi_inv(const double* restrict I, const
     const double t4 = (1.0/(c[1]*c[1]));
     const double t5 = t3*t4;
     const double t6 = (I[2]*I[2]);
-    const double t7 = t2*t5 + t5*t6;
-    const double t8 = (1.0/sqrt(t7));
-    const double t9 = I[2]*t0*t1*t8 - p[0] - 1;
-    const double t10 = c[2]*c[3];
-    const double t11 = (1.0/2.0)*c[0]*c[1]*t10;
-    const double t12 = (1.0/2.0)*t4/(I[0]*I[0]);
-    const double t13 = (1.0/(t7*sqrt(t7)));
-    const double t14 = I[2]*t10*t13*t9;
-    const double psi = t11*(t9*t9);
-    gI[0] = t14*(t12*t2 + t12*t6);
-    gI[1] = -I[1]*t14*t5;
-    gI[2] = t11*t9*(2*t0*t1*t8 - 2*t0*t13*t3*t6/(c[1]*c[1]*c[1]));
+    const double t7 = t5*t6;
+    const double t8 = t2*t5 + t7;
+    const double t9 = (1.0/sqrt(t8));
+    const double t10 = I[2]*t0*t1*t9 - p[0] - 1;
+    const double t11 = c[2]*c[3];
+    const double t12 = (1.0/2.0)*c[0]*c[1];
+    const double t13 = t11*t12;
+    const double t14 = (1.0/(I[0]*I[0]));
+    const double t15 = t14*t4;
+    const double t16 = (1.0/2.0)*t15;
+    const double t17 = t16*t2 + t16*t6;
+    const double t18 = (1.0/(t8*sqrt(t8)));
+    const double t19 = t10*t11;
+    const double t20 = t18*t19;
+    const double t21 = t17*t20;
+    const double t22 = I[2]*t20;
+    const double t23 = t22*t5;
+    const double t24 = t0*t1;
+    const double t25 = t24*t9;
+    const double t26 = t0*t6;
+    const double t27 = (1.0/(c[1]*c[1]*c[1]));
+    const double t28 = t18*t27*t3;
+    const double t29 = t26*t28;
+    const double t30 = 2*t25 - 2*t29;
+    const double t31 = t12*t19;
+    const double t32 = t11/(t8*t8*t8);
+    const double t33 = t4/(I[0]*I[0]*I[0]);
+    const double t34 = (3.0/2.0)*t15;
+    const double t35 = I[2]*t17;
+    const double t36 = (1.0/(t8*t8*sqrt(t8)));
+    const double t37 = t19*t36;
+    const double t38 = t35*t37;
+    const double t39 = t26*t32;
+    const double t40 = I[1]*t5;
+    const double t41 = 3*t37;
+    const double t42 = t25 - t29;
+    const double t43 = t11*t18*t42;
+    const double t44 = pow(c[1], -5);
+    const double t45 = (1.0/(c[1]*c[1]*c[1]*c[1]));
+    const double psi = (t10*t10)*t13;
+    gI[0] = I[2]*t21;
+    gI[1] = -I[1]*t23;
+    gI[2] = t30*t31;
+    HI[0] = (t17*t17)*t24*t32*t6 + t22*(-t2*t33 - t33*t6) + t38*(t2*t34 + t34*t6);
+    HI[1] = HI[3] = I[1]*I[2]*c[2]*c[3]*t10*t14*t18*t4 - I[1]*t17*t27*t3*t39 - 3*t38*t40;
+    HI[2] = HI[6] = t15*t20*t6 - t17*t41*t7 + t21 + t35*t43;
+    HI[4] = I[2]*t14*t2*t41*t45 + t14*t2*t39*t44 - t23;
+    HI[5] = HI[7] = 3*I[1]*c[2]*c[3]*t10*t14*t36*t45*t6 - I[2]*t40*t43 - t20*t40;
+    HI[8] = t13*t30*t42 + t31*(6*(I[2]*I[2]*I[2])*t0*t14*t36*t44 - 6*I[2]*t0*t28);
     return psi;
 }
 
@@ -272,14 +361,31 @@ static inline void linear_energy_axial_apply(const double* restrict q, const dou
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void linear_energy_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_linear_energy_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     linear_energy_axial_invariants(q0, I0);
     linear_energy_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -288,8 +394,9 @@ static inline void linear_energy_axial_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_axial_psi_inv(I1, p, c, S), psi0 = linear_energy_axial_psi_inv(I0, p, c, S);
-    (void)linear_energy_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = linear_energy_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = linear_energy_axial_psi_inv(I0, p, c, S, HI);
+    (void)linear_energy_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -304,6 +411,27 @@ static inline void linear_energy_axial_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        linear_energy_axial_apply(qm, unit, Am + j * NQT);
+        linear_energy_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    linear_energy_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI/2 K^2, K = d theta / dx; quantities [[0, 1], [1, 1]]; 4 q, 1 p */
@@ -392,7 +520,7 @@ static inline double linear_energy_bending_hess(const double* restrict q, const 
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/18/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/38/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void linear_energy_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -400,17 +528,31 @@ static inline void linear_energy_bending_invariants(const double* restrict q, do
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double linear_energy_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
-    const double t1 = I[2]*t0/c[0] - p[0];
-    const double t2 = (c[1]*c[1]*c[1])*c[2]*c[3];
-    const double t3 = (1.0/12.0)*t1*t2;
-    const double psi = (1.0/24.0)*c[0]*(t1*t1)*t2;
-    gI[0] = -I[2]*t3/(I[0]*I[0]);
+    const double t1 = (1.0/(c[0]));
+    const double t2 = I[2]*t0*t1 - p[0];
+    const double t3 = (c[1]*c[1]*c[1])*c[2]*c[3];
+    const double t4 = (1.0/(I[0]*I[0]));
+    const double t5 = (1.0/12.0)*t3;
+    const double t6 = t2*t5;
+    const double t7 = t4*t6;
+    const double t8 = t1*t5;
+    const double t9 = (1.0/(I[0]*I[0]*I[0]));
+    const double psi = (1.0/24.0)*c[0]*(t2*t2)*t3;
+    gI[0] = -I[2]*t7;
     gI[1] = 0;
-    gI[2] = t0*t3;
+    gI[2] = t0*t6;
+    HI[0] = (1.0/6.0)*I[2]*t2*t3*t9 + (I[2]*I[2])*t8/(I[0]*I[0]*I[0]*I[0]);
+    HI[1] = HI[3] = 0;
+    HI[2] = HI[6] = -I[2]*t1*t5*t9 - t7;
+    HI[4] = 0;
+    HI[5] = HI[7] = 0;
+    HI[8] = t4*t8;
     return psi;
 }
 
@@ -425,14 +567,31 @@ static inline void linear_energy_bending_apply(const double* restrict q, const d
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void linear_energy_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_linear_energy_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     linear_energy_bending_invariants(q0, I0);
     linear_energy_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -441,8 +600,9 @@ static inline void linear_energy_bending_dg(const double* restrict q0, const dou
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_bending_psi_inv(I1, p, c, S), psi0 = linear_energy_bending_psi_inv(I0, p, c, S);
-    (void)linear_energy_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = linear_energy_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = linear_energy_bending_psi_inv(I0, p, c, S, HI);
+    (void)linear_energy_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -457,6 +617,27 @@ static inline void linear_energy_bending_dg(const double* restrict q0, const dou
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        linear_energy_bending_apply(qm, unit, Am + j * NQT);
+        linear_energy_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    linear_energy_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term shear: k_s G A/2 Gamma2^2, Gamma2 linear between two tying points; quantities []; 8 q, 3 p */
@@ -658,7 +839,7 @@ static inline double linear_energy_shear_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
-   7 invariants I (quadratic in q); ops 21/141/45 (invariants / psi~ and dpsi~/dI / map) */
+   7 invariants I (quadratic in q); ops 21/474/45 (invariants / psi~ and dpsi~/dI / map) */
 static inline void linear_energy_shear_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -670,8 +851,10 @@ static inline void linear_energy_shear_invariants(const double* restrict q, doub
     I[6] = q[0]*q[7] - q[1]*q[6];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double linear_energy_shear_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/6.0)*sqrt(3);
     const double t1 = -p[0] + t0 + 1.0/2.0;
@@ -694,35 +877,149 @@ static inline double linear_energy_shear_psi_inv(const double* restrict I, const
     const double t18 = t17*t3;
     const double t19 = t1*(I[1]*t11 - p[1]) + t12*(I[3]*I[5]*t18 + I[4]*I[6]*t18 - p[2]);
     const double t20 = c[2]*c[3]*c[5]/(2*c[4] + 2);
-    const double t21 = c[0]*c[1]*t20;
-    const double t22 = (3.0/2.0)*t21;
-    const double t23 = (1.0/(I[0]*I[0]));
-    const double t24 = (1.0/2.0)*t4;
-    const double t25 = t23*t24;
-    const double t26 = (1.0/(t7*sqrt(t7)));
-    const double t27 = I[1]*t1*t26;
-    const double t28 = t17*t23;
-    const double t29 = I[3]*I[5];
-    const double t30 = I[4]*I[6];
-    const double t31 = (1.0/(t15*sqrt(t15)));
-    const double t32 = t13*t23;
-    const double t33 = t10*t3*t31*(t14*t25 + t24*t32);
-    const double t34 = t8/(c[1]*c[1]*c[1]);
-    const double t35 = 3*t19;
-    const double t36 = t21*t35;
-    const double t37 = t20*t35;
-    const double t38 = t12*t16*t3*t37;
-    const double t39 = t31*t34;
-    const double t40 = t23*t39;
-    const double t41 = t12*t36;
-    const double psi = (t19*t19)*t22;
-    gI[0] = t19*t22*(2*t10*t27*(t2*t25 + t25*t6) + 2*t12*(-t28*t29 - t28*t30 + t29*t33 + t30*t33));
-    gI[1] = t1*t36*(t11 - t2*t26*t3*t34);
-    gI[2] = -I[2]*t27*t37*t5;
-    gI[3] = I[5]*t38;
-    gI[4] = I[6]*t38;
-    gI[5] = t41*(I[3]*t16*t3*t8*t9 - I[3]*t32*t39 - I[5]*t30*t40);
-    gI[6] = t41*(-I[4]*t14*t40 + I[4]*t16*t3*t8*t9 - I[6]*t29*t40);
+    const double t21 = (3.0/2.0)*t20;
+    const double t22 = c[0]*c[1];
+    const double t23 = t21*t22;
+    const double t24 = (1.0/(t7*sqrt(t7)));
+    const double t25 = I[1]*t24;
+    const double t26 = (1.0/(I[0]*I[0]));
+    const double t27 = t26*t4;
+    const double t28 = (1.0/2.0)*t27;
+    const double t29 = t1*(t2*t28 + t28*t6);
+    const double t30 = t10*t29;
+    const double t31 = t25*t30;
+    const double t32 = t17*t26;
+    const double t33 = I[5]*t32;
+    const double t34 = I[6]*t32;
+    const double t35 = t13*t28 + t14*t28;
+    const double t36 = I[5]*t35;
+    const double t37 = (1.0/(t15*sqrt(t15)));
+    const double t38 = I[3]*t37;
+    const double t39 = t10*t3;
+    const double t40 = t38*t39;
+    const double t41 = I[6]*t35;
+    const double t42 = I[4]*t37;
+    const double t43 = t39*t42;
+    const double t44 = t12*(-I[3]*t33 - I[4]*t34 + t36*t40 + t41*t43);
+    const double t45 = 2*t31 + 2*t44;
+    const double t46 = t19*t23;
+    const double t47 = (1.0/(c[1]*c[1]*c[1]));
+    const double t48 = t47*t8;
+    const double t49 = t24*t48;
+    const double t50 = t3*t49;
+    const double t51 = t11 - t2*t50;
+    const double t52 = t1*t51;
+    const double t53 = 3*t20;
+    const double t54 = t22*t53;
+    const double t55 = t19*t54;
+    const double t56 = t1*t19;
+    const double t57 = t25*t5;
+    const double t58 = t53*t57;
+    const double t59 = t56*t58;
+    const double t60 = t12*t19;
+    const double t61 = t16*t3;
+    const double t62 = t53*t61;
+    const double t63 = t60*t62;
+    const double t64 = t26*t48;
+    const double t65 = t42*t64;
+    const double t66 = I[6]*t65;
+    const double t67 = t38*t64;
+    const double t68 = I[3]*t16*t3*t8*t9 - I[5]*t66 - t13*t67;
+    const double t69 = t54*t60;
+    const double t70 = I[6]*t67;
+    const double t71 = I[4]*t16*t3*t8*t9 - I[5]*t70 - t14*t65;
+    const double t72 = t23*t45;
+    const double t73 = (1.0/(I[0]*I[0]*I[0]));
+    const double t74 = t4*t73;
+    const double t75 = 2*t1;
+    const double t76 = (3.0/2.0)*t27;
+    const double t77 = 2*t30;
+    const double t78 = (1.0/(t7*t7*sqrt(t7)));
+    const double t79 = I[1]*t78;
+    const double t80 = 2*t73;
+    const double t81 = t17*t80;
+    const double t82 = I[4]*I[6];
+    const double t83 = -t13*t74 - t14*t74;
+    const double t84 = 2*t10*t26;
+    const double t85 = (1.0/(t15*t15*sqrt(t15)));
+    const double t86 = I[3]*t85;
+    const double t87 = t39*(t13*t76 + t14*t76);
+    const double t88 = I[4]*t85;
+    const double t89 = t26*t49;
+    const double t90 = 6*t29*t3*t48;
+    const double t91 = t21*t45;
+    const double t92 = I[2]*t1;
+    const double t93 = t37*t39;
+    const double t94 = I[5]*t12;
+    const double t95 = t61*t91;
+    const double t96 = I[6]*t12;
+    const double t97 = t12*t72;
+    const double t98 = t48*t80;
+    const double t99 = t42*t98;
+    const double t100 = I[5]*I[6];
+    const double t101 = t38*t98;
+    const double t102 = t35*t39;
+    const double t103 = t36*t64;
+    const double t104 = 3*t86;
+    const double t105 = t35*t64;
+    const double t106 = (t1*t1);
+    const double t107 = 3*I[1];
+    const double t108 = pow(c[1], -5);
+    const double t109 = t1*t55;
+    const double t110 = t52*t62;
+    const double t111 = t12*t68;
+    const double t112 = t52*t54;
+    const double t113 = t12*t71;
+    const double t114 = 3*t26;
+    const double t115 = t20*t6;
+    const double t116 = t107*t16*t20*t89*t92;
+    const double t117 = t58*t92;
+    const double t118 = (t12*t12);
+    const double t119 = t10*t114*t118*t20/t15;
+    const double t120 = t118*t62;
+    const double t121 = I[5]*t120;
+    const double t122 = t27*t37*t60;
+    const double t123 = t122*t20;
+    const double t124 = -t100*t122*t53;
+    const double t125 = I[6]*t120;
+    const double t126 = t118*t54;
+    const double t127 = I[5]*t67;
+    const double psi = (t19*t19)*t23;
+    gI[0] = t45*t46;
+    gI[1] = t52*t55;
+    gI[2] = -I[2]*t59;
+    gI[3] = I[5]*t63;
+    gI[4] = I[6]*t63;
+    gI[5] = t68*t69;
+    gI[6] = t69*t71;
+    HI[0] = t46*(t10*t25*t75*(-t2*t74 - t6*t74) + 2*t12*(I[3]*I[5]*t81 + I[5]*t40*t83 + I[6]*t43*t83 - t36*t38*t84 + t36*t86*t87 - t41*t42*t84 + t41*t87*t88 + t81*t82) + t77*t79*(t2*t76 + t6*t76)) + t72*(t31 + t44);
+    HI[1] = HI[7] = t46*(t2*t75*t89 - t2*t78*t90 + t24*t77) + t52*t72;
+    HI[2] = HI[14] = t46*(2*I[1]*I[2]*t1*t24*t26*t47*t8 - I[2]*t79*t90) - t57*t91*t92;
+    HI[3] = HI[21] = t69*(-t33 + t36*t93) + t94*t95;
+    HI[4] = HI[28] = t69*(-t34 + t41*t93) + t95*t96;
+    HI[5] = HI[35] = t68*t97 + t69*(-I[3]*t32 + t100*t99 + t101*t13 + t102*t38 - 3*t103*t82*t85 - t104*t105*t13);
+    HI[6] = HI[42] = t69*(-I[4]*t32 - I[6]*t103*t104 + t100*t101 + t102*t42 - 3*t105*t14*t88 + t14*t99) + t71*t97;
+    HI[8] = t106*(t51*t51)*t54 + t109*(3*(I[1]*I[1]*I[1])*t108*t26*t78*t8 - t107*t50);
+    HI[9] = HI[15] = -I[2]*t106*t51*t58 + t109*(3*I[2]*t108*t2*t26*t78*t8 - I[2]*t50);
+    HI[10] = HI[22] = t110*t94;
+    HI[11] = HI[29] = t110*t96;
+    HI[12] = HI[36] = t111*t112;
+    HI[13] = HI[43] = t112*t113;
+    HI[16] = t106*t108*t114*t115*t2*t8/(t7*t7*t7) - t59 + 9*t115*t26*t56*t79/(c[1]*c[1]*c[1]*c[1]);
+    HI[17] = HI[23] = -t116*t94;
+    HI[18] = HI[30] = -t116*t96;
+    HI[19] = HI[37] = -t111*t117;
+    HI[20] = HI[44] = -t113*t117;
+    HI[24] = t119*t13;
+    HI[25] = HI[31] = t100*t119;
+    HI[26] = HI[38] = t121*t68 - 3*t123*t13 + t63;
+    HI[27] = HI[45] = t121*t71 + t124;
+    HI[32] = t119*t14;
+    HI[33] = HI[39] = t124 + t125*t68;
+    HI[34] = HI[46] = -3*t123*t14 + t125*t71 + t63;
+    HI[40] = t126*(t68*t68) + t69*(3*I[3]*(I[5]*I[5]*I[5])*t108*t73*t8*t85 + 3*I[4]*I[6]*t108*t13*t73*t8*t85 - 3*t127 - t66);
+    HI[41] = HI[47] = t126*t68*t71 + t69*(3*I[3]*I[6]*t108*t13*t73*t8*t85 + 3*I[4]*I[5]*t108*t14*t73*t8*t85 - I[5]*t65 - t70);
+    HI[48] = t126*(t71*t71) + t69*(3*I[3]*I[5]*t108*t14*t73*t8*t85 + 3*I[4]*(I[6]*I[6]*I[6])*t108*t73*t8*t85 - t127 - 3*t66);
     return psi;
 }
 
@@ -741,14 +1038,47 @@ static inline void linear_energy_shear_apply(const double* restrict q, const dou
     g[7] = S[5]*q[1] + S[6]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void linear_energy_shear_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[4] = S[3];
+    h[5] = S[4];
+    h[6] = S[5];
+    h[7] = S[6];
+    h[9] = 2*S[0];
+    h[10] = -S[2];
+    h[11] = S[1];
+    h[12] = -S[4];
+    h[13] = S[3];
+    h[14] = -S[6];
+    h[15] = S[5];
+    h[16] = S[1];
+    h[17] = -S[2];
+    h[24] = S[2];
+    h[25] = S[1];
+    h[32] = S[3];
+    h[33] = -S[4];
+    h[40] = S[4];
+    h[41] = S[3];
+    h[48] = S[5];
+    h[49] = -S[6];
+    h[56] = S[6];
+    h[57] = S[5];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 7, NQT = NQ_linear_energy_shear };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     linear_energy_shear_invariants(q0, I0);
     linear_energy_shear_invariants(q1, I1);
     double dd = 0.0;
@@ -757,8 +1087,9 @@ static inline void linear_energy_shear_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_shear_psi_inv(I1, p, c, S), psi0 = linear_energy_shear_psi_inv(I0, p, c, S);
-    (void)linear_energy_shear_psi_inv(Im, p, c, gI);
+    const double psi1 = linear_energy_shear_psi_inv(I1, p, c, S, HI);
+    const double psi0 = linear_energy_shear_psi_inv(I0, p, c, S, HI);
+    (void)linear_energy_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -773,6 +1104,27 @@ static inline void linear_energy_shear_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_shear_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        linear_energy_shear_apply(qm, unit, Am + j * NQT);
+        linear_energy_shear_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    linear_energy_shear_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term transverse: EA/2 (|r_y| - 1)^2; quantities [[0, 1]]; 2 q, 1 p */
@@ -837,21 +1189,28 @@ static inline double linear_energy_transverse_hess(const double* restrict q, con
 }
 
 /* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 3/26/3 (invariants / psi~ and dpsi~/dI / map) */
 static inline void linear_energy_transverse_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double linear_energy_transverse_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
-    const double t1 = (1.0/(p[0]));
-    const double t2 = -1 + t0*t1/c[1];
-    const double t3 = (1.0/2.0)*c[0]*c[2]*c[3];
-    const double psi = c[1]*(t2*t2)*t3;
-    gI[0] = t1*t2*t3/t0;
+    const double t1 = (1.0/(c[1]));
+    const double t2 = (1.0/(p[0]));
+    const double t3 = t0*t1*t2 - 1;
+    const double t4 = c[0]*c[2]*c[3];
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = t2*t3;
+    const double t7 = (1.0/4.0)*t4;
+    const double psi = c[1]*(t3*t3)*t5;
+    gI[0] = t5*t6/t0;
+    HI[0] = t1*t7/(I[0]*(p[0]*p[0])) - t6*t7/(I[0]*sqrt(I[0]));
     return psi;
 }
 
@@ -864,14 +1223,23 @@ static inline void linear_energy_transverse_apply(const double* restrict q, cons
     g[1] = q[1]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void linear_energy_transverse_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_linear_energy_transverse };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     linear_energy_transverse_invariants(q0, I0);
     linear_energy_transverse_invariants(q1, I1);
     double dd = 0.0;
@@ -880,8 +1248,9 @@ static inline void linear_energy_transverse_dg(const double* restrict q0, const 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_transverse_psi_inv(I1, p, c, S), psi0 = linear_energy_transverse_psi_inv(I0, p, c, S);
-    (void)linear_energy_transverse_psi_inv(Im, p, c, gI);
+    const double psi1 = linear_energy_transverse_psi_inv(I1, p, c, S, HI);
+    const double psi0 = linear_energy_transverse_psi_inv(I0, p, c, S, HI);
+    (void)linear_energy_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -896,6 +1265,27 @@ static inline void linear_energy_transverse_dg(const double* restrict q0, const 
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_transverse_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        linear_energy_transverse_apply(qm, unit, Am + j * NQT);
+        linear_energy_transverse_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    linear_energy_transverse_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_svq_linear_energy_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -968,30 +1358,7 @@ void beam2d_svq_linear_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * linear_energy_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * linear_energy_axial_grad(q, p, c, g);
             else { w_el += w * linear_energy_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_linear_energy_bending, NQT = NQ_linear_energy_bending };
@@ -1003,30 +1370,7 @@ void beam2d_svq_linear_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * linear_energy_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * linear_energy_bending_grad(q, p, c, g);
             else { w_el += w * linear_energy_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_linear_energy_shear, NQT = NQ_linear_energy_shear };
@@ -1038,30 +1382,7 @@ void beam2d_svq_linear_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * linear_energy_shear_hess(q, p, c, g, h);
             else if (Q) w_el += w * linear_energy_shear_grad(q, p, c, g);
             else { w_el += w * linear_energy_shear_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_linear_energy_transverse, NQT = NQ_linear_energy_transverse };
@@ -1073,54 +1394,17 @@ void beam2d_svq_linear_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * linear_energy_transverse_hess(q, p, c, g, h);
             else if (Q) w_el += w * linear_energy_transverse_grad(q, p, c, g);
             else { w_el += w * linear_energy_transverse_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_svq_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_svq_linear_energy_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
@@ -1131,92 +1415,73 @@ void beam2d_svq_linear_energy_dg(int n_el, const int* restrict dofs, const doubl
                                const double* restrict w_shear, const double* restrict pp_shear,
                                int np_transverse, const double* restrict tab_transverse,
                                const double* restrict w_transverse, const double* restrict pp_transverse,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_svq_scales(c, s);
         beam2d_svq_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_svq_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_linear_energy_axial, NQT = NQ_linear_energy_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_linear_energy_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            linear_energy_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            linear_energy_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_linear_energy_bending, NQT = NQ_linear_energy_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_linear_energy_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            linear_energy_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            linear_energy_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_linear_energy_shear, NQT = NQ_linear_energy_shear };
             const double* restrict T = tab_shear + (long)ip * NMT * NV;
             const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_linear_energy_shear;
             const double w = w_shear[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            linear_energy_shear_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            linear_energy_shear_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_linear_energy_transverse, NQT = NQ_linear_energy_transverse };
             const double* restrict T = tab_transverse + (long)ip * NMT * NV;
             const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_linear_energy_transverse;
             const double w = w_transverse[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            linear_energy_transverse_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            linear_energy_transverse_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_svq_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_svq_linear_energy_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
                               b->np[2], b->tab[2], b->w[2], b->pp[2],
                               b->np[3], b->tab[3], b->w[3], b->pp[3],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1385,7 +1650,7 @@ static inline double linear_none_axial_hess(const double* restrict q, const doub
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/53/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/152/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void linear_none_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1393,8 +1658,10 @@ static inline void linear_none_axial_invariants(const double* restrict q, double
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double linear_none_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(c[0]));
     const double t1 = (1.0/(c[1]));
@@ -1403,18 +1670,55 @@ static inline double linear_none_axial_psi_inv(const double* restrict I, const d
     const double t4 = (1.0/(c[1]*c[1]));
     const double t5 = t3*t4;
     const double t6 = (I[2]*I[2]);
-    const double t7 = t2*t5 + t5*t6;
-    const double t8 = (1.0/sqrt(t7));
-    const double t9 = I[2]*t0*t1*t8 - p[0] - 1;
-    const double t10 = c[2]*c[3];
-    const double t11 = (1.0/2.0)*c[0]*c[1]*t10;
-    const double t12 = (1.0/2.0)*t4/(I[0]*I[0]);
-    const double t13 = (1.0/(t7*sqrt(t7)));
-    const double t14 = I[2]*t10*t13*t9;
-    const double psi = t11*(t9*t9);
-    gI[0] = t14*(t12*t2 + t12*t6);
-    gI[1] = -I[1]*t14*t5;
-    gI[2] = t11*t9*(2*t0*t1*t8 - 2*t0*t13*t3*t6/(c[1]*c[1]*c[1]));
+    const double t7 = t5*t6;
+    const double t8 = t2*t5 + t7;
+    const double t9 = (1.0/sqrt(t8));
+    const double t10 = I[2]*t0*t1*t9 - p[0] - 1;
+    const double t11 = c[2]*c[3];
+    const double t12 = (1.0/2.0)*c[0]*c[1];
+    const double t13 = t11*t12;
+    const double t14 = (1.0/(I[0]*I[0]));
+    const double t15 = t14*t4;
+    const double t16 = (1.0/2.0)*t15;
+    const double t17 = t16*t2 + t16*t6;
+    const double t18 = (1.0/(t8*sqrt(t8)));
+    const double t19 = t10*t11;
+    const double t20 = t18*t19;
+    const double t21 = t17*t20;
+    const double t22 = I[2]*t20;
+    const double t23 = t22*t5;
+    const double t24 = t0*t1;
+    const double t25 = t24*t9;
+    const double t26 = t0*t6;
+    const double t27 = (1.0/(c[1]*c[1]*c[1]));
+    const double t28 = t18*t27*t3;
+    const double t29 = t26*t28;
+    const double t30 = 2*t25 - 2*t29;
+    const double t31 = t12*t19;
+    const double t32 = t11/(t8*t8*t8);
+    const double t33 = t4/(I[0]*I[0]*I[0]);
+    const double t34 = (3.0/2.0)*t15;
+    const double t35 = I[2]*t17;
+    const double t36 = (1.0/(t8*t8*sqrt(t8)));
+    const double t37 = t19*t36;
+    const double t38 = t35*t37;
+    const double t39 = t26*t32;
+    const double t40 = I[1]*t5;
+    const double t41 = 3*t37;
+    const double t42 = t25 - t29;
+    const double t43 = t11*t18*t42;
+    const double t44 = pow(c[1], -5);
+    const double t45 = (1.0/(c[1]*c[1]*c[1]*c[1]));
+    const double psi = (t10*t10)*t13;
+    gI[0] = I[2]*t21;
+    gI[1] = -I[1]*t23;
+    gI[2] = t30*t31;
+    HI[0] = (t17*t17)*t24*t32*t6 + t22*(-t2*t33 - t33*t6) + t38*(t2*t34 + t34*t6);
+    HI[1] = HI[3] = I[1]*I[2]*c[2]*c[3]*t10*t14*t18*t4 - I[1]*t17*t27*t3*t39 - 3*t38*t40;
+    HI[2] = HI[6] = t15*t20*t6 - t17*t41*t7 + t21 + t35*t43;
+    HI[4] = I[2]*t14*t2*t41*t45 + t14*t2*t39*t44 - t23;
+    HI[5] = HI[7] = 3*I[1]*c[2]*c[3]*t10*t14*t36*t45*t6 - I[2]*t40*t43 - t20*t40;
+    HI[8] = t13*t30*t42 + t31*(6*(I[2]*I[2]*I[2])*t0*t14*t36*t44 - 6*I[2]*t0*t28);
     return psi;
 }
 
@@ -1429,14 +1733,31 @@ static inline void linear_none_axial_apply(const double* restrict q, const doubl
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void linear_none_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_none_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_linear_none_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     linear_none_axial_invariants(q0, I0);
     linear_none_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -1445,8 +1766,9 @@ static inline void linear_none_axial_dg(const double* restrict q0, const double*
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_none_axial_psi_inv(I1, p, c, S), psi0 = linear_none_axial_psi_inv(I0, p, c, S);
-    (void)linear_none_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = linear_none_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = linear_none_axial_psi_inv(I0, p, c, S, HI);
+    (void)linear_none_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1461,6 +1783,27 @@ static inline void linear_none_axial_dg(const double* restrict q0, const double*
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        linear_none_axial_apply(qm, unit, Am + j * NQT);
+        linear_none_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    linear_none_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI/2 K^2, K = d theta / dx; quantities [[0, 1], [1, 1]]; 4 q, 1 p */
@@ -1549,7 +1892,7 @@ static inline double linear_none_bending_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/18/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/38/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void linear_none_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1557,17 +1900,31 @@ static inline void linear_none_bending_invariants(const double* restrict q, doub
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double linear_none_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
-    const double t1 = I[2]*t0/c[0] - p[0];
-    const double t2 = (c[1]*c[1]*c[1])*c[2]*c[3];
-    const double t3 = (1.0/12.0)*t1*t2;
-    const double psi = (1.0/24.0)*c[0]*(t1*t1)*t2;
-    gI[0] = -I[2]*t3/(I[0]*I[0]);
+    const double t1 = (1.0/(c[0]));
+    const double t2 = I[2]*t0*t1 - p[0];
+    const double t3 = (c[1]*c[1]*c[1])*c[2]*c[3];
+    const double t4 = (1.0/(I[0]*I[0]));
+    const double t5 = (1.0/12.0)*t3;
+    const double t6 = t2*t5;
+    const double t7 = t4*t6;
+    const double t8 = t1*t5;
+    const double t9 = (1.0/(I[0]*I[0]*I[0]));
+    const double psi = (1.0/24.0)*c[0]*(t2*t2)*t3;
+    gI[0] = -I[2]*t7;
     gI[1] = 0;
-    gI[2] = t0*t3;
+    gI[2] = t0*t6;
+    HI[0] = (1.0/6.0)*I[2]*t2*t3*t9 + (I[2]*I[2])*t8/(I[0]*I[0]*I[0]*I[0]);
+    HI[1] = HI[3] = 0;
+    HI[2] = HI[6] = -I[2]*t1*t5*t9 - t7;
+    HI[4] = 0;
+    HI[5] = HI[7] = 0;
+    HI[8] = t4*t8;
     return psi;
 }
 
@@ -1582,14 +1939,31 @@ static inline void linear_none_bending_apply(const double* restrict q, const dou
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void linear_none_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_none_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_linear_none_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     linear_none_bending_invariants(q0, I0);
     linear_none_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -1598,8 +1972,9 @@ static inline void linear_none_bending_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_none_bending_psi_inv(I1, p, c, S), psi0 = linear_none_bending_psi_inv(I0, p, c, S);
-    (void)linear_none_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = linear_none_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = linear_none_bending_psi_inv(I0, p, c, S, HI);
+    (void)linear_none_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1614,6 +1989,27 @@ static inline void linear_none_bending_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        linear_none_bending_apply(qm, unit, Am + j * NQT);
+        linear_none_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    linear_none_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term shear: k_s G A/2 Gamma2^2, Gamma2 linear between two tying points; quantities []; 8 q, 3 p */
@@ -1815,7 +2211,7 @@ static inline double linear_none_shear_hess(const double* restrict q, const doub
 }
 
 /* energy-momentum discrete gradient of term shear (symbolic/discrete_gradient.py): its density psi~ in the
-   7 invariants I (quadratic in q); ops 21/141/45 (invariants / psi~ and dpsi~/dI / map) */
+   7 invariants I (quadratic in q); ops 21/474/45 (invariants / psi~ and dpsi~/dI / map) */
 static inline void linear_none_shear_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1827,8 +2223,10 @@ static inline void linear_none_shear_invariants(const double* restrict q, double
     I[6] = q[0]*q[7] - q[1]*q[6];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double linear_none_shear_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/6.0)*sqrt(3);
     const double t1 = -p[0] + t0 + 1.0/2.0;
@@ -1851,35 +2249,149 @@ static inline double linear_none_shear_psi_inv(const double* restrict I, const d
     const double t18 = t17*t3;
     const double t19 = t1*(I[1]*t11 - p[1]) + t12*(I[3]*I[5]*t18 + I[4]*I[6]*t18 - p[2]);
     const double t20 = c[2]*c[3]*c[5]/(2*c[4] + 2);
-    const double t21 = c[0]*c[1]*t20;
-    const double t22 = (3.0/2.0)*t21;
-    const double t23 = (1.0/(I[0]*I[0]));
-    const double t24 = (1.0/2.0)*t4;
-    const double t25 = t23*t24;
-    const double t26 = (1.0/(t7*sqrt(t7)));
-    const double t27 = I[1]*t1*t26;
-    const double t28 = t17*t23;
-    const double t29 = I[3]*I[5];
-    const double t30 = I[4]*I[6];
-    const double t31 = (1.0/(t15*sqrt(t15)));
-    const double t32 = t13*t23;
-    const double t33 = t10*t3*t31*(t14*t25 + t24*t32);
-    const double t34 = t8/(c[1]*c[1]*c[1]);
-    const double t35 = 3*t19;
-    const double t36 = t21*t35;
-    const double t37 = t20*t35;
-    const double t38 = t12*t16*t3*t37;
-    const double t39 = t31*t34;
-    const double t40 = t23*t39;
-    const double t41 = t12*t36;
-    const double psi = (t19*t19)*t22;
-    gI[0] = t19*t22*(2*t10*t27*(t2*t25 + t25*t6) + 2*t12*(-t28*t29 - t28*t30 + t29*t33 + t30*t33));
-    gI[1] = t1*t36*(t11 - t2*t26*t3*t34);
-    gI[2] = -I[2]*t27*t37*t5;
-    gI[3] = I[5]*t38;
-    gI[4] = I[6]*t38;
-    gI[5] = t41*(I[3]*t16*t3*t8*t9 - I[3]*t32*t39 - I[5]*t30*t40);
-    gI[6] = t41*(-I[4]*t14*t40 + I[4]*t16*t3*t8*t9 - I[6]*t29*t40);
+    const double t21 = (3.0/2.0)*t20;
+    const double t22 = c[0]*c[1];
+    const double t23 = t21*t22;
+    const double t24 = (1.0/(t7*sqrt(t7)));
+    const double t25 = I[1]*t24;
+    const double t26 = (1.0/(I[0]*I[0]));
+    const double t27 = t26*t4;
+    const double t28 = (1.0/2.0)*t27;
+    const double t29 = t1*(t2*t28 + t28*t6);
+    const double t30 = t10*t29;
+    const double t31 = t25*t30;
+    const double t32 = t17*t26;
+    const double t33 = I[5]*t32;
+    const double t34 = I[6]*t32;
+    const double t35 = t13*t28 + t14*t28;
+    const double t36 = I[5]*t35;
+    const double t37 = (1.0/(t15*sqrt(t15)));
+    const double t38 = I[3]*t37;
+    const double t39 = t10*t3;
+    const double t40 = t38*t39;
+    const double t41 = I[6]*t35;
+    const double t42 = I[4]*t37;
+    const double t43 = t39*t42;
+    const double t44 = t12*(-I[3]*t33 - I[4]*t34 + t36*t40 + t41*t43);
+    const double t45 = 2*t31 + 2*t44;
+    const double t46 = t19*t23;
+    const double t47 = (1.0/(c[1]*c[1]*c[1]));
+    const double t48 = t47*t8;
+    const double t49 = t24*t48;
+    const double t50 = t3*t49;
+    const double t51 = t11 - t2*t50;
+    const double t52 = t1*t51;
+    const double t53 = 3*t20;
+    const double t54 = t22*t53;
+    const double t55 = t19*t54;
+    const double t56 = t1*t19;
+    const double t57 = t25*t5;
+    const double t58 = t53*t57;
+    const double t59 = t56*t58;
+    const double t60 = t12*t19;
+    const double t61 = t16*t3;
+    const double t62 = t53*t61;
+    const double t63 = t60*t62;
+    const double t64 = t26*t48;
+    const double t65 = t42*t64;
+    const double t66 = I[6]*t65;
+    const double t67 = t38*t64;
+    const double t68 = I[3]*t16*t3*t8*t9 - I[5]*t66 - t13*t67;
+    const double t69 = t54*t60;
+    const double t70 = I[6]*t67;
+    const double t71 = I[4]*t16*t3*t8*t9 - I[5]*t70 - t14*t65;
+    const double t72 = t23*t45;
+    const double t73 = (1.0/(I[0]*I[0]*I[0]));
+    const double t74 = t4*t73;
+    const double t75 = 2*t1;
+    const double t76 = (3.0/2.0)*t27;
+    const double t77 = 2*t30;
+    const double t78 = (1.0/(t7*t7*sqrt(t7)));
+    const double t79 = I[1]*t78;
+    const double t80 = 2*t73;
+    const double t81 = t17*t80;
+    const double t82 = I[4]*I[6];
+    const double t83 = -t13*t74 - t14*t74;
+    const double t84 = 2*t10*t26;
+    const double t85 = (1.0/(t15*t15*sqrt(t15)));
+    const double t86 = I[3]*t85;
+    const double t87 = t39*(t13*t76 + t14*t76);
+    const double t88 = I[4]*t85;
+    const double t89 = t26*t49;
+    const double t90 = 6*t29*t3*t48;
+    const double t91 = t21*t45;
+    const double t92 = I[2]*t1;
+    const double t93 = t37*t39;
+    const double t94 = I[5]*t12;
+    const double t95 = t61*t91;
+    const double t96 = I[6]*t12;
+    const double t97 = t12*t72;
+    const double t98 = t48*t80;
+    const double t99 = t42*t98;
+    const double t100 = I[5]*I[6];
+    const double t101 = t38*t98;
+    const double t102 = t35*t39;
+    const double t103 = t36*t64;
+    const double t104 = 3*t86;
+    const double t105 = t35*t64;
+    const double t106 = (t1*t1);
+    const double t107 = 3*I[1];
+    const double t108 = pow(c[1], -5);
+    const double t109 = t1*t55;
+    const double t110 = t52*t62;
+    const double t111 = t12*t68;
+    const double t112 = t52*t54;
+    const double t113 = t12*t71;
+    const double t114 = 3*t26;
+    const double t115 = t20*t6;
+    const double t116 = t107*t16*t20*t89*t92;
+    const double t117 = t58*t92;
+    const double t118 = (t12*t12);
+    const double t119 = t10*t114*t118*t20/t15;
+    const double t120 = t118*t62;
+    const double t121 = I[5]*t120;
+    const double t122 = t27*t37*t60;
+    const double t123 = t122*t20;
+    const double t124 = -t100*t122*t53;
+    const double t125 = I[6]*t120;
+    const double t126 = t118*t54;
+    const double t127 = I[5]*t67;
+    const double psi = (t19*t19)*t23;
+    gI[0] = t45*t46;
+    gI[1] = t52*t55;
+    gI[2] = -I[2]*t59;
+    gI[3] = I[5]*t63;
+    gI[4] = I[6]*t63;
+    gI[5] = t68*t69;
+    gI[6] = t69*t71;
+    HI[0] = t46*(t10*t25*t75*(-t2*t74 - t6*t74) + 2*t12*(I[3]*I[5]*t81 + I[5]*t40*t83 + I[6]*t43*t83 - t36*t38*t84 + t36*t86*t87 - t41*t42*t84 + t41*t87*t88 + t81*t82) + t77*t79*(t2*t76 + t6*t76)) + t72*(t31 + t44);
+    HI[1] = HI[7] = t46*(t2*t75*t89 - t2*t78*t90 + t24*t77) + t52*t72;
+    HI[2] = HI[14] = t46*(2*I[1]*I[2]*t1*t24*t26*t47*t8 - I[2]*t79*t90) - t57*t91*t92;
+    HI[3] = HI[21] = t69*(-t33 + t36*t93) + t94*t95;
+    HI[4] = HI[28] = t69*(-t34 + t41*t93) + t95*t96;
+    HI[5] = HI[35] = t68*t97 + t69*(-I[3]*t32 + t100*t99 + t101*t13 + t102*t38 - 3*t103*t82*t85 - t104*t105*t13);
+    HI[6] = HI[42] = t69*(-I[4]*t32 - I[6]*t103*t104 + t100*t101 + t102*t42 - 3*t105*t14*t88 + t14*t99) + t71*t97;
+    HI[8] = t106*(t51*t51)*t54 + t109*(3*(I[1]*I[1]*I[1])*t108*t26*t78*t8 - t107*t50);
+    HI[9] = HI[15] = -I[2]*t106*t51*t58 + t109*(3*I[2]*t108*t2*t26*t78*t8 - I[2]*t50);
+    HI[10] = HI[22] = t110*t94;
+    HI[11] = HI[29] = t110*t96;
+    HI[12] = HI[36] = t111*t112;
+    HI[13] = HI[43] = t112*t113;
+    HI[16] = t106*t108*t114*t115*t2*t8/(t7*t7*t7) - t59 + 9*t115*t26*t56*t79/(c[1]*c[1]*c[1]*c[1]);
+    HI[17] = HI[23] = -t116*t94;
+    HI[18] = HI[30] = -t116*t96;
+    HI[19] = HI[37] = -t111*t117;
+    HI[20] = HI[44] = -t113*t117;
+    HI[24] = t119*t13;
+    HI[25] = HI[31] = t100*t119;
+    HI[26] = HI[38] = t121*t68 - 3*t123*t13 + t63;
+    HI[27] = HI[45] = t121*t71 + t124;
+    HI[32] = t119*t14;
+    HI[33] = HI[39] = t124 + t125*t68;
+    HI[34] = HI[46] = -3*t123*t14 + t125*t71 + t63;
+    HI[40] = t126*(t68*t68) + t69*(3*I[3]*(I[5]*I[5]*I[5])*t108*t73*t8*t85 + 3*I[4]*I[6]*t108*t13*t73*t8*t85 - 3*t127 - t66);
+    HI[41] = HI[47] = t126*t68*t71 + t69*(3*I[3]*I[6]*t108*t13*t73*t8*t85 + 3*I[4]*I[5]*t108*t14*t73*t8*t85 - I[5]*t65 - t70);
+    HI[48] = t126*(t71*t71) + t69*(3*I[3]*I[5]*t108*t14*t73*t8*t85 + 3*I[4]*(I[6]*I[6]*I[6])*t108*t73*t8*t85 - t127 - 3*t66);
     return psi;
 }
 
@@ -1898,14 +2410,47 @@ static inline void linear_none_shear_apply(const double* restrict q, const doubl
     g[7] = S[5]*q[1] + S[6]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void linear_none_shear_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[4] = S[3];
+    h[5] = S[4];
+    h[6] = S[5];
+    h[7] = S[6];
+    h[9] = 2*S[0];
+    h[10] = -S[2];
+    h[11] = S[1];
+    h[12] = -S[4];
+    h[13] = S[3];
+    h[14] = -S[6];
+    h[15] = S[5];
+    h[16] = S[1];
+    h[17] = -S[2];
+    h[24] = S[2];
+    h[25] = S[1];
+    h[32] = S[3];
+    h[33] = -S[4];
+    h[40] = S[4];
+    h[41] = S[3];
+    h[48] = S[5];
+    h[49] = -S[6];
+    h[56] = S[6];
+    h[57] = S[5];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_none_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 7, NQT = NQ_linear_none_shear };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     linear_none_shear_invariants(q0, I0);
     linear_none_shear_invariants(q1, I1);
     double dd = 0.0;
@@ -1914,8 +2459,9 @@ static inline void linear_none_shear_dg(const double* restrict q0, const double*
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_none_shear_psi_inv(I1, p, c, S), psi0 = linear_none_shear_psi_inv(I0, p, c, S);
-    (void)linear_none_shear_psi_inv(Im, p, c, gI);
+    const double psi1 = linear_none_shear_psi_inv(I1, p, c, S, HI);
+    const double psi0 = linear_none_shear_psi_inv(I0, p, c, S, HI);
+    (void)linear_none_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1930,6 +2476,27 @@ static inline void linear_none_shear_dg(const double* restrict q0, const double*
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_shear_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        linear_none_shear_apply(qm, unit, Am + j * NQT);
+        linear_none_shear_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    linear_none_shear_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_svq_linear_none_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1993,30 +2560,7 @@ void beam2d_svq_linear_none_eval(int n_el, const int* restrict dofs, const doubl
             if (Kv) w_el += w * linear_none_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * linear_none_axial_grad(q, p, c, g);
             else { w_el += w * linear_none_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_linear_none_bending, NQT = NQ_linear_none_bending };
@@ -2028,30 +2572,7 @@ void beam2d_svq_linear_none_eval(int n_el, const int* restrict dofs, const doubl
             if (Kv) w_el += w * linear_none_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * linear_none_bending_grad(q, p, c, g);
             else { w_el += w * linear_none_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_linear_none_shear, NQT = NQ_linear_none_shear };
@@ -2063,54 +2584,17 @@ void beam2d_svq_linear_none_eval(int n_el, const int* restrict dofs, const doubl
             if (Kv) w_el += w * linear_none_shear_hess(q, p, c, g, h);
             else if (Q) w_el += w * linear_none_shear_grad(q, p, c, g);
             else { w_el += w * linear_none_shear_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_svq_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_svq_linear_none_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
@@ -2119,76 +2603,61 @@ void beam2d_svq_linear_none_dg(int n_el, const int* restrict dofs, const double*
                                const double* restrict w_bending, const double* restrict pp_bending,
                                int np_shear, const double* restrict tab_shear,
                                const double* restrict w_shear, const double* restrict pp_shear,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_svq_scales(c, s);
         beam2d_svq_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_svq_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_linear_none_axial, NQT = NQ_linear_none_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_linear_none_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            linear_none_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            linear_none_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_linear_none_bending, NQT = NQ_linear_none_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_linear_none_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            linear_none_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            linear_none_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear; ++ip) {
             enum { NMT = NM_linear_none_shear, NQT = NQ_linear_none_shear };
             const double* restrict T = tab_shear + (long)ip * NMT * NV;
             const double* restrict p = pp_shear + ((long)el * np_shear + ip) * NP_linear_none_shear;
             const double w = w_shear[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            linear_none_shear_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            linear_none_shear_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_svq_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_svq_linear_none_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
                               b->np[2], b->tab[2], b->w[2], b->pp[2],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2341,7 +2810,7 @@ static inline double direct_energy_axial_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/53/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/152/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void direct_energy_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2349,8 +2818,10 @@ static inline void direct_energy_axial_invariants(const double* restrict q, doub
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double direct_energy_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(c[0]));
     const double t1 = (1.0/(c[1]));
@@ -2359,18 +2830,55 @@ static inline double direct_energy_axial_psi_inv(const double* restrict I, const
     const double t4 = (1.0/(c[1]*c[1]));
     const double t5 = t3*t4;
     const double t6 = (I[2]*I[2]);
-    const double t7 = t2*t5 + t5*t6;
-    const double t8 = (1.0/sqrt(t7));
-    const double t9 = I[2]*t0*t1*t8 - p[0] - 1;
-    const double t10 = c[2]*c[3];
-    const double t11 = (1.0/2.0)*c[0]*c[1]*t10;
-    const double t12 = (1.0/2.0)*t4/(I[0]*I[0]);
-    const double t13 = (1.0/(t7*sqrt(t7)));
-    const double t14 = I[2]*t10*t13*t9;
-    const double psi = t11*(t9*t9);
-    gI[0] = t14*(t12*t2 + t12*t6);
-    gI[1] = -I[1]*t14*t5;
-    gI[2] = t11*t9*(2*t0*t1*t8 - 2*t0*t13*t3*t6/(c[1]*c[1]*c[1]));
+    const double t7 = t5*t6;
+    const double t8 = t2*t5 + t7;
+    const double t9 = (1.0/sqrt(t8));
+    const double t10 = I[2]*t0*t1*t9 - p[0] - 1;
+    const double t11 = c[2]*c[3];
+    const double t12 = (1.0/2.0)*c[0]*c[1];
+    const double t13 = t11*t12;
+    const double t14 = (1.0/(I[0]*I[0]));
+    const double t15 = t14*t4;
+    const double t16 = (1.0/2.0)*t15;
+    const double t17 = t16*t2 + t16*t6;
+    const double t18 = (1.0/(t8*sqrt(t8)));
+    const double t19 = t10*t11;
+    const double t20 = t18*t19;
+    const double t21 = t17*t20;
+    const double t22 = I[2]*t20;
+    const double t23 = t22*t5;
+    const double t24 = t0*t1;
+    const double t25 = t24*t9;
+    const double t26 = t0*t6;
+    const double t27 = (1.0/(c[1]*c[1]*c[1]));
+    const double t28 = t18*t27*t3;
+    const double t29 = t26*t28;
+    const double t30 = 2*t25 - 2*t29;
+    const double t31 = t12*t19;
+    const double t32 = t11/(t8*t8*t8);
+    const double t33 = t4/(I[0]*I[0]*I[0]);
+    const double t34 = (3.0/2.0)*t15;
+    const double t35 = I[2]*t17;
+    const double t36 = (1.0/(t8*t8*sqrt(t8)));
+    const double t37 = t19*t36;
+    const double t38 = t35*t37;
+    const double t39 = t26*t32;
+    const double t40 = I[1]*t5;
+    const double t41 = 3*t37;
+    const double t42 = t25 - t29;
+    const double t43 = t11*t18*t42;
+    const double t44 = pow(c[1], -5);
+    const double t45 = (1.0/(c[1]*c[1]*c[1]*c[1]));
+    const double psi = (t10*t10)*t13;
+    gI[0] = I[2]*t21;
+    gI[1] = -I[1]*t23;
+    gI[2] = t30*t31;
+    HI[0] = (t17*t17)*t24*t32*t6 + t22*(-t2*t33 - t33*t6) + t38*(t2*t34 + t34*t6);
+    HI[1] = HI[3] = I[1]*I[2]*c[2]*c[3]*t10*t14*t18*t4 - I[1]*t17*t27*t3*t39 - 3*t38*t40;
+    HI[2] = HI[6] = t15*t20*t6 - t17*t41*t7 + t21 + t35*t43;
+    HI[4] = I[2]*t14*t2*t41*t45 + t14*t2*t39*t44 - t23;
+    HI[5] = HI[7] = 3*I[1]*c[2]*c[3]*t10*t14*t36*t45*t6 - I[2]*t40*t43 - t20*t40;
+    HI[8] = t13*t30*t42 + t31*(6*(I[2]*I[2]*I[2])*t0*t14*t36*t44 - 6*I[2]*t0*t28);
     return psi;
 }
 
@@ -2385,14 +2893,31 @@ static inline void direct_energy_axial_apply(const double* restrict q, const dou
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void direct_energy_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_direct_energy_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     direct_energy_axial_invariants(q0, I0);
     direct_energy_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -2401,8 +2926,9 @@ static inline void direct_energy_axial_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_axial_psi_inv(I1, p, c, S), psi0 = direct_energy_axial_psi_inv(I0, p, c, S);
-    (void)direct_energy_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = direct_energy_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = direct_energy_axial_psi_inv(I0, p, c, S, HI);
+    (void)direct_energy_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2417,6 +2943,27 @@ static inline void direct_energy_axial_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        direct_energy_axial_apply(qm, unit, Am + j * NQT);
+        direct_energy_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    direct_energy_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI/2 K^2, K = d theta / dx; quantities [[0, 1], [1, 1]]; 4 q, 1 p */
@@ -2505,7 +3052,7 @@ static inline double direct_energy_bending_hess(const double* restrict q, const 
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/18/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/38/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void direct_energy_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2513,17 +3060,31 @@ static inline void direct_energy_bending_invariants(const double* restrict q, do
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double direct_energy_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
-    const double t1 = I[2]*t0/c[0] - p[0];
-    const double t2 = (c[1]*c[1]*c[1])*c[2]*c[3];
-    const double t3 = (1.0/12.0)*t1*t2;
-    const double psi = (1.0/24.0)*c[0]*(t1*t1)*t2;
-    gI[0] = -I[2]*t3/(I[0]*I[0]);
+    const double t1 = (1.0/(c[0]));
+    const double t2 = I[2]*t0*t1 - p[0];
+    const double t3 = (c[1]*c[1]*c[1])*c[2]*c[3];
+    const double t4 = (1.0/(I[0]*I[0]));
+    const double t5 = (1.0/12.0)*t3;
+    const double t6 = t2*t5;
+    const double t7 = t4*t6;
+    const double t8 = t1*t5;
+    const double t9 = (1.0/(I[0]*I[0]*I[0]));
+    const double psi = (1.0/24.0)*c[0]*(t2*t2)*t3;
+    gI[0] = -I[2]*t7;
     gI[1] = 0;
-    gI[2] = t0*t3;
+    gI[2] = t0*t6;
+    HI[0] = (1.0/6.0)*I[2]*t2*t3*t9 + (I[2]*I[2])*t8/(I[0]*I[0]*I[0]*I[0]);
+    HI[1] = HI[3] = 0;
+    HI[2] = HI[6] = -I[2]*t1*t5*t9 - t7;
+    HI[4] = 0;
+    HI[5] = HI[7] = 0;
+    HI[8] = t4*t8;
     return psi;
 }
 
@@ -2538,14 +3099,31 @@ static inline void direct_energy_bending_apply(const double* restrict q, const d
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void direct_energy_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_direct_energy_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     direct_energy_bending_invariants(q0, I0);
     direct_energy_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -2554,8 +3132,9 @@ static inline void direct_energy_bending_dg(const double* restrict q0, const dou
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_bending_psi_inv(I1, p, c, S), psi0 = direct_energy_bending_psi_inv(I0, p, c, S);
-    (void)direct_energy_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = direct_energy_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = direct_energy_bending_psi_inv(I0, p, c, S, HI);
+    (void)direct_energy_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2570,6 +3149,27 @@ static inline void direct_energy_bending_dg(const double* restrict q0, const dou
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        direct_energy_bending_apply(qm, unit, Am + j * NQT);
+        direct_energy_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    direct_energy_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term shear_direct: k_s G A/2 Gamma2^2 at the points; quantities [[1, 0], [0, 1]]; 4 q, 1 p */
@@ -2669,7 +3269,7 @@ static inline double direct_energy_shear_direct_hess(const double* restrict q, c
 }
 
 /* energy-momentum discrete gradient of term shear_direct (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/52/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/158/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void direct_energy_shear_direct_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -2677,27 +3277,64 @@ static inline void direct_energy_shear_direct_invariants(const double* restrict 
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double direct_energy_shear_direct_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
-    const double t0 = (1.0/(c[0]));
-    const double t1 = (I[1]*I[1]);
-    const double t2 = (1.0/(I[0]));
-    const double t3 = (1.0/(c[1]*c[1]));
-    const double t4 = t2*t3;
+    const double t0 = (I[1]*I[1]);
+    const double t1 = (1.0/(I[0]));
+    const double t2 = (1.0/(c[1]*c[1]));
+    const double t3 = t1*t2;
+    const double t4 = t0*t3;
     const double t5 = (I[2]*I[2]);
-    const double t6 = t1*t4 + t4*t5;
-    const double t7 = t0/(c[1]*sqrt(t6));
-    const double t8 = I[1]*t7 - p[0];
-    const double t9 = c[2]*c[3]*c[5]/(2*c[4] + 2);
-    const double t10 = (1.0/2.0)*c[0]*c[1]*t9;
-    const double t11 = (1.0/2.0)*t3/(I[0]*I[0]);
-    const double t12 = (1.0/(t6*sqrt(t6)));
-    const double t13 = I[1]*t12*t8*t9;
-    const double psi = t10*(t8*t8);
-    gI[0] = t13*(t1*t11 + t11*t5);
-    gI[1] = t10*t8*(2*t7 - 2*t0*t1*t12*t2/(c[1]*c[1]*c[1]));
-    gI[2] = -I[2]*t13*t4;
+    const double t6 = t3*t5 + t4;
+    const double t7 = (1.0/(c[0]));
+    const double t8 = t7/c[1];
+    const double t9 = t8/sqrt(t6);
+    const double t10 = I[1]*t9 - p[0];
+    const double t11 = (1.0/((2*c[4] + 2)));
+    const double t12 = c[2]*c[3]*c[5]*t11;
+    const double t13 = (1.0/2.0)*t12;
+    const double t14 = c[0]*c[1];
+    const double t15 = t13*t14;
+    const double t16 = (1.0/(I[0]*I[0]));
+    const double t17 = t16*t2;
+    const double t18 = (1.0/2.0)*t17;
+    const double t19 = t0*t18 + t18*t5;
+    const double t20 = (1.0/(t6*sqrt(t6)));
+    const double t21 = t10*t12;
+    const double t22 = t20*t21;
+    const double t23 = t19*t22;
+    const double t24 = t0*t7;
+    const double t25 = (1.0/(c[1]*c[1]*c[1]));
+    const double t26 = t1*t20*t25;
+    const double t27 = t24*t26;
+    const double t28 = -2*t27 + 2*t9;
+    const double t29 = (1.0/2.0)*t14*t21;
+    const double t30 = I[1]*t22;
+    const double t31 = t3*t30;
+    const double t32 = t12/(t6*t6*t6);
+    const double t33 = t2/(I[0]*I[0]*I[0]);
+    const double t34 = (3.0/2.0)*t17;
+    const double t35 = I[1]*t19;
+    const double t36 = (1.0/(t6*t6*sqrt(t6)));
+    const double t37 = t21*t36;
+    const double t38 = t35*t37;
+    const double t39 = 3*t37;
+    const double t40 = -t27 + t9;
+    const double t41 = I[2]*t3;
+    const double t42 = pow(c[1], -5);
+    const double psi = (t10*t10)*t15;
+    gI[0] = I[1]*t23;
+    gI[1] = t28*t29;
+    gI[2] = -I[2]*t31;
+    HI[0] = t0*(t19*t19)*t32*t8 + t30*(-t0*t33 - t33*t5) + t38*(t0*t34 + t34*t5);
+    HI[1] = HI[3] = t0*t17*t22 + t12*t20*t35*t40 - t19*t39*t4 + t23;
+    HI[2] = HI[6] = I[1]*I[2]*c[2]*c[3]*c[5]*t10*t11*t16*t2*t20 - I[2]*t1*t19*t24*t25*t32 - 3*t38*t41;
+    HI[4] = t15*t28*t40 + t29*(6*(I[1]*I[1]*I[1])*t16*t36*t42*t7 - 6*I[1]*t26*t7);
+    HI[5] = HI[7] = -I[1]*t13*t20*t28*t41 + t29*(6*I[2]*t0*t16*t36*t42*t7 - 2*I[2]*t26*t7);
+    HI[8] = I[1]*t16*t39*t5/(c[1]*c[1]*c[1]*c[1]) + t16*t24*t32*t42*t5 - t31;
     return psi;
 }
 
@@ -2712,14 +3349,31 @@ static inline void direct_energy_shear_direct_apply(const double* restrict q, co
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void direct_energy_shear_direct_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_shear_direct_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_direct_energy_shear_direct };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     direct_energy_shear_direct_invariants(q0, I0);
     direct_energy_shear_direct_invariants(q1, I1);
     double dd = 0.0;
@@ -2728,8 +3382,9 @@ static inline void direct_energy_shear_direct_dg(const double* restrict q0, cons
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_shear_direct_psi_inv(I1, p, c, S), psi0 = direct_energy_shear_direct_psi_inv(I0, p, c, S);
-    (void)direct_energy_shear_direct_psi_inv(Im, p, c, gI);
+    const double psi1 = direct_energy_shear_direct_psi_inv(I1, p, c, S, HI);
+    const double psi0 = direct_energy_shear_direct_psi_inv(I0, p, c, S, HI);
+    (void)direct_energy_shear_direct_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2744,6 +3399,27 @@ static inline void direct_energy_shear_direct_dg(const double* restrict q0, cons
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_shear_direct_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        direct_energy_shear_direct_apply(qm, unit, Am + j * NQT);
+        direct_energy_shear_direct_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    direct_energy_shear_direct_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term transverse: EA/2 (|r_y| - 1)^2; quantities [[0, 1]]; 2 q, 1 p */
@@ -2808,21 +3484,28 @@ static inline double direct_energy_transverse_hess(const double* restrict q, con
 }
 
 /* energy-momentum discrete gradient of term transverse (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 3/26/3 (invariants / psi~ and dpsi~/dI / map) */
 static inline void direct_energy_transverse_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double direct_energy_transverse_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
-    const double t1 = (1.0/(p[0]));
-    const double t2 = -1 + t0*t1/c[1];
-    const double t3 = (1.0/2.0)*c[0]*c[2]*c[3];
-    const double psi = c[1]*(t2*t2)*t3;
-    gI[0] = t1*t2*t3/t0;
+    const double t1 = (1.0/(c[1]));
+    const double t2 = (1.0/(p[0]));
+    const double t3 = t0*t1*t2 - 1;
+    const double t4 = c[0]*c[2]*c[3];
+    const double t5 = (1.0/2.0)*t4;
+    const double t6 = t2*t3;
+    const double t7 = (1.0/4.0)*t4;
+    const double psi = c[1]*(t3*t3)*t5;
+    gI[0] = t5*t6/t0;
+    HI[0] = t1*t7/(I[0]*(p[0]*p[0])) - t6*t7/(I[0]*sqrt(I[0]));
     return psi;
 }
 
@@ -2835,14 +3518,23 @@ static inline void direct_energy_transverse_apply(const double* restrict q, cons
     g[1] = q[1]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void direct_energy_transverse_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_direct_energy_transverse };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     direct_energy_transverse_invariants(q0, I0);
     direct_energy_transverse_invariants(q1, I1);
     double dd = 0.0;
@@ -2851,8 +3543,9 @@ static inline void direct_energy_transverse_dg(const double* restrict q0, const 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_transverse_psi_inv(I1, p, c, S), psi0 = direct_energy_transverse_psi_inv(I0, p, c, S);
-    (void)direct_energy_transverse_psi_inv(Im, p, c, gI);
+    const double psi1 = direct_energy_transverse_psi_inv(I1, p, c, S, HI);
+    const double psi0 = direct_energy_transverse_psi_inv(I0, p, c, S, HI);
+    (void)direct_energy_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2867,6 +3560,27 @@ static inline void direct_energy_transverse_dg(const double* restrict q0, const 
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_transverse_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        direct_energy_transverse_apply(qm, unit, Am + j * NQT);
+        direct_energy_transverse_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    direct_energy_transverse_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam2d_svq_direct_energy_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2939,30 +3653,7 @@ void beam2d_svq_direct_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * direct_energy_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * direct_energy_axial_grad(q, p, c, g);
             else { w_el += w * direct_energy_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_direct_energy_bending, NQT = NQ_direct_energy_bending };
@@ -2974,30 +3665,7 @@ void beam2d_svq_direct_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * direct_energy_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * direct_energy_bending_grad(q, p, c, g);
             else { w_el += w * direct_energy_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear_direct; ++ip) {
             enum { NMT = NM_direct_energy_shear_direct, NQT = NQ_direct_energy_shear_direct };
@@ -3009,30 +3677,7 @@ void beam2d_svq_direct_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * direct_energy_shear_direct_hess(q, p, c, g, h);
             else if (Q) w_el += w * direct_energy_shear_direct_grad(q, p, c, g);
             else { w_el += w * direct_energy_shear_direct_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_direct_energy_transverse, NQT = NQ_direct_energy_transverse };
@@ -3044,54 +3689,17 @@ void beam2d_svq_direct_energy_eval(int n_el, const int* restrict dofs, const dou
             if (Kv) w_el += w * direct_energy_transverse_hess(q, p, c, g, h);
             else if (Q) w_el += w * direct_energy_transverse_grad(q, p, c, g);
             else { w_el += w * direct_energy_transverse_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam2d_svq_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam2d_svq_direct_energy_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
@@ -3102,92 +3710,73 @@ void beam2d_svq_direct_energy_dg(int n_el, const int* restrict dofs, const doubl
                                const double* restrict w_shear_direct, const double* restrict pp_shear_direct,
                                int np_transverse, const double* restrict tab_transverse,
                                const double* restrict w_transverse, const double* restrict pp_transverse,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam2d_svq_scales(c, s);
         beam2d_svq_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam2d_svq_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_direct_energy_axial, NQT = NQ_direct_energy_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_direct_energy_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            direct_energy_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            direct_energy_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_direct_energy_bending, NQT = NQ_direct_energy_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_direct_energy_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            direct_energy_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            direct_energy_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_shear_direct; ++ip) {
             enum { NMT = NM_direct_energy_shear_direct, NQT = NQ_direct_energy_shear_direct };
             const double* restrict T = tab_shear_direct + (long)ip * NMT * NV;
             const double* restrict p = pp_shear_direct + ((long)el * np_shear_direct + ip) * NP_direct_energy_shear_direct;
             const double w = w_shear_direct[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            direct_energy_shear_direct_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            direct_energy_shear_direct_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_transverse; ++ip) {
             enum { NMT = NM_direct_energy_transverse, NQT = NQ_direct_energy_transverse };
             const double* restrict T = tab_transverse + (long)ip * NMT * NV;
             const double* restrict p = pp_transverse + ((long)el * np_transverse + ip) * NP_direct_energy_transverse;
             const double w = w_transverse[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam2d_svq_interpolate(NMT, T, et0, q0);
             beam2d_svq_interpolate(NMT, T, et1, q1);
-            direct_energy_transverse_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            direct_energy_transverse_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam2d_svq_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam2d_svq_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam2d_svq_direct_energy_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
                               b->np[2], b->tab[2], b->w[2], b->pp[2],
                               b->np[3], b->tab[3], b->w[3], b->pp[3],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam2d_svq_direct_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

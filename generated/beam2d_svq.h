@@ -42,8 +42,9 @@ void beam2d_svq_linear_energy_dg(int n_el, const int* dofs, const double* e0, co
                                int np_shear, const double* tab_shear, const double* w_shear,
                                const double* pp_shear,
                                int np_transverse, const double* tab_transverse, const double* w_transverse,
-                               const double* pp_transverse, const int* rdofs, double* Q);
-void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_transverse, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_svq_linear_energy_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_svq_linear_energy_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -74,8 +75,9 @@ void beam2d_svq_linear_none_dg(int n_el, const int* dofs, const double* e0, cons
                                int np_bending, const double* tab_bending, const double* w_bending,
                                const double* pp_bending,
                                int np_shear, const double* tab_shear, const double* w_shear,
-                               const double* pp_shear, const int* rdofs, double* Q);
-void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_shear, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_svq_linear_none_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_svq_linear_none_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -110,8 +112,9 @@ void beam2d_svq_direct_energy_dg(int n_el, const int* dofs, const double* e0, co
                                int np_shear_direct, const double* tab_shear_direct, const double* w_shear_direct,
                                const double* pp_shear_direct,
                                int np_transverse, const double* tab_transverse, const double* w_transverse,
-                               const double* pp_transverse, const int* rdofs, double* Q);
-void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_transverse, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam2d_svq_direct_energy_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam2d_svq_direct_energy_bending_points(int n, const double* q, const double* qb, const double* xi,

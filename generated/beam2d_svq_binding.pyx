@@ -30,21 +30,21 @@ cdef extern from "beam2d_svq.h" nogil:
     void beam2d_svq_direct_energy_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_bending, const double* tab_bending, const double* pts_bending, double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* pts_shear_direct, double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* pts_transverse, double* pp_transverse)
     void beam2d_svq_direct_energy_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* w_shear_direct, const double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void beam2d_svq_linear_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_svq_linear_energy_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q)
-    void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_svq_linear_energy_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_svq_linear_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_svq_linear_energy_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_energy_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_energy_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_energy_transverse_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_none_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_svq_linear_none_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q)
-    void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_svq_linear_none_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear, const double* tab_shear, const double* w_shear, const double* pp_shear, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_svq_linear_none_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_svq_linear_none_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_none_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_linear_none_shear_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_direct_energy_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void beam2d_svq_direct_energy_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* w_shear_direct, const double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q)
-    void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void beam2d_svq_direct_energy_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, int np_shear_direct, const double* tab_shear_direct, const double* w_shear_direct, const double* pp_shear_direct, int np_transverse, const double* tab_transverse, const double* w_transverse, const double* pp_transverse, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void beam2d_svq_direct_energy_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void beam2d_svq_direct_energy_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_direct_energy_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void beam2d_svq_direct_energy_shear_direct_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
@@ -236,9 +236,10 @@ def dg_linear_energy(const int[:, ::1] dofs, const double[::1] e0, const double[
         const double[:, :, ::1] pp_shear,
         const double[:, :, ::1] tab_transverse, const double[::1] w_transverse,
         const double[:, :, ::1] pp_transverse,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
@@ -246,16 +247,20 @@ def dg_linear_energy(const int[:, ::1] dofs, const double[::1] e0, const double[
     _check_term("bending", 2, 1, n_el, tab_bending, w_bending, pp_bending)
     _check_term("shear", 4, 3, n_el, tab_shear, w_shear, pp_shear)
     _check_term("transverse", 1, 1, n_el, tab_transverse, w_transverse, pp_transverse)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_svq_linear_energy_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_linear_energy_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -382,24 +387,29 @@ def dg_linear_none(const int[:, ::1] dofs, const double[::1] e0, const double[::
         const double[:, :, ::1] pp_bending,
         const double[:, :, ::1] tab_shear, const double[::1] w_shear,
         const double[:, :, ::1] pp_shear,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("axial", 2, 1, n_el, tab_axial, w_axial, pp_axial)
     _check_term("bending", 2, 1, n_el, tab_bending, w_bending, pp_bending)
     _check_term("shear", 4, 3, n_el, tab_shear, w_shear, pp_shear)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_svq_linear_none_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
             tab_shear.shape[0], &tab_shear[0, 0, 0], &w_shear[0], &pp_shear[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_linear_none_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -525,9 +535,10 @@ def dg_direct_energy(const int[:, ::1] dofs, const double[::1] e0, const double[
         const double[:, :, ::1] pp_shear_direct,
         const double[:, :, ::1] tab_transverse, const double[::1] w_transverse,
         const double[:, :, ::1] pp_transverse,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
@@ -535,16 +546,20 @@ def dg_direct_energy(const int[:, ::1] dofs, const double[::1] e0, const double[
     _check_term("bending", 2, 1, n_el, tab_bending, w_bending, pp_bending)
     _check_term("shear_direct", 2, 1, n_el, tab_shear_direct, w_shear_direct, pp_shear_direct)
     _check_term("transverse", 1, 1, n_el, tab_transverse, w_transverse, pp_transverse)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         beam2d_svq_direct_energy_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
             tab_shear_direct.shape[0], &tab_shear_direct[0, 0, 0], &w_shear_direct[0], &pp_shear_direct[0, 0, 0],
             tab_transverse.shape[0], &tab_transverse[0, 0, 0], &w_transverse[0], &pp_transverse[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_direct_energy_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,

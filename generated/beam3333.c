@@ -180,6 +180,56 @@ static inline void beam3333_interpolate(int nm, const double* restrict T, const 
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void beam3333_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void beam3333_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor svk: {'law': 'svk'} */
 
 /* term continuum: Psi(E) det J0; quantities [[1, 0, 0], [0, 1, 0], [0, 0, 1]]; 9 q, 10 p */
@@ -579,7 +629,7 @@ static inline double svk_continuum_hess(const double* restrict q, const double* 
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   6 invariants I (quadratic in q); ops 30/659/48 (invariants / psi~ and dpsi~/dI / map) */
+   6 invariants I (quadratic in q); ops 30/2768/48 (invariants / psi~ and dpsi~/dI / map) */
 static inline void svk_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -590,8 +640,10 @@ static inline void svk_continuum_invariants(const double* restrict q, double* re
     I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double svk_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(c[1]));
     const double t1 = (1.0/(I[0]));
@@ -602,153 +654,564 @@ static inline double svk_continuum_psi_inv(const double* restrict I, const doubl
     const double t6 = (1.0/(c[2]));
     const double t7 = p[6]*t6;
     const double t8 = (1.0/(t4));
-    const double t9 = I[3]*t1;
-    const double t10 = I[1]*t9;
-    const double t11 = I[4] - t10;
-    const double t12 = t11*t8;
-    const double t13 = p[3]*t5 + t12*t7;
-    const double t14 = sqrt(I[0]);
-    const double t15 = (1.0/(c[0]));
-    const double t16 = t14*t15;
-    const double t17 = (1.0/(t14));
-    const double t18 = I[1]*t0;
-    const double t19 = t17*t18;
-    const double t20 = I[3]*t17;
-    const double t21 = p[0]*t16 + p[3]*t19 + t20*t7;
-    const double t22 = (1.0/(c[2]*c[2]));
-    const double t23 = (p[6]*p[6])*t22;
-    const double t24 = (I[3]*I[3]);
-    const double t25 = (t11*t11);
-    const double t26 = (1.0/(t3));
-    const double t27 = (1.0/2.0)*I[5] - 1.0/2.0*t1*t24 - 1.0/2.0*t25*t26;
-    const double t28 = (1.0/2.0)*(t13*t13) + (1.0/2.0)*(t21*t21) + t23*t27;
-    const double t29 = p[7]*t6;
-    const double t30 = p[4]*t5 + t12*t29;
-    const double t31 = p[1]*t16 + p[4]*t19 + t20*t29;
-    const double t32 = (p[7]*p[7])*t22;
-    const double t33 = t27*t32 + (1.0/2.0)*(t30*t30) + (1.0/2.0)*(t31*t31);
-    const double t34 = p[8]*t6;
-    const double t35 = p[5]*t5 + t12*t34;
-    const double t36 = p[2]*t16 + p[5]*t19 + t20*t34;
-    const double t37 = (p[8]*p[8])*t22;
-    const double t38 = t27*t37 + (1.0/2.0)*(t35*t35) + (1.0/2.0)*(t36*t36);
-    const double t39 = t28 + t33 + t38 - 3.0/2.0;
-    const double t40 = 2*c[4];
-    const double t41 = (1.0/2.0)*c[3]*c[4]/((1 - t40)*(c[4] + 1));
-    const double t42 = t28 - 1.0/2.0;
-    const double t43 = t33 - 1.0/2.0;
-    const double t44 = t38 - 1.0/2.0;
-    const double t45 = p[6]*t22;
-    const double t46 = t27*t45;
-    const double t47 = (1.0/2.0)*t21;
-    const double t48 = (1.0/2.0)*t13;
-    const double t49 = p[7]*t46 + t30*t48 + t31*t47;
-    const double t50 = p[8]*t46 + t35*t48 + t36*t47;
-    const double t51 = p[7]*p[8]*t22;
-    const double t52 = t27*t51 + (1.0/2.0)*t30*t35 + (1.0/2.0)*t31*t36;
-    const double t53 = c[3]/(t40 + 2);
-    const double t54 = c[0]*c[1]*c[2]*p[9];
-    const double t55 = (1.0/(I[0]*sqrt(I[0])));
-    const double t56 = t18*t55;
-    const double t57 = p[3]*t56;
-    const double t58 = I[3]*t55;
-    const double t59 = t58*t7;
-    const double t60 = (1.0/(I[0]*I[0]));
-    const double t61 = t11*t26;
-    const double t62 = I[1]*I[3]*t60;
-    const double t63 = t25/(t3*t3);
-    const double t64 = t2*t60;
-    const double t65 = t24*t60 - 2*t61*t62 + t63*t64;
-    const double t66 = t0*t8;
-    const double t67 = p[3]*t66;
-    const double t68 = t7*t8;
-    const double t69 = 2*t68;
-    const double t70 = (1.0/(t3*sqrt(t3)));
-    const double t71 = t11*t70;
-    const double t72 = t7*t71;
-    const double t73 = t13*(t62*t69 + t64*t67 - t64*t72) + t21*(p[0]*t15*t17 - t57 - t59) + t23*t65;
-    const double t74 = p[4]*t56;
-    const double t75 = t29*t58;
-    const double t76 = p[4]*t66;
-    const double t77 = t29*t8;
-    const double t78 = 2*t77;
-    const double t79 = t29*t71;
-    const double t80 = t30*(t62*t78 + t64*t76 - t64*t79) + t31*(p[1]*t15*t17 - t74 - t75) + t32*t65;
-    const double t81 = p[5]*t56;
-    const double t82 = t34*t58;
-    const double t83 = p[5]*t66;
-    const double t84 = t34*t8;
-    const double t85 = 2*t84;
-    const double t86 = t34*t71;
-    const double t87 = t35*(t62*t85 + t64*t83 - t64*t86) + t36*(p[2]*t15*t17 - t81 - t82) + t37*t65;
-    const double t88 = t39*t41;
-    const double t89 = (1.0/2.0)*p[0]*t15*t17 - 1.0/2.0*t57 - 1.0/2.0*t59;
-    const double t90 = (1.0/2.0)*p[1]*t15*t17 - 1.0/2.0*t74 - 1.0/2.0*t75;
-    const double t91 = t45*t65;
-    const double t92 = (1.0/2.0)*t79;
-    const double t93 = t62*t77 + (1.0/2.0)*t64*t76 - t64*t92;
-    const double t94 = (1.0/2.0)*t72;
-    const double t95 = t62*t68 + (1.0/2.0)*t64*t67 - t64*t94;
-    const double t96 = 2*t49;
-    const double t97 = (1.0/2.0)*p[2]*t15*t17 - 1.0/2.0*t81 - 1.0/2.0*t82;
-    const double t98 = (1.0/2.0)*t86;
-    const double t99 = t62*t84 + (1.0/2.0)*t64*t83 - t64*t98;
-    const double t100 = 2*t50;
-    const double t101 = 2*t52;
-    const double t102 = t0*t17;
-    const double t103 = p[3]*t102;
-    const double t104 = 2*t21;
-    const double t105 = I[1]*t1;
-    const double t106 = 2*t105;
-    const double t107 = 2*I[3]*t1*t11*t26 - t106*t63;
-    const double t108 = 2*t9;
-    const double t109 = t103*t104 + t107*t23 + t13*(2*I[1]*p[6]*t1*t11*t6*t70 - t106*t67 - t108*t68);
-    const double t110 = p[4]*t102;
-    const double t111 = 2*t31;
-    const double t112 = t107*t32 + t110*t111 + t30*(2*I[1]*p[7]*t1*t11*t6*t70 - t106*t76 - t108*t77);
-    const double t113 = p[5]*t102;
-    const double t114 = 2*t36;
-    const double t115 = t107*t37 + t113*t114 + t35*(2*I[1]*p[8]*t1*t11*t6*t70 - t106*t83 - t108*t84);
-    const double t116 = t102*t21;
-    const double t117 = t107*t45;
-    const double t118 = I[1]*p[7]*t1*t11*t6*t70 - t105*t76 - t77*t9;
-    const double t119 = I[1]*p[6]*t1*t11*t6*t70 - t105*t67 - t68*t9;
-    const double t120 = I[1]*p[8]*t1*t11*t6*t70 - t105*t83 - t84*t9;
-    const double t121 = t13*(p[3]*t0*t8 - t72) + t23*t63;
-    const double t122 = t30*(p[4]*t0*t8 - t79) + t32*t63;
-    const double t123 = t35*(p[5]*t0*t8 - t86) + t37*t63;
-    const double t124 = t45*t63;
-    const double t125 = (1.0/2.0)*p[3]*t0*t8 - t94;
-    const double t126 = (1.0/2.0)*p[4]*t0*t8 - t92;
-    const double t127 = (1.0/2.0)*p[5]*t0*t8 - t98;
-    const double t128 = t17*t7;
-    const double t129 = t106*t61 - t108;
-    const double t130 = t104*t128 - t106*t13*t68 + t129*t23;
-    const double t131 = t17*t29;
-    const double t132 = -t106*t30*t77 + t111*t131 + t129*t32;
-    const double t133 = t17*t34;
-    const double t134 = -t106*t35*t84 + t114*t133 + t129*t37;
-    const double t135 = t17*t21;
-    const double t136 = t129*t45;
-    const double t137 = t30*t68;
-    const double t138 = t13*t8;
-    const double t139 = t138*t29;
-    const double t140 = t35*t68;
-    const double t141 = t138*t34;
-    const double t142 = t35*t77;
-    const double t143 = t30*t84;
-    const double t144 = t26*(2*I[4] - 2*t10);
-    const double t145 = t13*t69 - t144*t23;
-    const double t146 = -t144*t32 + t30*t78;
-    const double t147 = -t144*t37 + t35*t85;
-    const double t148 = t144*t45;
-    const double psi = t54*((t39*t39)*t41 + t53*((t42*t42) + (t43*t43) + (t44*t44) + 2*(t49*t49) + 2*(t50*t50) + 2*(t52*t52)));
-    gI[0] = t54*(t53*(t100*(p[8]*t91 + t13*t99 + t21*t97 + t35*t95 + t36*t89) + t101*(t30*t99 + t31*t97 + t35*t93 + t36*t90 + t51*t65) + t42*t73 + t43*t80 + t44*t87 + t96*(p[7]*t91 + t13*t93 + t21*t90 + t30*t95 + t31*t89)) + t88*(t73 + t80 + t87));
-    gI[1] = t54*(t53*(t100*(p[5]*t116 + p[8]*t117 + t103*t36 + t119*t35 + t120*t13) + t101*(t107*t51 + t110*t36 + t113*t31 + t118*t35 + t120*t30) + t109*t42 + t112*t43 + t115*t44 + t96*(p[4]*t116 + p[7]*t117 + t103*t31 + t118*t13 + t119*t30)) + t88*(t109 + t112 + t115));
-    gI[2] = t54*(t53*(t100*(p[8]*t124 + t125*t35 + t127*t13) + t101*(t126*t35 + t127*t30 + t51*t63) + t121*t42 + t122*t43 + t123*t44 + t96*(p[7]*t124 + t125*t30 + t126*t13)) + t88*(t121 + t122 + t123));
-    gI[3] = t54*(t53*(t100*(p[8]*t136 - t105*t140 - t105*t141 + t128*t36 + t135*t34) + t101*(-t105*t142 - t105*t143 + t129*t51 + t131*t36 + t133*t31) + t130*t42 + t132*t43 + t134*t44 + t96*(p[7]*t136 - t105*t137 - t105*t139 + t128*t31 + t135*t29)) + t88*(t130 + t132 + t134));
-    gI[4] = t54*(t53*(t100*(-p[8]*t148 + t140 + t141) + t101*(t142 + t143 - t144*t51) + t145*t42 + t146*t43 + t147*t44 + t96*(-p[7]*t148 + t137 + t139)) + t88*(t145 + t146 + t147));
-    gI[5] = t54*(t53*(p[7]*t45*t96 + p[8]*t100*t45 + t101*t51 + t23*t42 + t32*t43 + t37*t44) + t88*(t23 + t32 + t37));
+    const double t9 = I[1]*I[3];
+    const double t10 = I[4] - t1*t9;
+    const double t11 = t10*t8;
+    const double t12 = p[3]*t5 + t11*t7;
+    const double t13 = sqrt(I[0]);
+    const double t14 = (1.0/(c[0]));
+    const double t15 = t13*t14;
+    const double t16 = (1.0/(t13));
+    const double t17 = I[1]*t0;
+    const double t18 = t16*t17;
+    const double t19 = I[3]*t16;
+    const double t20 = p[0]*t15 + p[3]*t18 + t19*t7;
+    const double t21 = (I[3]*I[3]);
+    const double t22 = (t10*t10);
+    const double t23 = (1.0/(t3));
+    const double t24 = I[5] - t1*t21 - t22*t23;
+    const double t25 = (1.0/(c[2]*c[2]));
+    const double t26 = (p[6]*p[6]);
+    const double t27 = t25*t26;
+    const double t28 = (1.0/2.0)*t27;
+    const double t29 = (1.0/2.0)*(t12*t12) + (1.0/2.0)*(t20*t20) + t24*t28;
+    const double t30 = p[7]*t6;
+    const double t31 = p[4]*t5 + t11*t30;
+    const double t32 = p[1]*t15 + p[4]*t18 + t19*t30;
+    const double t33 = (p[7]*p[7]);
+    const double t34 = t25*t33;
+    const double t35 = (1.0/2.0)*t34;
+    const double t36 = t24*t35 + (1.0/2.0)*(t31*t31) + (1.0/2.0)*(t32*t32);
+    const double t37 = p[8]*t6;
+    const double t38 = p[5]*t5 + t11*t37;
+    const double t39 = p[2]*t15 + p[5]*t18 + t19*t37;
+    const double t40 = (p[8]*p[8]);
+    const double t41 = t25*t40;
+    const double t42 = (1.0/2.0)*t41;
+    const double t43 = t24*t42 + (1.0/2.0)*(t38*t38) + (1.0/2.0)*(t39*t39);
+    const double t44 = t29 + t36 + t43 - 3.0/2.0;
+    const double t45 = 2*c[4];
+    const double t46 = (1.0/2.0)*c[3]*c[4]/((1 - t45)*(c[4] + 1));
+    const double t47 = t29 - 1.0/2.0;
+    const double t48 = t36 - 1.0/2.0;
+    const double t49 = t43 - 1.0/2.0;
+    const double t50 = p[6]*t25;
+    const double t51 = p[7]*t50;
+    const double t52 = (1.0/2.0)*t24;
+    const double t53 = (1.0/2.0)*t20;
+    const double t54 = (1.0/2.0)*t12;
+    const double t55 = t31*t54 + t32*t53 + t51*t52;
+    const double t56 = p[8]*t50;
+    const double t57 = t38*t54 + t39*t53 + t52*t56;
+    const double t58 = p[7]*p[8]*t25;
+    const double t59 = (1.0/2.0)*t32;
+    const double t60 = (1.0/2.0)*t31;
+    const double t61 = t38*t60 + t39*t59 + t52*t58;
+    const double t62 = c[3]/(t45 + 2);
+    const double t63 = c[0]*c[1]*c[2]*p[9];
+    const double t64 = (1.0/(I[0]*sqrt(I[0])));
+    const double t65 = t17*t64;
+    const double t66 = p[3]*t65;
+    const double t67 = I[3]*t64;
+    const double t68 = t67*t7;
+    const double t69 = p[0]*t14*t16 - t66 - t68;
+    const double t70 = t20*t69;
+    const double t71 = (1.0/(I[0]*I[0]));
+    const double t72 = t21*t71;
+    const double t73 = t10*t23;
+    const double t74 = 2*t71;
+    const double t75 = t74*t9;
+    const double t76 = (1.0/(t3*t3));
+    const double t77 = t22*t76;
+    const double t78 = t2*t71;
+    const double t79 = t72 - t73*t75 + t77*t78;
+    const double t80 = t27*t79;
+    const double t81 = t0*t8;
+    const double t82 = p[3]*t81;
+    const double t83 = t7*t8;
+    const double t84 = (1.0/(t3*sqrt(t3)));
+    const double t85 = t10*t84;
+    const double t86 = t7*t85;
+    const double t87 = t75*t83 + t78*t82 - t78*t86;
+    const double t88 = t12*t87;
+    const double t89 = t70 + t80 + t88;
+    const double t90 = p[4]*t65;
+    const double t91 = t30*t67;
+    const double t92 = p[1]*t14*t16 - t90 - t91;
+    const double t93 = t32*t92;
+    const double t94 = t34*t79;
+    const double t95 = p[4]*t81;
+    const double t96 = t30*t8;
+    const double t97 = t30*t85;
+    const double t98 = t75*t96 + t78*t95 - t78*t97;
+    const double t99 = t31*t98;
+    const double t100 = t93 + t94 + t99;
+    const double t101 = p[5]*t65;
+    const double t102 = t37*t67;
+    const double t103 = p[2]*t14*t16 - t101 - t102;
+    const double t104 = t103*t39;
+    const double t105 = t41*t79;
+    const double t106 = p[5]*t81;
+    const double t107 = t37*t8;
+    const double t108 = t37*t85;
+    const double t109 = t106*t78 + t107*t75 - t108*t78;
+    const double t110 = t109*t38;
+    const double t111 = t104 + t105 + t110;
+    const double t112 = t100 + t111 + t89;
+    const double t113 = t44*t46;
+    const double t114 = (1.0/2.0)*p[0]*t14*t16 - 1.0/2.0*t66 - 1.0/2.0*t68;
+    const double t115 = t114*t32;
+    const double t116 = (1.0/2.0)*p[1]*t14*t16 - 1.0/2.0*t90 - 1.0/2.0*t91;
+    const double t117 = t116*t20;
+    const double t118 = t50*t79;
+    const double t119 = p[7]*t118;
+    const double t120 = t71*t9;
+    const double t121 = (1.0/2.0)*t97;
+    const double t122 = t120*t96 - t121*t78 + (1.0/2.0)*t78*t95;
+    const double t123 = t12*t122;
+    const double t124 = (1.0/2.0)*t86;
+    const double t125 = t120*t83 - t124*t78 + (1.0/2.0)*t78*t82;
+    const double t126 = t125*t31;
+    const double t127 = t115 + t117 + t119 + t123 + t126;
+    const double t128 = 2*t55;
+    const double t129 = t114*t39;
+    const double t130 = (1.0/2.0)*p[2]*t14*t16 - 1.0/2.0*t101 - 1.0/2.0*t102;
+    const double t131 = t130*t20;
+    const double t132 = p[8]*t118;
+    const double t133 = (1.0/2.0)*t108;
+    const double t134 = (1.0/2.0)*t106*t78 + t107*t120 - t133*t78;
+    const double t135 = t12*t134;
+    const double t136 = t125*t38;
+    const double t137 = t129 + t131 + t132 + t135 + t136;
+    const double t138 = 2*t57;
+    const double t139 = t116*t39;
+    const double t140 = t130*t32;
+    const double t141 = t58*t79;
+    const double t142 = t134*t31;
+    const double t143 = t122*t38;
+    const double t144 = t139 + t140 + t141 + t142 + t143;
+    const double t145 = 2*t61;
+    const double t146 = t0*t16;
+    const double t147 = p[3]*t146;
+    const double t148 = t147*t20;
+    const double t149 = 2*t1;
+    const double t150 = t149*t77;
+    const double t151 = -I[1]*t150 + 2*I[3]*t1*t10*t23;
+    const double t152 = t151*t27;
+    const double t153 = t149*t82;
+    const double t154 = I[3]*t149;
+    const double t155 = 2*I[1]*p[6]*t1*t10*t6*t84 - I[1]*t153 - t154*t83;
+    const double t156 = t12*t155;
+    const double t157 = 2*t148 + t152 + t156;
+    const double t158 = p[4]*t146;
+    const double t159 = t158*t32;
+    const double t160 = t151*t34;
+    const double t161 = t149*t95;
+    const double t162 = 2*I[1]*p[7]*t1*t10*t6*t84 - I[1]*t161 - t154*t96;
+    const double t163 = t162*t31;
+    const double t164 = 2*t159 + t160 + t163;
+    const double t165 = p[5]*t146;
+    const double t166 = t165*t39;
+    const double t167 = t151*t41;
+    const double t168 = t106*t149;
+    const double t169 = 2*I[1]*p[8]*t1*t10*t6*t84 - I[1]*t168 - t107*t154;
+    const double t170 = t169*t38;
+    const double t171 = 2*t166 + t167 + t170;
+    const double t172 = t157 + t164 + t171;
+    const double t173 = t146*t20;
+    const double t174 = t151*t50;
+    const double t175 = p[7]*t174;
+    const double t176 = t1*t95;
+    const double t177 = t1*t96;
+    const double t178 = I[1]*p[7]*t1*t10*t6*t84 - I[1]*t176 - I[3]*t177;
+    const double t179 = t12*t178;
+    const double t180 = t1*t82;
+    const double t181 = t1*t83;
+    const double t182 = I[1]*p[6]*t1*t10*t6*t84 - I[1]*t180 - I[3]*t181;
+    const double t183 = t182*t31;
+    const double t184 = p[4]*t173 + t147*t32 + t175 + t179 + t183;
+    const double t185 = t147*t39;
+    const double t186 = p[8]*t174;
+    const double t187 = t1*t106;
+    const double t188 = t1*t107;
+    const double t189 = I[1]*p[8]*t1*t10*t6*t84 - I[1]*t187 - I[3]*t188;
+    const double t190 = t12*t189;
+    const double t191 = t182*t38;
+    const double t192 = p[5]*t173 + t185 + t186 + t190 + t191;
+    const double t193 = t158*t39;
+    const double t194 = t151*t58;
+    const double t195 = t189*t31;
+    const double t196 = t178*t38;
+    const double t197 = t165*t32 + t193 + t194 + t195 + t196;
+    const double t198 = p[3]*t0*t8 - t86;
+    const double t199 = t12*t198;
+    const double t200 = t199 + t27*t77;
+    const double t201 = p[4]*t0*t8 - t97;
+    const double t202 = t201*t31;
+    const double t203 = t202 + t34*t77;
+    const double t204 = p[5]*t0*t8 - t108;
+    const double t205 = t204*t38;
+    const double t206 = t205 + t41*t77;
+    const double t207 = t200 + t203 + t206;
+    const double t208 = t51*t77;
+    const double t209 = (1.0/2.0)*p[3]*t0*t8 - t124;
+    const double t210 = t209*t31;
+    const double t211 = (1.0/2.0)*p[4]*t0*t8 - t121;
+    const double t212 = t12*t211;
+    const double t213 = t208 + t210 + t212;
+    const double t214 = t56*t77;
+    const double t215 = t209*t38;
+    const double t216 = (1.0/2.0)*p[5]*t0*t8 - t133;
+    const double t217 = t12*t216;
+    const double t218 = t214 + t215 + t217;
+    const double t219 = t58*t77;
+    const double t220 = t211*t38;
+    const double t221 = t216*t31;
+    const double t222 = t219 + t220 + t221;
+    const double t223 = t16*t7;
+    const double t224 = t20*t223;
+    const double t225 = t149*t73;
+    const double t226 = I[1]*t225 - t154;
+    const double t227 = t226*t27;
+    const double t228 = t12*t83;
+    const double t229 = I[1]*t149;
+    const double t230 = 2*t224 + t227 - t228*t229;
+    const double t231 = t16*t30;
+    const double t232 = t231*t32;
+    const double t233 = t226*t34;
+    const double t234 = t31*t96;
+    const double t235 = -t229*t234 + 2*t232 + t233;
+    const double t236 = t16*t37;
+    const double t237 = t236*t39;
+    const double t238 = t226*t41;
+    const double t239 = t107*t38;
+    const double t240 = -t229*t239 + 2*t237 + t238;
+    const double t241 = t230 + t235 + t240;
+    const double t242 = t16*t20;
+    const double t243 = t226*t50;
+    const double t244 = p[7]*t243;
+    const double t245 = t31*t83;
+    const double t246 = I[1]*t1;
+    const double t247 = t12*t8;
+    const double t248 = t247*t30;
+    const double t249 = t223*t32 + t242*t30 + t244 - t245*t246 - t246*t248;
+    const double t250 = t223*t39;
+    const double t251 = p[8]*t243;
+    const double t252 = t38*t83;
+    const double t253 = t247*t37;
+    const double t254 = t242*t37 - t246*t252 - t246*t253 + t250 + t251;
+    const double t255 = t231*t39;
+    const double t256 = t226*t58;
+    const double t257 = t38*t96;
+    const double t258 = t107*t31;
+    const double t259 = t236*t32 - t246*t257 - t246*t258 + t255 + t256;
+    const double t260 = 2*I[4] - t149*t9;
+    const double t261 = t23*t260;
+    const double t262 = 2*t228 - t261*t27;
+    const double t263 = 2*t234 - t261*t34;
+    const double t264 = 2*t239 - t261*t41;
+    const double t265 = t262 + t263 + t264;
+    const double t266 = t261*t51;
+    const double t267 = t245 + t248 - t266;
+    const double t268 = t261*t56;
+    const double t269 = t252 + t253 - t268;
+    const double t270 = t261*t58;
+    const double t271 = t257 + t258 - t270;
+    const double t272 = t27 + t34 + t41;
+    const double t273 = (1.0/2.0)*t70 + (1.0/2.0)*t80 + (1.0/2.0)*t88;
+    const double t274 = (1.0/2.0)*t93 + (1.0/2.0)*t94 + (1.0/2.0)*t99;
+    const double t275 = (1.0/2.0)*t104 + (1.0/2.0)*t105 + (1.0/2.0)*t110;
+    const double t276 = t112*t46;
+    const double t277 = t14*t64;
+    const double t278 = (1.0/2.0)*t277;
+    const double t279 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t280 = (3.0/2.0)*t279;
+    const double t281 = p[3]*t17;
+    const double t282 = I[3]*t280;
+    const double t283 = (1.0/(I[0]*I[0]*I[0]));
+    const double t284 = 2*t21;
+    const double t285 = t283*t284;
+    const double t286 = (1.0/(I[0]*I[0]*I[0]*I[0]));
+    const double t287 = t2*t23;
+    const double t288 = (I[1]*I[1]*I[1]);
+    const double t289 = (I[1]*I[1]*I[1]*I[1]);
+    const double t290 = t286*t289;
+    const double t291 = t22/(t3*t3*t3);
+    const double t292 = 2*t291;
+    const double t293 = t2*t283;
+    const double t294 = 2*t293;
+    const double t295 = 4*I[1]*I[3]*t10*t23*t283 + 4*I[3]*t10*t286*t288*t76 - t284*t286*t287 - t285 - t290*t292 - t294*t77;
+    const double t296 = t283*t9;
+    const double t297 = 4*t296;
+    const double t298 = t0*t84;
+    const double t299 = (1.0/2.0)*t298;
+    const double t300 = p[3]*t299;
+    const double t301 = t7*t84;
+    const double t302 = I[3]*t286*t288;
+    const double t303 = t301*t302;
+    const double t304 = (1.0/(t3*t3*sqrt(t3)));
+    const double t305 = t114*t69 + t12*(2*p[6]*t10*t2*t283*t6*t84 + (3.0/2.0)*p[6]*t10*t286*t289*t304*t6 - t290*t300 - t294*t82 - t297*t83 - 2*t303) + t125*t87 + t20*(-p[0]*t278 + t280*t281 + t282*t7) + t27*t295;
+    const double t306 = t17*t280;
+    const double t307 = p[4]*t299;
+    const double t308 = t30*t84;
+    const double t309 = t302*t308;
+    const double t310 = t116*t92 + t122*t98 + t295*t34 + t31*(2*p[7]*t10*t2*t283*t6*t84 + (3.0/2.0)*p[7]*t10*t286*t289*t304*t6 - t290*t307 - t294*t95 - t297*t96 - 2*t309) + t32*(-p[1]*t278 + p[4]*t306 + t282*t30);
+    const double t311 = p[5]*t299;
+    const double t312 = t37*t84;
+    const double t313 = t302*t312;
+    const double t314 = t103*t130 + t109*t134 + t295*t41 + t38*(2*p[8]*t10*t2*t283*t6*t84 + (3.0/2.0)*p[8]*t10*t286*t289*t304*t6 - t106*t294 - t107*t297 - t290*t311 - 2*t313) + t39*(-p[2]*t278 + p[5]*t306 + t282*t37);
+    const double t315 = 2*t127;
+    const double t316 = 2*t137;
+    const double t317 = 2*t144;
+    const double t318 = (1.0/4.0)*t277;
+    const double t319 = (3.0/4.0)*t279;
+    const double t320 = I[3]*t319;
+    const double t321 = -p[0]*t318 + t281*t319 + t320*t7;
+    const double t322 = p[4]*t17;
+    const double t323 = -p[1]*t318 + t30*t320 + t319*t322;
+    const double t324 = 2*t114;
+    const double t325 = t295*t50;
+    const double t326 = 2*t125;
+    const double t327 = 2*t296;
+    const double t328 = (1.0/4.0)*t298;
+    const double t329 = p[4]*t328;
+    const double t330 = p[7]*t10*t2*t283*t6*t84 + (3.0/4.0)*p[7]*t10*t286*t289*t304*t6 - t290*t329 - t293*t95 - t309 - t327*t96;
+    const double t331 = p[3]*t328;
+    const double t332 = p[6]*t10*t2*t283*t6*t84 + (3.0/4.0)*p[6]*t10*t286*t289*t304*t6 - t290*t331 - t293*t82 - t303 - t327*t83;
+    const double t333 = p[5]*t17;
+    const double t334 = -p[2]*t318 + t319*t333 + t320*t37;
+    const double t335 = p[5]*t328;
+    const double t336 = p[8]*t10*t2*t283*t6*t84 + (3.0/4.0)*p[8]*t10*t286*t289*t304*t6 - t106*t293 - t107*t327 - t290*t335 - t313;
+    const double t337 = t148 + (1.0/2.0)*t152 + (1.0/2.0)*t156;
+    const double t338 = t159 + (1.0/2.0)*t160 + (1.0/2.0)*t163;
+    const double t339 = t166 + (1.0/2.0)*t167 + (1.0/2.0)*t170;
+    const double t340 = t337 + t338 + t339;
+    const double t341 = t0*t64;
+    const double t342 = p[3]*t341;
+    const double t343 = I[3]*t74;
+    const double t344 = I[1]*t74;
+    const double t345 = t10*t76;
+    const double t346 = I[3]*t293;
+    const double t347 = t283*t288;
+    const double t348 = 4*t291;
+    const double t349 = I[1]*t23*t285 - t343*t73 + t344*t77 - 6*t345*t346 + t347*t348;
+    const double t350 = p[3]*t298;
+    const double t351 = 3*t346;
+    const double t352 = t10*t304;
+    const double t353 = t352*t7;
+    const double t354 = 3*t347;
+    const double t355 = t12*(t301*t351 + t343*t83 + t344*t82 - t344*t86 + t347*t350 - t353*t354) + t147*t69 + t182*t87 - t20*t342 + t27*t349;
+    const double t356 = p[4]*t341;
+    const double t357 = t298*t347;
+    const double t358 = t352*t354;
+    const double t359 = t158*t92 + t178*t98 + t31*(p[4]*t357 - t30*t358 + t308*t351 + t343*t96 + t344*t95 - t344*t97) - t32*t356 + t34*t349;
+    const double t360 = p[5]*t341;
+    const double t361 = t103*t165 + t109*t189 + t349*t41 - t360*t39 + t38*(p[5]*t357 + t106*t344 + t107*t343 - t108*t344 + t312*t351 - t358*t37);
+    const double t362 = t147*t59 + t158*t53 + (1.0/2.0)*t175 + (1.0/2.0)*t179 + (1.0/2.0)*t183;
+    const double t363 = t165*t53 + (1.0/2.0)*t185 + (1.0/2.0)*t186 + (1.0/2.0)*t190 + (1.0/2.0)*t191;
+    const double t364 = t165*t59 + (1.0/2.0)*t193 + (1.0/2.0)*t194 + (1.0/2.0)*t195 + (1.0/2.0)*t196;
+    const double t365 = t349*t50;
+    const double t366 = I[1]*t71;
+    const double t367 = I[3]*t71;
+    const double t368 = (3.0/2.0)*t346;
+    const double t369 = (3.0/2.0)*t352;
+    const double t370 = t30*t369;
+    const double t371 = t307*t347 + t308*t368 - t347*t370 + t366*t95 - t366*t97 + t367*t96;
+    const double t372 = t369*t7;
+    const double t373 = t300*t347 + t301*t368 - t347*t372 + t366*t82 - t366*t86 + t367*t83;
+    const double t374 = (1.0/2.0)*t39;
+    const double t375 = t369*t37;
+    const double t376 = t106*t366 + t107*t367 - t108*t366 + t311*t347 + t312*t368 - t347*t375;
+    const double t377 = (1.0/2.0)*t199 + t28*t77;
+    const double t378 = (1.0/2.0)*t202 + t35*t77;
+    const double t379 = (1.0/2.0)*t205 + t42*t77;
+    const double t380 = t377 + t378 + t379;
+    const double t381 = t2*t74;
+    const double t382 = 2*I[1]*I[3]*t10*t71*t76 - t291*t381;
+    const double t383 = t120*t301;
+    const double t384 = t12*((3.0/2.0)*p[6]*t10*t2*t304*t6*t71 - t300*t78 - t383) + t209*t87 + t27*t382;
+    const double t385 = t120*t308;
+    const double t386 = t211*t98 + t31*((3.0/2.0)*p[7]*t10*t2*t304*t6*t71 - t307*t78 - t385) + t34*t382;
+    const double t387 = t120*t312;
+    const double t388 = t109*t216 + t38*((3.0/2.0)*p[8]*t10*t2*t304*t6*t71 - t311*t78 - t387) + t382*t41;
+    const double t389 = (1.0/2.0)*t208 + (1.0/2.0)*t210 + (1.0/2.0)*t212;
+    const double t390 = (1.0/2.0)*t214 + (1.0/2.0)*t215 + (1.0/2.0)*t217;
+    const double t391 = (1.0/2.0)*t219 + (1.0/2.0)*t220 + (1.0/2.0)*t221;
+    const double t392 = t382*t50;
+    const double t393 = (3.0/4.0)*p[7]*t10*t2*t304*t6*t71 - t329*t78 - 1.0/2.0*t385;
+    const double t394 = (3.0/4.0)*p[6]*t10*t2*t304*t6*t71 - t331*t78 - 1.0/2.0*t383;
+    const double t395 = (3.0/4.0)*p[8]*t10*t2*t304*t6*t71 - t335*t78 - 1.0/2.0*t387;
+    const double t396 = t224 + (1.0/2.0)*t227 - t228*t246;
+    const double t397 = t232 + (1.0/2.0)*t233 - t234*t246;
+    const double t398 = t237 + (1.0/2.0)*t238 - t239*t246;
+    const double t399 = t396 + t397 + t398;
+    const double t400 = t64*t7;
+    const double t401 = t301*t347;
+    const double t402 = 2*I[3]*t2*t23*t283 + 2*I[3]*t71 - t344*t73 - 2*t345*t347;
+    const double t403 = t83*t87;
+    const double t404 = t12*(t344*t83 + t401) - t20*t400 + t223*t69 - t246*t403 + t27*t402;
+    const double t405 = t30*t64;
+    const double t406 = t308*t347;
+    const double t407 = t96*t98;
+    const double t408 = t231*t92 - t246*t407 + t31*(t344*t96 + t406) - t32*t405 + t34*t402;
+    const double t409 = t37*t64;
+    const double t410 = t312*t347;
+    const double t411 = t107*t109;
+    const double t412 = t103*t236 - t246*t411 + t38*(t107*t344 + t410) - t39*t409 + t402*t41;
+    const double t413 = I[1]*t181;
+    const double t414 = I[1]*t177;
+    const double t415 = t223*t59 + t231*t53 + (1.0/2.0)*t244 - t413*t60 - t414*t54;
+    const double t416 = (1.0/2.0)*t252;
+    const double t417 = I[1]*t188;
+    const double t418 = t236*t53 - t246*t416 + (1.0/2.0)*t250 + (1.0/2.0)*t251 - t417*t54;
+    const double t419 = (1.0/2.0)*t257;
+    const double t420 = t236*t59 - t246*t419 + (1.0/2.0)*t255 + (1.0/2.0)*t256 - t417*t60;
+    const double t421 = t402*t50;
+    const double t422 = t366*t96 + (1.0/2.0)*t406;
+    const double t423 = t366*t83 + (1.0/2.0)*t401;
+    const double t424 = t122*t83;
+    const double t425 = t125*t96;
+    const double t426 = t107*t366 + (1.0/2.0)*t410;
+    const double t427 = t134*t83;
+    const double t428 = t107*t125;
+    const double t429 = t134*t96;
+    const double t430 = t107*t122;
+    const double t431 = -t23*t75;
+    const double t432 = t260*t76;
+    const double t433 = t431 + t432*t78;
+    const double t434 = t12*t301;
+    const double t435 = t27*t433 + t403 - t434*t78;
+    const double t436 = t308*t31;
+    const double t437 = t34*t433 + t407 - t436*t78;
+    const double t438 = t312*t38;
+    const double t439 = t41*t433 + t411 - t438*t78;
+    const double t440 = t228 - t261*t28;
+    const double t441 = t234 - t261*t35;
+    const double t442 = t239 - t261*t42;
+    const double t443 = t440 + t441 + t442;
+    const double t444 = t433*t50;
+    const double t445 = t301*t78;
+    const double t446 = t308*t78;
+    const double t447 = (1.0/2.0)*t38;
+    const double t448 = t312*t78;
+    const double t449 = -1.0/2.0*t266 + t54*t96 + t60*t83;
+    const double t450 = t107*t54 - 1.0/2.0*t268 + t416;
+    const double t451 = t107*t60 - 1.0/2.0*t270 + t419;
+    const double t452 = t28 + t35 + t42;
+    const double t453 = t172*t46;
+    const double t454 = t149/(c[1]*c[1]);
+    const double t455 = 8*I[1]*I[3]*t10*t71*t76 - t150 - 2*t23*t72 - 8*t291*t78;
+    const double t456 = (p[3]*p[3])*t454 + t12*(2*p[6]*t1*t10*t6*t84 + 6*p[6]*t10*t2*t304*t6*t71 - t153 - t350*t381 - 4*t383) + t155*t182 + t27*t455;
+    const double t457 = t298*t381;
+    const double t458 = (p[4]*p[4])*t454 + t162*t178 + t31*(-p[4]*t457 + 2*p[7]*t1*t10*t6*t84 + 6*p[7]*t10*t2*t304*t6*t71 - t161 - 4*t385) + t34*t455;
+    const double t459 = (p[5]*p[5])*t454 + t169*t189 + t38*(-p[5]*t457 + 2*p[8]*t1*t10*t6*t84 + 6*p[8]*t10*t2*t304*t6*t71 - t168 - 4*t387) + t41*t455;
+    const double t460 = 2*t184;
+    const double t461 = 2*t192;
+    const double t462 = 2*t197;
+    const double t463 = p[3]*t454;
+    const double t464 = 2*t182;
+    const double t465 = t298*t78;
+    const double t466 = -p[4]*t465 + p[7]*t1*t10*t6*t84 + 3*p[7]*t10*t2*t304*t6*t71 - t176 - t308*t75;
+    const double t467 = p[6]*t1*t10*t6*t84 + 3*p[6]*t10*t2*t304*t6*t71 - t180 - t301*t75 - t350*t78;
+    const double t468 = -p[5]*t465 + p[8]*t1*t10*t6*t84 + 3*p[8]*t10*t2*t304*t6*t71 - t187 - t312*t75;
+    const double t469 = -t154*t345 + t246*t348;
+    const double t470 = t1*t84;
+    const double t471 = t281*t470;
+    const double t472 = I[3]*t1;
+    const double t473 = t301*t472;
+    const double t474 = 3*t246;
+    const double t475 = t12*(-t353*t474 + t471 + t473) + t155*t209 + t27*t469;
+    const double t476 = t322*t470;
+    const double t477 = t308*t472;
+    const double t478 = t352*t474;
+    const double t479 = t162*t211 + t31*(-t30*t478 + t476 + t477) + t34*t469;
+    const double t480 = t333*t470;
+    const double t481 = t312*t472;
+    const double t482 = t169*t216 + t38*(-t37*t478 + t480 + t481) + t41*t469;
+    const double t483 = -t246*t370 + (1.0/2.0)*t476 + (1.0/2.0)*t477;
+    const double t484 = -t246*t372 + (1.0/2.0)*t471 + (1.0/2.0)*t473;
+    const double t485 = -t246*t375 + (1.0/2.0)*t480 + (1.0/2.0)*t481;
+    const double t486 = t0*t149;
+    const double t487 = t225 + 4*t345*t78 + t431;
+    const double t488 = p[3]*t486*t7 + t12*(-t149*t83 - t301*t381) - t155*t413 + t27*t487;
+    const double t489 = p[4]*t30*t486 - t162*t414 + t31*(-t149*t96 - t308*t381) + t34*t487;
+    const double t490 = p[5]*t37*t486 - t169*t417 + t38*(-t107*t149 - t312*t381) + t41*t487;
+    const double t491 = t0*t1;
+    const double t492 = p[3]*t491;
+    const double t493 = t491*t7;
+    const double t494 = -t181 - t445;
+    const double t495 = -t177 - t446;
+    const double t496 = -t188 - t448;
+    const double t497 = 2*I[3]*t1*t23 - t229*t432;
+    const double t498 = t155*t83 + t229*t434 + t27*t497;
+    const double t499 = t162*t96 + t229*t436 + t34*t497;
+    const double t500 = t107*t169 + t229*t438 + t41*t497;
+    const double t501 = t246*t301;
+    const double t502 = t12*t246;
+    const double t503 = t207*t46;
+    const double t504 = t12*(-t300 + t372) + t198*t209 - t27*t292;
+    const double t505 = t201*t211 - t292*t34 + t31*(-t307 + t370);
+    const double t506 = t204*t216 - t292*t41 + t38*(-t311 + t375);
+    const double t507 = 2*t213;
+    const double t508 = 2*t218;
+    const double t509 = 2*t222;
+    const double t510 = (3.0/4.0)*t352;
+    const double t511 = -t331 + t510*t7;
+    const double t512 = t30*t510 - t329;
+    const double t513 = 2*t209;
+    const double t514 = -t335 + t37*t510;
+    const double t515 = t149*t27;
+    const double t516 = I[1]*t345;
+    const double t517 = -I[1]*p[6]*t1*t12*t6*t84 + t198*t413 + t515*t516;
+    const double t518 = t149*t34;
+    const double t519 = -I[1]*p[7]*t1*t31*t6*t84 + t201*t414 + t516*t518;
+    const double t520 = t149*t41;
+    const double t521 = -I[1]*p[8]*t1*t38*t6*t84 + t204*t417 + t516*t520;
+    const double t522 = t229*t345;
+    const double t523 = t198*t83 + t27*t432 - t434;
+    const double t524 = t201*t96 + t34*t432 - t436;
+    const double t525 = t107*t204 + t41*t432 - t438;
+    const double t526 = t287*t74;
+    const double t527 = -t149 - t526;
+    const double t528 = t27*t526 + t27*t527 + t515;
+    const double t529 = t34*t526 + t34*t527 + t518;
+    const double t530 = t41*t526 + t41*t527 + t520;
+    const double t531 = t241*t46;
+    const double t532 = 2*t249;
+    const double t533 = 2*t254;
+    const double t534 = 2*t259;
+    const double t535 = t265*t46;
+    const double t536 = (1.0/(c[2]*c[2]*c[2]*c[2]));
+    const double t537 = (1.0/2.0)*t536;
+    const double t538 = t26*t536;
+    const double psi = t63*((t44*t44)*t46 + t62*((t47*t47) + (t48*t48) + (t49*t49) + 2*(t55*t55) + 2*(t57*t57) + 2*(t61*t61)));
+    gI[0] = t63*(t112*t113 + t62*(t100*t48 + t111*t49 + t127*t128 + t137*t138 + t144*t145 + t47*t89));
+    gI[1] = t63*(t113*t172 + t62*(t128*t184 + t138*t192 + t145*t197 + t157*t47 + t164*t48 + t171*t49));
+    gI[2] = t63*(t113*t207 + t62*(t128*t213 + t138*t218 + t145*t222 + t200*t47 + t203*t48 + t206*t49));
+    gI[3] = t63*(t113*t241 + t62*(t128*t249 + t138*t254 + t145*t259 + t230*t47 + t235*t48 + t240*t49));
+    gI[4] = t63*(t113*t265 + t62*(t128*t267 + t138*t269 + t145*t271 + t262*t47 + t263*t48 + t264*t49));
+    gI[5] = t63*(t113*t272 + t62*(t128*t51 + t138*t56 + t145*t58 + t27*t47 + t34*t48 + t41*t49));
+    HI[0] = t63*(t113*(t305 + t310 + t314) + t276*(t273 + t274 + t275) + t62*(t100*t274 + t111*t275 + t128*(p[7]*t325 + t116*t324 + t12*t330 + t122*t326 + t20*t323 + t31*t332 + t32*t321) + t138*(p[8]*t325 + t12*t336 + t130*t324 + t134*t326 + t20*t334 + t321*t39 + t332*t38) + t145*(2*t116*t130 + 2*t122*t134 + t295*t58 + t31*t336 + t32*t334 + t323*t39 + t330*t38) + t273*t89 + t305*t47 + t310*t48 + t314*t49 + t315*((1.0/2.0)*t115 + (1.0/2.0)*t117 + (1.0/2.0)*t119 + (1.0/2.0)*t123 + (1.0/2.0)*t126) + t316*((1.0/2.0)*t129 + (1.0/2.0)*t131 + (1.0/2.0)*t132 + (1.0/2.0)*t135 + (1.0/2.0)*t136) + t317*((1.0/2.0)*t139 + (1.0/2.0)*t140 + (1.0/2.0)*t141 + (1.0/2.0)*t142 + (1.0/2.0)*t143)));
+    HI[1] = HI[6] = t63*(t113*(t355 + t359 + t361) + t276*t340 + t62*(t100*t338 + t111*t339 + t128*(p[7]*t365 + t114*t158 + t116*t147 + t12*t371 + t122*t182 + t125*t178 + t31*t373 - t342*t59 - t356*t53) + t138*(p[8]*t365 + t114*t165 + t12*t376 + t125*t189 + t130*t147 + t134*t182 - t342*t374 - t360*t53 + t373*t38) + t145*(t116*t165 + t122*t189 + t130*t158 + t134*t178 + t31*t376 + t349*t58 - t356*t374 - t360*t59 + t371*t38) + t315*t362 + t316*t363 + t317*t364 + t337*t89 + t355*t47 + t359*t48 + t361*t49));
+    HI[2] = HI[12] = t63*(t113*(t384 + t386 + t388) + t276*t380 + t62*(t100*t378 + t111*t379 + t128*(p[7]*t392 + t12*t393 + t122*t209 + t125*t211 + t31*t394) + t138*(p[8]*t392 + t12*t395 + t125*t216 + t134*t209 + t38*t394) + t145*(t122*t216 + t134*t211 + t31*t395 + t38*t393 + t382*t58) + t315*t389 + t316*t390 + t317*t391 + t377*t89 + t384*t47 + t386*t48 + t388*t49));
+    HI[3] = HI[18] = t63*(t113*(t404 + t408 + t412) + t276*t399 + t62*(t100*t397 + t111*t398 + t128*(p[7]*t421 + t114*t231 + t116*t223 + t12*t422 - t246*t424 - t246*t425 + t31*t423 - t400*t59 - t405*t53) + t138*(p[8]*t421 + t114*t236 + t12*t426 + t130*t223 - t246*t427 - t246*t428 - t374*t400 + t38*t423 - t409*t53) + t145*(t116*t236 + t130*t231 - t246*t429 - t246*t430 + t31*t426 - t374*t405 + t38*t422 + t402*t58 - t409*t59) + t315*t415 + t316*t418 + t317*t420 + t396*t89 + t404*t47 + t408*t48 + t412*t49));
+    HI[4] = HI[24] = t63*(t113*(t435 + t437 + t439) + t276*t443 + t62*(t100*t441 + t111*t442 + t128*(p[7]*t444 + t424 + t425 - t445*t60 - t446*t54) + t138*(p[8]*t444 + t427 + t428 - t445*t447 - t448*t54) + t145*(t429 + t430 + t433*t58 - t446*t447 - t448*t60) + t315*t449 + t316*t450 + t317*t451 + t435*t47 + t437*t48 + t439*t49 + t440*t89));
+    HI[5] = HI[30] = t63*(t276*t452 + t62*(t100*t35 + t111*t42 + t127*t51 + t137*t56 + t144*t58 + t28*t89));
+    HI[7] = t63*(t113*(t456 + t458 + t459) + t340*t453 + t62*(t128*(p[4]*t463 + t12*t466 + t178*t464 + t31*t467 + t455*t51) + t138*(p[5]*t463 + t12*t468 + t189*t464 + t38*t467 + t455*t56) + t145*(p[4]*p[5]*t454 + 2*t178*t189 + t31*t468 + t38*t466 + t455*t58) + t157*t337 + t164*t338 + t171*t339 + t362*t460 + t363*t461 + t364*t462 + t456*t47 + t458*t48 + t459*t49));
+    HI[8] = HI[13] = t63*(t113*(t475 + t479 + t482) + t380*t453 + t62*(t128*(t12*t483 + t178*t209 + t182*t211 + t31*t484 + t469*t51) + t138*(t12*t485 + t182*t216 + t189*t209 + t38*t484 + t469*t56) + t145*(t178*t216 + t189*t211 + t31*t485 + t38*t483 + t469*t58) + t157*t377 + t164*t378 + t171*t379 + t389*t460 + t390*t461 + t391*t462 + t47*t475 + t479*t48 + t482*t49));
+    HI[9] = HI[19] = t63*(t113*(t488 + t489 + t490) + t399*t453 + t62*(t128*(p[4]*t493 + t12*t495 - t178*t413 - t182*t414 + t30*t492 + t31*t494 + t487*t51) + t138*(p[5]*t493 + t12*t496 - t182*t417 - t189*t413 + t37*t492 + t38*t494 + t487*t56) + t145*(p[4]*t37*t491 + p[5]*t30*t491 - t178*t417 - t189*t414 + t31*t496 + t38*t495 + t487*t58) + t157*t396 + t164*t397 + t171*t398 + t415*t460 + t418*t461 + t420*t462 + t47*t488 + t48*t489 + t49*t490));
+    HI[10] = HI[25] = t63*(t113*(t498 + t499 + t500) + t443*t453 + t62*(t128*(t178*t83 + t182*t96 + t308*t502 + t31*t501 + t497*t51) + t138*(t107*t182 + t189*t83 + t312*t502 + t38*t501 + t497*t56) + t145*(t107*t178 + t189*t96 + t246*t308*t38 + t246*t31*t312 + t497*t58) + t157*t440 + t164*t441 + t171*t442 + t449*t460 + t450*t461 + t451*t462 + t47*t498 + t48*t499 + t49*t500));
+    HI[11] = HI[31] = t63*(t452*t453 + t62*(t157*t28 + t164*t35 + t171*t42 + t184*t51 + t192*t56 + t197*t58));
+    HI[14] = t63*(t113*(t504 + t505 + t506) + t380*t503 + t62*(t128*(t12*t512 + t211*t513 - t292*t51 + t31*t511) + t138*(t12*t514 + t216*t513 - t292*t56 + t38*t511) + t145*(2*t211*t216 - t292*t58 + t31*t514 + t38*t512) + t200*t377 + t203*t378 + t206*t379 + t389*t507 + t390*t508 + t391*t509 + t47*t504 + t48*t505 + t49*t506));
+    HI[15] = HI[20] = t63*(t113*(-t517 - t519 - t521) + t399*t503 + t62*(t128*((1.0/2.0)*I[1]*p[6]*t1*t31*t6*t84 + (1.0/2.0)*I[1]*p[7]*t1*t12*t6*t84 - t209*t414 - t211*t413 - t51*t522) + t138*((1.0/2.0)*I[1]*p[6]*t1*t38*t6*t84 + (1.0/2.0)*I[1]*p[8]*t1*t12*t6*t84 - t209*t417 - t216*t413 - t522*t56) + t145*((1.0/2.0)*I[1]*p[7]*t1*t38*t6*t84 + (1.0/2.0)*I[1]*p[8]*t1*t31*t6*t84 - t211*t417 - t216*t414 - t522*t58) + t200*t396 + t203*t397 + t206*t398 + t415*t507 + t418*t508 + t420*t509 - t47*t517 - t48*t519 - t49*t521));
+    HI[16] = HI[26] = t63*(t113*(t523 + t524 + t525) + t443*t503 + t62*(t128*(t209*t96 + t211*t83 - t301*t60 - t308*t54 + t432*t51) + t138*(t107*t209 + t216*t83 - t301*t447 - t312*t54 + t432*t56) + t145*(t107*t211 + t216*t96 - t308*t447 - t312*t60 + t432*t58) + t200*t440 + t203*t441 + t206*t442 + t449*t507 + t450*t508 + t451*t509 + t47*t523 + t48*t524 + t49*t525));
+    HI[17] = HI[32] = t63*(t452*t503 + t62*(t200*t28 + t203*t35 + t206*t42 + t213*t51 + t218*t56 + t222*t58));
+    HI[21] = t63*(t113*(t528 + t529 + t530) + t399*t531 + t62*(t128*(t149*t51 + t51*t526 + t51*t527) + t138*(t149*t56 + t526*t56 + t527*t56) + t145*(t149*t58 + t526*t58 + t527*t58) + t230*t396 + t235*t397 + t240*t398 + t415*t532 + t418*t533 + t420*t534 + t47*t528 + t48*t529 + t49*t530));
+    HI[22] = HI[27] = t63*(t443*t531 + t62*(t230*t440 + t235*t441 + t240*t442 + t449*t532 + t450*t533 + t451*t534));
+    HI[23] = HI[33] = t63*(t452*t531 + t62*(t230*t28 + t235*t35 + t240*t42 + t249*t51 + t254*t56 + t259*t58));
+    HI[28] = t63*(t443*t535 + t62*(t262*t440 + t263*t441 + t264*t442 + 2*t267*t449 + 2*t269*t450 + 2*t271*t451));
+    HI[29] = HI[34] = t63*(t452*t535 + t62*(t262*t28 + t263*t35 + t264*t42 + t267*t51 + t269*t56 + t271*t58));
+    HI[35] = t63*(t272*t452*t46 + t62*((p[6]*p[6]*p[6]*p[6])*t537 + (p[7]*p[7]*p[7]*p[7])*t537 + (p[8]*p[8]*p[8]*p[8])*t537 + t33*t40*t536 + t33*t538 + t40*t538));
     return psi;
 }
 
@@ -770,14 +1233,48 @@ static inline void svk_continuum_apply(const double* restrict q, const double* r
     g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void svk_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[6] = S[3];
+    h[10] = 2*S[0];
+    h[13] = S[1];
+    h[16] = S[3];
+    h[20] = 2*S[0];
+    h[23] = S[1];
+    h[26] = S[3];
+    h[27] = S[1];
+    h[30] = 2*S[2];
+    h[33] = S[4];
+    h[37] = S[1];
+    h[40] = 2*S[2];
+    h[43] = S[4];
+    h[47] = S[1];
+    h[50] = 2*S[2];
+    h[53] = S[4];
+    h[54] = S[3];
+    h[57] = S[4];
+    h[60] = 2*S[5];
+    h[64] = S[3];
+    h[67] = S[4];
+    h[70] = 2*S[5];
+    h[74] = S[3];
+    h[77] = S[4];
+    h[80] = 2*S[5];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void svk_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 6, NQT = NQ_svk_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     svk_continuum_invariants(q0, I0);
     svk_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -786,8 +1283,9 @@ static inline void svk_continuum_dg(const double* restrict q0, const double* res
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = svk_continuum_psi_inv(I1, p, c, S), psi0 = svk_continuum_psi_inv(I0, p, c, S);
-    (void)svk_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = svk_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = svk_continuum_psi_inv(I0, p, c, S, HI);
+    (void)svk_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -802,6 +1300,27 @@ static inline void svk_continuum_dg(const double* restrict q0, const double* res
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     svk_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        svk_continuum_apply(qm, unit, Am + j * NQT);
+        svk_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    svk_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam3333_svk_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -847,96 +1366,52 @@ void beam3333_svk_eval(int n_el, const int* restrict dofs, const double* restric
             if (Kv) w_el += w * svk_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * svk_continuum_grad(q, p, c, g);
             else { w_el += w * svk_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam3333_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam3333_svk_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam3333_scales(c, s);
         beam3333_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam3333_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_svk_continuum, NQT = NQ_svk_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_svk_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam3333_interpolate(NMT, T, et0, q0);
             beam3333_interpolate(NMT, T, et1, q1);
-            svk_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            svk_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam3333_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam3333_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam3333_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam3333_svk_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam3333_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1505,7 +1980,7 @@ static inline double diagonal_continuum_hess(const double* restrict q, const dou
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   6 invariants I (quadratic in q); ops 30/624/48 (invariants / psi~ and dpsi~/dI / map) */
+   6 invariants I (quadratic in q); ops 30/2629/48 (invariants / psi~ and dpsi~/dI / map) */
 static inline void diagonal_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -1516,8 +1991,10 @@ static inline void diagonal_continuum_invariants(const double* restrict q, doubl
     I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double diagonal_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
     const double t1 = (1.0/(c[0]));
@@ -1535,125 +2012,481 @@ static inline double diagonal_continuum_psi_inv(const double* restrict I, const 
     const double t13 = t11*t12;
     const double t14 = (1.0/(I[0]));
     const double t15 = (I[3]*I[3]);
-    const double t16 = I[3]*t14;
-    const double t17 = I[1]*t16;
-    const double t18 = I[4] - t17;
-    const double t19 = (t18*t18);
-    const double t20 = (I[1]*I[1]);
-    const double t21 = I[2] - t14*t20;
-    const double t22 = (1.0/(t21));
-    const double t23 = (1.0/2.0)*I[5] - 1.0/2.0*t14*t15 - 1.0/2.0*t19*t22;
-    const double t24 = sqrt(t21);
-    const double t25 = t24*t4;
-    const double t26 = (1.0/(t24));
-    const double t27 = t18*t26;
-    const double t28 = p[3]*t25 + t27*t8;
-    const double t29 = (1.0/2.0)*(t10*t10) + t13*t23 + (1.0/2.0)*(t28*t28) - 1.0/2.0;
-    const double t30 = p[7]*t7;
-    const double t31 = p[1]*t2 + p[4]*t6 + t30*t9;
-    const double t32 = (p[7]*p[7]);
-    const double t33 = t12*t32;
-    const double t34 = p[4]*t25 + t27*t30;
-    const double t35 = t23*t33 + (1.0/2.0)*(t31*t31) + (1.0/2.0)*(t34*t34) - 1.0/2.0;
-    const double t36 = p[8]*t7;
-    const double t37 = p[2]*t2 + p[5]*t6 + t36*t9;
-    const double t38 = (p[8]*p[8]);
-    const double t39 = t12*t38;
-    const double t40 = p[5]*t25 + t27*t36;
-    const double t41 = t23*t39 + (1.0/2.0)*(t37*t37) + (1.0/2.0)*(t40*t40) - 1.0/2.0;
-    const double t42 = (1.0/2.0)*c[3];
-    const double t43 = p[6]*t12;
-    const double t44 = p[7]*t43;
-    const double t45 = (1.0/2.0)*t10;
-    const double t46 = (1.0/2.0)*t28;
-    const double t47 = t23*t44 + t31*t45 + t34*t46;
-    const double t48 = p[8]*t43;
-    const double t49 = t23*t48 + t37*t45 + t40*t46;
-    const double t50 = p[7]*p[8];
-    const double t51 = t12*t50;
-    const double t52 = t23*t51 + (1.0/2.0)*t31*t37 + (1.0/2.0)*t34*t40;
-    const double t53 = 2*c[3]/(2*c[4] + 2);
-    const double t54 = c[0]*c[1]*c[2]*p[9];
-    const double t55 = (1.0/(I[0]*sqrt(I[0])));
-    const double t56 = t5*t55;
-    const double t57 = p[3]*t56;
-    const double t58 = I[3]*t55;
-    const double t59 = t58*t8;
-    const double t60 = (1.0/(I[0]*I[0]));
-    const double t61 = t18*t22;
-    const double t62 = I[1]*I[3]*t60;
-    const double t63 = t19/(t21*t21);
-    const double t64 = t20*t60;
-    const double t65 = t12*(t15*t60 - 2*t61*t62 + t63*t64);
-    const double t66 = t26*t4;
-    const double t67 = p[3]*t66;
-    const double t68 = t26*t8;
-    const double t69 = 2*t68;
-    const double t70 = (1.0/(t21*sqrt(t21)));
-    const double t71 = t18*t70;
-    const double t72 = t71*t8;
-    const double t73 = p[4]*t56;
-    const double t74 = t30*t58;
-    const double t75 = p[4]*t66;
-    const double t76 = t26*t30;
-    const double t77 = 2*t76;
-    const double t78 = t30*t71;
-    const double t79 = p[5]*t56;
-    const double t80 = t36*t58;
-    const double t81 = p[5]*t66;
-    const double t82 = t26*t36;
-    const double t83 = 2*t82;
-    const double t84 = t36*t71;
-    const double t85 = (1.0/2.0)*p[0]*t1*t3 - 1.0/2.0*t57 - 1.0/2.0*t59;
-    const double t86 = (1.0/2.0)*p[1]*t1*t3 - 1.0/2.0*t73 - 1.0/2.0*t74;
-    const double t87 = p[6]*t65;
-    const double t88 = (1.0/2.0)*t78;
-    const double t89 = t62*t76 + (1.0/2.0)*t64*t75 - t64*t88;
-    const double t90 = (1.0/2.0)*t72;
-    const double t91 = t62*t68 + (1.0/2.0)*t64*t67 - t64*t90;
-    const double t92 = (1.0/2.0)*p[2]*t1*t3 - 1.0/2.0*t79 - 1.0/2.0*t80;
-    const double t93 = (1.0/2.0)*t84;
-    const double t94 = t62*t82 + (1.0/2.0)*t64*t81 - t64*t93;
-    const double t95 = t3*t4;
-    const double t96 = p[3]*t95;
-    const double t97 = 2*t10;
-    const double t98 = I[1]*t14;
-    const double t99 = 2*t98;
-    const double t100 = t12*(2*I[3]*t14*t18*t22 - t63*t99);
-    const double t101 = 2*t16;
-    const double t102 = p[4]*t95;
-    const double t103 = 2*t31;
-    const double t104 = p[5]*t95;
-    const double t105 = 2*t37;
-    const double t106 = t10*t95;
-    const double t107 = p[6]*t100;
-    const double t108 = I[1]*p[7]*t14*t18*t7*t70 - t16*t76 - t75*t98;
-    const double t109 = I[1]*p[6]*t14*t18*t7*t70 - t16*t68 - t67*t98;
-    const double t110 = I[1]*p[8]*t14*t18*t7*t70 - t16*t82 - t81*t98;
-    const double t111 = (1.0/2.0)*p[3]*t26*t4 - t90;
-    const double t112 = (1.0/2.0)*p[4]*t26*t4 - t88;
-    const double t113 = (1.0/2.0)*p[5]*t26*t4 - t93;
-    const double t114 = t3*t8;
-    const double t115 = t12*(-t101 + t61*t99);
-    const double t116 = t3*t30;
-    const double t117 = t3*t36;
-    const double t118 = t10*t3;
-    const double t119 = p[6]*t115;
-    const double t120 = t34*t68;
-    const double t121 = t26*t28;
-    const double t122 = t121*t30;
-    const double t123 = t40*t68;
-    const double t124 = t121*t36;
-    const double t125 = t40*t76;
-    const double t126 = t34*t82;
-    const double t127 = t22*(2*I[4] - 2*t17);
-    const double psi = t54*(t42*((t29*t29) + (t35*t35) + (t41*t41)) + t53*((t47*t47) + (t49*t49) + (t52*t52)));
-    gI[0] = t54*(t42*(t29*(t10*(p[0]*t1*t3 - t57 - t59) + t11*t65 + t28*(t62*t69 + t64*t67 - t64*t72)) + t35*(t31*(p[1]*t1*t3 - t73 - t74) + t32*t65 + t34*(t62*t77 + t64*t75 - t64*t78)) + t41*(t37*(p[2]*t1*t3 - t79 - t80) + t38*t65 + t40*(t62*t83 + t64*t81 - t64*t84))) + t53*(t47*(p[7]*t87 + t10*t86 + t28*t89 + t31*t85 + t34*t91) + t49*(p[8]*t87 + t10*t92 + t28*t94 + t37*t85 + t40*t91) + t52*(t31*t92 + t34*t94 + t37*t86 + t40*t89 + t50*t65)));
-    gI[1] = t54*(t42*(t29*(t100*t11 + t28*(2*I[1]*p[6]*t14*t18*t7*t70 - t101*t68 - t67*t99) + t96*t97) + t35*(t100*t32 + t102*t103 + t34*(2*I[1]*p[7]*t14*t18*t7*t70 - t101*t76 - t75*t99)) + t41*(t100*t38 + t104*t105 + t40*(2*I[1]*p[8]*t14*t18*t7*t70 - t101*t82 - t81*t99))) + t53*(t47*(p[4]*t106 + p[7]*t107 + t108*t28 + t109*t34 + t31*t96) + t49*(p[5]*t106 + p[8]*t107 + t109*t40 + t110*t28 + t37*t96) + t52*(t100*t50 + t102*t37 + t104*t31 + t108*t40 + t110*t34)));
-    gI[2] = t54*(t42*(t29*(t13*t63 + t28*(p[3]*t26*t4 - t72)) + t35*(t33*t63 + t34*(p[4]*t26*t4 - t78)) + t41*(t39*t63 + t40*(p[5]*t26*t4 - t84))) + t53*(t47*(t111*t34 + t112*t28 + t44*t63) + t49*(t111*t40 + t113*t28 + t48*t63) + t52*(t112*t40 + t113*t34 + t51*t63)));
-    gI[3] = t54*(t42*(t29*(t11*t115 + t114*t97 - t28*t68*t99) + t35*(t103*t116 + t115*t32 - t34*t76*t99) + t41*(t105*t117 + t115*t38 - t40*t82*t99)) + t53*(t47*(p[7]*t119 + t114*t31 + t118*t30 - t120*t98 - t122*t98) + t49*(p[8]*t119 + t114*t37 + t118*t36 - t123*t98 - t124*t98) + t52*(t115*t50 + t116*t37 + t117*t31 - t125*t98 - t126*t98)));
-    gI[4] = t54*(t42*(t29*(-t127*t13 + t28*t69) + t35*(-t127*t33 + t34*t77) + t41*(-t127*t39 + t40*t83)) + t53*(t47*(t120 + t122 - t127*t44) + t49*(t123 + t124 - t127*t48) + t52*(t125 + t126 - t127*t51)));
-    gI[5] = t54*(t42*(t13*t29 + t33*t35 + t39*t41) + t53*(t44*t47 + t48*t49 + t51*t52));
+    const double t16 = I[1]*I[3];
+    const double t17 = I[4] - t14*t16;
+    const double t18 = (t17*t17);
+    const double t19 = (I[1]*I[1]);
+    const double t20 = I[2] - t14*t19;
+    const double t21 = (1.0/(t20));
+    const double t22 = (1.0/2.0)*I[5] - 1.0/2.0*t14*t15 - 1.0/2.0*t18*t21;
+    const double t23 = sqrt(t20);
+    const double t24 = t23*t4;
+    const double t25 = (1.0/(t23));
+    const double t26 = t17*t25;
+    const double t27 = p[3]*t24 + t26*t8;
+    const double t28 = (1.0/2.0)*(t10*t10) + t13*t22 + (1.0/2.0)*(t27*t27) - 1.0/2.0;
+    const double t29 = p[7]*t7;
+    const double t30 = p[1]*t2 + p[4]*t6 + t29*t9;
+    const double t31 = (p[7]*p[7]);
+    const double t32 = t12*t31;
+    const double t33 = p[4]*t24 + t26*t29;
+    const double t34 = t22*t32 + (1.0/2.0)*(t30*t30) + (1.0/2.0)*(t33*t33) - 1.0/2.0;
+    const double t35 = p[8]*t7;
+    const double t36 = p[2]*t2 + p[5]*t6 + t35*t9;
+    const double t37 = (p[8]*p[8]);
+    const double t38 = t12*t37;
+    const double t39 = p[5]*t24 + t26*t35;
+    const double t40 = t22*t38 + (1.0/2.0)*(t36*t36) + (1.0/2.0)*(t39*t39) - 1.0/2.0;
+    const double t41 = (1.0/2.0)*c[3];
+    const double t42 = p[6]*t12;
+    const double t43 = p[7]*t42;
+    const double t44 = (1.0/2.0)*t10;
+    const double t45 = (1.0/2.0)*t27;
+    const double t46 = t22*t43 + t30*t44 + t33*t45;
+    const double t47 = p[8]*t42;
+    const double t48 = t22*t47 + t36*t44 + t39*t45;
+    const double t49 = p[7]*p[8];
+    const double t50 = t12*t49;
+    const double t51 = (1.0/2.0)*t30;
+    const double t52 = (1.0/2.0)*t33;
+    const double t53 = t22*t50 + t36*t51 + t39*t52;
+    const double t54 = 2*c[3]/(2*c[4] + 2);
+    const double t55 = c[0]*c[1]*c[2]*p[9];
+    const double t56 = (1.0/(I[0]*sqrt(I[0])));
+    const double t57 = t5*t56;
+    const double t58 = p[3]*t57;
+    const double t59 = I[3]*t56;
+    const double t60 = t59*t8;
+    const double t61 = p[0]*t1*t3 - t58 - t60;
+    const double t62 = t10*t61;
+    const double t63 = (1.0/(I[0]*I[0]));
+    const double t64 = t15*t63;
+    const double t65 = t17*t21;
+    const double t66 = 2*t63;
+    const double t67 = t16*t66;
+    const double t68 = (1.0/(t20*t20));
+    const double t69 = t18*t68;
+    const double t70 = t19*t63;
+    const double t71 = t12*(t64 - t65*t67 + t69*t70);
+    const double t72 = t11*t71;
+    const double t73 = t25*t4;
+    const double t74 = p[3]*t73;
+    const double t75 = t25*t8;
+    const double t76 = (1.0/(t20*sqrt(t20)));
+    const double t77 = t17*t76;
+    const double t78 = t77*t8;
+    const double t79 = t67*t75 + t70*t74 - t70*t78;
+    const double t80 = t27*t79;
+    const double t81 = t62 + t72 + t80;
+    const double t82 = p[4]*t57;
+    const double t83 = t29*t59;
+    const double t84 = p[1]*t1*t3 - t82 - t83;
+    const double t85 = t30*t84;
+    const double t86 = t31*t71;
+    const double t87 = p[4]*t73;
+    const double t88 = t25*t29;
+    const double t89 = t29*t77;
+    const double t90 = t67*t88 + t70*t87 - t70*t89;
+    const double t91 = t33*t90;
+    const double t92 = t85 + t86 + t91;
+    const double t93 = p[5]*t57;
+    const double t94 = t35*t59;
+    const double t95 = p[2]*t1*t3 - t93 - t94;
+    const double t96 = t36*t95;
+    const double t97 = t37*t71;
+    const double t98 = p[5]*t73;
+    const double t99 = t25*t35;
+    const double t100 = t35*t77;
+    const double t101 = -t100*t70 + t67*t99 + t70*t98;
+    const double t102 = t101*t39;
+    const double t103 = t102 + t96 + t97;
+    const double t104 = (1.0/2.0)*p[0]*t1*t3 - 1.0/2.0*t58 - 1.0/2.0*t60;
+    const double t105 = t104*t30;
+    const double t106 = (1.0/2.0)*p[1]*t1*t3 - 1.0/2.0*t82 - 1.0/2.0*t83;
+    const double t107 = t10*t106;
+    const double t108 = p[6]*t71;
+    const double t109 = p[7]*t108;
+    const double t110 = t16*t63;
+    const double t111 = (1.0/2.0)*t89;
+    const double t112 = t110*t88 - t111*t70 + (1.0/2.0)*t70*t87;
+    const double t113 = t112*t27;
+    const double t114 = (1.0/2.0)*t78;
+    const double t115 = t110*t75 - t114*t70 + (1.0/2.0)*t70*t74;
+    const double t116 = t115*t33;
+    const double t117 = t105 + t107 + t109 + t113 + t116;
+    const double t118 = t104*t36;
+    const double t119 = (1.0/2.0)*p[2]*t1*t3 - 1.0/2.0*t93 - 1.0/2.0*t94;
+    const double t120 = t10*t119;
+    const double t121 = p[8]*t108;
+    const double t122 = (1.0/2.0)*t100;
+    const double t123 = t110*t99 - t122*t70 + (1.0/2.0)*t70*t98;
+    const double t124 = t123*t27;
+    const double t125 = t115*t39;
+    const double t126 = t118 + t120 + t121 + t124 + t125;
+    const double t127 = t106*t36;
+    const double t128 = t119*t30;
+    const double t129 = t49*t71;
+    const double t130 = t123*t33;
+    const double t131 = t112*t39;
+    const double t132 = t127 + t128 + t129 + t130 + t131;
+    const double t133 = t3*t4;
+    const double t134 = p[3]*t133;
+    const double t135 = t10*t134;
+    const double t136 = 2*t14;
+    const double t137 = t136*t69;
+    const double t138 = t12*(-I[1]*t137 + 2*I[3]*t14*t17*t21);
+    const double t139 = t11*t138;
+    const double t140 = t136*t74;
+    const double t141 = I[3]*t136;
+    const double t142 = 2*I[1]*p[6]*t14*t17*t7*t76 - I[1]*t140 - t141*t75;
+    const double t143 = t142*t27;
+    const double t144 = 2*t135 + t139 + t143;
+    const double t145 = p[4]*t133;
+    const double t146 = t145*t30;
+    const double t147 = t138*t31;
+    const double t148 = t136*t87;
+    const double t149 = 2*I[1]*p[7]*t14*t17*t7*t76 - I[1]*t148 - t141*t88;
+    const double t150 = t149*t33;
+    const double t151 = 2*t146 + t147 + t150;
+    const double t152 = p[5]*t133;
+    const double t153 = t152*t36;
+    const double t154 = t138*t37;
+    const double t155 = t136*t98;
+    const double t156 = 2*I[1]*p[8]*t14*t17*t7*t76 - I[1]*t155 - t141*t99;
+    const double t157 = t156*t39;
+    const double t158 = 2*t153 + t154 + t157;
+    const double t159 = t10*t133;
+    const double t160 = p[6]*t138;
+    const double t161 = p[7]*t160;
+    const double t162 = t14*t87;
+    const double t163 = t14*t88;
+    const double t164 = I[1]*p[7]*t14*t17*t7*t76 - I[1]*t162 - I[3]*t163;
+    const double t165 = t164*t27;
+    const double t166 = t14*t74;
+    const double t167 = t14*t75;
+    const double t168 = I[1]*p[6]*t14*t17*t7*t76 - I[1]*t166 - I[3]*t167;
+    const double t169 = t168*t33;
+    const double t170 = p[4]*t159 + t134*t30 + t161 + t165 + t169;
+    const double t171 = t134*t36;
+    const double t172 = p[8]*t160;
+    const double t173 = t14*t98;
+    const double t174 = t14*t99;
+    const double t175 = I[1]*p[8]*t14*t17*t7*t76 - I[1]*t173 - I[3]*t174;
+    const double t176 = t175*t27;
+    const double t177 = t168*t39;
+    const double t178 = p[5]*t159 + t171 + t172 + t176 + t177;
+    const double t179 = t145*t36;
+    const double t180 = t138*t49;
+    const double t181 = t175*t33;
+    const double t182 = t164*t39;
+    const double t183 = t152*t30 + t179 + t180 + t181 + t182;
+    const double t184 = t13*t69;
+    const double t185 = p[3]*t25*t4 - t78;
+    const double t186 = t185*t27;
+    const double t187 = t184 + t186;
+    const double t188 = t32*t69;
+    const double t189 = p[4]*t25*t4 - t89;
+    const double t190 = t189*t33;
+    const double t191 = t188 + t190;
+    const double t192 = t38*t69;
+    const double t193 = p[5]*t25*t4 - t100;
+    const double t194 = t193*t39;
+    const double t195 = t192 + t194;
+    const double t196 = t43*t69;
+    const double t197 = (1.0/2.0)*p[3]*t25*t4 - t114;
+    const double t198 = t197*t33;
+    const double t199 = (1.0/2.0)*p[4]*t25*t4 - t111;
+    const double t200 = t199*t27;
+    const double t201 = t196 + t198 + t200;
+    const double t202 = t47*t69;
+    const double t203 = t197*t39;
+    const double t204 = (1.0/2.0)*p[5]*t25*t4 - t122;
+    const double t205 = t204*t27;
+    const double t206 = t202 + t203 + t205;
+    const double t207 = t50*t69;
+    const double t208 = t199*t39;
+    const double t209 = t204*t33;
+    const double t210 = t207 + t208 + t209;
+    const double t211 = t3*t8;
+    const double t212 = t10*t211;
+    const double t213 = t136*t65;
+    const double t214 = t12*(I[1]*t213 - t141);
+    const double t215 = t11*t214;
+    const double t216 = t27*t75;
+    const double t217 = I[1]*t136;
+    const double t218 = 2*t212 + t215 - t216*t217;
+    const double t219 = t29*t3;
+    const double t220 = t219*t30;
+    const double t221 = t214*t31;
+    const double t222 = t33*t88;
+    const double t223 = -t217*t222 + 2*t220 + t221;
+    const double t224 = t3*t35;
+    const double t225 = t224*t36;
+    const double t226 = t214*t37;
+    const double t227 = t39*t99;
+    const double t228 = -t217*t227 + 2*t225 + t226;
+    const double t229 = t10*t3;
+    const double t230 = p[6]*t214;
+    const double t231 = p[7]*t230;
+    const double t232 = t33*t75;
+    const double t233 = I[1]*t14;
+    const double t234 = t25*t27;
+    const double t235 = t234*t29;
+    const double t236 = t211*t30 + t229*t29 + t231 - t232*t233 - t233*t235;
+    const double t237 = t211*t36;
+    const double t238 = p[8]*t230;
+    const double t239 = t39*t75;
+    const double t240 = t234*t35;
+    const double t241 = t229*t35 - t233*t239 - t233*t240 + t237 + t238;
+    const double t242 = t219*t36;
+    const double t243 = t214*t49;
+    const double t244 = t39*t88;
+    const double t245 = t33*t99;
+    const double t246 = t224*t30 - t233*t244 - t233*t245 + t242 + t243;
+    const double t247 = 2*I[4] - t136*t16;
+    const double t248 = t21*t247;
+    const double t249 = t13*t248;
+    const double t250 = 2*t216 - t249;
+    const double t251 = t248*t32;
+    const double t252 = 2*t222 - t251;
+    const double t253 = t248*t38;
+    const double t254 = 2*t227 - t253;
+    const double t255 = t248*t43;
+    const double t256 = t232 + t235 - t255;
+    const double t257 = t248*t47;
+    const double t258 = t239 + t240 - t257;
+    const double t259 = t248*t50;
+    const double t260 = t244 + t245 - t259;
+    const double t261 = t1*t56;
+    const double t262 = (1.0/2.0)*t261;
+    const double t263 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t264 = (3.0/2.0)*t263;
+    const double t265 = p[3]*t5;
+    const double t266 = I[3]*t264;
+    const double t267 = (1.0/(I[0]*I[0]*I[0]));
+    const double t268 = 2*t15;
+    const double t269 = t267*t268;
+    const double t270 = (1.0/(I[0]*I[0]*I[0]*I[0]));
+    const double t271 = t19*t21;
+    const double t272 = (I[1]*I[1]*I[1]);
+    const double t273 = (I[1]*I[1]*I[1]*I[1]);
+    const double t274 = t270*t273;
+    const double t275 = t18/(t20*t20*t20);
+    const double t276 = 2*t275;
+    const double t277 = t19*t267;
+    const double t278 = 2*t277;
+    const double t279 = 4*I[1]*I[3]*t17*t21*t267 + 4*I[3]*t17*t270*t272*t68 - t268*t270*t271 - t269 - t274*t276 - t278*t69;
+    const double t280 = t16*t267;
+    const double t281 = 4*t280;
+    const double t282 = t4*t76;
+    const double t283 = (1.0/2.0)*t282;
+    const double t284 = p[3]*t283;
+    const double t285 = t76*t8;
+    const double t286 = I[3]*t270*t272;
+    const double t287 = t285*t286;
+    const double t288 = (1.0/(t20*t20*sqrt(t20)));
+    const double t289 = t264*t5;
+    const double t290 = p[4]*t283;
+    const double t291 = t29*t76;
+    const double t292 = t286*t291;
+    const double t293 = p[5]*t283;
+    const double t294 = t35*t76;
+    const double t295 = t286*t294;
+    const double t296 = (1.0/4.0)*t261;
+    const double t297 = (3.0/4.0)*t263;
+    const double t298 = I[3]*t297;
+    const double t299 = -p[0]*t296 + t265*t297 + t298*t8;
+    const double t300 = p[4]*t5;
+    const double t301 = -p[1]*t296 + t29*t298 + t297*t300;
+    const double t302 = 2*t104;
+    const double t303 = 2*t115;
+    const double t304 = 2*t280;
+    const double t305 = (1.0/4.0)*t282;
+    const double t306 = p[4]*t305;
+    const double t307 = p[7]*t17*t19*t267*t7*t76 + (3.0/4.0)*p[7]*t17*t270*t273*t288*t7 - t274*t306 - t277*t87 - t292 - t304*t88;
+    const double t308 = p[3]*t305;
+    const double t309 = p[6]*t17*t19*t267*t7*t76 + (3.0/4.0)*p[6]*t17*t270*t273*t288*t7 - t274*t308 - t277*t74 - t287 - t304*t75;
+    const double t310 = p[5]*t5;
+    const double t311 = -p[2]*t296 + t297*t310 + t298*t35;
+    const double t312 = p[5]*t305;
+    const double t313 = p[8]*t17*t19*t267*t7*t76 + (3.0/4.0)*p[8]*t17*t270*t273*t288*t7 - t274*t312 - t277*t98 - t295 - t304*t99;
+    const double t314 = t135 + (1.0/2.0)*t139 + (1.0/2.0)*t143;
+    const double t315 = t146 + (1.0/2.0)*t147 + (1.0/2.0)*t150;
+    const double t316 = t153 + (1.0/2.0)*t154 + (1.0/2.0)*t157;
+    const double t317 = t4*t56;
+    const double t318 = p[3]*t317;
+    const double t319 = I[3]*t66;
+    const double t320 = I[1]*t66;
+    const double t321 = t17*t68;
+    const double t322 = I[3]*t277;
+    const double t323 = t267*t272;
+    const double t324 = 4*t275;
+    const double t325 = I[1]*t21*t269 - t319*t65 + t320*t69 - 6*t321*t322 + t323*t324;
+    const double t326 = p[3]*t282;
+    const double t327 = 3*t322;
+    const double t328 = t17*t288;
+    const double t329 = t328*t8;
+    const double t330 = 3*t323;
+    const double t331 = p[4]*t317;
+    const double t332 = t282*t323;
+    const double t333 = t328*t330;
+    const double t334 = p[5]*t317;
+    const double t335 = t134*t51 + t145*t44 + (1.0/2.0)*t161 + (1.0/2.0)*t165 + (1.0/2.0)*t169;
+    const double t336 = t152*t44 + (1.0/2.0)*t171 + (1.0/2.0)*t172 + (1.0/2.0)*t176 + (1.0/2.0)*t177;
+    const double t337 = t152*t51 + (1.0/2.0)*t179 + (1.0/2.0)*t180 + (1.0/2.0)*t181 + (1.0/2.0)*t182;
+    const double t338 = I[1]*t63;
+    const double t339 = I[3]*t63;
+    const double t340 = (3.0/2.0)*t322;
+    const double t341 = (3.0/2.0)*t328;
+    const double t342 = t29*t341;
+    const double t343 = t290*t323 + t291*t340 - t323*t342 + t338*t87 - t338*t89 + t339*t88;
+    const double t344 = t341*t8;
+    const double t345 = t284*t323 + t285*t340 - t323*t344 + t338*t74 - t338*t78 + t339*t75;
+    const double t346 = (1.0/2.0)*t36;
+    const double t347 = t341*t35;
+    const double t348 = -t100*t338 + t293*t323 + t294*t340 - t323*t347 + t338*t98 + t339*t99;
+    const double t349 = (1.0/2.0)*t184 + (1.0/2.0)*t186;
+    const double t350 = (1.0/2.0)*t188 + (1.0/2.0)*t190;
+    const double t351 = (1.0/2.0)*t192 + (1.0/2.0)*t194;
+    const double t352 = t19*t66;
+    const double t353 = 2*I[1]*I[3]*t17*t63*t68 - t275*t352;
+    const double t354 = t110*t285;
+    const double t355 = t110*t291;
+    const double t356 = t110*t294;
+    const double t357 = (1.0/2.0)*t196 + (1.0/2.0)*t198 + (1.0/2.0)*t200;
+    const double t358 = (1.0/2.0)*t202 + (1.0/2.0)*t203 + (1.0/2.0)*t205;
+    const double t359 = (1.0/2.0)*t207 + (1.0/2.0)*t208 + (1.0/2.0)*t209;
+    const double t360 = (3.0/4.0)*p[7]*t17*t19*t288*t63*t7 - t306*t70 - 1.0/2.0*t355;
+    const double t361 = (3.0/4.0)*p[6]*t17*t19*t288*t63*t7 - t308*t70 - 1.0/2.0*t354;
+    const double t362 = (3.0/4.0)*p[8]*t17*t19*t288*t63*t7 - t312*t70 - 1.0/2.0*t356;
+    const double t363 = t212 + (1.0/2.0)*t215 - t216*t233;
+    const double t364 = t220 + (1.0/2.0)*t221 - t222*t233;
+    const double t365 = t225 + (1.0/2.0)*t226 - t227*t233;
+    const double t366 = t56*t8;
+    const double t367 = t285*t323;
+    const double t368 = 2*I[3]*t19*t21*t267 + 2*I[3]*t63 - t320*t65 - 2*t321*t323;
+    const double t369 = t75*t79;
+    const double t370 = t29*t56;
+    const double t371 = t291*t323;
+    const double t372 = t88*t90;
+    const double t373 = t35*t56;
+    const double t374 = t294*t323;
+    const double t375 = t101*t99;
+    const double t376 = I[1]*t167;
+    const double t377 = I[1]*t163;
+    const double t378 = t211*t51 + t219*t44 + (1.0/2.0)*t231 - t376*t52 - t377*t45;
+    const double t379 = (1.0/2.0)*t239;
+    const double t380 = I[1]*t174;
+    const double t381 = t224*t44 - t233*t379 + (1.0/2.0)*t237 + (1.0/2.0)*t238 - t380*t45;
+    const double t382 = (1.0/2.0)*t244;
+    const double t383 = t224*t51 - t233*t382 + (1.0/2.0)*t242 + (1.0/2.0)*t243 - t380*t52;
+    const double t384 = t338*t88 + (1.0/2.0)*t371;
+    const double t385 = t338*t75 + (1.0/2.0)*t367;
+    const double t386 = t112*t75;
+    const double t387 = t115*t88;
+    const double t388 = t338*t99 + (1.0/2.0)*t374;
+    const double t389 = t123*t75;
+    const double t390 = t115*t99;
+    const double t391 = t123*t88;
+    const double t392 = t112*t99;
+    const double t393 = -t21*t67;
+    const double t394 = t247*t68;
+    const double t395 = t393 + t394*t70;
+    const double t396 = t27*t285;
+    const double t397 = t291*t33;
+    const double t398 = t294*t39;
+    const double t399 = t216 - 1.0/2.0*t249;
+    const double t400 = t222 - 1.0/2.0*t251;
+    const double t401 = t227 - 1.0/2.0*t253;
+    const double t402 = t285*t70;
+    const double t403 = t291*t70;
+    const double t404 = (1.0/2.0)*t39;
+    const double t405 = t294*t70;
+    const double t406 = -1.0/2.0*t255 + t45*t88 + t52*t75;
+    const double t407 = -1.0/2.0*t257 + t379 + t45*t99;
+    const double t408 = -1.0/2.0*t259 + t382 + t52*t99;
+    const double t409 = (1.0/2.0)*t13;
+    const double t410 = (1.0/2.0)*t32;
+    const double t411 = (1.0/2.0)*t38;
+    const double t412 = (1.0/2.0)*t43;
+    const double t413 = (1.0/2.0)*t47;
+    const double t414 = (1.0/2.0)*t50;
+    const double t415 = t136/(c[1]*c[1]);
+    const double t416 = 8*I[1]*I[3]*t17*t63*t68 - t137 - 2*t21*t64 - 8*t275*t70;
+    const double t417 = t282*t352;
+    const double t418 = p[3]*t415;
+    const double t419 = 2*t168;
+    const double t420 = t282*t70;
+    const double t421 = -p[4]*t420 + p[7]*t14*t17*t7*t76 + 3*p[7]*t17*t19*t288*t63*t7 - t162 - t291*t67;
+    const double t422 = p[6]*t14*t17*t7*t76 + 3*p[6]*t17*t19*t288*t63*t7 - t166 - t285*t67 - t326*t70;
+    const double t423 = -p[5]*t420 + p[8]*t14*t17*t7*t76 + 3*p[8]*t17*t19*t288*t63*t7 - t173 - t294*t67;
+    const double t424 = -t141*t321 + t233*t324;
+    const double t425 = t14*t76;
+    const double t426 = t265*t425;
+    const double t427 = I[3]*t14;
+    const double t428 = t285*t427;
+    const double t429 = 3*t233;
+    const double t430 = t300*t425;
+    const double t431 = t291*t427;
+    const double t432 = t328*t429;
+    const double t433 = t310*t425;
+    const double t434 = t294*t427;
+    const double t435 = -t233*t342 + (1.0/2.0)*t430 + (1.0/2.0)*t431;
+    const double t436 = -t233*t344 + (1.0/2.0)*t426 + (1.0/2.0)*t428;
+    const double t437 = -t233*t347 + (1.0/2.0)*t433 + (1.0/2.0)*t434;
+    const double t438 = t136*t4;
+    const double t439 = t213 + 4*t321*t70 + t393;
+    const double t440 = t14*t4;
+    const double t441 = p[3]*t440;
+    const double t442 = t440*t8;
+    const double t443 = -t167 - t402;
+    const double t444 = -t163 - t403;
+    const double t445 = -t174 - t405;
+    const double t446 = 2*I[3]*t14*t21 - t217*t394;
+    const double t447 = t233*t285;
+    const double t448 = t233*t27;
+    const double t449 = (3.0/4.0)*t328;
+    const double t450 = -t308 + t449*t8;
+    const double t451 = t29*t449 - t306;
+    const double t452 = 2*t197;
+    const double t453 = -t312 + t35*t449;
+    const double t454 = t13*t136;
+    const double t455 = I[1]*t321;
+    const double t456 = t136*t32;
+    const double t457 = t136*t38;
+    const double t458 = t217*t321;
+    const double t459 = t271*t66;
+    const double t460 = -t136 - t459;
+    const double t461 = (1.0/2.0)/(c[2]*c[2]*c[2]*c[2]);
+    const double t462 = t11*t461;
+    const double psi = t55*(t41*((t28*t28) + (t34*t34) + (t40*t40)) + t54*((t46*t46) + (t48*t48) + (t53*t53)));
+    gI[0] = t55*(t41*(t103*t40 + t28*t81 + t34*t92) + t54*(t117*t46 + t126*t48 + t132*t53));
+    gI[1] = t55*(t41*(t144*t28 + t151*t34 + t158*t40) + t54*(t170*t46 + t178*t48 + t183*t53));
+    gI[2] = t55*(t41*(t187*t28 + t191*t34 + t195*t40) + t54*(t201*t46 + t206*t48 + t210*t53));
+    gI[3] = t55*(t41*(t218*t28 + t223*t34 + t228*t40) + t54*(t236*t46 + t241*t48 + t246*t53));
+    gI[4] = t55*(t41*(t250*t28 + t252*t34 + t254*t40) + t54*(t256*t46 + t258*t48 + t260*t53));
+    gI[5] = t55*(t41*(t13*t28 + t32*t34 + t38*t40) + t54*(t43*t46 + t47*t48 + t50*t53));
+    HI[0] = t55*(t41*(t103*((1.0/2.0)*t102 + (1.0/2.0)*t96 + (1.0/2.0)*t97) + t28*(t10*(-p[0]*t262 + t264*t265 + t266*t8) + t104*t61 + t115*t79 + t13*t279 + t27*(2*p[6]*t17*t19*t267*t7*t76 + (3.0/2.0)*p[6]*t17*t270*t273*t288*t7 - t274*t284 - t278*t74 - t281*t75 - 2*t287)) + t34*(t106*t84 + t112*t90 + t279*t32 + t30*(-p[1]*t262 + p[4]*t289 + t266*t29) + t33*(2*p[7]*t17*t19*t267*t7*t76 + (3.0/2.0)*p[7]*t17*t270*t273*t288*t7 - t274*t290 - t278*t87 - t281*t88 - 2*t292)) + t40*(t101*t123 + t119*t95 + t279*t38 + t36*(-p[2]*t262 + p[5]*t289 + t266*t35) + t39*(2*p[8]*t17*t19*t267*t7*t76 + (3.0/2.0)*p[8]*t17*t270*t273*t288*t7 - t274*t293 - t278*t98 - t281*t99 - 2*t295)) + t81*((1.0/2.0)*t62 + (1.0/2.0)*t72 + (1.0/2.0)*t80) + t92*((1.0/2.0)*t85 + (1.0/2.0)*t86 + (1.0/2.0)*t91)) + t54*(t117*((1.0/2.0)*t105 + (1.0/2.0)*t107 + (1.0/2.0)*t109 + (1.0/2.0)*t113 + (1.0/2.0)*t116) + t126*((1.0/2.0)*t118 + (1.0/2.0)*t120 + (1.0/2.0)*t121 + (1.0/2.0)*t124 + (1.0/2.0)*t125) + t132*((1.0/2.0)*t127 + (1.0/2.0)*t128 + (1.0/2.0)*t129 + (1.0/2.0)*t130 + (1.0/2.0)*t131) + t46*(t10*t301 + t106*t302 + t112*t303 + t27*t307 + t279*t43 + t299*t30 + t309*t33) + t48*(t10*t311 + t119*t302 + t123*t303 + t27*t313 + t279*t47 + t299*t36 + t309*t39) + t53*(2*t106*t119 + 2*t112*t123 + t279*t50 + t30*t311 + t301*t36 + t307*t39 + t313*t33)));
+    HI[1] = HI[6] = t55*(t41*(t103*t316 + t28*(-t10*t318 + t13*t325 + t134*t61 + t168*t79 + t27*(t285*t327 + t319*t75 + t320*t74 - t320*t78 + t323*t326 - t329*t330)) + t314*t81 + t315*t92 + t34*(t145*t84 + t164*t90 - t30*t331 + t32*t325 + t33*(p[4]*t332 - t29*t333 + t291*t327 + t319*t88 + t320*t87 - t320*t89)) + t40*(t101*t175 + t152*t95 + t325*t38 - t334*t36 + t39*(p[5]*t332 - t100*t320 + t294*t327 + t319*t99 + t320*t98 - t333*t35))) + t54*(t117*t335 + t126*t336 + t132*t337 + t46*(t104*t145 + t106*t134 + t112*t168 + t115*t164 + t27*t343 - t318*t51 + t325*t43 + t33*t345 - t331*t44) + t48*(t104*t152 + t115*t175 + t119*t134 + t123*t168 + t27*t348 - t318*t346 + t325*t47 - t334*t44 + t345*t39) + t53*(t106*t152 + t112*t175 + t119*t145 + t123*t164 + t325*t50 + t33*t348 - t331*t346 - t334*t51 + t343*t39)));
+    HI[2] = HI[12] = t55*(t41*(t103*t351 + t28*(t13*t353 + t197*t79 + t27*((3.0/2.0)*p[6]*t17*t19*t288*t63*t7 - t284*t70 - t354)) + t34*(t199*t90 + t32*t353 + t33*((3.0/2.0)*p[7]*t17*t19*t288*t63*t7 - t290*t70 - t355)) + t349*t81 + t350*t92 + t40*(t101*t204 + t353*t38 + t39*((3.0/2.0)*p[8]*t17*t19*t288*t63*t7 - t293*t70 - t356))) + t54*(t117*t357 + t126*t358 + t132*t359 + t46*(t112*t197 + t115*t199 + t27*t360 + t33*t361 + t353*t43) + t48*(t115*t204 + t123*t197 + t27*t362 + t353*t47 + t361*t39) + t53*(t112*t204 + t123*t199 + t33*t362 + t353*t50 + t360*t39)));
+    HI[3] = HI[18] = t55*(t41*(t103*t365 + t28*(-t10*t366 + t13*t368 + t211*t61 - t233*t369 + t27*(t320*t75 + t367)) + t34*(t219*t84 - t233*t372 - t30*t370 + t32*t368 + t33*(t320*t88 + t371)) + t363*t81 + t364*t92 + t40*(t224*t95 - t233*t375 - t36*t373 + t368*t38 + t39*(t320*t99 + t374))) + t54*(t117*t378 + t126*t381 + t132*t383 + t46*(t104*t219 + t106*t211 - t233*t386 - t233*t387 + t27*t384 + t33*t385 - t366*t51 + t368*t43 - t370*t44) + t48*(t104*t224 + t119*t211 - t233*t389 - t233*t390 + t27*t388 - t346*t366 + t368*t47 - t373*t44 + t385*t39) + t53*(t106*t224 + t119*t219 - t233*t391 - t233*t392 + t33*t388 - t346*t370 + t368*t50 - t373*t51 + t384*t39)));
+    HI[4] = HI[24] = t55*(t41*(t103*t401 + t28*(t13*t395 + t369 - t396*t70) + t34*(t32*t395 + t372 - t397*t70) + t399*t81 + t40*(t375 + t38*t395 - t398*t70) + t400*t92) + t54*(t117*t406 + t126*t407 + t132*t408 + t46*(t386 + t387 + t395*t43 - t402*t52 - t403*t45) + t48*(t389 + t390 + t395*t47 - t402*t404 - t405*t45) + t53*(t391 + t392 + t395*t50 - t403*t404 - t405*t52)));
+    HI[5] = HI[30] = t55*(t41*(t103*t411 + t409*t81 + t410*t92) + t54*(t117*t412 + t126*t413 + t132*t414));
+    HI[7] = t55*(t41*(t144*t314 + t151*t315 + t158*t316 + t28*((p[3]*p[3])*t415 + t13*t416 + t142*t168 + t27*(2*p[6]*t14*t17*t7*t76 + 6*p[6]*t17*t19*t288*t63*t7 - t140 - t326*t352 - 4*t354)) + t34*((p[4]*p[4])*t415 + t149*t164 + t32*t416 + t33*(-p[4]*t417 + 2*p[7]*t14*t17*t7*t76 + 6*p[7]*t17*t19*t288*t63*t7 - t148 - 4*t355)) + t40*((p[5]*p[5])*t415 + t156*t175 + t38*t416 + t39*(-p[5]*t417 + 2*p[8]*t14*t17*t7*t76 + 6*p[8]*t17*t19*t288*t63*t7 - t155 - 4*t356))) + t54*(t170*t335 + t178*t336 + t183*t337 + t46*(p[4]*t418 + t164*t419 + t27*t421 + t33*t422 + t416*t43) + t48*(p[5]*t418 + t175*t419 + t27*t423 + t39*t422 + t416*t47) + t53*(p[4]*p[5]*t415 + 2*t164*t175 + t33*t423 + t39*t421 + t416*t50)));
+    HI[8] = HI[13] = t55*(t41*(t144*t349 + t151*t350 + t158*t351 + t28*(t13*t424 + t142*t197 + t27*(-t329*t429 + t426 + t428)) + t34*(t149*t199 + t32*t424 + t33*(-t29*t432 + t430 + t431)) + t40*(t156*t204 + t38*t424 + t39*(-t35*t432 + t433 + t434))) + t54*(t170*t357 + t178*t358 + t183*t359 + t46*(t164*t197 + t168*t199 + t27*t435 + t33*t436 + t424*t43) + t48*(t168*t204 + t175*t197 + t27*t437 + t39*t436 + t424*t47) + t53*(t164*t204 + t175*t199 + t33*t437 + t39*t435 + t424*t50)));
+    HI[9] = HI[19] = t55*(t41*(t144*t363 + t151*t364 + t158*t365 + t28*(p[3]*t438*t8 + t13*t439 - t142*t376 + t27*(-t136*t75 - t285*t352)) + t34*(p[4]*t29*t438 - t149*t377 + t32*t439 + t33*(-t136*t88 - t291*t352)) + t40*(p[5]*t35*t438 - t156*t380 + t38*t439 + t39*(-t136*t99 - t294*t352))) + t54*(t170*t378 + t178*t381 + t183*t383 + t46*(p[4]*t442 - t164*t376 - t168*t377 + t27*t444 + t29*t441 + t33*t443 + t43*t439) + t48*(p[5]*t442 - t168*t380 - t175*t376 + t27*t445 + t35*t441 + t39*t443 + t439*t47) + t53*(p[4]*t35*t440 + p[5]*t29*t440 - t164*t380 - t175*t377 + t33*t445 + t39*t444 + t439*t50)));
+    HI[10] = HI[25] = t55*(t41*(t144*t399 + t151*t400 + t158*t401 + t28*(t13*t446 + t142*t75 + t217*t396) + t34*(t149*t88 + t217*t397 + t32*t446) + t40*(t156*t99 + t217*t398 + t38*t446)) + t54*(t170*t406 + t178*t407 + t183*t408 + t46*(t164*t75 + t168*t88 + t291*t448 + t33*t447 + t43*t446) + t48*(t168*t99 + t175*t75 + t294*t448 + t39*t447 + t446*t47) + t53*(t164*t99 + t175*t88 + t233*t291*t39 + t233*t294*t33 + t446*t50)));
+    HI[11] = HI[31] = t55*(t41*(t144*t409 + t151*t410 + t158*t411) + t54*(t170*t412 + t178*t413 + t183*t414));
+    HI[14] = t55*(t41*(t187*t349 + t191*t350 + t195*t351 + t28*(-t13*t276 + t185*t197 + t27*(-t284 + t344)) + t34*(t189*t199 - t276*t32 + t33*(-t290 + t342)) + t40*(t193*t204 - t276*t38 + t39*(-t293 + t347))) + t54*(t201*t357 + t206*t358 + t210*t359 + t46*(t199*t452 + t27*t451 - t276*t43 + t33*t450) + t48*(t204*t452 + t27*t453 - t276*t47 + t39*t450) + t53*(2*t199*t204 - t276*t50 + t33*t453 + t39*t451)));
+    HI[15] = HI[20] = t55*(t41*(t187*t363 + t191*t364 + t195*t365 + t28*(I[1]*p[6]*t14*t27*t7*t76 - t185*t376 - t454*t455) + t34*(I[1]*p[7]*t14*t33*t7*t76 - t189*t377 - t455*t456) + t40*(I[1]*p[8]*t14*t39*t7*t76 - t193*t380 - t455*t457)) + t54*(t201*t378 + t206*t381 + t210*t383 + t46*((1.0/2.0)*I[1]*p[6]*t14*t33*t7*t76 + (1.0/2.0)*I[1]*p[7]*t14*t27*t7*t76 - t197*t377 - t199*t376 - t43*t458) + t48*((1.0/2.0)*I[1]*p[6]*t14*t39*t7*t76 + (1.0/2.0)*I[1]*p[8]*t14*t27*t7*t76 - t197*t380 - t204*t376 - t458*t47) + t53*((1.0/2.0)*I[1]*p[7]*t14*t39*t7*t76 + (1.0/2.0)*I[1]*p[8]*t14*t33*t7*t76 - t199*t380 - t204*t377 - t458*t50)));
+    HI[16] = HI[26] = t55*(t41*(t187*t399 + t191*t400 + t195*t401 + t28*(t13*t394 + t185*t75 - t396) + t34*(t189*t88 + t32*t394 - t397) + t40*(t193*t99 + t38*t394 - t398)) + t54*(t201*t406 + t206*t407 + t210*t408 + t46*(t197*t88 + t199*t75 - t285*t52 - t291*t45 + t394*t43) + t48*(t197*t99 + t204*t75 - t285*t404 - t294*t45 + t394*t47) + t53*(t199*t99 + t204*t88 - t291*t404 - t294*t52 + t394*t50)));
+    HI[17] = HI[32] = t55*(t41*(t187*t409 + t191*t410 + t195*t411) + t54*(t201*t412 + t206*t413 + t210*t414));
+    HI[21] = t55*(t41*(t218*t363 + t223*t364 + t228*t365 + t28*(t13*t459 + t13*t460 + t454) + t34*(t32*t459 + t32*t460 + t456) + t40*(t38*t459 + t38*t460 + t457)) + t54*(t236*t378 + t241*t381 + t246*t383 + t46*(t136*t43 + t43*t459 + t43*t460) + t48*(t136*t47 + t459*t47 + t460*t47) + t53*(t136*t50 + t459*t50 + t460*t50)));
+    HI[22] = HI[27] = t55*(t41*(t218*t399 + t223*t400 + t228*t401) + t54*(t236*t406 + t241*t407 + t246*t408));
+    HI[23] = HI[33] = t55*(t41*(t218*t409 + t223*t410 + t228*t411) + t54*(t236*t412 + t241*t413 + t246*t414));
+    HI[28] = t55*(t41*(t250*t399 + t252*t400 + t254*t401) + t54*(t256*t406 + t258*t407 + t260*t408));
+    HI[29] = HI[34] = t55*(t41*(t250*t409 + t252*t410 + t254*t411) + t54*(t256*t412 + t258*t413 + t260*t414));
+    HI[35] = t55*(t41*((p[6]*p[6]*p[6]*p[6])*t461 + (p[7]*p[7]*p[7]*p[7])*t461 + (p[8]*p[8]*p[8]*p[8])*t461) + t54*(t31*t37*t461 + t31*t462 + t37*t462));
     return psi;
 }
 
@@ -1675,14 +2508,48 @@ static inline void diagonal_continuum_apply(const double* restrict q, const doub
     g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void diagonal_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[6] = S[3];
+    h[10] = 2*S[0];
+    h[13] = S[1];
+    h[16] = S[3];
+    h[20] = 2*S[0];
+    h[23] = S[1];
+    h[26] = S[3];
+    h[27] = S[1];
+    h[30] = 2*S[2];
+    h[33] = S[4];
+    h[37] = S[1];
+    h[40] = 2*S[2];
+    h[43] = S[4];
+    h[47] = S[1];
+    h[50] = 2*S[2];
+    h[53] = S[4];
+    h[54] = S[3];
+    h[57] = S[4];
+    h[60] = 2*S[5];
+    h[64] = S[3];
+    h[67] = S[4];
+    h[70] = 2*S[5];
+    h[74] = S[3];
+    h[77] = S[4];
+    h[80] = 2*S[5];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void diagonal_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 6, NQT = NQ_diagonal_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     diagonal_continuum_invariants(q0, I0);
     diagonal_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -1691,8 +2558,9 @@ static inline void diagonal_continuum_dg(const double* restrict q0, const double
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = diagonal_continuum_psi_inv(I1, p, c, S), psi0 = diagonal_continuum_psi_inv(I0, p, c, S);
-    (void)diagonal_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = diagonal_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = diagonal_continuum_psi_inv(I0, p, c, S, HI);
+    (void)diagonal_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1707,6 +2575,27 @@ static inline void diagonal_continuum_dg(const double* restrict q0, const double
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     diagonal_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        diagonal_continuum_apply(qm, unit, Am + j * NQT);
+        diagonal_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    diagonal_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam3333_diagonal_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1752,96 +2641,52 @@ void beam3333_diagonal_eval(int n_el, const int* restrict dofs, const double* re
             if (Kv) w_el += w * diagonal_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * diagonal_continuum_grad(q, p, c, g);
             else { w_el += w * diagonal_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam3333_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam3333_diagonal_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam3333_scales(c, s);
         beam3333_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam3333_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_diagonal_continuum, NQT = NQ_diagonal_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_diagonal_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam3333_interpolate(NMT, T, et0, q0);
             beam3333_interpolate(NMT, T, et1, q1);
-            diagonal_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            diagonal_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam3333_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam3333_diagonal_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam3333_diagonal_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam3333_diagonal_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam3333_diagonal_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2407,7 +3252,7 @@ static inline double timoshenko_continuum_hess(const double* restrict q, const d
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   6 invariants I (quadratic in q); ops 30/636/48 (invariants / psi~ and dpsi~/dI / map) */
+   6 invariants I (quadratic in q); ops 30/2679/48 (invariants / psi~ and dpsi~/dI / map) */
 static inline void timoshenko_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -2418,150 +3263,547 @@ static inline void timoshenko_continuum_invariants(const double* restrict q, dou
     I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double timoshenko_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = p[7]*p[8];
     const double t1 = (1.0/(c[2]*c[2]));
     const double t2 = (1.0/(I[0]));
     const double t3 = (I[3]*I[3]);
-    const double t4 = I[3]*t2;
-    const double t5 = I[1]*t4;
-    const double t6 = I[4] - t5;
-    const double t7 = (t6*t6);
-    const double t8 = (I[1]*I[1]);
-    const double t9 = I[2] - t2*t8;
-    const double t10 = (1.0/(t9));
-    const double t11 = (1.0/2.0)*I[5] - 1.0/2.0*t10*t7 - 1.0/2.0*t2*t3;
-    const double t12 = t1*t11;
-    const double t13 = sqrt(I[0]);
-    const double t14 = (1.0/(c[0]));
-    const double t15 = t13*t14;
-    const double t16 = (1.0/(t13));
-    const double t17 = (1.0/(c[1]));
-    const double t18 = I[1]*t17;
-    const double t19 = t16*t18;
-    const double t20 = I[3]*t16;
-    const double t21 = (1.0/(c[2]));
-    const double t22 = p[8]*t21;
-    const double t23 = p[2]*t15 + p[5]*t19 + t20*t22;
-    const double t24 = p[7]*t21;
-    const double t25 = p[1]*t15 + p[4]*t19 + t20*t24;
-    const double t26 = (1.0/2.0)*t25;
-    const double t27 = sqrt(t9);
-    const double t28 = t17*t27;
-    const double t29 = (1.0/(t27));
-    const double t30 = t29*t6;
-    const double t31 = p[5]*t28 + t22*t30;
-    const double t32 = p[4]*t28 + t24*t30;
-    const double t33 = (1.0/2.0)*t32;
-    const double t34 = t0*t12 + t23*t26 + t31*t33;
-    const double t35 = 2*c[3]/(2*c[4] + 2);
-    const double t36 = p[6]*t21;
-    const double t37 = p[0]*t15 + p[3]*t19 + t20*t36;
+    const double t4 = I[1]*I[3];
+    const double t5 = I[4] - t2*t4;
+    const double t6 = (t5*t5);
+    const double t7 = (I[1]*I[1]);
+    const double t8 = I[2] - t2*t7;
+    const double t9 = (1.0/(t8));
+    const double t10 = (1.0/2.0)*I[5] - 1.0/2.0*t2*t3 - 1.0/2.0*t6*t9;
+    const double t11 = t1*t10;
+    const double t12 = sqrt(I[0]);
+    const double t13 = (1.0/(c[0]));
+    const double t14 = t12*t13;
+    const double t15 = (1.0/(t12));
+    const double t16 = (1.0/(c[1]));
+    const double t17 = I[1]*t16;
+    const double t18 = t15*t17;
+    const double t19 = I[3]*t15;
+    const double t20 = (1.0/(c[2]));
+    const double t21 = p[8]*t20;
+    const double t22 = p[2]*t14 + p[5]*t18 + t19*t21;
+    const double t23 = p[7]*t20;
+    const double t24 = p[1]*t14 + p[4]*t18 + t19*t23;
+    const double t25 = (1.0/2.0)*t24;
+    const double t26 = sqrt(t8);
+    const double t27 = t16*t26;
+    const double t28 = (1.0/(t26));
+    const double t29 = t28*t5;
+    const double t30 = p[5]*t27 + t21*t29;
+    const double t31 = p[4]*t27 + t23*t29;
+    const double t32 = (1.0/2.0)*t31;
+    const double t33 = t0*t11 + t22*t25 + t30*t32;
+    const double t34 = c[3]/(2*c[4] + 2);
+    const double t35 = 2*t34;
+    const double t36 = p[6]*t20;
+    const double t37 = p[0]*t14 + p[3]*t18 + t19*t36;
     const double t38 = (p[6]*p[6]);
     const double t39 = t1*t38;
-    const double t40 = p[3]*t28 + t30*t36;
-    const double t41 = t11*t39 + (1.0/2.0)*(t37*t37) + (1.0/2.0)*(t40*t40) - 1.0/2.0;
+    const double t40 = p[3]*t27 + t29*t36;
+    const double t41 = t10*t39 + (1.0/2.0)*(t37*t37) + (1.0/2.0)*(t40*t40) - 1.0/2.0;
     const double t42 = (p[7]*p[7]);
     const double t43 = t1*t42;
-    const double t44 = t11*t43 + (1.0/2.0)*(t25*t25) + (1.0/2.0)*(t32*t32) - 1.0/2.0;
+    const double t44 = t10*t43 + (1.0/2.0)*(t24*t24) + (1.0/2.0)*(t31*t31) - 1.0/2.0;
     const double t45 = (p[8]*p[8]);
     const double t46 = t1*t45;
-    const double t47 = t11*t46 + (1.0/2.0)*(t23*t23) + (1.0/2.0)*(t31*t31) - 1.0/2.0;
+    const double t47 = t10*t46 + (1.0/2.0)*(t22*t22) + (1.0/2.0)*(t30*t30) - 1.0/2.0;
     const double t48 = (1.0/2.0)*c[3];
-    const double t49 = p[6]*t12;
-    const double t50 = p[7]*t49 + t26*t37 + t33*t40;
-    const double t51 = p[8]*t49 + (1.0/2.0)*t23*t37 + (1.0/2.0)*t31*t40;
-    const double t52 = c[0]*c[1]*c[2]*p[9];
-    const double t53 = (1.0/(I[0]*sqrt(I[0])));
-    const double t54 = t18*t53;
-    const double t55 = p[4]*t54;
-    const double t56 = I[3]*t53;
-    const double t57 = t24*t56;
-    const double t58 = (1.0/2.0)*p[1]*t14*t16 - 1.0/2.0*t55 - 1.0/2.0*t57;
-    const double t59 = p[5]*t54;
-    const double t60 = t22*t56;
-    const double t61 = (1.0/2.0)*p[2]*t14*t16 - 1.0/2.0*t59 - 1.0/2.0*t60;
-    const double t62 = (1.0/(I[0]*I[0]));
-    const double t63 = t10*t6;
-    const double t64 = I[1]*I[3]*t62;
-    const double t65 = t7/(t9*t9);
-    const double t66 = t62*t8;
-    const double t67 = t1*(t3*t62 - 2*t63*t64 + t65*t66);
-    const double t68 = t22*t29;
-    const double t69 = t17*t29;
-    const double t70 = p[5]*t69;
-    const double t71 = (1.0/(t9*sqrt(t9)));
+    const double t49 = p[6]*t11;
+    const double t50 = p[7]*t49 + t25*t37 + t32*t40;
+    const double t51 = (1.0/2.0)*t37;
+    const double t52 = (1.0/2.0)*t40;
+    const double t53 = p[8]*t49 + t22*t51 + t30*t52;
+    const double t54 = c[0]*c[1]*c[2]*p[9];
+    const double t55 = (1.0/(I[0]*sqrt(I[0])));
+    const double t56 = t17*t55;
+    const double t57 = p[4]*t56;
+    const double t58 = I[3]*t55;
+    const double t59 = t23*t58;
+    const double t60 = (1.0/2.0)*p[1]*t13*t15 - 1.0/2.0*t57 - 1.0/2.0*t59;
+    const double t61 = t22*t60;
+    const double t62 = p[5]*t56;
+    const double t63 = t21*t58;
+    const double t64 = (1.0/2.0)*p[2]*t13*t15 - 1.0/2.0*t62 - 1.0/2.0*t63;
+    const double t65 = t24*t64;
+    const double t66 = (1.0/(I[0]*I[0]));
+    const double t67 = t3*t66;
+    const double t68 = t5*t9;
+    const double t69 = 2*t66;
+    const double t70 = t4*t69;
+    const double t71 = (1.0/(t8*t8));
     const double t72 = t6*t71;
-    const double t73 = t22*t72;
-    const double t74 = (1.0/2.0)*t73;
-    const double t75 = t64*t68 + (1.0/2.0)*t66*t70 - t66*t74;
-    const double t76 = t24*t29;
-    const double t77 = p[4]*t69;
-    const double t78 = t24*t72;
-    const double t79 = (1.0/2.0)*t78;
-    const double t80 = t64*t76 + (1.0/2.0)*t66*t77 - t66*t79;
-    const double t81 = t34*t35;
-    const double t82 = p[3]*t54;
-    const double t83 = t36*t56;
-    const double t84 = p[3]*t69;
-    const double t85 = t29*t36;
-    const double t86 = 2*t85;
-    const double t87 = t36*t72;
-    const double t88 = 2*t76;
-    const double t89 = 2*t68;
-    const double t90 = (1.0/2.0)*p[0]*t14*t16 - 1.0/2.0*t82 - 1.0/2.0*t83;
-    const double t91 = p[6]*t67;
-    const double t92 = (1.0/2.0)*t87;
-    const double t93 = t64*t85 + (1.0/2.0)*t66*t84 - t66*t92;
-    const double t94 = c[8]*t50;
-    const double t95 = c[9]*t51;
-    const double t96 = t16*t17;
-    const double t97 = p[4]*t96;
-    const double t98 = p[5]*t96;
-    const double t99 = I[1]*t2;
-    const double t100 = 2*t99;
-    const double t101 = t1*(2*I[3]*t10*t2*t6 - t100*t65);
-    const double t102 = I[1]*p[8]*t2*t21*t6*t71 - t4*t68 - t70*t99;
-    const double t103 = I[1]*p[7]*t2*t21*t6*t71 - t4*t76 - t77*t99;
-    const double t104 = p[3]*t96;
-    const double t105 = 2*t37;
-    const double t106 = 2*t4;
-    const double t107 = 2*t25;
-    const double t108 = 2*t23;
-    const double t109 = t37*t96;
-    const double t110 = p[6]*t101;
-    const double t111 = I[1]*p[6]*t2*t21*t6*t71 - t4*t85 - t84*t99;
-    const double t112 = t1*t65;
-    const double t113 = (1.0/2.0)*p[4]*t17*t29 - t79;
-    const double t114 = (1.0/2.0)*p[5]*t17*t29 - t74;
-    const double t115 = p[6]*t112;
-    const double t116 = (1.0/2.0)*p[3]*t17*t29 - t92;
-    const double t117 = t16*t24;
-    const double t118 = t16*t22;
-    const double t119 = t1*(t100*t63 - t106);
-    const double t120 = t31*t76;
-    const double t121 = t32*t68;
-    const double t122 = t16*t36;
-    const double t123 = t16*t37;
-    const double t124 = p[6]*t119;
-    const double t125 = t32*t85;
-    const double t126 = t29*t40;
-    const double t127 = t126*t24;
-    const double t128 = t31*t85;
-    const double t129 = t126*t22;
-    const double t130 = t10*(2*I[4] - 2*t5);
-    const double t131 = t1*t130;
-    const double t132 = p[6]*t131;
-    const double t133 = p[6]*t1;
-    const double psi = t52*((t34*t34)*t35 + t35*(c[8]*(t50*t50) + c[9]*(t51*t51)) + t48*((t41*t41) + (t44*t44) + (t47*t47)));
-    gI[0] = t52*(t35*(t94*(p[7]*t91 + t25*t90 + t32*t93 + t37*t58 + t40*t80) + t95*(p[8]*t91 + t23*t90 + t31*t93 + t37*t61 + t40*t75)) + t48*(t41*(t37*(p[0]*t14*t16 - t82 - t83) + t38*t67 + t40*(t64*t86 + t66*t84 - t66*t87)) + t44*(t25*(p[1]*t14*t16 - t55 - t57) + t32*(t64*t88 + t66*t77 - t66*t78) + t42*t67) + t47*(t23*(p[2]*t14*t16 - t59 - t60) + t31*(t64*t89 + t66*t70 - t66*t73) + t45*t67)) + t81*(t0*t67 + t23*t58 + t25*t61 + t31*t80 + t32*t75));
-    gI[1] = t52*(t35*(t94*(p[4]*t109 + p[7]*t110 + t103*t40 + t104*t25 + t111*t32) + t95*(p[5]*t109 + p[8]*t110 + t102*t40 + t104*t23 + t111*t31)) + t48*(t41*(t101*t38 + t104*t105 + t40*(2*I[1]*p[6]*t2*t21*t6*t71 - t100*t84 - t106*t85)) + t44*(t101*t42 + t107*t97 + t32*(2*I[1]*p[7]*t2*t21*t6*t71 - t100*t77 - t106*t76)) + t47*(t101*t45 + t108*t98 + t31*(2*I[1]*p[8]*t2*t21*t6*t71 - t100*t70 - t106*t68))) + t81*(t0*t101 + t102*t32 + t103*t31 + t23*t97 + t25*t98));
-    gI[2] = t52*(t35*(t94*(p[7]*t115 + t113*t40 + t116*t32) + t95*(p[8]*t115 + t114*t40 + t116*t31)) + t48*(t41*(t39*t65 + t40*(p[3]*t17*t29 - t87)) + t44*(t32*(p[4]*t17*t29 - t78) + t43*t65) + t47*(t31*(p[5]*t17*t29 - t73) + t46*t65)) + t81*(t0*t112 + t113*t31 + t114*t32));
-    gI[3] = t52*(t35*(t94*(p[7]*t124 + t122*t25 + t123*t24 - t125*t99 - t127*t99) + t95*(p[8]*t124 + t122*t23 + t123*t22 - t128*t99 - t129*t99)) + t48*(t41*(-t100*t40*t85 + t105*t122 + t119*t38) + t44*(-t100*t32*t76 + t107*t117 + t119*t42) + t47*(-t100*t31*t68 + t108*t118 + t119*t45)) + t81*(t0*t119 + t117*t23 + t118*t25 - t120*t99 - t121*t99));
-    gI[4] = t52*(t35*(t94*(-p[7]*t132 + t125 + t127) + t95*(-p[8]*t132 + t128 + t129)) + t48*(t41*(-t130*t39 + t40*t86) + t44*(-t130*t43 + t32*t88) + t47*(-t130*t46 + t31*t89)) + t81*(-t0*t131 + t120 + t121));
-    gI[5] = t52*(t0*t1*t81 + t35*(p[7]*t133*t94 + p[8]*t133*t95) + t48*(t39*t41 + t43*t44 + t46*t47));
+    const double t73 = t66*t7;
+    const double t74 = t1*(t67 - t68*t70 + t72*t73);
+    const double t75 = t0*t74;
+    const double t76 = t21*t28;
+    const double t77 = t4*t66;
+    const double t78 = t16*t28;
+    const double t79 = p[5]*t78;
+    const double t80 = (1.0/(t8*sqrt(t8)));
+    const double t81 = t5*t80;
+    const double t82 = t21*t81;
+    const double t83 = (1.0/2.0)*t82;
+    const double t84 = (1.0/2.0)*t73*t79 - t73*t83 + t76*t77;
+    const double t85 = t31*t84;
+    const double t86 = t23*t28;
+    const double t87 = p[4]*t78;
+    const double t88 = t23*t81;
+    const double t89 = (1.0/2.0)*t88;
+    const double t90 = (1.0/2.0)*t73*t87 - t73*t89 + t77*t86;
+    const double t91 = t30*t90;
+    const double t92 = t61 + t65 + t75 + t85 + t91;
+    const double t93 = t33*t35;
+    const double t94 = p[3]*t56;
+    const double t95 = t36*t58;
+    const double t96 = p[0]*t13*t15 - t94 - t95;
+    const double t97 = t37*t96;
+    const double t98 = t38*t74;
+    const double t99 = p[3]*t78;
+    const double t100 = t28*t36;
+    const double t101 = t36*t81;
+    const double t102 = t100*t70 - t101*t73 + t73*t99;
+    const double t103 = t102*t40;
+    const double t104 = t103 + t97 + t98;
+    const double t105 = p[1]*t13*t15 - t57 - t59;
+    const double t106 = t105*t24;
+    const double t107 = t42*t74;
+    const double t108 = t70*t86 + t73*t87 - t73*t88;
+    const double t109 = t108*t31;
+    const double t110 = t106 + t107 + t109;
+    const double t111 = p[2]*t13*t15 - t62 - t63;
+    const double t112 = t111*t22;
+    const double t113 = t45*t74;
+    const double t114 = t70*t76 + t73*t79 - t73*t82;
+    const double t115 = t114*t30;
+    const double t116 = t112 + t113 + t115;
+    const double t117 = (1.0/2.0)*p[0]*t13*t15 - 1.0/2.0*t94 - 1.0/2.0*t95;
+    const double t118 = t117*t24;
+    const double t119 = t37*t60;
+    const double t120 = p[6]*t74;
+    const double t121 = p[7]*t120;
+    const double t122 = t40*t90;
+    const double t123 = (1.0/2.0)*t101;
+    const double t124 = t100*t77 - t123*t73 + (1.0/2.0)*t73*t99;
+    const double t125 = t124*t31;
+    const double t126 = t118 + t119 + t121 + t122 + t125;
+    const double t127 = c[8]*t50;
+    const double t128 = t117*t22;
+    const double t129 = t37*t64;
+    const double t130 = p[8]*t120;
+    const double t131 = t40*t84;
+    const double t132 = t124*t30;
+    const double t133 = t128 + t129 + t130 + t131 + t132;
+    const double t134 = c[9]*t53;
+    const double t135 = t15*t16;
+    const double t136 = p[4]*t135;
+    const double t137 = t136*t22;
+    const double t138 = p[5]*t135;
+    const double t139 = 2*t2;
+    const double t140 = t139*t72;
+    const double t141 = t1*(-I[1]*t140 + 2*I[3]*t2*t5*t9);
+    const double t142 = t0*t141;
+    const double t143 = t2*t79;
+    const double t144 = t2*t76;
+    const double t145 = I[1]*p[8]*t2*t20*t5*t80 - I[1]*t143 - I[3]*t144;
+    const double t146 = t145*t31;
+    const double t147 = t2*t87;
+    const double t148 = t2*t86;
+    const double t149 = I[1]*p[7]*t2*t20*t5*t80 - I[1]*t147 - I[3]*t148;
+    const double t150 = t149*t30;
+    const double t151 = t137 + t138*t24 + t142 + t146 + t150;
+    const double t152 = p[3]*t135;
+    const double t153 = t152*t37;
+    const double t154 = t141*t38;
+    const double t155 = t139*t99;
+    const double t156 = I[3]*t139;
+    const double t157 = 2*I[1]*p[6]*t2*t20*t5*t80 - I[1]*t155 - t100*t156;
+    const double t158 = t157*t40;
+    const double t159 = 2*t153 + t154 + t158;
+    const double t160 = t136*t24;
+    const double t161 = t141*t42;
+    const double t162 = t139*t87;
+    const double t163 = 2*I[1]*p[7]*t2*t20*t5*t80 - I[1]*t162 - t156*t86;
+    const double t164 = t163*t31;
+    const double t165 = 2*t160 + t161 + t164;
+    const double t166 = t138*t22;
+    const double t167 = t141*t45;
+    const double t168 = t139*t79;
+    const double t169 = 2*I[1]*p[8]*t2*t20*t5*t80 - I[1]*t168 - t156*t76;
+    const double t170 = t169*t30;
+    const double t171 = 2*t166 + t167 + t170;
+    const double t172 = t135*t37;
+    const double t173 = p[6]*t141;
+    const double t174 = p[7]*t173;
+    const double t175 = t149*t40;
+    const double t176 = t2*t99;
+    const double t177 = t100*t2;
+    const double t178 = I[1]*p[6]*t2*t20*t5*t80 - I[1]*t176 - I[3]*t177;
+    const double t179 = t178*t31;
+    const double t180 = p[4]*t172 + t152*t24 + t174 + t175 + t179;
+    const double t181 = t152*t22;
+    const double t182 = p[8]*t173;
+    const double t183 = t145*t40;
+    const double t184 = t178*t30;
+    const double t185 = p[5]*t172 + t181 + t182 + t183 + t184;
+    const double t186 = t1*t72;
+    const double t187 = t0*t186;
+    const double t188 = (1.0/2.0)*p[4]*t16*t28 - t89;
+    const double t189 = t188*t30;
+    const double t190 = (1.0/2.0)*p[5]*t16*t28 - t83;
+    const double t191 = t190*t31;
+    const double t192 = t187 + t189 + t191;
+    const double t193 = t39*t72;
+    const double t194 = p[3]*t16*t28 - t101;
+    const double t195 = t194*t40;
+    const double t196 = t193 + t195;
+    const double t197 = t43*t72;
+    const double t198 = p[4]*t16*t28 - t88;
+    const double t199 = t198*t31;
+    const double t200 = t197 + t199;
+    const double t201 = t46*t72;
+    const double t202 = p[5]*t16*t28 - t82;
+    const double t203 = t202*t30;
+    const double t204 = t201 + t203;
+    const double t205 = p[6]*t186;
+    const double t206 = p[7]*t205;
+    const double t207 = (1.0/2.0)*p[3]*t16*t28 - t123;
+    const double t208 = t207*t31;
+    const double t209 = t188*t40;
+    const double t210 = t206 + t208 + t209;
+    const double t211 = p[8]*t205;
+    const double t212 = t207*t30;
+    const double t213 = t190*t40;
+    const double t214 = t211 + t212 + t213;
+    const double t215 = t15*t23;
+    const double t216 = t215*t22;
+    const double t217 = t15*t21;
+    const double t218 = t139*t68;
+    const double t219 = t1*(I[1]*t218 - t156);
+    const double t220 = t0*t219;
+    const double t221 = t30*t86;
+    const double t222 = I[1]*t2;
+    const double t223 = t31*t76;
+    const double t224 = t216 + t217*t24 + t220 - t221*t222 - t222*t223;
+    const double t225 = t15*t36;
+    const double t226 = t225*t37;
+    const double t227 = t219*t38;
+    const double t228 = t100*t40;
+    const double t229 = I[1]*t139;
+    const double t230 = 2*t226 + t227 - t228*t229;
+    const double t231 = t215*t24;
+    const double t232 = t219*t42;
+    const double t233 = t31*t86;
+    const double t234 = -t229*t233 + 2*t231 + t232;
+    const double t235 = t217*t22;
+    const double t236 = t219*t45;
+    const double t237 = t30*t76;
+    const double t238 = -t229*t237 + 2*t235 + t236;
+    const double t239 = t15*t37;
+    const double t240 = p[6]*t219;
+    const double t241 = p[7]*t240;
+    const double t242 = t100*t31;
+    const double t243 = t28*t40;
+    const double t244 = t23*t243;
+    const double t245 = -t222*t242 - t222*t244 + t225*t24 + t23*t239 + t241;
+    const double t246 = t22*t225;
+    const double t247 = p[8]*t240;
+    const double t248 = t100*t30;
+    const double t249 = t21*t243;
+    const double t250 = t21*t239 - t222*t248 - t222*t249 + t246 + t247;
+    const double t251 = 2*I[4] - t139*t4;
+    const double t252 = t251*t9;
+    const double t253 = t1*t252;
+    const double t254 = t0*t253;
+    const double t255 = t221 + t223 - t254;
+    const double t256 = t252*t39;
+    const double t257 = 2*t228 - t256;
+    const double t258 = t252*t43;
+    const double t259 = 2*t233 - t258;
+    const double t260 = t252*t46;
+    const double t261 = 2*t237 - t260;
+    const double t262 = p[6]*t253;
+    const double t263 = p[7]*t262;
+    const double t264 = t242 + t244 - t263;
+    const double t265 = p[8]*t262;
+    const double t266 = t248 + t249 - t265;
+    const double t267 = t0*t1;
+    const double t268 = p[6]*t1;
+    const double t269 = p[7]*t268;
+    const double t270 = p[8]*t268;
+    const double t271 = t35*t92;
+    const double t272 = t13*t55;
+    const double t273 = (1.0/4.0)*t272;
+    const double t274 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t275 = (3.0/4.0)*t274;
+    const double t276 = p[4]*t17;
+    const double t277 = I[3]*t275;
+    const double t278 = -p[1]*t273 + t23*t277 + t275*t276;
+    const double t279 = p[5]*t17;
+    const double t280 = -p[2]*t273 + t21*t277 + t275*t279;
+    const double t281 = (1.0/(I[0]*I[0]*I[0]));
+    const double t282 = 2*t3;
+    const double t283 = t281*t282;
+    const double t284 = (1.0/(I[0]*I[0]*I[0]*I[0]));
+    const double t285 = t7*t9;
+    const double t286 = (I[1]*I[1]*I[1]);
+    const double t287 = (I[1]*I[1]*I[1]*I[1]);
+    const double t288 = t284*t287;
+    const double t289 = t6/(t8*t8*t8);
+    const double t290 = 2*t289;
+    const double t291 = t281*t7;
+    const double t292 = 2*t291;
+    const double t293 = 4*I[1]*I[3]*t281*t5*t9 + 4*I[3]*t284*t286*t5*t71 - t282*t284*t285 - t283 - t288*t290 - t292*t72;
+    const double t294 = t1*t293;
+    const double t295 = t281*t4;
+    const double t296 = 2*t295;
+    const double t297 = t16*t80;
+    const double t298 = (1.0/4.0)*t297;
+    const double t299 = p[5]*t298;
+    const double t300 = t21*t80;
+    const double t301 = I[3]*t284*t286;
+    const double t302 = t300*t301;
+    const double t303 = (1.0/(t8*t8*sqrt(t8)));
+    const double t304 = p[8]*t20*t281*t5*t7*t80 + (3.0/4.0)*p[8]*t20*t284*t287*t303*t5 - t288*t299 - t291*t79 - t296*t76 - t302;
+    const double t305 = p[4]*t298;
+    const double t306 = t23*t80;
+    const double t307 = t301*t306;
+    const double t308 = p[7]*t20*t281*t5*t7*t80 + (3.0/4.0)*p[7]*t20*t284*t287*t303*t5 - t288*t305 - t291*t87 - t296*t86 - t307;
+    const double t309 = (1.0/2.0)*t272;
+    const double t310 = (3.0/2.0)*t274;
+    const double t311 = p[3]*t17;
+    const double t312 = I[3]*t310;
+    const double t313 = 4*t295;
+    const double t314 = (1.0/2.0)*t297;
+    const double t315 = p[3]*t314;
+    const double t316 = t36*t80;
+    const double t317 = t301*t316;
+    const double t318 = t17*t310;
+    const double t319 = p[4]*t314;
+    const double t320 = p[5]*t314;
+    const double t321 = c[8]*t126;
+    const double t322 = c[9]*t133;
+    const double t323 = -p[0]*t273 + t275*t311 + t277*t36;
+    const double t324 = 2*t117;
+    const double t325 = p[6]*t294;
+    const double t326 = 2*t124;
+    const double t327 = p[3]*t298;
+    const double t328 = p[6]*t20*t281*t5*t7*t80 + (3.0/4.0)*p[6]*t20*t284*t287*t303*t5 - t100*t296 - t288*t327 - t291*t99 - t317;
+    const double t329 = (1.0/2.0)*t137 + t138*t25 + (1.0/2.0)*t142 + (1.0/2.0)*t146 + (1.0/2.0)*t150;
+    const double t330 = t16*t55;
+    const double t331 = p[4]*t330;
+    const double t332 = (1.0/2.0)*t22;
+    const double t333 = p[5]*t330;
+    const double t334 = I[3]*t69;
+    const double t335 = I[1]*t69;
+    const double t336 = t5*t71;
+    const double t337 = I[3]*t291;
+    const double t338 = t281*t286;
+    const double t339 = 4*t289;
+    const double t340 = I[1]*t283*t9 - t334*t68 + t335*t72 - 6*t336*t337 + t338*t339;
+    const double t341 = t1*t340;
+    const double t342 = I[1]*t66;
+    const double t343 = I[3]*t66;
+    const double t344 = (3.0/2.0)*t337;
+    const double t345 = t303*t5;
+    const double t346 = (3.0/2.0)*t345;
+    const double t347 = t21*t346;
+    const double t348 = t300*t344 + t320*t338 - t338*t347 + t342*t79 - t342*t82 + t343*t76;
+    const double t349 = t23*t346;
+    const double t350 = t306*t344 + t319*t338 - t338*t349 + t342*t87 - t342*t88 + t343*t86;
+    const double t351 = t153 + (1.0/2.0)*t154 + (1.0/2.0)*t158;
+    const double t352 = t160 + (1.0/2.0)*t161 + (1.0/2.0)*t164;
+    const double t353 = t166 + (1.0/2.0)*t167 + (1.0/2.0)*t170;
+    const double t354 = p[3]*t330;
+    const double t355 = p[3]*t297;
+    const double t356 = 3*t337;
+    const double t357 = t345*t36;
+    const double t358 = 3*t338;
+    const double t359 = t297*t338;
+    const double t360 = t345*t358;
+    const double t361 = t136*t51 + t152*t25 + (1.0/2.0)*t174 + (1.0/2.0)*t175 + (1.0/2.0)*t179;
+    const double t362 = t138*t51 + (1.0/2.0)*t181 + (1.0/2.0)*t182 + (1.0/2.0)*t183 + (1.0/2.0)*t184;
+    const double t363 = p[6]*t341;
+    const double t364 = t346*t36;
+    const double t365 = t100*t343 - t101*t342 + t315*t338 + t316*t344 - t338*t364 + t342*t99;
+    const double t366 = (1.0/2.0)*t187 + (1.0/2.0)*t189 + (1.0/2.0)*t191;
+    const double t367 = t69*t7;
+    const double t368 = 2*I[1]*I[3]*t5*t66*t71 - t289*t367;
+    const double t369 = t1*t368;
+    const double t370 = t300*t77;
+    const double t371 = (3.0/4.0)*p[8]*t20*t303*t5*t66*t7 - t299*t73 - 1.0/2.0*t370;
+    const double t372 = t306*t77;
+    const double t373 = (3.0/4.0)*p[7]*t20*t303*t5*t66*t7 - t305*t73 - 1.0/2.0*t372;
+    const double t374 = (1.0/2.0)*t193 + (1.0/2.0)*t195;
+    const double t375 = (1.0/2.0)*t197 + (1.0/2.0)*t199;
+    const double t376 = (1.0/2.0)*t201 + (1.0/2.0)*t203;
+    const double t377 = t316*t77;
+    const double t378 = (1.0/2.0)*t206 + (1.0/2.0)*t208 + (1.0/2.0)*t209;
+    const double t379 = (1.0/2.0)*t211 + (1.0/2.0)*t212 + (1.0/2.0)*t213;
+    const double t380 = p[6]*t369;
+    const double t381 = (3.0/4.0)*p[6]*t20*t303*t5*t66*t7 - t327*t73 - 1.0/2.0*t377;
+    const double t382 = (1.0/2.0)*t221;
+    const double t383 = I[1]*t144;
+    const double t384 = (1.0/2.0)*t216 + t217*t25 + (1.0/2.0)*t220 - t222*t382 - t32*t383;
+    const double t385 = t23*t55;
+    const double t386 = t21*t55;
+    const double t387 = 2*I[3]*t281*t7*t9 + 2*I[3]*t66 - t335*t68 - 2*t336*t338;
+    const double t388 = t1*t387;
+    const double t389 = t300*t338;
+    const double t390 = t342*t76 + (1.0/2.0)*t389;
+    const double t391 = t306*t338;
+    const double t392 = t342*t86 + (1.0/2.0)*t391;
+    const double t393 = t84*t86;
+    const double t394 = t76*t90;
+    const double t395 = -t222*t228 + t226 + (1.0/2.0)*t227;
+    const double t396 = -t222*t233 + t231 + (1.0/2.0)*t232;
+    const double t397 = -t222*t237 + t235 + (1.0/2.0)*t236;
+    const double t398 = t36*t55;
+    const double t399 = t316*t338;
+    const double t400 = t100*t102;
+    const double t401 = t108*t86;
+    const double t402 = t114*t76;
+    const double t403 = I[1]*t177;
+    const double t404 = I[1]*t148;
+    const double t405 = t215*t51 + t225*t25 + (1.0/2.0)*t241 - t32*t403 - t404*t52;
+    const double t406 = (1.0/2.0)*t248;
+    const double t407 = t217*t51 - t222*t406 + (1.0/2.0)*t246 + (1.0/2.0)*t247 - t383*t52;
+    const double t408 = p[6]*t388;
+    const double t409 = t100*t342 + (1.0/2.0)*t399;
+    const double t410 = t100*t90;
+    const double t411 = t124*t86;
+    const double t412 = t100*t84;
+    const double t413 = t124*t76;
+    const double t414 = -t70*t9;
+    const double t415 = t251*t71;
+    const double t416 = t414 + t415*t73;
+    const double t417 = t1*t416;
+    const double t418 = t306*t73;
+    const double t419 = (1.0/2.0)*t30;
+    const double t420 = t300*t73;
+    const double t421 = -1.0/2.0*t254 + t32*t76 + t382;
+    const double t422 = t316*t40;
+    const double t423 = t306*t31;
+    const double t424 = t30*t300;
+    const double t425 = t228 - 1.0/2.0*t256;
+    const double t426 = t233 - 1.0/2.0*t258;
+    const double t427 = t237 - 1.0/2.0*t260;
+    const double t428 = p[6]*t417;
+    const double t429 = t316*t73;
+    const double t430 = t100*t32 - 1.0/2.0*t263 + t52*t86;
+    const double t431 = -1.0/2.0*t265 + t406 + t52*t76;
+    const double t432 = t267*t34;
+    const double t433 = (1.0/2.0)*t39;
+    const double t434 = (1.0/2.0)*t43;
+    const double t435 = (1.0/2.0)*t46;
+    const double t436 = (1.0/2.0)*t269;
+    const double t437 = (1.0/2.0)*t270;
+    const double t438 = t151*t35;
+    const double t439 = t139/(c[1]*c[1]);
+    const double t440 = 8*I[1]*I[3]*t5*t66*t71 - t140 - 8*t289*t73 - 2*t67*t9;
+    const double t441 = t1*t440;
+    const double t442 = t297*t73;
+    const double t443 = -p[5]*t442 + p[8]*t2*t20*t5*t80 + 3*p[8]*t20*t303*t5*t66*t7 - t143 - t300*t70;
+    const double t444 = -p[4]*t442 + p[7]*t2*t20*t5*t80 + 3*p[7]*t20*t303*t5*t66*t7 - t147 - t306*t70;
+    const double t445 = t297*t367;
+    const double t446 = c[8]*t180;
+    const double t447 = c[9]*t185;
+    const double t448 = p[3]*t439;
+    const double t449 = p[6]*t441;
+    const double t450 = 2*t178;
+    const double t451 = p[6]*t2*t20*t5*t80 + 3*p[6]*t20*t303*t5*t66*t7 - t176 - t316*t70 - t355*t73;
+    const double t452 = -t156*t336 + t222*t339;
+    const double t453 = t1*t452;
+    const double t454 = t2*t80;
+    const double t455 = t279*t454;
+    const double t456 = I[3]*t2;
+    const double t457 = t300*t456;
+    const double t458 = -t222*t347 + (1.0/2.0)*t455 + (1.0/2.0)*t457;
+    const double t459 = t276*t454;
+    const double t460 = t306*t456;
+    const double t461 = -t222*t349 + (1.0/2.0)*t459 + (1.0/2.0)*t460;
+    const double t462 = t311*t454;
+    const double t463 = t316*t456;
+    const double t464 = 3*t222;
+    const double t465 = t345*t464;
+    const double t466 = p[6]*t453;
+    const double t467 = -t222*t364 + (1.0/2.0)*t462 + (1.0/2.0)*t463;
+    const double t468 = t16*t2;
+    const double t469 = t218 + 4*t336*t73 + t414;
+    const double t470 = t1*t469;
+    const double t471 = -t148 - t418;
+    const double t472 = -t144 - t420;
+    const double t473 = t139*t16;
+    const double t474 = p[3]*t468;
+    const double t475 = t36*t468;
+    const double t476 = p[6]*t470;
+    const double t477 = -t177 - t429;
+    const double t478 = 2*I[3]*t2*t9 - t229*t415;
+    const double t479 = t1*t478;
+    const double t480 = p[6]*t479;
+    const double t481 = t222*t316;
+    const double t482 = t222*t40;
+    const double t483 = t192*t35;
+    const double t484 = (3.0/4.0)*t345;
+    const double t485 = t23*t484 - t305;
+    const double t486 = t21*t484 - t299;
+    const double t487 = c[8]*t210;
+    const double t488 = c[9]*t214;
+    const double t489 = -t327 + t36*t484;
+    const double t490 = 2*t207;
+    const double t491 = t229*t336;
+    const double t492 = t139*t39;
+    const double t493 = I[1]*t336;
+    const double t494 = t139*t43;
+    const double t495 = t139*t46;
+    const double t496 = t285*t69;
+    const double t497 = -t139 - t496;
+    const double t498 = t1*t497;
+    const double t499 = t224*t35;
+    const double t500 = p[6]*t498;
+    const double t501 = c[8]*t245;
+    const double t502 = c[9]*t250;
+    const double t503 = c[8]*t264;
+    const double t504 = c[9]*t266;
+    const double t505 = (1.0/(c[2]*c[2]*c[2]*c[2]));
+    const double t506 = (1.0/2.0)*t505;
+    const double t507 = t38*t506;
+    const double psi = t54*((t33*t33)*t35 + t35*(c[8]*(t50*t50) + c[9]*(t53*t53)) + t48*((t41*t41) + (t44*t44) + (t47*t47)));
+    gI[0] = t54*(t35*(t126*t127 + t133*t134) + t48*(t104*t41 + t110*t44 + t116*t47) + t92*t93);
+    gI[1] = t54*(t151*t93 + t35*(t127*t180 + t134*t185) + t48*(t159*t41 + t165*t44 + t171*t47));
+    gI[2] = t54*(t192*t93 + t35*(t127*t210 + t134*t214) + t48*(t196*t41 + t200*t44 + t204*t47));
+    gI[3] = t54*(t224*t93 + t35*(t127*t245 + t134*t250) + t48*(t230*t41 + t234*t44 + t238*t47));
+    gI[4] = t54*(t255*t93 + t35*(t127*t264 + t134*t266) + t48*(t257*t41 + t259*t44 + t261*t47));
+    gI[5] = t54*(t267*t93 + t35*(t127*t269 + t134*t270) + t48*(t39*t41 + t43*t44 + t46*t47));
+    HI[0] = t54*(t271*((1.0/2.0)*t61 + (1.0/2.0)*t65 + (1.0/2.0)*t75 + (1.0/2.0)*t85 + (1.0/2.0)*t91) + t35*(t127*(p[7]*t325 + t24*t323 + t278*t37 + t308*t40 + t31*t328 + t324*t60 + t326*t90) + t134*(p[8]*t325 + t22*t323 + t280*t37 + t30*t328 + t304*t40 + t324*t64 + t326*t84) + t321*((1.0/2.0)*t118 + (1.0/2.0)*t119 + (1.0/2.0)*t121 + (1.0/2.0)*t122 + (1.0/2.0)*t125) + t322*((1.0/2.0)*t128 + (1.0/2.0)*t129 + (1.0/2.0)*t130 + (1.0/2.0)*t131 + (1.0/2.0)*t132)) + t48*(t104*((1.0/2.0)*t103 + (1.0/2.0)*t97 + (1.0/2.0)*t98) + t110*((1.0/2.0)*t106 + (1.0/2.0)*t107 + (1.0/2.0)*t109) + t116*((1.0/2.0)*t112 + (1.0/2.0)*t113 + (1.0/2.0)*t115) + t41*(t102*t124 + t117*t96 + t293*t39 + t37*(-p[0]*t309 + t310*t311 + t312*t36) + t40*(2*p[6]*t20*t281*t5*t7*t80 + (3.0/2.0)*p[6]*t20*t284*t287*t303*t5 - t100*t313 - t288*t315 - t292*t99 - 2*t317)) + t44*(t105*t60 + t108*t90 + t24*(-p[1]*t309 + p[4]*t318 + t23*t312) + t293*t43 + t31*(2*p[7]*t20*t281*t5*t7*t80 + (3.0/2.0)*p[7]*t20*t284*t287*t303*t5 - t288*t319 - t292*t87 - 2*t307 - t313*t86)) + t47*(t111*t64 + t114*t84 + t22*(-p[2]*t309 + p[5]*t318 + t21*t312) + t293*t46 + t30*(2*p[8]*t20*t281*t5*t7*t80 + (3.0/2.0)*p[8]*t20*t284*t287*t303*t5 - t288*t320 - t292*t79 - 2*t302 - t313*t76))) + t93*(t0*t294 + t22*t278 + t24*t280 + t30*t308 + t304*t31 + 2*t60*t64 + 2*t84*t90));
+    HI[1] = HI[6] = t54*(t271*t329 + t35*(t127*(p[7]*t363 + t117*t136 + t124*t149 + t152*t60 + t178*t90 - t25*t354 + t31*t365 - t331*t51 + t350*t40) + t134*(p[8]*t363 + t117*t138 + t124*t145 + t152*t64 + t178*t84 + t30*t365 - t332*t354 - t333*t51 + t348*t40) + t321*t361 + t322*t362) + t48*(t104*t351 + t110*t352 + t116*t353 + t41*(t102*t178 + t152*t96 + t340*t39 - t354*t37 + t40*(t100*t334 - t101*t335 + t316*t356 + t335*t99 + t338*t355 - t357*t358)) + t44*(t105*t136 + t108*t149 - t24*t331 + t31*(p[4]*t359 - t23*t360 + t306*t356 + t334*t86 + t335*t87 - t335*t88) + t340*t43) + t47*(t111*t138 + t114*t145 - t22*t333 + t30*(p[5]*t359 - t21*t360 + t300*t356 + t334*t76 + t335*t79 - t335*t82) + t340*t46)) + t93*(t0*t341 + t136*t64 + t138*t60 + t145*t90 + t149*t84 - t25*t333 + t30*t350 + t31*t348 - t331*t332));
+    HI[2] = HI[12] = t54*(t271*t366 + t35*(t127*(p[7]*t380 + t124*t188 + t207*t90 + t31*t381 + t373*t40) + t134*(p[8]*t380 + t124*t190 + t207*t84 + t30*t381 + t371*t40) + t321*t378 + t322*t379) + t48*(t104*t374 + t110*t375 + t116*t376 + t41*(t102*t207 + t368*t39 + t40*((3.0/2.0)*p[6]*t20*t303*t5*t66*t7 - t315*t73 - t377)) + t44*(t108*t188 + t31*((3.0/2.0)*p[7]*t20*t303*t5*t66*t7 - t319*t73 - t372) + t368*t43) + t47*(t114*t190 + t30*((3.0/2.0)*p[8]*t20*t303*t5*t66*t7 - t320*t73 - t370) + t368*t46)) + t93*(t0*t369 + t188*t84 + t190*t90 + t30*t373 + t31*t371));
+    HI[3] = HI[18] = t54*(t271*t384 + t35*(t127*(p[7]*t408 + t117*t215 - t222*t410 - t222*t411 + t225*t60 - t25*t398 + t31*t409 - t385*t51 + t392*t40) + t134*(p[8]*t408 + t117*t217 - t222*t412 - t222*t413 + t225*t64 + t30*t409 - t332*t398 - t386*t51 + t390*t40) + t321*t405 + t322*t407) + t48*(t104*t395 + t110*t396 + t116*t397 + t41*(-t222*t400 + t225*t96 - t37*t398 + t387*t39 + t40*(t100*t335 + t399)) + t44*(t105*t215 - t222*t401 - t24*t385 + t31*(t335*t86 + t391) + t387*t43) + t47*(t111*t217 - t22*t386 - t222*t402 + t30*(t335*t76 + t389) + t387*t46)) + t93*(t0*t388 + t215*t64 + t217*t60 - t222*t393 - t222*t394 - t25*t386 + t30*t392 + t31*t390 - t332*t385));
+    HI[4] = HI[24] = t54*(t271*t421 + t35*(t127*(p[7]*t428 - t32*t429 + t410 + t411 - t418*t52) + t134*(p[8]*t428 + t412 + t413 - t419*t429 - t420*t52) + t321*t430 + t322*t431) + t48*(t104*t425 + t110*t426 + t116*t427 + t41*(t39*t416 + t400 - t422*t73) + t44*(t401 + t416*t43 - t423*t73) + t47*(t402 + t416*t46 - t424*t73)) + t93*(t0*t417 - t32*t420 + t393 + t394 - t418*t419));
+    HI[5] = HI[30] = t54*(t35*(t321*t436 + t322*t437) + t432*t92 + t48*(t104*t433 + t110*t434 + t116*t435));
+    HI[7] = t54*(t329*t438 + t35*(t127*(p[4]*t448 + p[7]*t449 + t149*t450 + t31*t451 + t40*t444) + t134*(p[5]*t448 + p[8]*t449 + t145*t450 + t30*t451 + t40*t443) + t361*t446 + t362*t447) + t48*(t159*t351 + t165*t352 + t171*t353 + t41*((p[3]*p[3])*t439 + t157*t178 + t39*t440 + t40*(2*p[6]*t2*t20*t5*t80 + 6*p[6]*t20*t303*t5*t66*t7 - t155 - t355*t367 - 4*t377)) + t44*((p[4]*p[4])*t439 + t149*t163 + t31*(-p[4]*t445 + 2*p[7]*t2*t20*t5*t80 + 6*p[7]*t20*t303*t5*t66*t7 - t162 - 4*t372) + t43*t440) + t47*((p[5]*p[5])*t439 + t145*t169 + t30*(-p[5]*t445 + 2*p[8]*t2*t20*t5*t80 + 6*p[8]*t20*t303*t5*t66*t7 - t168 - 4*t370) + t440*t46)) + t93*(p[4]*p[5]*t439 + t0*t441 + 2*t145*t149 + t30*t444 + t31*t443));
+    HI[8] = HI[13] = t54*(t35*(t127*(p[7]*t466 + t149*t207 + t178*t188 + t31*t467 + t40*t461) + t134*(p[8]*t466 + t145*t207 + t178*t190 + t30*t467 + t40*t458) + t378*t446 + t379*t447) + t366*t438 + t48*(t159*t374 + t165*t375 + t171*t376 + t41*(t157*t207 + t39*t452 + t40*(-t357*t464 + t462 + t463)) + t44*(t163*t188 + t31*(-t23*t465 + t459 + t460) + t43*t452) + t47*(t169*t190 + t30*(-t21*t465 + t455 + t457) + t452*t46)) + t93*(t0*t453 + t145*t188 + t149*t190 + t30*t461 + t31*t458));
+    HI[9] = HI[19] = t54*(t35*(t127*(p[4]*t475 + p[7]*t476 - t149*t403 - t178*t404 + t23*t474 + t31*t477 + t40*t471) + t134*(p[5]*t475 + p[8]*t476 - t145*t403 - t178*t383 + t21*t474 + t30*t477 + t40*t472) + t405*t446 + t407*t447) + t384*t438 + t48*(t159*t395 + t165*t396 + t171*t397 + t41*(p[3]*t36*t473 - t157*t403 + t39*t469 + t40*(-t100*t139 - t316*t367)) + t44*(p[4]*t23*t473 - t163*t404 + t31*(-t139*t86 - t306*t367) + t43*t469) + t47*(p[5]*t21*t473 - t169*t383 + t30*(-t139*t76 - t300*t367) + t46*t469)) + t93*(p[4]*t21*t468 + p[5]*t23*t468 + t0*t470 - t145*t404 - t149*t383 + t30*t471 + t31*t472));
+    HI[10] = HI[25] = t54*(t35*(t127*(p[7]*t480 + t100*t149 + t178*t86 + t306*t482 + t31*t481) + t134*(p[8]*t480 + t100*t145 + t178*t76 + t30*t481 + t300*t482) + t430*t446 + t431*t447) + t421*t438 + t48*(t159*t425 + t165*t426 + t171*t427 + t41*(t100*t157 + t229*t422 + t39*t478) + t44*(t163*t86 + t229*t423 + t43*t478) + t47*(t169*t76 + t229*t424 + t46*t478)) + t93*(t0*t479 + t145*t86 + t149*t76 + t222*t30*t306 + t222*t300*t31));
+    HI[11] = HI[31] = t54*(t151*t432 + t35*(t436*t446 + t437*t447) + t48*(t159*t433 + t165*t434 + t171*t435));
+    HI[14] = t54*(t35*(t127*(t188*t490 - t269*t290 + t31*t489 + t40*t485) + t134*(t190*t490 - t270*t290 + t30*t489 + t40*t486) + t378*t487 + t379*t488) + t366*t483 + t48*(t196*t374 + t200*t375 + t204*t376 + t41*(t194*t207 - t290*t39 + t40*(-t315 + t364)) + t44*(t188*t198 - t290*t43 + t31*(-t319 + t349)) + t47*(t190*t202 - t290*t46 + t30*(-t320 + t347))) + t93*(2*t188*t190 - t267*t290 + t30*t485 + t31*t486));
+    HI[15] = HI[20] = t54*(t35*(t127*((1.0/2.0)*I[1]*p[6]*t2*t20*t31*t80 + (1.0/2.0)*I[1]*p[7]*t2*t20*t40*t80 - t188*t403 - t207*t404 - t269*t491) + t134*((1.0/2.0)*I[1]*p[6]*t2*t20*t30*t80 + (1.0/2.0)*I[1]*p[8]*t2*t20*t40*t80 - t190*t403 - t207*t383 - t270*t491) + t405*t487 + t407*t488) + t384*t483 + t48*(t196*t395 + t200*t396 + t204*t397 + t41*(I[1]*p[6]*t2*t20*t40*t80 - t194*t403 - t492*t493) + t44*(I[1]*p[7]*t2*t20*t31*t80 - t198*t404 - t493*t494) + t47*(I[1]*p[8]*t2*t20*t30*t80 - t202*t383 - t493*t495)) + t93*((1.0/2.0)*I[1]*p[7]*t2*t20*t30*t80 + (1.0/2.0)*I[1]*p[8]*t2*t20*t31*t80 - t188*t383 - t190*t404 - t267*t491));
+    HI[16] = HI[26] = t54*(t35*(t127*(t100*t188 + t207*t86 + t269*t415 - t306*t52 - t316*t32) + t134*(t100*t190 + t207*t76 + t270*t415 - t300*t52 - t316*t419) + t430*t487 + t431*t488) + t421*t483 + t48*(t196*t425 + t200*t426 + t204*t427 + t41*(t100*t194 + t39*t415 - t422) + t44*(t198*t86 + t415*t43 - t423) + t47*(t202*t76 + t415*t46 - t424)) + t93*(t188*t76 + t190*t86 + t267*t415 - t300*t32 - t306*t419));
+    HI[17] = HI[32] = t54*(t192*t432 + t35*(t436*t487 + t437*t488) + t48*(t196*t433 + t200*t434 + t204*t435));
+    HI[21] = t54*(t35*(t127*(p[7]*t500 + t139*t269 + t269*t496) + t134*(p[8]*t500 + t139*t270 + t270*t496) + t405*t501 + t407*t502) + t384*t499 + t48*(t230*t395 + t234*t396 + t238*t397 + t41*(t39*t496 + t39*t497 + t492) + t44*(t43*t496 + t43*t497 + t494) + t47*(t46*t496 + t46*t497 + t495)) + t93*(t0*t498 + t139*t267 + t267*t496));
+    HI[22] = HI[27] = t54*(t35*(t430*t501 + t431*t502) + t421*t499 + t48*(t230*t425 + t234*t426 + t238*t427));
+    HI[23] = HI[33] = t54*(t224*t432 + t35*(t436*t501 + t437*t502) + t48*(t230*t433 + t234*t434 + t238*t435));
+    HI[28] = t54*(t255*t35*t421 + t35*(t430*t503 + t431*t504) + t48*(t257*t425 + t259*t426 + t261*t427));
+    HI[29] = HI[34] = t54*(t255*t432 + t35*(t436*t503 + t437*t504) + t48*(t257*t433 + t259*t434 + t261*t435));
+    HI[35] = t54*(t34*t42*t45*t505 + t35*(c[8]*t42*t507 + c[9]*t45*t507) + t48*((p[6]*p[6]*p[6]*p[6])*t506 + (p[7]*p[7]*p[7]*p[7])*t506 + (p[8]*p[8]*p[8]*p[8])*t506));
     return psi;
 }
 
@@ -2583,14 +3825,48 @@ static inline void timoshenko_continuum_apply(const double* restrict q, const do
     g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void timoshenko_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[6] = S[3];
+    h[10] = 2*S[0];
+    h[13] = S[1];
+    h[16] = S[3];
+    h[20] = 2*S[0];
+    h[23] = S[1];
+    h[26] = S[3];
+    h[27] = S[1];
+    h[30] = 2*S[2];
+    h[33] = S[4];
+    h[37] = S[1];
+    h[40] = 2*S[2];
+    h[43] = S[4];
+    h[47] = S[1];
+    h[50] = 2*S[2];
+    h[53] = S[4];
+    h[54] = S[3];
+    h[57] = S[4];
+    h[60] = 2*S[5];
+    h[64] = S[3];
+    h[67] = S[4];
+    h[70] = 2*S[5];
+    h[74] = S[3];
+    h[77] = S[4];
+    h[80] = 2*S[5];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void timoshenko_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 6, NQT = NQ_timoshenko_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     timoshenko_continuum_invariants(q0, I0);
     timoshenko_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -2599,8 +3875,9 @@ static inline void timoshenko_continuum_dg(const double* restrict q0, const doub
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = timoshenko_continuum_psi_inv(I1, p, c, S), psi0 = timoshenko_continuum_psi_inv(I0, p, c, S);
-    (void)timoshenko_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = timoshenko_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = timoshenko_continuum_psi_inv(I0, p, c, S, HI);
+    (void)timoshenko_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2615,6 +3892,27 @@ static inline void timoshenko_continuum_dg(const double* restrict q0, const doub
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     timoshenko_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        timoshenko_continuum_apply(qm, unit, Am + j * NQT);
+        timoshenko_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    timoshenko_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term section: Psi_0(E) det J0 on the centre line (law timoshenko); quantities [[1, 0, 0], [0, 1, 0], [0, 0, 1]]; 9 q, 10 p */
@@ -2867,7 +4165,7 @@ static inline double timoshenko_section_hess(const double* restrict q, const dou
 }
 
 /* energy-momentum discrete gradient of term section (symbolic/discrete_gradient.py): its density psi~ in the
-   6 invariants I (quadratic in q); ops 30/334/48 (invariants / psi~ and dpsi~/dI / map) */
+   6 invariants I (quadratic in q); ops 30/1291/48 (invariants / psi~ and dpsi~/dI / map) */
 static inline void timoshenko_section_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -2878,105 +4176,324 @@ static inline void timoshenko_section_invariants(const double* restrict q, doubl
     I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double timoshenko_section_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = c[7] - c[8];
     const double t1 = p[6]/(c[2]*c[2]);
     const double t2 = p[7]*t1;
     const double t3 = (1.0/(I[0]));
     const double t4 = (I[3]*I[3]);
-    const double t5 = I[3]*t3;
-    const double t6 = I[1]*t5;
-    const double t7 = I[4] - t6;
-    const double t8 = (t7*t7);
-    const double t9 = (I[1]*I[1]);
-    const double t10 = I[2] - t3*t9;
-    const double t11 = (1.0/(t10));
-    const double t12 = (1.0/2.0)*I[5] - 1.0/2.0*t11*t8 - 1.0/2.0*t3*t4;
-    const double t13 = sqrt(I[0]);
-    const double t14 = (1.0/(c[0]));
-    const double t15 = t13*t14;
-    const double t16 = (1.0/(c[1]));
-    const double t17 = (1.0/(t13));
-    const double t18 = t16*t17;
-    const double t19 = I[1]*t18;
-    const double t20 = (1.0/(c[2]));
-    const double t21 = p[7]*t20;
-    const double t22 = I[3]*t17;
-    const double t23 = p[1]*t15 + p[4]*t19 + t21*t22;
-    const double t24 = p[6]*t20;
-    const double t25 = p[0]*t15 + p[3]*t19 + t22*t24;
-    const double t26 = (1.0/2.0)*t25;
-    const double t27 = sqrt(t10);
-    const double t28 = t16*t27;
-    const double t29 = (1.0/(t27));
-    const double t30 = t29*t7;
-    const double t31 = p[4]*t28 + t21*t30;
-    const double t32 = p[3]*t28 + t24*t30;
-    const double t33 = (1.0/2.0)*t32;
-    const double t34 = t12*t2 + t23*t26 + t31*t33;
-    const double t35 = c[7] - c[9];
-    const double t36 = p[8]*t1;
-    const double t37 = p[8]*t20;
-    const double t38 = p[2]*t15 + p[5]*t19 + t22*t37;
-    const double t39 = p[5]*t28 + t30*t37;
-    const double t40 = t12*t36 + t26*t38 + t33*t39;
-    const double t41 = 2*c[0]*c[1]*c[2]*c[3]*p[9]/(2*c[4] + 2);
-    const double t42 = (1.0/(I[0]*sqrt(I[0])));
-    const double t43 = (1.0/2.0)*t16;
+    const double t5 = I[1]*I[3];
+    const double t6 = I[4] - t3*t5;
+    const double t7 = (t6*t6);
+    const double t8 = (I[1]*I[1]);
+    const double t9 = I[2] - t3*t8;
+    const double t10 = (1.0/(t9));
+    const double t11 = (1.0/2.0)*I[5] - 1.0/2.0*t10*t7 - 1.0/2.0*t3*t4;
+    const double t12 = sqrt(I[0]);
+    const double t13 = (1.0/(c[0]));
+    const double t14 = t12*t13;
+    const double t15 = (1.0/(c[1]));
+    const double t16 = (1.0/(t12));
+    const double t17 = t15*t16;
+    const double t18 = I[1]*t17;
+    const double t19 = (1.0/(c[2]));
+    const double t20 = p[7]*t19;
+    const double t21 = I[3]*t16;
+    const double t22 = p[1]*t14 + p[4]*t18 + t20*t21;
+    const double t23 = p[6]*t19;
+    const double t24 = p[0]*t14 + p[3]*t18 + t21*t23;
+    const double t25 = (1.0/2.0)*t24;
+    const double t26 = sqrt(t9);
+    const double t27 = t15*t26;
+    const double t28 = (1.0/(t26));
+    const double t29 = t28*t6;
+    const double t30 = p[4]*t27 + t20*t29;
+    const double t31 = p[3]*t27 + t23*t29;
+    const double t32 = (1.0/2.0)*t31;
+    const double t33 = t11*t2 + t22*t25 + t30*t32;
+    const double t34 = c[7] - c[9];
+    const double t35 = p[8]*t1;
+    const double t36 = p[8]*t19;
+    const double t37 = p[2]*t14 + p[5]*t18 + t21*t36;
+    const double t38 = p[5]*t27 + t29*t36;
+    const double t39 = t11*t35 + t25*t37 + t32*t38;
+    const double t40 = 2*c[0]*c[1]*c[2]*c[3]*p[9]/(2*c[4] + 2);
+    const double t41 = (1.0/(I[0]*sqrt(I[0])));
+    const double t42 = (1.0/2.0)*t41;
+    const double t43 = I[1]*t15;
     const double t44 = t42*t43;
-    const double t45 = I[1]*t44;
-    const double t46 = I[3]*t42;
-    const double t47 = (1.0/2.0)*t46;
-    const double t48 = (1.0/2.0)*p[0]*t14*t17 - p[3]*t45 - t24*t47;
-    const double t49 = I[1]*p[4];
-    const double t50 = (1.0/2.0)*t21;
-    const double t51 = (1.0/(I[0]*I[0]));
-    const double t52 = 2*I[1];
-    const double t53 = t11*t7;
-    const double t54 = I[3]*t51;
-    const double t55 = t8/(t10*t10);
-    const double t56 = t51*t9;
-    const double t57 = t1*(t4*t51 - t52*t53*t54 + t55*t56);
-    const double t58 = t29*t54;
-    const double t59 = t29*t43;
-    const double t60 = (1.0/(t10*sqrt(t10)));
-    const double t61 = t60*t7;
-    const double t62 = t50*t61;
-    const double t63 = t24*t29;
-    const double t64 = (1.0/2.0)*t61;
-    const double t65 = t24*t64;
-    const double t66 = I[1]*t54*t63 + p[3]*t56*t59 - t56*t65;
-    const double t67 = t0*t34;
-    const double t68 = t37*t64;
-    const double t69 = t35*t40;
-    const double t70 = p[3]*t18;
-    const double t71 = t18*t25;
-    const double t72 = t3*t52;
-    const double t73 = t1*(2*I[3]*t11*t3*t7 - t55*t72);
-    const double t74 = t16*t29*t3;
-    const double t75 = t29*t5;
-    const double t76 = I[1]*t74;
-    const double t77 = I[1]*p[6]*t20*t3*t60*t7 - p[3]*t76 - t5*t63;
-    const double t78 = (1.0/2.0)*p[3]*t16*t29 - t65;
-    const double t79 = t17*t24;
-    const double t80 = t17*t25;
-    const double t81 = t1*(-2*t5 + t53*t72);
-    const double t82 = t31*t63;
-    const double t83 = I[1]*t3;
-    const double t84 = t29*t32;
-    const double t85 = t21*t84;
-    const double t86 = t39*t63;
-    const double t87 = t37*t84;
-    const double t88 = t11*(2*I[4] - 2*t6);
-    const double psi = t41*(t0*(t34*t34) + t35*(t40*t40));
-    gI[0] = t41*(t67*(p[7]*t57 + t23*t48 + t25*((1.0/2.0)*p[1]*t14*t17 - t44*t49 - t46*t50) + t31*t66 + t32*(I[1]*t21*t58 + p[4]*t56*t59 - t56*t62)) + t69*(p[8]*t57 + t25*((1.0/2.0)*p[2]*t14*t17 - p[5]*t45 - t37*t47) + t32*(I[1]*t37*t58 + p[5]*t56*t59 - t56*t68) + t38*t48 + t39*t66));
-    gI[1] = t41*(t67*(p[4]*t71 + p[7]*t73 + t23*t70 + t31*t77 + t32*(I[1]*p[7]*t20*t3*t60*t7 - t21*t75 - t49*t74)) + t69*(p[5]*t71 + p[8]*t73 + t32*(I[1]*p[8]*t20*t3*t60*t7 - p[5]*t76 - t37*t75) + t38*t70 + t39*t77));
-    gI[2] = t41*(t67*(t2*t55 + t31*t78 + t32*((1.0/2.0)*p[4]*t16*t29 - t62)) + t69*(t32*((1.0/2.0)*p[5]*t16*t29 - t68) + t36*t55 + t39*t78));
-    gI[3] = t41*(t67*(p[7]*t81 + t21*t80 + t23*t79 - t82*t83 - t83*t85) + t69*(p[8]*t81 + t37*t80 + t38*t79 - t83*t86 - t83*t87));
-    gI[4] = t41*(t67*(-t2*t88 + t82 + t85) + t69*(-t36*t88 + t86 + t87));
-    gI[5] = t41*(t2*t67 + t36*t69);
+    const double t45 = I[3]*t42;
+    const double t46 = (1.0/2.0)*p[0]*t13*t16 - p[3]*t44 - t23*t45;
+    const double t47 = t22*t46;
+    const double t48 = p[4]*t15;
+    const double t49 = I[1]*t48;
+    const double t50 = (1.0/2.0)*p[1]*t13*t16 - t20*t45 - t42*t49;
+    const double t51 = t24*t50;
+    const double t52 = (1.0/(I[0]*I[0]));
+    const double t53 = t4*t52;
+    const double t54 = t10*t6;
+    const double t55 = 2*t52;
+    const double t56 = t5*t55;
+    const double t57 = (1.0/(t9*t9));
+    const double t58 = t57*t7;
+    const double t59 = t52*t8;
+    const double t60 = t1*(t53 - t54*t56 + t58*t59);
+    const double t61 = p[7]*t60;
+    const double t62 = t20*t28;
+    const double t63 = t5*t52;
+    const double t64 = t15*t28;
+    const double t65 = (1.0/2.0)*t64;
+    const double t66 = (1.0/(t9*sqrt(t9)));
+    const double t67 = t6*t66;
+    const double t68 = (1.0/2.0)*t67;
+    const double t69 = t20*t68;
+    const double t70 = p[4]*t59*t65 - t59*t69 + t62*t63;
+    const double t71 = t31*t70;
+    const double t72 = t23*t28;
+    const double t73 = t23*t68;
+    const double t74 = p[3]*t59*t65 - t59*t73 + t63*t72;
+    const double t75 = t30*t74;
+    const double t76 = t47 + t51 + t61 + t71 + t75;
+    const double t77 = t0*t33;
+    const double t78 = t37*t46;
+    const double t79 = (1.0/2.0)*p[2]*t13*t16 - p[5]*t44 - t36*t45;
+    const double t80 = t24*t79;
+    const double t81 = p[8]*t60;
+    const double t82 = t28*t36;
+    const double t83 = t36*t68;
+    const double t84 = p[5]*t59*t65 - t59*t83 + t63*t82;
+    const double t85 = t31*t84;
+    const double t86 = t38*t74;
+    const double t87 = t78 + t80 + t81 + t85 + t86;
+    const double t88 = t34*t39;
+    const double t89 = p[3]*t17;
+    const double t90 = t22*t89;
+    const double t91 = t17*t24;
+    const double t92 = 2*t3;
+    const double t93 = t58*t92;
+    const double t94 = t1*(-I[1]*t93 + 2*I[3]*t10*t3*t6);
+    const double t95 = p[7]*t94;
+    const double t96 = t3*t64;
+    const double t97 = p[4]*t96;
+    const double t98 = t28*t3;
+    const double t99 = t20*t98;
+    const double t100 = I[1]*p[7]*t19*t3*t6*t66 - I[1]*t97 - I[3]*t99;
+    const double t101 = t100*t31;
+    const double t102 = p[3]*t96;
+    const double t103 = t3*t72;
+    const double t104 = I[1]*p[6]*t19*t3*t6*t66 - I[1]*t102 - I[3]*t103;
+    const double t105 = t104*t30;
+    const double t106 = p[4]*t91 + t101 + t105 + t90 + t95;
+    const double t107 = t37*t89;
+    const double t108 = p[8]*t94;
+    const double t109 = p[5]*t96;
+    const double t110 = t36*t98;
+    const double t111 = I[1]*p[8]*t19*t3*t6*t66 - I[1]*t109 - I[3]*t110;
+    const double t112 = t111*t31;
+    const double t113 = t104*t38;
+    const double t114 = p[5]*t91 + t107 + t108 + t112 + t113;
+    const double t115 = t2*t58;
+    const double t116 = (1.0/2.0)*p[3]*t15*t28 - t73;
+    const double t117 = t116*t30;
+    const double t118 = (1.0/2.0)*p[4]*t15*t28 - t69;
+    const double t119 = t118*t31;
+    const double t120 = t115 + t117 + t119;
+    const double t121 = t35*t58;
+    const double t122 = t116*t38;
+    const double t123 = (1.0/2.0)*p[5]*t15*t28 - t83;
+    const double t124 = t123*t31;
+    const double t125 = t121 + t122 + t124;
+    const double t126 = t16*t23;
+    const double t127 = t16*t24;
+    const double t128 = I[3]*t92;
+    const double t129 = t54*t92;
+    const double t130 = t1*(I[1]*t129 - t128);
+    const double t131 = p[7]*t130;
+    const double t132 = t30*t72;
+    const double t133 = I[1]*t3;
+    const double t134 = t28*t31;
+    const double t135 = t134*t20;
+    const double t136 = t126*t22 + t127*t20 + t131 - t132*t133 - t133*t135;
+    const double t137 = p[8]*t130;
+    const double t138 = t38*t72;
+    const double t139 = t134*t36;
+    const double t140 = t126*t37 + t127*t36 - t133*t138 - t133*t139 + t137;
+    const double t141 = 2*I[4] - t5*t92;
+    const double t142 = t10*t141;
+    const double t143 = t142*t2;
+    const double t144 = t132 + t135 - t143;
+    const double t145 = t142*t35;
+    const double t146 = t138 + t139 - t145;
+    const double t147 = t0*t76;
+    const double t148 = t34*t87;
+    const double t149 = (1.0/4.0)*t41;
+    const double t150 = t13*t149;
+    const double t151 = (3.0/4.0)/(I[0]*I[0]*sqrt(I[0]));
+    const double t152 = t151*t43;
+    const double t153 = I[3]*t151;
+    const double t154 = -p[0]*t150 + p[3]*t152 + t153*t23;
+    const double t155 = 2*t46;
+    const double t156 = (1.0/(I[0]*I[0]*I[0]));
+    const double t157 = 2*t4;
+    const double t158 = t156*t157;
+    const double t159 = (1.0/(I[0]*I[0]*I[0]*I[0]));
+    const double t160 = t10*t8;
+    const double t161 = (I[1]*I[1]*I[1]);
+    const double t162 = (I[1]*I[1]*I[1]*I[1]);
+    const double t163 = t159*t162;
+    const double t164 = t7/(t9*t9*t9);
+    const double t165 = 2*t164;
+    const double t166 = t156*t8;
+    const double t167 = t1*(4*I[1]*I[3]*t10*t156*t6 + 4*I[3]*t159*t161*t57*t6 - t157*t159*t160 - t158 - t163*t165 - 2*t166*t58);
+    const double t168 = 2*t74;
+    const double t169 = p[4]*t64;
+    const double t170 = 2*t156*t5;
+    const double t171 = (1.0/4.0)*t66;
+    const double t172 = t171*t48;
+    const double t173 = t20*t66;
+    const double t174 = I[3]*t159*t161;
+    const double t175 = (1.0/(t9*t9*sqrt(t9)));
+    const double t176 = t166*t64;
+    const double t177 = t15*t171;
+    const double t178 = p[3]*t177;
+    const double t179 = t23*t66;
+    const double t180 = -p[3]*t176 + p[6]*t156*t19*t6*t66*t8 + (3.0/4.0)*p[6]*t159*t162*t175*t19*t6 - t163*t178 - t170*t72 - t174*t179;
+    const double t181 = p[5]*t177;
+    const double t182 = t36*t66;
+    const double t183 = t17*t25;
+    const double t184 = p[4]*t183 + (1.0/2.0)*t101 + (1.0/2.0)*t105 + (1.0/2.0)*t90 + (1.0/2.0)*t95;
+    const double t185 = p[5]*t183 + (1.0/2.0)*t107 + (1.0/2.0)*t108 + (1.0/2.0)*t112 + (1.0/2.0)*t113;
+    const double t186 = t22*t42;
+    const double t187 = p[3]*t15;
+    const double t188 = t25*t41;
+    const double t189 = t17*t46;
+    const double t190 = I[1]*t55;
+    const double t191 = t57*t6;
+    const double t192 = I[3]*t166;
+    const double t193 = t156*t161;
+    const double t194 = 4*t164;
+    const double t195 = t1*(I[1]*t10*t158 - I[3]*t54*t55 + t190*t58 - 6*t191*t192 + t193*t194);
+    const double t196 = I[1]*t52;
+    const double t197 = I[3]*t52;
+    const double t198 = (1.0/2.0)*t193;
+    const double t199 = t198*t66;
+    const double t200 = (3.0/2.0)*t192;
+    const double t201 = t196*t67;
+    const double t202 = t175*t6;
+    const double t203 = t20*t202;
+    const double t204 = (3.0/2.0)*t193;
+    const double t205 = t196*t64;
+    const double t206 = t202*t204;
+    const double t207 = p[3]*t205 + t179*t200 + t187*t199 + t197*t72 - t201*t23 - t206*t23;
+    const double t208 = t37*t42;
+    const double t209 = p[5]*t15;
+    const double t210 = (1.0/2.0)*t115 + (1.0/2.0)*t117 + (1.0/2.0)*t119;
+    const double t211 = (1.0/2.0)*t121 + (1.0/2.0)*t122 + (1.0/2.0)*t124;
+    const double t212 = t1*(2*I[1]*I[3]*t52*t57*t6 - t164*t55*t8);
+    const double t213 = (1.0/2.0)*t63;
+    const double t214 = (1.0/2.0)*t179;
+    const double t215 = (3.0/4.0)*p[6]*t175*t19*t52*t6*t8 - t178*t59 - t214*t63;
+    const double t216 = (1.0/2.0)*t16*t23;
+    const double t217 = t16*t25;
+    const double t218 = (1.0/2.0)*t132;
+    const double t219 = I[1]*t32;
+    const double t220 = (1.0/2.0)*t131 - t133*t218 + t20*t217 + t216*t22 - t219*t99;
+    const double t221 = (1.0/2.0)*t138;
+    const double t222 = -t110*t219 - t133*t221 + (1.0/2.0)*t137 + t216*t37 + t217*t36;
+    const double t223 = t16*t46;
+    const double t224 = t1*(2*I[3]*t10*t156*t8 + 2*I[3]*t52 - t190*t54 - 2*t191*t193);
+    const double t225 = t193*t214 + t196*t72;
+    const double t226 = t70*t72;
+    const double t227 = t28*t74;
+    const double t228 = t20*t227;
+    const double t229 = t72*t84;
+    const double t230 = t227*t36;
+    const double t231 = -t10*t56;
+    const double t232 = t57*t59;
+    const double t233 = t1*(t141*t232 + t231);
+    const double t234 = t59*t66;
+    const double t235 = t23*t234;
+    const double t236 = (1.0/2.0)*t30;
+    const double t237 = t20*t234;
+    const double t238 = t234*t36;
+    const double t239 = -1.0/2.0*t143 + t218 + t32*t62;
+    const double t240 = -1.0/2.0*t145 + t221 + t32*t82;
+    const double t241 = (1.0/2.0)*t2;
+    const double t242 = (1.0/2.0)*t35;
+    const double t243 = t0*t106;
+    const double t244 = t114*t34;
+    const double t245 = p[3]*t92/(c[1]*c[1]);
+    const double t246 = t1*(8*I[1]*I[3]*t52*t57*t6 - 2*t10*t53 - 8*t164*t59 - t93);
+    const double t247 = 2*t104;
+    const double t248 = 3*p[6]*t175*t19*t52*t6*t8 + p[6]*t19*t3*t6*t66 - t102 - t179*t56 - t187*t234;
+    const double t249 = t1*(-t128*t191 + t133*t194);
+    const double t250 = (1.0/2.0)*t3;
+    const double t251 = t250*t66;
+    const double t252 = I[3]*t250;
+    const double t253 = (3.0/2.0)*t133;
+    const double t254 = t251*t43;
+    const double t255 = t23*t3;
+    const double t256 = t202*t253;
+    const double t257 = (1.0/2.0)*I[3]*t255*t66 + p[3]*t254 - t23*t256;
+    const double t258 = t187*t3;
+    const double t259 = t1*(t129 + t231 + 4*t232*t6);
+    const double t260 = -t103 - t235;
+    const double t261 = I[1]*t103;
+    const double t262 = I[1]*t104;
+    const double t263 = t141*t57;
+    const double t264 = I[1]*t92;
+    const double t265 = t1*(2*I[3]*t10*t3 - t263*t264);
+    const double t266 = t133*t179;
+    const double t267 = t133*t31;
+    const double t268 = t104*t28;
+    const double t269 = t0*t120;
+    const double t270 = t125*t34;
+    const double t271 = (3.0/4.0)*t202;
+    const double t272 = -t178 + t23*t271;
+    const double t273 = 2*t116;
+    const double t274 = t191*t264;
+    const double t275 = I[1]*t116;
+    const double t276 = t32*t66;
+    const double t277 = t116*t28;
+    const double t278 = t160*t55;
+    const double t279 = t1*(-t278 - t92);
+    const double t280 = t0*t136;
+    const double t281 = t140*t34;
+    const double t282 = t0*t144;
+    const double t283 = t146*t34;
+    const double t284 = (1.0/2.0)*(p[6]*p[6])/(c[2]*c[2]*c[2]*c[2]);
+    const double psi = t40*(t0*(t33*t33) + t34*(t39*t39));
+    gI[0] = t40*(t76*t77 + t87*t88);
+    gI[1] = t40*(t106*t77 + t114*t88);
+    gI[2] = t40*(t120*t77 + t125*t88);
+    gI[3] = t40*(t136*t77 + t140*t88);
+    gI[4] = t40*(t144*t77 + t146*t88);
+    gI[5] = t40*(t2*t77 + t35*t88);
+    HI[0] = t40*(t147*((1.0/2.0)*t47 + (1.0/2.0)*t51 + (1.0/2.0)*t61 + (1.0/2.0)*t71 + (1.0/2.0)*t75) + t148*((1.0/2.0)*t78 + (1.0/2.0)*t80 + (1.0/2.0)*t81 + (1.0/2.0)*t85 + (1.0/2.0)*t86) + t77*(p[7]*t167 + t154*t22 + t155*t50 + t168*t70 + t180*t30 + t24*(-p[1]*t13*t149 + t151*t49 + t153*t20) + t31*(p[7]*t156*t19*t6*t66*t8 + (3.0/4.0)*p[7]*t159*t162*t175*t19*t6 - t163*t172 - t166*t169 - t170*t62 - t173*t174)) + t88*(p[8]*t167 + t154*t37 + t155*t79 + t168*t84 + t180*t38 + t24*(-p[2]*t150 + p[5]*t152 + t153*t36) + t31*(-p[5]*t176 + p[8]*t156*t19*t6*t66*t8 + (3.0/4.0)*p[8]*t159*t162*t175*t19*t6 - t163*t181 - t170*t82 - t174*t182)));
+    HI[1] = HI[6] = t40*(t147*t184 + t148*t185 + t77*(p[4]*t189 + p[7]*t195 + t100*t74 + t104*t70 - t186*t187 - t188*t48 + t207*t30 + t31*(t169*t196 + t173*t200 + t197*t62 + t199*t48 - t20*t201 - t203*t204) + t50*t89) + t88*(p[5]*t189 + p[8]*t195 + t104*t84 + t111*t74 - t187*t208 - t188*t209 + t207*t38 + t31*(p[5]*t205 + t182*t200 + t197*t82 + t199*t209 - t201*t36 - t206*t36) + t79*t89));
+    HI[2] = HI[12] = t40*(t147*t210 + t148*t211 + t77*(p[7]*t212 + t116*t70 + t118*t74 + t215*t30 + t31*((3.0/4.0)*p[7]*t175*t19*t52*t6*t8 - t172*t59 - t173*t213)) + t88*(p[8]*t212 + t116*t84 + t123*t74 + t215*t38 + t31*((3.0/4.0)*p[8]*t175*t19*t52*t6*t8 - t181*t59 - t182*t213)));
+    HI[3] = HI[18] = t40*(t147*t220 + t148*t222 + t77*(p[7]*t224 + t126*t50 - t133*t226 - t133*t228 - t186*t23 - t188*t20 + t20*t223 + t225*t30 + t31*(t173*t198 + t196*t62)) + t88*(p[8]*t224 + t126*t79 - t133*t229 - t133*t230 - t188*t36 - t208*t23 + t223*t36 + t225*t38 + t31*(t182*t198 + t196*t82)));
+    HI[4] = HI[24] = t40*(t147*t239 + t148*t240 + t77*(p[7]*t233 + t226 + t228 - t235*t236 - t237*t32) + t88*(p[8]*t233 + t229 + t230 - 1.0/2.0*t235*t38 - t238*t32));
+    HI[5] = HI[30] = t40*(t147*t241 + t148*t242);
+    HI[7] = t40*(t184*t243 + t185*t244 + t77*(p[4]*t245 + p[7]*t246 + t100*t247 + t248*t30 + t31*(3*p[7]*t175*t19*t52*t6*t8 + p[7]*t19*t3*t6*t66 - t173*t56 - t234*t48 - t97)) + t88*(p[5]*t245 + p[8]*t246 + t111*t247 + t248*t38 + t31*(3*p[8]*t175*t19*t52*t6*t8 + p[8]*t19*t3*t6*t66 - t109 - t182*t56 - t209*t234)));
+    HI[8] = HI[13] = t40*(t210*t243 + t211*t244 + t77*(p[7]*t249 + t100*t116 + t104*t118 + t257*t30 + t31*(t173*t252 - t203*t253 + t251*t49)) + t88*(p[8]*t249 + t104*t123 + t111*t116 + t257*t38 + t31*(p[5]*t254 + t182*t252 - t256*t36)));
+    HI[9] = HI[19] = t40*(t220*t243 + t222*t244 + t77*(p[7]*t259 - t100*t261 + t20*t258 + t255*t48 + t260*t30 - t262*t99 + t31*(-t237 - t99)) + t88*(p[8]*t259 - t110*t262 - t111*t261 + t209*t255 + t258*t36 + t260*t38 + t31*(-t110 - t238)));
+    HI[10] = HI[25] = t40*(t239*t243 + t240*t244 + t77*(p[7]*t265 + t100*t72 + t173*t267 + t20*t268 + t266*t30) + t88*(p[8]*t265 + t111*t72 + t182*t267 + t266*t38 + t268*t36));
+    HI[11] = HI[31] = t40*(t241*t243 + t242*t244);
+    HI[14] = t40*(t210*t269 + t211*t270 + t77*(t118*t273 - t165*t2 + t272*t30 + t31*(-t172 + t20*t271)) + t88*(t123*t273 - t165*t35 + t272*t38 + t31*(-t181 + t271*t36)));
+    HI[15] = HI[20] = t40*(t220*t269 + t222*t270 + t77*((1.0/2.0)*I[1]*p[6]*t19*t3*t30*t66 + (1.0/2.0)*I[1]*p[7]*t19*t3*t31*t66 - t118*t261 - t2*t274 - t275*t99) + t88*((1.0/2.0)*I[1]*p[6]*t19*t3*t38*t66 + (1.0/2.0)*I[1]*p[8]*t19*t3*t31*t66 - t110*t275 - t123*t261 - t274*t35));
+    HI[16] = HI[26] = t40*(t239*t269 + t240*t270 + t77*(t118*t72 - t179*t236 + t2*t263 - t20*t276 + t20*t277) + t88*(t123*t72 - t214*t38 + t263*t35 - t276*t36 + t277*t36));
+    HI[17] = HI[32] = t40*(t241*t269 + t242*t270);
+    HI[21] = t40*(t220*t280 + t222*t281 + t77*(p[7]*t279 + t2*t278 + t2*t92) + t88*(p[8]*t279 + t278*t35 + t35*t92));
+    HI[22] = HI[27] = t40*(t239*t280 + t240*t281);
+    HI[23] = HI[33] = t40*(t241*t280 + t242*t281);
+    HI[28] = t40*(t239*t282 + t240*t283);
+    HI[29] = HI[34] = t40*(t241*t282 + t242*t283);
+    HI[35] = t40*((p[7]*p[7])*t0*t284 + (p[8]*p[8])*t284*t34);
     return psi;
 }
 
@@ -2998,14 +4515,48 @@ static inline void timoshenko_section_apply(const double* restrict q, const doub
     g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void timoshenko_section_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[6] = S[3];
+    h[10] = 2*S[0];
+    h[13] = S[1];
+    h[16] = S[3];
+    h[20] = 2*S[0];
+    h[23] = S[1];
+    h[26] = S[3];
+    h[27] = S[1];
+    h[30] = 2*S[2];
+    h[33] = S[4];
+    h[37] = S[1];
+    h[40] = 2*S[2];
+    h[43] = S[4];
+    h[47] = S[1];
+    h[50] = 2*S[2];
+    h[53] = S[4];
+    h[54] = S[3];
+    h[57] = S[4];
+    h[60] = 2*S[5];
+    h[64] = S[3];
+    h[67] = S[4];
+    h[70] = 2*S[5];
+    h[74] = S[3];
+    h[77] = S[4];
+    h[80] = 2*S[5];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void timoshenko_section_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 6, NQT = NQ_timoshenko_section };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     timoshenko_section_invariants(q0, I0);
     timoshenko_section_invariants(q1, I1);
     double dd = 0.0;
@@ -3014,8 +4565,9 @@ static inline void timoshenko_section_dg(const double* restrict q0, const double
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = timoshenko_section_psi_inv(I1, p, c, S), psi0 = timoshenko_section_psi_inv(I0, p, c, S);
-    (void)timoshenko_section_psi_inv(Im, p, c, gI);
+    const double psi1 = timoshenko_section_psi_inv(I1, p, c, S, HI);
+    const double psi0 = timoshenko_section_psi_inv(I0, p, c, S, HI);
+    (void)timoshenko_section_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -3030,6 +4582,27 @@ static inline void timoshenko_section_dg(const double* restrict q0, const double
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     timoshenko_section_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        timoshenko_section_apply(qm, unit, Am + j * NQT);
+        timoshenko_section_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    timoshenko_section_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void beam3333_timoshenko_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -3084,30 +4657,7 @@ void beam3333_timoshenko_eval(int n_el, const int* restrict dofs, const double* 
             if (Kv) w_el += w * timoshenko_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * timoshenko_continuum_grad(q, p, c, g);
             else { w_el += w * timoshenko_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_section; ++ip) {
             enum { NMT = NM_timoshenko_section, NQT = NQ_timoshenko_section };
@@ -3119,114 +4669,66 @@ void beam3333_timoshenko_eval(int n_el, const int* restrict dofs, const double* 
             if (Kv) w_el += w * timoshenko_section_hess(q, p, c, g, h);
             else if (Q) w_el += w * timoshenko_section_grad(q, p, c, g);
             else { w_el += w * timoshenko_section_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        beam3333_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void beam3333_timoshenko_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
                                int np_section, const double* restrict tab_section,
                                const double* restrict w_section, const double* restrict pp_section,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         beam3333_scales(c, s);
         beam3333_gather(dofs + (long)el * NDOF, e0, s, et0);
         beam3333_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_timoshenko_continuum, NQT = NQ_timoshenko_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_timoshenko_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam3333_interpolate(NMT, T, et0, q0);
             beam3333_interpolate(NMT, T, et1, q1);
-            timoshenko_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            timoshenko_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_section; ++ip) {
             enum { NMT = NM_timoshenko_section, NQT = NQ_timoshenko_section };
             const double* restrict T = tab_section + (long)ip * NMT * NV;
             const double* restrict p = pp_section + ((long)el * np_section + ip) * NP_timoshenko_section;
             const double w = w_section[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             beam3333_interpolate(NMT, T, et0, q0);
             beam3333_interpolate(NMT, T, et1, q1);
-            timoshenko_section_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            timoshenko_section_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            beam3333_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        beam3333_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void beam3333_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void beam3333_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     beam3333_timoshenko_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void beam3333_timoshenko_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -24,8 +24,9 @@ void beam3333_svk_eval(int n_el, const int* dofs, const double* e, const double*
 void beam3333_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void beam3333_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
-                               const double* pp_continuum, const int* rdofs, double* Q);
-void beam3333_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_continuum, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam3333_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam3333_svk_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam3333_svk_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -39,8 +40,9 @@ void beam3333_diagonal_eval(int n_el, const int* dofs, const double* e, const do
 void beam3333_diagonal_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void beam3333_diagonal_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
-                               const double* pp_continuum, const int* rdofs, double* Q);
-void beam3333_diagonal_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_continuum, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam3333_diagonal_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam3333_diagonal_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam3333_diagonal_continuum_gram_points(int n, const double* p, const double* c_all, double* out);
@@ -60,8 +62,9 @@ void beam3333_timoshenko_dg(int n_el, const int* dofs, const double* e0, const d
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
                                const double* pp_continuum,
                                int np_section, const double* tab_section, const double* w_section,
-                               const double* pp_section, const int* rdofs, double* Q);
-void beam3333_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_section, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void beam3333_timoshenko_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void beam3333_timoshenko_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void beam3333_timoshenko_section_points(int n, const double* q, const double* qb, const double* xi,

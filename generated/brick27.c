@@ -871,6 +871,56 @@ static inline void brick27_interpolate(int nm, const double* restrict T, const d
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void brick27_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void brick27_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor svk_full: {'volumetric': 'full', 'law': 'svk'} */
 
 /* term continuum: Psi(E) det J0; quantities [[1, 0, 0], [0, 1, 0], [0, 0, 1]]; 9 q, 10 p */
@@ -1270,7 +1320,7 @@ static inline double svk_full_continuum_hess(const double* restrict q, const dou
 }
 
 /* energy-momentum discrete gradient of term continuum (symbolic/discrete_gradient.py): its density psi~ in the
-   6 invariants I (quadratic in q); ops 30/659/48 (invariants / psi~ and dpsi~/dI / map) */
+   6 invariants I (quadratic in q); ops 30/2768/48 (invariants / psi~ and dpsi~/dI / map) */
 static inline void svk_full_continuum_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -1281,8 +1331,10 @@ static inline void svk_full_continuum_invariants(const double* restrict q, doubl
     I[5] = (q[6]*q[6]) + (q[7]*q[7]) + (q[8]*q[8]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double svk_full_continuum_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(c[1]));
     const double t1 = (1.0/(I[0]));
@@ -1293,153 +1345,564 @@ static inline double svk_full_continuum_psi_inv(const double* restrict I, const 
     const double t6 = (1.0/(c[2]));
     const double t7 = p[6]*t6;
     const double t8 = (1.0/(t4));
-    const double t9 = I[3]*t1;
-    const double t10 = I[1]*t9;
-    const double t11 = I[4] - t10;
-    const double t12 = t11*t8;
-    const double t13 = p[3]*t5 + t12*t7;
-    const double t14 = sqrt(I[0]);
-    const double t15 = (1.0/(c[0]));
-    const double t16 = t14*t15;
-    const double t17 = (1.0/(t14));
-    const double t18 = I[1]*t0;
-    const double t19 = t17*t18;
-    const double t20 = I[3]*t17;
-    const double t21 = p[0]*t16 + p[3]*t19 + t20*t7;
-    const double t22 = (1.0/(c[2]*c[2]));
-    const double t23 = (p[6]*p[6])*t22;
-    const double t24 = (I[3]*I[3]);
-    const double t25 = (t11*t11);
-    const double t26 = (1.0/(t3));
-    const double t27 = (1.0/2.0)*I[5] - 1.0/2.0*t1*t24 - 1.0/2.0*t25*t26;
-    const double t28 = (1.0/2.0)*(t13*t13) + (1.0/2.0)*(t21*t21) + t23*t27;
-    const double t29 = p[7]*t6;
-    const double t30 = p[4]*t5 + t12*t29;
-    const double t31 = p[1]*t16 + p[4]*t19 + t20*t29;
-    const double t32 = (p[7]*p[7])*t22;
-    const double t33 = t27*t32 + (1.0/2.0)*(t30*t30) + (1.0/2.0)*(t31*t31);
-    const double t34 = p[8]*t6;
-    const double t35 = p[5]*t5 + t12*t34;
-    const double t36 = p[2]*t16 + p[5]*t19 + t20*t34;
-    const double t37 = (p[8]*p[8])*t22;
-    const double t38 = t27*t37 + (1.0/2.0)*(t35*t35) + (1.0/2.0)*(t36*t36);
-    const double t39 = t28 + t33 + t38 - 3.0/2.0;
-    const double t40 = 2*c[4];
-    const double t41 = (1.0/2.0)*c[3]*c[4]/((1 - t40)*(c[4] + 1));
-    const double t42 = t28 - 1.0/2.0;
-    const double t43 = t33 - 1.0/2.0;
-    const double t44 = t38 - 1.0/2.0;
-    const double t45 = p[6]*t22;
-    const double t46 = t27*t45;
-    const double t47 = (1.0/2.0)*t21;
-    const double t48 = (1.0/2.0)*t13;
-    const double t49 = p[7]*t46 + t30*t48 + t31*t47;
-    const double t50 = p[8]*t46 + t35*t48 + t36*t47;
-    const double t51 = p[7]*p[8]*t22;
-    const double t52 = t27*t51 + (1.0/2.0)*t30*t35 + (1.0/2.0)*t31*t36;
-    const double t53 = c[3]/(t40 + 2);
-    const double t54 = c[0]*c[1]*c[2]*p[9];
-    const double t55 = (1.0/(I[0]*sqrt(I[0])));
-    const double t56 = t18*t55;
-    const double t57 = p[3]*t56;
-    const double t58 = I[3]*t55;
-    const double t59 = t58*t7;
-    const double t60 = (1.0/(I[0]*I[0]));
-    const double t61 = t11*t26;
-    const double t62 = I[1]*I[3]*t60;
-    const double t63 = t25/(t3*t3);
-    const double t64 = t2*t60;
-    const double t65 = t24*t60 - 2*t61*t62 + t63*t64;
-    const double t66 = t0*t8;
-    const double t67 = p[3]*t66;
-    const double t68 = t7*t8;
-    const double t69 = 2*t68;
-    const double t70 = (1.0/(t3*sqrt(t3)));
-    const double t71 = t11*t70;
-    const double t72 = t7*t71;
-    const double t73 = t13*(t62*t69 + t64*t67 - t64*t72) + t21*(p[0]*t15*t17 - t57 - t59) + t23*t65;
-    const double t74 = p[4]*t56;
-    const double t75 = t29*t58;
-    const double t76 = p[4]*t66;
-    const double t77 = t29*t8;
-    const double t78 = 2*t77;
-    const double t79 = t29*t71;
-    const double t80 = t30*(t62*t78 + t64*t76 - t64*t79) + t31*(p[1]*t15*t17 - t74 - t75) + t32*t65;
-    const double t81 = p[5]*t56;
-    const double t82 = t34*t58;
-    const double t83 = p[5]*t66;
-    const double t84 = t34*t8;
-    const double t85 = 2*t84;
-    const double t86 = t34*t71;
-    const double t87 = t35*(t62*t85 + t64*t83 - t64*t86) + t36*(p[2]*t15*t17 - t81 - t82) + t37*t65;
-    const double t88 = t39*t41;
-    const double t89 = (1.0/2.0)*p[0]*t15*t17 - 1.0/2.0*t57 - 1.0/2.0*t59;
-    const double t90 = (1.0/2.0)*p[1]*t15*t17 - 1.0/2.0*t74 - 1.0/2.0*t75;
-    const double t91 = t45*t65;
-    const double t92 = (1.0/2.0)*t79;
-    const double t93 = t62*t77 + (1.0/2.0)*t64*t76 - t64*t92;
-    const double t94 = (1.0/2.0)*t72;
-    const double t95 = t62*t68 + (1.0/2.0)*t64*t67 - t64*t94;
-    const double t96 = 2*t49;
-    const double t97 = (1.0/2.0)*p[2]*t15*t17 - 1.0/2.0*t81 - 1.0/2.0*t82;
-    const double t98 = (1.0/2.0)*t86;
-    const double t99 = t62*t84 + (1.0/2.0)*t64*t83 - t64*t98;
-    const double t100 = 2*t50;
-    const double t101 = 2*t52;
-    const double t102 = t0*t17;
-    const double t103 = p[3]*t102;
-    const double t104 = 2*t21;
-    const double t105 = I[1]*t1;
-    const double t106 = 2*t105;
-    const double t107 = 2*I[3]*t1*t11*t26 - t106*t63;
-    const double t108 = 2*t9;
-    const double t109 = t103*t104 + t107*t23 + t13*(2*I[1]*p[6]*t1*t11*t6*t70 - t106*t67 - t108*t68);
-    const double t110 = p[4]*t102;
-    const double t111 = 2*t31;
-    const double t112 = t107*t32 + t110*t111 + t30*(2*I[1]*p[7]*t1*t11*t6*t70 - t106*t76 - t108*t77);
-    const double t113 = p[5]*t102;
-    const double t114 = 2*t36;
-    const double t115 = t107*t37 + t113*t114 + t35*(2*I[1]*p[8]*t1*t11*t6*t70 - t106*t83 - t108*t84);
-    const double t116 = t102*t21;
-    const double t117 = t107*t45;
-    const double t118 = I[1]*p[7]*t1*t11*t6*t70 - t105*t76 - t77*t9;
-    const double t119 = I[1]*p[6]*t1*t11*t6*t70 - t105*t67 - t68*t9;
-    const double t120 = I[1]*p[8]*t1*t11*t6*t70 - t105*t83 - t84*t9;
-    const double t121 = t13*(p[3]*t0*t8 - t72) + t23*t63;
-    const double t122 = t30*(p[4]*t0*t8 - t79) + t32*t63;
-    const double t123 = t35*(p[5]*t0*t8 - t86) + t37*t63;
-    const double t124 = t45*t63;
-    const double t125 = (1.0/2.0)*p[3]*t0*t8 - t94;
-    const double t126 = (1.0/2.0)*p[4]*t0*t8 - t92;
-    const double t127 = (1.0/2.0)*p[5]*t0*t8 - t98;
-    const double t128 = t17*t7;
-    const double t129 = t106*t61 - t108;
-    const double t130 = t104*t128 - t106*t13*t68 + t129*t23;
-    const double t131 = t17*t29;
-    const double t132 = -t106*t30*t77 + t111*t131 + t129*t32;
-    const double t133 = t17*t34;
-    const double t134 = -t106*t35*t84 + t114*t133 + t129*t37;
-    const double t135 = t17*t21;
-    const double t136 = t129*t45;
-    const double t137 = t30*t68;
-    const double t138 = t13*t8;
-    const double t139 = t138*t29;
-    const double t140 = t35*t68;
-    const double t141 = t138*t34;
-    const double t142 = t35*t77;
-    const double t143 = t30*t84;
-    const double t144 = t26*(2*I[4] - 2*t10);
-    const double t145 = t13*t69 - t144*t23;
-    const double t146 = -t144*t32 + t30*t78;
-    const double t147 = -t144*t37 + t35*t85;
-    const double t148 = t144*t45;
-    const double psi = t54*((t39*t39)*t41 + t53*((t42*t42) + (t43*t43) + (t44*t44) + 2*(t49*t49) + 2*(t50*t50) + 2*(t52*t52)));
-    gI[0] = t54*(t53*(t100*(p[8]*t91 + t13*t99 + t21*t97 + t35*t95 + t36*t89) + t101*(t30*t99 + t31*t97 + t35*t93 + t36*t90 + t51*t65) + t42*t73 + t43*t80 + t44*t87 + t96*(p[7]*t91 + t13*t93 + t21*t90 + t30*t95 + t31*t89)) + t88*(t73 + t80 + t87));
-    gI[1] = t54*(t53*(t100*(p[5]*t116 + p[8]*t117 + t103*t36 + t119*t35 + t120*t13) + t101*(t107*t51 + t110*t36 + t113*t31 + t118*t35 + t120*t30) + t109*t42 + t112*t43 + t115*t44 + t96*(p[4]*t116 + p[7]*t117 + t103*t31 + t118*t13 + t119*t30)) + t88*(t109 + t112 + t115));
-    gI[2] = t54*(t53*(t100*(p[8]*t124 + t125*t35 + t127*t13) + t101*(t126*t35 + t127*t30 + t51*t63) + t121*t42 + t122*t43 + t123*t44 + t96*(p[7]*t124 + t125*t30 + t126*t13)) + t88*(t121 + t122 + t123));
-    gI[3] = t54*(t53*(t100*(p[8]*t136 - t105*t140 - t105*t141 + t128*t36 + t135*t34) + t101*(-t105*t142 - t105*t143 + t129*t51 + t131*t36 + t133*t31) + t130*t42 + t132*t43 + t134*t44 + t96*(p[7]*t136 - t105*t137 - t105*t139 + t128*t31 + t135*t29)) + t88*(t130 + t132 + t134));
-    gI[4] = t54*(t53*(t100*(-p[8]*t148 + t140 + t141) + t101*(t142 + t143 - t144*t51) + t145*t42 + t146*t43 + t147*t44 + t96*(-p[7]*t148 + t137 + t139)) + t88*(t145 + t146 + t147));
-    gI[5] = t54*(t53*(p[7]*t45*t96 + p[8]*t100*t45 + t101*t51 + t23*t42 + t32*t43 + t37*t44) + t88*(t23 + t32 + t37));
+    const double t9 = I[1]*I[3];
+    const double t10 = I[4] - t1*t9;
+    const double t11 = t10*t8;
+    const double t12 = p[3]*t5 + t11*t7;
+    const double t13 = sqrt(I[0]);
+    const double t14 = (1.0/(c[0]));
+    const double t15 = t13*t14;
+    const double t16 = (1.0/(t13));
+    const double t17 = I[1]*t0;
+    const double t18 = t16*t17;
+    const double t19 = I[3]*t16;
+    const double t20 = p[0]*t15 + p[3]*t18 + t19*t7;
+    const double t21 = (I[3]*I[3]);
+    const double t22 = (t10*t10);
+    const double t23 = (1.0/(t3));
+    const double t24 = I[5] - t1*t21 - t22*t23;
+    const double t25 = (1.0/(c[2]*c[2]));
+    const double t26 = (p[6]*p[6]);
+    const double t27 = t25*t26;
+    const double t28 = (1.0/2.0)*t27;
+    const double t29 = (1.0/2.0)*(t12*t12) + (1.0/2.0)*(t20*t20) + t24*t28;
+    const double t30 = p[7]*t6;
+    const double t31 = p[4]*t5 + t11*t30;
+    const double t32 = p[1]*t15 + p[4]*t18 + t19*t30;
+    const double t33 = (p[7]*p[7]);
+    const double t34 = t25*t33;
+    const double t35 = (1.0/2.0)*t34;
+    const double t36 = t24*t35 + (1.0/2.0)*(t31*t31) + (1.0/2.0)*(t32*t32);
+    const double t37 = p[8]*t6;
+    const double t38 = p[5]*t5 + t11*t37;
+    const double t39 = p[2]*t15 + p[5]*t18 + t19*t37;
+    const double t40 = (p[8]*p[8]);
+    const double t41 = t25*t40;
+    const double t42 = (1.0/2.0)*t41;
+    const double t43 = t24*t42 + (1.0/2.0)*(t38*t38) + (1.0/2.0)*(t39*t39);
+    const double t44 = t29 + t36 + t43 - 3.0/2.0;
+    const double t45 = 2*c[4];
+    const double t46 = (1.0/2.0)*c[3]*c[4]/((1 - t45)*(c[4] + 1));
+    const double t47 = t29 - 1.0/2.0;
+    const double t48 = t36 - 1.0/2.0;
+    const double t49 = t43 - 1.0/2.0;
+    const double t50 = p[6]*t25;
+    const double t51 = p[7]*t50;
+    const double t52 = (1.0/2.0)*t24;
+    const double t53 = (1.0/2.0)*t20;
+    const double t54 = (1.0/2.0)*t12;
+    const double t55 = t31*t54 + t32*t53 + t51*t52;
+    const double t56 = p[8]*t50;
+    const double t57 = t38*t54 + t39*t53 + t52*t56;
+    const double t58 = p[7]*p[8]*t25;
+    const double t59 = (1.0/2.0)*t32;
+    const double t60 = (1.0/2.0)*t31;
+    const double t61 = t38*t60 + t39*t59 + t52*t58;
+    const double t62 = c[3]/(t45 + 2);
+    const double t63 = c[0]*c[1]*c[2]*p[9];
+    const double t64 = (1.0/(I[0]*sqrt(I[0])));
+    const double t65 = t17*t64;
+    const double t66 = p[3]*t65;
+    const double t67 = I[3]*t64;
+    const double t68 = t67*t7;
+    const double t69 = p[0]*t14*t16 - t66 - t68;
+    const double t70 = t20*t69;
+    const double t71 = (1.0/(I[0]*I[0]));
+    const double t72 = t21*t71;
+    const double t73 = t10*t23;
+    const double t74 = 2*t71;
+    const double t75 = t74*t9;
+    const double t76 = (1.0/(t3*t3));
+    const double t77 = t22*t76;
+    const double t78 = t2*t71;
+    const double t79 = t72 - t73*t75 + t77*t78;
+    const double t80 = t27*t79;
+    const double t81 = t0*t8;
+    const double t82 = p[3]*t81;
+    const double t83 = t7*t8;
+    const double t84 = (1.0/(t3*sqrt(t3)));
+    const double t85 = t10*t84;
+    const double t86 = t7*t85;
+    const double t87 = t75*t83 + t78*t82 - t78*t86;
+    const double t88 = t12*t87;
+    const double t89 = t70 + t80 + t88;
+    const double t90 = p[4]*t65;
+    const double t91 = t30*t67;
+    const double t92 = p[1]*t14*t16 - t90 - t91;
+    const double t93 = t32*t92;
+    const double t94 = t34*t79;
+    const double t95 = p[4]*t81;
+    const double t96 = t30*t8;
+    const double t97 = t30*t85;
+    const double t98 = t75*t96 + t78*t95 - t78*t97;
+    const double t99 = t31*t98;
+    const double t100 = t93 + t94 + t99;
+    const double t101 = p[5]*t65;
+    const double t102 = t37*t67;
+    const double t103 = p[2]*t14*t16 - t101 - t102;
+    const double t104 = t103*t39;
+    const double t105 = t41*t79;
+    const double t106 = p[5]*t81;
+    const double t107 = t37*t8;
+    const double t108 = t37*t85;
+    const double t109 = t106*t78 + t107*t75 - t108*t78;
+    const double t110 = t109*t38;
+    const double t111 = t104 + t105 + t110;
+    const double t112 = t100 + t111 + t89;
+    const double t113 = t44*t46;
+    const double t114 = (1.0/2.0)*p[0]*t14*t16 - 1.0/2.0*t66 - 1.0/2.0*t68;
+    const double t115 = t114*t32;
+    const double t116 = (1.0/2.0)*p[1]*t14*t16 - 1.0/2.0*t90 - 1.0/2.0*t91;
+    const double t117 = t116*t20;
+    const double t118 = t50*t79;
+    const double t119 = p[7]*t118;
+    const double t120 = t71*t9;
+    const double t121 = (1.0/2.0)*t97;
+    const double t122 = t120*t96 - t121*t78 + (1.0/2.0)*t78*t95;
+    const double t123 = t12*t122;
+    const double t124 = (1.0/2.0)*t86;
+    const double t125 = t120*t83 - t124*t78 + (1.0/2.0)*t78*t82;
+    const double t126 = t125*t31;
+    const double t127 = t115 + t117 + t119 + t123 + t126;
+    const double t128 = 2*t55;
+    const double t129 = t114*t39;
+    const double t130 = (1.0/2.0)*p[2]*t14*t16 - 1.0/2.0*t101 - 1.0/2.0*t102;
+    const double t131 = t130*t20;
+    const double t132 = p[8]*t118;
+    const double t133 = (1.0/2.0)*t108;
+    const double t134 = (1.0/2.0)*t106*t78 + t107*t120 - t133*t78;
+    const double t135 = t12*t134;
+    const double t136 = t125*t38;
+    const double t137 = t129 + t131 + t132 + t135 + t136;
+    const double t138 = 2*t57;
+    const double t139 = t116*t39;
+    const double t140 = t130*t32;
+    const double t141 = t58*t79;
+    const double t142 = t134*t31;
+    const double t143 = t122*t38;
+    const double t144 = t139 + t140 + t141 + t142 + t143;
+    const double t145 = 2*t61;
+    const double t146 = t0*t16;
+    const double t147 = p[3]*t146;
+    const double t148 = t147*t20;
+    const double t149 = 2*t1;
+    const double t150 = t149*t77;
+    const double t151 = -I[1]*t150 + 2*I[3]*t1*t10*t23;
+    const double t152 = t151*t27;
+    const double t153 = t149*t82;
+    const double t154 = I[3]*t149;
+    const double t155 = 2*I[1]*p[6]*t1*t10*t6*t84 - I[1]*t153 - t154*t83;
+    const double t156 = t12*t155;
+    const double t157 = 2*t148 + t152 + t156;
+    const double t158 = p[4]*t146;
+    const double t159 = t158*t32;
+    const double t160 = t151*t34;
+    const double t161 = t149*t95;
+    const double t162 = 2*I[1]*p[7]*t1*t10*t6*t84 - I[1]*t161 - t154*t96;
+    const double t163 = t162*t31;
+    const double t164 = 2*t159 + t160 + t163;
+    const double t165 = p[5]*t146;
+    const double t166 = t165*t39;
+    const double t167 = t151*t41;
+    const double t168 = t106*t149;
+    const double t169 = 2*I[1]*p[8]*t1*t10*t6*t84 - I[1]*t168 - t107*t154;
+    const double t170 = t169*t38;
+    const double t171 = 2*t166 + t167 + t170;
+    const double t172 = t157 + t164 + t171;
+    const double t173 = t146*t20;
+    const double t174 = t151*t50;
+    const double t175 = p[7]*t174;
+    const double t176 = t1*t95;
+    const double t177 = t1*t96;
+    const double t178 = I[1]*p[7]*t1*t10*t6*t84 - I[1]*t176 - I[3]*t177;
+    const double t179 = t12*t178;
+    const double t180 = t1*t82;
+    const double t181 = t1*t83;
+    const double t182 = I[1]*p[6]*t1*t10*t6*t84 - I[1]*t180 - I[3]*t181;
+    const double t183 = t182*t31;
+    const double t184 = p[4]*t173 + t147*t32 + t175 + t179 + t183;
+    const double t185 = t147*t39;
+    const double t186 = p[8]*t174;
+    const double t187 = t1*t106;
+    const double t188 = t1*t107;
+    const double t189 = I[1]*p[8]*t1*t10*t6*t84 - I[1]*t187 - I[3]*t188;
+    const double t190 = t12*t189;
+    const double t191 = t182*t38;
+    const double t192 = p[5]*t173 + t185 + t186 + t190 + t191;
+    const double t193 = t158*t39;
+    const double t194 = t151*t58;
+    const double t195 = t189*t31;
+    const double t196 = t178*t38;
+    const double t197 = t165*t32 + t193 + t194 + t195 + t196;
+    const double t198 = p[3]*t0*t8 - t86;
+    const double t199 = t12*t198;
+    const double t200 = t199 + t27*t77;
+    const double t201 = p[4]*t0*t8 - t97;
+    const double t202 = t201*t31;
+    const double t203 = t202 + t34*t77;
+    const double t204 = p[5]*t0*t8 - t108;
+    const double t205 = t204*t38;
+    const double t206 = t205 + t41*t77;
+    const double t207 = t200 + t203 + t206;
+    const double t208 = t51*t77;
+    const double t209 = (1.0/2.0)*p[3]*t0*t8 - t124;
+    const double t210 = t209*t31;
+    const double t211 = (1.0/2.0)*p[4]*t0*t8 - t121;
+    const double t212 = t12*t211;
+    const double t213 = t208 + t210 + t212;
+    const double t214 = t56*t77;
+    const double t215 = t209*t38;
+    const double t216 = (1.0/2.0)*p[5]*t0*t8 - t133;
+    const double t217 = t12*t216;
+    const double t218 = t214 + t215 + t217;
+    const double t219 = t58*t77;
+    const double t220 = t211*t38;
+    const double t221 = t216*t31;
+    const double t222 = t219 + t220 + t221;
+    const double t223 = t16*t7;
+    const double t224 = t20*t223;
+    const double t225 = t149*t73;
+    const double t226 = I[1]*t225 - t154;
+    const double t227 = t226*t27;
+    const double t228 = t12*t83;
+    const double t229 = I[1]*t149;
+    const double t230 = 2*t224 + t227 - t228*t229;
+    const double t231 = t16*t30;
+    const double t232 = t231*t32;
+    const double t233 = t226*t34;
+    const double t234 = t31*t96;
+    const double t235 = -t229*t234 + 2*t232 + t233;
+    const double t236 = t16*t37;
+    const double t237 = t236*t39;
+    const double t238 = t226*t41;
+    const double t239 = t107*t38;
+    const double t240 = -t229*t239 + 2*t237 + t238;
+    const double t241 = t230 + t235 + t240;
+    const double t242 = t16*t20;
+    const double t243 = t226*t50;
+    const double t244 = p[7]*t243;
+    const double t245 = t31*t83;
+    const double t246 = I[1]*t1;
+    const double t247 = t12*t8;
+    const double t248 = t247*t30;
+    const double t249 = t223*t32 + t242*t30 + t244 - t245*t246 - t246*t248;
+    const double t250 = t223*t39;
+    const double t251 = p[8]*t243;
+    const double t252 = t38*t83;
+    const double t253 = t247*t37;
+    const double t254 = t242*t37 - t246*t252 - t246*t253 + t250 + t251;
+    const double t255 = t231*t39;
+    const double t256 = t226*t58;
+    const double t257 = t38*t96;
+    const double t258 = t107*t31;
+    const double t259 = t236*t32 - t246*t257 - t246*t258 + t255 + t256;
+    const double t260 = 2*I[4] - t149*t9;
+    const double t261 = t23*t260;
+    const double t262 = 2*t228 - t261*t27;
+    const double t263 = 2*t234 - t261*t34;
+    const double t264 = 2*t239 - t261*t41;
+    const double t265 = t262 + t263 + t264;
+    const double t266 = t261*t51;
+    const double t267 = t245 + t248 - t266;
+    const double t268 = t261*t56;
+    const double t269 = t252 + t253 - t268;
+    const double t270 = t261*t58;
+    const double t271 = t257 + t258 - t270;
+    const double t272 = t27 + t34 + t41;
+    const double t273 = (1.0/2.0)*t70 + (1.0/2.0)*t80 + (1.0/2.0)*t88;
+    const double t274 = (1.0/2.0)*t93 + (1.0/2.0)*t94 + (1.0/2.0)*t99;
+    const double t275 = (1.0/2.0)*t104 + (1.0/2.0)*t105 + (1.0/2.0)*t110;
+    const double t276 = t112*t46;
+    const double t277 = t14*t64;
+    const double t278 = (1.0/2.0)*t277;
+    const double t279 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t280 = (3.0/2.0)*t279;
+    const double t281 = p[3]*t17;
+    const double t282 = I[3]*t280;
+    const double t283 = (1.0/(I[0]*I[0]*I[0]));
+    const double t284 = 2*t21;
+    const double t285 = t283*t284;
+    const double t286 = (1.0/(I[0]*I[0]*I[0]*I[0]));
+    const double t287 = t2*t23;
+    const double t288 = (I[1]*I[1]*I[1]);
+    const double t289 = (I[1]*I[1]*I[1]*I[1]);
+    const double t290 = t286*t289;
+    const double t291 = t22/(t3*t3*t3);
+    const double t292 = 2*t291;
+    const double t293 = t2*t283;
+    const double t294 = 2*t293;
+    const double t295 = 4*I[1]*I[3]*t10*t23*t283 + 4*I[3]*t10*t286*t288*t76 - t284*t286*t287 - t285 - t290*t292 - t294*t77;
+    const double t296 = t283*t9;
+    const double t297 = 4*t296;
+    const double t298 = t0*t84;
+    const double t299 = (1.0/2.0)*t298;
+    const double t300 = p[3]*t299;
+    const double t301 = t7*t84;
+    const double t302 = I[3]*t286*t288;
+    const double t303 = t301*t302;
+    const double t304 = (1.0/(t3*t3*sqrt(t3)));
+    const double t305 = t114*t69 + t12*(2*p[6]*t10*t2*t283*t6*t84 + (3.0/2.0)*p[6]*t10*t286*t289*t304*t6 - t290*t300 - t294*t82 - t297*t83 - 2*t303) + t125*t87 + t20*(-p[0]*t278 + t280*t281 + t282*t7) + t27*t295;
+    const double t306 = t17*t280;
+    const double t307 = p[4]*t299;
+    const double t308 = t30*t84;
+    const double t309 = t302*t308;
+    const double t310 = t116*t92 + t122*t98 + t295*t34 + t31*(2*p[7]*t10*t2*t283*t6*t84 + (3.0/2.0)*p[7]*t10*t286*t289*t304*t6 - t290*t307 - t294*t95 - t297*t96 - 2*t309) + t32*(-p[1]*t278 + p[4]*t306 + t282*t30);
+    const double t311 = p[5]*t299;
+    const double t312 = t37*t84;
+    const double t313 = t302*t312;
+    const double t314 = t103*t130 + t109*t134 + t295*t41 + t38*(2*p[8]*t10*t2*t283*t6*t84 + (3.0/2.0)*p[8]*t10*t286*t289*t304*t6 - t106*t294 - t107*t297 - t290*t311 - 2*t313) + t39*(-p[2]*t278 + p[5]*t306 + t282*t37);
+    const double t315 = 2*t127;
+    const double t316 = 2*t137;
+    const double t317 = 2*t144;
+    const double t318 = (1.0/4.0)*t277;
+    const double t319 = (3.0/4.0)*t279;
+    const double t320 = I[3]*t319;
+    const double t321 = -p[0]*t318 + t281*t319 + t320*t7;
+    const double t322 = p[4]*t17;
+    const double t323 = -p[1]*t318 + t30*t320 + t319*t322;
+    const double t324 = 2*t114;
+    const double t325 = t295*t50;
+    const double t326 = 2*t125;
+    const double t327 = 2*t296;
+    const double t328 = (1.0/4.0)*t298;
+    const double t329 = p[4]*t328;
+    const double t330 = p[7]*t10*t2*t283*t6*t84 + (3.0/4.0)*p[7]*t10*t286*t289*t304*t6 - t290*t329 - t293*t95 - t309 - t327*t96;
+    const double t331 = p[3]*t328;
+    const double t332 = p[6]*t10*t2*t283*t6*t84 + (3.0/4.0)*p[6]*t10*t286*t289*t304*t6 - t290*t331 - t293*t82 - t303 - t327*t83;
+    const double t333 = p[5]*t17;
+    const double t334 = -p[2]*t318 + t319*t333 + t320*t37;
+    const double t335 = p[5]*t328;
+    const double t336 = p[8]*t10*t2*t283*t6*t84 + (3.0/4.0)*p[8]*t10*t286*t289*t304*t6 - t106*t293 - t107*t327 - t290*t335 - t313;
+    const double t337 = t148 + (1.0/2.0)*t152 + (1.0/2.0)*t156;
+    const double t338 = t159 + (1.0/2.0)*t160 + (1.0/2.0)*t163;
+    const double t339 = t166 + (1.0/2.0)*t167 + (1.0/2.0)*t170;
+    const double t340 = t337 + t338 + t339;
+    const double t341 = t0*t64;
+    const double t342 = p[3]*t341;
+    const double t343 = I[3]*t74;
+    const double t344 = I[1]*t74;
+    const double t345 = t10*t76;
+    const double t346 = I[3]*t293;
+    const double t347 = t283*t288;
+    const double t348 = 4*t291;
+    const double t349 = I[1]*t23*t285 - t343*t73 + t344*t77 - 6*t345*t346 + t347*t348;
+    const double t350 = p[3]*t298;
+    const double t351 = 3*t346;
+    const double t352 = t10*t304;
+    const double t353 = t352*t7;
+    const double t354 = 3*t347;
+    const double t355 = t12*(t301*t351 + t343*t83 + t344*t82 - t344*t86 + t347*t350 - t353*t354) + t147*t69 + t182*t87 - t20*t342 + t27*t349;
+    const double t356 = p[4]*t341;
+    const double t357 = t298*t347;
+    const double t358 = t352*t354;
+    const double t359 = t158*t92 + t178*t98 + t31*(p[4]*t357 - t30*t358 + t308*t351 + t343*t96 + t344*t95 - t344*t97) - t32*t356 + t34*t349;
+    const double t360 = p[5]*t341;
+    const double t361 = t103*t165 + t109*t189 + t349*t41 - t360*t39 + t38*(p[5]*t357 + t106*t344 + t107*t343 - t108*t344 + t312*t351 - t358*t37);
+    const double t362 = t147*t59 + t158*t53 + (1.0/2.0)*t175 + (1.0/2.0)*t179 + (1.0/2.0)*t183;
+    const double t363 = t165*t53 + (1.0/2.0)*t185 + (1.0/2.0)*t186 + (1.0/2.0)*t190 + (1.0/2.0)*t191;
+    const double t364 = t165*t59 + (1.0/2.0)*t193 + (1.0/2.0)*t194 + (1.0/2.0)*t195 + (1.0/2.0)*t196;
+    const double t365 = t349*t50;
+    const double t366 = I[1]*t71;
+    const double t367 = I[3]*t71;
+    const double t368 = (3.0/2.0)*t346;
+    const double t369 = (3.0/2.0)*t352;
+    const double t370 = t30*t369;
+    const double t371 = t307*t347 + t308*t368 - t347*t370 + t366*t95 - t366*t97 + t367*t96;
+    const double t372 = t369*t7;
+    const double t373 = t300*t347 + t301*t368 - t347*t372 + t366*t82 - t366*t86 + t367*t83;
+    const double t374 = (1.0/2.0)*t39;
+    const double t375 = t369*t37;
+    const double t376 = t106*t366 + t107*t367 - t108*t366 + t311*t347 + t312*t368 - t347*t375;
+    const double t377 = (1.0/2.0)*t199 + t28*t77;
+    const double t378 = (1.0/2.0)*t202 + t35*t77;
+    const double t379 = (1.0/2.0)*t205 + t42*t77;
+    const double t380 = t377 + t378 + t379;
+    const double t381 = t2*t74;
+    const double t382 = 2*I[1]*I[3]*t10*t71*t76 - t291*t381;
+    const double t383 = t120*t301;
+    const double t384 = t12*((3.0/2.0)*p[6]*t10*t2*t304*t6*t71 - t300*t78 - t383) + t209*t87 + t27*t382;
+    const double t385 = t120*t308;
+    const double t386 = t211*t98 + t31*((3.0/2.0)*p[7]*t10*t2*t304*t6*t71 - t307*t78 - t385) + t34*t382;
+    const double t387 = t120*t312;
+    const double t388 = t109*t216 + t38*((3.0/2.0)*p[8]*t10*t2*t304*t6*t71 - t311*t78 - t387) + t382*t41;
+    const double t389 = (1.0/2.0)*t208 + (1.0/2.0)*t210 + (1.0/2.0)*t212;
+    const double t390 = (1.0/2.0)*t214 + (1.0/2.0)*t215 + (1.0/2.0)*t217;
+    const double t391 = (1.0/2.0)*t219 + (1.0/2.0)*t220 + (1.0/2.0)*t221;
+    const double t392 = t382*t50;
+    const double t393 = (3.0/4.0)*p[7]*t10*t2*t304*t6*t71 - t329*t78 - 1.0/2.0*t385;
+    const double t394 = (3.0/4.0)*p[6]*t10*t2*t304*t6*t71 - t331*t78 - 1.0/2.0*t383;
+    const double t395 = (3.0/4.0)*p[8]*t10*t2*t304*t6*t71 - t335*t78 - 1.0/2.0*t387;
+    const double t396 = t224 + (1.0/2.0)*t227 - t228*t246;
+    const double t397 = t232 + (1.0/2.0)*t233 - t234*t246;
+    const double t398 = t237 + (1.0/2.0)*t238 - t239*t246;
+    const double t399 = t396 + t397 + t398;
+    const double t400 = t64*t7;
+    const double t401 = t301*t347;
+    const double t402 = 2*I[3]*t2*t23*t283 + 2*I[3]*t71 - t344*t73 - 2*t345*t347;
+    const double t403 = t83*t87;
+    const double t404 = t12*(t344*t83 + t401) - t20*t400 + t223*t69 - t246*t403 + t27*t402;
+    const double t405 = t30*t64;
+    const double t406 = t308*t347;
+    const double t407 = t96*t98;
+    const double t408 = t231*t92 - t246*t407 + t31*(t344*t96 + t406) - t32*t405 + t34*t402;
+    const double t409 = t37*t64;
+    const double t410 = t312*t347;
+    const double t411 = t107*t109;
+    const double t412 = t103*t236 - t246*t411 + t38*(t107*t344 + t410) - t39*t409 + t402*t41;
+    const double t413 = I[1]*t181;
+    const double t414 = I[1]*t177;
+    const double t415 = t223*t59 + t231*t53 + (1.0/2.0)*t244 - t413*t60 - t414*t54;
+    const double t416 = (1.0/2.0)*t252;
+    const double t417 = I[1]*t188;
+    const double t418 = t236*t53 - t246*t416 + (1.0/2.0)*t250 + (1.0/2.0)*t251 - t417*t54;
+    const double t419 = (1.0/2.0)*t257;
+    const double t420 = t236*t59 - t246*t419 + (1.0/2.0)*t255 + (1.0/2.0)*t256 - t417*t60;
+    const double t421 = t402*t50;
+    const double t422 = t366*t96 + (1.0/2.0)*t406;
+    const double t423 = t366*t83 + (1.0/2.0)*t401;
+    const double t424 = t122*t83;
+    const double t425 = t125*t96;
+    const double t426 = t107*t366 + (1.0/2.0)*t410;
+    const double t427 = t134*t83;
+    const double t428 = t107*t125;
+    const double t429 = t134*t96;
+    const double t430 = t107*t122;
+    const double t431 = -t23*t75;
+    const double t432 = t260*t76;
+    const double t433 = t431 + t432*t78;
+    const double t434 = t12*t301;
+    const double t435 = t27*t433 + t403 - t434*t78;
+    const double t436 = t308*t31;
+    const double t437 = t34*t433 + t407 - t436*t78;
+    const double t438 = t312*t38;
+    const double t439 = t41*t433 + t411 - t438*t78;
+    const double t440 = t228 - t261*t28;
+    const double t441 = t234 - t261*t35;
+    const double t442 = t239 - t261*t42;
+    const double t443 = t440 + t441 + t442;
+    const double t444 = t433*t50;
+    const double t445 = t301*t78;
+    const double t446 = t308*t78;
+    const double t447 = (1.0/2.0)*t38;
+    const double t448 = t312*t78;
+    const double t449 = -1.0/2.0*t266 + t54*t96 + t60*t83;
+    const double t450 = t107*t54 - 1.0/2.0*t268 + t416;
+    const double t451 = t107*t60 - 1.0/2.0*t270 + t419;
+    const double t452 = t28 + t35 + t42;
+    const double t453 = t172*t46;
+    const double t454 = t149/(c[1]*c[1]);
+    const double t455 = 8*I[1]*I[3]*t10*t71*t76 - t150 - 2*t23*t72 - 8*t291*t78;
+    const double t456 = (p[3]*p[3])*t454 + t12*(2*p[6]*t1*t10*t6*t84 + 6*p[6]*t10*t2*t304*t6*t71 - t153 - t350*t381 - 4*t383) + t155*t182 + t27*t455;
+    const double t457 = t298*t381;
+    const double t458 = (p[4]*p[4])*t454 + t162*t178 + t31*(-p[4]*t457 + 2*p[7]*t1*t10*t6*t84 + 6*p[7]*t10*t2*t304*t6*t71 - t161 - 4*t385) + t34*t455;
+    const double t459 = (p[5]*p[5])*t454 + t169*t189 + t38*(-p[5]*t457 + 2*p[8]*t1*t10*t6*t84 + 6*p[8]*t10*t2*t304*t6*t71 - t168 - 4*t387) + t41*t455;
+    const double t460 = 2*t184;
+    const double t461 = 2*t192;
+    const double t462 = 2*t197;
+    const double t463 = p[3]*t454;
+    const double t464 = 2*t182;
+    const double t465 = t298*t78;
+    const double t466 = -p[4]*t465 + p[7]*t1*t10*t6*t84 + 3*p[7]*t10*t2*t304*t6*t71 - t176 - t308*t75;
+    const double t467 = p[6]*t1*t10*t6*t84 + 3*p[6]*t10*t2*t304*t6*t71 - t180 - t301*t75 - t350*t78;
+    const double t468 = -p[5]*t465 + p[8]*t1*t10*t6*t84 + 3*p[8]*t10*t2*t304*t6*t71 - t187 - t312*t75;
+    const double t469 = -t154*t345 + t246*t348;
+    const double t470 = t1*t84;
+    const double t471 = t281*t470;
+    const double t472 = I[3]*t1;
+    const double t473 = t301*t472;
+    const double t474 = 3*t246;
+    const double t475 = t12*(-t353*t474 + t471 + t473) + t155*t209 + t27*t469;
+    const double t476 = t322*t470;
+    const double t477 = t308*t472;
+    const double t478 = t352*t474;
+    const double t479 = t162*t211 + t31*(-t30*t478 + t476 + t477) + t34*t469;
+    const double t480 = t333*t470;
+    const double t481 = t312*t472;
+    const double t482 = t169*t216 + t38*(-t37*t478 + t480 + t481) + t41*t469;
+    const double t483 = -t246*t370 + (1.0/2.0)*t476 + (1.0/2.0)*t477;
+    const double t484 = -t246*t372 + (1.0/2.0)*t471 + (1.0/2.0)*t473;
+    const double t485 = -t246*t375 + (1.0/2.0)*t480 + (1.0/2.0)*t481;
+    const double t486 = t0*t149;
+    const double t487 = t225 + 4*t345*t78 + t431;
+    const double t488 = p[3]*t486*t7 + t12*(-t149*t83 - t301*t381) - t155*t413 + t27*t487;
+    const double t489 = p[4]*t30*t486 - t162*t414 + t31*(-t149*t96 - t308*t381) + t34*t487;
+    const double t490 = p[5]*t37*t486 - t169*t417 + t38*(-t107*t149 - t312*t381) + t41*t487;
+    const double t491 = t0*t1;
+    const double t492 = p[3]*t491;
+    const double t493 = t491*t7;
+    const double t494 = -t181 - t445;
+    const double t495 = -t177 - t446;
+    const double t496 = -t188 - t448;
+    const double t497 = 2*I[3]*t1*t23 - t229*t432;
+    const double t498 = t155*t83 + t229*t434 + t27*t497;
+    const double t499 = t162*t96 + t229*t436 + t34*t497;
+    const double t500 = t107*t169 + t229*t438 + t41*t497;
+    const double t501 = t246*t301;
+    const double t502 = t12*t246;
+    const double t503 = t207*t46;
+    const double t504 = t12*(-t300 + t372) + t198*t209 - t27*t292;
+    const double t505 = t201*t211 - t292*t34 + t31*(-t307 + t370);
+    const double t506 = t204*t216 - t292*t41 + t38*(-t311 + t375);
+    const double t507 = 2*t213;
+    const double t508 = 2*t218;
+    const double t509 = 2*t222;
+    const double t510 = (3.0/4.0)*t352;
+    const double t511 = -t331 + t510*t7;
+    const double t512 = t30*t510 - t329;
+    const double t513 = 2*t209;
+    const double t514 = -t335 + t37*t510;
+    const double t515 = t149*t27;
+    const double t516 = I[1]*t345;
+    const double t517 = -I[1]*p[6]*t1*t12*t6*t84 + t198*t413 + t515*t516;
+    const double t518 = t149*t34;
+    const double t519 = -I[1]*p[7]*t1*t31*t6*t84 + t201*t414 + t516*t518;
+    const double t520 = t149*t41;
+    const double t521 = -I[1]*p[8]*t1*t38*t6*t84 + t204*t417 + t516*t520;
+    const double t522 = t229*t345;
+    const double t523 = t198*t83 + t27*t432 - t434;
+    const double t524 = t201*t96 + t34*t432 - t436;
+    const double t525 = t107*t204 + t41*t432 - t438;
+    const double t526 = t287*t74;
+    const double t527 = -t149 - t526;
+    const double t528 = t27*t526 + t27*t527 + t515;
+    const double t529 = t34*t526 + t34*t527 + t518;
+    const double t530 = t41*t526 + t41*t527 + t520;
+    const double t531 = t241*t46;
+    const double t532 = 2*t249;
+    const double t533 = 2*t254;
+    const double t534 = 2*t259;
+    const double t535 = t265*t46;
+    const double t536 = (1.0/(c[2]*c[2]*c[2]*c[2]));
+    const double t537 = (1.0/2.0)*t536;
+    const double t538 = t26*t536;
+    const double psi = t63*((t44*t44)*t46 + t62*((t47*t47) + (t48*t48) + (t49*t49) + 2*(t55*t55) + 2*(t57*t57) + 2*(t61*t61)));
+    gI[0] = t63*(t112*t113 + t62*(t100*t48 + t111*t49 + t127*t128 + t137*t138 + t144*t145 + t47*t89));
+    gI[1] = t63*(t113*t172 + t62*(t128*t184 + t138*t192 + t145*t197 + t157*t47 + t164*t48 + t171*t49));
+    gI[2] = t63*(t113*t207 + t62*(t128*t213 + t138*t218 + t145*t222 + t200*t47 + t203*t48 + t206*t49));
+    gI[3] = t63*(t113*t241 + t62*(t128*t249 + t138*t254 + t145*t259 + t230*t47 + t235*t48 + t240*t49));
+    gI[4] = t63*(t113*t265 + t62*(t128*t267 + t138*t269 + t145*t271 + t262*t47 + t263*t48 + t264*t49));
+    gI[5] = t63*(t113*t272 + t62*(t128*t51 + t138*t56 + t145*t58 + t27*t47 + t34*t48 + t41*t49));
+    HI[0] = t63*(t113*(t305 + t310 + t314) + t276*(t273 + t274 + t275) + t62*(t100*t274 + t111*t275 + t128*(p[7]*t325 + t116*t324 + t12*t330 + t122*t326 + t20*t323 + t31*t332 + t32*t321) + t138*(p[8]*t325 + t12*t336 + t130*t324 + t134*t326 + t20*t334 + t321*t39 + t332*t38) + t145*(2*t116*t130 + 2*t122*t134 + t295*t58 + t31*t336 + t32*t334 + t323*t39 + t330*t38) + t273*t89 + t305*t47 + t310*t48 + t314*t49 + t315*((1.0/2.0)*t115 + (1.0/2.0)*t117 + (1.0/2.0)*t119 + (1.0/2.0)*t123 + (1.0/2.0)*t126) + t316*((1.0/2.0)*t129 + (1.0/2.0)*t131 + (1.0/2.0)*t132 + (1.0/2.0)*t135 + (1.0/2.0)*t136) + t317*((1.0/2.0)*t139 + (1.0/2.0)*t140 + (1.0/2.0)*t141 + (1.0/2.0)*t142 + (1.0/2.0)*t143)));
+    HI[1] = HI[6] = t63*(t113*(t355 + t359 + t361) + t276*t340 + t62*(t100*t338 + t111*t339 + t128*(p[7]*t365 + t114*t158 + t116*t147 + t12*t371 + t122*t182 + t125*t178 + t31*t373 - t342*t59 - t356*t53) + t138*(p[8]*t365 + t114*t165 + t12*t376 + t125*t189 + t130*t147 + t134*t182 - t342*t374 - t360*t53 + t373*t38) + t145*(t116*t165 + t122*t189 + t130*t158 + t134*t178 + t31*t376 + t349*t58 - t356*t374 - t360*t59 + t371*t38) + t315*t362 + t316*t363 + t317*t364 + t337*t89 + t355*t47 + t359*t48 + t361*t49));
+    HI[2] = HI[12] = t63*(t113*(t384 + t386 + t388) + t276*t380 + t62*(t100*t378 + t111*t379 + t128*(p[7]*t392 + t12*t393 + t122*t209 + t125*t211 + t31*t394) + t138*(p[8]*t392 + t12*t395 + t125*t216 + t134*t209 + t38*t394) + t145*(t122*t216 + t134*t211 + t31*t395 + t38*t393 + t382*t58) + t315*t389 + t316*t390 + t317*t391 + t377*t89 + t384*t47 + t386*t48 + t388*t49));
+    HI[3] = HI[18] = t63*(t113*(t404 + t408 + t412) + t276*t399 + t62*(t100*t397 + t111*t398 + t128*(p[7]*t421 + t114*t231 + t116*t223 + t12*t422 - t246*t424 - t246*t425 + t31*t423 - t400*t59 - t405*t53) + t138*(p[8]*t421 + t114*t236 + t12*t426 + t130*t223 - t246*t427 - t246*t428 - t374*t400 + t38*t423 - t409*t53) + t145*(t116*t236 + t130*t231 - t246*t429 - t246*t430 + t31*t426 - t374*t405 + t38*t422 + t402*t58 - t409*t59) + t315*t415 + t316*t418 + t317*t420 + t396*t89 + t404*t47 + t408*t48 + t412*t49));
+    HI[4] = HI[24] = t63*(t113*(t435 + t437 + t439) + t276*t443 + t62*(t100*t441 + t111*t442 + t128*(p[7]*t444 + t424 + t425 - t445*t60 - t446*t54) + t138*(p[8]*t444 + t427 + t428 - t445*t447 - t448*t54) + t145*(t429 + t430 + t433*t58 - t446*t447 - t448*t60) + t315*t449 + t316*t450 + t317*t451 + t435*t47 + t437*t48 + t439*t49 + t440*t89));
+    HI[5] = HI[30] = t63*(t276*t452 + t62*(t100*t35 + t111*t42 + t127*t51 + t137*t56 + t144*t58 + t28*t89));
+    HI[7] = t63*(t113*(t456 + t458 + t459) + t340*t453 + t62*(t128*(p[4]*t463 + t12*t466 + t178*t464 + t31*t467 + t455*t51) + t138*(p[5]*t463 + t12*t468 + t189*t464 + t38*t467 + t455*t56) + t145*(p[4]*p[5]*t454 + 2*t178*t189 + t31*t468 + t38*t466 + t455*t58) + t157*t337 + t164*t338 + t171*t339 + t362*t460 + t363*t461 + t364*t462 + t456*t47 + t458*t48 + t459*t49));
+    HI[8] = HI[13] = t63*(t113*(t475 + t479 + t482) + t380*t453 + t62*(t128*(t12*t483 + t178*t209 + t182*t211 + t31*t484 + t469*t51) + t138*(t12*t485 + t182*t216 + t189*t209 + t38*t484 + t469*t56) + t145*(t178*t216 + t189*t211 + t31*t485 + t38*t483 + t469*t58) + t157*t377 + t164*t378 + t171*t379 + t389*t460 + t390*t461 + t391*t462 + t47*t475 + t479*t48 + t482*t49));
+    HI[9] = HI[19] = t63*(t113*(t488 + t489 + t490) + t399*t453 + t62*(t128*(p[4]*t493 + t12*t495 - t178*t413 - t182*t414 + t30*t492 + t31*t494 + t487*t51) + t138*(p[5]*t493 + t12*t496 - t182*t417 - t189*t413 + t37*t492 + t38*t494 + t487*t56) + t145*(p[4]*t37*t491 + p[5]*t30*t491 - t178*t417 - t189*t414 + t31*t496 + t38*t495 + t487*t58) + t157*t396 + t164*t397 + t171*t398 + t415*t460 + t418*t461 + t420*t462 + t47*t488 + t48*t489 + t49*t490));
+    HI[10] = HI[25] = t63*(t113*(t498 + t499 + t500) + t443*t453 + t62*(t128*(t178*t83 + t182*t96 + t308*t502 + t31*t501 + t497*t51) + t138*(t107*t182 + t189*t83 + t312*t502 + t38*t501 + t497*t56) + t145*(t107*t178 + t189*t96 + t246*t308*t38 + t246*t31*t312 + t497*t58) + t157*t440 + t164*t441 + t171*t442 + t449*t460 + t450*t461 + t451*t462 + t47*t498 + t48*t499 + t49*t500));
+    HI[11] = HI[31] = t63*(t452*t453 + t62*(t157*t28 + t164*t35 + t171*t42 + t184*t51 + t192*t56 + t197*t58));
+    HI[14] = t63*(t113*(t504 + t505 + t506) + t380*t503 + t62*(t128*(t12*t512 + t211*t513 - t292*t51 + t31*t511) + t138*(t12*t514 + t216*t513 - t292*t56 + t38*t511) + t145*(2*t211*t216 - t292*t58 + t31*t514 + t38*t512) + t200*t377 + t203*t378 + t206*t379 + t389*t507 + t390*t508 + t391*t509 + t47*t504 + t48*t505 + t49*t506));
+    HI[15] = HI[20] = t63*(t113*(-t517 - t519 - t521) + t399*t503 + t62*(t128*((1.0/2.0)*I[1]*p[6]*t1*t31*t6*t84 + (1.0/2.0)*I[1]*p[7]*t1*t12*t6*t84 - t209*t414 - t211*t413 - t51*t522) + t138*((1.0/2.0)*I[1]*p[6]*t1*t38*t6*t84 + (1.0/2.0)*I[1]*p[8]*t1*t12*t6*t84 - t209*t417 - t216*t413 - t522*t56) + t145*((1.0/2.0)*I[1]*p[7]*t1*t38*t6*t84 + (1.0/2.0)*I[1]*p[8]*t1*t31*t6*t84 - t211*t417 - t216*t414 - t522*t58) + t200*t396 + t203*t397 + t206*t398 + t415*t507 + t418*t508 + t420*t509 - t47*t517 - t48*t519 - t49*t521));
+    HI[16] = HI[26] = t63*(t113*(t523 + t524 + t525) + t443*t503 + t62*(t128*(t209*t96 + t211*t83 - t301*t60 - t308*t54 + t432*t51) + t138*(t107*t209 + t216*t83 - t301*t447 - t312*t54 + t432*t56) + t145*(t107*t211 + t216*t96 - t308*t447 - t312*t60 + t432*t58) + t200*t440 + t203*t441 + t206*t442 + t449*t507 + t450*t508 + t451*t509 + t47*t523 + t48*t524 + t49*t525));
+    HI[17] = HI[32] = t63*(t452*t503 + t62*(t200*t28 + t203*t35 + t206*t42 + t213*t51 + t218*t56 + t222*t58));
+    HI[21] = t63*(t113*(t528 + t529 + t530) + t399*t531 + t62*(t128*(t149*t51 + t51*t526 + t51*t527) + t138*(t149*t56 + t526*t56 + t527*t56) + t145*(t149*t58 + t526*t58 + t527*t58) + t230*t396 + t235*t397 + t240*t398 + t415*t532 + t418*t533 + t420*t534 + t47*t528 + t48*t529 + t49*t530));
+    HI[22] = HI[27] = t63*(t443*t531 + t62*(t230*t440 + t235*t441 + t240*t442 + t449*t532 + t450*t533 + t451*t534));
+    HI[23] = HI[33] = t63*(t452*t531 + t62*(t230*t28 + t235*t35 + t240*t42 + t249*t51 + t254*t56 + t259*t58));
+    HI[28] = t63*(t443*t535 + t62*(t262*t440 + t263*t441 + t264*t442 + 2*t267*t449 + 2*t269*t450 + 2*t271*t451));
+    HI[29] = HI[34] = t63*(t452*t535 + t62*(t262*t28 + t263*t35 + t264*t42 + t267*t51 + t269*t56 + t271*t58));
+    HI[35] = t63*(t272*t452*t46 + t62*((p[6]*p[6]*p[6]*p[6])*t537 + (p[7]*p[7]*p[7]*p[7])*t537 + (p[8]*p[8]*p[8]*p[8])*t537 + t33*t40*t536 + t33*t538 + t40*t538));
     return psi;
 }
 
@@ -1461,14 +1924,48 @@ static inline void svk_full_continuum_apply(const double* restrict q, const doub
     g[8] = S[3]*q[2] + S[4]*q[5] + q[8]*t2;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void svk_full_continuum_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[6] = S[3];
+    h[10] = 2*S[0];
+    h[13] = S[1];
+    h[16] = S[3];
+    h[20] = 2*S[0];
+    h[23] = S[1];
+    h[26] = S[3];
+    h[27] = S[1];
+    h[30] = 2*S[2];
+    h[33] = S[4];
+    h[37] = S[1];
+    h[40] = 2*S[2];
+    h[43] = S[4];
+    h[47] = S[1];
+    h[50] = 2*S[2];
+    h[53] = S[4];
+    h[54] = S[3];
+    h[57] = S[4];
+    h[60] = 2*S[5];
+    h[64] = S[3];
+    h[67] = S[4];
+    h[70] = 2*S[5];
+    h[74] = S[3];
+    h[77] = S[4];
+    h[80] = 2*S[5];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 6, NQT = NQ_svk_full_continuum };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     svk_full_continuum_invariants(q0, I0);
     svk_full_continuum_invariants(q1, I1);
     double dd = 0.0;
@@ -1477,8 +1974,9 @@ static inline void svk_full_continuum_dg(const double* restrict q0, const double
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = svk_full_continuum_psi_inv(I1, p, c, S), psi0 = svk_full_continuum_psi_inv(I0, p, c, S);
-    (void)svk_full_continuum_psi_inv(Im, p, c, gI);
+    const double psi1 = svk_full_continuum_psi_inv(I1, p, c, S, HI);
+    const double psi0 = svk_full_continuum_psi_inv(I0, p, c, S, HI);
+    (void)svk_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1493,6 +1991,27 @@ static inline void svk_full_continuum_dg(const double* restrict q0, const double
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     svk_full_continuum_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        svk_full_continuum_apply(qm, unit, Am + j * NQT);
+        svk_full_continuum_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    svk_full_continuum_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void brick27_svk_full_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1538,96 +2057,52 @@ void brick27_svk_full_eval(int n_el, const int* restrict dofs, const double* res
             if (Kv) w_el += w * svk_full_continuum_hess(q, p, c, g, h);
             else if (Q) w_el += w * svk_full_continuum_grad(q, p, c, g);
             else { w_el += w * svk_full_continuum_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            brick27_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        brick27_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void brick27_svk_full_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_continuum, const double* restrict tab_continuum,
                                const double* restrict w_continuum, const double* restrict pp_continuum,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         brick27_scales(c, s);
         brick27_gather(dofs + (long)el * NDOF, e0, s, et0);
         brick27_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_continuum; ++ip) {
             enum { NMT = NM_svk_full_continuum, NQT = NQ_svk_full_continuum };
             const double* restrict T = tab_continuum + (long)ip * NMT * NV;
             const double* restrict p = pp_continuum + ((long)el * np_continuum + ip) * NP_svk_full_continuum;
             const double w = w_continuum[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             brick27_interpolate(NMT, T, et0, q0);
             brick27_interpolate(NMT, T, et1, q1);
-            svk_full_continuum_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            svk_full_continuum_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            brick27_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        brick27_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void brick27_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void brick27_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     brick27_svk_full_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void brick27_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

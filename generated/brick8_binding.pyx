@@ -26,8 +26,8 @@ cdef extern from "brick8.h" nogil:
     void brick8_svk_full_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* pts_continuum, double* pp_continuum)
     void brick8_svk_full_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void brick8_svk_full_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void brick8_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q)
-    void brick8_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void brick8_svk_full_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_continuum, const double* tab_continuum, const double* w_continuum, const double* pp_continuum, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void brick8_svk_full_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void brick8_svk_full_continuum_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void brick8_svk_full_continuum_gram_points(int n, const double* p, const double* c_all, double* out)
     void brick8_preint_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_preint, const double* tab_preint, const double* w_preint, const double* pp_preint, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
@@ -219,20 +219,25 @@ def eval_svk_full(const int[:, ::1] dofs, const double[::1] e, const double[:, :
 def dg_svk_full(const int[:, ::1] dofs, const double[::1] e0, const double[::1] e1, const double[:, ::1] c,
         const double[:, :, ::1] tab_continuum, const double[::1] w_continuum,
         const double[:, :, ::1] pp_continuum,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("continuum", 3, 10, n_el, tab_continuum, w_continuum, pp_continuum)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         brick8_svk_full_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_continuum.shape[0], &tab_continuum[0, 0, 0], &w_continuum[0], &pp_continuum[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_svk_full_continuum(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,

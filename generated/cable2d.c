@@ -103,6 +103,56 @@ static inline void cable2d_interpolate(int nm, const double* restrict T, const d
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void cable2d_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void cable2d_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor biot_material: {'axial_strain': 'biot', 'curvature': 'material'} */
 
 /* term axial: EA eps^2 / 2; quantities [[1]]; 2 q, 1 p */
@@ -162,20 +212,24 @@ static inline double biot_material_axial_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 3/12/3 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 3/22/3 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_material_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_material_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
-    const double t1 = -1 + t0/(c[0]*p[0]);
-    const double t2 = (1.0/2.0)*c[1];
-    const double psi = c[0]*p[0]*(t1*t1)*t2;
-    gI[0] = t1*t2/t0;
+    const double t1 = 1/(c[0]*p[0]);
+    const double t2 = t0*t1 - 1;
+    const double t3 = c[1]*t2;
+    const double psi = (1.0/2.0)*c[0]*c[1]*p[0]*(t2*t2);
+    gI[0] = (1.0/2.0)*t3/t0;
+    HI[0] = (1.0/4.0)*c[1]*t1/I[0] - 1.0/4.0*t3/(I[0]*sqrt(I[0]));
     return psi;
 }
 
@@ -188,14 +242,23 @@ static inline void biot_material_axial_apply(const double* restrict q, const dou
     g[1] = q[1]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_material_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_material_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_biot_material_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_material_axial_invariants(q0, I0);
     biot_material_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -204,8 +267,9 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_material_axial_psi_inv(I1, p, c, S), psi0 = biot_material_axial_psi_inv(I0, p, c, S);
-    (void)biot_material_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_material_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_material_axial_psi_inv(I0, p, c, S, HI);
+    (void)biot_material_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -220,6 +284,27 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_material_axial_apply(qm, unit, Am + j * NQT);
+        biot_material_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_material_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
@@ -307,7 +392,7 @@ static inline double biot_material_bending_hess(const double* restrict q, const 
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/16/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/37/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_material_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -315,16 +400,31 @@ static inline void biot_material_bending_invariants(const double* restrict q, do
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_material_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
-    const double t1 = I[2]*t0/(c[0]*p[0]) - p[1];
-    const double t2 = c[2]*t1;
-    const double psi = (1.0/2.0)*c[0]*c[2]*p[0]*(t1*t1);
-    gI[0] = -I[2]*t2/(I[0]*I[0]);
+    const double t1 = (1.0/(c[0]));
+    const double t2 = (1.0/(p[0]));
+    const double t3 = I[2]*t0*t1*t2 - p[1];
+    const double t4 = (1.0/(I[0]*I[0]));
+    const double t5 = c[2]*t3;
+    const double t6 = t4*t5;
+    const double t7 = t1*t2;
+    const double t8 = c[2]*t7;
+    const double t9 = (1.0/(I[0]*I[0]*I[0]));
+    const double psi = (1.0/2.0)*c[0]*c[2]*p[0]*(t3*t3);
+    gI[0] = -I[2]*t6;
     gI[1] = 0;
-    gI[2] = t0*t2;
+    gI[2] = t0*t5;
+    HI[0] = 2*I[2]*t5*t9 + (I[2]*I[2])*t8/(I[0]*I[0]*I[0]*I[0]);
+    HI[1] = HI[3] = 0;
+    HI[2] = HI[6] = -I[2]*c[2]*t7*t9 - t6;
+    HI[4] = 0;
+    HI[5] = HI[7] = 0;
+    HI[8] = t4*t8;
     return psi;
 }
 
@@ -339,14 +439,31 @@ static inline void biot_material_bending_apply(const double* restrict q, const d
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_material_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_material_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_biot_material_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_material_bending_invariants(q0, I0);
     biot_material_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -355,8 +472,9 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_material_bending_psi_inv(I1, p, c, S), psi0 = biot_material_bending_psi_inv(I0, p, c, S);
-    (void)biot_material_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_material_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_material_bending_psi_inv(I0, p, c, S, HI);
+    (void)biot_material_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -371,6 +489,27 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_material_bending_apply(qm, unit, Am + j * NQT);
+        biot_material_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_material_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable2d_biot_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -425,30 +564,7 @@ void cable2d_biot_material_eval(int n_el, const int* restrict dofs, const double
             if (Kv) w_el += w * biot_material_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_material_axial_grad(q, p, c, g);
             else { w_el += w * biot_material_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_material_bending, NQT = NQ_biot_material_bending };
@@ -460,114 +576,66 @@ void cable2d_biot_material_eval(int n_el, const int* restrict dofs, const double
             if (Kv) w_el += w * biot_material_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_material_bending_grad(q, p, c, g);
             else { w_el += w * biot_material_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable2d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable2d_biot_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable2d_scales(c, s);
         cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_biot_material_axial, NQT = NQ_biot_material_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_material_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            biot_material_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_material_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_material_bending, NQT = NQ_biot_material_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_material_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            biot_material_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_material_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable2d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable2d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable2d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable2d_biot_material_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -699,20 +767,24 @@ static inline double biot_cubed_axial_hess(const double* restrict q, const doubl
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 3/12/3 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 3/22/3 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_cubed_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
-    const double t1 = -1 + t0/(c[0]*p[0]);
-    const double t2 = (1.0/2.0)*c[1];
-    const double psi = c[0]*p[0]*(t1*t1)*t2;
-    gI[0] = t1*t2/t0;
+    const double t1 = 1/(c[0]*p[0]);
+    const double t2 = t0*t1 - 1;
+    const double t3 = c[1]*t2;
+    const double psi = (1.0/2.0)*c[0]*c[1]*p[0]*(t2*t2);
+    gI[0] = (1.0/2.0)*t3/t0;
+    HI[0] = (1.0/4.0)*c[1]*t1/I[0] - 1.0/4.0*t3/(I[0]*sqrt(I[0]));
     return psi;
 }
 
@@ -725,14 +797,23 @@ static inline void biot_cubed_axial_apply(const double* restrict q, const double
     g[1] = q[1]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_cubed_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_biot_cubed_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_cubed_axial_invariants(q0, I0);
     biot_cubed_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -741,8 +822,9 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_cubed_axial_psi_inv(I1, p, c, S), psi0 = biot_cubed_axial_psi_inv(I0, p, c, S);
-    (void)biot_cubed_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_cubed_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_cubed_axial_psi_inv(I0, p, c, S, HI);
+    (void)biot_cubed_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -757,6 +839,27 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_cubed_axial_apply(qm, unit, Am + j * NQT);
+        biot_cubed_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_cubed_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
@@ -846,7 +949,7 @@ static inline double biot_cubed_bending_hess(const double* restrict q, const dou
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/19/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/41/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_cubed_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -854,17 +957,27 @@ static inline void biot_cubed_bending_invariants(const double* restrict q, doubl
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]*sqrt(I[0])));
     const double t1 = I[2]*t0 - p[1];
     const double t2 = c[0]*c[2]*p[0];
-    const double t3 = t1*t2;
+    const double t3 = (3.0/2.0)*I[2];
+    const double t4 = t1*t2;
+    const double t5 = t4/(I[0]*I[0]*sqrt(I[0]));
     const double psi = (1.0/2.0)*(t1*t1)*t2;
-    gI[0] = -3.0/2.0*I[2]*t3/(I[0]*I[0]*sqrt(I[0]));
+    gI[0] = -t3*t5;
     gI[1] = 0;
-    gI[2] = t0*t3;
+    gI[2] = t0*t4;
+    HI[0] = (9.0/4.0)*(I[2]*I[2])*t2/pow(I[0], 5) + (15.0/4.0)*I[2]*t4/(I[0]*I[0]*I[0]*sqrt(I[0]));
+    HI[1] = HI[3] = 0;
+    HI[2] = HI[6] = -3.0/2.0*t5 - t2*t3/(I[0]*I[0]*I[0]*I[0]);
+    HI[4] = 0;
+    HI[5] = HI[7] = 0;
+    HI[8] = t2/(I[0]*I[0]*I[0]);
     return psi;
 }
 
@@ -879,14 +992,31 @@ static inline void biot_cubed_bending_apply(const double* restrict q, const doub
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_cubed_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_biot_cubed_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_cubed_bending_invariants(q0, I0);
     biot_cubed_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -895,8 +1025,9 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_cubed_bending_psi_inv(I1, p, c, S), psi0 = biot_cubed_bending_psi_inv(I0, p, c, S);
-    (void)biot_cubed_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_cubed_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_cubed_bending_psi_inv(I0, p, c, S, HI);
+    (void)biot_cubed_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -911,6 +1042,27 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_cubed_bending_apply(qm, unit, Am + j * NQT);
+        biot_cubed_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_cubed_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable2d_biot_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -965,30 +1117,7 @@ void cable2d_biot_cubed_eval(int n_el, const int* restrict dofs, const double* r
             if (Kv) w_el += w * biot_cubed_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_cubed_axial_grad(q, p, c, g);
             else { w_el += w * biot_cubed_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_cubed_bending, NQT = NQ_biot_cubed_bending };
@@ -1000,114 +1129,66 @@ void cable2d_biot_cubed_eval(int n_el, const int* restrict dofs, const double* r
             if (Kv) w_el += w * biot_cubed_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_cubed_bending_grad(q, p, c, g);
             else { w_el += w * biot_cubed_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable2d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable2d_biot_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable2d_scales(c, s);
         cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_biot_cubed_axial, NQT = NQ_biot_cubed_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_cubed_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            biot_cubed_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_cubed_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_cubed_bending, NQT = NQ_biot_cubed_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_cubed_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            biot_cubed_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_cubed_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable2d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable2d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable2d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable2d_biot_cubed_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1233,19 +1314,22 @@ static inline double green_material_axial_hess(const double* restrict q, const d
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 3/20/3 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_material_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_material_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
     const double t1 = (1.0/2.0)*c[1];
     const double psi = c[0]*p[0]*(t0*t0)*t1;
     gI[0] = t0*t1/(c[0]*p[0]);
+    HI[0] = (1.0/4.0)*c[1]/((c[0]*c[0]*c[0])*(p[0]*p[0]*p[0]));
     return psi;
 }
 
@@ -1258,14 +1342,23 @@ static inline void green_material_axial_apply(const double* restrict q, const do
     g[1] = q[1]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_material_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_material_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_green_material_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_material_axial_invariants(q0, I0);
     green_material_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -1274,8 +1367,9 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_material_axial_psi_inv(I1, p, c, S), psi0 = green_material_axial_psi_inv(I0, p, c, S);
-    (void)green_material_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = green_material_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_material_axial_psi_inv(I0, p, c, S, HI);
+    (void)green_material_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1290,6 +1384,27 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_material_axial_apply(qm, unit, Am + j * NQT);
+        green_material_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_material_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
@@ -1377,7 +1492,7 @@ static inline double green_material_bending_hess(const double* restrict q, const
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/16/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/37/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_material_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1385,16 +1500,31 @@ static inline void green_material_bending_invariants(const double* restrict q, d
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_material_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
-    const double t1 = I[2]*t0/(c[0]*p[0]) - p[1];
-    const double t2 = c[2]*t1;
-    const double psi = (1.0/2.0)*c[0]*c[2]*p[0]*(t1*t1);
-    gI[0] = -I[2]*t2/(I[0]*I[0]);
+    const double t1 = (1.0/(c[0]));
+    const double t2 = (1.0/(p[0]));
+    const double t3 = I[2]*t0*t1*t2 - p[1];
+    const double t4 = (1.0/(I[0]*I[0]));
+    const double t5 = c[2]*t3;
+    const double t6 = t4*t5;
+    const double t7 = t1*t2;
+    const double t8 = c[2]*t7;
+    const double t9 = (1.0/(I[0]*I[0]*I[0]));
+    const double psi = (1.0/2.0)*c[0]*c[2]*p[0]*(t3*t3);
+    gI[0] = -I[2]*t6;
     gI[1] = 0;
-    gI[2] = t0*t2;
+    gI[2] = t0*t5;
+    HI[0] = 2*I[2]*t5*t9 + (I[2]*I[2])*t8/(I[0]*I[0]*I[0]*I[0]);
+    HI[1] = HI[3] = 0;
+    HI[2] = HI[6] = -I[2]*c[2]*t7*t9 - t6;
+    HI[4] = 0;
+    HI[5] = HI[7] = 0;
+    HI[8] = t4*t8;
     return psi;
 }
 
@@ -1409,14 +1539,31 @@ static inline void green_material_bending_apply(const double* restrict q, const 
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_material_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_material_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_green_material_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_material_bending_invariants(q0, I0);
     green_material_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -1425,8 +1572,9 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_material_bending_psi_inv(I1, p, c, S), psi0 = green_material_bending_psi_inv(I0, p, c, S);
-    (void)green_material_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = green_material_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_material_bending_psi_inv(I0, p, c, S, HI);
+    (void)green_material_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1441,6 +1589,27 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_material_bending_apply(qm, unit, Am + j * NQT);
+        green_material_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_material_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable2d_green_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1495,30 +1664,7 @@ void cable2d_green_material_eval(int n_el, const int* restrict dofs, const doubl
             if (Kv) w_el += w * green_material_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_material_axial_grad(q, p, c, g);
             else { w_el += w * green_material_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_material_bending, NQT = NQ_green_material_bending };
@@ -1530,114 +1676,66 @@ void cable2d_green_material_eval(int n_el, const int* restrict dofs, const doubl
             if (Kv) w_el += w * green_material_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_material_bending_grad(q, p, c, g);
             else { w_el += w * green_material_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable2d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable2d_green_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable2d_scales(c, s);
         cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_green_material_axial, NQT = NQ_green_material_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_material_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            green_material_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_material_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_material_bending, NQT = NQ_green_material_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_material_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            green_material_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_material_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable2d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable2d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable2d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable2d_green_material_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1763,19 +1861,22 @@ static inline double green_cubed_axial_hess(const double* restrict q, const doub
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 3/15/3 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 3/20/3 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_cubed_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
     const double t1 = (1.0/2.0)*c[1];
     const double psi = c[0]*p[0]*(t0*t0)*t1;
     gI[0] = t0*t1/(c[0]*p[0]);
+    HI[0] = (1.0/4.0)*c[1]/((c[0]*c[0]*c[0])*(p[0]*p[0]*p[0]));
     return psi;
 }
 
@@ -1788,14 +1889,23 @@ static inline void green_cubed_axial_apply(const double* restrict q, const doubl
     g[1] = q[1]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_cubed_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_green_cubed_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_cubed_axial_invariants(q0, I0);
     green_cubed_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -1804,8 +1914,9 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_cubed_axial_psi_inv(I1, p, c, S), psi0 = green_cubed_axial_psi_inv(I0, p, c, S);
-    (void)green_cubed_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = green_cubed_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_cubed_axial_psi_inv(I0, p, c, S, HI);
+    (void)green_cubed_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1820,6 +1931,27 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_cubed_axial_apply(qm, unit, Am + j * NQT);
+        green_cubed_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_cubed_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI kappa^2 / 2; quantities [[1], [2]]; 4 q, 2 p */
@@ -1909,7 +2041,7 @@ static inline double green_cubed_bending_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 9/19/17 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 9/41/17 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_cubed_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -1917,17 +2049,27 @@ static inline void green_cubed_bending_invariants(const double* restrict q, doub
     I[2] = q[0]*q[3] - q[1]*q[2];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]*sqrt(I[0])));
     const double t1 = I[2]*t0 - p[1];
     const double t2 = c[0]*c[2]*p[0];
-    const double t3 = t1*t2;
+    const double t3 = (3.0/2.0)*I[2];
+    const double t4 = t1*t2;
+    const double t5 = t4/(I[0]*I[0]*sqrt(I[0]));
     const double psi = (1.0/2.0)*(t1*t1)*t2;
-    gI[0] = -3.0/2.0*I[2]*t3/(I[0]*I[0]*sqrt(I[0]));
+    gI[0] = -t3*t5;
     gI[1] = 0;
-    gI[2] = t0*t3;
+    gI[2] = t0*t4;
+    HI[0] = (9.0/4.0)*(I[2]*I[2])*t2/pow(I[0], 5) + (15.0/4.0)*I[2]*t4/(I[0]*I[0]*I[0]*sqrt(I[0]));
+    HI[1] = HI[3] = 0;
+    HI[2] = HI[6] = -3.0/2.0*t5 - t2*t3/(I[0]*I[0]*I[0]*I[0]);
+    HI[4] = 0;
+    HI[5] = HI[7] = 0;
+    HI[8] = t2/(I[0]*I[0]*I[0]);
     return psi;
 }
 
@@ -1942,14 +2084,31 @@ static inline void green_cubed_bending_apply(const double* restrict q, const dou
     g[3] = S[1]*q[1] + S[2]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_cubed_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[5] = 2*S[0];
+    h[6] = -S[2];
+    h[7] = S[1];
+    h[8] = S[1];
+    h[9] = -S[2];
+    h[12] = S[2];
+    h[13] = S[1];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_green_cubed_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_cubed_bending_invariants(q0, I0);
     green_cubed_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -1958,8 +2117,9 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_cubed_bending_psi_inv(I1, p, c, S), psi0 = green_cubed_bending_psi_inv(I0, p, c, S);
-    (void)green_cubed_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = green_cubed_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_cubed_bending_psi_inv(I0, p, c, S, HI);
+    (void)green_cubed_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1974,6 +2134,27 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_cubed_bending_apply(qm, unit, Am + j * NQT);
+        green_cubed_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_cubed_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable2d_green_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2028,30 +2209,7 @@ void cable2d_green_cubed_eval(int n_el, const int* restrict dofs, const double* 
             if (Kv) w_el += w * green_cubed_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_cubed_axial_grad(q, p, c, g);
             else { w_el += w * green_cubed_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_cubed_bending, NQT = NQ_green_cubed_bending };
@@ -2063,114 +2221,66 @@ void cable2d_green_cubed_eval(int n_el, const int* restrict dofs, const double* 
             if (Kv) w_el += w * green_cubed_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_cubed_bending_grad(q, p, c, g);
             else { w_el += w * green_cubed_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable2d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable2d_green_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable2d_scales(c, s);
         cable2d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable2d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_green_cubed_axial, NQT = NQ_green_cubed_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_cubed_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            green_cubed_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_cubed_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_cubed_bending, NQT = NQ_green_cubed_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_cubed_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_interpolate(NMT, T, et0, q0);
             cable2d_interpolate(NMT, T, et1, q1);
-            green_cubed_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_cubed_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable2d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable2d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable2d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable2d_green_cubed_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable2d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -32,26 +32,26 @@ cdef extern from "cable2d.h" nogil:
     void cable2d_green_cubed_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* pts_axial, double* pp_axial, int np_bending, const double* tab_bending, const double* pts_bending, double* pp_bending)
     void cable2d_green_cubed_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void cable2d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void cable2d_biot_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
-    void cable2d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void cable2d_biot_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void cable2d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void cable2d_biot_material_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_material_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_material_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
     void cable2d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void cable2d_biot_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
-    void cable2d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void cable2d_biot_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void cable2d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void cable2d_biot_cubed_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_cubed_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_biot_cubed_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
     void cable2d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void cable2d_green_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
-    void cable2d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void cable2d_green_material_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void cable2d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void cable2d_green_material_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_material_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_material_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
     void cable2d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void cable2d_green_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q)
-    void cable2d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void cable2d_green_cubed_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_axial, const double* tab_axial, const double* w_axial, const double* pp_axial, int np_bending, const double* tab_bending, const double* w_bending, const double* pp_bending, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void cable2d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void cable2d_green_cubed_axial_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_cubed_bending_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
     void cable2d_green_cubed_out_line_strains_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* out)
@@ -222,22 +222,27 @@ def dg_biot_material(const int[:, ::1] dofs, const double[::1] e0, const double[
         const double[:, :, ::1] pp_axial,
         const double[:, :, ::1] tab_bending, const double[::1] w_bending,
         const double[:, :, ::1] pp_bending,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("axial", 1, 1, n_el, tab_axial, w_axial, pp_axial)
     _check_term("bending", 2, 2, n_el, tab_bending, w_bending, pp_bending)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         cable2d_biot_material_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_biot_material_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -338,22 +343,27 @@ def dg_biot_cubed(const int[:, ::1] dofs, const double[::1] e0, const double[::1
         const double[:, :, ::1] pp_axial,
         const double[:, :, ::1] tab_bending, const double[::1] w_bending,
         const double[:, :, ::1] pp_bending,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("axial", 1, 1, n_el, tab_axial, w_axial, pp_axial)
     _check_term("bending", 2, 2, n_el, tab_bending, w_bending, pp_bending)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         cable2d_biot_cubed_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_biot_cubed_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -454,22 +464,27 @@ def dg_green_material(const int[:, ::1] dofs, const double[::1] e0, const double
         const double[:, :, ::1] pp_axial,
         const double[:, :, ::1] tab_bending, const double[::1] w_bending,
         const double[:, :, ::1] pp_bending,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("axial", 1, 1, n_el, tab_axial, w_axial, pp_axial)
     _check_term("bending", 2, 2, n_el, tab_bending, w_bending, pp_bending)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         cable2d_green_material_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_green_material_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,
@@ -570,22 +585,27 @@ def dg_green_cubed(const int[:, ::1] dofs, const double[::1] e0, const double[::
         const double[:, :, ::1] pp_axial,
         const double[:, :, ::1] tab_bending, const double[::1] w_bending,
         const double[:, :, ::1] pp_bending,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("axial", 1, 1, n_el, tab_axial, w_axial, pp_axial)
     _check_term("bending", 2, 2, n_el, tab_bending, w_bending, pp_bending)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         cable2d_green_cubed_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_axial.shape[0], &tab_axial[0, 0, 0], &w_axial[0], &pp_axial[0, 0, 0],
             tab_bending.shape[0], &tab_bending[0, 0, 0], &w_bending[0], &pp_bending[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_green_cubed_axial(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,

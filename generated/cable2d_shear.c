@@ -103,6 +103,56 @@ static inline void cable2d_shear_interpolate(int nm, const double* restrict T, c
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void cable2d_shear_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void cable2d_shear_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor default: {} */
 
 /* term elastic: (EA eps^2 + EI kappa^2 + k_s G A gamma^2) / 2 of the sheared centre line; quantities [[1], [2], [3]]; 10 q, 4 p */
@@ -598,7 +648,7 @@ static inline double default_elastic_hess(const double* restrict q, const double
 }
 
 /* energy-momentum discrete gradient of term elastic (symbolic/discrete_gradient.py): its density psi~ in the
-   9 invariants I (quadratic in q); ops 27/259/59 (invariants / psi~ and dpsi~/dI / map) */
+   9 invariants I (quadratic in q); ops 27/1228/59 (invariants / psi~ and dpsi~/dI / map) */
 static inline void default_elastic_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]);
@@ -612,139 +662,409 @@ static inline void default_elastic_invariants(const double* restrict q, double* 
     I[8] = q[0]*q[9] - q[1]*q[8];
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double default_elastic_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double s0 = sqrt(I[0]);
     const double s1 = (1.0/(s0));
     const double s2 = (1.0/(c[0]));
-    const double s10 = (1.0/(c[0]*c[0]*c[0]));
-    const double s14 = c[2]/c[3];
-    const double s15 = (1.0/(c[0]*c[0]));
-    const double s16 = 6*s15;
-    const double s20 = 3*(p[0]*p[0]);
-    const double s21 = -2*p[0] + s20;
-    const double s22 = -4*p[0] + s20 + 1;
-    const double s25 = 6*p[0];
-    const double s26 = s15*(s25 - 4);
-    const double s27 = s15*(s25 - 2);
-    const double s38 = (1.0/(c[0]*c[0]*c[0]*c[0]));
-    const double s44 = (1.0/2.0)/(I[0]*sqrt(I[0]));
+    const double s13 = (1.0/(c[0]*c[0]*c[0]));
+    const double s17 = c[2]/c[3];
+    const double s18 = (1.0/(c[0]*c[0]));
+    const double s19 = 6*s18;
+    const double s23 = 3*(p[0]*p[0]);
+    const double s24 = -2*p[0] + s23;
+    const double s25 = -4*p[0] + s23 + 1;
+    const double s28 = 6*p[0];
+    const double s29 = s18*(s28 - 4);
+    const double s30 = s18*(s28 - 2);
+    const double s33 = c[0]*c[3];
+    const double s35 = (1.0/4.0)*c[1];
+    const double s45 = s2*s25;
+    const double s46 = s2*s24;
+    const double s49 = (1.0/(c[0]*c[0]*c[0]*c[0]));
+    const double s54 = -s49;
+    const double s66 = (3.0/4.0)/(I[0]*I[0]*sqrt(I[0]));
+    const double s67 = (1.0/(I[0]*sqrt(I[0])));
+    const double s68 = (1.0/2.0)*s67;
+    const double s69 = -s68;
     const double w0 = s0;
     const double w2 = I[1]*s1;
     const double w3 = I[2]*s1;
     const double w4 = I[3]*s1;
-    const double s40 = -s38*w4;
+    const double s56 = -s49*w4;
     const double w5 = I[4]*s1;
-    const double s39 = s38*w5;
+    const double s55 = s49*w5;
     const double w6 = I[5]*s1;
     const double s3 = s2*w6;
     const double w7 = I[6]*s1;
-    const double s6 = s2*w7;
+    const double s7 = s2*w7;
     const double w8 = I[7]*s1;
     const double s4 = s2*w8;
     const double s5 = s3 + s4;
-    const double s11 = s10*s5;
-    const double s24 = s21*s4 + s22*s3;
-    const double s29 = s26*w6 + s27*w8;
+    const double s6 = (s5*s5);
+    const double s14 = s13*s5;
+    const double s27 = s24*s4 + s25*s3;
+    const double s32 = s29*w6 + s30*w8;
     const double w9 = I[8]*s1;
-    const double s7 = s2*w9;
-    const double s8 = s6 + s7;
-    const double s9 = sqrt((s5*s5) + (s8*s8));
-    const double s12 = -s10*s8;
-    const double s23 = -s21*s7 - s22*s6;
-    const double s28 = -s26*w7 - s27*w9;
-    const double s41 = s2/s9;
-    const double s42 = s41*s5;
-    const double s43 = s41*s8;
-    const double u0 = s9;
-    const double s13 = (1.0/(u0));
-    const double s17 = s14*s16*u0 + 1;
-    const double s18 = s14/s17;
-    const double s19 = s13*s18;
-    const double u1 = s11*w5 + s12*w4;
-    const double u2 = -s19*u1;
-    const double s33 = s26*u2;
-    const double s34 = s27*u2;
-    const double s35 = s2*u2;
-    const double s36 = s22*s35;
-    const double s37 = s21*s35;
-    const double u3 = s2*w0 + s23*u2;
-    const double u4 = s24*u2;
-    const double u5 = s15*w2 + s28*u2;
-    const double u6 = s15*w3 + s29*u2;
+    const double s8 = s2*w9;
+    const double s9 = s7 + s8;
+    const double s10 = (s9*s9);
+    const double s11 = s10 + s6;
+    const double s12 = sqrt(s11);
+    const double s15 = -s13*s9;
+    const double s26 = -s24*s8 - s25*s7;
+    const double s31 = -s29*w7 - s30*w9;
+    const double s57 = (1.0/(s12));
+    const double s58 = -s18*s57;
+    const double s59 = s18/(s11*sqrt(s11));
+    const double s60 = -s58 - s59*s6;
+    const double s61 = -s5*s59*s9;
+    const double s62 = -s10*s59 - s58;
+    const double s63 = s2*s57;
+    const double s64 = s5*s63;
+    const double s65 = s63*s9;
+    const double u0 = s12;
+    const double s16 = (1.0/(u0));
+    const double s20 = s17*s19*u0 + 1;
+    const double s21 = s17/s20;
+    const double s22 = s16*s21;
+    const double s50 = (1.0/(u0*u0));
+    const double s51 = (c[2]*c[2])/((c[3]*c[3])*(s20*s20));
+    const double s52 = s21*s50;
+    const double s53 = s16*s19*s51;
+    const double u1 = s14*w5 + s15*w4;
+    const double u2 = -s22*u1;
+    const double s43 = s29*u2;
+    const double s44 = s30*u2;
+    const double s47 = s45*u2;
+    const double s48 = s46*u2;
+    const double u3 = s2*w0 + s26*u2;
+    const double u4 = s27*u2;
+    const double u5 = s18*w2 + s31*u2;
+    const double u6 = s18*w3 + s32*u2;
     const double u7 = (u3*u3) + (u4*u4);
-    const double s30 = sqrt(u7);
-    const double s31 = (1.0/(u7));
+    const double s34 = (1.0/(u7));
+    const double s36 = sqrt(u7);
+    const double s37 = -p[1] + s36 - 1;
+    const double s41 = (1.0/(u7*u7));
+    const double s42 = c[2]*s41;
     const double u8 = u3*u6 - u4*u5;
-    const double s32 = c[2]*(-p[2] + s31*u8);
-    const double f_20 = (1.0/2.0)*c[0]*c[3]*(-2*p[3] + 2*u2);
-    const double f_25 = c[0]*((1.0/2.0)*c[1]*(-p[1] + s30 - 1)/s30 - s32*u8/(u7*u7));
-    const double f_26 = c[0]*s31*s32;
+    const double s38 = -p[2] + s34*u8;
+    const double s39 = c[2]*u8;
+    const double s40 = s39/(u7*u7*u7);
+    const double f_20_20 = s33;
+    const double f_25_25 = c[0]*(c[2]*(u8*u8)/(u7*u7*u7*u7) + s34*s35 - s35*s37/(u7*sqrt(u7)) + 2*s38*s40);
+    const double f_25_26 = c[0]*(-s38*s42 - s40);
+    const double f_26_26 = c[0]*s42;
+    const double f_20 = (1.0/2.0)*s33*(-2*p[3] + 2*u2);
+    const double f_25 = c[0]*((1.0/2.0)*c[1]*s37/s36 - s38*s39*s41);
+    const double f_26 = c[0]*c[2]*s34*s38;
     const double u8d_22 = -u5;
     const double u8d_23 = -u4;
     const double u7d_21 = 2*u3;
     const double u7d_22 = 2*u4;
-    const double u6d_11 = s15;
-    const double u6d_14 = s33;
-    const double u6d_16 = s34;
-    const double u6d_20 = s29;
-    const double u5d_10 = s15;
-    const double u5d_15 = -s33;
-    const double u5d_17 = -s34;
-    const double u5d_20 = s28;
-    const double u4d_14 = s36;
-    const double u4d_16 = s37;
-    const double u4d_20 = s24;
+    const double u6d_14_20 = s29;
+    const double u6d_16_20 = s30;
+    const double u6d_11 = s18;
+    const double u6d_14 = s43;
+    const double u6d_16 = s44;
+    const double u6d_20 = s32;
+    const double u5d_15_20 = -s29;
+    const double u5d_17_20 = -s30;
+    const double u5d_10 = s18;
+    const double u5d_15 = -s43;
+    const double u5d_17 = -s44;
+    const double u5d_20 = s31;
+    const double u4d_14_20 = s45;
+    const double u4d_16_20 = s46;
+    const double u4d_14 = s47;
+    const double u4d_16 = s48;
+    const double u4d_20 = s27;
+    const double u3d_15_20 = -s45;
+    const double u3d_17_20 = -s46;
     const double u3d_9 = s2;
-    const double u3d_15 = -s36;
-    const double u3d_17 = -s37;
-    const double u3d_20 = s23;
-    const double u2d_18 = (c[2]*c[2])*s13*s16*u1/((c[3]*c[3])*(s17*s17)) + s18*u1/(u0*u0);
-    const double u2d_19 = -s19;
-    const double u1d_12 = s12;
-    const double u1d_13 = s11;
-    const double u1d_14 = s39;
-    const double u1d_15 = s40;
-    const double u1d_16 = s39;
-    const double u1d_17 = s40;
-    const double u0d_14 = s42;
-    const double u0d_15 = s43;
-    const double u0d_16 = s42;
-    const double u0d_17 = s43;
-    const double w9d_0 = -I[8]*s44;
+    const double u3d_15 = -s47;
+    const double u3d_17 = -s48;
+    const double u3d_20 = s26;
+    const double u2d_18_18 = -72*(c[2]*c[2]*c[2])*s16*s49*u1/((c[3]*c[3]*c[3])*(s20*s20*s20)) - 12*s18*s50*s51*u1 - 2*s21*u1/(u0*u0*u0);
+    const double u2d_18_19 = s52 + s53;
+    const double u2d_18 = s52*u1 + s53*u1;
+    const double u2d_19 = -s22;
+    const double u1d_12_15 = s54;
+    const double u1d_12_17 = s54;
+    const double u1d_13_14 = s49;
+    const double u1d_13_16 = s49;
+    const double u1d_12 = s15;
+    const double u1d_13 = s14;
+    const double u1d_14 = s55;
+    const double u1d_15 = s56;
+    const double u1d_16 = s55;
+    const double u1d_17 = s56;
+    const double u0d_14_14 = s60;
+    const double u0d_14_15 = s61;
+    const double u0d_14_16 = s60;
+    const double u0d_14_17 = s61;
+    const double u0d_15_15 = s62;
+    const double u0d_15_16 = s61;
+    const double u0d_15_17 = s62;
+    const double u0d_16_16 = s60;
+    const double u0d_16_17 = s61;
+    const double u0d_17_17 = s62;
+    const double u0d_14 = s64;
+    const double u0d_15 = s65;
+    const double u0d_16 = s64;
+    const double u0d_17 = s65;
+    const double w9d_0_0 = I[8]*s66;
+    const double w9d_0_8 = s69;
+    const double w9d_0 = -I[8]*s68;
     const double w9d_8 = s1;
-    const double w8d_0 = -I[7]*s44;
+    const double w8d_0_0 = I[7]*s66;
+    const double w8d_0_7 = s69;
+    const double w8d_0 = -I[7]*s68;
     const double w8d_7 = s1;
-    const double w7d_0 = -I[6]*s44;
+    const double w7d_0_0 = I[6]*s66;
+    const double w7d_0_6 = s69;
+    const double w7d_0 = -I[6]*s68;
     const double w7d_6 = s1;
-    const double w6d_0 = -I[5]*s44;
+    const double w6d_0_0 = I[5]*s66;
+    const double w6d_0_5 = s69;
+    const double w6d_0 = -I[5]*s68;
     const double w6d_5 = s1;
-    const double w5d_0 = -I[4]*s44;
+    const double w5d_0_0 = I[4]*s66;
+    const double w5d_0_4 = s69;
+    const double w5d_0 = -I[4]*s68;
     const double w5d_4 = s1;
-    const double w4d_0 = -I[3]*s44;
+    const double w4d_0_0 = I[3]*s66;
+    const double w4d_0_3 = s69;
+    const double w4d_0 = -I[3]*s68;
     const double w4d_3 = s1;
-    const double w3d_0 = -I[2]*s44;
+    const double w3d_0_0 = I[2]*s66;
+    const double w3d_0_2 = s69;
+    const double w3d_0 = -I[2]*s68;
     const double w3d_2 = s1;
-    const double w2d_0 = -I[1]*s44;
+    const double w2d_0_0 = I[1]*s66;
+    const double w2d_0_1 = s69;
+    const double w2d_0 = -I[1]*s68;
     const double w2d_1 = s1;
+    const double w0d_0_0 = -1.0/4.0*s67;
     const double w0d_0 = (1.0/2.0)*s1;
+    const double hg_u8_21 = f_26_26*u6;
+    const double hg_u8_22 = f_26_26*u8d_22;
+    const double hg_u8_23 = f_26_26*u8d_23;
+    const double hg_u8_24 = f_26_26*u3;
+    const double h_u7_21 = f_25_26*u6;
+    const double h_u7_22 = f_25_26*u8d_22;
+    const double h_u7_23 = f_25_26*u8d_23;
+    const double h_u7_24 = f_25_26*u3;
+    const double hg_u7_21 = f_25_25*u7d_21;
+    const double hg_u7_22 = f_25_25*u7d_22;
     const double a_u6 = f_26*u3;
+    const double h_u6_u6 = hg_u8_24*u3;
+    const double h_u6_21 = f_26 + h_u7_24*u7d_21 + hg_u8_21*u3;
+    const double h_u6_22 = h_u7_24*u7d_22 + hg_u8_22*u3;
+    const double h_u6_23 = hg_u8_23*u3;
+    const double hg_u6_11 = h_u6_u6*u6d_11;
+    const double hg_u6_14 = h_u6_u6*u6d_14;
+    const double hg_u6_16 = h_u6_u6*u6d_16;
+    const double hg_u6_20 = h_u6_u6*u6d_20;
     const double a_u5 = f_26*u8d_23;
+    const double h_u5_u5 = hg_u8_23*u8d_23;
+    const double h_u5_21 = h_u7_23*u7d_21 + hg_u8_21*u8d_23;
+    const double h_u5_22 = -f_26 + h_u7_23*u7d_22 + hg_u8_22*u8d_23;
+    const double h_u5_11 = h_u6_23*u6d_11;
+    const double h_u5_14 = h_u6_23*u6d_14;
+    const double h_u5_16 = h_u6_23*u6d_16;
+    const double h_u5_20 = h_u6_23*u6d_20;
+    const double hg_u5_10 = h_u5_u5*u5d_10;
+    const double hg_u5_15 = h_u5_u5*u5d_15;
+    const double hg_u5_17 = h_u5_u5*u5d_17;
+    const double hg_u5_20 = h_u5_u5*u5d_20;
     const double a_u4 = f_25*u7d_22 + f_26*u8d_22;
+    const double h_u4_u4 = 2*f_25 + 2*h_u7_22*u7d_22 + hg_u7_22*u7d_22 + hg_u8_22*u8d_22;
+    const double h_u4_21 = h_u7_21*u7d_22 + h_u7_22*u7d_21 + hg_u7_21*u7d_22 + hg_u8_21*u8d_22;
+    const double h_u4_11 = h_u6_22*u6d_11;
+    const double h_u4_14 = h_u6_22*u6d_14;
+    const double h_u4_16 = h_u6_22*u6d_16;
+    const double h_u4_20 = h_u5_22*u5d_20 + h_u6_22*u6d_20;
+    const double h_u4_10 = h_u5_22*u5d_10;
+    const double h_u4_15 = h_u5_22*u5d_15;
+    const double h_u4_17 = h_u5_22*u5d_17;
+    const double hg_u4_14 = h_u4_u4*u4d_14;
+    const double hg_u4_16 = h_u4_u4*u4d_16;
+    const double hg_u4_20 = h_u4_u4*u4d_20;
     const double a_u3 = f_25*u7d_21 + f_26*u6;
+    const double h_u3_u3 = 2*f_25 + 2*h_u7_21*u7d_21 + hg_u7_21*u7d_21 + hg_u8_21*u6;
+    const double h_u3_11 = h_u6_21*u6d_11;
+    const double h_u3_14 = h_u4_21*u4d_14 + h_u6_21*u6d_14;
+    const double h_u3_16 = h_u4_21*u4d_16 + h_u6_21*u6d_16;
+    const double h_u3_20 = h_u4_21*u4d_20 + h_u5_21*u5d_20 + h_u6_21*u6d_20;
+    const double h_u3_10 = h_u5_21*u5d_10;
+    const double h_u3_15 = h_u5_21*u5d_15;
+    const double h_u3_17 = h_u5_21*u5d_17;
+    const double hg_u3_9 = h_u3_u3*u3d_9;
+    const double hg_u3_15 = h_u3_u3*u3d_15;
+    const double hg_u3_17 = h_u3_u3*u3d_17;
+    const double hg_u3_20 = h_u3_u3*u3d_20;
     const double a_u2 = a_u3*u3d_20 + a_u4*u4d_20 + a_u5*u5d_20 + a_u6*u6d_20 + f_20;
+    const double h_u2_u2 = f_20_20 + 2*h_u3_20*u3d_20 + 2*h_u4_20*u4d_20 + 2*h_u5_20*u5d_20 + hg_u3_20*u3d_20 + hg_u4_20*u4d_20 + hg_u5_20*u5d_20 + hg_u6_20*u6d_20;
+    const double h_u2_11 = h_u3_11*u3d_20 + h_u4_11*u4d_20 + h_u5_11*u5d_20 + hg_u6_11*u6d_20;
+    const double h_u2_14 = a_u4*u4d_14_20 + a_u6*u6d_14_20 + h_u3_14*u3d_20 + h_u4_14*u4d_20 + h_u4_20*u4d_14 + h_u5_14*u5d_20 + hg_u4_14*u4d_20 + hg_u6_14*u6d_20;
+    const double h_u2_16 = a_u4*u4d_16_20 + a_u6*u6d_16_20 + h_u3_16*u3d_20 + h_u4_16*u4d_20 + h_u4_20*u4d_16 + h_u5_16*u5d_20 + hg_u4_16*u4d_20 + hg_u6_16*u6d_20;
+    const double h_u2_10 = h_u3_10*u3d_20 + h_u4_10*u4d_20 + h_u5_20*u5d_10 + hg_u5_10*u5d_20;
+    const double h_u2_15 = a_u3*u3d_15_20 + a_u5*u5d_15_20 + h_u3_15*u3d_20 + h_u3_20*u3d_15 + h_u4_15*u4d_20 + h_u5_20*u5d_15 + hg_u3_15*u3d_20 + hg_u5_15*u5d_20;
+    const double h_u2_17 = a_u3*u3d_17_20 + a_u5*u5d_17_20 + h_u3_17*u3d_20 + h_u3_20*u3d_17 + h_u4_17*u4d_20 + h_u5_20*u5d_17 + hg_u3_17*u3d_20 + hg_u5_17*u5d_20;
+    const double h_u2_9 = h_u3_20*u3d_9 + hg_u3_9*u3d_20;
+    const double hg_u2_18 = h_u2_u2*u2d_18;
+    const double hg_u2_19 = h_u2_u2*u2d_19;
     const double a_u1 = a_u2*u2d_19;
+    const double h_u1_u1 = hg_u2_19*u2d_19;
+    const double h_u1_11 = h_u2_11*u2d_19;
+    const double h_u1_14 = h_u2_14*u2d_19;
+    const double h_u1_16 = h_u2_16*u2d_19;
+    const double h_u1_10 = h_u2_10*u2d_19;
+    const double h_u1_15 = h_u2_15*u2d_19;
+    const double h_u1_17 = h_u2_17*u2d_19;
+    const double h_u1_9 = h_u2_9*u2d_19;
+    const double h_u1_18 = a_u2*u2d_18_19 + hg_u2_18*u2d_19;
+    const double hg_u1_12 = h_u1_u1*u1d_12;
+    const double hg_u1_13 = h_u1_u1*u1d_13;
+    const double hg_u1_14 = h_u1_u1*u1d_14;
+    const double hg_u1_15 = h_u1_u1*u1d_15;
+    const double hg_u1_16 = h_u1_u1*u1d_16;
+    const double hg_u1_17 = h_u1_u1*u1d_17;
     const double a_u0 = a_u2*u2d_18;
+    const double h_u0_u0 = a_u2*u2d_18_18 + hg_u2_18*u2d_18;
+    const double h_u0_11 = h_u2_11*u2d_18;
+    const double h_u0_14 = h_u1_18*u1d_14 + h_u2_14*u2d_18;
+    const double h_u0_16 = h_u1_18*u1d_16 + h_u2_16*u2d_18;
+    const double h_u0_10 = h_u2_10*u2d_18;
+    const double h_u0_15 = h_u1_18*u1d_15 + h_u2_15*u2d_18;
+    const double h_u0_17 = h_u1_18*u1d_17 + h_u2_17*u2d_18;
+    const double h_u0_9 = h_u2_9*u2d_18;
+    const double h_u0_12 = h_u1_18*u1d_12;
+    const double h_u0_13 = h_u1_18*u1d_13;
+    const double hg_u0_14 = h_u0_u0*u0d_14;
+    const double hg_u0_15 = h_u0_u0*u0d_15;
+    const double hg_u0_16 = h_u0_u0*u0d_16;
+    const double hg_u0_17 = h_u0_u0*u0d_17;
     const double a_w9 = a_u0*u0d_17 + a_u1*u1d_17 + a_u3*u3d_17 + a_u5*u5d_17;
+    const double h_w9_w9 = a_u0*u0d_17_17 + 2*h_u0_17*u0d_17 + 2*h_u1_17*u1d_17 + 2*h_u3_17*u3d_17 + hg_u0_17*u0d_17 + hg_u1_17*u1d_17 + hg_u3_17*u3d_17 + hg_u5_17*u5d_17;
+    const double h_w9_11 = h_u0_11*u0d_17 + h_u1_11*u1d_17 + h_u3_11*u3d_17 + h_u5_11*u5d_17;
+    const double h_w9_14 = a_u0*u0d_14_17 + h_u0_14*u0d_17 + h_u0_17*u0d_14 + h_u1_14*u1d_17 + h_u1_17*u1d_14 + h_u3_14*u3d_17 + h_u4_17*u4d_14 + h_u5_14*u5d_17 + hg_u0_14*u0d_17 + hg_u1_14*u1d_17;
+    const double h_w9_16 = a_u0*u0d_16_17 + h_u0_16*u0d_17 + h_u0_17*u0d_16 + h_u1_16*u1d_17 + h_u1_17*u1d_16 + h_u3_16*u3d_17 + h_u4_17*u4d_16 + h_u5_16*u5d_17 + hg_u0_16*u0d_17 + hg_u1_16*u1d_17;
+    const double h_w9_10 = h_u0_10*u0d_17 + h_u1_10*u1d_17 + h_u3_10*u3d_17 + hg_u5_10*u5d_17;
+    const double h_w9_15 = a_u0*u0d_15_17 + h_u0_15*u0d_17 + h_u0_17*u0d_15 + h_u1_15*u1d_17 + h_u1_17*u1d_15 + h_u3_15*u3d_17 + h_u3_17*u3d_15 + hg_u0_15*u0d_17 + hg_u1_15*u1d_17 + hg_u3_15*u3d_17 + hg_u5_15*u5d_17;
+    const double h_w9_9 = h_u0_9*u0d_17 + h_u1_9*u1d_17 + h_u3_17*u3d_9 + hg_u3_9*u3d_17;
+    const double h_w9_12 = a_u1*u1d_12_17 + h_u0_12*u0d_17 + h_u1_17*u1d_12 + hg_u1_12*u1d_17;
+    const double h_w9_13 = h_u0_13*u0d_17 + h_u1_17*u1d_13 + hg_u1_13*u1d_17;
+    const double hg_w9_0 = h_w9_w9*w9d_0;
+    const double hg_w9_8 = h_w9_w9*w9d_8;
     const double a_w8 = a_u0*u0d_16 + a_u1*u1d_16 + a_u4*u4d_16 + a_u6*u6d_16;
+    const double h_w8_w8 = a_u0*u0d_16_16 + 2*h_u0_16*u0d_16 + 2*h_u1_16*u1d_16 + 2*h_u4_16*u4d_16 + hg_u0_16*u0d_16 + hg_u1_16*u1d_16 + hg_u4_16*u4d_16 + hg_u6_16*u6d_16;
+    const double h_w8_11 = h_u0_11*u0d_16 + h_u1_11*u1d_16 + h_u4_11*u4d_16 + hg_u6_11*u6d_16;
+    const double h_w8_14 = a_u0*u0d_14_16 + h_u0_14*u0d_16 + h_u0_16*u0d_14 + h_u1_14*u1d_16 + h_u1_16*u1d_14 + h_u4_14*u4d_16 + h_u4_16*u4d_14 + hg_u0_14*u0d_16 + hg_u1_14*u1d_16 + hg_u4_14*u4d_16 + hg_u6_14*u6d_16;
+    const double h_w8_10 = h_u0_10*u0d_16 + h_u1_10*u1d_16 + h_u4_10*u4d_16 + h_u5_16*u5d_10;
+    const double h_w8_15 = a_u0*u0d_15_16 + h_u0_15*u0d_16 + h_u0_16*u0d_15 + h_u1_15*u1d_16 + h_u1_16*u1d_15 + h_u3_16*u3d_15 + h_u4_15*u4d_16 + h_u5_16*u5d_15 + hg_u0_15*u0d_16 + hg_u1_15*u1d_16;
+    const double h_w8_9 = h_u0_9*u0d_16 + h_u1_9*u1d_16 + h_u3_16*u3d_9;
+    const double h_w8_12 = h_u0_12*u0d_16 + h_u1_16*u1d_12 + hg_u1_12*u1d_16;
+    const double h_w8_13 = a_u1*u1d_13_16 + h_u0_13*u0d_16 + h_u1_16*u1d_13 + hg_u1_13*u1d_16;
+    const double h_w8_0 = h_w9_16*w9d_0;
+    const double h_w8_8 = h_w9_16*w9d_8;
+    const double hg_w8_0 = h_w8_w8*w8d_0;
+    const double hg_w8_7 = h_w8_w8*w8d_7;
     const double a_w7 = a_u0*u0d_15 + a_u1*u1d_15 + a_u3*u3d_15 + a_u5*u5d_15;
+    const double h_w7_w7 = a_u0*u0d_15_15 + 2*h_u0_15*u0d_15 + 2*h_u1_15*u1d_15 + 2*h_u3_15*u3d_15 + hg_u0_15*u0d_15 + hg_u1_15*u1d_15 + hg_u3_15*u3d_15 + hg_u5_15*u5d_15;
+    const double h_w7_11 = h_u0_11*u0d_15 + h_u1_11*u1d_15 + h_u3_11*u3d_15 + h_u5_11*u5d_15;
+    const double h_w7_14 = a_u0*u0d_14_15 + h_u0_14*u0d_15 + h_u0_15*u0d_14 + h_u1_14*u1d_15 + h_u1_15*u1d_14 + h_u3_14*u3d_15 + h_u4_15*u4d_14 + h_u5_14*u5d_15 + hg_u0_14*u0d_15 + hg_u1_14*u1d_15;
+    const double h_w7_10 = h_u0_10*u0d_15 + h_u1_10*u1d_15 + h_u3_10*u3d_15 + hg_u5_10*u5d_15;
+    const double h_w7_9 = h_u0_9*u0d_15 + h_u1_9*u1d_15 + h_u3_15*u3d_9 + hg_u3_9*u3d_15;
+    const double h_w7_12 = a_u1*u1d_12_15 + h_u0_12*u0d_15 + h_u1_15*u1d_12 + hg_u1_12*u1d_15;
+    const double h_w7_13 = h_u0_13*u0d_15 + h_u1_15*u1d_13 + hg_u1_13*u1d_15;
+    const double h_w7_0 = h_w8_15*w8d_0 + h_w9_15*w9d_0;
+    const double h_w7_8 = h_w9_15*w9d_8;
+    const double h_w7_7 = h_w8_15*w8d_7;
+    const double hg_w7_0 = h_w7_w7*w7d_0;
+    const double hg_w7_6 = h_w7_w7*w7d_6;
     const double a_w6 = a_u0*u0d_14 + a_u1*u1d_14 + a_u4*u4d_14 + a_u6*u6d_14;
+    const double h_w6_w6 = a_u0*u0d_14_14 + 2*h_u0_14*u0d_14 + 2*h_u1_14*u1d_14 + 2*h_u4_14*u4d_14 + hg_u0_14*u0d_14 + hg_u1_14*u1d_14 + hg_u4_14*u4d_14 + hg_u6_14*u6d_14;
+    const double h_w6_11 = h_u0_11*u0d_14 + h_u1_11*u1d_14 + h_u4_11*u4d_14 + hg_u6_11*u6d_14;
+    const double h_w6_10 = h_u0_10*u0d_14 + h_u1_10*u1d_14 + h_u4_10*u4d_14 + h_u5_14*u5d_10;
+    const double h_w6_9 = h_u0_9*u0d_14 + h_u1_9*u1d_14 + h_u3_14*u3d_9;
+    const double h_w6_12 = h_u0_12*u0d_14 + h_u1_14*u1d_12 + hg_u1_12*u1d_14;
+    const double h_w6_13 = a_u1*u1d_13_14 + h_u0_13*u0d_14 + h_u1_14*u1d_13 + hg_u1_13*u1d_14;
+    const double h_w6_0 = h_w7_14*w7d_0 + h_w8_14*w8d_0 + h_w9_14*w9d_0;
+    const double h_w6_8 = h_w9_14*w9d_8;
+    const double h_w6_7 = h_w8_14*w8d_7;
+    const double h_w6_6 = h_w7_14*w7d_6;
+    const double hg_w6_0 = h_w6_w6*w6d_0;
+    const double hg_w6_5 = h_w6_w6*w6d_5;
     const double a_w5 = a_u1*u1d_13;
+    const double h_w5_w5 = hg_u1_13*u1d_13;
+    const double h_w5_11 = h_u1_11*u1d_13;
+    const double h_w5_10 = h_u1_10*u1d_13;
+    const double h_w5_9 = h_u1_9*u1d_13;
+    const double h_w5_12 = hg_u1_12*u1d_13;
+    const double h_w5_0 = h_w6_13*w6d_0 + h_w7_13*w7d_0 + h_w8_13*w8d_0 + h_w9_13*w9d_0;
+    const double h_w5_8 = h_w9_13*w9d_8;
+    const double h_w5_7 = h_w8_13*w8d_7;
+    const double h_w5_6 = h_w7_13*w7d_6;
+    const double h_w5_5 = h_w6_13*w6d_5;
+    const double hg_w5_0 = h_w5_w5*w5d_0;
+    const double hg_w5_4 = h_w5_w5*w5d_4;
     const double a_w4 = a_u1*u1d_12;
+    const double h_w4_w4 = hg_u1_12*u1d_12;
+    const double h_w4_11 = h_u1_11*u1d_12;
+    const double h_w4_10 = h_u1_10*u1d_12;
+    const double h_w4_9 = h_u1_9*u1d_12;
+    const double h_w4_0 = h_w5_12*w5d_0 + h_w6_12*w6d_0 + h_w7_12*w7d_0 + h_w8_12*w8d_0 + h_w9_12*w9d_0;
+    const double h_w4_8 = h_w9_12*w9d_8;
+    const double h_w4_7 = h_w8_12*w8d_7;
+    const double h_w4_6 = h_w7_12*w7d_6;
+    const double h_w4_5 = h_w6_12*w6d_5;
+    const double h_w4_4 = h_w5_12*w5d_4;
+    const double hg_w4_0 = h_w4_w4*w4d_0;
+    const double hg_w4_3 = h_w4_w4*w4d_3;
     const double a_w3 = a_u6*u6d_11;
+    const double h_w3_w3 = hg_u6_11*u6d_11;
+    const double h_w3_10 = h_u5_11*u5d_10;
+    const double h_w3_9 = h_u3_11*u3d_9;
+    const double h_w3_0 = h_w4_11*w4d_0 + h_w5_11*w5d_0 + h_w6_11*w6d_0 + h_w7_11*w7d_0 + h_w8_11*w8d_0 + h_w9_11*w9d_0;
+    const double h_w3_8 = h_w9_11*w9d_8;
+    const double h_w3_7 = h_w8_11*w8d_7;
+    const double h_w3_6 = h_w7_11*w7d_6;
+    const double h_w3_5 = h_w6_11*w6d_5;
+    const double h_w3_4 = h_w5_11*w5d_4;
+    const double h_w3_3 = h_w4_11*w4d_3;
+    const double hg_w3_0 = h_w3_w3*w3d_0;
+    const double hg_w3_2 = h_w3_w3*w3d_2;
     const double a_w2 = a_u5*u5d_10;
+    const double h_w2_w2 = hg_u5_10*u5d_10;
+    const double h_w2_9 = h_u3_10*u3d_9;
+    const double h_w2_0 = h_w3_10*w3d_0 + h_w4_10*w4d_0 + h_w5_10*w5d_0 + h_w6_10*w6d_0 + h_w7_10*w7d_0 + h_w8_10*w8d_0 + h_w9_10*w9d_0;
+    const double h_w2_8 = h_w9_10*w9d_8;
+    const double h_w2_7 = h_w8_10*w8d_7;
+    const double h_w2_6 = h_w7_10*w7d_6;
+    const double h_w2_5 = h_w6_10*w6d_5;
+    const double h_w2_4 = h_w5_10*w5d_4;
+    const double h_w2_3 = h_w4_10*w4d_3;
+    const double h_w2_2 = h_w3_10*w3d_2;
+    const double hg_w2_0 = h_w2_w2*w2d_0;
+    const double hg_w2_1 = h_w2_w2*w2d_1;
     const double a_w0 = a_u3*u3d_9;
+    const double h_w0_w0 = hg_u3_9*u3d_9;
+    const double h_w0_0 = h_w2_9*w2d_0 + h_w3_9*w3d_0 + h_w4_9*w4d_0 + h_w5_9*w5d_0 + h_w6_9*w6d_0 + h_w7_9*w7d_0 + h_w8_9*w8d_0 + h_w9_9*w9d_0;
+    const double h_w0_8 = h_w9_9*w9d_8;
+    const double h_w0_7 = h_w8_9*w8d_7;
+    const double h_w0_6 = h_w7_9*w7d_6;
+    const double h_w0_5 = h_w6_9*w6d_5;
+    const double h_w0_4 = h_w5_9*w5d_4;
+    const double h_w0_3 = h_w4_9*w4d_3;
+    const double h_w0_2 = h_w3_9*w3d_2;
+    const double h_w0_1 = h_w2_9*w2d_1;
+    const double hg_w0_0 = h_w0_w0*w0d_0;
     const double psi = c[0]*((1.0/2.0)*c[1]*((-p[1] + sqrt(u7) - 1)*(-p[1] + sqrt(u7) - 1)) + (1.0/2.0)*c[2]*((-p[2] + u8/u7)*(-p[2] + u8/u7)) + (1.0/2.0)*c[3]*((-p[3] + u2)*(-p[3] + u2)));
     gI[0] = a_w0*w0d_0 + a_w2*w2d_0 + a_w3*w3d_0 + a_w4*w4d_0 + a_w5*w5d_0 + a_w6*w6d_0 + a_w7*w7d_0 + a_w8*w8d_0 + a_w9*w9d_0;
     gI[1] = a_w2*w2d_1;
@@ -755,6 +1075,51 @@ static inline double default_elastic_psi_inv(const double* restrict I, const dou
     gI[6] = a_w7*w7d_6;
     gI[7] = a_w8*w8d_7;
     gI[8] = a_w9*w9d_8;
+    HI[0] = a_w0*w0d_0_0 + a_w2*w2d_0_0 + a_w3*w3d_0_0 + a_w4*w4d_0_0 + a_w5*w5d_0_0 + a_w6*w6d_0_0 + a_w7*w7d_0_0 + a_w8*w8d_0_0 + a_w9*w9d_0_0 + 2*h_w0_0*w0d_0 + 2*h_w2_0*w2d_0 + 2*h_w3_0*w3d_0 + 2*h_w4_0*w4d_0 + 2*h_w5_0*w5d_0 + 2*h_w6_0*w6d_0 + 2*h_w7_0*w7d_0 + 2*h_w8_0*w8d_0 + hg_w0_0*w0d_0 + hg_w2_0*w2d_0 + hg_w3_0*w3d_0 + hg_w4_0*w4d_0 + hg_w5_0*w5d_0 + hg_w6_0*w6d_0 + hg_w7_0*w7d_0 + hg_w8_0*w8d_0 + hg_w9_0*w9d_0;
+    HI[1] = HI[9] = a_w2*w2d_0_1 + h_w0_1*w0d_0 + h_w2_0*w2d_1 + hg_w2_0*w2d_1;
+    HI[2] = HI[18] = a_w3*w3d_0_2 + h_w0_2*w0d_0 + h_w2_2*w2d_0 + h_w3_0*w3d_2 + hg_w3_0*w3d_2;
+    HI[3] = HI[27] = a_w4*w4d_0_3 + h_w0_3*w0d_0 + h_w2_3*w2d_0 + h_w3_3*w3d_0 + h_w4_0*w4d_3 + hg_w4_0*w4d_3;
+    HI[4] = HI[36] = a_w5*w5d_0_4 + h_w0_4*w0d_0 + h_w2_4*w2d_0 + h_w3_4*w3d_0 + h_w4_4*w4d_0 + h_w5_0*w5d_4 + hg_w5_0*w5d_4;
+    HI[5] = HI[45] = a_w6*w6d_0_5 + h_w0_5*w0d_0 + h_w2_5*w2d_0 + h_w3_5*w3d_0 + h_w4_5*w4d_0 + h_w5_5*w5d_0 + h_w6_0*w6d_5 + hg_w6_0*w6d_5;
+    HI[6] = HI[54] = a_w7*w7d_0_6 + h_w0_6*w0d_0 + h_w2_6*w2d_0 + h_w3_6*w3d_0 + h_w4_6*w4d_0 + h_w5_6*w5d_0 + h_w6_6*w6d_0 + h_w7_0*w7d_6 + hg_w7_0*w7d_6;
+    HI[7] = HI[63] = a_w8*w8d_0_7 + h_w0_7*w0d_0 + h_w2_7*w2d_0 + h_w3_7*w3d_0 + h_w4_7*w4d_0 + h_w5_7*w5d_0 + h_w6_7*w6d_0 + h_w7_7*w7d_0 + h_w8_0*w8d_7 + hg_w8_0*w8d_7;
+    HI[8] = HI[72] = a_w9*w9d_0_8 + h_w0_8*w0d_0 + h_w2_8*w2d_0 + h_w3_8*w3d_0 + h_w4_8*w4d_0 + h_w5_8*w5d_0 + h_w6_8*w6d_0 + h_w7_8*w7d_0 + h_w8_8*w8d_0 + hg_w9_0*w9d_8;
+    HI[10] = hg_w2_1*w2d_1;
+    HI[11] = HI[19] = h_w2_2*w2d_1;
+    HI[12] = HI[28] = h_w2_3*w2d_1;
+    HI[13] = HI[37] = h_w2_4*w2d_1;
+    HI[14] = HI[46] = h_w2_5*w2d_1;
+    HI[15] = HI[55] = h_w2_6*w2d_1;
+    HI[16] = HI[64] = h_w2_7*w2d_1;
+    HI[17] = HI[73] = h_w2_8*w2d_1;
+    HI[20] = hg_w3_2*w3d_2;
+    HI[21] = HI[29] = h_w3_3*w3d_2;
+    HI[22] = HI[38] = h_w3_4*w3d_2;
+    HI[23] = HI[47] = h_w3_5*w3d_2;
+    HI[24] = HI[56] = h_w3_6*w3d_2;
+    HI[25] = HI[65] = h_w3_7*w3d_2;
+    HI[26] = HI[74] = h_w3_8*w3d_2;
+    HI[30] = hg_w4_3*w4d_3;
+    HI[31] = HI[39] = h_w4_4*w4d_3;
+    HI[32] = HI[48] = h_w4_5*w4d_3;
+    HI[33] = HI[57] = h_w4_6*w4d_3;
+    HI[34] = HI[66] = h_w4_7*w4d_3;
+    HI[35] = HI[75] = h_w4_8*w4d_3;
+    HI[40] = hg_w5_4*w5d_4;
+    HI[41] = HI[49] = h_w5_5*w5d_4;
+    HI[42] = HI[58] = h_w5_6*w5d_4;
+    HI[43] = HI[67] = h_w5_7*w5d_4;
+    HI[44] = HI[76] = h_w5_8*w5d_4;
+    HI[50] = hg_w6_5*w6d_5;
+    HI[51] = HI[59] = h_w6_6*w6d_5;
+    HI[52] = HI[68] = h_w6_7*w6d_5;
+    HI[53] = HI[77] = h_w6_8*w6d_5;
+    HI[60] = hg_w7_6*w7d_6;
+    HI[61] = HI[69] = h_w7_7*w7d_6;
+    HI[62] = HI[78] = h_w7_8*w7d_6;
+    HI[70] = hg_w8_7*w8d_7;
+    HI[71] = HI[79] = h_w8_8*w8d_7;
+    HI[80] = hg_w9_8*w9d_8;
     return psi;
 }
 
@@ -775,14 +1140,55 @@ static inline void default_elastic_apply(const double* restrict q, const double*
     g[9] = S[7]*q[1] + S[8]*q[0];
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void default_elastic_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[2] = S[1];
+    h[3] = S[2];
+    h[4] = S[3];
+    h[5] = S[4];
+    h[6] = S[5];
+    h[7] = S[6];
+    h[8] = S[7];
+    h[9] = S[8];
+    h[11] = 2*S[0];
+    h[12] = -S[2];
+    h[13] = S[1];
+    h[14] = -S[4];
+    h[15] = S[3];
+    h[16] = -S[6];
+    h[17] = S[5];
+    h[18] = -S[8];
+    h[19] = S[7];
+    h[20] = S[1];
+    h[21] = -S[2];
+    h[30] = S[2];
+    h[31] = S[1];
+    h[40] = S[3];
+    h[41] = -S[4];
+    h[50] = S[4];
+    h[51] = S[3];
+    h[60] = S[5];
+    h[61] = -S[6];
+    h[70] = S[6];
+    h[71] = S[5];
+    h[80] = S[7];
+    h[81] = -S[8];
+    h[90] = S[8];
+    h[91] = S[7];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void default_elastic_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 9, NQT = NQ_default_elastic };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     default_elastic_invariants(q0, I0);
     default_elastic_invariants(q1, I1);
     double dd = 0.0;
@@ -791,8 +1197,9 @@ static inline void default_elastic_dg(const double* restrict q0, const double* r
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = default_elastic_psi_inv(I1, p, c, S), psi0 = default_elastic_psi_inv(I0, p, c, S);
-    (void)default_elastic_psi_inv(Im, p, c, gI);
+    const double psi1 = default_elastic_psi_inv(I1, p, c, S, HI);
+    const double psi0 = default_elastic_psi_inv(I0, p, c, S, HI);
+    (void)default_elastic_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -807,6 +1214,27 @@ static inline void default_elastic_dg(const double* restrict q0, const double* r
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     default_elastic_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        default_elastic_apply(qm, unit, Am + j * NQT);
+        default_elastic_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    default_elastic_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable2d_shear_default_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -852,96 +1280,52 @@ void cable2d_shear_default_eval(int n_el, const int* restrict dofs, const double
             if (Kv) w_el += w * default_elastic_hess(q, p, c, g, h);
             else if (Q) w_el += w * default_elastic_grad(q, p, c, g);
             else { w_el += w * default_elastic_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable2d_shear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable2d_shear_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable2d_shear_default_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_elastic, const double* restrict tab_elastic,
                                const double* restrict w_elastic, const double* restrict pp_elastic,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable2d_shear_scales(c, s);
         cable2d_shear_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable2d_shear_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_elastic; ++ip) {
             enum { NMT = NM_default_elastic, NQT = NQ_default_elastic };
             const double* restrict T = tab_elastic + (long)ip * NMT * NV;
             const double* restrict p = pp_elastic + ((long)el * np_elastic + ip) * NP_default_elastic;
             const double w = w_elastic[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable2d_shear_interpolate(NMT, T, et0, q0);
             cable2d_shear_interpolate(NMT, T, et1, q1);
-            default_elastic_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            default_elastic_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable2d_shear_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable2d_shear_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable2d_shear_default_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable2d_shear_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -24,8 +24,9 @@ void cable2d_shear_default_eval(int n_el, const int* dofs, const double* e, cons
 void cable2d_shear_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void cable2d_shear_default_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_elastic, const double* tab_elastic, const double* w_elastic,
-                               const double* pp_elastic, const int* rdofs, double* Q);
-void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_elastic, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void cable2d_shear_default_elastic_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 

@@ -26,8 +26,8 @@ cdef extern from "cable2d_shear.h" nogil:
     void cable2d_shear_default_setup(int n_el, const int* dofs, const double* e, const double* c_all, int np_elastic, const double* tab_elastic, const double* pts_elastic, double* pp_elastic)
     void cable2d_shear_default_eval(int n_el, const int* dofs, const double* e, const double* c_all, int np_elastic, const double* tab_elastic, const double* w_elastic, const double* pp_elastic, const int* rdofs, double* Q, const int* kmap, double* Kv, double* energy)
     void cable2d_shear_default_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
-    void cable2d_shear_default_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_elastic, const double* tab_elastic, const double* w_elastic, const double* pp_elastic, const int* rdofs, double* Q)
-    void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+    void cable2d_shear_default_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all, int np_elastic, const double* tab_elastic, const double* w_elastic, const double* pp_elastic, const int* rdofs, double* Q, const int* kmap, double* Kv)
+    void cable2d_shear_default_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
     void cable2d_shear_default_elastic_points(int n, const double* q, const double* qb, const double* xi, const double* c_all, double* psi, double* g)
 
 TERMS = {'default': ('elastic',)}
@@ -172,20 +172,25 @@ def eval_default(const int[:, ::1] dofs, const double[::1] e, const double[:, ::
 def dg_default(const int[:, ::1] dofs, const double[::1] e0, const double[::1] e1, const double[:, ::1] c,
         const double[:, :, ::1] tab_elastic, const double[::1] w_elastic,
         const double[:, :, ::1] pp_elastic,
-        const int[:, ::1] rdofs, double[::1] Q):
+        const int[:, ::1] rdofs, double[::1] Q, const int[:, ::1] kmap=None, double[::1] Kv=None):
     """Add the energy-momentum discrete gradient of the energy between e0 and e1 into Q[rdofs] (entries < 0 are
-    skipped): (Q_1 - Q_0) . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py)."""
+    skipped): Q . (e1 - e0) = W(e1) - W(e0) to round-off (symbolic/discrete_gradient.py); with Kv, its derivative
+    by e1 into Kv[kmap] (not symmetric)."""
     _check(dofs, e0, c)
     _check(dofs, e1, c)
     cdef int n_el = dofs.shape[0]
     _check_term("elastic", 5, 4, n_el, tab_elastic, w_elastic, pp_elastic)
-    _check_outputs(n_el, rdofs, Q, None, None, None)
+    _check_outputs(n_el, rdofs, Q, kmap, Kv, None)
     if n_el == 0 or Q.shape[0] == 0:
         return
+    cdef const int* p_kmap = NULL
+    cdef double* p_Kv = NULL
+    if Kv is not None and Kv.shape[0] > 0:
+        p_kmap, p_Kv = &kmap[0, 0], &Kv[0]
     with nogil:
         cable2d_shear_default_dg(n_el, &dofs[0, 0], &e0[0], &e1[0], &c[0, 0],
             tab_elastic.shape[0], &tab_elastic[0, 0, 0], &w_elastic[0], &pp_elastic[0, 0, 0],
-            &rdofs[0, 0], &Q[0])
+            &rdofs[0, 0], &Q[0], p_kmap, p_Kv)
 
 
 def point_gradient_default_elastic(const double[:, ::1] q, const double[:, ::1] qb, const double[:, ::1] xi,

@@ -103,6 +103,56 @@ static inline void cable3d_interpolate(int nm, const double* restrict T, const d
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void cable3d_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void cable3d_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor biot_cubed: {'axial_strain': 'biot', 'curvature': 'cubed'} */
 
 /* term axial: EA eps^2 / 2; quantities [[1]]; 3 q, 1 p */
@@ -170,20 +220,24 @@ static inline double biot_cubed_axial_hess(const double* restrict q, const doubl
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 5/12/4 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 5/22/4 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_cubed_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
-    const double t1 = -1 + t0/(c[0]*p[0]);
-    const double t2 = (1.0/2.0)*c[1];
-    const double psi = c[0]*p[0]*(t1*t1)*t2;
-    gI[0] = t1*t2/t0;
+    const double t1 = 1/(c[0]*p[0]);
+    const double t2 = t0*t1 - 1;
+    const double t3 = c[1]*t2;
+    const double psi = (1.0/2.0)*c[0]*c[1]*p[0]*(t2*t2);
+    gI[0] = (1.0/2.0)*t3/t0;
+    HI[0] = (1.0/4.0)*c[1]*t1/I[0] - 1.0/4.0*t3/(I[0]*sqrt(I[0]));
     return psi;
 }
 
@@ -197,14 +251,24 @@ static inline void biot_cubed_axial_apply(const double* restrict q, const double
     g[2] = q[2]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_cubed_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[4] = 2*S[0];
+    h[8] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_biot_cubed_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_cubed_axial_invariants(q0, I0);
     biot_cubed_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -213,8 +277,9 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_cubed_axial_psi_inv(I1, p, c, S), psi0 = biot_cubed_axial_psi_inv(I0, p, c, S);
-    (void)biot_cubed_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_cubed_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_cubed_axial_psi_inv(I0, p, c, S, HI);
+    (void)biot_cubed_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -229,6 +294,27 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_cubed_axial_apply(qm, unit, Am + j * NQT);
+        biot_cubed_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_cubed_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
@@ -638,7 +724,7 @@ static inline double biot_cubed_bending_hess(const double* restrict q, const dou
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 15/59/20 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 15/126/20 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_cubed_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -646,8 +732,10 @@ static inline void biot_cubed_bending_invariants(const double* restrict q, doubl
     I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]*I[0]));
     const double t1 = (I[1]*I[1]);
@@ -658,11 +746,23 @@ static inline double biot_cubed_bending_psi_inv(const double* restrict I, const 
     const double t6 = p[1]*t5;
     const double t7 = t6/(I[0]*sqrt(I[0]));
     const double t8 = (1.0/2.0)*c[0]*c[2]*p[0];
-    const double t9 = 2/(I[0]*I[0]*I[0]);
-    const double t10 = t2*t9 - t1/(I[0]*I[0]*I[0]*I[0]);
-    const double t11 = (1.0/(I[0]*I[0]*sqrt(I[0])));
-    const double t12 = (1.0/(t2));
-    const double t13 = I[1]*t9;
+    const double t9 = (1.0/(I[0]*I[0]*I[0]*I[0]));
+    const double t10 = 2/(I[0]*I[0]*I[0]);
+    const double t11 = -t1*t9 + t10*t2;
+    const double t12 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t13 = (1.0/(t2));
+    const double t14 = t12*t6;
+    const double t15 = t13*t14;
+    const double t16 = I[1]*t10;
+    const double t17 = 6*t9;
+    const double t18 = t17*t2 - 6*t1/pow(I[0], 5);
+    const double t19 = t6/(I[0]*I[0]*I[0]*sqrt(I[0]));
+    const double t20 = t13*t19;
+    const double t21 = (1.0/(t2*t2));
+    const double t22 = (1.0/2.0)*t21;
+    const double t23 = t1*t21;
+    const double t24 = I[1]*t21;
+    const double t25 = -t10;
     const double psi = t8*((t4) ? (
    t3
 )
@@ -670,22 +770,58 @@ static inline double biot_cubed_bending_psi_inv(const double* restrict I, const 
    (p[1]*p[1]) + t3 - 2*t7
 ));
     gI[0] = t8*((t4) ? (
-   -t10
+   -t11
 )
 : (
-   -I[2]*t11*t12*t6 + 3*p[1]*t11*t5 - t10
+   -I[2]*t15 + 3*p[1]*t12*t5 - t11
 ));
     gI[1] = t8*((t4) ? (
-   -t13
+   -t16
 )
 : (
-   2*I[1]*p[1]*t11*t12*t5 - t13
+   2*I[1]*p[1]*t12*t13*t5 - t16
 ));
     gI[2] = t8*((t4) ? (
    t0
 )
 : (
-   t0 - t12*t7
+   t0 - t13*t7
+));
+    HI[0] = t8*((t4) ? (
+   t18
+)
+: (
+   -(I[2]*I[2])*t19*t22 + 4*I[2]*t20 + t18 - 15.0/2.0*t19 + I[2]*t23*t6/pow(I[0], 9.0/2.0)
+));
+    HI[1] = HI[3] = t8*((t4) ? (
+   I[1]*t17
+)
+: (
+   -3*I[1]*t20 + 6*I[1]*t9 - I[2]*t19*t24
+));
+    HI[2] = HI[6] = t8*((t4) ? (
+   t25
+)
+: (
+   I[2]*t14*t22 + (1.0/2.0)*t15 + t25
+));
+    HI[4] = t8*((t4) ? (
+   t25
+)
+: (
+   2*t15 + 2*t19*t23 + t25
+));
+    HI[5] = HI[7] = t8*((t4) ? (
+   0
+)
+: (
+   -t14*t24
+));
+    HI[8] = t8*((t4) ? (
+   0
+)
+: (
+   t22*t7
 ));
     return psi;
 }
@@ -704,14 +840,33 @@ static inline void biot_cubed_bending_apply(const double* restrict q, const doub
     g[5] = S[1]*q[2] + q[5]*t1;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_cubed_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[7] = 2*S[0];
+    h[10] = S[1];
+    h[14] = 2*S[0];
+    h[17] = S[1];
+    h[18] = S[1];
+    h[21] = 2*S[2];
+    h[25] = S[1];
+    h[28] = 2*S[2];
+    h[32] = S[1];
+    h[35] = 2*S[2];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_biot_cubed_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_cubed_bending_invariants(q0, I0);
     biot_cubed_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -720,8 +875,9 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_cubed_bending_psi_inv(I1, p, c, S), psi0 = biot_cubed_bending_psi_inv(I0, p, c, S);
-    (void)biot_cubed_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_cubed_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_cubed_bending_psi_inv(I0, p, c, S, HI);
+    (void)biot_cubed_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -736,6 +892,27 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_cubed_bending_apply(qm, unit, Am + j * NQT);
+        biot_cubed_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_cubed_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable3d_biot_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -790,30 +967,7 @@ void cable3d_biot_cubed_eval(int n_el, const int* restrict dofs, const double* r
             if (Kv) w_el += w * biot_cubed_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_cubed_axial_grad(q, p, c, g);
             else { w_el += w * biot_cubed_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_cubed_bending, NQT = NQ_biot_cubed_bending };
@@ -825,114 +979,66 @@ void cable3d_biot_cubed_eval(int n_el, const int* restrict dofs, const double* r
             if (Kv) w_el += w * biot_cubed_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_cubed_bending_grad(q, p, c, g);
             else { w_el += w * biot_cubed_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable3d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable3d_biot_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable3d_scales(c, s);
         cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_biot_cubed_axial, NQT = NQ_biot_cubed_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_cubed_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            biot_cubed_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_cubed_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_cubed_bending, NQT = NQ_biot_cubed_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_cubed_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            biot_cubed_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_cubed_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable3d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable3d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable3d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable3d_biot_cubed_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable3d_biot_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1077,20 +1183,24 @@ static inline double biot_material_axial_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 5/12/4 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 5/22/4 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_material_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_material_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = sqrt(I[0]);
-    const double t1 = -1 + t0/(c[0]*p[0]);
-    const double t2 = (1.0/2.0)*c[1];
-    const double psi = c[0]*p[0]*(t1*t1)*t2;
-    gI[0] = t1*t2/t0;
+    const double t1 = 1/(c[0]*p[0]);
+    const double t2 = t0*t1 - 1;
+    const double t3 = c[1]*t2;
+    const double psi = (1.0/2.0)*c[0]*c[1]*p[0]*(t2*t2);
+    gI[0] = (1.0/2.0)*t3/t0;
+    HI[0] = (1.0/4.0)*c[1]*t1/I[0] - 1.0/4.0*t3/(I[0]*sqrt(I[0]));
     return psi;
 }
 
@@ -1104,14 +1214,24 @@ static inline void biot_material_axial_apply(const double* restrict q, const dou
     g[2] = q[2]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_material_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[4] = 2*S[0];
+    h[8] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_material_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_biot_material_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_material_axial_invariants(q0, I0);
     biot_material_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -1120,8 +1240,9 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_material_axial_psi_inv(I1, p, c, S), psi0 = biot_material_axial_psi_inv(I0, p, c, S);
-    (void)biot_material_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_material_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_material_axial_psi_inv(I0, p, c, S, HI);
+    (void)biot_material_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1136,6 +1257,27 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_material_axial_apply(qm, unit, Am + j * NQT);
+        biot_material_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_material_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
@@ -1556,7 +1698,7 @@ static inline double biot_material_bending_hess(const double* restrict q, const 
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 15/68/20 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 15/148/20 (invariants / psi~ and dpsi~/dI / map) */
 static inline void biot_material_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -1564,52 +1706,105 @@ static inline void biot_material_bending_invariants(const double* restrict q, do
     I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double biot_material_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
     const double t1 = (I[1]*I[1]);
     const double t2 = I[2] - t0*t1;
     const double t3 = (1.0/(p[0]*p[0]));
     const double t4 = (1.0/(c[0]*c[0]));
-    const double t5 = t0*t3*t4;
-    const double t6 = t2*t5;
-    const double t7 = c[0]*p[1] < 1.0000000000000001e-9;
-    const double t8 = (1.0/(c[0]));
-    const double t9 = sqrt(I[0]*t2);
-    const double t10 = t3/(I[0]*I[0]);
-    const double t11 = sqrt(t10);
-    const double t12 = p[1]*t11*t8*t9;
-    const double t13 = 2*t12;
-    const double t14 = (1.0/2.0)*c[0]*c[2]*p[0];
-    const double t15 = t10*t4;
-    const double t16 = t15*t2 - t1*t3*t4/(I[0]*I[0]*I[0]);
-    const double t17 = (1.0/(t2));
-    const double t18 = t12*t17;
-    const double t19 = -2*I[1]*t15;
-    const double psi = t14*((t7) ? (
+    const double t5 = t3*t4;
+    const double t6 = t0*t5;
+    const double t7 = t2*t6;
+    const double t8 = c[0]*p[1] < 1.0000000000000001e-9;
+    const double t9 = (1.0/(c[0]));
+    const double t10 = sqrt(I[0]*t2);
+    const double t11 = (1.0/(I[0]*I[0]));
+    const double t12 = t11*t3;
+    const double t13 = sqrt(t12);
+    const double t14 = p[1]*t10*t13*t9;
+    const double t15 = 2*t14;
+    const double t16 = (1.0/2.0)*c[0]*c[2]*p[0];
+    const double t17 = (1.0/(I[0]*I[0]*I[0]));
+    const double t18 = t12*t4;
+    const double t19 = -t1*t17*t3*t4 + t18*t2;
+    const double t20 = (1.0/(t2));
+    const double t21 = t14*t20;
+    const double t22 = 2*t18;
+    const double t23 = -I[1]*t22;
+    const double t24 = t0*t15*t20;
+    const double t25 = 4*t1*t5/(I[0]*I[0]*I[0]*I[0]);
+    const double t26 = t17*t5;
+    const double t27 = t11*t14;
+    const double t28 = (1.0/(t2*t2));
+    const double t29 = t27*t28;
+    const double t30 = t11*t15;
+    const double t31 = -t18;
+    const double t32 = t14*t28;
+    const double t33 = (1.0/2.0)*t32;
+    const double t34 = -t22;
+    const double psi = t16*((t8) ? (
+   t7
+)
+: (
+   (p[1]*p[1]) - t15 + t7
+));
+    gI[0] = t16*((t8) ? (
+   -t19
+)
+: (
+   -I[2]*t0*t21 + 2*p[1]*t0*t10*t13*t9 - t19
+));
+    gI[1] = t16*((t8) ? (
+   t23
+)
+: (
+   I[1]*t24 + t23
+));
+    gI[2] = t16*((t8) ? (
    t6
 )
 : (
-   (p[1]*p[1]) - t13 + t6
+   t0*t3*t4 - t21
 ));
-    gI[0] = t14*((t7) ? (
-   -t16
+    HI[0] = t16*((t8) ? (
+   2*t2*t26 - t25
 )
 : (
-   -I[2]*t0*t18 + 2*p[1]*t0*t11*t8*t9 - t16
+   -1.0/2.0*(I[2]*I[2])*t29 + I[2]*p[1]*t1*t10*t13*t17*t28*t9 + 3*I[2]*p[1]*t10*t11*t13*t20*t9 + 2*t17*t2*t3*t4 - t25 - 4*t27
 ));
-    gI[1] = t14*((t7) ? (
-   t19
+    HI[1] = HI[3] = t16*((t8) ? (
+   4*I[1]*t26
 )
 : (
-   I[1]*t0*t13*t17 + t19
+   -I[1]*I[2]*t29 + 4*I[1]*t17*t3*t4 - I[1]*t20*t30
 ));
-    gI[2] = t14*((t7) ? (
-   t5
+    HI[2] = HI[6] = t16*((t8) ? (
+   t31
 )
 : (
-   t0*t3*t4 - t18
+   I[2]*t0*t33 + t31
+));
+    HI[4] = t16*((t8) ? (
+   t34
+)
+: (
+   t1*t28*t30 + t24 + t34
+));
+    HI[5] = HI[7] = t16*((t8) ? (
+   0
+)
+: (
+   -I[1]*t0*t32
+));
+    HI[8] = t16*((t8) ? (
+   0
+)
+: (
+   t33
 ));
     return psi;
 }
@@ -1628,14 +1823,33 @@ static inline void biot_material_bending_apply(const double* restrict q, const d
     g[5] = S[1]*q[2] + q[5]*t1;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void biot_material_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[7] = 2*S[0];
+    h[10] = S[1];
+    h[14] = 2*S[0];
+    h[17] = S[1];
+    h[18] = S[1];
+    h[21] = 2*S[2];
+    h[25] = S[1];
+    h[28] = 2*S[2];
+    h[32] = S[1];
+    h[35] = 2*S[2];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_material_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_biot_material_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     biot_material_bending_invariants(q0, I0);
     biot_material_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -1644,8 +1858,9 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_material_bending_psi_inv(I1, p, c, S), psi0 = biot_material_bending_psi_inv(I0, p, c, S);
-    (void)biot_material_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = biot_material_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = biot_material_bending_psi_inv(I0, p, c, S, HI);
+    (void)biot_material_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -1660,6 +1875,27 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        biot_material_bending_apply(qm, unit, Am + j * NQT);
+        biot_material_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    biot_material_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable3d_biot_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -1714,30 +1950,7 @@ void cable3d_biot_material_eval(int n_el, const int* restrict dofs, const double
             if (Kv) w_el += w * biot_material_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_material_axial_grad(q, p, c, g);
             else { w_el += w * biot_material_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_material_bending, NQT = NQ_biot_material_bending };
@@ -1749,114 +1962,66 @@ void cable3d_biot_material_eval(int n_el, const int* restrict dofs, const double
             if (Kv) w_el += w * biot_material_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * biot_material_bending_grad(q, p, c, g);
             else { w_el += w * biot_material_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable3d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable3d_biot_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable3d_scales(c, s);
         cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_biot_material_axial, NQT = NQ_biot_material_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_biot_material_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            biot_material_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_material_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_biot_material_bending, NQT = NQ_biot_material_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_biot_material_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            biot_material_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            biot_material_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable3d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable3d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable3d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable3d_biot_material_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable3d_biot_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -1999,19 +2164,22 @@ static inline double green_cubed_axial_hess(const double* restrict q, const doub
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 5/15/4 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 5/20/4 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_cubed_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_cubed_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
     const double t1 = (1.0/2.0)*c[1];
     const double psi = c[0]*p[0]*(t0*t0)*t1;
     gI[0] = t0*t1/(c[0]*p[0]);
+    HI[0] = (1.0/4.0)*c[1]/((c[0]*c[0]*c[0])*(p[0]*p[0]*p[0]));
     return psi;
 }
 
@@ -2025,14 +2193,24 @@ static inline void green_cubed_axial_apply(const double* restrict q, const doubl
     g[2] = q[2]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_cubed_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[4] = 2*S[0];
+    h[8] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_green_cubed_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_cubed_axial_invariants(q0, I0);
     green_cubed_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -2041,8 +2219,9 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_cubed_axial_psi_inv(I1, p, c, S), psi0 = green_cubed_axial_psi_inv(I0, p, c, S);
-    (void)green_cubed_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = green_cubed_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_cubed_axial_psi_inv(I0, p, c, S, HI);
+    (void)green_cubed_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2057,6 +2236,27 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_cubed_axial_apply(qm, unit, Am + j * NQT);
+        green_cubed_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_cubed_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
@@ -2466,7 +2666,7 @@ static inline double green_cubed_bending_hess(const double* restrict q, const do
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 15/59/20 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 15/126/20 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_cubed_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -2474,8 +2674,10 @@ static inline void green_cubed_bending_invariants(const double* restrict q, doub
     I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_cubed_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]*I[0]));
     const double t1 = (I[1]*I[1]);
@@ -2486,11 +2688,23 @@ static inline double green_cubed_bending_psi_inv(const double* restrict I, const
     const double t6 = p[1]*t5;
     const double t7 = t6/(I[0]*sqrt(I[0]));
     const double t8 = (1.0/2.0)*c[0]*c[2]*p[0];
-    const double t9 = 2/(I[0]*I[0]*I[0]);
-    const double t10 = t2*t9 - t1/(I[0]*I[0]*I[0]*I[0]);
-    const double t11 = (1.0/(I[0]*I[0]*sqrt(I[0])));
-    const double t12 = (1.0/(t2));
-    const double t13 = I[1]*t9;
+    const double t9 = (1.0/(I[0]*I[0]*I[0]*I[0]));
+    const double t10 = 2/(I[0]*I[0]*I[0]);
+    const double t11 = -t1*t9 + t10*t2;
+    const double t12 = (1.0/(I[0]*I[0]*sqrt(I[0])));
+    const double t13 = (1.0/(t2));
+    const double t14 = t12*t6;
+    const double t15 = t13*t14;
+    const double t16 = I[1]*t10;
+    const double t17 = 6*t9;
+    const double t18 = t17*t2 - 6*t1/pow(I[0], 5);
+    const double t19 = t6/(I[0]*I[0]*I[0]*sqrt(I[0]));
+    const double t20 = t13*t19;
+    const double t21 = (1.0/(t2*t2));
+    const double t22 = (1.0/2.0)*t21;
+    const double t23 = t1*t21;
+    const double t24 = I[1]*t21;
+    const double t25 = -t10;
     const double psi = t8*((t4) ? (
    t3
 )
@@ -2498,22 +2712,58 @@ static inline double green_cubed_bending_psi_inv(const double* restrict I, const
    (p[1]*p[1]) + t3 - 2*t7
 ));
     gI[0] = t8*((t4) ? (
-   -t10
+   -t11
 )
 : (
-   -I[2]*t11*t12*t6 + 3*p[1]*t11*t5 - t10
+   -I[2]*t15 + 3*p[1]*t12*t5 - t11
 ));
     gI[1] = t8*((t4) ? (
-   -t13
+   -t16
 )
 : (
-   2*I[1]*p[1]*t11*t12*t5 - t13
+   2*I[1]*p[1]*t12*t13*t5 - t16
 ));
     gI[2] = t8*((t4) ? (
    t0
 )
 : (
-   t0 - t12*t7
+   t0 - t13*t7
+));
+    HI[0] = t8*((t4) ? (
+   t18
+)
+: (
+   -(I[2]*I[2])*t19*t22 + 4*I[2]*t20 + t18 - 15.0/2.0*t19 + I[2]*t23*t6/pow(I[0], 9.0/2.0)
+));
+    HI[1] = HI[3] = t8*((t4) ? (
+   I[1]*t17
+)
+: (
+   -3*I[1]*t20 + 6*I[1]*t9 - I[2]*t19*t24
+));
+    HI[2] = HI[6] = t8*((t4) ? (
+   t25
+)
+: (
+   I[2]*t14*t22 + (1.0/2.0)*t15 + t25
+));
+    HI[4] = t8*((t4) ? (
+   t25
+)
+: (
+   2*t15 + 2*t19*t23 + t25
+));
+    HI[5] = HI[7] = t8*((t4) ? (
+   0
+)
+: (
+   -t14*t24
+));
+    HI[8] = t8*((t4) ? (
+   0
+)
+: (
+   t22*t7
 ));
     return psi;
 }
@@ -2532,14 +2782,33 @@ static inline void green_cubed_bending_apply(const double* restrict q, const dou
     g[5] = S[1]*q[2] + q[5]*t1;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_cubed_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[7] = 2*S[0];
+    h[10] = S[1];
+    h[14] = 2*S[0];
+    h[17] = S[1];
+    h[18] = S[1];
+    h[21] = 2*S[2];
+    h[25] = S[1];
+    h[28] = 2*S[2];
+    h[32] = S[1];
+    h[35] = 2*S[2];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_green_cubed_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_cubed_bending_invariants(q0, I0);
     green_cubed_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -2548,8 +2817,9 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_cubed_bending_psi_inv(I1, p, c, S), psi0 = green_cubed_bending_psi_inv(I0, p, c, S);
-    (void)green_cubed_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = green_cubed_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_cubed_bending_psi_inv(I0, p, c, S, HI);
+    (void)green_cubed_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2564,6 +2834,27 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_cubed_bending_apply(qm, unit, Am + j * NQT);
+        green_cubed_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_cubed_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable3d_green_cubed_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -2618,30 +2909,7 @@ void cable3d_green_cubed_eval(int n_el, const int* restrict dofs, const double* 
             if (Kv) w_el += w * green_cubed_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_cubed_axial_grad(q, p, c, g);
             else { w_el += w * green_cubed_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_cubed_bending, NQT = NQ_green_cubed_bending };
@@ -2653,114 +2921,66 @@ void cable3d_green_cubed_eval(int n_el, const int* restrict dofs, const double* 
             if (Kv) w_el += w * green_cubed_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_cubed_bending_grad(q, p, c, g);
             else { w_el += w * green_cubed_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable3d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable3d_green_cubed_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable3d_scales(c, s);
         cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_green_cubed_axial, NQT = NQ_green_cubed_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_cubed_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            green_cubed_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_cubed_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_cubed_bending, NQT = NQ_green_cubed_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_cubed_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            green_cubed_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_cubed_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable3d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable3d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable3d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable3d_green_cubed_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable3d_green_cubed_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)
@@ -2902,19 +3122,22 @@ static inline double green_material_axial_hess(const double* restrict q, const d
 }
 
 /* energy-momentum discrete gradient of term axial (symbolic/discrete_gradient.py): its density psi~ in the
-   1 invariants I (quadratic in q); ops 5/15/4 (invariants / psi~ and dpsi~/dI / map) */
+   1 invariants I (quadratic in q); ops 5/20/4 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_material_axial_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_material_axial_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/2.0)*I[0]/((c[0]*c[0])*(p[0]*p[0])) - 1.0/2.0;
     const double t1 = (1.0/2.0)*c[1];
     const double psi = c[0]*p[0]*(t0*t0)*t1;
     gI[0] = t0*t1/(c[0]*p[0]);
+    HI[0] = (1.0/4.0)*c[1]/((c[0]*c[0]*c[0])*(p[0]*p[0]*p[0]));
     return psi;
 }
 
@@ -2928,14 +3151,24 @@ static inline void green_material_axial_apply(const double* restrict q, const do
     g[2] = q[2]*t0;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_material_axial_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[4] = 2*S[0];
+    h[8] = 2*S[0];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_material_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 1, NQT = NQ_green_material_axial };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_material_axial_invariants(q0, I0);
     green_material_axial_invariants(q1, I1);
     double dd = 0.0;
@@ -2944,8 +3177,9 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_material_axial_psi_inv(I1, p, c, S), psi0 = green_material_axial_psi_inv(I0, p, c, S);
-    (void)green_material_axial_psi_inv(Im, p, c, gI);
+    const double psi1 = green_material_axial_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_material_axial_psi_inv(I0, p, c, S, HI);
+    (void)green_material_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -2960,6 +3194,27 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_axial_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_material_axial_apply(qm, unit, Am + j * NQT);
+        green_material_axial_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_material_axial_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 /* term bending: EI (kappa - kappa_bar)^2 / 2; quantities [[1], [2]]; 6 q, 2 p */
@@ -3380,7 +3635,7 @@ static inline double green_material_bending_hess(const double* restrict q, const
 }
 
 /* energy-momentum discrete gradient of term bending (symbolic/discrete_gradient.py): its density psi~ in the
-   3 invariants I (quadratic in q); ops 15/68/20 (invariants / psi~ and dpsi~/dI / map) */
+   3 invariants I (quadratic in q); ops 15/148/20 (invariants / psi~ and dpsi~/dI / map) */
 static inline void green_material_bending_invariants(const double* restrict q, double* restrict I)
 {
     I[0] = (q[0]*q[0]) + (q[1]*q[1]) + (q[2]*q[2]);
@@ -3388,52 +3643,105 @@ static inline void green_material_bending_invariants(const double* restrict q, d
     I[2] = (q[3]*q[3]) + (q[4]*q[4]) + (q[5]*q[5]);
 }
 
+/* psi~, gI = dpsi~/dI and HI = d2psi~/dI2 (full, row-major) */
 static inline double green_material_bending_psi_inv(const double* restrict I, const double* restrict p,
-                                                      const double* restrict c, double* restrict gI)
+                                                      const double* restrict c, double* restrict gI,
+                                                      double* restrict HI)
 {
     const double t0 = (1.0/(I[0]));
     const double t1 = (I[1]*I[1]);
     const double t2 = I[2] - t0*t1;
     const double t3 = (1.0/(p[0]*p[0]));
     const double t4 = (1.0/(c[0]*c[0]));
-    const double t5 = t0*t3*t4;
-    const double t6 = t2*t5;
-    const double t7 = c[0]*p[1] < 1.0000000000000001e-9;
-    const double t8 = (1.0/(c[0]));
-    const double t9 = sqrt(I[0]*t2);
-    const double t10 = t3/(I[0]*I[0]);
-    const double t11 = sqrt(t10);
-    const double t12 = p[1]*t11*t8*t9;
-    const double t13 = 2*t12;
-    const double t14 = (1.0/2.0)*c[0]*c[2]*p[0];
-    const double t15 = t10*t4;
-    const double t16 = t15*t2 - t1*t3*t4/(I[0]*I[0]*I[0]);
-    const double t17 = (1.0/(t2));
-    const double t18 = t12*t17;
-    const double t19 = -2*I[1]*t15;
-    const double psi = t14*((t7) ? (
+    const double t5 = t3*t4;
+    const double t6 = t0*t5;
+    const double t7 = t2*t6;
+    const double t8 = c[0]*p[1] < 1.0000000000000001e-9;
+    const double t9 = (1.0/(c[0]));
+    const double t10 = sqrt(I[0]*t2);
+    const double t11 = (1.0/(I[0]*I[0]));
+    const double t12 = t11*t3;
+    const double t13 = sqrt(t12);
+    const double t14 = p[1]*t10*t13*t9;
+    const double t15 = 2*t14;
+    const double t16 = (1.0/2.0)*c[0]*c[2]*p[0];
+    const double t17 = (1.0/(I[0]*I[0]*I[0]));
+    const double t18 = t12*t4;
+    const double t19 = -t1*t17*t3*t4 + t18*t2;
+    const double t20 = (1.0/(t2));
+    const double t21 = t14*t20;
+    const double t22 = 2*t18;
+    const double t23 = -I[1]*t22;
+    const double t24 = t0*t15*t20;
+    const double t25 = 4*t1*t5/(I[0]*I[0]*I[0]*I[0]);
+    const double t26 = t17*t5;
+    const double t27 = t11*t14;
+    const double t28 = (1.0/(t2*t2));
+    const double t29 = t27*t28;
+    const double t30 = t11*t15;
+    const double t31 = -t18;
+    const double t32 = t14*t28;
+    const double t33 = (1.0/2.0)*t32;
+    const double t34 = -t22;
+    const double psi = t16*((t8) ? (
+   t7
+)
+: (
+   (p[1]*p[1]) - t15 + t7
+));
+    gI[0] = t16*((t8) ? (
+   -t19
+)
+: (
+   -I[2]*t0*t21 + 2*p[1]*t0*t10*t13*t9 - t19
+));
+    gI[1] = t16*((t8) ? (
+   t23
+)
+: (
+   I[1]*t24 + t23
+));
+    gI[2] = t16*((t8) ? (
    t6
 )
 : (
-   (p[1]*p[1]) - t13 + t6
+   t0*t3*t4 - t21
 ));
-    gI[0] = t14*((t7) ? (
-   -t16
+    HI[0] = t16*((t8) ? (
+   2*t2*t26 - t25
 )
 : (
-   -I[2]*t0*t18 + 2*p[1]*t0*t11*t8*t9 - t16
+   -1.0/2.0*(I[2]*I[2])*t29 + I[2]*p[1]*t1*t10*t13*t17*t28*t9 + 3*I[2]*p[1]*t10*t11*t13*t20*t9 + 2*t17*t2*t3*t4 - t25 - 4*t27
 ));
-    gI[1] = t14*((t7) ? (
-   t19
+    HI[1] = HI[3] = t16*((t8) ? (
+   4*I[1]*t26
 )
 : (
-   I[1]*t0*t13*t17 + t19
+   -I[1]*I[2]*t29 + 4*I[1]*t17*t3*t4 - I[1]*t20*t30
 ));
-    gI[2] = t14*((t7) ? (
-   t5
+    HI[2] = HI[6] = t16*((t8) ? (
+   t31
 )
 : (
-   t0*t3*t4 - t18
+   I[2]*t0*t33 + t31
+));
+    HI[4] = t16*((t8) ? (
+   t34
+)
+: (
+   t1*t28*t30 + t24 + t34
+));
+    HI[5] = HI[7] = t16*((t8) ? (
+   0
+)
+: (
+   -I[1]*t0*t32
+));
+    HI[8] = t16*((t8) ? (
+   0
+)
+: (
+   t33
 ));
     return psi;
 }
@@ -3452,14 +3760,33 @@ static inline void green_material_bending_apply(const double* restrict q, const 
     g[5] = S[1]*q[2] + q[5]*t1;
 }
 
+/* h[k * NQ + l] = sum_j S[j] d2I_j/dq_k dq_l (the nonzero entries; h zeroed by the caller) */
+static inline void green_material_bending_curvature(const double* restrict S, double* restrict h)
+{
+    (void)S;
+    h[0] = 2*S[0];
+    h[3] = S[1];
+    h[7] = 2*S[0];
+    h[10] = S[1];
+    h[14] = 2*S[0];
+    h[17] = S[1];
+    h[18] = S[1];
+    h[21] = 2*S[2];
+    h[25] = S[1];
+    h[28] = 2*S[2];
+    h[32] = S[1];
+    h[35] = 2*S[2];
+}
+
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
+   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_material_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
-                                               double* restrict g)
+                                               double* restrict g, double* restrict h)
 {
     enum { NI = 3, NQT = NQ_green_material_bending };
-    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], qm[NQT];
+    double I0[NI], I1[NI], Im[NI], dI[NI], gI[NI], S[NI], HI[NI * NI], qm[NQT];
     green_material_bending_invariants(q0, I0);
     green_material_bending_invariants(q1, I1);
     double dd = 0.0;
@@ -3468,8 +3795,9 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_material_bending_psi_inv(I1, p, c, S), psi0 = green_material_bending_psi_inv(I0, p, c, S);
-    (void)green_material_bending_psi_inv(Im, p, c, gI);
+    const double psi1 = green_material_bending_psi_inv(I1, p, c, S, HI);
+    const double psi0 = green_material_bending_psi_inv(I0, p, c, S, HI);
+    (void)green_material_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
        the correction is blended in from 16 to 256 times the round-off: what it leaves out is round-off of psi */
@@ -3484,6 +3812,27 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
     for (int k = 0; k < NI; ++k) S[k] = gI[k] + f * dI[k];
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_bending_apply(qm, S, g);
+    if (!h) return;
+    double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
+    for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
+        for (int k = 0; k < NI; ++k) unit[k] = k == j;
+        green_material_bending_apply(qm, unit, Am + j * NQT);
+        green_material_bending_apply(q1, unit, A1 + j * NQT);
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = 0.0;
+            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            HA[i * NQT + l] = acc;
+        }
+    memset(h, 0, sizeof(double) * NQT * NQT);
+    green_material_bending_curvature(S, h);
+    for (int k = 0; k < NQT; ++k)
+        for (int l = 0; l < NQT; ++l) {
+            double acc = h[k * NQT + l];
+            for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
+            h[k * NQT + l] = 0.5 * acc;
+        }
 }
 
 void cable3d_green_material_setup(int n_el, const int* restrict dofs, const double* restrict e,
@@ -3538,30 +3887,7 @@ void cable3d_green_material_eval(int n_el, const int* restrict dofs, const doubl
             if (Kv) w_el += w * green_material_axial_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_material_axial_grad(q, p, c, g);
             else { w_el += w * green_material_axial_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_material_bending, NQT = NQ_green_material_bending };
@@ -3573,114 +3899,66 @@ void cable3d_green_material_eval(int n_el, const int* restrict dofs, const doubl
             if (Kv) w_el += w * green_material_bending_hess(q, p, c, g, h);
             else if (Q) w_el += w * green_material_bending_grad(q, p, c, g);
             else { w_el += w * green_material_bending_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        cable3d_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
 /* The energy-momentum discrete gradient of the flavor's energy between the coordinates e0 and e1, added into
-   Q[rdofs]: sum over the points of w T^T g (the terms' _dg), scaled as eval scales its forces. */
+   Q[rdofs] (sum over the points of w T^T g, the terms' _dg, scaled as eval scales its forces), and with Kv its
+   derivative by e1 into Kv[kmap] (not symmetric). */
 void cable3d_green_material_dg(int n_el, const int* restrict dofs, const double* restrict e0,
                                const double* restrict e1, const double* restrict c_all,
                                int np_axial, const double* restrict tab_axial,
                                const double* restrict w_axial, const double* restrict pp_axial,
                                int np_bending, const double* restrict tab_bending,
                                const double* restrict w_bending, const double* restrict pp_bending,
-                               const int* restrict rdofs, double* restrict Q)
+                               const int* restrict rdofs, double* restrict Q, const int* restrict kmap,
+                               double* restrict Kv)
 {
-    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF];
+    double s[NV], et0[NV * D], et1[NV * D], Qe[NDOF], Ke[NDOF * NDOF];
     for (int el = 0; el < n_el; ++el) {
         const double* restrict c = c_all + (long)el * NC;
         cable3d_scales(c, s);
         cable3d_gather(dofs + (long)el * NDOF, e0, s, et0);
         cable3d_gather(dofs + (long)el * NDOF, e1, s, et1);
         memset(Qe, 0, sizeof Qe);
+        if (Kv) memset(Ke, 0, sizeof Ke);
         for (int ip = 0; ip < np_axial; ++ip) {
             enum { NMT = NM_green_material_axial, NQT = NQ_green_material_axial };
             const double* restrict T = tab_axial + (long)ip * NMT * NV;
             const double* restrict p = pp_axial + ((long)el * np_axial + ip) * NP_green_material_axial;
             const double w = w_axial[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            green_material_axial_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_material_axial_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         for (int ip = 0; ip < np_bending; ++ip) {
             enum { NMT = NM_green_material_bending, NQT = NQ_green_material_bending };
             const double* restrict T = tab_bending + (long)ip * NMT * NV;
             const double* restrict p = pp_bending + ((long)el * np_bending + ip) * NP_green_material_bending;
             const double w = w_bending[ip];
-            double q0[NQT], q1[NQT], g[NQT];
+            double q0[NQT], q1[NQT], g[NQT], h[NQT * NQT];
             cable3d_interpolate(NMT, T, et0, q0);
             cable3d_interpolate(NMT, T, et1, q1);
-            green_material_bending_dg(q0, q1, p, c, g);
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
+            green_material_bending_dg(q0, q1, p, c, g, Kv ? h : NULL);
+            cable3d_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        for (int a = 0; a < NV; ++a)
-            for (int i = 0; i < D; ++i) {
-                const int r = rd[a * D + i];
-                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-            }
+        cable3d_scatter(s, rdofs + (long)el * NDOF, Qe, Q, kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 
-void cable3d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q)
+void cable3d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv)
 {
     cable3d_green_material_dg(b->n_el, b->dofs, e0, e1, b->c,
                               b->np[0], b->tab[0], b->w[0], b->pp[0],
                               b->np[1], b->tab[1], b->w[1], b->pp[1],
-                              b->rdofs, Q);
+                              b->rdofs, Q, b->kmap, Kv);
 }
 
 void cable3d_green_material_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy)

@@ -30,8 +30,9 @@ void cable3d_biot_cubed_dg(int n_el, const int* dofs, const double* e0, const do
                                int np_axial, const double* tab_axial, const double* w_axial,
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
-                               const double* pp_bending, const int* rdofs, double* Q);
-void cable3d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_bending, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void cable3d_biot_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void cable3d_biot_cubed_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable3d_biot_cubed_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -54,8 +55,9 @@ void cable3d_biot_material_dg(int n_el, const int* dofs, const double* e0, const
                                int np_axial, const double* tab_axial, const double* w_axial,
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
-                               const double* pp_bending, const int* rdofs, double* Q);
-void cable3d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_bending, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void cable3d_biot_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void cable3d_biot_material_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable3d_biot_material_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -78,8 +80,9 @@ void cable3d_green_cubed_dg(int n_el, const int* dofs, const double* e0, const d
                                int np_axial, const double* tab_axial, const double* w_axial,
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
-                               const double* pp_bending, const int* rdofs, double* Q);
-void cable3d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_bending, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void cable3d_green_cubed_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void cable3d_green_cubed_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable3d_green_cubed_bending_points(int n, const double* q, const double* qb, const double* xi,
@@ -102,8 +105,9 @@ void cable3d_green_material_dg(int n_el, const int* dofs, const double* e0, cons
                                int np_axial, const double* tab_axial, const double* w_axial,
                                const double* pp_axial,
                                int np_bending, const double* tab_bending, const double* w_bending,
-                               const double* pp_bending, const int* rdofs, double* Q);
-void cable3d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_bending, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void cable3d_green_material_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void cable3d_green_material_axial_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void cable3d_green_material_bending_points(int n, const double* q, const double* qb, const double* xi,

@@ -283,6 +283,56 @@ static inline void plate3433_interpolate(int nm, const double* restrict T, const
         }
 }
 
+/* A point's gradient g and Hessian h (NULL: none) into the element's Qe and Ke: Qe[a*D+i] += w sum_m T[m][a]
+   g[m*D+i] and Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b] (h row-major, any symmetry) */
+static inline void plate3433_contract(int nm, int nq, const double* restrict T, double w, const double* restrict g,
+                                       const double* restrict h, double* restrict Qe, double* restrict Ke)
+{
+    for (int a = 0; a < NV; ++a)
+        for (int m = 0; m < nm; ++m) {
+            const double tw = w * T[m * NV + a];
+            for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
+        }
+    if (!h) return;
+    for (int a = 0; a < NV; ++a) {  /* via C[(a,i),(n,j)] */
+        double C[D][nq];
+        for (int i = 0; i < D; ++i)
+            for (int k = 0; k < nq; ++k) {
+                double acc = 0.0;
+                for (int m = 0; m < nm; ++m) acc += T[m * NV + a] * h[(m * D + i) * nq + k];
+                C[i][k] = w * acc;
+            }
+        for (int b = 0; b < NV; ++b)
+            for (int i = 0; i < D; ++i)
+                for (int j = 0; j < D; ++j) {
+                    double acc = 0.0;
+                    for (int n = 0; n < nm; ++n) acc += C[i][n * D + j] * T[n * NV + b];
+                    Ke[(a * D + i) * NDOF + b * D + j] += acc;
+                }
+    }
+}
+
+/* The element's Qe into Q[rd] and Ke into Kv[km] (entries < 0 skipped; either pair may be NULL), scaled by s. */
+static inline void plate3433_scatter(const double* restrict s, const int* restrict rd, const double* restrict Qe,
+                                      double* restrict Q, const int* restrict km, const double* restrict Ke,
+                                      double* restrict Kv)
+{
+    if (Qe)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i) {
+                const int r = rd[a * D + i];
+                if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
+            }
+    if (Ke)
+        for (int a = 0; a < NV; ++a)
+            for (int i = 0; i < D; ++i)
+                for (int b = 0; b < NV; ++b)
+                    for (int j = 0; j < D; ++j) {
+                        const int k = km[(a * D + i) * NDOF + b * D + j];
+                        if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
+                    }
+}
+
 /* ---------------------------------------------------------------- flavor svk: {'law': 'svk'} */
 
 /* term shell: Psi_ps(E_m - z kappa) |rbar_x x rbar_y|; quantities [[1, 0, 0], [0, 1, 0], [2, 0, 0], [1, 1, 0], [0, 2, 0]]; 15 q, 12 p */
@@ -1582,49 +1632,11 @@ void plate3433_svk_eval(int n_el, const int* restrict dofs, const double* restri
             if (Kv) w_el += w * svk_shell_hess(q, p, c, g, h);
             else if (Q) w_el += w * svk_shell_grad(q, p, c, g);
             else { w_el += w * svk_shell_psi(q, p, c); continue; }
-            /* Qe[a*D+i] += w sum_m T[m][a] g[m*D+i] */
-            for (int a = 0; a < NV; ++a)
-                for (int m = 0; m < NMT; ++m) {
-                    const double tw = w * T[m * NV + a];
-                    for (int i = 0; i < D; ++i) Qe[a * D + i] += tw * g[m * D + i];
-                }
-            if (!Kv) continue;
-            /* Ke[(a,i),(b,j)] += w sum_{m,n} T[m][a] h[(m,i),(n,j)] T[n][b], via C[(a,i),(n,j)] */
-            for (int a = 0; a < NV; ++a) {
-                double C[D][NQT];
-                for (int i = 0; i < D; ++i)
-                    for (int k = 0; k < NQT; ++k) {
-                        double acc = 0.0;
-                        for (int m = 0; m < NMT; ++m) acc += T[m * NV + a] * h[(m * D + i) * NQT + k];
-                        C[i][k] = w * acc;
-                    }
-                for (int b = 0; b < NV; ++b)
-                    for (int i = 0; i < D; ++i)
-                        for (int j = 0; j < D; ++j) {
-                            double acc = 0.0;
-                            for (int n = 0; n < NMT; ++n) acc += C[i][n * D + j] * T[n * NV + b];
-                            Ke[(a * D + i) * NDOF + b * D + j] += acc;
-                        }
-            }
+            plate3433_contract(NMT, NQT, T, w, g, Kv ? h : NULL, Qe, Ke);
         }
         if (energy) energy[el] = w_el;
-        const int* restrict rd = rdofs + (long)el * NDOF;
-        if (Q)
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i) {
-                    const int r = rd[a * D + i];
-                    if (r >= 0) Q[r] += s[a] * Qe[a * D + i];
-                }
-        if (Kv) {
-            const int* restrict km = kmap + (long)el * NDOF * NDOF;
-            for (int a = 0; a < NV; ++a)
-                for (int i = 0; i < D; ++i)
-                    for (int b = 0; b < NV; ++b)
-                        for (int j = 0; j < D; ++j) {
-                            const int k = km[(a * D + i) * NDOF + b * D + j];
-                            if (k >= 0) Kv[k] += s[a] * s[b] * Ke[(a * D + i) * NDOF + b * D + j];
-                        }
-        }
+        plate3433_scatter(s, rdofs ? rdofs + (long)el * NDOF : NULL, Q ? Qe : NULL, Q,
+                           kmap ? kmap + (long)el * NDOF * NDOF : NULL, Kv ? Ke : NULL, Kv);
     }
 }
 

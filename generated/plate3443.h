@@ -24,8 +24,9 @@ void plate3443_svk_eval(int n_el, const int* dofs, const double* e, const double
 void plate3443_svk_eval_batch(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 void plate3443_svk_dg(int n_el, const int* dofs, const double* e0, const double* e1, const double* c_all,
                                int np_continuum, const double* tab_continuum, const double* w_continuum,
-                               const double* pp_continuum, const int* rdofs, double* Q);
-void plate3443_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+                               const double* pp_continuum, const int* rdofs, double* Q,
+                               const int* kmap, double* Kv);
+void plate3443_svk_dg_batch(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 void plate3443_svk_continuum_points(int n, const double* q, const double* qb, const double* xi,
                                                const double* c_all, double* psi, double* g);
 void plate3443_svk_continuum_gram_points(int n, const double* p, const double* c_all, double* out);

@@ -312,11 +312,14 @@ def _reverse_block(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol
     return CseBlock((*_head([*inter, *partials]).temporaries, *pushes, *rest.temporaries), rest.outputs)
 
 
-def gradient_block(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol, sp.Expr]]) -> CseBlock:
-    """[psi, dpsi/dq] alone: derivative_blocks' second block, without deriving the Hessian."""
+def hessian_block(psi: sp.Expr, q: list[sp.Symbol], inter: list[tuple[sp.Symbol, sp.Expr]]) -> CseBlock:
+    """[psi, dpsi/dq, the upper-triangle Hessian] alone: derivative_blocks' third block (CSE without "basic")."""
     if not inter:
-        return cse_block([psi, *[sp.diff(psi, v) for v in q]], optimizations=None)
-    return _reverse_block(psi, q, inter, False)
+        n = len(q)
+        grad = [sp.diff(psi, v) for v in q]
+        return cse_block([psi, *grad, *[sp.diff(grad[i], q[j]) for i in range(n) for j in range(i, n)]],
+                         optimizations=None)
+    return _reverse_block(psi, q, inter, True)
 
 
 class TermContext:

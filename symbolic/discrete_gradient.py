@@ -19,12 +19,16 @@ The discrete gradient between configurations q_0 and q_1 (q_m, I_m their midpoin
     S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m) . dI) dI / (dI . dI)      (Gonzalez 1996)
     g  = sum_j S~_j dI_j/dq (q_m)
 
+and its derivative by q_1 for Newton, without the correction's (of the order of dI, like the correction):
+
+    dg/dq_1 = 1/2 sum_jk dI_j/dq (q_m) d2psi~/dI_j dI_k (I_m) dI_k/dq (q_1) + 1/2 sum_j S~_j d2I_j/dq2
+
 Because I is quadratic, dI/dq (q_m) (q_1 - q_0) = dI exactly, so g . (q_1 - q_0) = psi(q_1) - psi(q_0) to
 round-off; and each dI_j/dq (q_m) is the gradient of a rigid-motion invariant, so g exerts no net force or moment
 (linear and angular momentum are kept by the midpoint rule, ancfgen.solvers.energy_momentum). For a density
 quadratic in I (St. Venant-Kirchhoff in the Green strain) the correction vanishes and S~ is the stress at the
 mean strain, Simo & Tarnow's formula. The correction term and the assembly are generic (templates/kernels.c.j2);
-what is derived here are I(q), psi~ with its gradient in I, and the map S -> g.
+what is derived here are I(q), psi~ with its gradient and Hessian in I, the map S -> g and its derivative.
 """
 
 from __future__ import annotations
@@ -33,7 +37,7 @@ import random
 
 import sympy as sp
 
-from .derive import cse_block, gradient_block
+from .derive import cse_block, hessian_block
 from .ir import DiscreteGradientIR
 
 
@@ -162,4 +166,7 @@ def derive_discrete_gradient(ctx, psi: sp.Expr, inter: list[tuple[sp.Symbol, sp.
         return None, reason
     stress = [sp.Symbol(f"S[{j}]", real=True) for j in range(len(I))]
     apply = [sp.Add(*[stress[j] * sp.diff(e, s) for j, e in enumerate(inv)]) for s in ctx.q_symbols]
-    return DiscreteGradientIR(len(I), cse_block(inv), gradient_block(psi_t, I, inter_t), cse_block(apply)), ""
+    curvature = tuple((k, m, e) for k, g in enumerate(apply) for m, s in enumerate(ctx.q_symbols)
+                      if (e := sp.diff(g, s)) != 0)
+    return DiscreteGradientIR(len(I), cse_block(inv), hessian_block(psi_t, I, inter_t), cse_block(apply),
+                              curvature), ""

@@ -90,11 +90,11 @@ def c_lines(block: CseBlock, targets: list[str], ret: str | None = None) -> list
     return lines
 
 
-def _hess_targets(n: int) -> list[str]:
+def _hess_targets(n: int, name: str = "h") -> list[str]:
     out = []
     for i in range(n):
         for j in range(i, n):
-            out.append(f"h[{i * n + j}]" if i == j else f"h[{i * n + j}] = h[{j * n + i}]")
+            out.append(f"{name}[{i * n + j}]" if i == j else f"{name}[{i * n + j}] = {name}[{j * n + i}]")
     return out
 
 
@@ -163,9 +163,10 @@ def _discrete_gradient_context(t: TermIR) -> dict | None:
         return None
     return {"n_inv": dg.n_inv,
             "invariants_code": c_lines(dg.invariants, [f"I[{k}]" for k in range(dg.n_inv)]),
-            "energy_code": c_lines(dg.energy, ["const double psi", *[f"gI[{k}]" for k in range(dg.n_inv)]])
-            + ["return psi;"],
+            "energy_code": c_lines(dg.energy, ["const double psi", *[f"gI[{k}]" for k in range(dg.n_inv)],
+                                               *_hess_targets(dg.n_inv, "HI")]) + ["return psi;"],
             "apply_code": c_lines(dg.apply, [f"g[{k}]" for k in range(t.n_q)]),
+            "curvature_code": [f"h[{k * t.n_q + m}] = {c_expr(e)};" for k, m, e in dg.curvature],
             "ops": f"{dg.invariants.op_count()}/{dg.energy.op_count()}/{dg.apply.op_count()}"}
 
 

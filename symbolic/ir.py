@@ -67,13 +67,15 @@ class TermIR:
 @dataclass(frozen=True)
 class DiscreteGradientIR:
     """A term's density as a function of quadratic invariants of its point vectors, psi(q) = psi~(I(q))
-    (symbolic.discrete_gradient): ``invariants`` (outputs I[0..n_inv-1], in q[k]), ``energy`` (outputs psi~ and
-    dpsi~/dI, in I[k], p[k], c[k]) and ``apply`` (outputs g_k = sum_j S[j] dI_j/dq_k, in q[k] and S[j])."""
+    (symbolic.discrete_gradient): ``invariants`` (outputs I[0..n_inv-1], in q[k]), ``energy`` (outputs psi~,
+    dpsi~/dI and its upper-triangle Hessian, in I[k], p[k], c[k]), ``apply`` (outputs g_k = sum_j S[j] dI_j/dq_k,
+    in q[k] and S[j]) and ``curvature`` (the nonzero entries (k, l, sum_j S[j] d2I_j/dq_k dq_l), in S[j])."""
 
     n_inv: int
     invariants: CseBlock
     energy: CseBlock
     apply: CseBlock
+    curvature: tuple[tuple[int, int, sp.Expr], ...]
 
 
 @dataclass(frozen=True)

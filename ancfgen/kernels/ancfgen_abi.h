@@ -13,8 +13,8 @@
  * strain energy per element.
  *
  * ancfgen_batch_dg: the energy-momentum discrete gradient of the strain energy between the coordinates e0 and e1
- * (symbolic/discrete_gradient.py), added into Q[rdofs]: (e1 - e0) . Q = W(e1) - W(e0); the batch's terms are the
- * quadrature kernels' (kmap is not read).
+ * (symbolic/discrete_gradient.py), added into Q[rdofs]: (e1 - e0) . Q = W(e1) - W(e0), and its derivative by e1
+ * into Kv[kmap] (not symmetric; Kv may be NULL); the batch's terms are the quadrature kernels'.
  *
  * ancfgen_constraint: n instances of one constraint type; dofs (n x n_q), parameters c (n x n_c), multipliers
  * lam (n x n_g, or NULL) -> residuals g (n x n_g), Jacobians G (n x n_g x n_q, or NULL), and with lam the
@@ -37,7 +37,7 @@ typedef struct {
 
 typedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv, double* energy);
 
-typedef void (*ancfgen_batch_dg)(const ancfgen_batch* b, const double* e0, const double* e1, double* Q);
+typedef void (*ancfgen_batch_dg)(const ancfgen_batch* b, const double* e0, const double* e1, double* Q, double* Kv);
 
 typedef void (*ancfgen_constraint)(int n, const int* dofs, const double* e, const double* c, const double* lam,
                                    double* g, double* G, double* H);

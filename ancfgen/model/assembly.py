@@ -113,13 +113,16 @@ class Assembly:
         self.element.evaluate(self.dofs, e, self.mesh.params, self.pp, self.dofs, Q)
         return Q
 
-    def discrete_gradient(self, e0: np.ndarray, e1: np.ndarray) -> np.ndarray:
+    def discrete_gradient(self, e0: np.ndarray, e1: np.ndarray, tangent: bool = False
+                          ) -> tuple[np.ndarray, sps.csr_matrix | None]:
         """The discrete gradient of the strain energy between e0 and e1 on the free DOFs (the energy-momentum
         scheme, ancfgen.solvers.energy_momentum): (e1 - e0)_free . Q = W(e1) - W(e0) when the fixed coordinates
-        do not move."""
+        do not move; with ``tangent`` its derivative by e1 (CSR, not symmetric), else None."""
         Q = np.zeros(self.n_free)
-        self.element.discrete_gradient(self.dofs, e0, e1, self.mesh.params, self.discrete_gradient_pp(), self.rdofs, Q)
-        return Q
+        Kv = np.zeros(self.nnz) if tangent else None
+        self.element.discrete_gradient(self.dofs, e0, e1, self.mesh.params, self.discrete_gradient_pp(), self.rdofs, Q,
+                                       self.kmap, Kv)
+        return Q, (self.tangent_matrix(Kv) if Kv is not None else None)
 
     def discrete_gradient_pp(self) -> tuple[np.ndarray, ...]:
         """The point parameters the discrete gradient reads (the quadrature kernels', built when first asked for)."""

@@ -302,15 +302,16 @@ class ElementType:
         return self._quadrature_setup(dofs, e_ref, c, *args)
 
     def discrete_gradient(self, dofs: np.ndarray, e0: np.ndarray, e1: np.ndarray, c: np.ndarray,
-                          pp: tuple[np.ndarray, ...], rdofs: np.ndarray, Q: np.ndarray) -> None:
-        """Add the discrete gradient of the strain energy between e0 and e1 into Q[rdofs]: (e1 - e0) . Q_dg =
-        W(e1) - W(e0) (symbolic/discrete_gradient.py); ``pp`` from ``quadrature_setup``."""
+                          pp: tuple[np.ndarray, ...], rdofs: np.ndarray, Q: np.ndarray, kmap=None, Kv=None) -> None:
+        """Add the discrete gradient of the strain energy between e0 and e1 into Q[rdofs] ((e1 - e0) . Q_dg =
+        W(e1) - W(e0): symbolic/discrete_gradient.py) and with Kv its derivative by e1 into Kv[kmap]; ``pp``
+        from ``quadrature_setup``."""
         if self._dg is None:
             raise ValueError(f"element {self.variant}: no discrete gradient ({self.discrete_gradient_refused})")
         args = []
         for term, p in zip(self.terms, pp):
             args += [term.table, term.weights, p]
-        self._dg(dofs, e0, e1, c, *args, rdofs, Q)
+        self._dg(dofs, e0, e1, c, *args, rdofs, Q, kmap, Kv)
 
     def update(self, k: int, dofs: np.ndarray, e: np.ndarray, c: np.ndarray, pp: np.ndarray) -> np.ndarray:
         """(n_el, n_points, len(terms[k] update)): the returned state and extras (TermInfo.update) at the points of

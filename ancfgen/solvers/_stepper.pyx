@@ -29,7 +29,7 @@ cdef extern from "ancfgen_abi.h" nogil:
     ctypedef void (*ancfgen_batch_eval)(const ancfgen_batch* b, const double* e, double* Q, double* Kv,
                                         double* energy) noexcept nogil
     ctypedef void (*ancfgen_batch_dg)(const ancfgen_batch* b, const double* e0, const double* e1,
-                                      double* Q) noexcept nogil
+                                      double* Q, double* Kv) noexcept nogil
     ctypedef void (*ancfgen_constraint)(int n, const int* dofs, const double* e, const double* c,
                                         const double* lam, double* g, double* G, double* H) noexcept nogil
 
@@ -347,14 +347,17 @@ cdef class Stepper:
             memset(self.Q, 0, n * sizeof(double))
             if refactor:
                 memset(self.Kv, 0, self.nnz * sizeof(double))
-            for k in range(self.n_groups):
+            for k in range(self.n_groups):  # configuration-dependent loads, at the midpoint (d/dq_n+1: half theirs)
                 eg = &self.groups[k]
-                if eg.dg_fn != NULL:  # the strain energy's discrete gradient; the midpoint tangent
-                    eg.dg_fn(&eg.dg_batch, q_n, q, self.Q)
-                    if refactor:
-                        eg.fn(&eg.batch, qm, NULL, self.Kv, NULL)
-                else:  # configuration-dependent loads, at the midpoint
+                if eg.dg_fn == NULL:
                     eg.fn(&eg.batch, qm, self.Q, self.Kv if refactor else NULL, NULL)
+            if refactor:
+                for k in range(self.nnz):
+                    self.Kv[k] *= 0.5
+            for k in range(self.n_groups):  # the strain energy's discrete gradient and its derivative by q_n+1
+                eg = &self.groups[k]
+                if eg.dg_fn != NULL:
+                    eg.dg_fn(&eg.dg_batch, q_n, q, self.Q, self.Kv if refactor else NULL)
             for k in range(self.n_cgroups):  # G(q_m) and its H(lambda) (g there is scratch), then g and G at q
                 cg = &self.cgroups[k]
                 if m:
@@ -364,8 +367,8 @@ cdef class Stepper:
                 cg.fn(cg.n, cg.dofs, q, cg.c, NULL, cg.g, cg.G, NULL)
             if refactor:  # [M + h^2/4 (K + H) + h/2 D, G(q_m)^T; G(q), 0]
                 memset(self.AB, 0, self.ldab * N * sizeof(double))
-                for k in range(self.nnz):
-                    self.AB[self.kband[k]] += self.Mv[k] + hh * self.Kv[k] + 0.5 * h * self.Dv[k]
+                for k in range(self.nnz):  # Kv: d(Q_dg - F(q_m))/dq_n+1
+                    self.AB[self.kband[k]] += self.Mv[k] + 0.5 * h * h * self.Kv[k] + 0.5 * h * self.Dv[k]
                 for k in range(self.n_cgroups):
                     cg = &self.cgroups[k]
                     for i in range(cg.n * cg.n_g * cg.n_q):

@@ -97,7 +97,8 @@ class EnergyMomentum(Integrator):
             need_tangent = not modified or self._lu is None or self._lu_h != h
             q, q_m = q0 + x, q0 + 0.5 * x
             v = 2.0 * x / h - st.v
-            r = self.M @ ((v - st.v)[free] / h) + self.asm.discrete_gradient(q0, q)
+            Q_dg, K = self.asm.discrete_gradient(q0, q, tangent=need_tangent)
+            r = self.M @ ((v - st.v)[free] / h) + Q_dg
             if self.loads is not None:
                 r = r - self.loads.force(q_m, t_m)[free]
             if self.D is not None:
@@ -112,7 +113,8 @@ class EnergyMomentum(Integrator):
             if not np.all(np.isfinite(rhs)):
                 raise _Failed("non-finite residual")
             if need_tangent:
-                _, K, _ = self.asm.internal(q_m)
+                assert K is not None
+                K = 2.0 * K  # the iteration matrix is written with dQ_dg/dq_n+1 ~ K(q_m) / 2
                 if self.loads is not None:
                     J = self.loads.jacobian(q_m, t_m)
                     if J is not None:
