@@ -539,8 +539,8 @@ static inline void plane_stress_svk_full_continuum_curvature(const double* restr
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -555,8 +555,9 @@ static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0,
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_full_continuum_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_svk_full_continuum_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_svk_full_continuum_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_svk_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -573,6 +574,18 @@ static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0,
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_full_continuum_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -582,16 +595,16 @@ static inline void plane_stress_svk_full_continuum_dg(const double* restrict q0,
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_svk_full_continuum_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1097,8 +1110,8 @@ static inline void plane_strain_svk_full_continuum_curvature(const double* restr
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1113,8 +1126,9 @@ static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0,
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_full_continuum_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_strain_svk_full_continuum_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_strain_svk_full_continuum_psi_inv(I1, p, c, g1, HI);
     (void)plane_strain_svk_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1131,6 +1145,18 @@ static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0,
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_full_continuum_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1140,16 +1166,16 @@ static inline void plane_strain_svk_full_continuum_dg(const double* restrict q0,
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_strain_svk_full_continuum_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1608,8 +1634,8 @@ static inline void plane_stress_svk_centerline_continuum_curvature(const double*
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_centerline_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1624,8 +1650,9 @@ static inline void plane_stress_svk_centerline_continuum_dg(const double* restri
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_centerline_continuum_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_svk_centerline_continuum_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_svk_centerline_continuum_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_svk_centerline_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1642,6 +1669,18 @@ static inline void plane_stress_svk_centerline_continuum_dg(const double* restri
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_centerline_continuum_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1651,16 +1690,16 @@ static inline void plane_stress_svk_centerline_continuum_dg(const double* restri
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_svk_centerline_continuum_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2116,8 +2155,8 @@ static inline void plane_stress_svk_centerline_poisson_curvature(const double* r
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2132,8 +2171,9 @@ static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_centerline_poisson_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_svk_centerline_poisson_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_svk_centerline_poisson_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_svk_centerline_poisson_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2150,6 +2190,18 @@ static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_centerline_poisson_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2159,16 +2211,16 @@ static inline void plane_stress_svk_centerline_poisson_dg(const double* restrict
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_svk_centerline_poisson_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2751,8 +2803,8 @@ static inline void plane_stress_diagonal_full_continuum_curvature(const double* 
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_diagonal_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2767,8 +2819,9 @@ static inline void plane_stress_diagonal_full_continuum_dg(const double* restric
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_diagonal_full_continuum_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_diagonal_full_continuum_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_diagonal_full_continuum_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_diagonal_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2785,6 +2838,18 @@ static inline void plane_stress_diagonal_full_continuum_dg(const double* restric
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_diagonal_full_continuum_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2794,16 +2859,16 @@ static inline void plane_stress_diagonal_full_continuum_dg(const double* restric
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_diagonal_full_continuum_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -3262,8 +3327,8 @@ static inline void plane_stress_timoshenko_full_continuum_curvature(const double
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -3278,8 +3343,9 @@ static inline void plane_stress_timoshenko_full_continuum_dg(const double* restr
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_full_continuum_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_timoshenko_full_continuum_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_timoshenko_full_continuum_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_timoshenko_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -3296,6 +3362,18 @@ static inline void plane_stress_timoshenko_full_continuum_dg(const double* restr
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_full_continuum_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -3305,16 +3383,16 @@ static inline void plane_stress_timoshenko_full_continuum_dg(const double* restr
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_timoshenko_full_continuum_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -3534,8 +3612,8 @@ static inline void plane_stress_timoshenko_full_section_curvature(const double* 
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_full_section_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -3550,8 +3628,9 @@ static inline void plane_stress_timoshenko_full_section_dg(const double* restric
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_full_section_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_timoshenko_full_section_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_timoshenko_full_section_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_timoshenko_full_section_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -3568,6 +3647,18 @@ static inline void plane_stress_timoshenko_full_section_dg(const double* restric
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_full_section_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -3577,16 +3668,16 @@ static inline void plane_stress_timoshenko_full_section_dg(const double* restric
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_timoshenko_full_section_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 

@@ -343,8 +343,8 @@ static inline void plane_stress_svk_axial_curvature(const double* restrict S, do
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -359,8 +359,9 @@ static inline void plane_stress_svk_axial_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_svk_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_svk_axial_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_svk_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -377,6 +378,18 @@ static inline void plane_stress_svk_axial_dg(const double* restrict q0, const do
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -386,16 +399,16 @@ static inline void plane_stress_svk_axial_dg(const double* restrict q0, const do
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_svk_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -629,8 +642,8 @@ static inline void plane_stress_svk_transverse_curvature(const double* restrict 
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -645,8 +658,9 @@ static inline void plane_stress_svk_transverse_dg(const double* restrict q0, con
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_transverse_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_svk_transverse_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_svk_transverse_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_svk_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -663,6 +677,18 @@ static inline void plane_stress_svk_transverse_dg(const double* restrict q0, con
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_transverse_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -672,16 +698,16 @@ static inline void plane_stress_svk_transverse_dg(const double* restrict q0, con
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_svk_transverse_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -898,8 +924,8 @@ static inline void plane_stress_svk_shear_curvature(const double* restrict S, do
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_svk_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -914,8 +940,9 @@ static inline void plane_stress_svk_shear_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_svk_shear_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_svk_shear_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_svk_shear_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_svk_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -932,6 +959,18 @@ static inline void plane_stress_svk_shear_dg(const double* restrict q0, const do
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_svk_shear_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -941,16 +980,16 @@ static inline void plane_stress_svk_shear_dg(const double* restrict q0, const do
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_svk_shear_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1482,8 +1521,8 @@ static inline void plane_strain_svk_axial_curvature(const double* restrict S, do
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1498,8 +1537,9 @@ static inline void plane_strain_svk_axial_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_strain_svk_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_strain_svk_axial_psi_inv(I1, p, c, g1, HI);
     (void)plane_strain_svk_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1516,6 +1556,18 @@ static inline void plane_strain_svk_axial_dg(const double* restrict q0, const do
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1525,16 +1577,16 @@ static inline void plane_strain_svk_axial_dg(const double* restrict q0, const do
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_strain_svk_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1770,8 +1822,8 @@ static inline void plane_strain_svk_transverse_curvature(const double* restrict 
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1786,8 +1838,9 @@ static inline void plane_strain_svk_transverse_dg(const double* restrict q0, con
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_transverse_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_strain_svk_transverse_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_strain_svk_transverse_psi_inv(I1, p, c, g1, HI);
     (void)plane_strain_svk_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1804,6 +1857,18 @@ static inline void plane_strain_svk_transverse_dg(const double* restrict q0, con
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_transverse_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1813,16 +1878,16 @@ static inline void plane_strain_svk_transverse_dg(const double* restrict q0, con
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_strain_svk_transverse_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2039,8 +2104,8 @@ static inline void plane_strain_svk_shear_curvature(const double* restrict S, do
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_strain_svk_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2055,8 +2120,9 @@ static inline void plane_strain_svk_shear_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_strain_svk_shear_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_strain_svk_shear_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_strain_svk_shear_psi_inv(I1, p, c, g1, HI);
     (void)plane_strain_svk_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2073,6 +2139,18 @@ static inline void plane_strain_svk_shear_dg(const double* restrict q0, const do
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_strain_svk_shear_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2082,16 +2160,16 @@ static inline void plane_strain_svk_shear_dg(const double* restrict q0, const do
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_strain_svk_shear_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2619,8 +2697,8 @@ static inline void plane_stress_timoshenko_axial_curvature(const double* restric
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2635,8 +2713,9 @@ static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, c
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_timoshenko_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_timoshenko_axial_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_timoshenko_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2653,6 +2732,18 @@ static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, c
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2662,16 +2753,16 @@ static inline void plane_stress_timoshenko_axial_dg(const double* restrict q0, c
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_timoshenko_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2868,8 +2959,8 @@ static inline void plane_stress_timoshenko_transverse_curvature(const double* re
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2884,8 +2975,9 @@ static inline void plane_stress_timoshenko_transverse_dg(const double* restrict 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_transverse_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_timoshenko_transverse_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_timoshenko_transverse_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_timoshenko_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2902,6 +2994,18 @@ static inline void plane_stress_timoshenko_transverse_dg(const double* restrict 
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_transverse_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2911,16 +3015,16 @@ static inline void plane_stress_timoshenko_transverse_dg(const double* restrict 
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_timoshenko_transverse_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -3137,8 +3241,8 @@ static inline void plane_stress_timoshenko_shear_curvature(const double* restric
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -3153,8 +3257,9 @@ static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, c
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_shear_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_timoshenko_shear_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_timoshenko_shear_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_timoshenko_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -3171,6 +3276,18 @@ static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, c
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_shear_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -3180,16 +3297,16 @@ static inline void plane_stress_timoshenko_shear_dg(const double* restrict q0, c
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_timoshenko_shear_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -3409,8 +3526,8 @@ static inline void plane_stress_timoshenko_section_curvature(const double* restr
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void plane_stress_timoshenko_section_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -3425,8 +3542,9 @@ static inline void plane_stress_timoshenko_section_dg(const double* restrict q0,
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = plane_stress_timoshenko_section_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = plane_stress_timoshenko_section_psi_inv(I0, p, c, S, HI);
+    const double psi1 = plane_stress_timoshenko_section_psi_inv(I1, p, c, g1, HI);
     (void)plane_stress_timoshenko_section_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -3443,6 +3561,18 @@ static inline void plane_stress_timoshenko_section_dg(const double* restrict q0,
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     plane_stress_timoshenko_section_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -3452,16 +3582,16 @@ static inline void plane_stress_timoshenko_section_dg(const double* restrict q0,
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     plane_stress_timoshenko_section_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 

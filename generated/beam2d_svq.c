@@ -378,8 +378,8 @@ static inline void linear_energy_axial_curvature(const double* restrict S, doubl
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -394,8 +394,9 @@ static inline void linear_energy_axial_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = linear_energy_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = linear_energy_axial_psi_inv(I1, p, c, g1, HI);
     (void)linear_energy_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -412,6 +413,18 @@ static inline void linear_energy_axial_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -421,16 +434,16 @@ static inline void linear_energy_axial_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     linear_energy_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -584,8 +597,8 @@ static inline void linear_energy_bending_curvature(const double* restrict S, dou
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -600,8 +613,9 @@ static inline void linear_energy_bending_dg(const double* restrict q0, const dou
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_bending_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = linear_energy_bending_psi_inv(I0, p, c, S, HI);
+    const double psi1 = linear_energy_bending_psi_inv(I1, p, c, g1, HI);
     (void)linear_energy_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -618,6 +632,18 @@ static inline void linear_energy_bending_dg(const double* restrict q0, const dou
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_bending_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -627,16 +653,16 @@ static inline void linear_energy_bending_dg(const double* restrict q0, const dou
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     linear_energy_bending_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1071,8 +1097,8 @@ static inline void linear_energy_shear_curvature(const double* restrict S, doubl
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1087,8 +1113,9 @@ static inline void linear_energy_shear_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_shear_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = linear_energy_shear_psi_inv(I0, p, c, S, HI);
+    const double psi1 = linear_energy_shear_psi_inv(I1, p, c, g1, HI);
     (void)linear_energy_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1105,6 +1132,18 @@ static inline void linear_energy_shear_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_shear_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1114,16 +1153,16 @@ static inline void linear_energy_shear_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     linear_energy_shear_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1232,8 +1271,8 @@ static inline void linear_energy_transverse_curvature(const double* restrict S, 
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_energy_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1248,8 +1287,9 @@ static inline void linear_energy_transverse_dg(const double* restrict q0, const 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_energy_transverse_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = linear_energy_transverse_psi_inv(I0, p, c, S, HI);
+    const double psi1 = linear_energy_transverse_psi_inv(I1, p, c, g1, HI);
     (void)linear_energy_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1266,6 +1306,18 @@ static inline void linear_energy_transverse_dg(const double* restrict q0, const 
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_energy_transverse_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1275,16 +1327,16 @@ static inline void linear_energy_transverse_dg(const double* restrict q0, const 
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     linear_energy_transverse_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1750,8 +1802,8 @@ static inline void linear_none_axial_curvature(const double* restrict S, double*
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_none_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1766,8 +1818,9 @@ static inline void linear_none_axial_dg(const double* restrict q0, const double*
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_none_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = linear_none_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = linear_none_axial_psi_inv(I1, p, c, g1, HI);
     (void)linear_none_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1784,6 +1837,18 @@ static inline void linear_none_axial_dg(const double* restrict q0, const double*
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1793,16 +1858,16 @@ static inline void linear_none_axial_dg(const double* restrict q0, const double*
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     linear_none_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1956,8 +2021,8 @@ static inline void linear_none_bending_curvature(const double* restrict S, doubl
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_none_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1972,8 +2037,9 @@ static inline void linear_none_bending_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_none_bending_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = linear_none_bending_psi_inv(I0, p, c, S, HI);
+    const double psi1 = linear_none_bending_psi_inv(I1, p, c, g1, HI);
     (void)linear_none_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1990,6 +2056,18 @@ static inline void linear_none_bending_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_bending_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1999,16 +2077,16 @@ static inline void linear_none_bending_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     linear_none_bending_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2443,8 +2521,8 @@ static inline void linear_none_shear_curvature(const double* restrict S, double*
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void linear_none_shear_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2459,8 +2537,9 @@ static inline void linear_none_shear_dg(const double* restrict q0, const double*
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = linear_none_shear_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = linear_none_shear_psi_inv(I0, p, c, S, HI);
+    const double psi1 = linear_none_shear_psi_inv(I1, p, c, g1, HI);
     (void)linear_none_shear_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2477,6 +2556,18 @@ static inline void linear_none_shear_dg(const double* restrict q0, const double*
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     linear_none_shear_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2486,16 +2577,16 @@ static inline void linear_none_shear_dg(const double* restrict q0, const double*
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     linear_none_shear_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2910,8 +3001,8 @@ static inline void direct_energy_axial_curvature(const double* restrict S, doubl
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2926,8 +3017,9 @@ static inline void direct_energy_axial_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = direct_energy_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = direct_energy_axial_psi_inv(I1, p, c, g1, HI);
     (void)direct_energy_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2944,6 +3036,18 @@ static inline void direct_energy_axial_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2953,16 +3057,16 @@ static inline void direct_energy_axial_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     direct_energy_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -3116,8 +3220,8 @@ static inline void direct_energy_bending_curvature(const double* restrict S, dou
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -3132,8 +3236,9 @@ static inline void direct_energy_bending_dg(const double* restrict q0, const dou
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_bending_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = direct_energy_bending_psi_inv(I0, p, c, S, HI);
+    const double psi1 = direct_energy_bending_psi_inv(I1, p, c, g1, HI);
     (void)direct_energy_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -3150,6 +3255,18 @@ static inline void direct_energy_bending_dg(const double* restrict q0, const dou
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_bending_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -3159,16 +3276,16 @@ static inline void direct_energy_bending_dg(const double* restrict q0, const dou
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     direct_energy_bending_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -3366,8 +3483,8 @@ static inline void direct_energy_shear_direct_curvature(const double* restrict S
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_shear_direct_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -3382,8 +3499,9 @@ static inline void direct_energy_shear_direct_dg(const double* restrict q0, cons
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_shear_direct_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = direct_energy_shear_direct_psi_inv(I0, p, c, S, HI);
+    const double psi1 = direct_energy_shear_direct_psi_inv(I1, p, c, g1, HI);
     (void)direct_energy_shear_direct_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -3400,6 +3518,18 @@ static inline void direct_energy_shear_direct_dg(const double* restrict q0, cons
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_shear_direct_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -3409,16 +3539,16 @@ static inline void direct_energy_shear_direct_dg(const double* restrict q0, cons
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     direct_energy_shear_direct_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -3527,8 +3657,8 @@ static inline void direct_energy_transverse_curvature(const double* restrict S, 
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void direct_energy_transverse_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -3543,8 +3673,9 @@ static inline void direct_energy_transverse_dg(const double* restrict q0, const 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = direct_energy_transverse_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = direct_energy_transverse_psi_inv(I0, p, c, S, HI);
+    const double psi1 = direct_energy_transverse_psi_inv(I1, p, c, g1, HI);
     (void)direct_energy_transverse_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -3561,6 +3692,18 @@ static inline void direct_energy_transverse_dg(const double* restrict q0, const 
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     direct_energy_transverse_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -3570,16 +3713,16 @@ static inline void direct_energy_transverse_dg(const double* restrict q0, const 
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     direct_energy_transverse_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 

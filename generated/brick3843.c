@@ -2368,8 +2368,8 @@ static inline void svk_full_continuum_curvature(const double* restrict S, double
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void svk_full_continuum_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2384,8 +2384,9 @@ static inline void svk_full_continuum_dg(const double* restrict q0, const double
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = svk_full_continuum_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = svk_full_continuum_psi_inv(I0, p, c, S, HI);
+    const double psi1 = svk_full_continuum_psi_inv(I1, p, c, g1, HI);
     (void)svk_full_continuum_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2402,6 +2403,18 @@ static inline void svk_full_continuum_dg(const double* restrict q0, const double
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     svk_full_continuum_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2411,16 +2424,16 @@ static inline void svk_full_continuum_dg(const double* restrict q0, const double
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     svk_full_continuum_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 

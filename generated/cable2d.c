@@ -251,8 +251,8 @@ static inline void biot_material_axial_curvature(const double* restrict S, doubl
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_material_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -267,8 +267,9 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_material_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = biot_material_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = biot_material_axial_psi_inv(I1, p, c, g1, HI);
     (void)biot_material_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -285,6 +286,18 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -294,16 +307,16 @@ static inline void biot_material_axial_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     biot_material_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -456,8 +469,8 @@ static inline void biot_material_bending_curvature(const double* restrict S, dou
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_material_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -472,8 +485,9 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_material_bending_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = biot_material_bending_psi_inv(I0, p, c, S, HI);
+    const double psi1 = biot_material_bending_psi_inv(I1, p, c, g1, HI);
     (void)biot_material_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -490,6 +504,18 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_material_bending_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -499,16 +525,16 @@ static inline void biot_material_bending_dg(const double* restrict q0, const dou
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     biot_material_bending_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -806,8 +832,8 @@ static inline void biot_cubed_axial_curvature(const double* restrict S, double* 
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -822,8 +848,9 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_cubed_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = biot_cubed_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = biot_cubed_axial_psi_inv(I1, p, c, g1, HI);
     (void)biot_cubed_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -840,6 +867,18 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -849,16 +888,16 @@ static inline void biot_cubed_axial_dg(const double* restrict q0, const double* 
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     biot_cubed_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1009,8 +1048,8 @@ static inline void biot_cubed_bending_curvature(const double* restrict S, double
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void biot_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1025,8 +1064,9 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = biot_cubed_bending_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = biot_cubed_bending_psi_inv(I0, p, c, S, HI);
+    const double psi1 = biot_cubed_bending_psi_inv(I1, p, c, g1, HI);
     (void)biot_cubed_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1043,6 +1083,18 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     biot_cubed_bending_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1052,16 +1104,16 @@ static inline void biot_cubed_bending_dg(const double* restrict q0, const double
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     biot_cubed_bending_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1351,8 +1403,8 @@ static inline void green_material_axial_curvature(const double* restrict S, doub
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_material_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1367,8 +1419,9 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_material_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = green_material_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = green_material_axial_psi_inv(I1, p, c, g1, HI);
     (void)green_material_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1385,6 +1438,18 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1394,16 +1459,16 @@ static inline void green_material_axial_dg(const double* restrict q0, const doub
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     green_material_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1556,8 +1621,8 @@ static inline void green_material_bending_curvature(const double* restrict S, do
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_material_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1572,8 +1637,9 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_material_bending_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = green_material_bending_psi_inv(I0, p, c, S, HI);
+    const double psi1 = green_material_bending_psi_inv(I1, p, c, g1, HI);
     (void)green_material_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1590,6 +1656,18 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_material_bending_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1599,16 +1677,16 @@ static inline void green_material_bending_dg(const double* restrict q0, const do
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     green_material_bending_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -1898,8 +1976,8 @@ static inline void green_cubed_axial_curvature(const double* restrict S, double*
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_cubed_axial_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -1914,8 +1992,9 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_cubed_axial_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = green_cubed_axial_psi_inv(I0, p, c, S, HI);
+    const double psi1 = green_cubed_axial_psi_inv(I1, p, c, g1, HI);
     (void)green_cubed_axial_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -1932,6 +2011,18 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_axial_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -1941,16 +2032,16 @@ static inline void green_cubed_axial_dg(const double* restrict q0, const double*
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     green_cubed_axial_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 
@@ -2101,8 +2192,8 @@ static inline void green_cubed_bending_curvature(const double* restrict S, doubl
 }
 
 /* g = sum_j S~_j dI_j/dq (q_m), S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m).dI) dI / dI.dI
-   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1 without the
-   correction's, h = 1/2 dI/dq(q_m)^T d2psi~/dI2 (I_m) dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
+   (Gonzalez 1996), so that g.(q1 - q0) = psi(q1) - psi(q0); with h (not NULL) its derivative by q1,
+   h = dI/dq(q_m)^T dS~/dI_1 dI/dq(q_1) + 1/2 sum_j S~_j d2I_j/dq2 (row-major) */
 static inline void green_cubed_bending_dg(const double* restrict q0, const double* restrict q1,
                                                const double* restrict p, const double* restrict c,
                                                double* restrict g, double* restrict h)
@@ -2117,8 +2208,9 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
         dI[k] = I1[k] - I0[k];
         dd += dI[k] * dI[k];
     }
-    const double psi1 = green_cubed_bending_psi_inv(I1, p, c, S, HI);
+    double g1[NI];
     const double psi0 = green_cubed_bending_psi_inv(I0, p, c, S, HI);
+    const double psi1 = green_cubed_bending_psi_inv(I1, p, c, g1, HI);
     (void)green_cubed_bending_psi_inv(Im, p, c, gI, HI);
     /* the defect is O(|dI|^3); its round-off is eps times the size of psi and of its change with the rounded I
        (the cancellation in e.g. |r_x| - 1). Dividing that by dI.dI would make a force of order eps psi / |dI|, so
@@ -2135,6 +2227,18 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NQT; ++i) qm[i] = 0.5 * (q0[i] + q1[i]);
     green_cubed_bending_apply(qm, S, g);
     if (!h) return;
+    /* dS~/dI_1 = HI/2 + blend (f0 1 + dI (x) (g(I_1) - g(I_m) - HI dI/2 - 2 f0 dI) / dI.dI), f0 = defect / dI.dI
+       (the blend's own derivative left out) */
+    double HS[NI * NI], row[NI];
+    const double f0 = blend > 0.0 ? defect / dd : 0.0;
+    for (int j = 0; j < NI; ++j) {
+        double acc = 0.0;
+        for (int k = 0; k < NI; ++k) acc += HI[j * NI + k] * dI[k];
+        row[j] = blend > 0.0 ? (g1[j] - gI[j] - 0.5 * acc - 2.0 * f0 * dI[j]) / dd : 0.0;
+    }
+    for (int i = 0; i < NI; ++i)
+        for (int j = 0; j < NI; ++j)
+            HS[i * NI + j] = 0.5 * HI[i * NI + j] + blend * ((i == j ? f0 : 0.0) + dI[i] * row[j]);
     double Am[NI * NQT], A1[NI * NQT], unit[NI], HA[NI * NQT];
     for (int j = 0; j < NI; ++j) {  /* the rows dI_j/dq at q_m and q_1 */
         for (int k = 0; k < NI; ++k) unit[k] = k == j;
@@ -2144,16 +2248,16 @@ static inline void green_cubed_bending_dg(const double* restrict q0, const doubl
     for (int i = 0; i < NI; ++i)
         for (int l = 0; l < NQT; ++l) {
             double acc = 0.0;
-            for (int j = 0; j < NI; ++j) acc += HI[i * NI + j] * A1[j * NQT + l];
+            for (int j = 0; j < NI; ++j) acc += HS[i * NI + j] * A1[j * NQT + l];
             HA[i * NQT + l] = acc;
         }
     memset(h, 0, sizeof(double) * NQT * NQT);
     green_cubed_bending_curvature(S, h);
     for (int k = 0; k < NQT; ++k)
         for (int l = 0; l < NQT; ++l) {
-            double acc = h[k * NQT + l];
+            double acc = 0.5 * h[k * NQT + l];
             for (int i = 0; i < NI; ++i) acc += Am[i * NQT + k] * HA[i * NQT + l];
-            h[k * NQT + l] = 0.5 * acc;
+            h[k * NQT + l] = acc;
         }
 }
 

@@ -19,9 +19,9 @@ The discrete gradient between configurations q_0 and q_1 (q_m, I_m their midpoin
     S~ = dpsi~/dI (I_m) + (psi~(I_1) - psi~(I_0) - dpsi~/dI (I_m) . dI) dI / (dI . dI)      (Gonzalez 1996)
     g  = sum_j S~_j dI_j/dq (q_m)
 
-and its derivative by q_1 for Newton, without the correction's (of the order of dI, like the correction):
+and its derivative by q_1 for Newton (the correction's from its parts, templates/kernels.c.j2):
 
-    dg/dq_1 = 1/2 sum_jk dI_j/dq (q_m) d2psi~/dI_j dI_k (I_m) dI_k/dq (q_1) + 1/2 sum_j S~_j d2I_j/dq2
+    dg/dq_1 = sum_jk dI_j/dq (q_m) dS~_j/dI_k dI_k/dq (q_1) + 1/2 sum_j S~_j d2I_j/dq2
 
 Because I is quadratic, dI/dq (q_m) (q_1 - q_0) = dI exactly, so g . (q_1 - q_0) = psi(q_1) - psi(q_0) to
 round-off; and each dI_j/dq (q_m) is the gradient of a rigid-motion invariant, so g exerts no net force or moment

@@ -1208,6 +1208,10 @@ class Scene:
         if problem:
             checks.fail(f"material.{problem[0]}", problem[1])
         flavor = info.flavor(chosen, law)
+        if (isinstance(self.solver, DynamicAnalysis) and self.solver.scheme == "energy_momentum" and flavor is not None
+                and not flavor.discrete_gradient):  # (an on-demand flavor is checked when its kernels are built)
+            checks.fail("solver.scheme", f"energy_momentum needs the discrete gradient of the element's energy; "
+                        f"{info.name} ({flavor.id}) has none: {flavor.discrete_gradient_refused}")
         # a flavor (options and law) that is not prebuilt is compiled on demand (ancfgen.kernels.cache) when the element is
         # made; its terms are among those of the prebuilt flavors (a term whose density vanishes is dropped)
         terms = ({t.name: len(info.directions) for t in flavor.terms} if flavor is not None else info.term_names(law))
@@ -1359,6 +1363,9 @@ class Scene:
                      "take h)")
             if s.h_max is not None and s.h_max < s.h:
                 fail("solver.h_max", f"must be >= h = {s.h} (the first step), got {s.h_max}")
+            if s.scheme == "energy_momentum" and s.error_tolerance is not None:
+                fail("solver.error_tolerance", "the energy-momentum scheme has no error estimate yet: fixed steps "
+                     "only (or the generalized-α scheme with error control)")
             try:
                 s.parameters()
             except ValueError as why:

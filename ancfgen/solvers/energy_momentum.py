@@ -41,7 +41,10 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sps
 
-from ancfgen.solvers.dynamics import Integrator, State, _Failed
+from ancfgen.model.assembly import Assembly
+from ancfgen.model.constraints import Constraints
+from ancfgen.model.loads import LoadSet
+from ancfgen.solvers.dynamics import DynamicSettings, Integrator, State, _Failed
 
 
 def constraint_discrete_gradient(G_m: sps.csr_matrix, g0: np.ndarray, g1: np.ndarray, dq: np.ndarray
@@ -60,14 +63,13 @@ def constraint_discrete_gradient(G_m: sps.csr_matrix, g0: np.ndarray, g1: np.nda
     return G
 
 
-DEBUG = False
-
-
 class EnergyMomentum(Integrator):
     """The energy-momentum scheme (module docstring) for one model; the bookkeeping (mass matrix, scales,
     damping, initial state) is the generalized-alpha Integrator's."""
 
-    def __init__(self, asm, loads, constraints, settings, length_scale: float = 1.0):
+    def __init__(self, asm: Assembly, loads: LoadSet | None, constraints: Constraints | None,
+                 settings: DynamicSettings, length_scale: float = 1.0):
+        """As Integrator; ValueError when the element has no discrete gradient or error control is asked for."""
         refused = asm.element.discrete_gradient_refused
         if refused:
             raise ValueError(f"scheme energy_momentum: element {asm.element.variant} has no discrete gradient of its "
@@ -78,6 +80,7 @@ class EnergyMomentum(Integrator):
         super().__init__(asm, loads, constraints, settings, length_scale)
 
     def local_error(self, st: State, new: State, h: float) -> float:
+        """Not available: the midpoint rule has no error estimate here (the constructor refuses error control)."""
         raise NotImplementedError("the energy-momentum scheme has no error estimate")
 
     def step(self, st: State, h: float) -> tuple[State, int]:
@@ -136,7 +139,6 @@ class EnergyMomentum(Integrator):
             if cs.m:
                 lam += b * sol[nf:]
             size = float(np.max(np.abs(dq) / self.dof_scale)) if nf else 0.0
-            if DEBUG: print("   it", it, size)
             if size <= s.tol_increment:
                 violation = 0.0
                 q = q0 + x
