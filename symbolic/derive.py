@@ -23,7 +23,8 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .ir import CseBlock, ElementIR, FlavorIR, OutputIR, TermIR
+from .discrete_gradient import in_invariants
+from .ir import CseBlock, DiscreteGradientIR, ElementIR, FlavorIR, OutputIR, TermIR
 from .materials import get_law
 from .spec import ElementSpec, EnergyTerm, PointOutput, flavor_id
 
@@ -491,9 +492,11 @@ def derive_term(spec: ElementSpec, term: EnergyTerm, options: dict[str, str],
                          f"quantities in ctx.ref() and use ctx.point() for the point coordinates")
     dg, dg_refused = None, "a path-dependent law: the scheme needs an elastic energy"
     if plastic is None and not (ctx.law is not None and getattr(ctx.law, "history", ())):
-        from .discrete_gradient import derive_discrete_gradient  # (it builds on this module's blocks)
-
-        dg, dg_refused = derive_discrete_gradient(ctx, psi, inter)
+        form, dg_refused = in_invariants(ctx, psi, inter)
+        if form is not None:
+            dg = DiscreteGradientIR(len(form.I), cse_block(form.invariants),
+                                    hessian_block(form.psi, form.I, form.intermediates), cse_block(form.apply),
+                                    form.curvature)
     update, names = None, ()
     if plastic is not None:
         new = plastic.law.update(ctx.expanded(plastic.strain), ctx.c, plastic.h)

@@ -34,11 +34,9 @@ what is derived here are I(q), psi~ with its gradient and Hessian in I, the map 
 from __future__ import annotations
 
 import random
+from dataclasses import dataclass
 
 import sympy as sp
-
-from .derive import cse_block, hessian_block
-from .ir import DiscreteGradientIR
 
 
 def invariants(vectors: list[sp.Matrix], dim: int) -> list[sp.Expr]:
@@ -136,10 +134,22 @@ def _check(ctx, psi: sp.Expr, psi_t: sp.Expr, inter, inter_t, inv: list[sp.Expr]
     return ""
 
 
-def derive_discrete_gradient(ctx, psi: sp.Expr, inter: list[tuple[sp.Symbol, sp.Expr]]
-                             ) -> tuple[DiscreteGradientIR | None, str]:
-    """(the IR, '') for a term whose density ``psi`` (times the measure, with its intermediates ``inter``) is a
-    function of the invariants, or (None, reason)."""
+@dataclass(frozen=True)
+class InvariantForm:
+    """A density in the invariants: I(q) (``invariants``, in the symbols ``I``), psi~ with its ``intermediates``,
+    the map S -> g_k = sum_j S[j] dI_j/dq_k (``apply``) and its nonzero derivatives (k, l, d g_k / dq_l)."""
+
+    invariants: list[sp.Expr]
+    I: list[sp.Symbol]
+    psi: sp.Expr
+    intermediates: list[tuple[sp.Symbol, sp.Expr]]
+    apply: list[sp.Expr]
+    curvature: tuple[tuple[int, int, sp.Expr], ...]
+
+
+def in_invariants(ctx, psi: sp.Expr, inter: list[tuple[sp.Symbol, sp.Expr]]) -> tuple[InvariantForm | None, str]:
+    """(the form, '') for a term whose density ``psi`` (times the measure, with its intermediates ``inter``) is a
+    function of the invariants, or (None, reason); derive turns the form into code (DiscreteGradientIR)."""
     spec, D = ctx.spec, ctx.spec.n_components
     if D != spec.dim:
         return None, f"its nodal vectors carry components other than the position ({', '.join(spec.components)})"
@@ -168,5 +178,4 @@ def derive_discrete_gradient(ctx, psi: sp.Expr, inter: list[tuple[sp.Symbol, sp.
     apply = [sp.Add(*[stress[j] * sp.diff(e, s) for j, e in enumerate(inv)]) for s in ctx.q_symbols]
     curvature = tuple((k, m, e) for k, g in enumerate(apply) for m, s in enumerate(ctx.q_symbols)
                       if (e := sp.diff(g, s)) != 0)
-    return DiscreteGradientIR(len(I), cse_block(inv), hessian_block(psi_t, I, inter_t), cse_block(apply),
-                              curvature), ""
+    return InvariantForm(inv, I, psi_t, inter_t, apply, curvature), ""

@@ -201,7 +201,7 @@ def _pendulum_model(**solver) -> tuple[Model, DynamicSettings]:
 
 def test_compiled_step_equals_the_python_reference():
     """The pinned pendulum under gravity (a constraint, its multipliers, gravity at the midpoint): the compiled
-    step and EnergyMomentum.step give the same trajectory over 200 steps: q to 1e-13 (Newton's tolerance), v to
+    step and EnergyMomentumStep.step give the same trajectory over 200 steps: q to 1e-13 (Newton's tolerance), v to
     1e-9 of its size (v_n+1 = 2 x / h - v_n: the round-off of the two LU solves, band and sparse, times 2 / h, and
     kept by the alternating recursion)."""
     model, s = _pendulum_model(t_end=0.2, tol_increment=1e-13)

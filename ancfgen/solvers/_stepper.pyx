@@ -321,7 +321,7 @@ cdef class Stepper:
     cdef int _step_em(self, double h, double* q, double* v, double* qdd, double* a, double* lam,
                       const double* q_n, const double* v_n, const double* qdd_n) noexcept nogil:
         """One step of the energy-momentum scheme, whose reference is ancfgen.solvers.energy_momentum
-        (EnergyMomentum.step, same formulas): Newton on the step x = q_n+1 - q_n and mu = lambda h^2 / 2, the
+        (EnergyMomentumStep.step, same formulas): Newton on the step x = q_n+1 - q_n and mu = lambda h^2 / 2, the
         strain energy's discrete gradient from the groups' dg kernels, the configuration-dependent loads at the
         midpoint (F: at t_n + h/2, the constraints' parameters at t_n+1, both set by the caller)."""
         cdef int n = self.n, m = self.m, N = self.N, n_all = self.n_all, it, i, j, k, r, row, d, nrhs = 1, info

@@ -99,6 +99,8 @@ from ancfgen.model.assembly import Assembly
 from ancfgen.model.constraints import ConstraintError, Constraints
 from ancfgen.model.energy import Energies, EnergyAccount
 from ancfgen.model.loads import LoadSet, TimeFactor
+from ancfgen.solvers.energy_momentum import EnergyMomentumStep
+from ancfgen.solvers.state import State, StepFailed
 
 # default energy_tolerance (DynamicSettings; EnergyMonitor): the shipped dynamic scenes gain at most 3.8e-3 of S
 # (scenes/slider_crank.toml, in its second step: the drive's work booked by the trapezoidal rule while S is
@@ -151,19 +153,6 @@ class DynamicSettings:
             raise ValueError(f"dynamics: unknown scheme {self.scheme!r}")
         gamma = 0.5 + af - am
         return am, af, (gamma + 0.5) ** 2 / 4, gamma
-
-
-@dataclass
-class State:
-    """The state at time t on all DOFs: coordinates q, velocities v, accelerations qdd, the algorithmic
-    acceleration a of generalized-alpha, and the multipliers lambda of the constraints."""
-
-    t: float
-    q: np.ndarray  # all DOFs
-    v: np.ndarray
-    qdd: np.ndarray
-    a: np.ndarray
-    lam: np.ndarray
 
 
 class StepInfo(TypedDict):
@@ -321,10 +310,6 @@ class EnergyMonitor:
         if self.exceeded is not None:
             out["exceeded"] = self.exceeded
         return out
-
-
-class _Failed(Exception):
-    pass
 
 
 def _band_index(i: np.ndarray, j: np.ndarray, perm: np.ndarray, kl: int, ldab: int) -> np.ndarray:
@@ -589,6 +574,8 @@ class Integrator:
         if settings.rayleigh_mass or settings.rayleigh_stiffness:
             _, K0, _ = asm.internal(asm.e_ref)
             self.D = (settings.rayleigh_mass * self.M + settings.rayleigh_stiffness * K0).tocsr()
+        # the energy-momentum scheme's step instead of generalized-alpha's (ancfgen.solvers.energy_momentum)
+        self.energy_momentum = EnergyMomentumStep(self) if settings.scheme == "energy_momentum" else None
         self._lu: spla.SuperLU | None = None  # the iteration matrix's factors, kept under modified Newton
         self._lu_h: float | None = None  # the step they were factored for
         self.factorizations = 0
@@ -598,7 +585,7 @@ class Integrator:
         """The step's local error of q against what error per unit step allows (<= 1: accept; module
         docstring): max_i |h^2 c (a_{n+1} - a_n)_i| / (tol size_i h / t_end), c = beta - 1/6 +
         (alpha_m - alpha_f) / 2, a the algorithmic acceleration."""
-        assert self.s.error_tolerance is not None
+        assert self.s.error_tolerance is not None and self.energy_momentum is None  # (refused by that scheme)
         c = abs(self.beta - 1.0 / 6.0 + (self.am - self.af) / 2.0)
         e = h * h * c * np.abs((new.a - st.a)[self.free])
         # Newton leaves q within tol_increment size_i of the step's solution, so qdd (and a) within beta' times that
@@ -650,11 +637,13 @@ class Integrator:
         try:
             return spla.splu(A.tocsc())
         except RuntimeError as err:
-            raise _Failed(f"singular iteration matrix ({err})") from None
+            raise StepFailed(f"singular iteration matrix ({err})") from None
 
     def step(self, st: State, h: float) -> tuple[State, int]:
         """One step of size h by Newton on (q, mu) (module docstring), in Python: the new state and its
-        iterations; _Failed when Newton does not converge."""
+        iterations; StepFailed when Newton does not converge. The energy-momentum scheme's step when chosen."""
+        if self.energy_momentum is not None:
+            return self.energy_momentum.step(st, h)
         s, free, nf = self.s, self.free, len(self.free)
         am, af, beta, gamma = self.am, self.af, self.beta, self.gamma
         bp = (1 - am) / (beta * h * h * (1 - af))
@@ -678,7 +667,7 @@ class Integrator:
             r1 = r1 / bp
             rhs = -np.concatenate([r1, g]) if self.cs.m else -r1
             if not np.all(np.isfinite(rhs)):
-                raise _Failed("non-finite residual")
+                raise StepFailed("non-finite residual")
             if need_tangent:
                 if self.cs.m:
                     K = K + Hl[free][:, free]
@@ -691,7 +680,7 @@ class Integrator:
             assert self._lu is not None  # factored above when there was none
             sol = self._lu.solve(rhs)
             if not np.all(np.isfinite(sol)):
-                raise _Failed("singular iteration matrix")
+                raise StepFailed("singular iteration matrix")
             dq = sol[:nf]
             q[free] += dq
             v[free] += gamma / (beta * h) * dq
@@ -708,9 +697,9 @@ class Integrator:
             if modified and size > s.modified_contraction * previous:
                 self._lu = None  # contraction too slow: refactor with a fresh tangent
             elif size > 1e3 * previous and it > 2:
-                raise _Failed(f"Newton diverges (|dq| = {size:.2e})")
+                raise StepFailed(f"Newton diverges (|dq| = {size:.2e})")
             previous = size
-        raise _Failed(f"no convergence in {s.max_iterations} iterations")
+        raise StepFailed(f"no convergence in {s.max_iterations} iterations")
 
 
 def _energy_floor(asm: Assembly, length_scale: float) -> float:
@@ -736,12 +725,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
     if s.h <= 0 or s.t_end <= 0:
         raise ValueError("dynamics: need h > 0 and t_end > 0")
     energy_momentum = s.scheme == "energy_momentum"
-    if energy_momentum:
-        from ancfgen.solvers.energy_momentum import EnergyMomentum  # (it builds on this module's Integrator)
-
-        integ: Integrator = EnergyMomentum(asm, loads, constraints, s, length_scale)
-    else:
-        integ = Integrator(asm, loads, constraints, s, length_scale)
+    integ = Integrator(asm, loads, constraints, s, length_scale)
     q0 = asm.e_ref if q0 is None else np.asarray(q0, float).copy()
     v0 = np.zeros_like(q0) if v0 is None else np.asarray(v0, float).copy()
     integ.cs.check(q0, asm.free)
@@ -763,7 +747,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
         iters = compiled.stepper.step(h, new.q, new.v, new.qdd, new.a, new.lam, st.q, st.v, st.qdd, st.a)
         if iters < 0:
             compiled.stepper.invalidate()
-            raise _Failed({-1: "no convergence", -2: "singular iteration matrix",
+            raise StepFailed({-1: "no convergence", -2: "singular iteration matrix",
                            -3: "non-finite residual"}[iters])
         return new, iters
 
@@ -793,7 +777,7 @@ def integrate(asm: Assembly, loads: LoadSet | None, constraints: Constraints | N
             h_step = s.t_end - st.t
         try:
             new, iters = advance(st, h_step)
-        except _Failed as why:
+        except StepFailed as why:
             integ._lu = None
             if compiled is not None:
                 compiled.stepper.invalidate()

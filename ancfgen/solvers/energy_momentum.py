@@ -38,13 +38,15 @@ factorization while it contracts, as the generalized-alpha step does.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import scipy.sparse as sps
 
-from ancfgen.model.assembly import Assembly
-from ancfgen.model.constraints import Constraints
-from ancfgen.model.loads import LoadSet
-from ancfgen.solvers.dynamics import DynamicSettings, Integrator, State, _Failed
+from ancfgen.solvers.state import State, StepFailed
+
+if TYPE_CHECKING:
+    from ancfgen.solvers.dynamics import Integrator
 
 
 def constraint_discrete_gradient(G_m: sps.csr_matrix, g0: np.ndarray, g1: np.ndarray, dq: np.ndarray
@@ -63,30 +65,26 @@ def constraint_discrete_gradient(G_m: sps.csr_matrix, g0: np.ndarray, g1: np.nda
     return G
 
 
-class EnergyMomentum(Integrator):
-    """The energy-momentum scheme (module docstring) for one model; the bookkeeping (mass matrix, scales,
-    damping, initial state) is the generalized-alpha Integrator's."""
+class EnergyMomentumStep:
+    """The energy-momentum step (module docstring) of an Integrator, which keeps the bookkeeping (mass matrix,
+    scales, damping, the factorization between iterations, the initial state) as for generalized-alpha."""
 
-    def __init__(self, asm: Assembly, loads: LoadSet | None, constraints: Constraints | None,
-                 settings: DynamicSettings, length_scale: float = 1.0):
-        """As Integrator; ValueError when the element has no discrete gradient or error control is asked for."""
-        refused = asm.element.discrete_gradient_refused
+    def __init__(self, integ: Integrator):
+        """ValueError when the element has no discrete gradient or error control is asked for."""
+        refused = integ.asm.element.discrete_gradient_refused
         if refused:
-            raise ValueError(f"scheme energy_momentum: element {asm.element.variant} has no discrete gradient of its "
-                             f"energy: {refused}")
-        if settings.error_tolerance is not None:
+            raise ValueError(f"scheme energy_momentum: element {integ.asm.element.variant} has no discrete gradient "
+                             f"of its energy: {refused}")
+        if integ.s.error_tolerance is not None:
             raise ValueError("scheme energy_momentum: error control (error_tolerance) has no error estimate for the "
                              "midpoint rule yet; use fixed steps or generalized-alpha")
-        super().__init__(asm, loads, constraints, settings, length_scale)
-
-    def local_error(self, st: State, new: State, h: float) -> float:
-        """Not available: the midpoint rule has no error estimate here (the constructor refuses error control)."""
-        raise NotImplementedError("the energy-momentum scheme has no error estimate")
+        self.integ = integ
 
     def step(self, st: State, h: float) -> tuple[State, int]:
-        """One step of size h (module docstring): the new state and its iterations; _Failed when Newton does not
-        converge."""
-        s, free, nf, cs = self.s, self.free, len(self.free), self.cs
+        """One step of size h (module docstring): the new state and its iterations; StepFailed when Newton does
+        not converge."""
+        integ = self.integ
+        s, free, nf, cs = integ.s, integ.free, len(integ.free), integ.cs
         b = 2.0 / (h * h)
         t_m, t = st.t + h / 2, st.t + h
         q0 = st.q
@@ -95,17 +93,17 @@ class EnergyMomentum(Integrator):
         x = h * st.v + 0.5 * h * h * st.qdd  # predictor
         lam = st.lam.copy()
         previous = np.inf
-        modified = s.newton == "modified" and not self.full_newton
+        modified = s.newton == "modified" and not integ.full_newton
         for it in range(1, s.max_iterations + 1):
-            need_tangent = not modified or self._lu is None or self._lu_h != h
+            need_tangent = not modified or integ._lu is None or integ._lu_h != h
             q, q_m = q0 + x, q0 + 0.5 * x
             v = 2.0 * x / h - st.v
-            Q_dg, K = self.asm.discrete_gradient(q0, q, tangent=need_tangent)
-            r = self.M @ ((v - st.v)[free] / h) + Q_dg
-            if self.loads is not None:
-                r = r - self.loads.force(q_m, t_m)[free]
-            if self.D is not None:
-                r = r + self.D @ (0.5 * (v + st.v)[free])
+            Q_dg, K = integ.asm.discrete_gradient(q0, q, tangent=need_tangent)
+            r = integ.M @ ((v - st.v)[free] / h) + Q_dg
+            if integ.loads is not None:
+                r = r - integ.loads.force(q_m, t_m)[free]
+            if integ.D is not None:
+                r = r + integ.D @ (0.5 * (v + st.v)[free])
             if cs.m:
                 g1, G1, _ = cs.evaluate(q, t)
                 g0 = cs.evaluate(q0, t, jacobian=False)[0]
@@ -114,43 +112,43 @@ class EnergyMomentum(Integrator):
                 r = r + G_dg[:, free].T @ lam
             rhs = -np.concatenate([r / b, g1]) if cs.m else -r / b
             if not np.all(np.isfinite(rhs)):
-                raise _Failed("non-finite residual")
+                raise StepFailed("non-finite residual")
             if need_tangent:
                 assert K is not None
                 K = 2.0 * K  # the iteration matrix is written with dQ_dg/dq_n+1 ~ K(q_m) / 2
-                if self.loads is not None:
-                    J = self.loads.jacobian(q_m, t_m)
+                if integ.loads is not None:
+                    J = integ.loads.jacobian(q_m, t_m)
                     if J is not None:
                         K = K - J[free][:, free]
                 if cs.m:
                     K = K + H_m[free][:, free]
-                A = self.M + K * (0.25 * h * h)
-                if self.D is not None:
-                    A = A + self.D * (0.5 * h)
+                A = integ.M + K * (0.25 * h * h)
+                if integ.D is not None:
+                    A = A + integ.D * (0.5 * h)
                 if cs.m:
                     A = sps.bmat([[A, G_m[:, free].T], [G1[:, free], None]])
-                self._lu, self._lu_h = self._factor(A), h
-            assert self._lu is not None  # factored above when there was none
-            sol = self._lu.solve(rhs)
+                integ._lu, integ._lu_h = integ._factor(A), h
+            assert integ._lu is not None  # factored above when there was none
+            sol = integ._lu.solve(rhs)
             if not np.all(np.isfinite(sol)):
-                raise _Failed("singular iteration matrix")
+                raise StepFailed("singular iteration matrix")
             dq = sol[:nf]
             x[free] += dq
             if cs.m:
                 lam += b * sol[nf:]
-            size = float(np.max(np.abs(dq) / self.dof_scale)) if nf else 0.0
+            size = float(np.max(np.abs(dq) / integ.dof_scale)) if nf else 0.0
             if size <= s.tol_increment:
                 violation = 0.0
                 q = q0 + x
                 if cs.m:
-                    violation = float(np.max(np.abs(cs.evaluate(q, t, jacobian=False)[0]) / self.row_scale))
+                    violation = float(np.max(np.abs(cs.evaluate(q, t, jacobian=False)[0]) / integ.row_scale))
                 if violation <= s.tol_constraint:
                     v = 2.0 * x / h - st.v
                     qdd = (v - st.v) / h  # the step's mean acceleration
                     return State(t, q, v, qdd, qdd.copy(), lam), it
             if modified and size > s.modified_contraction * previous:
-                self._lu = None  # contraction too slow: refactor with a fresh tangent
+                integ._lu = None  # contraction too slow: refactor with a fresh tangent
             elif size > 1e3 * previous and it > 2:
-                raise _Failed(f"Newton diverges (|dq| = {size:.2e})")
+                raise StepFailed(f"Newton diverges (|dq| = {size:.2e})")
             previous = size
-        raise _Failed(f"no convergence in {s.max_iterations} iterations")
+        raise StepFailed(f"no convergence in {s.max_iterations} iterations")
