@@ -79,6 +79,11 @@ EnergyGrowthError with the result up to the last accepted state. The step is not
 criterion is on the drift accumulated since t = 0, which one shorter step does not undo, and the blow-up above
 takes 9 steps of 1e-3 s, each converging. ``energy_tolerance = None`` switches the check off (the statistics
 are still kept when the caller passes an account to book).
+
+For long undamped nonlinear runs ``scheme = "energy_momentum"`` replaces the family by the midpoint rule with
+discrete gradients (ancfgen.solvers.energy_momentum; the same Integrator bookkeeping and compiled step), which
+keeps E_kin + E_strain + V_gravity to Newton's tolerance: the pendulum above runs 100 s
+(tests/test_energy_momentum.py).
 """
 
 from __future__ import annotations
