@@ -110,15 +110,15 @@ def main() -> None:
         "",
         "> written by `python benchmarks/energy_momentum.py` from the run's numbers -- do not edit",
         "",
-        f"- machine: {platform.machine()}, Python {platform.python_version()}; compiled step; "
-        f"median of {args.repeats} run(s)",
-        f"- runs to {T_END:g} s; energy drift: max |E(t) - E(0)| over the run / max E_kin, E = E_kin + E_strain + "
-        "V_gravity; angular momentum drift relative to its start (the free cable; the pendulum's is not conserved)",
-        f"- error at t = {T_ERROR:g} s against generalized-alpha (rho_inf = 1, h = {H_REF:g} s): max_i |q_i - "
-        "q_ref,i| / size_i",
+        (f"- machine: {platform.machine()}, Python {platform.python_version()}; compiled step; "
+         f"median of {args.repeats} run(s)"),
+        (f"- runs to {T_END:g} s; energy drift: max |E(t) - E(0)| over the run / max E_kin, E = E_kin + E_strain + "
+         "V_gravity; angular momentum drift relative to its start (the free cable; the pendulum's is not conserved)"),
+        (f"- error at t = {T_ERROR:g} s against generalized-alpha (rho_inf = 1, h = {H_REF:g} s): max_i |q_i - "
+         "q_ref,i| / size_i"),
         "",
-        "| scene | scheme | h s | error at 1 s | energy drift | angular momentum drift | steps | Newton iterations "
-        "| reached t s | seconds |",
+        ("| scene | scheme | h s | error at 1 s | energy drift | angular momentum drift | steps | Newton iterations "
+         "| reached t s | seconds |"),
         "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for r in rows:
